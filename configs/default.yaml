@@ -1,0 +1,36 @@
+# The default exploration: the seed-001 apartment (DESIGN §8) with the frontier baseline.
+# `mavex run` with no argument runs this file. Plugin names are the contracts of DESIGN §2.
+seed: 1
+world:
+  name: apartment
+  bounds_m: {min: [-5.0, -10.0, 0.0], max: [5.0, 10.0, 3.0]}
+map:
+  type: octree
+  resolution_m: 0.1
+sensor:
+  type: depth_camera
+  width_px: 640
+  height_px: 480
+  hfov_deg: 90.0
+  vfov_deg: 60.0
+  range_m: 5.0
+  rate_hz: 10.0
+vehicle:
+  type: multirotor
+  max_speed_mps: 1.5
+  max_yaw_rate_radps: 0.75
+  safety_radius_m: 0.5
+  body_radius_m: 0.2
+path_planner:
+  type: rrt_star
+goal_selector:
+  type: nearest_frontier
+mission:
+  start: [0.0, 0.0, 1.0, 0.0]
+  max_time_s: 600.0
+  sampling_z_m: [1.2, 2.0]
+metrics:
+  max_incidence_deg: 60.0
+  min_face_pixels: 25
+output:
+  dir: runs

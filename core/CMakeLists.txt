@@ -1,0 +1,44 @@
+# libmavex_core: interfaces, value types, strict config reader, plugin loader. The mavex CLI.
+configure_file(include/mavex/core/version.h.in ${CMAKE_CURRENT_BINARY_DIR}/include/mavex/core/version.h @ONLY)
+
+add_library(mavex_core SHARED
+  src/config.cpp
+  src/context.cpp
+  src/errors.cpp
+  src/experiment.cpp
+  src/interfaces.cpp
+  src/registry.cpp
+  src/stop_condition.cpp
+  src/types.cpp
+  src/version.cpp)
+add_library(mavex::core ALIAS mavex_core)
+set_target_properties(mavex_core PROPERTIES
+  EXPORT_NAME core
+  VERSION ${PROJECT_VERSION}
+  SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR}
+  CXX_VISIBILITY_PRESET hidden
+  VISIBILITY_INLINES_HIDDEN ON)
+target_include_directories(mavex_core PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(mavex_core PUBLIC Eigen3::Eigen yaml-cpp Boost::headers Boost::filesystem ${CMAKE_DL_LIBS})
+target_compile_features(mavex_core PUBLIC cxx_std_17)
+target_compile_definitions(mavex_core PRIVATE
+  MAVEX_PLUGIN_SUBDIR="${MAVEX_PLUGIN_SUBDIR}"
+  MAVEX_BUILD_LIB_DIR="${PROJECT_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}"
+  MAVEX_INSTALL_PLUGIN_DIR="${MAVEX_INSTALL_PLUGIN_DIR}")
+
+add_executable(mavex cli/main.cpp cli/commands.cpp)
+target_link_libraries(mavex PRIVATE mavex_core CLI11::CLI11 nlohmann_json::nlohmann_json)
+
+install(TARGETS mavex_core EXPORT mavexTargets
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS mavex RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY include/ ${CMAKE_CURRENT_BINARY_DIR}/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
+  FILES_MATCHING PATTERN "*.h")
+
+if(MAVEX_BUILD_TESTS)
+  add_subdirectory(tests)
+endif()

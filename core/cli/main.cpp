@@ -1,0 +1,80 @@
+// mavex: command line front end (DESIGN §4).
+// Exit codes: 0 done; 2 usage or config error; 3 runtime error (plugin, I/O, world).
+#include <CLI/CLI.hpp>
+#include <iostream>
+
+#include "commands.h"
+#include "mavex/core/errors.h"
+#include "mavex/core/version.h"
+
+namespace {
+
+constexpr int kExitConfig = 2;
+constexpr int kExitRuntime = 3;
+
+void AddConfigOptions(CLI::App& command, mavex::cli::ConfigArgs& args, bool config_required) {
+  auto* config = command.add_option("config", args.config, "experiment config (YAML)");
+  if (config_required) config->required();
+  command.add_option("--set", args.overrides, "override a config key: KEY.PATH=VALUE (VALUE is YAML)")
+      ->allow_extra_args(false)
+      ->take_all();
+}
+
+int Report(const char* kind, const std::exception& error, int code) {
+  std::cerr << "mavex: " << kind << ":\n" << error.what() << "\n";
+  return code;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"mavex " + std::string(mavex::Version()) +
+               ": autonomous exploration and coverage of unknown 3D worlds by a simulated MAV"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", std::string("mavex ") + mavex::Version());
+
+  mavex::cli::RunArgs run_args;
+  run_args.config.config = "configs/default.yaml";
+  std::int64_t seed = -1;
+  CLI::App* run = app.add_subcommand("run", "fly one closed-loop exploration run from a config");
+  AddConfigOptions(*run, run_args.config, false);
+  run->add_option("--out", run_args.out_dir, "folder for the run directory (default: output.dir of the config)");
+  run->add_option("--seed", seed, "run seed (same as --set seed=N)")->check(CLI::NonNegativeNumber);
+
+  mavex::cli::ValidateArgs validate_args;
+  CLI::App* validate = app.add_subcommand("validate", "check a config and its plugins; runs nothing");
+  AddConfigOptions(*validate, validate_args.config, true);
+  validate->add_option("--effective", validate_args.effective,
+                       "write the effective config (defaults filled in) to FILE, or '-' for stdout");
+
+  mavex::cli::PluginsArgs plugins_args;
+  CLI::App* plugins = app.add_subcommand("plugins", "list every plugin found, with its parameters");
+  plugins->add_flag("--json", plugins_args.json, "machine-readable output");
+  plugins->add_option("--plugin-path", plugins_args.plugin_paths, "extra folder searched first (repeatable)");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : kExitConfig;
+  }
+
+  try {
+    if (*run) {
+      if (seed >= 0) run_args.config.overrides.push_back("seed=" + std::to_string(seed));
+      return mavex::cli::Run(run_args);
+    }
+    if (*validate) return mavex::cli::Validate(validate_args);
+    if (*plugins) return mavex::cli::Plugins(plugins_args);
+  } catch (const mavex::ConfigError& e) {
+    return Report("config error", e, kExitConfig);
+  } catch (const mavex::PluginLoadError& e) {
+    return Report("plugin error", e, kExitRuntime);
+  } catch (const std::exception& e) {
+    return Report("error", e, kExitRuntime);
+  } catch (...) {
+    std::cerr << "mavex: error: an exception that is not a std::exception\n";
+    return kExitRuntime;
+  }
+  return kExitConfig;
+}

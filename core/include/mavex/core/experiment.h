@@ -1,0 +1,151 @@
+#pragma once
+// The experiment config of DESIGN §3: one YAML file with host blocks (seed, world, mission,
+// metrics, output) and plugin blocks (map, sensor, vehicle, goal_selector, path_planner,
+// utilities), checked strictly and as a whole.
+#include <yaml-cpp/yaml.h>
+
+#include <cstdint>
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "mavex/core/config.h"
+#include "mavex/core/export.h"
+#include "mavex/core/plugin.h"
+
+namespace mavex {
+
+class Registry;
+
+/// A config file as loaded: parsed, checked for duplicate keys, with --set overrides applied.
+class MAVEX_API ConfigDocument {
+ public:
+  /// Throws ConfigError naming the file when it cannot be read, is not YAML or not a map.
+  /// Duplicate keys (yaml-cpp keeps the first silently) and malformed overrides are kept in
+  /// problems(), which CheckExperiment() reports with everything else.
+  /// `overrides` are "a.b.c=value" with the value parsed as YAML; intermediate maps are created.
+  static ConfigDocument Load(const std::filesystem::path& file,
+                             const std::vector<std::string>& overrides = {});
+  /// The same from text; `name` stands in for the file name in messages, relative paths in the
+  /// config resolve against the current directory.
+  static ConfigDocument Parse(const std::string& yaml, const std::string& name,
+                              const std::vector<std::string>& overrides = {});
+
+  const YAML::Node& root() const { return root_; }
+  const ConfigSource& source() const { return source_; }
+  const Diagnostics& problems() const { return problems_; }
+  /// A path written in the config: absolute as is, relative to the config file's folder.
+  std::filesystem::path Resolve(const std::string& path) const;
+
+ private:
+  ConfigDocument() = default;
+  void ApplyOverrides(const std::vector<std::string>& overrides);
+
+  YAML::Node root_;
+  Diagnostics problems_;
+  ConfigSource source_;
+  std::filesystem::path base_dir_;
+};
+
+/// Exploration bounds in the world frame, m.
+struct BoundsConfig {
+  Eigen::Vector3d min = Eigen::Vector3d::Zero();
+  Eigen::Vector3d max = Eigen::Vector3d::Zero();
+  template <class V>
+  void Visit(V& v) {
+    v("min", min, "lower corner [x, y, z], m").Required();
+    v("max", max, "upper corner [x, y, z], m").Required();
+  }
+  MAVEX_API void Validate(Rules& rules) const;
+};
+
+struct WorldConfig {
+  std::string name;  // a shipped world
+  std::string file;  // or any mav-worlds/v1 file, relative to the config's folder
+  std::optional<BoundsConfig> bounds_m;
+  bool include_optional = false;
+  template <class V>
+  void Visit(V& v) {
+    v("name", name, "shipped world to load (apartment, maze, powerplant, ...)");
+    v("file", file, "mav-worlds/v1 YAML file, relative to this config (instead of name)");
+    v("bounds_m", bounds_m, "exploration bounds {min, max} where the world file has none");
+    v("include_optional", include_optional, "also load the world's optional elements (enclosures, floor/ceiling slabs)");
+  }
+  MAVEX_API void Validate(Rules& rules) const;
+};
+
+struct MissionConfig {
+  std::vector<double> start{0.0, 0.0, 1.0, 0.0};
+  double max_time_s = 600.0;
+  std::optional<std::vector<double>> sampling_z_m;
+  bool charge_planning_time = false;
+  template <class V>
+  void Visit(V& v) {
+    v("start", start, "start pose [x, y, z, yaw], world frame, m and rad").Size(4);
+    v("max_time_s", max_time_s, "simulated time cap, s").Positive();
+    v("sampling_z_m", sampling_z_m, "[min, max] height band for goal sampling, m (null: the bounds)").Size(2);
+    v("charge_planning_time", charge_planning_time, "advance the mission clock by planning wall time");
+  }
+  MAVEX_API void Validate(Rules& rules) const;
+};
+
+struct MetricsConfig {
+  std::optional<double> resolution_m;
+  double max_incidence_deg = 60.0;
+  int min_face_pixels = 25;
+  template <class V>
+  void Visit(V& v) {
+    v("resolution_m", resolution_m, "ground-truth voxel edge, m (null: map.resolution_m)").Positive();
+    v("max_incidence_deg", max_incidence_deg, "largest view/normal angle at which a face counts as seen").Within(0.0, 90.0);
+    v("min_face_pixels", min_face_pixels, "smallest projected area of a seen face, pixels").NonNegative();
+  }
+};
+
+struct OutputConfig {
+  std::string dir = "runs";
+  template <class V>
+  void Visit(V& v) {
+    v("dir", dir, "folder under which run directories are made (relative to the working directory)");
+  }
+};
+
+/// A plugin block of the config: `type:` and that plugin's parameters.
+struct PluginBlock {
+  Role role = Role::kMap;
+  std::string key_path;  // "map", "utilities.entropy"
+  std::string type;      // registered plugin name
+  YAML::Node node;
+};
+
+/// A checked experiment config: every block read, every plugin found, every reference resolved.
+struct MAVEX_API Experiment {
+  explicit Experiment(ConfigDocument checked) : document(std::move(checked)) {}
+
+  ConfigDocument document;
+  std::int64_t seed = 1;
+  std::vector<std::filesystem::path> plugin_paths;  // resolved
+  std::optional<WorldConfig> world;
+  MissionConfig mission;
+  MetricsConfig metrics;
+  OutputConfig output;
+  std::map<Role, PluginBlock> plugins;          // the role blocks present
+  std::vector<PluginBlock> utilities;           // in file order
+
+  /// Blocks of the roles the mission loop needs that the config does not give.
+  std::vector<std::string> MissingForRun() const;
+  /// The effective config: every block with its defaults filled in and marked `# default`.
+  std::string EffectiveYaml(const Registry& registry) const;
+};
+
+/// Top-level keys of an experiment config (DESIGN §3), in the order they are written out.
+MAVEX_API const std::vector<std::string>& ExperimentKeys();
+
+/// Reads and checks a whole config. Loads the plugin libraries of the search path (the config's
+/// plugin_paths first) into `registry` unless `load_plugins` is false. Throws ConfigError with
+/// every problem of the file at once, PluginLoadError for a library that cannot be used.
+MAVEX_API Experiment CheckExperiment(ConfigDocument document, Registry& registry,
+                                     bool load_plugins = true);
+
+}  // namespace mavex

@@ -1,0 +1,121 @@
+#pragma once
+#include <Eigen/Core>
+#include <cstddef>
+#include <cstdint>
+#include <filesystem>
+#include <vector>
+
+#include "mavex/core/export.h"
+#include "mavex/core/types.h"
+
+namespace mavex {
+
+/// How a free-space query treats unknown voxels. Planners block unknown space by default.
+enum class UnknownSpace { kBlocked, kFree };
+
+/// Aggregate state of a region (a sphere or a swept sphere):
+/// kOccupied if any voxel touching it is occupied, else kUnknown if any is unknown, else kFree.
+using RegionState = VoxelState;
+
+/// Fixed properties of a map, set at construction.
+struct MapSpecs {
+  double resolution_m = 0.1;          // voxel edge
+  int block_size_voxels = 8;          // edge of a block (1 for maps without blocks)
+  double occupied_probability = 0.5;  // P_o above which a voxel is occupied
+  double free_probability = 0.5;      // P_o below which a voxel is free
+};
+
+/// What one integration did, for benchmarks and logs (times are wall clock).
+struct IntegrationStats {
+  std::int64_t voxels_updated = 0;
+  std::int64_t blocks_touched = 0;
+  std::int64_t pixels_skipped = 0;   // NaN or out-of-range pixels not used
+  double integration_ms = 0.0;       // occupancy update
+  double frontier_ms = 0.0;          // frontier bookkeeping of the touched voxels
+};
+
+/// Result of Map::Raycast.
+struct RaycastResult {
+  enum class Status { kHit, kMaxRange };
+  Status status = Status::kMaxRange;
+  double distance_m = 0.0;                         // to the hit voxel's entry, or max range
+  Eigen::Vector3d end_W = Eigen::Vector3d::Zero(); // where the ray stopped
+  double entropy_bits = 0.0;  // sum of voxel entropies crossed before the hit (seed 001 §IV-F)
+  int voxels_crossed = 0;
+};
+
+/// Occupancy map: log-odds voxels with three states, fed by depth frames, with an incremental
+/// list of frontier blocks. Coordinates are world frame, metres.
+///
+/// Thread-safety: const queries may run concurrently with each other, never with Integrate().
+/// Errors: UsageError on non-finite arguments; RuntimeError on I/O in Save().
+class MAVEX_API Map {
+ public:
+  virtual ~Map();
+  Map(const Map&) = delete;
+  Map& operator=(const Map&) = delete;
+
+  /// Integrates one frame (beam model: free before the return, occupied around it) and updates
+  /// the frontier blocks of the touched voxels only.
+  /// Throws UsageError on a non-finite pose or an image whose size does not match its intrinsics;
+  /// NaN, infinite and non-positive pixels are skipped (counted in pixels_skipped).
+  IntegrationStats Integrate(const DepthFrame& frame);
+
+  VoxelState State(const Eigen::Vector3d& p_W) const;
+  /// Occupancy probability in [0, 1]; 0.5 for a voxel never observed.
+  double OccupancyProbability(const Eigen::Vector3d& p_W) const;
+  /// Binary Shannon entropy of the voxel at p_W, in bits: 1 for unknown, near 0 when certain.
+  double EntropyBits(const Eigen::Vector3d& p_W) const;
+  /// States of many points at once (the lattice utilities query thousands per view).
+  void States(const Eigen::Vector3d* points_W, std::size_t count, VoxelState* states) const;
+
+  /// Worst state of the voxels touching a sphere, answered at the coarsest level that suffices.
+  RegionState SphereState(const Eigen::Vector3d& centre_W, double radius_m) const;
+  /// Worst state of the voxels touching the segment a-b swept by a sphere (a capsule).
+  RegionState SweptSphereState(const Eigen::Vector3d& a_W, const Eigen::Vector3d& b_W,
+                               double radius_m) const;
+  bool IsSphereFree(const Eigen::Vector3d& centre_W, double radius_m, UnknownSpace unknown) const;
+  bool IsSweptSphereFree(const Eigen::Vector3d& a_W, const Eigen::Vector3d& b_W, double radius_m,
+                         UnknownSpace unknown) const;
+
+  /// Marches from origin along a unit direction until the first occupied voxel or max range,
+  /// summing the entropy of the voxels crossed.
+  RaycastResult Raycast(const Eigen::Vector3d& origin_W, const Eigen::Vector3d& direction_W,
+                        double max_range_m) const;
+
+  /// Blocks holding frontier voxels, sorted by Morton code, kept up to date by Integrate().
+  const std::vector<FrontierBlock>& FrontierBlocks() const { return DoFrontierBlocks(); }
+  /// Centres of the frontier voxels of one block, in a deterministic order.
+  std::vector<Eigen::Vector3d> FrontierVoxels(const FrontierBlock& block) const;
+
+  double KnownVolumeM3() const { return DoKnownVolumeM3(); }
+  std::size_t MemoryBytes() const { return DoMemoryBytes(); }
+  /// Writes the map; the format follows the extension (".bt" OctoMap binary, ".ply" occupied
+  /// voxel centres). Throws UsageError for a format the backend cannot write.
+  void Save(const std::filesystem::path& file) const;
+
+  const MapSpecs& specs() const { return specs_; }
+
+ protected:
+  explicit Map(MapSpecs specs) : specs_(specs) {}
+
+ private:
+  virtual IntegrationStats DoIntegrate(const DepthFrame& frame) = 0;
+  virtual double DoOccupancyProbability(const Eigen::Vector3d& p_W) const = 0;
+  virtual VoxelState DoState(const Eigen::Vector3d& p_W) const;  // from the probability
+  virtual void DoStates(const Eigen::Vector3d* points_W, std::size_t count, VoxelState* states) const;
+  virtual RegionState DoSphereState(const Eigen::Vector3d& centre_W, double radius_m) const = 0;
+  virtual RegionState DoSweptSphereState(const Eigen::Vector3d& a_W, const Eigen::Vector3d& b_W,
+                                         double radius_m) const = 0;
+  virtual RaycastResult DoRaycast(const Eigen::Vector3d& origin_W,
+                                  const Eigen::Vector3d& direction_W, double max_range_m) const = 0;
+  virtual const std::vector<FrontierBlock>& DoFrontierBlocks() const = 0;
+  virtual std::vector<Eigen::Vector3d> DoFrontierVoxels(const FrontierBlock& block) const = 0;
+  virtual double DoKnownVolumeM3() const = 0;
+  virtual std::size_t DoMemoryBytes() const = 0;
+  virtual void DoSave(const std::filesystem::path& file) const = 0;
+
+  MapSpecs specs_;
+};
+
+}  // namespace mavex

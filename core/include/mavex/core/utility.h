@@ -1,0 +1,52 @@
+#pragma once
+#include <string>
+#include <vector>
+
+#include "mavex/core/export.h"
+#include "mavex/core/types.h"
+
+namespace mavex {
+
+/// What a utility measures and what it can do, fixed at construction.
+struct UtilitySpecs {
+  std::string unit;             // "bits" (entropy), "faces" (coverage), "voxels" (information gain)
+  bool optimises_yaw = false;   // Evaluate() can choose the best yaw for a position (seed 001 §IV-F)
+  bool marginal = false;        // honours UtilityRequest::given_W: value of a view given others (seed 000 Alg. 2)
+};
+
+struct UtilityRequest {
+  Pose view_W;                  // the vehicle pose the sensor would see from
+  bool optimise_yaw = false;    // ignore view_W.yaw_rad and return the best yaw (needs specs().optimises_yaw)
+  /// Views already taken or planned (the set S of C(s | S)); marginal utilities score only what
+  /// they add. Not owned; may be null.
+  const std::vector<Pose>* given_W = nullptr;
+};
+
+struct UtilityResult {
+  double value = 0.0;   // in specs().unit, >= 0
+  double yaw_rad = 0.0; // the yaw the value is for (the best one when optimise_yaw)
+};
+
+/// Scores a view against the current map: information gain, entropy, coverage.
+/// Evaluate() reads the map from the Context it was built with. Not thread-safe (utilities may
+/// cache tables); one caller at a time.
+class MAVEX_API Utility {
+ public:
+  virtual ~Utility();
+  Utility(const Utility&) = delete;
+  Utility& operator=(const Utility&) = delete;
+
+  /// Throws UsageError on a non-finite pose, or optimise_yaw / given_W on a utility whose specs
+  /// do not support them.
+  UtilityResult Evaluate(const UtilityRequest& request);
+  const UtilitySpecs& specs() const { return specs_; }
+
+ protected:
+  explicit Utility(UtilitySpecs specs) : specs_(std::move(specs)) {}
+
+ private:
+  virtual UtilityResult DoEvaluate(const UtilityRequest& request) = 0;
+  UtilitySpecs specs_;
+};
+
+}  // namespace mavex

@@ -1,0 +1,62 @@
+#pragma once
+#include "mavex/core/export.h"
+#include "mavex/core/types.h"
+
+namespace mavex {
+
+/// Fixed properties of a vehicle, set at construction.
+struct VehicleSpecs {
+  double max_speed_mps = 1.5;
+  double max_yaw_rate_radps = 0.75;
+  double safety_radius_m = 0.5;  // planners keep this clearance from occupied (and unknown) space
+  double body_radius_m = 0.2;    // the judge counts a collision below this distance to the mesh
+};
+
+/// What one Advance() did.
+struct VehicleStep {
+  Pose pose_W;               // pose at the end of the step
+  double distance_m = 0.0;   // flown during the step
+  double elapsed_s = 0.0;    // simulated time the step covered (the dt asked for, less when idle)
+  bool path_done = false;    // the last waypoint is reached (also true when idle)
+};
+
+/// A kinematic vehicle model advanced by the simulated clock.
+/// Not thread-safe. Throws UsageError on non-finite poses or a non-positive dt.
+class MAVEX_API Vehicle {
+ public:
+  virtual ~Vehicle();
+  Vehicle(const Vehicle&) = delete;
+  Vehicle& operator=(const Vehicle&) = delete;
+
+  /// Places the vehicle at a pose, at rest, with no path.
+  void Reset(const Pose& start_W);
+  /// Starts flying a path from the current pose; replaces any path being flown. The first
+  /// waypoint is flown to like any other (pass the current pose first to make it explicit).
+  void Follow(const Path& path_W);
+  /// Advances simulated time by dt_s along the path.
+  VehicleStep Advance(double dt_s);
+  const Pose& pose() const { return DoPose(); }
+  bool idle() const { return DoIdle(); }
+
+  /// Time to fly from a to b, s; at least max(|b-a| / v_max, |yaw_b - yaw_a| / w_max) (seed 001 §IV-F).
+  double SegmentTimeS(const Pose& a_W, const Pose& b_W) const;
+  /// Time to fly a whole path from its first waypoint, s.
+  double PathTimeS(const Path& path_W) const;
+
+  const VehicleSpecs& specs() const { return specs_; }
+
+ protected:
+  explicit Vehicle(VehicleSpecs specs) : specs_(specs) {}
+
+ private:
+  virtual void DoReset(const Pose& start_W) = 0;
+  virtual void DoFollow(const Path& path_W) = 0;
+  virtual VehicleStep DoAdvance(double dt_s) = 0;
+  virtual const Pose& DoPose() const = 0;
+  virtual bool DoIdle() const = 0;
+  virtual double DoSegmentTimeS(const Pose& a_W, const Pose& b_W) const = 0;
+
+  VehicleSpecs specs_;
+};
+
+}  // namespace mavex

@@ -1,0 +1,285 @@
+// Out-of-line destructors (they pin each interface's vtable and typeinfo in libmavex_core, so
+// dynamic_cast and catch work across plugins) and the checks of the non-virtual public calls.
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "mavex/core/errors.h"
+#include "mavex/core/goal_selector.h"
+#include "mavex/core/map.h"
+#include "mavex/core/path_planner.h"
+#include "mavex/core/sensor.h"
+#include "mavex/core/utility.h"
+#include "mavex/core/vehicle.h"
+#include "mavex/core/world.h"
+
+namespace mavex {
+namespace {
+
+std::string Text(const Eigen::Vector3d& p) {
+  std::ostringstream out;
+  out << "(" << p.x() << ", " << p.y() << ", " << p.z() << ")";
+  return out.str();
+}
+
+void RequireFinite(const Eigen::Vector3d& p, const char* call, const char* what) {
+  if (!p.allFinite()) throw UsageError(std::string(call) + ": " + what + " is not finite: " + Text(p));
+}
+
+void RequireFinite(const Pose& pose, const char* call, const char* what) {
+  if (!pose.IsFinite()) {
+    throw UsageError(std::string(call) + ": " + what + " is not finite: " + Text(pose.position_W) +
+                     ", yaw " + std::to_string(pose.yaw_rad));
+  }
+}
+
+void RequireRadius(double radius_m, const char* call) {
+  if (!std::isfinite(radius_m) || radius_m < 0.0) {
+    throw UsageError(std::string(call) + ": radius must be finite and >= 0, got " + std::to_string(radius_m));
+  }
+}
+
+bool IsFree(RegionState state, UnknownSpace unknown) {
+  return state == VoxelState::kFree || (state == VoxelState::kUnknown && unknown == UnknownSpace::kFree);
+}
+
+}  // namespace
+
+World::~World() = default;
+
+// ---- Map -------------------------------------------------------------------------------------
+
+Map::~Map() = default;
+
+IntegrationStats Map::Integrate(const DepthFrame& frame) {
+  if (!frame.X_WS.matrix().allFinite()) throw UsageError("Map::Integrate: the frame's pose is not finite");
+  if (!frame.intrinsics.IsValid()) throw UsageError("Map::Integrate: the frame's intrinsics are not valid");
+  const auto expected = static_cast<std::size_t>(frame.intrinsics.width_px) * frame.intrinsics.height_px;
+  if (frame.depth_m.size() != expected) {
+    throw UsageError("Map::Integrate: depth image has " + std::to_string(frame.depth_m.size()) +
+                     " pixels, intrinsics say " + std::to_string(frame.intrinsics.width_px) + "x" +
+                     std::to_string(frame.intrinsics.height_px));
+  }
+  if (!std::isfinite(frame.max_range_m) || !(frame.max_range_m > frame.min_range_m) || frame.min_range_m < 0.0) {
+    throw UsageError("Map::Integrate: frame range must satisfy 0 <= min < max, finite");
+  }
+  return DoIntegrate(frame);
+}
+
+VoxelState Map::State(const Eigen::Vector3d& p_W) const {
+  RequireFinite(p_W, "Map::State", "point");
+  return DoState(p_W);
+}
+
+double Map::OccupancyProbability(const Eigen::Vector3d& p_W) const {
+  RequireFinite(p_W, "Map::OccupancyProbability", "point");
+  return DoOccupancyProbability(p_W);
+}
+
+double Map::EntropyBits(const Eigen::Vector3d& p_W) const {
+  const double p = OccupancyProbability(p_W);
+  if (p <= 0.0 || p >= 1.0) return 0.0;
+  return -(p * std::log2(p) + (1.0 - p) * std::log2(1.0 - p));
+}
+
+void Map::States(const Eigen::Vector3d* points_W, std::size_t count, VoxelState* states) const {
+  for (std::size_t i = 0; i < count; ++i) RequireFinite(points_W[i], "Map::States", "point");
+  DoStates(points_W, count, states);
+}
+
+VoxelState Map::DoState(const Eigen::Vector3d& p_W) const {
+  const double p = DoOccupancyProbability(p_W);
+  if (p > specs_.occupied_probability) return VoxelState::kOccupied;
+  if (p < specs_.free_probability) return VoxelState::kFree;
+  return VoxelState::kUnknown;
+}
+
+void Map::DoStates(const Eigen::Vector3d* points_W, std::size_t count, VoxelState* states) const {
+  for (std::size_t i = 0; i < count; ++i) states[i] = DoState(points_W[i]);
+}
+
+RegionState Map::SphereState(const Eigen::Vector3d& centre_W, double radius_m) const {
+  RequireFinite(centre_W, "Map::SphereState", "centre");
+  RequireRadius(radius_m, "Map::SphereState");
+  return DoSphereState(centre_W, radius_m);
+}
+
+RegionState Map::SweptSphereState(const Eigen::Vector3d& a_W, const Eigen::Vector3d& b_W,
+                                  double radius_m) const {
+  RequireFinite(a_W, "Map::SweptSphereState", "start");
+  RequireFinite(b_W, "Map::SweptSphereState", "end");
+  RequireRadius(radius_m, "Map::SweptSphereState");
+  return DoSweptSphereState(a_W, b_W, radius_m);
+}
+
+bool Map::IsSphereFree(const Eigen::Vector3d& centre_W, double radius_m, UnknownSpace unknown) const {
+  return IsFree(SphereState(centre_W, radius_m), unknown);
+}
+
+bool Map::IsSweptSphereFree(const Eigen::Vector3d& a_W, const Eigen::Vector3d& b_W, double radius_m,
+                            UnknownSpace unknown) const {
+  return IsFree(SweptSphereState(a_W, b_W, radius_m), unknown);
+}
+
+RaycastResult Map::Raycast(const Eigen::Vector3d& origin_W, const Eigen::Vector3d& direction_W,
+                           double max_range_m) const {
+  RequireFinite(origin_W, "Map::Raycast", "origin");
+  RequireFinite(direction_W, "Map::Raycast", "direction");
+  if (std::abs(direction_W.norm() - 1.0) > 1e-6) throw UsageError("Map::Raycast: direction must be a unit vector");
+  if (!std::isfinite(max_range_m) || max_range_m < 0.0) throw UsageError("Map::Raycast: max range must be finite and >= 0");
+  return DoRaycast(origin_W, direction_W, max_range_m);
+}
+
+std::vector<Eigen::Vector3d> Map::FrontierVoxels(const FrontierBlock& block) const {
+  return DoFrontierVoxels(block);
+}
+
+void Map::Save(const std::filesystem::path& file) const {
+  if (file.empty()) throw UsageError("Map::Save: empty file name");
+  DoSave(file);
+}
+
+// ---- Sensor ----------------------------------------------------------------------------------
+
+Sensor::~Sensor() = default;
+
+DepthFrame Sensor::Render(const Pose& X_WB, double time_s) {
+  RequireFinite(X_WB, "Sensor::Render", "pose");
+  if (!std::isfinite(time_s)) throw UsageError("Sensor::Render: time is not finite");
+  DepthFrame frame;
+  frame.time_s = time_s;
+  frame.X_WS = X_WB.ToIsometry() * specs_.X_BS;
+  frame.intrinsics = specs_.intrinsics;
+  frame.min_range_m = specs_.min_range_m;
+  frame.max_range_m = specs_.max_range_m;
+  frame.depth_m.assign(static_cast<std::size_t>(specs_.intrinsics.width_px) * specs_.intrinsics.height_px,
+                       std::numeric_limits<float>::quiet_NaN());
+  DoRender(frame);
+  return frame;
+}
+
+// ---- Vehicle ---------------------------------------------------------------------------------
+
+Vehicle::~Vehicle() = default;
+
+void Vehicle::Reset(const Pose& start_W) {
+  RequireFinite(start_W, "Vehicle::Reset", "start pose");
+  DoReset(start_W);
+}
+
+void Vehicle::Follow(const Path& path_W) {
+  for (const Pose& waypoint : path_W.waypoints_W) RequireFinite(waypoint, "Vehicle::Follow", "waypoint");
+  DoFollow(path_W);
+}
+
+VehicleStep Vehicle::Advance(double dt_s) {
+  if (!std::isfinite(dt_s) || dt_s <= 0.0) throw UsageError("Vehicle::Advance: dt must be finite and > 0, got " + std::to_string(dt_s));
+  return DoAdvance(dt_s);
+}
+
+double Vehicle::SegmentTimeS(const Pose& a_W, const Pose& b_W) const {
+  RequireFinite(a_W, "Vehicle::SegmentTimeS", "start");
+  RequireFinite(b_W, "Vehicle::SegmentTimeS", "end");
+  return DoSegmentTimeS(a_W, b_W);
+}
+
+double Vehicle::PathTimeS(const Path& path_W) const {
+  double time_s = 0.0;
+  for (std::size_t i = 1; i < path_W.waypoints_W.size(); ++i) {
+    time_s += SegmentTimeS(path_W.waypoints_W[i - 1], path_W.waypoints_W[i]);
+  }
+  return time_s;
+}
+
+// ---- PathPlanner -----------------------------------------------------------------------------
+
+PathPlanner::~PathPlanner() = default;
+
+const char* ToString(PlanResult::Status status) {
+  switch (status) {
+    case PlanResult::Status::kFound: return "found";
+    case PlanResult::Status::kPartial: return "partial";
+    case PlanResult::Status::kNoPath: return "no_path";
+    case PlanResult::Status::kStartBlocked: return "start_blocked";
+    case PlanResult::Status::kGoalBlocked: return "goal_blocked";
+    case PlanResult::Status::kStopped: return "stopped";
+  }
+  return "invalid";
+}
+
+PlanResult PathPlanner::Plan(const PlanRequest& request, const StopCondition& stop) {
+  RequireFinite(request.start_W, "PathPlanner::Plan", "start");
+  RequireFinite(request.goal_W, "PathPlanner::Plan", "goal");
+  if (!(request.length_budget_m > 0.0)) {
+    throw UsageError("PathPlanner::Plan: length budget must be > 0, got " + std::to_string(request.length_budget_m));
+  }
+  if (request.objective && !specs_.uses_objective) {
+    throw UsageError("PathPlanner::Plan: this planner does not use an objective (specs().uses_objective is false)");
+  }
+  PlanResult result = DoPlan(request, stop);
+  result.length_m = result.path_W.LengthM();
+  return result;
+}
+
+std::vector<PlanResult> PathPlanner::PlanMany(const Pose& start_W, const std::vector<Pose>& goals_W,
+                                              const StopCondition& stop) {
+  RequireFinite(start_W, "PathPlanner::PlanMany", "start");
+  for (const Pose& goal : goals_W) RequireFinite(goal, "PathPlanner::PlanMany", "goal");
+  std::vector<PlanResult> results = DoPlanMany(start_W, goals_W, stop);
+  if (results.size() != goals_W.size()) {
+    throw RuntimeError("PathPlanner::PlanMany: the plugin returned " + std::to_string(results.size()) +
+                       " results for " + std::to_string(goals_W.size()) + " goals");
+  }
+  for (PlanResult& result : results) result.length_m = result.path_W.LengthM();
+  return results;
+}
+
+std::vector<PlanResult> PathPlanner::DoPlanMany(const Pose& start_W, const std::vector<Pose>& goals_W,
+                                                const StopCondition& stop) {
+  std::vector<PlanResult> results;
+  results.reserve(goals_W.size());
+  for (const Pose& goal : goals_W) {
+    PlanRequest request;
+    request.start_W = start_W;
+    request.goal_W = goal;
+    results.push_back(DoPlan(request, stop));
+  }
+  return results;
+}
+
+// ---- GoalSelector ----------------------------------------------------------------------------
+
+GoalSelector::~GoalSelector() = default;
+
+const char* ToString(GoalResult::Status status) {
+  switch (status) {
+    case GoalResult::Status::kFound: return "found";
+    case GoalResult::Status::kExhausted: return "exhausted";
+    case GoalResult::Status::kNoReachable: return "no_reachable";
+    case GoalResult::Status::kStopped: return "stopped";
+  }
+  return "invalid";
+}
+
+GoalResult GoalSelector::Select(const GoalRequest& request, const StopCondition& stop) {
+  RequireFinite(request.current_W, "GoalSelector::Select", "current pose");
+  if (!std::isfinite(request.time_s)) throw UsageError("GoalSelector::Select: time is not finite");
+  return DoSelect(request, stop);
+}
+
+// ---- Utility ---------------------------------------------------------------------------------
+
+Utility::~Utility() = default;
+
+UtilityResult Utility::Evaluate(const UtilityRequest& request) {
+  RequireFinite(request.view_W, "Utility::Evaluate", "view");
+  if (request.optimise_yaw && !specs_.optimises_yaw) {
+    throw UsageError("Utility::Evaluate: optimise_yaw asked of a utility that does not optimise yaw");
+  }
+  if (request.given_W && !specs_.marginal) {
+    throw UsageError("Utility::Evaluate: given views passed to a utility that is not marginal");
+  }
+  return DoEvaluate(request);
+}
+
+}  // namespace mavex

@@ -1,0 +1,9 @@
+add_executable(core_tests
+  config_test.cpp
+  experiment_test.cpp
+  interfaces_test.cpp
+  morton_test.cpp
+  types_test.cpp)
+target_link_libraries(core_tests PRIVATE mavex_core GTest::gtest_main GTest::gmock)
+gtest_discover_tests(core_tests PROPERTIES LABELS unit)
+target_link_libraries(core_tests PRIVATE mavex_test_support)

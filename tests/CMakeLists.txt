@@ -1,0 +1,7 @@
+# Cross-plugin suites, loader probes and end-to-end tests. Unit tests live next to their code.
+add_library(mavex_test_support STATIC support/grid_map.cpp)
+target_include_directories(mavex_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_link_libraries(mavex_test_support PUBLIC mavex_core)
+
+add_subdirectory(plugins)
+add_subdirectory(integration)
