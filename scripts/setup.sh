@@ -1,0 +1,74 @@
+#!/usr/bin/env bash
+# One-command set-up for a Debian 12 machine, even a minimal one (no compiler, no cmake).
+#   scripts/setup.sh run    install what is missing, build, run the default exploration
+#   scripts/setup.sh test   install what is missing, build, run every test (CI calls this)
+#   scripts/setup.sh build  install what is missing and build
+# Run as root, or as a user with sudo. Installing is idempotent: only missing packages are
+# fetched. Environment: BUILD_DIR (default build), BUILD_TYPE (default Release), JOBS (nproc).
+set -euo pipefail
+
+cd "$(dirname "${BASH_SOURCE[0]}")/.."
+mode="${1:-run}"
+build_dir="${BUILD_DIR:-build}"
+build_type="${BUILD_TYPE:-Release}"
+jobs="${JOBS:-$(nproc)}"
+
+# Everything the project builds and tests with, as Debian 12 packages.
+packages=(
+  g++ make cmake
+  libeigen3-dev libyaml-cpp-dev libboost-dev libboost-filesystem-dev
+  libcli11-dev nlohmann-json3-dev
+  libgtest-dev libgmock-dev
+)
+
+install_missing() {
+  local missing=()
+  for p in "${packages[@]}"; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+  done
+  if [ ${#missing[@]} -eq 0 ]; then
+    echo "setup: all ${#packages[@]} packages present"
+    return
+  fi
+  local sudo=()
+  if [ "$(id -u)" -ne 0 ]; then
+    command -v sudo >/dev/null || { echo "setup: missing packages (${missing[*]}); run as root or install sudo" >&2; exit 1; }
+    sudo=(sudo)
+  fi
+  echo "setup: installing ${missing[*]}"
+  "${sudo[@]}" apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive "${sudo[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"
+}
+
+build() {
+  cmake -S . -B "$build_dir" -DCMAKE_BUILD_TYPE="$build_type"
+  cmake --build "$build_dir" --parallel "$jobs"
+}
+
+case "$mode" in
+  build)
+    install_missing
+    build
+    ;;
+  test)
+    install_missing
+    build
+    cd "$build_dir"
+    ctest --output-on-failure --parallel "$jobs"
+    ;;
+  run)
+    install_missing
+    build
+    # The most that exists today: the closed-loop mission (`mavex run` on configs/default.yaml)
+    # needs the world, sensor, map and planner plugins of the coming issues. Until then this
+    # lists the plugins that are built and checks a config that uses them; `mavex run` itself
+    # reports exactly which plugins of configs/default.yaml are not built yet.
+    "$build_dir/bin/mavex" plugins
+    "$build_dir/bin/mavex" validate configs/examples/multirotor.yaml --effective -
+    echo "setup: built; the mission loop is not part of this build yet, so no exploration was flown"
+    ;;
+  *)
+    echo "usage: scripts/setup.sh [run|test|build]" >&2
+    exit 2
+    ;;
+esac
