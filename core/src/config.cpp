@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <charconv>
+#include <climits>
+#include <cstdlib>
 
 namespace mavex {
 
@@ -39,8 +41,29 @@ void Diagnostics::Add(std::string where, std::string key_path, std::string messa
   items_.push_back(Diagnostic{std::move(where), std::move(key_path), std::move(message)});
 }
 
+namespace {
+// Orders diagnostics as a reader meets them: by line and column of "file:line:column", then
+// the ones without a position (overrides, whole-file problems) in the order they were found.
+std::pair<long, long> Position(const std::string& where) {
+  const std::size_t c = where.rfind(':');
+  const std::size_t l = c == std::string::npos || c == 0 ? std::string::npos : where.rfind(':', c - 1);
+  if (l == std::string::npos) return {LONG_MAX, 0};
+  char* end = nullptr;
+  const long line = std::strtol(where.c_str() + l + 1, &end, 10);
+  if (end != where.c_str() + c) return {LONG_MAX, 0};
+  const long column = std::strtol(where.c_str() + c + 1, &end, 10);
+  if (*end != '\0') return {LONG_MAX, 0};
+  return {line, column};
+}
+}  // namespace
+
 void Diagnostics::ThrowIfAny() const {
-  if (!items_.empty()) throw ConfigError(items_);
+  if (items_.empty()) return;
+  std::vector<Diagnostic> sorted = items_;
+  std::stable_sort(sorted.begin(), sorted.end(), [](const Diagnostic& a, const Diagnostic& b) {
+    return Position(a.where) < Position(b.where);
+  });
+  throw ConfigError(sorted);
 }
 
 namespace {

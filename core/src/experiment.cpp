@@ -65,8 +65,11 @@ void CheckDuplicateKeys(const YAML::Node& node, const std::string& path, const C
 }
 
 std::string ReadFile(const fs::path& file) {
+  std::error_code ec;
+  if (!fs::exists(file, ec)) throw ConfigError(file.string() + ": cannot read the config file (no such file)");
+  if (!fs::is_regular_file(file, ec)) throw ConfigError(file.string() + ": cannot read the config file (not a regular file)");
   std::ifstream in(file, std::ios::binary);
-  if (!in) throw ConfigError(file.string() + ": cannot read the config file (" + (fs::exists(file) ? "permission?" : "no such file") + ")");
+  if (!in) throw ConfigError(file.string() + ": cannot read the config file (permission denied?)");
   std::ostringstream text;
   text << in.rdbuf();
   return text.str();

@@ -44,6 +44,20 @@ TEST(ConfigDocument, ReportsAMissingFile) {
   } catch (const ConfigError& e) {
     EXPECT_THAT(e.what(), HasSubstr("/nonexistent/exp.yaml: cannot read the config file (no such file)"));
   }
+  EXPECT_THAT([] { ConfigDocument::Load(std::filesystem::temp_directory_path()); },
+              ::testing::ThrowsMessage<ConfigError>(HasSubstr("(not a regular file)")));
+}
+
+TEST(CheckExperiment, ReportsProblemsInFileOrder) {
+  const std::string text = Problems("mission: {max_time_s: -1}\nsed: 1\nmap: {type: x}\n", {"seed=-2"});
+  const auto first = text.find("exp.yaml:1:");
+  const auto second = text.find("exp.yaml:2:");
+  const auto third = text.find("exp.yaml:3:");
+  const auto override = text.find("--set seed=-2");
+  ASSERT_NE(override, std::string::npos) << text;
+  EXPECT_LT(first, second);
+  EXPECT_LT(second, third);
+  EXPECT_LT(third, override);
 }
 
 TEST(ConfigDocument, FindsDuplicateKeysThatYamlCppKeepsSilently) {
