@@ -28,6 +28,9 @@ find_package(yaml-cpp 0.7 REQUIRED)
 find_package(Boost 1.74 REQUIRED COMPONENTS filesystem)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
+find_package(embree 3 REQUIRED)
+find_package(assimp 5 REQUIRED)
+find_package(Threads REQUIRED)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 
@@ -40,6 +43,8 @@ if(MAVEX_BUILD_TESTS)
 endif()
 
 add_subdirectory(core)
+add_subdirectory(sim)
+add_subdirectory(sensors)
 add_subdirectory(vehicles)
 if(MAVEX_BUILD_TESTS)
   add_subdirectory(tests)

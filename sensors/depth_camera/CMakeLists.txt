@@ -1,0 +1,14 @@
+add_library(mavex_depth_camera_renderer STATIC src/pinhole_renderer.cpp)
+target_include_directories(mavex_depth_camera_renderer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(mavex_depth_camera_renderer PUBLIC mavex_core Threads::Threads)
+set_target_properties(mavex_depth_camera_renderer PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+
+mavex_add_plugin(mavex_depth_camera SOURCES src/depth_camera_plugin.cpp LINK mavex_depth_camera_renderer)
+
+if(MAVEX_BUILD_TESTS)
+  add_executable(depth_camera_tests tests/depth_camera_test.cpp)
+  target_link_libraries(depth_camera_tests PRIVATE mavex_sim GTest::gtest_main GTest::gmock)
+  target_compile_definitions(depth_camera_tests PRIVATE MAVEX_PLUGIN_FILE="$<TARGET_FILE:mavex_depth_camera>")
+  add_dependencies(depth_camera_tests mavex_depth_camera)
+  gtest_discover_tests(depth_camera_tests PROPERTIES LABELS "unit;plugin")
+endif()

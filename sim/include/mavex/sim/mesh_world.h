@@ -1,0 +1,42 @@
+#pragma once
+// The ground-truth World: one Embree scene over a world's triangles, built once.
+#include <memory>
+#include <string>
+
+#include "mavex/core/world.h"
+#include "mavex/sim/world_file.h"
+
+namespace mavex::sim {
+
+class MeshWorld final : public World {
+ public:
+  /// Builds the Embree scene (BVH of every triangle, planes included). Throws RuntimeError if
+  /// Embree fails.
+  MeshWorld(std::string name, const TriangleMesh& mesh, const Aabb& bounding_box_W);
+  ~MeshWorld() override;
+
+  const std::string& name() const override { return name_; }
+  Aabb bounding_box_W() const override { return bounding_box_W_; }
+  /// Packets of 16 coherent rays (rtcIntersect16). Thread-safe.
+  void CastRays(const Eigen::Vector3f* origins_W, const Eigen::Vector3f* directions_W, std::size_t count,
+                float min_range_m, float max_range_m, float* range_m) const override;
+
+  /// Distance from p to the nearest triangle, m, or +infinity when none is within max_distance_m
+  /// (Embree point query, exact closest point on each candidate triangle). Thread-safe.
+  double DistanceToSurface(const Eigen::Vector3d& p_W, double max_distance_m) const;
+
+  const TriangleMesh& mesh() const { return mesh_; }
+
+ private:
+  struct Embree;
+  std::string name_;
+  TriangleMesh mesh_;
+  Aabb bounding_box_W_;
+  std::unique_ptr<Embree> embree_;
+};
+
+/// Closest point on triangle abc to p (Ericson, Real-Time Collision Detection, 5.1.5).
+Eigen::Vector3d ClosestPointOnTriangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                                       const Eigen::Vector3d& c);
+
+}  // namespace mavex::sim

@@ -1,0 +1,285 @@
+#include "mavex/sim/ground_truth.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <map>
+#include <sstream>
+
+#include "mavex/core/errors.h"
+
+namespace mavex::sim {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double MsSince(Clock::time_point start) { return std::chrono::duration<double, std::milli>(Clock::now() - start).count(); }
+
+std::string Text(const Eigen::Vector3d& p) {
+  std::ostringstream out;
+  out << "(" << p.x() << ", " << p.y() << ", " << p.z() << ")";
+  return out.str();
+}
+
+const Eigen::Vector3i kFaceSteps[6] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+
+}  // namespace
+
+bool TriangleBoxOverlap(const Eigen::Vector3d& centre, const Eigen::Vector3d& half, const Eigen::Vector3d& a,
+                        const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
+  const Eigen::Vector3d v[3] = {a - centre, b - centre, c - centre};
+  // The box's face normals: the triangle's AABB against the box.
+  for (int k = 0; k < 3; ++k) {
+    const double lo = std::min({v[0][k], v[1][k], v[2][k]});
+    const double hi = std::max({v[0][k], v[1][k], v[2][k]});
+    if (lo > half[k] || hi < -half[k]) return false;
+  }
+  // The triangle's plane against the box.
+  const Eigen::Vector3d e[3] = {v[1] - v[0], v[2] - v[1], v[0] - v[2]};
+  const Eigen::Vector3d normal = e[0].cross(e[1]);
+  if (std::abs(normal.dot(v[0])) > half.dot(normal.cwiseAbs())) return false;
+  // The nine cross products of the triangle's edges with the box's axes.
+  for (const Eigen::Vector3d& edge : e) {
+    for (int k = 0; k < 3; ++k) {
+      const Eigen::Vector3d axis = edge.cross(Eigen::Vector3d::Unit(k));
+      const double p0 = axis.dot(v[0]), p1 = axis.dot(v[1]), p2 = axis.dot(v[2]);
+      const double radius = half.dot(axis.cwiseAbs());
+      if (std::min({p0, p1, p2}) > radius || std::max({p0, p1, p2}) < -radius) return false;
+    }
+  }
+  return true;
+}
+
+GroundTruth::GroundTruth(const TriangleMesh& mesh, const GroundTruthOptions& options)
+    : resolution_m_(options.resolution_m), origin_W_(options.bounds_W.min_W) {
+  const Aabb& bounds = options.bounds_W;
+  if (!(resolution_m_ > 0.0) || !bounds.IsValid() || (bounds.Size().array() <= 0.0).any()) {
+    throw ConfigError("ground truth: the exploration bounds " + Text(bounds.min_W) + " - " + Text(bounds.max_W) +
+                      " are empty or the resolution " + std::to_string(resolution_m_) + " m is not > 0");
+  }
+  dims_ = (bounds.Size() / resolution_m_ - Eigen::Vector3d::Constant(1e-9)).array().ceil().cast<int>().max(1);
+  labels_.assign(static_cast<std::size_t>(dims_.x()) * dims_.y() * dims_.z(), kFree);
+
+  // GT-occupied: every voxel whose closed cube meets a (non-degenerate) triangle.
+  auto start_time = Clock::now();
+  const Eigen::Vector3d half = Eigen::Vector3d::Constant(0.5 * resolution_m_);
+  for (std::size_t t = 0; t < mesh.size(); ++t) {
+    const Eigen::Vector3d a = mesh.Vertex(t, 0).cast<double>(), b = mesh.Vertex(t, 1).cast<double>(),
+                          c = mesh.Vertex(t, 2).cast<double>();
+    if ((b - a).cross(c - a).squaredNorm() <= 0.0) continue;
+    const Eigen::Vector3d lo = a.cwiseMin(b).cwiseMin(c), hi = a.cwiseMax(b).cwiseMax(c);
+    // Closed cubes: a triangle on the plane between two voxels meets both.
+    const Eigen::Vector3i first = (((lo - origin_W_) / resolution_m_).array().ceil() - 1.0).cast<int>().max(0);
+    const Eigen::Vector3i last = ((hi - origin_W_) / resolution_m_).array().floor().cast<int>().min(dims_.array() - 1);
+    if ((first.array() > last.array()).any()) continue;
+    for (int z = first.z(); z <= last.z(); ++z) {
+      for (int y = first.y(); y <= last.y(); ++y) {
+        for (int x = first.x(); x <= last.x(); ++x) {
+          const Eigen::Vector3i index(x, y, z);
+          std::uint8_t& label = labels_[Linear(index)];
+          if (label == kOccupied) continue;
+          if (TriangleBoxOverlap(Centre(index), half, a, b, c)) {
+            label = kOccupied;
+            ++occupied_;
+          }
+        }
+      }
+    }
+  }
+  timings_.occupied_ms = MsSince(start_time);
+
+  // Explorable: free voxels 6-connected to the start, plus the occupied voxels next to them.
+  start_time = Clock::now();
+  const Eigen::Vector3i start = IndexOf(options.start_W);
+  if (!Inside(start)) {
+    throw ConfigError("ground truth: the start " + Text(options.start_W) + " is outside the exploration bounds " +
+                      Text(bounds.min_W) + " - " + Text(bounds.max_W));
+  }
+  if (labels_[Linear(start)] != kFree) {
+    throw ConfigError("ground truth: the start " + Text(options.start_W) + " is in a voxel that meets the world's "
+                      "geometry; choose a start in free space (mission.start, or --start)");
+  }
+  std::vector<Eigen::Vector3i> queue{start};
+  labels_[Linear(start)] = kReached;
+  std::int64_t reached_free = 0;
+  for (std::size_t head = 0; head < queue.size(); ++head) {
+    const Eigen::Vector3i voxel = queue[head];
+    ++reached_free;
+    for (const Eigen::Vector3i& step : kFaceSteps) {
+      const Eigen::Vector3i next = voxel + step;
+      if (!Inside(next)) continue;
+      std::uint8_t& label = labels_[Linear(next)];
+      if (label == kFree) {
+        label = kReached;
+        queue.push_back(next);
+      } else if (label == kOccupied) {
+        label = kOccupied | kReached;
+      }
+    }
+  }
+  explorable_ = reached_free;
+  for (const std::uint8_t label : labels_) explorable_ += label == (kOccupied | kReached);
+  timings_.explorable_ms = MsSince(start_time);
+
+  // Surface faces: between a reached free voxel and an occupied neighbour, facing the free one.
+  start_time = Clock::now();
+  for (const Eigen::Vector3i& voxel : queue) {
+    for (int s = 0; s < 6; ++s) {
+      const Eigen::Vector3i next = voxel + kFaceSteps[s];
+      if (!Inside(next) || !(labels_[Linear(next)] & kOccupied)) continue;
+      SurfaceFace face;
+      face.axis = static_cast<std::int8_t>(s / 2);
+      face.sign = static_cast<std::int8_t>(s % 2 == 0 ? -1 : 1);  // from the occupied voxel towards the free one
+      face.centre_W = (Centre(voxel) + 0.5 * resolution_m_ * kFaceSteps[s].cast<double>()).cast<float>();
+      faces_.push_back(face);
+    }
+  }
+  timings_.faces_ms = MsSince(start_time);
+}
+
+double GroundTruth::explorable_volume_m3() const { return static_cast<double>(explorable_) * std::pow(resolution_m_, 3); }
+
+bool GroundTruth::IsOccupied(const Eigen::Vector3i& index) const { return Inside(index) && (labels_[Linear(index)] & kOccupied); }
+
+bool GroundTruth::IsExplorable(const Eigen::Vector3i& index) const { return Inside(index) && (labels_[Linear(index)] & kReached); }
+
+Eigen::Vector3i GroundTruth::IndexOf(const Eigen::Vector3d& p_W) const {
+  return ((p_W - origin_W_) / resolution_m_).array().floor().cast<int>();
+}
+
+Eigen::Vector3d GroundTruth::Centre(const Eigen::Vector3i& index) const {
+  return origin_W_ + (index.cast<double>().array() + 0.5).matrix() * resolution_m_;
+}
+
+std::int64_t GroundTruth::CountExplored(const Map& map) const {
+  constexpr std::size_t kBatch = 4096;
+  std::vector<Eigen::Vector3d> centres;
+  std::vector<VoxelState> states(kBatch);
+  centres.reserve(kBatch);
+  std::int64_t known = 0;
+  auto flush = [&] {
+    map.States(centres.data(), centres.size(), states.data());
+    for (std::size_t i = 0; i < centres.size(); ++i) known += states[i] != VoxelState::kUnknown;
+    centres.clear();
+  };
+  for (int z = 0; z < dims_.z(); ++z) {
+    for (int y = 0; y < dims_.y(); ++y) {
+      for (int x = 0; x < dims_.x(); ++x) {
+        if (!(labels_[Linear({x, y, z})] & kReached)) continue;
+        centres.push_back(Centre({x, y, z}));
+        if (centres.size() == kBatch) flush();
+      }
+    }
+  }
+  flush();
+  return known;
+}
+
+// ---- FaceObserver ----------------------------------------------------------------------------
+
+FaceObserver::FaceObserver(const GroundTruth& truth, const World& world, const CameraModel& camera,
+                           const FaceObservationOptions& options)
+    : truth_(truth),
+      world_(world),
+      camera_(camera),
+      cos_max_incidence_(std::cos(options.max_incidence_deg * M_PI / 180.0)),
+      min_face_pixels_(options.min_face_pixels),
+      observed_(truth.faces().size(), 0) {
+  // Chunks of 8^3 voxels, so a frame tests only the faces near its frustum.
+  const double chunk_m = 8.0 * truth.resolution_m();
+  std::map<std::tuple<int, int, int>, std::size_t> index;
+  const auto& faces = truth.faces();
+  for (std::size_t f = 0; f < faces.size(); ++f) {
+    const Eigen::Vector3d c = faces[f].centre_W.cast<double>();
+    const Eigen::Vector3i key = ((c - truth.origin_W()) / chunk_m).array().floor().cast<int>();
+    auto [it, inserted] = index.emplace(std::make_tuple(key.x(), key.y(), key.z()), chunks_.size());
+    if (inserted) chunks_.push_back(Chunk{Aabb{c, c}, {}});
+    Chunk& chunk = chunks_[it->second];
+    chunk.box_W.min_W = chunk.box_W.min_W.cwiseMin(c);
+    chunk.box_W.max_W = chunk.box_W.max_W.cwiseMax(c);
+    chunk.faces.push_back(static_cast<std::uint32_t>(f));
+  }
+}
+
+FaceObserver::Test FaceObserver::Check(const SurfaceFace& face, const Eigen::Isometry3d& X_WS) const {
+  const Eigen::Isometry3d X_SW = X_WS.inverse();
+  const Eigen::Vector3d c_W = face.centre_W.cast<double>();
+  const Eigen::Vector3d c_S = X_SW * c_W;
+  if (c_S.z() <= 0.0) return Test::kBehind;
+  if (c_S.z() < camera_.min_range_m || c_S.z() > camera_.max_range_m) return Test::kOutOfRange;
+  const CameraIntrinsics& k = camera_.intrinsics;
+  const double u = k.fx_px * c_S.x() / c_S.z() + k.cx_px, v = k.fy_px * c_S.y() / c_S.z() + k.cy_px;
+  if (u < 0.0 || v < 0.0 || u > k.width_px || v > k.height_px) return Test::kOutOfImage;
+  const Eigen::Vector3d view = (c_W - X_WS.translation()).normalized();
+  if (-view.dot(face.Normal()) < cos_max_incidence_) return Test::kGrazing;
+  // Projected area of the face's square, by the shoelace formula over its projected corners.
+  const int a1 = (face.axis + 1) % 3, a2 = (face.axis + 2) % 3;
+  const double h = 0.5 * truth_.resolution_m();
+  double px[4], py[4];
+  const double du[4] = {-h, h, h, -h}, dv[4] = {-h, -h, h, h};
+  for (int i = 0; i < 4; ++i) {
+    Eigen::Vector3d corner = c_W;
+    corner[a1] += du[i];
+    corner[a2] += dv[i];
+    const Eigen::Vector3d p = X_SW * corner;
+    if (p.z() <= 0.0) return Test::kBehind;
+    px[i] = k.fx_px * p.x() / p.z();
+    py[i] = k.fy_px * p.y() / p.z();
+  }
+  double twice_area = 0.0;
+  for (int i = 0; i < 4; ++i) twice_area += px[i] * py[(i + 1) % 4] - px[(i + 1) % 4] * py[i];
+  if (0.5 * std::abs(twice_area) < min_face_pixels_) return Test::kTooSmall;
+  return Test::kVisible;
+}
+
+std::int64_t FaceObserver::Observe(const Eigen::Isometry3d& X_WS) {
+  // Frustum planes in the world (normals pointing inside), for culling chunks conservatively.
+  const CameraIntrinsics& k = camera_.intrinsics;
+  const Eigen::Matrix3d R = X_WS.linear();
+  const Eigen::Vector3d o = X_WS.translation();
+  const double x0 = -k.cx_px / k.fx_px, x1 = (k.width_px - k.cx_px) / k.fx_px;
+  const double y0 = -k.cy_px / k.fy_px, y1 = (k.height_px - k.cy_px) / k.fy_px;
+  const Eigen::Vector3d normals_S[4] = {Eigen::Vector3d(1, 0, -x0).normalized(), Eigen::Vector3d(-1, 0, x1).normalized(),
+                                        Eigen::Vector3d(0, 1, -y0).normalized(), Eigen::Vector3d(0, -1, y1).normalized()};
+  const Eigen::Vector3d axis_W = R.col(2);
+  const auto& faces = truth_.faces();
+  std::vector<std::uint32_t> candidates;
+  for (const Chunk& chunk : chunks_) {
+    const Eigen::Vector3d centre = 0.5 * (chunk.box_W.min_W + chunk.box_W.max_W);
+    const Eigen::Vector3d half = 0.5 * chunk.box_W.Size();
+    auto outside = [&](const Eigen::Vector3d& n, double offset) {  // box fully on the negative side of n.x = offset
+      return n.dot(centre) + half.dot(n.cwiseAbs()) < offset;
+    };
+    bool culled = outside(axis_W, axis_W.dot(o) + camera_.min_range_m) || outside(-axis_W, -(axis_W.dot(o) + camera_.max_range_m));
+    for (int p = 0; p < 4 && !culled; ++p) {
+      const Eigen::Vector3d n = R * normals_S[p];
+      culled = outside(n, n.dot(o));
+    }
+    if (culled) continue;
+    for (const std::uint32_t f : chunk.faces) {
+      if (!observed_[f] && Check(faces[f], X_WS) == Test::kVisible) candidates.push_back(f);
+    }
+  }
+  if (candidates.empty()) return 0;
+  // Occlusion: one ground-truth ray to each candidate's centre.
+  std::vector<Eigen::Vector3f> origins(candidates.size(), o.cast<float>()), directions(candidates.size());
+  std::vector<float> distances(candidates.size()), hits(candidates.size());
+  float longest = 0.0f;
+  for (std::size_t i = 0; i < candidates.size(); ++i) {
+    const Eigen::Vector3d d = faces[candidates[i]].centre_W.cast<double>() - o;
+    distances[i] = static_cast<float>(d.norm());
+    directions[i] = (d / d.norm()).cast<float>();
+    longest = std::max(longest, distances[i]);
+  }
+  world_.CastRays(origins.data(), directions.data(), candidates.size(), 0.0f, longest * 1.001f, hits.data());
+  const float tolerance = static_cast<float>(1e-3 * truth_.resolution_m());
+  std::int64_t newly = 0;
+  for (std::size_t i = 0; i < candidates.size(); ++i) {
+    if (hits[i] + tolerance < distances[i]) continue;  // something is in front of the face
+    observed_[candidates[i]] = 1;
+    ++newly;
+  }
+  observed_count_ += newly;
+  return newly;
+}
+
+}  // namespace mavex::sim

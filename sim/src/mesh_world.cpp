@@ -1,0 +1,152 @@
+#include "mavex/sim/mesh_world.h"
+
+#include <embree3/rtcore.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "mavex/core/errors.h"
+
+namespace mavex::sim {
+
+struct MeshWorld::Embree {
+  RTCDevice device = nullptr;
+  RTCScene scene = nullptr;
+  ~Embree() {
+    if (scene) rtcReleaseScene(scene);
+    if (device) rtcReleaseDevice(device);
+  }
+};
+
+namespace {
+
+void ThrowOnError(RTCDevice device, const char* what) {
+  const RTCError error = rtcGetDeviceError(device);
+  if (error != RTC_ERROR_NONE) throw RuntimeError(std::string("Embree: ") + what + " failed (error " + std::to_string(error) + ")");
+}
+
+struct PointQueryData {
+  const TriangleMesh* mesh;
+  Eigen::Vector3d p;
+  double best;
+};
+
+bool ClosestTriangle(RTCPointQueryFunctionArguments* args) {
+  auto* data = static_cast<PointQueryData*>(args->userPtr);
+  const TriangleMesh& mesh = *data->mesh;
+  const Eigen::Vector3d a = mesh.Vertex(args->primID, 0).cast<double>();
+  const Eigen::Vector3d b = mesh.Vertex(args->primID, 1).cast<double>();
+  const Eigen::Vector3d c = mesh.Vertex(args->primID, 2).cast<double>();
+  const double d = (ClosestPointOnTriangle(data->p, a, b, c) - data->p).norm();
+  if (d < data->best) {
+    data->best = d;
+    args->query->radius = static_cast<float>(d);
+    return true;  // the radius shrank
+  }
+  return false;
+}
+
+}  // namespace
+
+MeshWorld::MeshWorld(std::string name, const TriangleMesh& mesh, const Aabb& bounding_box_W)
+    : name_(std::move(name)), mesh_(mesh), bounding_box_W_(bounding_box_W), embree_(std::make_unique<Embree>()) {
+  embree_->device = rtcNewDevice(nullptr);
+  if (!embree_->device) throw RuntimeError("Embree: cannot create a device");
+  embree_->scene = rtcNewScene(embree_->device);
+  rtcSetSceneBuildQuality(embree_->scene, RTC_BUILD_QUALITY_HIGH);
+  rtcSetSceneFlags(embree_->scene, RTC_SCENE_FLAG_ROBUST);  // no leaks through shared edges
+  RTCGeometry geometry = rtcNewGeometry(embree_->device, RTC_GEOMETRY_TYPE_TRIANGLE);
+  auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
+                                                               3 * sizeof(float), mesh_.vertices.size()));
+  auto* indices = static_cast<unsigned*>(rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                                                                 3 * sizeof(unsigned), mesh_.triangles.size()));
+  ThrowOnError(embree_->device, "allocating the geometry");
+  for (std::size_t i = 0; i < mesh_.vertices.size(); ++i) {
+    for (int k = 0; k < 3; ++k) vertices[3 * i + k] = mesh_.vertices[i][k];
+  }
+  for (std::size_t i = 0; i < mesh_.triangles.size(); ++i) {
+    for (int k = 0; k < 3; ++k) indices[3 * i + k] = static_cast<unsigned>(mesh_.triangles[i][k]);
+  }
+  rtcCommitGeometry(geometry);
+  rtcAttachGeometry(embree_->scene, geometry);
+  rtcReleaseGeometry(geometry);
+  rtcCommitScene(embree_->scene);
+  ThrowOnError(embree_->device, "building the scene");
+}
+
+MeshWorld::~MeshWorld() = default;
+
+void MeshWorld::CastRays(const Eigen::Vector3f* origins_W, const Eigen::Vector3f* directions_W, std::size_t count,
+                         float min_range_m, float max_range_m, float* range_m) const {
+  constexpr int kPacket = 16;
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+  RTCRayHit16 packet;
+  int valid[kPacket];
+  for (std::size_t begin = 0; begin < count; begin += kPacket) {
+    const int n = static_cast<int>(std::min<std::size_t>(kPacket, count - begin));
+    for (int i = 0; i < kPacket; ++i) {
+      valid[i] = i < n ? -1 : 0;
+      const std::size_t r = begin + std::min(i, n - 1);
+      packet.ray.org_x[i] = origins_W[r].x();
+      packet.ray.org_y[i] = origins_W[r].y();
+      packet.ray.org_z[i] = origins_W[r].z();
+      packet.ray.dir_x[i] = directions_W[r].x();
+      packet.ray.dir_y[i] = directions_W[r].y();
+      packet.ray.dir_z[i] = directions_W[r].z();
+      packet.ray.tnear[i] = min_range_m;
+      packet.ray.tfar[i] = max_range_m;
+      packet.ray.time[i] = 0.0f;
+      packet.ray.mask[i] = 0xffffffffu;
+      packet.ray.id[i] = static_cast<unsigned>(i);
+      packet.ray.flags[i] = 0;
+      packet.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
+      packet.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
+    }
+    rtcIntersect16(valid, embree_->scene, &context, &packet);
+    for (int i = 0; i < n; ++i) {
+      range_m[begin + i] = packet.hit.geomID[i] == RTC_INVALID_GEOMETRY_ID ? std::numeric_limits<float>::infinity()
+                                                                          : packet.ray.tfar[i];
+    }
+  }
+}
+
+double MeshWorld::DistanceToSurface(const Eigen::Vector3d& p_W, double max_distance_m) const {
+  RTCPointQuery query;
+  query.x = static_cast<float>(p_W.x());
+  query.y = static_cast<float>(p_W.y());
+  query.z = static_cast<float>(p_W.z());
+  query.time = 0.0f;
+  query.radius = static_cast<float>(max_distance_m);
+  RTCPointQueryContext context;
+  rtcInitPointQueryContext(&context);
+  PointQueryData data{&mesh_, p_W, std::numeric_limits<double>::infinity()};
+  rtcPointQuery(embree_->scene, &query, &context, ClosestTriangle, &data);
+  return data.best <= max_distance_m ? data.best : std::numeric_limits<double>::infinity();
+}
+
+Eigen::Vector3d ClosestPointOnTriangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                                       const Eigen::Vector3d& c) {
+  const Eigen::Vector3d ab = b - a, ac = c - a, ap = p - a;
+  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
+  if (d1 <= 0.0 && d2 <= 0.0) return a;
+  const Eigen::Vector3d bp = p - b;
+  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
+  if (d3 >= 0.0 && d4 <= d3) return b;
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0) return a + ab * (d1 / (d1 - d3));
+  const Eigen::Vector3d cp = p - c;
+  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
+  if (d6 >= 0.0 && d5 <= d6) return c;
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0) return a + ac * (d2 / (d2 - d6));
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0.0 && (d4 - d3) >= 0.0 && (d5 - d6) >= 0.0) return b + (c - b) * ((d4 - d3) / ((d4 - d3) + (d5 - d6)));
+  const double denominator = va + vb + vc;
+  if (denominator == 0.0) return a;  // degenerate triangle
+  return a + ab * (vb / denominator) + ac * (vc / denominator);
+}
+
+}  // namespace mavex::sim
