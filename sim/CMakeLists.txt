@@ -2,6 +2,7 @@
 add_library(mavex_sim STATIC
   src/catalog.cpp
   src/ground_truth.cpp
+  src/loaded_world.cpp
   src/mesh_world.cpp
   src/world_file.cpp)
 target_include_directories(mavex_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -2,6 +2,7 @@
 // The subcommands of the mavex CLI (DESIGN §4). Each returns the process exit code and throws
 // mavex errors, which main() maps to exit codes: ConfigError 2, everything else 3.
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -29,5 +30,23 @@ struct PluginsArgs {
   std::vector<std::string> plugin_paths;  // --plugin-path, searched first
 };
 int Plugins(const PluginsArgs& args);
+
+struct WorldArgs {
+  std::string world_or_config;          // shipped name, world file or experiment config
+  std::optional<double> resolution_m;   // --resolution
+  std::vector<double> start;            // --start x,y,z (empty: the config's, else the bounds' centre)
+  bool include_optional = false;
+  bool json = false;
+};
+int World(const WorldArgs& args);
+
+struct BenchSensorArgs {
+  std::string world = "apartment";
+  int frames = 60;
+  int width_px = 640;
+  int height_px = 480;
+  bool json = false;
+};
+int BenchSensor(const BenchSensorArgs& args);
 
 }  // namespace mavex::cli

@@ -52,6 +52,26 @@ int main(int argc, char** argv) {
   plugins->add_flag("--json", plugins_args.json, "machine-readable output");
   plugins->add_option("--plugin-path", plugins_args.plugin_paths, "extra folder searched first (repeatable)");
 
+  mavex::cli::WorldArgs world_args;
+  CLI::App* world = app.add_subcommand("world", "world statistics: bounding box, triangles, explorable volume, surface faces");
+  world->add_option("world", world_args.world_or_config, "shipped world name, world file, or experiment config")->required();
+  world->add_option("--resolution", world_args.resolution_m, "ground-truth voxel edge, m (default: the config's, else 0.1)");
+  world->add_option("--start", world_args.start, "flood-fill start x,y,z, m (default: the config's mission.start, else the bounds' centre 1 m up)")
+      ->delimiter(',')
+      ->expected(3);
+  world->add_flag("--include-optional", world_args.include_optional, "also load the world's optional elements");
+  world->add_flag("--json", world_args.json, "machine-readable output");
+
+  CLI::App* bench = app.add_subcommand("bench", "benchmarks, side by side with their anchors");
+  bench->require_subcommand(1);
+  mavex::cli::BenchSensorArgs bench_sensor_args;
+  CLI::App* bench_sensor = bench->add_subcommand("sensor", "depth camera: median ms per frame along a fixed trajectory, Mrays/s");
+  bench_sensor->add_option("--world", bench_sensor_args.world, "shipped world name or world file");
+  bench_sensor->add_option("--frames", bench_sensor_args.frames, "frames per measurement")->check(CLI::PositiveNumber);
+  bench_sensor->add_option("--width", bench_sensor_args.width_px, "image width, pixels")->check(CLI::PositiveNumber);
+  bench_sensor->add_option("--height", bench_sensor_args.height_px, "image height, pixels")->check(CLI::PositiveNumber);
+  bench_sensor->add_flag("--json", bench_sensor_args.json, "machine-readable output");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -66,6 +86,8 @@ int main(int argc, char** argv) {
     }
     if (*validate) return mavex::cli::Validate(validate_args);
     if (*plugins) return mavex::cli::Plugins(plugins_args);
+    if (*world) return mavex::cli::World(world_args);
+    if (*bench_sensor) return mavex::cli::BenchSensor(bench_sensor_args);
   } catch (const mavex::ConfigError& e) {
     return Report("config error", e, kExitConfig);
   } catch (const mavex::PluginLoadError& e) {

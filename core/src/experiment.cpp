@@ -250,6 +250,27 @@ void EmitHostBlock(YAML::Emitter& out, const std::string& key, const C& config, 
 
 }  // namespace
 
+HostBlocks ReadHostBlocks(const ConfigDocument& document, Diagnostics& diagnostics) {
+  const YAML::Node& root = document.root();
+  const ConfigSource& source = document.source();
+  HostBlocks host;
+  if (const YAML::Node world = Lookup(root, "world")) {
+    host.world = ReadConfig<WorldConfig>(ConfigBlock{world, "world", &source, {}}, diagnostics);
+    if (!host.world->file.empty()) {
+      const fs::path file = document.Resolve(host.world->file);
+      std::error_code ec;
+      if (!fs::is_regular_file(file, ec)) {
+        diagnostics.Add(source.Where("world.file", Lookup(world, "file").Mark()), "world.file",
+                        "file '" + file.string() + "' does not exist");
+      }
+    }
+  }
+  host.mission = ReadHostBlock<MissionConfig>(root, "mission", source, diagnostics);
+  host.metrics = ReadHostBlock<MetricsConfig>(root, "metrics", source, diagnostics);
+  host.output = ReadHostBlock<OutputConfig>(root, "output", source, diagnostics);
+  return host;
+}
+
 Experiment CheckExperiment(ConfigDocument document, Registry& registry, bool load_plugins) {
   const YAML::Node& root = document.root();
   const ConfigSource& source = document.source();
@@ -274,20 +295,11 @@ Experiment CheckExperiment(ConfigDocument document, Registry& registry, bool loa
   }
   if (load_plugins) registry.LoadFolders(Registry::SearchPath(experiment.plugin_paths));
 
-  if (Lookup(root, "world")) {
-    const YAML::Node world = Lookup(root, "world");
-    experiment.world = ReadConfig<WorldConfig>(ConfigBlock{world, "world", &source, {}}, diagnostics);
-    if (!experiment.world->file.empty()) {
-      const fs::path file = document.Resolve(experiment.world->file);
-      std::error_code ec;
-      if (!fs::is_regular_file(file, ec)) {
-        diagnostics.Add(source.Where("world.file", Lookup(world, "file").Mark()), "world.file", "file '" + file.string() + "' does not exist");
-      }
-    }
-  }
-  experiment.mission = ReadHostBlock<MissionConfig>(root, "mission", source, diagnostics);
-  experiment.metrics = ReadHostBlock<MetricsConfig>(root, "metrics", source, diagnostics);
-  experiment.output = ReadHostBlock<OutputConfig>(root, "output", source, diagnostics);
+  HostBlocks host = ReadHostBlocks(document, diagnostics);
+  experiment.world = std::move(host.world);
+  experiment.mission = host.mission;
+  experiment.metrics = host.metrics;
+  experiment.output = host.output;
 
   std::vector<ReadVisitor::Reference> refs;
   for (const Role role : BlockRoles()) {

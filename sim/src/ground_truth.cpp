@@ -49,8 +49,9 @@ bool TriangleBoxOverlap(const Eigen::Vector3d& centre, const Eigen::Vector3d& ha
   return true;
 }
 
-GroundTruth::GroundTruth(const TriangleMesh& mesh, const GroundTruthOptions& options)
+GroundTruth::GroundTruth(const MeshWorld& world, const GroundTruthOptions& options)
     : resolution_m_(options.resolution_m), origin_W_(options.bounds_W.min_W) {
+  const TriangleMesh& mesh = world.mesh();
   const Aabb& bounds = options.bounds_W;
   if (!(resolution_m_ > 0.0) || !bounds.IsValid() || (bounds.Size().array() <= 0.0).any()) {
     throw ConfigError("ground truth: the exploration bounds " + Text(bounds.min_W) + " - " + Text(bounds.max_W) +
@@ -97,6 +98,10 @@ GroundTruth::GroundTruth(const TriangleMesh& mesh, const GroundTruthOptions& opt
   if (labels_[Linear(start)] != kFree) {
     throw ConfigError("ground truth: the start " + Text(options.start_W) + " is in a voxel that meets the world's "
                       "geometry; choose a start in free space (mission.start, or --start)");
+  }
+  if (world.IsInsideSolid(options.start_W)) {
+    warnings_.push_back("ground truth: the start " + Text(options.start_W) + " seems to be inside a solid (most rays "
+                        "from it meet the back of a face first); the explorable set is then that solid's inside");
   }
   std::vector<Eigen::Vector3i> queue{start};
   labels_[Linear(start)] = kReached;

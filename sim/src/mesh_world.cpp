@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cmath>
 #include <limits>
 
 #include "mavex/core/errors.h"
@@ -111,6 +112,55 @@ void MeshWorld::CastRays(const Eigen::Vector3f* origins_W, const Eigen::Vector3f
                                                                           : packet.ray.tfar[i];
     }
   }
+}
+
+bool MeshWorld::IsInsideSolid(const Eigen::Vector3d& p_W) const {
+  static const Eigen::Vector3f kDirections[6] = {
+      Eigen::Vector3f(1.0f, 0.0123f, 0.0071f).normalized(),  Eigen::Vector3f(-1.0f, 0.0093f, -0.0131f).normalized(),
+      Eigen::Vector3f(0.0113f, 1.0f, -0.0087f).normalized(), Eigen::Vector3f(-0.0071f, -1.0f, 0.0119f).normalized(),
+      Eigen::Vector3f(0.0097f, -0.0117f, 1.0f).normalized(), Eigen::Vector3f(-0.0127f, 0.0079f, -1.0f).normalized()};
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  int back_faces = 0;
+  for (const Eigen::Vector3f& d : kDirections) {
+    RTCRayHit ray;
+    ray.ray.org_x = static_cast<float>(p_W.x());
+    ray.ray.org_y = static_cast<float>(p_W.y());
+    ray.ray.org_z = static_cast<float>(p_W.z());
+    ray.ray.dir_x = d.x();
+    ray.ray.dir_y = d.y();
+    ray.ray.dir_z = d.z();
+    ray.ray.tnear = 0.0f;
+    ray.ray.tfar = std::numeric_limits<float>::infinity();
+    ray.ray.time = 0.0f;
+    ray.ray.mask = 0xffffffffu;
+    ray.ray.id = 0;
+    ray.ray.flags = 0;
+    ray.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+    ray.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+    rtcIntersect1(embree_->scene, &context, &ray);
+    if (ray.hit.geomID == RTC_INVALID_GEOMETRY_ID) continue;
+    const Eigen::Vector3f a = mesh_.Vertex(ray.hit.primID, 0), b = mesh_.Vertex(ray.hit.primID, 1), c = mesh_.Vertex(ray.hit.primID, 2);
+    back_faces += d.dot((b - a).cross(c - a)) > 0.0f;
+  }
+  return back_faces >= 4;
+}
+
+std::optional<Eigen::Vector3d> FindFreePoint(const MeshWorld& world, const Aabb& bounds_W, double clearance_m) {
+  Eigen::Vector3d centre = 0.5 * (bounds_W.min_W + bounds_W.max_W);
+  centre.z() = std::min(bounds_W.min_W.z() + 1.0, centre.z());
+  const double step = 0.25;
+  const int rings = static_cast<int>(std::ceil(0.5 * bounds_W.Size().head<2>().norm() / step));
+  for (int ring = 0; ring <= rings; ++ring) {
+    const int count = std::max(1, 8 * ring);
+    for (int k = 0; k < count; ++k) {
+      const double angle = 2.0 * M_PI * k / count;
+      const Eigen::Vector3d p = centre + ring * step * Eigen::Vector3d(std::cos(angle), std::sin(angle), 0.0);
+      if (!bounds_W.Contains(p)) continue;
+      if (world.DistanceToSurface(p, clearance_m) > clearance_m && !world.IsInsideSolid(p)) return p;
+    }
+  }
+  return std::nullopt;
 }
 
 double MeshWorld::DistanceToSurface(const Eigen::Vector3d& p_W, double max_distance_m) const {

@@ -33,6 +33,8 @@ TriangleMesh Room() {
   return mesh;
 }
 
+MeshWorld WorldOf(const TriangleMesh& mesh) { return MeshWorld("test", mesh, Aabb{{0, 0, 0}, {3, 3, 3}}); }
+
 GroundTruthOptions RoomOptions() {
   return GroundTruthOptions{0.1, Aabb{{0, 0, 0}, {3, 3, 3}}, Eigen::Vector3d(1.5, 1.5, 1.5)};
 }
@@ -49,7 +51,8 @@ TEST(TriangleBoxOverlap, SeparatesAndTouches) {
 }
 
 TEST(GroundTruth, CountsARoomByHand) {
-  const GroundTruth truth(Room(), RoomOptions());
+  const MeshWorld world = WorldOf(Room());
+  const GroundTruth truth(world, RoomOptions());
   EXPECT_EQ(truth.dims(), Eigen::Vector3i(30, 30, 30));
   // Free cavity voxels 5..24 on each axis: 20^3. The occupied layer facing it: 6 x 20^2.
   EXPECT_EQ(truth.explorable_voxels(), 8000 + 2400);
@@ -72,7 +75,8 @@ TEST(GroundTruth, ExcludesTheInsideOfAClosedBox) {
   AddBox(mesh, {1.05, 1.05, 1.05}, {1.95, 1.95, 1.95});  // a closed crate in the room
   GroundTruthOptions options = RoomOptions();
   options.start_W = Eigen::Vector3d(0.7, 0.7, 0.7);
-  const GroundTruth truth(mesh, options);
+  const MeshWorld world = WorldOf(mesh);
+  const GroundTruth truth(world, options);
   EXPECT_FALSE(truth.IsExplorable(truth.IndexOf({1.5, 1.5, 1.5})));
   // The crate's surface voxels 10..19 on each axis: its hollow inside 11..18 is left out, and the
   // free voxels it takes from the cavity are its 10^3 shell; its 6 x 10^2 outer faces are surface.
@@ -83,16 +87,24 @@ TEST(GroundTruth, ExcludesTheInsideOfAClosedBox) {
 TEST(GroundTruth, RejectsAStartOutsideOrInsideGeometry) {
   GroundTruthOptions options = RoomOptions();
   options.start_W = Eigen::Vector3d(5, 5, 5);
-  EXPECT_THAT([&] { GroundTruth(Room(), options); }, ::testing::ThrowsMessage<ConfigError>(::testing::HasSubstr("outside the exploration bounds")));
+  const MeshWorld room = WorldOf(Room());
+  EXPECT_THAT([&] { GroundTruth(room, options); }, ::testing::ThrowsMessage<ConfigError>(::testing::HasSubstr("outside the exploration bounds")));
   options.start_W = Eigen::Vector3d(0.45, 1.5, 1.5);
-  EXPECT_THAT([&] { GroundTruth(Room(), options); }, ::testing::ThrowsMessage<ConfigError>(::testing::HasSubstr("meets the world's geometry")));
+  EXPECT_THAT([&] { GroundTruth(room, options); }, ::testing::ThrowsMessage<ConfigError>(::testing::HasSubstr("meets the world's geometry")));
+  EXPECT_TRUE(GroundTruth(room, RoomOptions()).warnings().empty());
+  TriangleMesh with_crate = Room();
+  AddBox(with_crate, {1.05, 1.05, 1.05}, {1.95, 1.95, 1.95});
+  const MeshWorld crate = WorldOf(with_crate);
+  const GroundTruth inside(crate, RoomOptions());  // (1.5, 1.5, 1.5) is inside the crate
+  EXPECT_THAT(inside.warnings(), ::testing::ElementsAre(::testing::HasSubstr("seems to be inside a solid")));
   options = RoomOptions();
   options.bounds_W.max_W = options.bounds_W.min_W;
-  EXPECT_THROW(GroundTruth(Room(), options), ConfigError);
+  EXPECT_THROW(GroundTruth(room, options), ConfigError);
 }
 
 TEST(GroundTruth, CountsExploredVoxelsOfAMap) {
-  const GroundTruth truth(Room(), RoomOptions());
+  const MeshWorld world = WorldOf(Room());
+  const GroundTruth truth(world, RoomOptions());
   testing::GridMap map(Aabb{{0, 0, 0}, {3, 3, 3}}, 0.1);
   EXPECT_EQ(truth.CountExplored(map), 0);
   map.Fill(Aabb{{0, 0, 0}, {1.5, 3, 3}}, VoxelState::kFree);  // centres x < 1.5: voxels 0..14
@@ -104,7 +116,7 @@ TEST(GroundTruth, CountsExploredVoxelsOfAMap) {
 // Faces seen by a camera at the cavity's centre looking along +x at the wall x = 2.55.
 class FaceObservation : public ::testing::Test {
  protected:
-  FaceObservation() : mesh_(Room()), world_("room", mesh_, Aabb{{0, 0, 0}, {3, 3, 3}}), truth_(mesh_, RoomOptions()) {}
+  FaceObservation() : mesh_(Room()), world_("room", mesh_, Aabb{{0, 0, 0}, {3, 3, 3}}), truth_(world_, RoomOptions()) {}
 
   static Eigen::Isometry3d LookingAlongX(const Eigen::Vector3d& at, double yaw) {
     Eigen::Matrix3d R_BS;  // optical frame: z forward (body x), x right (-body y), y down (-body z)
@@ -173,7 +185,7 @@ TEST(FaceObserverOcclusion, DoesNotCountAFaceBehindAnObstacle) {
   const MeshWorld world("room", mesh, Aabb{{0, 0, 0}, {3, 3, 3}});
   GroundTruthOptions options = RoomOptions();
   options.start_W = Eigen::Vector3d(1.0, 1.0, 1.0);
-  const GroundTruth truth(mesh, options);
+  const GroundTruth truth(world, options);
   FaceObserver observer(truth, world, CameraModel{CameraIntrinsics::FromHorizontalFov(640, 480, M_PI / 2), 0.1, 5.0},
                         FaceObservationOptions{60.0, 25.0});
   Eigen::Matrix3d R_BS;

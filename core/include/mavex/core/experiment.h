@@ -139,6 +139,17 @@ struct MAVEX_API Experiment {
   std::string EffectiveYaml(const Registry& registry) const;
 };
 
+/// The host blocks alone, for commands that need no plugin (`mavex world CONFIG`).
+struct HostBlocks {
+  std::optional<WorldConfig> world;
+  MissionConfig mission;
+  MetricsConfig metrics;
+  OutputConfig output;
+};
+/// Reads world, mission, metrics and output strictly into `diagnostics` (checking that a
+/// world.file exists); plugin blocks are not looked at.
+MAVEX_API HostBlocks ReadHostBlocks(const ConfigDocument& document, Diagnostics& diagnostics);
+
 /// Top-level keys of an experiment config (DESIGN §3), in the order they are written out.
 MAVEX_API const std::vector<std::string>& ExperimentKeys();
 

@@ -3,11 +3,13 @@
 // and which faces the camera has observed.
 #include <Eigen/Geometry>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "mavex/core/map.h"
 #include "mavex/core/types.h"
 #include "mavex/core/world.h"
+#include "mavex/sim/mesh_world.h"
 #include "mavex/sim/world_file.h"
 
 namespace mavex::sim {
@@ -39,9 +41,10 @@ struct SurfaceFace {
 /// closed cube bounds.min + [i, i+1] x [j, j+1] x [k, k+1] times the resolution. Built once.
 class GroundTruth {
  public:
-  /// Throws ConfigError when the bounds are empty, the start is outside them or in a GT-occupied
-  /// voxel (the bounds then hold no reachable free space).
-  GroundTruth(const TriangleMesh& mesh, const GroundTruthOptions& options);
+  /// Voxelises the world's triangles (planes included). Throws ConfigError when the bounds are
+  /// empty, or the start is outside them or in a GT-occupied voxel; warns when the start seems
+  /// to be inside a solid (MeshWorld::IsInsideSolid).
+  GroundTruth(const MeshWorld& world, const GroundTruthOptions& options);
 
   const Eigen::Vector3i& dims() const { return dims_; }
   double resolution_m() const { return resolution_m_; }
@@ -62,6 +65,7 @@ class GroundTruth {
     double occupied_ms = 0.0, explorable_ms = 0.0, faces_ms = 0.0;
   };
   const Timings& timings() const { return timings_; }
+  const std::vector<std::string>& warnings() const { return warnings_; }
 
  private:
   enum Label : std::uint8_t { kFree = 0, kOccupied = 1, kReached = 2 };  // kReached | kOccupied: explorable occupied
@@ -78,6 +82,7 @@ class GroundTruth {
   std::int64_t explorable_ = 0;
   std::vector<SurfaceFace> faces_;
   Timings timings_;
+  std::vector<std::string> warnings_;
 };
 
 /// The camera a FaceObserver judges with (a depth sensor's specs).

@@ -1,6 +1,7 @@
 #pragma once
 // The ground-truth World: one Embree scene over a world's triangles, built once.
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "mavex/core/world.h"
@@ -25,6 +26,12 @@ class MeshWorld final : public World {
   /// (Embree point query, exact closest point on each candidate triangle). Thread-safe.
   double DistanceToSurface(const Eigen::Vector3d& p_W, double max_distance_m) const;
 
+  /// True when p seems to lie inside a solid (a box's inside, say): most of six rays from p,
+  /// slightly off the axes, first meet the back of a face (faces wind counter-clockwise seen from
+  /// outside, as boxes do; meshes with mixed winding give mixed votes). A cave whose faces look
+  /// into the tunnel is not a solid to this test.
+  bool IsInsideSolid(const Eigen::Vector3d& p_W) const;
+
   const TriangleMesh& mesh() const { return mesh_; }
 
  private:
@@ -34,6 +41,10 @@ class MeshWorld final : public World {
   Aabb bounding_box_W_;
   std::unique_ptr<Embree> embree_;
 };
+
+/// The first point of a spiral search from the bounds' centre, 1 m above their floor, that lies
+/// in the bounds, `clearance_m` from any surface and not inside a solid; none if there is none.
+std::optional<Eigen::Vector3d> FindFreePoint(const MeshWorld& world, const Aabb& bounds_W, double clearance_m);
 
 /// Closest point on triangle abc to p (Ericson, Real-Time Collision Detection, 5.1.5).
 Eigen::Vector3d ClosestPointOnTriangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b,

@@ -1,0 +1,225 @@
+// mavex world and mavex bench sensor: the ground-truth side of mavex (worlds, camera, judge).
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <iomanip>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "commands.h"
+#include "mavex/core/errors.h"
+#include "mavex/core/experiment.h"
+#include "mavex/core/registry.h"
+#include "mavex/core/sensor.h"
+#include "mavex/sim/ground_truth.h"
+#include "mavex/sim/loaded_world.h"
+
+namespace mavex::cli {
+namespace fs = std::filesystem;
+using Json = nlohmann::ordered_json;
+
+namespace {
+
+// Past this many voxels `mavex world` reports the geometry and leaves the ground truth out.
+constexpr double kMaxGroundTruthVoxels = 60e6;
+
+Json Vec(const Eigen::Vector3d& v) { return Json::array({v.x(), v.y(), v.z()}); }
+Json Box(const Aabb& box) { return Json{{"min", Vec(box.min_W)}, {"max", Vec(box.max_W)}}; }
+
+double MsSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+}
+
+bool IsWorldFile(const fs::path& file) {
+  try {
+    const YAML::Node root = YAML::LoadFile(file.string());
+    return root.IsMap() && Lookup(root, "format").IsDefined();
+  } catch (const YAML::Exception&) {
+    return false;  // ReadWorldFile or ConfigDocument reports the problem with its position
+  }
+}
+
+// A default start: the bounds' centre in x and y, 1 m above their floor.
+Eigen::Vector3d DefaultStart(const Aabb& bounds) {
+  Eigen::Vector3d start = 0.5 * (bounds.min_W + bounds.max_W);
+  start.z() = std::min(bounds.min_W.z() + 1.0, 0.5 * (bounds.min_W.z() + bounds.max_W.z()));
+  return start;
+}
+
+}  // namespace
+
+int World(const WorldArgs& args) {
+  WorldConfig world_config;
+  std::optional<ConfigDocument> document;
+  std::optional<double> resolution = args.resolution_m;
+  std::optional<Eigen::Vector3d> start;
+  if (args.start.size() == 3) start = Eigen::Vector3d(args.start[0], args.start[1], args.start[2]);
+  std::error_code ec;
+  if (fs::is_regular_file(args.world_or_config, ec) && !IsWorldFile(args.world_or_config)) {
+    // An experiment config: its world, start and resolution (plugin blocks are not needed).
+    document.emplace(ConfigDocument::Load(args.world_or_config));
+    Diagnostics diagnostics = document->problems();
+    HostBlocks host = ReadHostBlocks(*document, diagnostics);
+    diagnostics.ThrowIfAny();
+    if (!host.world) throw ConfigError(args.world_or_config + ": the config has no world block");
+    world_config = *host.world;
+    if (!resolution) resolution = host.metrics.resolution_m;
+    const YAML::Node map_resolution = Lookup(Lookup(document->root(), "map"), "resolution_m");
+    double value = 0.0;
+    if (!resolution && map_resolution.IsScalar() && YAML::convert<double>::decode(map_resolution, value)) resolution = value;
+    if (!start && Lookup(document->root(), "mission").IsDefined()) {
+      start = Eigen::Vector3d(host.mission.start[0], host.mission.start[1], host.mission.start[2]);
+    }
+  } else {
+    world_config = sim::WorldConfigFor(args.world_or_config);
+  }
+  world_config.include_optional = world_config.include_optional || args.include_optional;
+  const double r = resolution.value_or(0.1);
+  if (!(r > 0.0) || !std::isfinite(r)) throw ConfigError("--resolution: expected a number > 0, got " + std::to_string(r));
+
+  sim::LoadedWorld loaded = sim::LoadWorld(world_config, document ? &*document : nullptr);
+  const sim::WorldGeometry& g = loaded.geometry;
+  const bool explicit_start = start.has_value();
+  // Default start: a free point near the bounds' centre, clear of surfaces by two voxels.
+  const Eigen::Vector3d start_W =
+      start ? *start : sim::FindFreePoint(*loaded.world, loaded.bounds_W, 2.0 * r).value_or(DefaultStart(loaded.bounds_W));
+
+  Json out;
+  out["name"] = loaded.file.name;
+  out["file"] = loaded.file.file.string();
+  out["bounding_box"] = Box(g.bounding_box_W);
+  out["triangles"] = g.solid_triangles;
+  out["plane_triangles"] = g.plane_triangles;
+  out["degenerate_triangles"] = g.degenerate_triangles;
+  out["bounds"] = Box(loaded.bounds_W);
+  out["bounds"]["source"] = loaded.bounds_source;
+  out["resolution_m"] = r;
+  out["start"] = Vec(start_W);
+  Json timings{{"read", loaded.read_ms}, {"scene", loaded.scene_ms}};
+  std::vector<std::string> warnings = g.warnings;
+
+  const Eigen::Vector3d cells = (loaded.bounds_W.Size() / r).array().ceil();
+  if (cells.prod() > kMaxGroundTruthVoxels) {
+    warnings.push_back("ground truth skipped: " + std::to_string(static_cast<long long>(cells.prod())) +
+                       " voxels at " + FormatNumber(r) + " m; use a coarser --resolution");
+    out["ground_truth"] = nullptr;
+  } else {
+    try {
+      const sim::GroundTruth truth(*loaded.world, sim::GroundTruthOptions{r, loaded.bounds_W, start_W});
+      out["ground_truth"] = Json{{"grid", Json::array({truth.dims().x(), truth.dims().y(), truth.dims().z()})},
+                                 {"gt_occupied_voxels", truth.occupied_voxels()},
+                                 {"explorable_voxels", truth.explorable_voxels()},
+                                 {"explorable_volume_m3", truth.explorable_volume_m3()},
+                                 {"surface_faces", truth.faces().size()}};
+      timings["occupied"] = truth.timings().occupied_ms;
+      timings["explorable"] = truth.timings().explorable_ms;
+      timings["faces"] = truth.timings().faces_ms;
+      warnings.insert(warnings.end(), truth.warnings().begin(), truth.warnings().end());
+    } catch (const ConfigError& e) {
+      if (explicit_start) throw;
+      warnings.push_back(std::string("ground truth skipped: ") + e.what() + " (the default start; give --start)");
+      out["ground_truth"] = nullptr;
+    }
+  }
+  out["timings_ms"] = timings;
+  out["warnings"] = warnings;
+
+  if (args.json) {
+    std::cout << out.dump(2) << "\n";
+    return 0;
+  }
+  auto vec = [](const Json& v) {
+    std::ostringstream s;
+    s << std::fixed << std::setprecision(2) << "(" << v[0].get<double>() << ", " << v[1].get<double>() << ", " << v[2].get<double>() << ")";
+    return s.str();
+  };
+  std::cout << "world        " << loaded.file.name << "  (" << loaded.file.file.string() << ")\n"
+            << "bounding box " << vec(out["bounding_box"]["min"]) << " - " << vec(out["bounding_box"]["max"]) << "\n"
+            << "triangles    " << g.solid_triangles << " (+" << g.plane_triangles << " of ground planes)\n"
+            << "bounds       " << vec(out["bounds"]["min"]) << " - " << vec(out["bounds"]["max"]) << "  (" << loaded.bounds_source << ")\n"
+            << "start        " << vec(out["start"]) << ", resolution " << FormatNumber(r) << " m\n";
+  if (!out["ground_truth"].is_null()) {
+    const Json& t = out["ground_truth"];
+    std::cout << "grid         " << t["grid"][0] << " x " << t["grid"][1] << " x " << t["grid"][2] << " voxels\n"
+              << "GT-occupied  " << t["gt_occupied_voxels"] << " voxels\n"
+              << "explorable   " << t["explorable_voxels"] << " voxels, " << std::fixed << std::setprecision(2)
+              << t["explorable_volume_m3"].get<double>() << " m^3\n"
+              << "surface      " << t["surface_faces"] << " faces\n";
+  }
+  std::cout << "took         ";
+  for (const auto& [step, ms] : timings.items()) std::cout << step << " " << std::fixed << std::setprecision(1) << ms.get<double>() << " ms  ";
+  std::cout << "\n";
+  for (const std::string& w : warnings) std::cerr << "warning: " << w << "\n";
+  return 0;
+}
+
+int BenchSensor(const BenchSensorArgs& args) {
+  if (args.frames < 1 || args.width_px < 1 || args.height_px < 1) throw ConfigError("bench sensor: frames and image size must be >= 1");
+  sim::LoadedWorld loaded = sim::LoadWorld(sim::WorldConfigFor(args.world));
+  Registry registry;
+  registry.LoadFolders(Registry::SearchPath());
+  if (!registry.Find(Role::kSensor, "depth_camera")) throw PluginLoadError("bench sensor: the depth_camera plugin was not found");
+
+  // A fixed trajectory: circling 0.3 m around a free point near the bounds' centre, turning once.
+  const std::optional<Eigen::Vector3d> free_point = sim::FindFreePoint(*loaded.world, loaded.bounds_W, 0.8);
+  if (!free_point) throw RuntimeError("bench sensor: no point with 0.8 m clearance in the bounds of " + args.world);
+  const Eigen::Vector3d centre = *free_point;
+  std::vector<Pose> poses;
+  for (int i = 0; i < args.frames; ++i) {
+    const double a = 2.0 * M_PI * i / args.frames;
+    poses.emplace_back(centre + 0.3 * Eigen::Vector3d(std::cos(a), std::sin(a), 0.0), a);
+  }
+
+  auto run = [&](int threads, double* valid_fraction) {
+    static ConfigSource source{"bench", {}};
+    const std::string yaml = "{type: depth_camera, width_px: " + std::to_string(args.width_px) +
+                             ", height_px: " + std::to_string(args.height_px) +
+                             ", hfov_deg: 90, vfov_deg: 60, range_m: 5, threads: " + std::to_string(threads) + "}";
+    Context context;
+    context.block = "sensor";
+    context.world_ptr = loaded.world.get();
+    const Handle<Sensor> sensor = registry.Create<Sensor>("depth_camera", ConfigBlock{YAML::Load(yaml), "sensor", &source, {"type"}}, context);
+    for (int i = 0; i < 3; ++i) (void)sensor->Render(poses[i % poses.size()], 0.0);  // warm caches
+    std::vector<double> ms;
+    std::size_t valid = 0, total = 0;
+    for (const Pose& pose : poses) {
+      const auto start = std::chrono::steady_clock::now();
+      const DepthFrame frame = sensor->Render(pose, 0.0);
+      ms.push_back(MsSince(start));
+      valid += std::count_if(frame.depth_m.begin(), frame.depth_m.end(), [](float d) { return !std::isnan(d); });
+      total += frame.depth_m.size();
+    }
+    std::nth_element(ms.begin(), ms.begin() + ms.size() / 2, ms.end());
+    if (valid_fraction) *valid_fraction = static_cast<double>(valid) / total;
+    return ms[ms.size() / 2];
+  };
+  double valid_fraction = 0.0;
+  const double single_ms = run(1, &valid_fraction);
+  const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const double all_ms = run(cores, nullptr);
+  const double rays = static_cast<double>(args.width_px) * args.height_px;
+
+  Json out;
+  out["world"] = loaded.file.name;
+  out["width_px"] = args.width_px;
+  out["height_px"] = args.height_px;
+  out["frames"] = args.frames;
+  out["triangles"] = loaded.geometry.mesh.size();
+  out["single_thread"] = Json{{"median_ms", single_ms}};
+  out["all_threads"] = Json{{"median_ms", all_ms}, {"threads", cores}};
+  out["mrays_per_s"] = rays / (single_ms * 1e-3) / 1e6;
+  out["valid_fraction"] = valid_fraction;
+  if (args.json) {
+    std::cout << out.dump(2) << "\n";
+  } else {
+    std::cout << std::fixed << std::setprecision(2) << "depth_camera " << args.width_px << "x" << args.height_px << " on "
+              << loaded.file.name << " (" << loaded.geometry.mesh.size() << " triangles), " << args.frames << " frames\n"
+              << "  1 thread:   " << single_ms << " ms per frame (median), " << out["mrays_per_s"].get<double>() << " Mrays/s\n"
+              << "  " << cores << " threads:  " << all_ms << " ms per frame (median)\n"
+              << "  valid pixels: " << 100.0 * valid_fraction << " %\n";
+  }
+  return 0;
+}
+
+}  // namespace mavex::cli
