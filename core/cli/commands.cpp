@@ -8,14 +8,25 @@
 #include "mavex/core/experiment.h"
 #include "mavex/core/registry.h"
 #include "mavex/core/version.h"
+#include "mavex/sim/catalog.h"
 
 namespace mavex::cli {
 namespace fs = std::filesystem;
 
 namespace {
 
+// Checks the config, then that a named world is shipped (the core does not know the catalog).
 Experiment LoadExperiment(const ConfigArgs& args, Registry& registry) {
-  return CheckExperiment(ConfigDocument::Load(args.config, args.overrides), registry);
+  Experiment experiment = CheckExperiment(ConfigDocument::Load(args.config, args.overrides), registry);
+  if (experiment.world && !experiment.world->name.empty()) {
+    try {
+      sim::ShippedWorldFile(experiment.world->name);
+    } catch (const ConfigError& e) {
+      const YAML::Node name = Lookup(Lookup(experiment.document.root(), "world"), "name");
+      throw ConfigError({Diagnostic{experiment.document.source().Where("world.name", name.Mark()), "world.name", e.what()}});
+    }
+  }
+  return experiment;
 }
 
 // A parameter's default as JSON, typed as the parameter is.

@@ -194,6 +194,29 @@ int BenchSensor(const BenchSensorArgs& args) {
     if (valid_fraction) *valid_fraction = static_cast<double>(valid) / total;
     return ms[ms.size() / 2];
   };
+  // The judge's per-frame share: face observation along the same trajectory (0.1 m ground truth).
+  double judge_ms = 0.0;
+  std::int64_t faces_seen = 0, faces_total = 0;
+  {
+    const sim::GroundTruth truth(*loaded.world, sim::GroundTruthOptions{0.1, loaded.bounds_W, centre});
+    const CameraIntrinsics k = CameraIntrinsics::FromHorizontalFov(args.width_px, args.height_px, M_PI / 2.0);
+    sim::FaceObserver observer(truth, *loaded.world, sim::CameraModel{k, 0.1, 5.0}, sim::FaceObservationOptions{});
+    Eigen::Matrix3d R_BS;
+    R_BS << 0, 0, 1, -1, 0, 0, 0, -1, 0;
+    std::vector<double> ms;
+    for (const Pose& pose : poses) {
+      Eigen::Isometry3d X_WS = pose.ToIsometry();
+      X_WS.linear() = X_WS.linear() * R_BS;
+      const auto start = std::chrono::steady_clock::now();
+      observer.Observe(X_WS);
+      ms.push_back(MsSince(start));
+    }
+    std::nth_element(ms.begin(), ms.begin() + ms.size() / 2, ms.end());
+    judge_ms = ms[ms.size() / 2];
+    faces_seen = observer.observed();
+    faces_total = observer.total();
+  }
+
   double valid_fraction = 0.0;
   const double single_ms = run(1, &valid_fraction);
   const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
@@ -210,6 +233,7 @@ int BenchSensor(const BenchSensorArgs& args) {
   out["all_threads"] = Json{{"median_ms", all_ms}, {"threads", cores}};
   out["mrays_per_s"] = rays / (single_ms * 1e-3) / 1e6;
   out["valid_fraction"] = valid_fraction;
+  out["face_observation"] = Json{{"median_ms", judge_ms}, {"faces_observed", faces_seen}, {"faces_total", faces_total}};
   if (args.json) {
     std::cout << out.dump(2) << "\n";
   } else {
@@ -217,7 +241,9 @@ int BenchSensor(const BenchSensorArgs& args) {
               << loaded.file.name << " (" << loaded.geometry.mesh.size() << " triangles), " << args.frames << " frames\n"
               << "  1 thread:   " << single_ms << " ms per frame (median), " << out["mrays_per_s"].get<double>() << " Mrays/s\n"
               << "  " << cores << " threads:  " << all_ms << " ms per frame (median)\n"
-              << "  valid pixels: " << 100.0 * valid_fraction << " %\n";
+              << "  valid pixels: " << 100.0 * valid_fraction << " %\n"
+              << "  face observation (judge, 0.1 m): " << judge_ms << " ms per frame (median), " << faces_seen << " of "
+              << faces_total << " faces seen\n";
   }
   return 0;
 }

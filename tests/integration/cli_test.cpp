@@ -89,6 +89,13 @@ TEST(Cli, ValidateRejectsUnknownPluginsWrongTypesAndRanges) {
   EXPECT_THAT(o.output, HasSubstr("vehicle.max_yaw_rate_radps: expected a number > 0, got '-1'"));
 }
 
+TEST(Cli, ValidateChecksTheWorldName) {
+  const Outcome o = Mavex("validate " + Write("world.yaml", "world: {name: apartmnt}\n").string());
+  EXPECT_EQ(o.code, 2);
+  EXPECT_THAT(o.output, HasSubstr("world.yaml:1:15: world.name: no shipped world 'apartmnt'"));
+  EXPECT_THAT(o.output, HasSubstr("did you mean 'apartment'?"));
+}
+
 TEST(Cli, ValidateReportsEveryProblemOfAFileAtOnce) {
   const Outcome o = Mavex("validate " + Write("many.yaml", "sed: 1\nvehicle: {type: multirotor, max_speed_mps: 0}\nmission: {max_time_s: x}\n").string());
   EXPECT_EQ(o.code, 2);
@@ -169,6 +176,76 @@ TEST(Cli, RunOfTheDefaultConfigNamesThePluginsThisBuildLacks) {
   EXPECT_THAT(o.output, HasSubstr("map.type: no map plugin 'octree'"));
   EXPECT_THAT(o.output, HasSubstr("path_planner.type: no path_planner plugin 'rrt_star'"));
   EXPECT_THAT(o.output, ::testing::Not(HasSubstr("sensor")));  // the shipped depth_camera accepts its block
+}
+
+}  // namespace
+
+namespace {
+
+// configs/worlds/README.md: triangles and bounding boxes of every shipped world (2 decimals).
+struct ShippedWorld {
+  const char* name;
+  long triangles;
+  double min[3], max[3];
+};
+const ShippedWorld kShippedWorlds[] = {
+    {"apartment", 384, {-8.66, -12.55, -0.05}, {12.84, 10.60, 3.05}},
+    {"nbvp_flat", 312, {-10, -10, -0.05}, {10, 10, 3.05}},
+    {"maze", 444, {-10.10, -15.82, 0}, {9.93, 4.48, 2.5}},
+    {"powerplant", 4693 + 204, {-15.86, -60.12, -0.1}, {83.29, 10.0, 48.04}},
+    {"office_larics", 672, {-11.02, -15.78, 0}, {25.40, 10.52, 2.5}},
+    {"forest_tare", 299750 + 960, {-69.69, -78.42, -0.07}, {83.17, 74.18, 7.69}},
+    {"mine_edgar", 22557, {-23.07, -27.45, -1.0}, {501.83, 236.07, 6.02}},
+};
+
+TEST(CliWorld, ReportsTheReadmeTrianglesAndBoundingBoxOfEveryShippedWorld) {
+  for (const ShippedWorld& w : kShippedWorlds) {
+    const Outcome o = Mavex(std::string("world ") + w.name + " --json");
+    ASSERT_EQ(o.code, 0) << w.name << "\n" << o.output;
+    const nlohmann::json json = nlohmann::json::parse(o.output.substr(o.output.find('{')));
+    EXPECT_EQ(json.at("triangles").get<long>(), w.triangles) << w.name;
+    for (int k = 0; k < 3; ++k) {
+      EXPECT_NEAR(json.at("bounding_box").at("min")[k].get<double>(), w.min[k], 0.006) << w.name;
+      EXPECT_NEAR(json.at("bounding_box").at("max")[k].get<double>(), w.max[k], 0.006) << w.name;
+    }
+  }
+}
+
+TEST(CliWorld, MeasuresTheGroundTruthOfTheDefaultConfig) {
+  const Outcome o = Mavex("world " MAVEX_SOURCE_DIR "/configs/default.yaml --json");
+  ASSERT_EQ(o.code, 0) << o.output;
+  const nlohmann::json json = nlohmann::json::parse(o.output);
+  EXPECT_EQ(json.at("bounds").at("source"), "config");
+  EXPECT_EQ(json.at("start"), nlohmann::json::parse("[0.0, 0.0, 1.0]"));
+  const auto& truth = json.at("ground_truth");
+  EXPECT_EQ(truth.at("grid"), nlohmann::json::parse("[100, 200, 30]"));
+  // The 10 x 20 x 3 m bounds less the walls: most of 600 m^3 is explorable.
+  EXPECT_GT(truth.at("explorable_volume_m3").get<double>(), 400.0);
+  EXPECT_LT(truth.at("explorable_volume_m3").get<double>(), 600.0);
+  EXPECT_GT(truth.at("surface_faces").get<long>(), 10000);
+}
+
+TEST(CliWorld, BadWorldsExitWithAMessageNamingTheFile) {
+  Outcome o = Mavex("world apartmnt");
+  EXPECT_EQ(o.code, 2);
+  EXPECT_THAT(o.output, HasSubstr("no shipped world 'apartmnt'"));
+  EXPECT_THAT(o.output, HasSubstr("did you mean 'apartment'?"));
+  const fs::path malformed = Write("malformed_world.yaml", "format: mav-worlds/v1\nname: x\nelements:\n  - {id: a, type: box, pose: [0, 0, 0, 0, 0, 0]}\n");
+  o = Mavex("world " + malformed.string());
+  EXPECT_EQ(o.code, 2);
+  EXPECT_THAT(o.output, HasSubstr(malformed.string() + ":4:5: elements[0].size: a box needs size [x, y, z]"));
+  const fs::path missing = Write("missing_mesh.yaml", "format: mav-worlds/v1\nname: x\nelements:\n  - {id: m, type: mesh, pose: [0, 0, 0, 0, 0, 0], file: gone.dae}\n");
+  o = Mavex("world " + missing.string());
+  EXPECT_EQ(o.code, 2);
+  EXPECT_THAT(o.output, HasSubstr("gone.dae' not found"));
+  Write("bad.dae", "not a mesh");
+  const fs::path unreadable = Write("unreadable_mesh.yaml", "format: mav-worlds/v1\nname: x\nelements:\n  - {id: m, type: mesh, pose: [0, 0, 0, 0, 0, 0], file: bad.dae}\n");
+  o = Mavex("world " + unreadable.string());
+  EXPECT_EQ(o.code, 3);
+  EXPECT_THAT(o.output, HasSubstr("bad.dae: cannot read the mesh"));
+  o = Mavex("world apartment --start 100,0,1");
+  EXPECT_EQ(o.code, 2);
+  EXPECT_THAT(o.output, HasSubstr("outside the exploration bounds"));
 }
 
 }  // namespace
