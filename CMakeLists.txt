@@ -13,6 +13,7 @@ endif()
 
 include(GNUInstallDirs)
 option(MAVEX_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(MAVEX_BUILD_BENCHMARKS "Build the Google Benchmark programs (bin/*_benchmarks)" ON)
 
 # One layout for the build tree and the install prefix, so the loader finds the plugins beside
 # libmavex_core in both: bin/mavex, lib/libmavex_core.so, lib/mavex/plugins/*.so.
@@ -31,6 +32,10 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_package(embree 3 REQUIRED)
 find_package(assimp 5 REQUIRED)
 find_package(Threads REQUIRED)
+if(MAVEX_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  find_package(fcl 0.7 REQUIRED)
+endif()
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 

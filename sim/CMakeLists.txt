@@ -17,3 +17,9 @@ if(MAVEX_BUILD_TESTS)
   target_compile_definitions(sim_tests PRIVATE MAVEX_WORLDS_DIR="${PROJECT_SOURCE_DIR}/configs/worlds")
   gtest_discover_tests(sim_tests PROPERTIES LABELS unit)
 endif()
+
+# Google Benchmark: distance to the surface, Embree against FCL (not a test; run by hand).
+if(MAVEX_BUILD_BENCHMARKS)
+  add_executable(sim_benchmarks benchmarks/distance_benchmark.cpp)
+  target_link_libraries(sim_benchmarks PRIVATE mavex_sim fcl benchmark::benchmark)
+endif()
