@@ -18,7 +18,8 @@ packages=(
   g++ make cmake
   libeigen3-dev libyaml-cpp-dev libboost-dev libboost-filesystem-dev
   libcli11-dev nlohmann-json3-dev
-  libgtest-dev libgmock-dev
+  libembree-dev libassimp-dev libfcl-dev
+  libgtest-dev libgmock-dev libbenchmark-dev
 )
 
 install_missing() {
@@ -60,11 +61,12 @@ case "$mode" in
     install_missing
     build
     # The most that exists today: the closed-loop mission (`mavex run` on configs/default.yaml)
-    # needs the world, sensor, map and planner plugins of the coming issues. Until then this
-    # lists the plugins that are built and checks a config that uses them; `mavex run` itself
-    # reports exactly which plugins of configs/default.yaml are not built yet.
+    # needs the map and planner plugins and the mission loop of the coming issues. Until then
+    # this lists the built plugins, measures the default config's world (ground truth), and
+    # renders depth frames in it; `mavex run` itself names the plugins that are not built yet.
     "$build_dir/bin/mavex" plugins
-    "$build_dir/bin/mavex" validate configs/examples/multirotor.yaml --effective -
+    "$build_dir/bin/mavex" world configs/default.yaml
+    "$build_dir/bin/mavex" bench sensor --world apartment --frames 20
     echo "setup: built; the mission loop is not part of this build yet, so no exploration was flown"
     ;;
   *)
