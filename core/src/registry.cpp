@@ -13,20 +13,26 @@
 namespace mavex {
 namespace fs = std::filesystem;
 
+std::vector<fs::path> FoldersFromEnvironment(const char* variable) {
+  std::vector<fs::path> folders;
+  const char* value = std::getenv(variable);
+  if (!value) return folders;
+  const std::string text = value;
+  std::size_t begin = 0;
+  while (begin <= text.size()) {
+    const std::size_t end = std::min(text.find(':', begin), text.size());
+    if (end > begin) folders.emplace_back(text.substr(begin, end - begin));
+    begin = end + 1;
+  }
+  return folders;
+}
+
 Registry::Registry() = default;
 Registry::~Registry() = default;
 
 std::vector<fs::path> Registry::SearchPath(const std::vector<fs::path>& config_paths) {
   std::vector<fs::path> folders = config_paths;
-  if (const char* env = std::getenv("MAVEX_PLUGIN_PATH")) {
-    const std::string text = env;
-    std::size_t begin = 0;
-    while (begin <= text.size()) {
-      const std::size_t end = std::min(text.find(':', begin), text.size());
-      if (end > begin) folders.emplace_back(text.substr(begin, end - begin));
-      begin = end + 1;
-    }
-  }
+  for (fs::path& folder : FoldersFromEnvironment("MAVEX_PLUGIN_PATH")) folders.push_back(std::move(folder));
   // The folder of the running libmavex_core: the build tree's lib/ or the install's lib/.
   const fs::path core_dir = boost::dll::this_line_location().parent_path().string();
   folders.push_back(core_dir / MAVEX_PLUGIN_SUBDIR);

@@ -2,25 +2,16 @@
 
 #include <algorithm>
 #include <boost/dll/runtime_symbol_info.hpp>
-#include <cstdlib>
 
 #include "mavex/core/config.h"
 #include "mavex/core/errors.h"
+#include "mavex/core/registry.h"
 
 namespace mavex::sim {
 namespace fs = std::filesystem;
 
 std::vector<fs::path> WorldSearchPath() {
-  std::vector<fs::path> folders;
-  if (const char* env = std::getenv("MAVEX_WORLD_PATH")) {
-    std::string text = env;
-    std::size_t begin = 0;
-    while (begin <= text.size()) {
-      const std::size_t end = std::min(text.find(':', begin), text.size());
-      if (end > begin) folders.emplace_back(text.substr(begin, end - begin));
-      begin = end + 1;
-    }
-  }
+  std::vector<fs::path> folders = FoldersFromEnvironment("MAVEX_WORLD_PATH");
   const fs::path program_dir = boost::dll::program_location().parent_path().string();
   folders.push_back((program_dir / ".." / "share" / "mavex" / "worlds").lexically_normal());
   folders.emplace_back(MAVEX_SOURCE_WORLDS_DIR);

@@ -11,6 +11,10 @@
 
 namespace mavex {
 
+/// The folders of a ':'-separated search-path variable (MAVEX_PLUGIN_PATH, MAVEX_WORLD_PATH),
+/// empty entries dropped; none when it is unset.
+MAVEX_API std::vector<std::filesystem::path> FoldersFromEnvironment(const char* variable);
+
 /// Deletes a plugin object, then lets its library go: the object never outlives its code.
 struct PluginDeleter {
   std::shared_ptr<const void> library;
