@@ -81,9 +81,12 @@ int World(const WorldArgs& args) {
   sim::LoadedWorld loaded = sim::LoadWorld(world_config, document ? &*document : nullptr);
   const sim::WorldGeometry& g = loaded.geometry;
   const bool explicit_start = start.has_value();
-  // Default start: a free point near the bounds' centre, clear of surfaces by two voxels.
-  const Eigen::Vector3d start_W =
-      start ? *start : sim::FindFreePoint(*loaded.world, loaded.bounds_W, 2.0 * r).value_or(DefaultStart(loaded.bounds_W));
+  // Default start: a free point near the bounds' centre, far enough from every surface that its
+  // voxel (half-diagonal sqrt(3) r / 2) meets none, and at least 0.3 m clear.
+  const double clearance_m = std::max(0.3, std::sqrt(3.0) * r);
+  const Eigen::Vector3d start_W = start ? *start
+                                        : sim::FindFreePoint(*loaded.world, loaded.bounds_W, clearance_m)
+                                              .value_or(DefaultStart(loaded.bounds_W));
 
   Json out;
   out["name"] = loaded.file.name;
