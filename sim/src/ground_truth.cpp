@@ -57,7 +57,12 @@ GroundTruth::GroundTruth(const MeshWorld& world, const GroundTruthOptions& optio
     throw ConfigError("ground truth: the exploration bounds " + Text(bounds.min_W) + " - " + Text(bounds.max_W) +
                       " are empty or the resolution " + std::to_string(resolution_m_) + " m is not > 0");
   }
-  dims_ = (bounds.Size() / resolution_m_ - Eigen::Vector3d::Constant(1e-9)).array().ceil().cast<int>().max(1);
+  const Eigen::Vector3d cells = (bounds.Size() / resolution_m_ - Eigen::Vector3d::Constant(1e-9)).array().ceil().max(1.0);
+  if (cells.prod() > 2e9) {
+    throw ConfigError("ground truth: " + std::to_string(static_cast<long long>(cells.prod())) + " voxels at " +
+                      std::to_string(resolution_m_) + " m is too many; use a coarser metrics.resolution_m");
+  }
+  dims_ = cells.cast<int>();
   labels_.assign(static_cast<std::size_t>(dims_.x()) * dims_.y() * dims_.z(), kFree);
 
   // GT-occupied: every voxel whose closed cube meets a (non-degenerate) triangle.
@@ -90,6 +95,7 @@ GroundTruth::GroundTruth(const MeshWorld& world, const GroundTruthOptions& optio
 
   // Explorable: free voxels 6-connected to the start, plus the occupied voxels next to them.
   start_time = Clock::now();
+  if (!options.start_W.allFinite()) throw ConfigError("ground truth: the start " + Text(options.start_W) + " is not finite");
   const Eigen::Vector3i start = IndexOf(options.start_W);
   if (!Inside(start)) {
     throw ConfigError("ground truth: the start " + Text(options.start_W) + " is outside the exploration bounds " +

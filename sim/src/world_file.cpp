@@ -4,9 +4,7 @@
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 
-#include <fstream>
 #include <map>
-#include <sstream>
 
 #include "mavex/core/config.h"
 #include "mavex/core/errors.h"
@@ -120,17 +118,11 @@ WorldFile ReadWorldFile(const fs::path& path) {
   std::error_code ec;
   if (!fs::is_regular_file(path, ec)) throw ConfigError(path.string() + ": world file not found");
   const fs::path file = fs::absolute(path).lexically_normal();
-  ConfigSource source{file, {}};
-  Diagnostics diagnostics;
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(file.string());
-  } catch (const YAML::ParserException& e) {
-    throw ConfigError({Diagnostic{source.Where("", e.mark), "", "YAML syntax error: " + e.msg}});
-  } catch (const YAML::Exception& e) {
-    throw ConfigError(file.string() + ": cannot read the world file: " + e.what());
-  }
-  if (!root.IsMap()) throw ConfigError(file.string() + ": a world file is a map (format, name, elements, ...)");
+  // Through ConfigDocument for its syntax errors with positions and its duplicate-key check.
+  const ConfigDocument document = ConfigDocument::Load(file);
+  const ConfigSource& source = document.source();
+  const YAML::Node& root = document.root();
+  Diagnostics diagnostics = document.problems();
   const HeaderConfig header = ReadConfig<HeaderConfig>(ConfigBlock{root, "", &source, kMetadataKeys}, diagnostics);
 
   WorldFile world;

@@ -64,6 +64,8 @@ TEST(ReadWorldFile, RejectsOtherFormatsAndBrokenYaml) {
               ::testing::ThrowsMessage<ConfigError>(HasSubstr("format: expected a string one of: mav-worlds/v1, got 'mav-worlds/v2'")));
   EXPECT_THAT([&] { ReadWorldFile(Write("syntax.yaml", "format: [\n")); },
               ::testing::ThrowsMessage<ConfigError>(HasSubstr("YAML syntax error")));
+  EXPECT_THAT([&] { ReadWorldFile(Write("dup.yaml", std::string(kHeader) + "name: again\nelements: []\n")); },
+              ::testing::ThrowsMessage<ConfigError>(HasSubstr("dup.yaml:3:1: name: duplicate key 'name' (first at line 2)")));
   EXPECT_THAT([&] { ReadWorldFile("/nonexistent/world.yaml"); },
               ::testing::ThrowsMessage<ConfigError>(HasSubstr("/nonexistent/world.yaml: world file not found")));
 }
