@@ -84,8 +84,9 @@ void MeshWorld::CastRays(const Eigen::Vector3f* origins_W, const Eigen::Vector3f
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
   context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
-  RTCRayHit16 packet;
-  int valid[kPacket];
+  // Embree reads the packet and its valid mask with aligned 64-byte loads.
+  alignas(64) RTCRayHit16 packet;
+  alignas(64) int valid[kPacket];
   for (std::size_t begin = 0; begin < count; begin += kPacket) {
     const int n = static_cast<int>(std::min<std::size_t>(kPacket, count - begin));
     for (int i = 0; i < kPacket; ++i) {
