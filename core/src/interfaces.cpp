@@ -139,6 +139,16 @@ void Map::Save(const std::filesystem::path& file) const {
   DoSave(file);
 }
 
+void Map::Load(const std::filesystem::path& file) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(file, ec)) throw RuntimeError("Map::Load: " + file.string() + ": no such file");
+  DoLoad(file);
+}
+
+void Map::DoLoad(const std::filesystem::path& file) {
+  throw UsageError("Map::Load: this map backend cannot read " + file.string());
+}
+
 // ---- Sensor ----------------------------------------------------------------------------------
 
 Sensor::~Sensor() = default;

@@ -93,6 +93,9 @@ class MAVEX_API Map {
   /// Writes the map; the format follows the extension (".bt" OctoMap binary, ".ply" occupied
   /// voxel centres). Throws UsageError for a format the backend cannot write.
   void Save(const std::filesystem::path& file) const;
+  /// Replaces the map's contents by a file written by Save() (frontiers recomputed). Throws
+  /// UsageError for a format the backend cannot read, RuntimeError for an unreadable file.
+  void Load(const std::filesystem::path& file);
 
   const MapSpecs& specs() const { return specs_; }
 
@@ -114,6 +117,7 @@ class MAVEX_API Map {
   virtual double DoKnownVolumeM3() const = 0;
   virtual std::size_t DoMemoryBytes() const = 0;
   virtual void DoSave(const std::filesystem::path& file) const = 0;
+  virtual void DoLoad(const std::filesystem::path& file);  // default: UsageError, not supported
 
   MapSpecs specs_;
 };

@@ -1,0 +1,1 @@
+mavex_add_plugin(mavex_block_map SOURCES src/block_map_plugin.cpp LINK mavex_map_common)

@@ -1,0 +1,426 @@
+#include "block_grid.h"
+
+#include <octomap/OcTree.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <unordered_set>
+
+#include "mavex/core/errors.h"
+#include "mavex/core/morton.h"
+
+namespace mavex::maps {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double MsSince(Clock::time_point start) { return std::chrono::duration<double, std::milli>(Clock::now() - start).count(); }
+
+int FloorDiv(int v, int d) { return v >= 0 ? v / d : -((-v + d - 1) / d); }
+Eigen::Vector3i BlockOfVoxel(const Eigen::Vector3i& v) {
+  return {FloorDiv(v.x(), kBlockEdge), FloorDiv(v.y(), kBlockEdge), FloorDiv(v.z(), kBlockEdge)};
+}
+int LocalOf(const Eigen::Vector3i& v, const Eigen::Vector3i& block) {
+  const Eigen::Vector3i l = v - kBlockEdge * block;
+  return Block::Local(l.x(), l.y(), l.z());
+}
+Eigen::Vector3i VoxelOfLocal(const Block& block, int local) {
+  return kBlockEdge * block.index + Eigen::Vector3i(local % kBlockEdge, (local / kBlockEdge) % kBlockEdge, local / (kBlockEdge * kBlockEdge));
+}
+int Rank(RegionState s) { return s == VoxelState::kOccupied ? 2 : s == VoxelState::kUnknown ? 1 : 0; }
+void Worsen(RegionState& worst, RegionState s) {
+  if (Rank(s) > Rank(worst)) worst = s;
+}
+// Distance from p to the closed box [lo, hi].
+double BoxDistance(const Eigen::Vector3d& p, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
+  return (p - p.cwiseMax(lo).cwiseMin(hi)).norm();
+}
+const Eigen::Vector3i kFaces[6] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+
+}  // namespace
+
+struct BlockGrid::Pending {
+  std::vector<Eigen::Vector3i> changed;  // voxels whose state (unknown/free/occupied) changed
+};
+
+BlockGrid::BlockGrid(const OccupancyConfig& config) : config_(config), resolution_m_(config.resolution_m) {}
+
+Eigen::Vector3i BlockGrid::VoxelOf(const Eigen::Vector3d& p_W) const {
+  return (p_W / resolution_m_).array().floor().cast<int>();
+}
+
+Eigen::Vector3d BlockGrid::VoxelCentre(const Eigen::Vector3i& voxel) const {
+  return (voxel.cast<double>().array() + 0.5).matrix() * resolution_m_;
+}
+
+const Block* BlockGrid::FindBlock(const Eigen::Vector3i& block) const {
+  const auto it = blocks_.find(MortonEncode(block));
+  return it == blocks_.end() ? nullptr : it->second.get();
+}
+
+Block* BlockGrid::Find(const Eigen::Vector3i& block) { return const_cast<Block*>(FindBlock(block)); }
+
+Block& BlockGrid::GetOrCreate(const Eigen::Vector3i& block) {
+  auto& slot = blocks_[MortonEncode(block)];
+  if (!slot) {
+    slot = std::make_unique<Block>();
+    slot->index = block;
+  }
+  return *slot;
+}
+
+float BlockGrid::LogOdds(const Eigen::Vector3i& voxel) const {
+  const Eigen::Vector3i b = BlockOfVoxel(voxel);
+  const Block* block = FindBlock(b);
+  return block ? block->log_odds[LocalOf(voxel, b)] : 0.0f;
+}
+
+void BlockGrid::UpdateVoxel(Block& block, int local, float delta, Pending& pending) {
+  float& value = block.log_odds[local];
+  const float old = value;
+  value = std::clamp(old + delta, static_cast<float>(config_.log_odds_min), static_cast<float>(config_.log_odds_max));
+  if (value == 0.0f) value = delta > 0.0f ? 1e-6f : -1e-6f;  // observed voxels never return to unknown
+  if (old == 0.0f) ++known_voxels_;
+  if (StateOf(old) != StateOf(value)) pending.changed.push_back(VoxelOfLocal(block, local));
+}
+
+void BlockGrid::RefreshSummary(Block& block) const {
+  float max_value = -std::numeric_limits<float>::infinity();
+  int known = 0;
+  for (const float value : block.log_odds) {
+    if (value == 0.0f) continue;
+    ++known;
+    max_value = std::max(max_value, value);
+  }
+  block.known_count = known;
+  block.max_log_odds = known ? max_value : 0.0f;
+}
+
+IntegrationStats BlockGrid::Integrate(const DepthFrame& frame) {
+  IntegrationStats stats;
+  const auto start = Clock::now();
+  const CameraIntrinsics& k = frame.intrinsics;
+  const int w = k.width_px, h = k.height_px;
+  float farthest = 0.0f;
+  for (const float d : frame.depth_m) {
+    if (std::isfinite(d) && d > 0.0f) {
+      farthest = std::max(farthest, d);
+    } else {
+      ++stats.pixels_skipped;
+    }
+  }
+  const double sigma = config_.Sigma();
+  const double max_range = frame.max_range_m;
+  const double far = config_.clear_invalid_to_max_range ? max_range : std::min(max_range, farthest + sigma);
+  if (far <= 0.0) return stats;
+
+  // The frustum: its planes in the camera frame (normals point inside) and its world AABB.
+  const double x0 = -k.cx_px / k.fx_px, x1 = (w - k.cx_px) / k.fx_px;
+  const double y0 = -k.cy_px / k.fy_px, y1 = (h - k.cy_px) / k.fy_px;
+  const Eigen::Vector3d planes[4] = {Eigen::Vector3d(1, 0, -x0).normalized(), Eigen::Vector3d(-1, 0, x1).normalized(),
+                                     Eigen::Vector3d(0, 1, -y0).normalized(), Eigen::Vector3d(0, -1, y1).normalized()};
+  const Eigen::Vector3d origin = frame.X_WS.translation();
+  Eigen::Vector3d lo = origin, hi = origin;
+  for (const double x : {x0, x1}) {
+    for (const double y : {y0, y1}) {
+      const Eigen::Vector3d corner = frame.X_WS * (far * Eigen::Vector3d(x, y, 1.0));
+      lo = lo.cwiseMin(corner);
+      hi = hi.cwiseMax(corner);
+    }
+  }
+  const double block_m = kBlockEdge * resolution_m_;
+  const Eigen::Vector3i b_lo = (lo / block_m).array().floor().cast<int>();
+  const Eigen::Vector3i b_hi = (hi / block_m).array().floor().cast<int>();
+  const Eigen::Isometry3d X_SW = frame.X_WS.inverse();
+  const Eigen::Matrix3d R_SW = X_SW.linear();
+  const Eigen::Vector3d step[3] = {R_SW.col(0) * resolution_m_, R_SW.col(1) * resolution_m_, R_SW.col(2) * resolution_m_};
+  const double block_radius = std::sqrt(3.0) * 0.5 * block_m;
+  const float hit = static_cast<float>(config_.log_odds_hit), miss = static_cast<float>(config_.log_odds_miss);
+  const bool clear_invalid = config_.clear_invalid_to_max_range;
+
+  Pending pending;
+  std::array<float, kBlockVoxels> updates;
+  for (int bz = b_lo.z(); bz <= b_hi.z(); ++bz) {
+    for (int by = b_lo.y(); by <= b_hi.y(); ++by) {
+      for (int bx = b_lo.x(); bx <= b_hi.x(); ++bx) {
+        const Eigen::Vector3i b(bx, by, bz);
+        const Eigen::Vector3d centre_S = X_SW * ((b.cast<double>().array() + 0.5).matrix() * block_m);
+        if (centre_S.z() < -block_radius || centre_S.z() > far + block_radius) continue;
+        bool outside = false;
+        for (const Eigen::Vector3d& n : planes) outside = outside || n.dot(centre_S) < -block_radius;
+        if (outside) continue;
+        // Project every voxel centre of the block; collect the updates before allocating.
+        const Eigen::Vector3d base = X_SW * VoxelCentre(kBlockEdge * b);
+        int count = 0;
+        for (int z = 0; z < kBlockEdge; ++z) {
+          for (int y = 0; y < kBlockEdge; ++y) {
+            Eigen::Vector3d p = base + z * step[2] + y * step[1];
+            for (int x = 0; x < kBlockEdge; ++x, p += step[0]) {
+              float delta = 0.0f;
+              if (p.z() > 0.0) {
+                const double u = k.fx_px * p.x() / p.z() + k.cx_px, v = k.fy_px * p.y() / p.z() + k.cy_px;
+                if (u >= 0.0 && v >= 0.0 && u < w && v < h) {
+                  const float d = frame.depth_m[static_cast<std::size_t>(v) * w + static_cast<std::size_t>(u)];
+                  if (std::isfinite(d) && d > 0.0f) {
+                    if (p.z() < d - sigma) {
+                      delta = miss;
+                    } else if (p.z() <= d + sigma) {
+                      delta = hit;
+                    }
+                  } else if (clear_invalid && p.z() <= max_range) {
+                    delta = miss;
+                  }
+                }
+              }
+              updates[Block::Local(x, y, z)] = delta;
+              count += delta != 0.0f;
+            }
+          }
+        }
+        if (count == 0) continue;
+        Block& block = GetOrCreate(b);
+        for (int i = 0; i < kBlockVoxels; ++i) {
+          if (updates[i] != 0.0f) UpdateVoxel(block, i, updates[i], pending);
+        }
+        RefreshSummary(block);
+        stats.voxels_updated += count;
+        ++stats.blocks_touched;
+      }
+    }
+  }
+  stats.integration_ms = MsSince(start);
+  const auto frontier_start = Clock::now();
+  RetestFrontiers(pending);
+  stats.frontier_ms = MsSince(frontier_start);
+  return stats;
+}
+
+bool BlockGrid::IsFrontier(const Eigen::Vector3i& voxel) const {
+  if (State(voxel) != VoxelState::kFree) return false;
+  for (const Eigen::Vector3i& d : kFaces) {
+    if (State(voxel + d) == VoxelState::kUnknown) return true;
+  }
+  return false;
+}
+
+void BlockGrid::RetestFrontiers(Pending& pending) {
+  // A voxel's frontier flag depends on its state and its face neighbours': re-test the voxels
+  // that changed state and their neighbours, nothing else.
+  std::unordered_set<std::uint64_t> seen;
+  seen.reserve(pending.changed.size() * 7);
+  for (const Eigen::Vector3i& changed : pending.changed) {
+    for (int n = -1; n < 6; ++n) {
+      const Eigen::Vector3i voxel = n < 0 ? changed : Eigen::Vector3i(changed + kFaces[n]);
+      if (!seen.insert(MortonEncode(voxel)).second) continue;
+      const Eigen::Vector3i b = BlockOfVoxel(voxel);
+      Block* block = Find(b);
+      if (!block) continue;  // unallocated: unknown, never a frontier
+      const int local = LocalOf(voxel, b);
+      const bool now = IsFrontier(voxel);
+      if (block->frontier[local] == now) continue;
+      block->frontier[local] = now;
+      block->frontier_count += now ? 1 : -1;
+      const std::uint64_t key = MortonEncode(b);
+      if (block->frontier_count > 0) {
+        frontier_counts_[key] = block->frontier_count;
+      } else {
+        frontier_counts_.erase(key);
+      }
+      frontier_list_dirty_ = true;
+    }
+  }
+}
+
+const std::vector<FrontierBlock>& BlockGrid::FrontierBlocks() const {
+  if (!frontier_list_dirty_) return frontier_list_;
+  frontier_list_.clear();
+  frontier_list_.reserve(frontier_counts_.size());
+  const double block_m = kBlockEdge * resolution_m_;
+  for (const auto& [key, count] : frontier_counts_) {
+    const Eigen::Vector3i b = MortonDecode(key);
+    frontier_list_.push_back(FrontierBlock{key, b, (b.cast<double>().array() + 0.5).matrix() * block_m, count});
+  }
+  frontier_list_dirty_ = false;
+  return frontier_list_;
+}
+
+std::vector<Eigen::Vector3d> BlockGrid::FrontierVoxels(const FrontierBlock& frontier) const {
+  std::vector<Eigen::Vector3d> voxels;
+  const Block* block = FindBlock(frontier.block_index);
+  if (!block) return voxels;
+  for (int i = 0; i < kBlockVoxels; ++i) {
+    if (block->frontier[i]) voxels.push_back(VoxelCentre(VoxelOfLocal(*block, i)));
+  }
+  return voxels;
+}
+
+RegionState BlockGrid::SphereState(const Eigen::Vector3d& c, double radius) const {
+  RegionState worst = VoxelState::kFree;
+  const double block_m = kBlockEdge * resolution_m_;
+  const Eigen::Vector3i b_lo = ((c.array() - radius) / block_m).floor().cast<int>();
+  const Eigen::Vector3i b_hi = ((c.array() + radius) / block_m).floor().cast<int>();
+  const Eigen::Vector3i v_lo = ((c.array() - radius) / resolution_m_).floor().cast<int>();
+  const Eigen::Vector3i v_hi = ((c.array() + radius) / resolution_m_).floor().cast<int>();
+  const Eigen::Vector3d half = Eigen::Vector3d::Constant(0.5 * resolution_m_);
+  for (int bz = b_lo.z(); bz <= b_hi.z(); ++bz) {
+    for (int by = b_lo.y(); by <= b_hi.y(); ++by) {
+      for (int bx = b_lo.x(); bx <= b_hi.x(); ++bx) {
+        const Eigen::Vector3i b(bx, by, bz);
+        const Eigen::Vector3d lo = b.cast<double>() * block_m;
+        if (BoxDistance(c, lo, lo + Eigen::Vector3d::Constant(block_m)) > radius) continue;
+        const Block* block = FindBlock(b);
+        if (!block) {  // never observed: all unknown
+          Worsen(worst, VoxelState::kUnknown);
+          continue;
+        }
+        if (block->AllFree()) continue;
+        const Eigen::Vector3i first = v_lo.cwiseMax(kBlockEdge * b), last = v_hi.cwiseMin(kBlockEdge * b + Eigen::Vector3i::Constant(kBlockEdge - 1));
+        for (int z = first.z(); z <= last.z(); ++z) {
+          for (int y = first.y(); y <= last.y(); ++y) {
+            for (int x = first.x(); x <= last.x(); ++x) {
+              const Eigen::Vector3i v(x, y, z);
+              const Eigen::Vector3d centre = VoxelCentre(v);
+              if (BoxDistance(c, centre - half, centre + half) > radius) continue;
+              Worsen(worst, StateOf(block->log_odds[LocalOf(v, b)]));
+              if (worst == VoxelState::kOccupied) return worst;
+            }
+          }
+        }
+      }
+    }
+  }
+  return worst;
+}
+
+RegionState BlockGrid::SweptSphereState(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double radius) const {
+  const double step = 0.25 * resolution_m_;
+  const int samples = std::max(1, static_cast<int>(std::ceil((b - a).norm() / step)));
+  RegionState worst = VoxelState::kFree;
+  for (int i = 0; i <= samples && worst != VoxelState::kOccupied; ++i) {
+    Worsen(worst, SphereState(a + (b - a) * (static_cast<double>(i) / samples), radius));
+  }
+  return worst;
+}
+
+RaycastResult BlockGrid::Raycast(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, double max_range) const {
+  RaycastResult result;
+  Eigen::Vector3i voxel = VoxelOf(origin);
+  Eigen::Vector3i step;
+  Eigen::Vector3d t_max, t_delta;
+  for (int i = 0; i < 3; ++i) {
+    step[i] = direction[i] > 0 ? 1 : (direction[i] < 0 ? -1 : 0);
+    const double boundary = (voxel[i] + (step[i] > 0 ? 1 : 0)) * resolution_m_;
+    t_max[i] = step[i] ? (boundary - origin[i]) / direction[i] : std::numeric_limits<double>::infinity();
+    t_delta[i] = step[i] ? resolution_m_ / std::abs(direction[i]) : std::numeric_limits<double>::infinity();
+  }
+  double t = 0.0;
+  while (t <= max_range) {
+    const float log_odds = LogOdds(voxel);
+    if (StateOf(log_odds) == VoxelState::kOccupied) {
+      result.status = RaycastResult::Status::kHit;
+      result.distance_m = t;
+      result.end_W = origin + t * direction;
+      return result;
+    }
+    result.entropy_bits += EntropyOf(log_odds);
+    ++result.voxels_crossed;
+    int axis = 0;
+    if (t_max[1] < t_max[axis]) axis = 1;
+    if (t_max[2] < t_max[axis]) axis = 2;
+    t = t_max[axis];
+    voxel[axis] += step[axis];
+    t_max[axis] += t_delta[axis];
+  }
+  result.distance_m = max_range;
+  result.end_W = origin + max_range * direction;
+  return result;
+}
+
+std::size_t BlockGrid::MemoryBytes() const {
+  return blocks_.size() * (sizeof(Block) + sizeof(std::unique_ptr<Block>) + sizeof(std::uint64_t) + 2 * sizeof(void*)) +
+         blocks_.bucket_count() * sizeof(void*) + frontier_counts_.size() * 48;
+}
+
+void BlockGrid::SetLogOdds(const Eigen::Vector3i& voxel, float log_odds) {
+  const Eigen::Vector3i b = BlockOfVoxel(voxel);
+  Block& block = GetOrCreate(b);
+  const int local = LocalOf(voxel, b);
+  Pending pending;
+  const float old = block.log_odds[local];
+  if (old != 0.0f) --known_voxels_;
+  block.log_odds[local] = log_odds;
+  if (log_odds != 0.0f) ++known_voxels_;
+  if (StateOf(old) != StateOf(log_odds)) pending.changed.push_back(voxel);
+  RefreshSummary(block);
+  RetestFrontiers(pending);
+}
+
+void BlockGrid::Save(const std::filesystem::path& file) const {
+  const std::string extension = file.extension().string();
+  if (extension == ".ply") {
+    std::vector<Eigen::Vector3d> occupied;
+    ForEachBlock([&](const Block& block) {
+      for (int i = 0; i < kBlockVoxels; ++i) {
+        if (block.log_odds[i] > 0.0f) occupied.push_back(VoxelCentre(VoxelOfLocal(block, i)));
+      }
+    });
+    std::ofstream out(file);
+    out << "ply\nformat ascii 1.0\nelement vertex " << occupied.size()
+        << "\nproperty float x\nproperty float y\nproperty float z\nend_header\n";
+    for (const Eigen::Vector3d& p : occupied) out << p.x() << ' ' << p.y() << ' ' << p.z() << '\n';
+    if (!out) throw RuntimeError("cannot write " + file.string());
+  } else if (extension == ".bt") {
+    octomap::OcTree tree(resolution_m_);
+    ForEachBlock([&](const Block& block) {
+      for (int i = 0; i < kBlockVoxels; ++i) {
+        if (block.log_odds[i] == 0.0f) continue;
+        const Eigen::Vector3d c = VoxelCentre(VoxelOfLocal(block, i));
+        tree.setNodeValue(octomap::point3d(c.x(), c.y(), c.z()), block.log_odds[i]);
+      }
+    });
+    tree.updateInnerOccupancy();
+    if (!tree.writeBinary(file.string())) throw RuntimeError("cannot write " + file.string());
+  } else {
+    throw UsageError("map: cannot write '" + file.string() + "': the formats are .bt (OctoMap) and .ply");
+  }
+}
+
+void BlockGrid::Load(const std::filesystem::path& file) {
+  if (file.extension() != ".bt") throw UsageError("map: cannot read '" + file.string() + "': only .bt (OctoMap binary)");
+  octomap::OcTree tree(resolution_m_);
+  if (!tree.readBinary(file.string())) throw RuntimeError("cannot read the OctoMap file " + file.string());
+  if (std::abs(tree.getResolution() - resolution_m_) > 1e-9) {
+    throw RuntimeError(file.string() + ": resolution " + std::to_string(tree.getResolution()) + " m, the map has " +
+                       std::to_string(resolution_m_) + " m");
+  }
+  blocks_.clear();
+  frontier_counts_.clear();
+  frontier_list_dirty_ = true;
+  known_voxels_ = 0;
+  Pending pending;
+  for (auto it = tree.begin_leafs(); it != tree.end_leafs(); ++it) {
+    const float value = tree.isNodeOccupied(*it) ? static_cast<float>(config_.log_odds_max) : static_cast<float>(config_.log_odds_min);
+    const int n = static_cast<int>(std::lround(it.getSize() / resolution_m_));
+    const octomap::point3d c = it.getCoordinate();
+    const Eigen::Vector3i first = VoxelOf(Eigen::Vector3d(c.x(), c.y(), c.z()) - Eigen::Vector3d::Constant(0.5 * it.getSize() - 0.5 * resolution_m_));
+    for (int z = 0; z < n; ++z) {
+      for (int y = 0; y < n; ++y) {
+        for (int x = 0; x < n; ++x) {
+          const Eigen::Vector3i voxel = first + Eigen::Vector3i(x, y, z);
+          const Eigen::Vector3i b = BlockOfVoxel(voxel);
+          Block& block = GetOrCreate(b);
+          float& slot = block.log_odds[LocalOf(voxel, b)];
+          if (slot == 0.0f) ++known_voxels_;
+          slot = value;
+          pending.changed.push_back(voxel);
+        }
+      }
+    }
+  }
+  for (auto& [key, block] : blocks_) RefreshSummary(*block);
+  RetestFrontiers(pending);
+}
+
+}  // namespace mavex::maps

@@ -1,0 +1,100 @@
+#pragma once
+// Voxel blocks of 8^3 log-odds voxels keyed by Morton code, with projective integration,
+// frontier tracking during integration and per-block summaries. The storage and algorithms that
+// the `block` and `octree` backends share; no plugin glue.
+#include <Eigen/Geometry>
+#include <array>
+#include <bitset>
+#include <cstdint>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <unordered_map>
+#include <vector>
+
+#include "mavex/core/map.h"
+#include "mavex/core/types.h"
+#include "occupancy.h"
+
+namespace mavex::maps {
+
+constexpr int kBlockEdge = 8;
+constexpr int kBlockVoxels = kBlockEdge * kBlockEdge * kBlockEdge;
+
+struct Block {
+  Eigen::Vector3i index = Eigen::Vector3i::Zero();  // block coordinates
+  std::array<float, kBlockVoxels> log_odds{};       // 0: never observed
+  std::bitset<kBlockVoxels> frontier;
+  int frontier_count = 0;
+  int known_count = 0;           // voxels with log-odds != 0
+  float max_log_odds = 0.0f;     // over the known voxels (0 when none)
+
+  static int Local(int x, int y, int z) { return (z * kBlockEdge + y) * kBlockEdge + x; }
+  bool AllFree() const { return known_count == kBlockVoxels && max_log_odds < 0.0f; }
+};
+
+/// Voxel v (integer coordinates) covers [v, v + 1) * resolution on each axis; block b holds the
+/// voxels 8 b .. 8 b + 7. Not thread-safe for writes; const queries may run concurrently.
+class BlockGrid {
+ public:
+  explicit BlockGrid(const OccupancyConfig& config);
+
+  /// Projective integration: every voxel of the blocks that meet the frustum (up to the frame's
+  /// farthest valid depth + sigma) is projected into the image and updated by the sensor model;
+  /// blocks are allocated only where a voxel is updated. Then the frontier flags of the voxels
+  /// whose state changed, and of their face neighbours, are re-tested.
+  IntegrationStats Integrate(const DepthFrame& frame);
+
+  double resolution_m() const { return resolution_m_; }
+  Eigen::Vector3i VoxelOf(const Eigen::Vector3d& p_W) const;
+  Eigen::Vector3d VoxelCentre(const Eigen::Vector3i& voxel) const;
+  float LogOdds(const Eigen::Vector3i& voxel) const;  // 0 where nothing is allocated
+  VoxelState State(const Eigen::Vector3i& voxel) const { return StateOf(LogOdds(voxel)); }
+  const Block* FindBlock(const Eigen::Vector3i& block) const;
+
+  /// Worst state of the voxels whose cubes meet the sphere: block summaries first, voxels only
+  /// in blocks that are neither all free nor unallocated (= all unknown).
+  RegionState SphereState(const Eigen::Vector3d& centre_W, double radius_m) const;
+  /// The segment swept by the sphere, as spheres every quarter voxel along it.
+  RegionState SweptSphereState(const Eigen::Vector3d& a_W, const Eigen::Vector3d& b_W, double radius_m) const;
+  /// Voxel traversal (Amanatides-Woo) summing entropies until the first occupied voxel.
+  RaycastResult Raycast(const Eigen::Vector3d& origin_W, const Eigen::Vector3d& direction_W, double max_range_m) const;
+
+  const std::vector<FrontierBlock>& FrontierBlocks() const;
+  std::vector<Eigen::Vector3d> FrontierVoxels(const FrontierBlock& block) const;
+
+  std::int64_t known_voxels() const { return known_voxels_; }
+  std::size_t block_count() const { return blocks_.size(); }
+  std::size_t MemoryBytes() const;
+
+  /// PLY of occupied voxel centres (".ply") or an OctoMap binary tree (".bt": free/occupied).
+  void Save(const std::filesystem::path& file) const;
+  /// Reads a ".bt" file: its leaves become voxels at the clamp values (occupied: max, free: min).
+  void Load(const std::filesystem::path& file);
+
+  /// Sets one voxel (tests and loading); frontiers are re-tested around it.
+  void SetLogOdds(const Eigen::Vector3i& voxel, float log_odds);
+  template <class F>
+  void ForEachBlock(F&& f) const {
+    for (const auto& [key, block] : blocks_) f(*block);
+  }
+
+ private:
+  struct Pending;  // voxels whose state changed in the current update
+  Block& GetOrCreate(const Eigen::Vector3i& block);
+  Block* Find(const Eigen::Vector3i& block);
+  void UpdateVoxel(Block& block, int local, float delta, Pending& pending);
+  void RefreshSummary(Block& block) const;
+  void RetestFrontiers(Pending& pending);
+  bool IsFrontier(const Eigen::Vector3i& voxel) const;
+
+  OccupancyConfig config_;
+  double resolution_m_;
+  std::unordered_map<std::uint64_t, std::unique_ptr<Block>> blocks_;  // key: Morton code of the block index
+  std::map<std::uint64_t, int> frontier_counts_;                     // sorted frontier-block list
+  mutable std::vector<FrontierBlock> frontier_list_;
+  mutable bool frontier_list_dirty_ = true;
+  std::int64_t known_voxels_ = 0;
+};
+
+}  // namespace mavex::maps

@@ -1,0 +1,53 @@
+#pragma once
+// Occupancy semantics shared by every map backend (see maps/README.md).
+#include <cmath>
+#include <optional>
+
+#include "mavex/core/params.h"
+#include "mavex/core/types.h"
+
+namespace mavex::maps {
+
+/// Log-odds occupancy with clamping. A voxel never observed has log-odds exactly 0 (P = 0.5) and
+/// is unknown; log-odds > 0 (P > 0.5) is occupied, < 0 free — the convention of both seeds.
+/// Inverse sensor model (beam based, per pixel): along the pixel's depth d, free before d - sigma,
+/// occupied within d +- sigma, untouched behind; invalid pixels clear free space up to the max
+/// range only when clear_invalid_to_max_range is set.
+struct OccupancyConfig {
+  double resolution_m = 0.1;
+  double log_odds_hit = 0.85;   // P = 0.70
+  double log_odds_miss = -0.4;  // P = 0.40
+  double log_odds_min = -2.0;   // P = 0.12
+  double log_odds_max = 3.5;    // P = 0.97
+  std::optional<double> surface_thickness_m;
+  bool clear_invalid_to_max_range = false;
+
+  template <class V>
+  void Visit(V& v) {
+    v("resolution_m", resolution_m, "voxel edge, m").Within(0.005, 10.0);
+    v("log_odds_hit", log_odds_hit, "log-odds added where a measurement ends").Positive();
+    v("log_odds_miss", log_odds_miss, "log-odds added where a beam passes").AtMost(-1e-6);
+    v("log_odds_min", log_odds_min, "lower clamp of the log-odds").AtMost(-1e-6);
+    v("log_odds_max", log_odds_max, "upper clamp of the log-odds").Positive();
+    v("surface_thickness_m", surface_thickness_m, "sigma of the sensor model, m (null: one voxel)").Positive();
+    v("clear_invalid_to_max_range", clear_invalid_to_max_range, "invalid pixels mark free space up to the max range");
+  }
+  void Validate(Rules& rules) const {
+    rules.Check(log_odds_min <= log_odds_miss, "log_odds_min", "must be <= log_odds_miss");
+    rules.Check(log_odds_max >= log_odds_hit, "log_odds_max", "must be >= log_odds_hit");
+  }
+  double Sigma() const { return surface_thickness_m.value_or(resolution_m); }
+};
+
+inline VoxelState StateOf(float log_odds) {
+  return log_odds > 0.0f ? VoxelState::kOccupied : log_odds < 0.0f ? VoxelState::kFree : VoxelState::kUnknown;
+}
+inline double ProbabilityOf(float log_odds) { return 1.0 / (1.0 + std::exp(-static_cast<double>(log_odds))); }
+/// Binary Shannon entropy of a voxel, bits.
+inline double EntropyOf(float log_odds) {
+  const double p = ProbabilityOf(log_odds);
+  if (p <= 0.0 || p >= 1.0) return 0.0;
+  return -(p * std::log2(p) + (1.0 - p) * std::log2(1.0 - p));
+}
+
+}  // namespace mavex::maps

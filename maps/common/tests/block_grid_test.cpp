@@ -1,0 +1,167 @@
+#include "block_grid.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <set>
+
+#include "mavex/core/errors.h"
+#include "mavex/core/morton.h"
+
+namespace mavex::maps {
+namespace {
+
+// A camera at `eye` looking along +x (optical z = world x), with a constant depth image.
+DepthFrame FacingX(const Eigen::Vector3d& eye, float depth, int w = 64, int h = 48) {
+  DepthFrame frame;
+  frame.intrinsics = CameraIntrinsics::FromHorizontalFov(w, h, M_PI / 2.0);
+  frame.min_range_m = 0.1;
+  frame.max_range_m = 5.0;
+  Eigen::Matrix3d R_WS;
+  R_WS << 0, 0, 1, -1, 0, 0, 0, -1, 0;
+  frame.X_WS.linear() = R_WS;
+  frame.X_WS.translation() = eye;
+  frame.depth_m.assign(static_cast<std::size_t>(w) * h, depth);
+  return frame;
+}
+
+OccupancyConfig Config(double r = 0.1) {
+  OccupancyConfig c;
+  c.resolution_m = r;
+  return c;
+}
+
+// Frontier blocks by a map-wide search over every allocated voxel: the reference.
+std::map<std::uint64_t, int> BruteForceFrontiers(const BlockGrid& grid) {
+  std::map<std::uint64_t, int> counts;
+  const Eigen::Vector3i faces[6] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+  grid.ForEachBlock([&](const Block& block) {
+    for (int i = 0; i < kBlockVoxels; ++i) {
+      const Eigen::Vector3i v = kBlockEdge * block.index + Eigen::Vector3i(i % 8, (i / 8) % 8, i / 64);
+      if (grid.State(v) != VoxelState::kFree) continue;
+      bool frontier = false;
+      for (const auto& d : faces) frontier = frontier || grid.State(v + d) == VoxelState::kUnknown;
+      if (frontier) ++counts[MortonEncode(block.index)];
+    }
+  });
+  return counts;
+}
+
+std::map<std::uint64_t, int> Incremental(const BlockGrid& grid) {
+  std::map<std::uint64_t, int> counts;
+  for (const FrontierBlock& b : grid.FrontierBlocks()) counts[b.morton] = b.frontier_voxels;
+  return counts;
+}
+
+TEST(BlockGrid, AWallAheadIsOccupiedTheSpaceBeforeFreeAndBehindUnknown) {
+  BlockGrid grid(Config());
+  const IntegrationStats stats = grid.Integrate(FacingX({0.05, 0.05, 0.05}, 2.0f));
+  EXPECT_GT(stats.voxels_updated, 1000);
+  EXPECT_EQ(stats.pixels_skipped, 0);
+  EXPECT_EQ(grid.State(grid.VoxelOf({1.0, 0.05, 0.05})), VoxelState::kFree);
+  EXPECT_EQ(grid.State(grid.VoxelOf({2.05, 0.05, 0.05})), VoxelState::kOccupied);
+  EXPECT_EQ(grid.State(grid.VoxelOf({2.5, 0.05, 0.05})), VoxelState::kUnknown);
+  EXPECT_EQ(grid.State(grid.VoxelOf({-1.0, 0.05, 0.05})), VoxelState::kUnknown);  // behind the camera
+  EXPECT_GT(grid.known_voxels(), 0);
+}
+
+TEST(BlockGrid, InvalidPixelsAreSkippedUnlessConfiguredToClear) {
+  DepthFrame frame = FacingX({0.05, 0.05, 0.05}, NAN);
+  BlockGrid keep(Config());
+  const IntegrationStats stats = keep.Integrate(frame);
+  EXPECT_EQ(stats.pixels_skipped, 64 * 48);
+  EXPECT_EQ(keep.known_voxels(), 0);
+  OccupancyConfig clear = Config();
+  clear.clear_invalid_to_max_range = true;
+  BlockGrid carve(clear);
+  carve.Integrate(frame);
+  EXPECT_EQ(carve.State(carve.VoxelOf({4.5, 0.05, 0.05})), VoxelState::kFree);
+  EXPECT_EQ(carve.State(carve.VoxelOf({5.5, 0.05, 0.05})), VoxelState::kUnknown);
+}
+
+TEST(BlockGrid, FrontiersMatchAMapWideSearchOverRandomFrames) {
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> pos(-1.0, 1.0), yaw(-M_PI, M_PI);
+  std::uniform_real_distribution<float> depth(0.5f, 4.0f), noise(0.0f, 1.0f);
+  BlockGrid grid(Config(0.1));
+  for (int f = 0; f < 12; ++f) {
+    DepthFrame frame = FacingX({pos(rng), pos(rng), 0.5 * pos(rng)}, 0.0f, 32, 24);
+    Eigen::Matrix3d R_WS;
+    R_WS << 0, 0, 1, -1, 0, 0, 0, -1, 0;
+    frame.X_WS.linear() = Eigen::AngleAxisd(yaw(rng), Eigen::Vector3d::UnitZ()).toRotationMatrix() * R_WS;
+    const float base = depth(rng);
+    for (float& d : frame.depth_m) d = noise(rng) < 0.1f ? NAN : base + 0.3f * noise(rng);
+    grid.Integrate(frame);
+    ASSERT_EQ(Incremental(grid), BruteForceFrontiers(grid)) << "after frame " << f;
+  }
+  EXPECT_FALSE(grid.FrontierBlocks().empty());
+  const auto& blocks = grid.FrontierBlocks();
+  EXPECT_TRUE(std::is_sorted(blocks.begin(), blocks.end(), [](const auto& a, const auto& b) { return a.morton < b.morton; }));
+  EXPECT_EQ(grid.FrontierVoxels(blocks[0]).size(), static_cast<std::size_t>(blocks[0].frontier_voxels));
+}
+
+TEST(BlockGrid, FrontiersDisappearWhenTheUnknownBesideThemIsObserved) {
+  BlockGrid grid(Config(0.1));
+  grid.SetLogOdds({0, 0, 0}, -1.0f);
+  ASSERT_EQ(grid.FrontierBlocks().size(), 1u);
+  EXPECT_EQ(grid.FrontierBlocks()[0].frontier_voxels, 1);
+  const Eigen::Vector3i faces[6] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+  for (const auto& d : faces) grid.SetLogOdds(d, 1.0f);  // enclose it in occupied voxels
+  EXPECT_TRUE(grid.FrontierBlocks().empty());
+}
+
+TEST(BlockGrid, SphereStatesUseSummariesAndVoxels) {
+  BlockGrid grid(Config(0.1));
+  for (int x = -10; x < 10; ++x)
+    for (int y = -10; y < 10; ++y)
+      for (int z = -10; z < 10; ++z) grid.SetLogOdds({x, y, z}, -1.0f);
+  grid.SetLogOdds({5, 0, 0}, 2.0f);
+  EXPECT_EQ(grid.SphereState({0.05, 0.05, 0.05}, 0.3), VoxelState::kFree);
+  EXPECT_EQ(grid.SphereState({0.3, 0.05, 0.05}, 0.3), VoxelState::kOccupied);  // reaches voxel 5
+  EXPECT_EQ(grid.SphereState({0.05, 0.05, 0.05}, 1.2), VoxelState::kOccupied);
+  EXPECT_EQ(grid.SphereState({-0.5, -0.5, -0.5}, 0.75), VoxelState::kUnknown);  // pokes out below -1
+  EXPECT_EQ(grid.SweptSphereState({-0.5, 0.05, 0.05}, {0.1, 0.05, 0.05}, 0.2), VoxelState::kFree);
+  EXPECT_EQ(grid.SweptSphereState({-0.5, 0.05, 0.05}, {0.35, 0.05, 0.05}, 0.2), VoxelState::kOccupied);
+}
+
+TEST(BlockGrid, RaycastStopsAtTheFirstOccupiedVoxel) {
+  BlockGrid grid(Config(0.1));
+  for (int x = 0; x < 10; ++x) grid.SetLogOdds({x, 0, 0}, -2.0f);
+  grid.SetLogOdds({10, 0, 0}, 2.0f);
+  const RaycastResult hit = grid.Raycast({0.05, 0.05, 0.05}, {1, 0, 0}, 5.0);
+  EXPECT_EQ(hit.status, RaycastResult::Status::kHit);
+  EXPECT_NEAR(hit.distance_m, 0.95, 1e-9);
+  EXPECT_EQ(hit.voxels_crossed, 10);
+  EXPECT_NEAR(hit.entropy_bits, 10 * EntropyOf(-2.0f), 1e-9);
+  const RaycastResult unknown = grid.Raycast({0.05, 0.55, 0.05}, {1, 0, 0}, 1.0);
+  EXPECT_EQ(unknown.status, RaycastResult::Status::kMaxRange);
+  EXPECT_NEAR(unknown.entropy_bits, unknown.voxels_crossed * 1.0, 1e-9);
+}
+
+TEST(BlockGrid, SavesAndLoadsOctoMapFilesAndWritesPly) {
+  BlockGrid grid(Config(0.1));
+  grid.Integrate(FacingX({0.05, 0.05, 0.05}, 2.0f));
+  const auto dir = std::filesystem::temp_directory_path();
+  grid.Save(dir / "mavex_block_grid.bt");
+  grid.Save(dir / "mavex_block_grid.ply");
+  BlockGrid loaded(Config(0.1));
+  loaded.Load(dir / "mavex_block_grid.bt");
+  EXPECT_EQ(loaded.known_voxels(), grid.known_voxels());
+  int mismatches = 0;
+  grid.ForEachBlock([&](const Block& block) {
+    for (int i = 0; i < kBlockVoxels; ++i) {
+      const Eigen::Vector3i v = kBlockEdge * block.index + Eigen::Vector3i(i % 8, (i / 8) % 8, i / 64);
+      mismatches += loaded.State(v) != grid.State(v);
+    }
+  });
+  EXPECT_EQ(mismatches, 0);
+  EXPECT_EQ(Incremental(loaded), BruteForceFrontiers(loaded));
+  EXPECT_THROW(grid.Save(dir / "x.obj"), UsageError);
+  BlockGrid coarse(Config(0.2));
+  EXPECT_THROW(coarse.Load(dir / "mavex_block_grid.bt"), RuntimeError);
+}
+
+}  // namespace
+}  // namespace mavex::maps
