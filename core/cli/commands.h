@@ -49,4 +49,13 @@ struct BenchSensorArgs {
 };
 int BenchSensor(const BenchSensorArgs& args);
 
+struct BenchMapArgs {
+  std::string world = "apartment";
+  double resolution_m = 0.1;
+  int frames = 30;
+  std::vector<std::string> backends;  // empty: every registered one of octree, block, octomap
+  bool json = false;
+};
+int BenchMap(const BenchMapArgs& args);
+
 }  // namespace mavex::cli

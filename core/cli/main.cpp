@@ -72,6 +72,14 @@ int main(int argc, char** argv) {
   bench_sensor->add_option("--height", bench_sensor_args.height_px, "image height, pixels")->check(CLI::PositiveNumber);
   bench_sensor->add_flag("--json", bench_sensor_args.json, "machine-readable output");
 
+  mavex::cli::BenchMapArgs bench_map_args;
+  CLI::App* bench_map = bench->add_subcommand("map", "map backends on the same rendered frames: ms per frame, memory, known voxels");
+  bench_map->add_option("--world", bench_map_args.world, "shipped world name or world file");
+  bench_map->add_option("--resolution", bench_map_args.resolution_m, "voxel edge, m")->check(CLI::PositiveNumber);
+  bench_map->add_option("--frames", bench_map_args.frames, "frames integrated")->check(CLI::PositiveNumber);
+  bench_map->add_option("--backends", bench_map_args.backends, "map plugins to compare (default: octree, block, octomap)")->delimiter(',');
+  bench_map->add_flag("--json", bench_map_args.json, "machine-readable output");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -88,6 +96,7 @@ int main(int argc, char** argv) {
     if (*plugins) return mavex::cli::Plugins(plugins_args);
     if (*world) return mavex::cli::World(world_args);
     if (*bench_sensor) return mavex::cli::BenchSensor(bench_sensor_args);
+    if (*bench_map) return mavex::cli::BenchMap(bench_map_args);
   } catch (const mavex::ConfigError& e) {
     return Report("config error", e, kExitConfig);
   } catch (const mavex::PluginLoadError& e) {

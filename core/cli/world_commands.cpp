@@ -157,6 +157,40 @@ int World(const WorldArgs& args) {
   return 0;
 }
 
+namespace {
+
+// The benchmarks' fixed trajectory: circling 0.3 m around a free point near the bounds' centre
+// while the yaw turns once.
+std::vector<Pose> BenchTrajectory(const sim::LoadedWorld& loaded, int frames, const std::string& world) {
+  const std::optional<Eigen::Vector3d> free_point = sim::FindFreePoint(*loaded.world, loaded.bounds_W, 0.8);
+  if (!free_point) throw RuntimeError("bench: no point with 0.8 m clearance in the bounds of " + world);
+  std::vector<Pose> poses;
+  for (int i = 0; i < frames; ++i) {
+    const double a = 2.0 * M_PI * i / frames;
+    poses.emplace_back(*free_point + 0.3 * Eigen::Vector3d(std::cos(a), std::sin(a), 0.0), a);
+  }
+  return poses;
+}
+
+// The seed-001 apartment camera (640 x 480, 90 x 60 deg, 5 m) from the registry.
+Handle<Sensor> BenchCamera(const Registry& registry, const mavex::World& world, int width, int height, int threads) {
+  static ConfigSource source{"bench", {}};
+  const std::string yaml = "{type: depth_camera, width_px: " + std::to_string(width) + ", height_px: " + std::to_string(height) +
+                           ", hfov_deg: 90, vfov_deg: 60, range_m: 5, threads: " + std::to_string(threads) + "}";
+  Context context;
+  context.block = "sensor";
+  context.world_ptr = &world;
+  return registry.Create<Sensor>("depth_camera", ConfigBlock{YAML::Load(yaml), "sensor", &source, {"type"}}, context);
+}
+
+double Median(std::vector<double> values) {
+  if (values.empty()) return 0.0;
+  std::nth_element(values.begin(), values.begin() + values.size() / 2, values.end());
+  return values[values.size() / 2];
+}
+
+}  // namespace
+
 int BenchSensor(const BenchSensorArgs& args) {
   if (args.frames < 1 || args.width_px < 1 || args.height_px < 1) throw ConfigError("bench sensor: frames and image size must be >= 1");
   sim::LoadedWorld loaded = sim::LoadWorld(sim::WorldConfigFor(args.world));
@@ -164,25 +198,11 @@ int BenchSensor(const BenchSensorArgs& args) {
   registry.LoadFolders(Registry::SearchPath());
   if (!registry.Find(Role::kSensor, "depth_camera")) throw PluginLoadError("bench sensor: the depth_camera plugin was not found");
 
-  // A fixed trajectory: circling 0.3 m around a free point near the bounds' centre, turning once.
-  const std::optional<Eigen::Vector3d> free_point = sim::FindFreePoint(*loaded.world, loaded.bounds_W, 0.8);
-  if (!free_point) throw RuntimeError("bench sensor: no point with 0.8 m clearance in the bounds of " + args.world);
-  const Eigen::Vector3d centre = *free_point;
-  std::vector<Pose> poses;
-  for (int i = 0; i < args.frames; ++i) {
-    const double a = 2.0 * M_PI * i / args.frames;
-    poses.emplace_back(centre + 0.3 * Eigen::Vector3d(std::cos(a), std::sin(a), 0.0), a);
-  }
+  const std::vector<Pose> poses = BenchTrajectory(loaded, args.frames, args.world);
+  const Eigen::Vector3d centre = poses.front().position_W - Eigen::Vector3d(0.3, 0.0, 0.0);
 
   auto run = [&](int threads, double* valid_fraction) {
-    static ConfigSource source{"bench", {}};
-    const std::string yaml = "{type: depth_camera, width_px: " + std::to_string(args.width_px) +
-                             ", height_px: " + std::to_string(args.height_px) +
-                             ", hfov_deg: 90, vfov_deg: 60, range_m: 5, threads: " + std::to_string(threads) + "}";
-    Context context;
-    context.block = "sensor";
-    context.world_ptr = loaded.world.get();
-    const Handle<Sensor> sensor = registry.Create<Sensor>("depth_camera", ConfigBlock{YAML::Load(yaml), "sensor", &source, {"type"}}, context);
+    const Handle<Sensor> sensor = BenchCamera(registry, *loaded.world, args.width_px, args.height_px, threads);
     for (int i = 0; i < 3; ++i) (void)sensor->Render(poses[i % poses.size()], 0.0);  // warm caches
     std::vector<double> ms;
     std::size_t valid = 0, total = 0;
@@ -193,9 +213,8 @@ int BenchSensor(const BenchSensorArgs& args) {
       valid += std::count_if(frame.depth_m.begin(), frame.depth_m.end(), [](float d) { return !std::isnan(d); });
       total += frame.depth_m.size();
     }
-    std::nth_element(ms.begin(), ms.begin() + ms.size() / 2, ms.end());
     if (valid_fraction) *valid_fraction = static_cast<double>(valid) / total;
-    return ms[ms.size() / 2];
+    return Median(ms);
   };
   // The judge's per-frame share: face observation along the same trajectory (0.1 m ground truth).
   double judge_ms = 0.0;
@@ -214,8 +233,7 @@ int BenchSensor(const BenchSensorArgs& args) {
       observer.Observe(X_WS);
       ms.push_back(MsSince(start));
     }
-    std::nth_element(ms.begin(), ms.begin() + ms.size() / 2, ms.end());
-    judge_ms = ms[ms.size() / 2];
+    judge_ms = Median(ms);
     faces_seen = observer.observed();
     faces_total = observer.total();
   }
@@ -247,6 +265,72 @@ int BenchSensor(const BenchSensorArgs& args) {
               << "  valid pixels: " << 100.0 * valid_fraction << " %\n"
               << "  face observation (judge, 0.1 m): " << judge_ms << " ms per frame (median), " << faces_seen << " of "
               << faces_total << " faces seen\n";
+  }
+  return 0;
+}
+
+int BenchMap(const BenchMapArgs& args) {
+  if (args.frames < 1 || !(args.resolution_m > 0.0)) throw ConfigError("bench map: --frames and --resolution must be > 0");
+  sim::LoadedWorld loaded = sim::LoadWorld(sim::WorldConfigFor(args.world));
+  Registry registry;
+  registry.LoadFolders(Registry::SearchPath());
+  std::vector<std::string> backends = args.backends;
+  if (backends.empty()) {
+    for (const char* name : {"octree", "block", "octomap"}) {
+      if (registry.Find(Role::kMap, name)) backends.emplace_back(name);
+    }
+  }
+  if (backends.empty()) throw PluginLoadError("bench map: no map plugin found");
+
+  // Render the frames once; every backend integrates the same ones.
+  const std::vector<Pose> poses = BenchTrajectory(loaded, args.frames, args.world);
+  const Handle<Sensor> camera = BenchCamera(registry, *loaded.world, 640, 480, 0);
+  std::vector<DepthFrame> frames;
+  for (const Pose& pose : poses) frames.push_back(camera->Render(pose, 0.0));
+
+  Json out;
+  out["world"] = loaded.file.name;
+  out["resolution_m"] = args.resolution_m;
+  out["frames"] = args.frames;
+  out["backends"] = Json::array();
+  double reference_known = -1.0;
+  for (const std::string& name : backends) {
+    static ConfigSource source{"bench", {}};
+    Context context;
+    context.block = "map";
+    const std::string yaml = "{type: " + name + ", resolution_m: " + FormatNumber(args.resolution_m) + "}";
+    const Handle<Map> map = registry.Create<Map>(name, ConfigBlock{YAML::Load(yaml), "map", &source, {"type"}}, context);
+    std::vector<double> total, integration, frontier;
+    for (const DepthFrame& frame : frames) {
+      const auto start = std::chrono::steady_clock::now();
+      const IntegrationStats stats = map->Integrate(frame);
+      total.push_back(MsSince(start));
+      integration.push_back(stats.integration_ms);
+      frontier.push_back(stats.frontier_ms);
+    }
+    const double known = map->KnownVolumeM3() / std::pow(args.resolution_m, 3);
+    if (reference_known < 0.0) reference_known = known;
+    out["backends"].push_back(Json{{"name", name},
+                                   {"median_ms", Median(total)},
+                                   {"integration_median_ms", Median(integration)},
+                                   {"frontier_median_ms", Median(frontier)},
+                                   {"known_voxels", static_cast<long long>(std::llround(known))},
+                                   {"known_voxels_vs_first", reference_known > 0 ? known / reference_known : 0.0},
+                                   {"frontier_blocks", map->FrontierBlocks().size()},
+                                   {"memory_bytes", map->MemoryBytes()}});
+  }
+  if (args.json) {
+    std::cout << out.dump(2) << "\n";
+    return 0;
+  }
+  std::cout << "map integration on " << loaded.file.name << " at " << FormatNumber(args.resolution_m) << " m, " << args.frames
+            << " frames of 640x480 (same frames for every backend)\n";
+  for (const Json& b : out["backends"]) {
+    std::cout << std::fixed << std::setprecision(2) << "  " << std::setw(8) << b["name"].get<std::string>() << ": "
+              << b["median_ms"].get<double>() << " ms/frame (integration " << b["integration_median_ms"].get<double>()
+              << ", frontiers " << b["frontier_median_ms"].get<double>() << "), " << b["known_voxels"] << " known voxels ("
+              << 100.0 * b["known_voxels_vs_first"].get<double>() << " % of the first), " << b["frontier_blocks"]
+              << " frontier blocks, " << b["memory_bytes"].get<std::size_t>() / 1024 << " KiB\n";
   }
   return 0;
 }

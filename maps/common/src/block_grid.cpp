@@ -141,6 +141,7 @@ IntegrationStats BlockGrid::Integrate(const DepthFrame& frame) {
   const bool clear_invalid = config_.clear_invalid_to_max_range;
 
   Pending pending;
+  touched_.clear();
   std::array<float, kBlockVoxels> updates;
   for (int bz = b_lo.z(); bz <= b_hi.z(); ++bz) {
     for (int by = b_lo.y(); by <= b_hi.y(); ++by) {
@@ -185,6 +186,7 @@ IntegrationStats BlockGrid::Integrate(const DepthFrame& frame) {
           if (updates[i] != 0.0f) UpdateVoxel(block, i, updates[i], pending);
         }
         RefreshSummary(block);
+        touched_.push_back(b);
         stats.voxels_updated += count;
         ++stats.blocks_touched;
       }
@@ -261,9 +263,6 @@ RegionState BlockGrid::SphereState(const Eigen::Vector3d& c, double radius) cons
   const double block_m = kBlockEdge * resolution_m_;
   const Eigen::Vector3i b_lo = ((c.array() - radius) / block_m).floor().cast<int>();
   const Eigen::Vector3i b_hi = ((c.array() + radius) / block_m).floor().cast<int>();
-  const Eigen::Vector3i v_lo = ((c.array() - radius) / resolution_m_).floor().cast<int>();
-  const Eigen::Vector3i v_hi = ((c.array() + radius) / resolution_m_).floor().cast<int>();
-  const Eigen::Vector3d half = Eigen::Vector3d::Constant(0.5 * resolution_m_);
   for (int bz = b_lo.z(); bz <= b_hi.z(); ++bz) {
     for (int by = b_lo.y(); by <= b_hi.y(); ++by) {
       for (int bx = b_lo.x(); bx <= b_hi.x(); ++bx) {
@@ -276,18 +275,29 @@ RegionState BlockGrid::SphereState(const Eigen::Vector3d& c, double radius) cons
           continue;
         }
         if (block->AllFree()) continue;
-        const Eigen::Vector3i first = v_lo.cwiseMax(kBlockEdge * b), last = v_hi.cwiseMin(kBlockEdge * b + Eigen::Vector3i::Constant(kBlockEdge - 1));
-        for (int z = first.z(); z <= last.z(); ++z) {
-          for (int y = first.y(); y <= last.y(); ++y) {
-            for (int x = first.x(); x <= last.x(); ++x) {
-              const Eigen::Vector3i v(x, y, z);
-              const Eigen::Vector3d centre = VoxelCentre(v);
-              if (BoxDistance(c, centre - half, centre + half) > radius) continue;
-              Worsen(worst, StateOf(block->log_odds[LocalOf(v, b)]));
-              if (worst == VoxelState::kOccupied) return worst;
-            }
-          }
-        }
+        Worsen(worst, BlockSphereState(*block, c, radius));
+        if (worst == VoxelState::kOccupied) return worst;
+      }
+    }
+  }
+  return worst;
+}
+
+RegionState BlockGrid::BlockSphereState(const Block& block, const Eigen::Vector3d& c, double radius) const {
+  RegionState worst = VoxelState::kFree;
+  const Eigen::Vector3d half = Eigen::Vector3d::Constant(0.5 * resolution_m_);
+  const Eigen::Vector3i v_lo = ((c.array() - radius) / resolution_m_).floor().cast<int>();
+  const Eigen::Vector3i v_hi = ((c.array() + radius) / resolution_m_).floor().cast<int>();
+  const Eigen::Vector3i first = v_lo.cwiseMax(kBlockEdge * block.index);
+  const Eigen::Vector3i last = v_hi.cwiseMin(kBlockEdge * block.index + Eigen::Vector3i::Constant(kBlockEdge - 1));
+  for (int z = first.z(); z <= last.z(); ++z) {
+    for (int y = first.y(); y <= last.y(); ++y) {
+      for (int x = first.x(); x <= last.x(); ++x) {
+        const Eigen::Vector3i v(x, y, z);
+        const Eigen::Vector3d centre = VoxelCentre(v);
+        if (BoxDistance(c, centre - half, centre + half) > radius) continue;
+        Worsen(worst, StateOf(block.log_odds[LocalOf(v, block.index)]));
+        if (worst == VoxelState::kOccupied) return worst;
       }
     }
   }
@@ -354,6 +364,7 @@ void BlockGrid::SetLogOdds(const Eigen::Vector3i& voxel, float log_odds) {
   if (log_odds != 0.0f) ++known_voxels_;
   if (StateOf(old) != StateOf(log_odds)) pending.changed.push_back(voxel);
   RefreshSummary(block);
+  touched_.assign(1, b);
   RetestFrontiers(pending);
 }
 
@@ -419,7 +430,11 @@ void BlockGrid::Load(const std::filesystem::path& file) {
       }
     }
   }
-  for (auto& [key, block] : blocks_) RefreshSummary(*block);
+  touched_.clear();
+  for (auto& [key, block] : blocks_) {
+    RefreshSummary(*block);
+    touched_.push_back(block->index);
+  }
   RetestFrontiers(pending);
 }
 

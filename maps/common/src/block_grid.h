@@ -55,6 +55,8 @@ class BlockGrid {
   /// Worst state of the voxels whose cubes meet the sphere: block summaries first, voxels only
   /// in blocks that are neither all free nor unallocated (= all unknown).
   RegionState SphereState(const Eigen::Vector3d& centre_W, double radius_m) const;
+  /// Worst state of the voxels of one block whose cubes meet the sphere.
+  RegionState BlockSphereState(const Block& block, const Eigen::Vector3d& centre_W, double radius_m) const;
   /// The segment swept by the sphere, as spheres every quarter voxel along it.
   RegionState SweptSphereState(const Eigen::Vector3d& a_W, const Eigen::Vector3d& b_W, double radius_m) const;
   /// Voxel traversal (Amanatides-Woo) summing entropies until the first occupied voxel.
@@ -63,6 +65,9 @@ class BlockGrid {
   const std::vector<FrontierBlock>& FrontierBlocks() const;
   std::vector<Eigen::Vector3d> FrontierVoxels(const FrontierBlock& block) const;
 
+  /// Blocks whose voxels changed in the last Integrate(), SetLogOdds() or Load() (for indexes
+  /// kept over the blocks, such as the octree's up-propagation).
+  const std::vector<Eigen::Vector3i>& touched_blocks() const { return touched_; }
   std::int64_t known_voxels() const { return known_voxels_; }
   std::size_t block_count() const { return blocks_.size(); }
   std::size_t MemoryBytes() const;
@@ -95,6 +100,7 @@ class BlockGrid {
   mutable std::vector<FrontierBlock> frontier_list_;
   mutable bool frontier_list_dirty_ = true;
   std::int64_t known_voxels_ = 0;
+  std::vector<Eigen::Vector3i> touched_;
 };
 
 }  // namespace mavex::maps

@@ -1,0 +1,125 @@
+#include "summary_octree.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace mavex::maps {
+namespace {
+
+constexpr int kHalfSpan = 1 << (SummaryOctree::kLevels - 1);
+
+int Rank(RegionState s) { return s == VoxelState::kOccupied ? 2 : s == VoxelState::kUnknown ? 1 : 0; }
+void Worsen(RegionState& worst, RegionState s) {
+  if (Rank(s) > Rank(worst)) worst = s;
+}
+Eigen::Vector3i ChildCorner(const Eigen::Vector3i& corner, int level, int child) {
+  const int half = 1 << (level - 1);
+  return corner + half * Eigen::Vector3i(child & 1, (child >> 1) & 1, (child >> 2) & 1);
+}
+
+}  // namespace
+
+SummaryOctree::SummaryOctree(const BlockGrid& grid) : grid_(grid), nodes_(1) {}
+
+SummaryOctree::Summary SummaryOctree::BlockSummary(const Eigen::Vector3i& block) const {
+  const Block* b = grid_.FindBlock(block);
+  if (!b) return Summary{};
+  return Summary{b->max_log_odds, b->known_count > 0, b->known_count < kBlockVoxels};
+}
+
+void SummaryOctree::Recompute(std::int32_t index, int level, const Eigen::Vector3i& corner) {
+  Summary s{-std::numeric_limits<float>::infinity(), false, false};
+  for (int child = 0; child < 8; ++child) {
+    Summary c;
+    if (level == 1) {
+      c = BlockSummary(ChildCorner(corner, level, child));
+    } else if (nodes_[index].children[child] >= 0) {
+      const Node& n = nodes_[nodes_[index].children[child]];
+      c = Summary{n.max_log_odds, n.has_known, n.has_unknown};
+    }
+    s.has_unknown = s.has_unknown || c.has_unknown;
+    if (c.has_known) {
+      s.has_known = true;
+      s.max_log_odds = std::max(s.max_log_odds, c.max_log_odds);
+    }
+  }
+  Node& node = nodes_[index];
+  node.has_known = s.has_known;
+  node.has_unknown = s.has_unknown;
+  node.max_log_odds = s.has_known ? s.max_log_odds : 0.0f;
+}
+
+void SummaryOctree::Update(const std::vector<Eigen::Vector3i>& touched_blocks) {
+  std::int32_t path[kLevels + 1];
+  Eigen::Vector3i corners[kLevels + 1];
+  for (const Eigen::Vector3i& block : touched_blocks) {
+    const Eigen::Vector3i u = block + Eigen::Vector3i::Constant(kHalfSpan);  // in [0, 2^kLevels)
+    if ((u.array() < 0).any() || (u.array() >= 2 * kHalfSpan).any()) continue;  // beyond the root (> 26 km at 0.1 m)
+    std::int32_t index = 0;
+    Eigen::Vector3i corner = Eigen::Vector3i::Zero();
+    for (int level = kLevels; level >= 1; --level) {
+      path[level] = index;
+      corners[level] = corner;
+      if (level == 1) break;
+      const int bit = level - 1;
+      const int child = ((u.x() >> bit) & 1) | (((u.y() >> bit) & 1) << 1) | (((u.z() >> bit) & 1) << 2);
+      std::int32_t next = nodes_[index].children[child];
+      if (next < 0) {
+        next = static_cast<std::int32_t>(nodes_.size());
+        nodes_.emplace_back();
+        nodes_[index].children[child] = next;
+      }
+      corner = ChildCorner(corner, level, child);
+      index = next;
+    }
+    for (int level = 1; level <= kLevels; ++level) Recompute(path[level], level, corners[level]);
+  }
+}
+
+void SummaryOctree::Visit(std::int32_t index, int level, const Eigen::Vector3i& corner, const Eigen::Vector3d& c,
+                          double r, RegionState& worst) const {
+  const double block_m = kBlockEdge * grid_.resolution_m();
+  const Eigen::Vector3d lo = (corner - Eigen::Vector3i::Constant(kHalfSpan)).cast<double>() * block_m;
+  const Eigen::Vector3d hi = lo + Eigen::Vector3d::Constant((1 << level) * block_m);
+  if ((c - c.cwiseMax(lo).cwiseMin(hi)).norm() > r) return;  // the node's cube misses the sphere
+  if (index < 0) {  // nothing ever observed there
+    Worsen(worst, VoxelState::kUnknown);
+    return;
+  }
+  const Node& node = nodes_[index];
+  if (!node.has_known) {
+    Worsen(worst, VoxelState::kUnknown);
+    return;
+  }
+  if (!node.has_unknown && node.max_log_odds < 0.0f) return;  // all free
+  const Eigen::Vector3d far_corner = (c - lo).cwiseAbs().cwiseMax((c - hi).cwiseAbs());
+  if (far_corner.norm() <= r) {  // the whole node is inside the sphere: its summary answers
+    Worsen(worst, node.max_log_odds > 0.0f ? VoxelState::kOccupied : VoxelState::kUnknown);
+    return;
+  }
+  for (int child = 0; child < 8 && worst != VoxelState::kOccupied; ++child) {
+    const Eigen::Vector3i child_corner = ChildCorner(corner, level, child);
+    if (level > 1) {
+      Visit(node.children[child], level - 1, child_corner, c, r, worst);
+      continue;
+    }
+    const Eigen::Vector3i block = child_corner - Eigen::Vector3i::Constant(kHalfSpan);
+    const Eigen::Vector3d b_lo = block.cast<double>() * block_m;
+    if ((c - c.cwiseMax(b_lo).cwiseMin(b_lo + Eigen::Vector3d::Constant(block_m))).norm() > r) continue;
+    const Block* b = grid_.FindBlock(block);
+    if (!b) {
+      Worsen(worst, VoxelState::kUnknown);
+    } else if (!b->AllFree()) {
+      Worsen(worst, grid_.BlockSphereState(*b, c, r));
+    }
+  }
+}
+
+RegionState SummaryOctree::SphereState(const Eigen::Vector3d& centre_W, double radius_m) const {
+  RegionState worst = VoxelState::kFree;
+  Visit(0, kLevels, Eigen::Vector3i::Zero(), centre_W, radius_m, worst);
+  return worst;
+}
+
+}  // namespace mavex::maps

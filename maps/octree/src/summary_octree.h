@@ -1,0 +1,51 @@
+#pragma once
+// An octree over the 8^3 blocks of a BlockGrid (supereight-style: the blocks are its leaves).
+// Every inner node keeps the maximum log-odds of the known voxels below it — seed 001's
+// max-occupancy up-propagation — and whether anything below is unknown, so a free-space query
+// for a sphere stops at the coarsest node that answers it.
+#include <Eigen/Core>
+#include <cstdint>
+#include <vector>
+
+#include "block_grid.h"
+
+namespace mavex::maps {
+
+class SummaryOctree {
+ public:
+  static constexpr int kLevels = 16;  // the root spans 2^16 blocks per axis, centred on the origin
+
+  explicit SummaryOctree(const BlockGrid& grid);
+
+  /// Forgets every node (after the grid was reloaded).
+  void Clear() { nodes_.assign(1, Node{}); }
+  /// Up-propagation after the blocks changed: their ancestors' summaries are recomputed.
+  void Update(const std::vector<Eigen::Vector3i>& touched_blocks);
+  /// Worst state of the voxels whose cubes meet the sphere (as BlockGrid::SphereState).
+  RegionState SphereState(const Eigen::Vector3d& centre_W, double radius_m) const;
+
+  std::size_t node_count() const { return nodes_.size(); }
+  std::size_t MemoryBytes() const { return nodes_.capacity() * sizeof(Node); }
+
+ private:
+  struct Node {
+    std::int32_t children[8] = {-1, -1, -1, -1, -1, -1, -1, -1};  // inner children; level-1 nodes use the grid's blocks
+    float max_log_odds = 0.0f;  // over the known voxels below (0 when none)
+    bool has_known = false;
+    bool has_unknown = true;
+  };
+  struct Summary {
+    float max_log_odds = 0.0f;
+    bool has_known = false;
+    bool has_unknown = true;
+  };
+  Summary BlockSummary(const Eigen::Vector3i& block) const;
+  void Recompute(std::int32_t node, int level, const Eigen::Vector3i& corner);
+  void Visit(std::int32_t node, int level, const Eigen::Vector3i& corner, const Eigen::Vector3d& c, double r,
+             RegionState& worst) const;
+
+  const BlockGrid& grid_;
+  std::vector<Node> nodes_;  // [0] is the root
+};
+
+}  // namespace mavex::maps
