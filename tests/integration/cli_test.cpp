@@ -169,13 +169,14 @@ TEST(Cli, RunSaysWhichBlocksARunNeeds) {
 }
 
 TEST(Cli, RunOfTheDefaultConfigNamesThePluginsThisBuildLacks) {
-  // Until the map and planner plugins land, the default config cannot run: it must say so as a
-  // config error (exit 2), not pretend or crash. Update when they land.
+  // Until the planner plugins land, the default config cannot run: it must say so as a config
+  // error (exit 2), not pretend or crash. Update when they land.
   const Outcome o = Mavex("run " MAVEX_SOURCE_DIR "/configs/default.yaml");
   EXPECT_EQ(o.code, 2) << o.output;
-  EXPECT_THAT(o.output, HasSubstr("map.type: no map plugin 'octree'"));
   EXPECT_THAT(o.output, HasSubstr("path_planner.type: no path_planner plugin 'rrt_star'"));
-  EXPECT_THAT(o.output, ::testing::Not(HasSubstr("sensor")));  // the shipped depth_camera accepts its block
+  EXPECT_THAT(o.output, HasSubstr("goal_selector.type: no goal_selector plugin 'nearest_frontier'"));
+  EXPECT_THAT(o.output, ::testing::Not(HasSubstr("sensor")));  // the shipped plugins accept their blocks
+  EXPECT_THAT(o.output, ::testing::Not(HasSubstr("map.type")));
 }
 
 }  // namespace
