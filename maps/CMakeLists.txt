@@ -1,3 +1,4 @@
 add_subdirectory(common)
 add_subdirectory(block)
 add_subdirectory(octree)
+add_subdirectory(octomap)

@@ -7,7 +7,6 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
-#include <unordered_set>
 
 #include "mavex/core/errors.h"
 #include "mavex/core/morton.h"
@@ -140,6 +139,41 @@ IntegrationStats BlockGrid::Integrate(const DepthFrame& frame) {
   const float hit = static_cast<float>(config_.log_odds_hit), miss = static_cast<float>(config_.log_odds_miss);
   const bool clear_invalid = config_.clear_invalid_to_max_range;
 
+  // The farthest depth of each 16 x 16 pixel tile (+inf where invalid pixels clear space), so
+  // blocks entirely behind the observed surfaces are skipped without touching their voxels.
+  constexpr int kTile = 16;
+  const int tiles_x = (w + kTile - 1) / kTile, tiles_y = (h + kTile - 1) / kTile;
+  std::vector<float> tile_far(static_cast<std::size_t>(tiles_x) * tiles_y, -1.0f);
+  for (int v = 0; v < h; ++v) {
+    for (int u = 0; u < w; ++u) {
+      const float d = frame.depth_m[static_cast<std::size_t>(v) * w + u];
+      const float reach = std::isfinite(d) && d > 0.0f ? d : (clear_invalid ? std::numeric_limits<float>::infinity() : -1.0f);
+      float& tile = tile_far[static_cast<std::size_t>(v / kTile) * tiles_x + u / kTile];
+      tile = std::max(tile, reach);
+    }
+  }
+  auto behind_surfaces = [&](const Eigen::Vector3i& b) {
+    double z_near = std::numeric_limits<double>::infinity();
+    double u_lo = w, u_hi = 0.0, v_lo = h, v_hi = 0.0;
+    for (int corner = 0; corner < 8; ++corner) {
+      const Eigen::Vector3d p = X_SW * ((b + Eigen::Vector3i(corner & 1, (corner >> 1) & 1, (corner >> 2) & 1)).cast<double>() * block_m);
+      if (p.z() <= 1e-6) return false;  // straddles the camera plane: no cheap answer
+      z_near = std::min(z_near, p.z());
+      const double u = k.fx_px * p.x() / p.z() + k.cx_px, v = k.fy_px * p.y() / p.z() + k.cy_px;
+      u_lo = std::min(u_lo, u);
+      u_hi = std::max(u_hi, u);
+      v_lo = std::min(v_lo, v);
+      v_hi = std::max(v_hi, v);
+    }
+    const int tx0 = std::clamp(static_cast<int>(u_lo) / kTile, 0, tiles_x - 1), tx1 = std::clamp(static_cast<int>(u_hi) / kTile, 0, tiles_x - 1);
+    const int ty0 = std::clamp(static_cast<int>(v_lo) / kTile, 0, tiles_y - 1), ty1 = std::clamp(static_cast<int>(v_hi) / kTile, 0, tiles_y - 1);
+    float reach = -1.0f;
+    for (int ty = ty0; ty <= ty1; ++ty) {
+      for (int tx = tx0; tx <= tx1; ++tx) reach = std::max(reach, tile_far[static_cast<std::size_t>(ty) * tiles_x + tx]);
+    }
+    return z_near > reach + sigma;
+  };
+
   Pending pending;
   touched_.clear();
   std::array<float, kBlockVoxels> updates;
@@ -151,7 +185,7 @@ IntegrationStats BlockGrid::Integrate(const DepthFrame& frame) {
         if (centre_S.z() < -block_radius || centre_S.z() > far + block_radius) continue;
         bool outside = false;
         for (const Eigen::Vector3d& n : planes) outside = outside || n.dot(centre_S) < -block_radius;
-        if (outside) continue;
+        if (outside || behind_surfaces(b)) continue;
         // Project every voxel centre of the block; collect the updates before allocating.
         const Eigen::Vector3d base = X_SW * VoxelCentre(kBlockEdge * b);
         int count = 0;
@@ -160,8 +194,9 @@ IntegrationStats BlockGrid::Integrate(const DepthFrame& frame) {
             Eigen::Vector3d p = base + z * step[2] + y * step[1];
             for (int x = 0; x < kBlockEdge; ++x, p += step[0]) {
               float delta = 0.0f;
-              if (p.z() > 0.0) {
-                const double u = k.fx_px * p.x() / p.z() + k.cx_px, v = k.fy_px * p.y() / p.z() + k.cy_px;
+              if (p.z() > 0.0 && p.z() <= far) {
+                const double inverse_z = 1.0 / p.z();
+                const double u = k.fx_px * p.x() * inverse_z + k.cx_px, v = k.fy_px * p.y() * inverse_z + k.cy_px;
                 if (u >= 0.0 && v >= 0.0 && u < w && v < h) {
                   const float d = frame.depth_m[static_cast<std::size_t>(v) * w + static_cast<std::size_t>(u)];
                   if (std::isfinite(d) && d > 0.0f) {
@@ -199,39 +234,65 @@ IntegrationStats BlockGrid::Integrate(const DepthFrame& frame) {
   return stats;
 }
 
-bool BlockGrid::IsFrontier(const Eigen::Vector3i& voxel) const {
-  if (State(voxel) != VoxelState::kFree) return false;
-  for (const Eigen::Vector3i& d : kFaces) {
-    if (State(voxel + d) == VoxelState::kUnknown) return true;
+bool BlockGrid::IsFrontier(const Block& block, int local) const {
+  if (StateOf(block.log_odds[local]) != VoxelState::kFree) return false;
+  const int x = local % kBlockEdge, y = (local / kBlockEdge) % kBlockEdge, z = local / (kBlockEdge * kBlockEdge);
+  const int coords[3] = {x, y, z};
+  const int strides[3] = {1, kBlockEdge, kBlockEdge * kBlockEdge};
+  for (int axis = 0; axis < 3; ++axis) {
+    for (const int d : {-1, 1}) {
+      const int c = coords[axis] + d;
+      float neighbour;
+      if (c >= 0 && c < kBlockEdge) {  // inside the block: no lookup
+        neighbour = block.log_odds[local + d * strides[axis]];
+      } else {
+        Eigen::Vector3i voxel = VoxelOfLocal(block, local);
+        voxel[axis] += d;
+        neighbour = LogOdds(voxel);
+      }
+      if (neighbour == 0.0f) return true;
+    }
   }
   return false;
 }
 
 void BlockGrid::RetestFrontiers(Pending& pending) {
   // A voxel's frontier flag depends on its state and its face neighbours': re-test the voxels
-  // that changed state and their neighbours, nothing else.
-  std::unordered_set<std::uint64_t> seen;
-  seen.reserve(pending.changed.size() * 7);
+  // that changed state and their neighbours, nothing else. Marks go into each block's scratch.
+  std::vector<Block*> marked;
+  Block* last = nullptr;
+  Eigen::Vector3i last_index(INT32_MIN, INT32_MIN, INT32_MIN);
   for (const Eigen::Vector3i& changed : pending.changed) {
     for (int n = -1; n < 6; ++n) {
       const Eigen::Vector3i voxel = n < 0 ? changed : Eigen::Vector3i(changed + kFaces[n]);
-      if (!seen.insert(MortonEncode(voxel)).second) continue;
       const Eigen::Vector3i b = BlockOfVoxel(voxel);
-      Block* block = Find(b);
-      if (!block) continue;  // unallocated: unknown, never a frontier
-      const int local = LocalOf(voxel, b);
-      const bool now = IsFrontier(voxel);
+      if (b != last_index) {
+        last_index = b;
+        last = Find(b);
+      }
+      if (!last) continue;  // unallocated: unknown, never a frontier
+      if (last->retest.none()) marked.push_back(last);
+      last->retest.set(LocalOf(voxel, b));
+    }
+  }
+  for (Block* block : marked) {
+    const int before = block->frontier_count;
+    for (int local = 0; local < kBlockVoxels; ++local) {
+      if (!block->retest[local]) continue;
+      const bool now = IsFrontier(*block, local);
       if (block->frontier[local] == now) continue;
       block->frontier[local] = now;
       block->frontier_count += now ? 1 : -1;
-      const std::uint64_t key = MortonEncode(b);
-      if (block->frontier_count > 0) {
-        frontier_counts_[key] = block->frontier_count;
-      } else {
-        frontier_counts_.erase(key);
-      }
-      frontier_list_dirty_ = true;
     }
+    block->retest.reset();
+    if (block->frontier_count == before) continue;
+    const std::uint64_t key = MortonEncode(block->index);
+    if (block->frontier_count > 0) {
+      frontier_counts_[key] = block->frontier_count;
+    } else {
+      frontier_counts_.erase(key);
+    }
+    frontier_list_dirty_ = true;
   }
 }
 

@@ -25,6 +25,7 @@ struct Block {
   Eigen::Vector3i index = Eigen::Vector3i::Zero();  // block coordinates
   std::array<float, kBlockVoxels> log_odds{};       // 0: never observed
   std::bitset<kBlockVoxels> frontier;
+  std::bitset<kBlockVoxels> retest;  // scratch of RetestFrontiers(): voxels to re-test
   int frontier_count = 0;
   int known_count = 0;           // voxels with log-odds != 0
   float max_log_odds = 0.0f;     // over the known voxels (0 when none)
@@ -91,7 +92,7 @@ class BlockGrid {
   void UpdateVoxel(Block& block, int local, float delta, Pending& pending);
   void RefreshSummary(Block& block) const;
   void RetestFrontiers(Pending& pending);
-  bool IsFrontier(const Eigen::Vector3i& voxel) const;
+  bool IsFrontier(const Block& block, int local) const;
 
   OccupancyConfig config_;
   double resolution_m_;

@@ -29,14 +29,14 @@ struct OccupancyConfig {
     v("log_odds_miss", log_odds_miss, "log-odds added where a beam passes").AtMost(-1e-6);
     v("log_odds_min", log_odds_min, "lower clamp of the log-odds").AtMost(-1e-6);
     v("log_odds_max", log_odds_max, "upper clamp of the log-odds").Positive();
-    v("surface_thickness_m", surface_thickness_m, "sigma of the sensor model, m (null: one voxel)").Positive();
+    v("surface_thickness_m", surface_thickness_m, "sigma of the sensor model, m (null: half a voxel)").Positive();
     v("clear_invalid_to_max_range", clear_invalid_to_max_range, "invalid pixels mark free space up to the max range");
   }
   void Validate(Rules& rules) const {
     rules.Check(log_odds_min <= log_odds_miss, "log_odds_min", "must be <= log_odds_miss");
     rules.Check(log_odds_max >= log_odds_hit, "log_odds_max", "must be >= log_odds_hit");
   }
-  double Sigma() const { return surface_thickness_m.value_or(resolution_m); }
+  double Sigma() const { return surface_thickness_m.value_or(0.5 * resolution_m); }
 };
 
 inline VoxelState StateOf(float log_odds) {

@@ -1,0 +1,1 @@
+mavex_add_plugin(mavex_octomap_map SOURCES src/octomap_map_plugin.cpp LINK mavex_map_common octomap)
