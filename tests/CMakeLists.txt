@@ -3,5 +3,6 @@ add_library(mavex_test_support STATIC support/grid_map.cpp)
 target_include_directories(mavex_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
 target_link_libraries(mavex_test_support PUBLIC mavex_core)
 
+add_subdirectory(conformance)
 add_subdirectory(plugins)
 add_subdirectory(integration)

@@ -33,7 +33,7 @@ void SummaryOctree::Recompute(std::int32_t index, int level, const Eigen::Vector
   for (int child = 0; child < 8; ++child) {
     Summary c;
     if (level == 1) {
-      c = BlockSummary(ChildCorner(corner, level, child));
+      c = BlockSummary(ChildCorner(corner, level, child) - Eigen::Vector3i::Constant(kHalfSpan));
     } else if (nodes_[index].children[child] >= 0) {
       const Node& n = nodes_[nodes_[index].children[child]];
       c = Summary{n.max_log_odds, n.has_known, n.has_unknown};

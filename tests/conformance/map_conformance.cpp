@@ -1,0 +1,215 @@
+#include "map_conformance.h"
+
+#include <gmock/gmock.h>
+
+#include <cmath>
+#include <fstream>
+#include <random>
+#include <set>
+
+#include "mavex/core/errors.h"
+
+namespace mavex::conformance {
+namespace {
+
+// A pinhole camera at `eye` with yaw `yaw` (optical axis horizontal), 64 x 48, 90 deg.
+DepthFrame Frame(const Eigen::Vector3d& eye, double yaw, float depth) {
+  DepthFrame frame;
+  frame.intrinsics = CameraIntrinsics::FromHorizontalFov(64, 48, M_PI / 2.0);
+  frame.min_range_m = 0.1;
+  frame.max_range_m = 5.0;
+  Eigen::Matrix3d R_BS;
+  R_BS << 0, 0, 1, -1, 0, 0, 0, -1, 0;
+  frame.X_WS.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix() * R_BS;
+  frame.X_WS.translation() = eye;
+  frame.depth_m.assign(64 * 48, depth);
+  return frame;
+}
+
+// Centres of the voxels of a box region, at the map's resolution.
+std::vector<Eigen::Vector3d> VoxelCentres(const Map& map, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
+  const double r = map.specs().resolution_m;
+  std::vector<Eigen::Vector3d> centres;
+  const Eigen::Vector3i a = (lo / r).array().floor().cast<int>(), b = (hi / r).array().floor().cast<int>();
+  for (int z = a.z(); z <= b.z(); ++z)
+    for (int y = a.y(); y <= b.y(); ++y)
+      for (int x = a.x(); x <= b.x(); ++x) centres.emplace_back((x + 0.5) * r, (y + 0.5) * r, (z + 0.5) * r);
+  return centres;
+}
+
+int Rank(RegionState s) { return s == VoxelState::kOccupied ? 2 : s == VoxelState::kUnknown ? 1 : 0; }
+
+// The worst state over the voxels whose cubes meet the sphere, one State() per voxel.
+RegionState BruteSphere(const Map& map, const Eigen::Vector3d& c, double radius) {
+  const double r = map.specs().resolution_m;
+  RegionState worst = VoxelState::kFree;
+  for (const Eigen::Vector3d& v : VoxelCentres(map, c.array() - radius, c.array() + radius)) {
+    const Eigen::Vector3d half = Eigen::Vector3d::Constant(0.5 * r);
+    if ((c - c.cwiseMax(v - half).cwiseMin(v + half)).norm() > radius) continue;
+    const RegionState s = map.State(v);
+    if (Rank(s) > Rank(worst)) worst = s;
+  }
+  return worst;
+}
+
+void IntegrateRandomFrames(Map& map, int frames, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> pos(-0.5, 0.5), yaw(-0.6, 0.6);
+  std::uniform_real_distribution<float> depth(1.0f, 2.5f), noise(0.0f, 1.0f);
+  for (int f = 0; f < frames; ++f) {
+    DepthFrame frame = Frame({pos(rng), pos(rng), 0.3 * pos(rng)}, yaw(rng), 0.0f);
+    const float base = depth(rng);
+    for (float& d : frame.depth_m) d = noise(rng) < 0.05f ? NAN : base + 0.4f * noise(rng);
+    map.Integrate(frame);
+  }
+}
+
+}  // namespace
+
+void MapConformance::SetUp() { registry_.LoadFolders(Registry::SearchPath()); }
+
+Handle<Map> MapConformance::Make(double resolution_m, const std::string& extra) {
+  static ConfigSource source{"conformance", {}};
+  const std::string yaml = "{type: " + GetParam() + ", resolution_m: " + std::to_string(resolution_m) + extra + "}";
+  Context context;
+  context.block = "map";
+  return registry_.Create<Map>(GetParam(), ConfigBlock{YAML::Load(yaml), "map", &source, {"type"}}, context);
+}
+
+TEST_P(MapConformance, AWallAheadGivesFreeOccupiedAndUnknown) {
+  const Handle<Map> map = Make();
+  map->Integrate(Frame({0.05, 0.05, 0.05}, 0.0, 2.0f));
+  EXPECT_EQ(map->State({1.0, 0.05, 0.05}), VoxelState::kFree);
+  EXPECT_EQ(map->State({2.05, 0.05, 0.05}), VoxelState::kOccupied);
+  EXPECT_EQ(map->State({3.0, 0.05, 0.05}), VoxelState::kUnknown);
+  EXPECT_EQ(map->State({-1.0, 0.05, 0.05}), VoxelState::kUnknown);
+  EXPECT_LT(map->OccupancyProbability({1.0, 0.05, 0.05}), 0.5);
+  EXPECT_GT(map->OccupancyProbability({2.05, 0.05, 0.05}), 0.5);
+  EXPECT_DOUBLE_EQ(map->OccupancyProbability({3.0, 0.05, 0.05}), 0.5);
+  EXPECT_NEAR(map->EntropyBits({3.0, 0.05, 0.05}), 1.0, 1e-12);
+  EXPECT_GT(map->KnownVolumeM3(), 0.5);
+  EXPECT_GT(map->MemoryBytes(), 0u);
+}
+
+TEST_P(MapConformance, FrontierBlocksMatchAMapWideSearch) {
+  const Handle<Map> map = Make();
+  EXPECT_TRUE(map->FrontierBlocks().empty());
+  IntegrateRandomFrames(*map, 6, 11);
+  // Reference: every free voxel of the region with an unknown face neighbour.
+  const double r = map->specs().resolution_m;
+  std::set<std::tuple<long, long, long>> expected, reported;
+  auto key = [r](const Eigen::Vector3d& c) {
+    return std::make_tuple(std::lround(c.x() / r - 0.5), std::lround(c.y() / r - 0.5), std::lround(c.z() / r - 0.5));
+  };
+  for (const Eigen::Vector3d& c : VoxelCentres(*map, {-4, -4, -3}, {4, 4, 3})) {
+    if (map->State(c) != VoxelState::kFree) continue;
+    for (int axis = 0; axis < 3; ++axis) {
+      for (const double d : {-r, r}) {
+        Eigen::Vector3d n = c;
+        n[axis] += d;
+        if (map->State(n) == VoxelState::kUnknown) expected.insert(key(c));
+      }
+    }
+  }
+  const auto& blocks = map->FrontierBlocks();
+  ASSERT_FALSE(blocks.empty());
+  EXPECT_TRUE(std::is_sorted(blocks.begin(), blocks.end(), [](const auto& a, const auto& b) { return a.morton < b.morton; }));
+  for (const FrontierBlock& block : blocks) {
+    const auto voxels = map->FrontierVoxels(block);
+    EXPECT_EQ(static_cast<int>(voxels.size()), block.frontier_voxels);
+    for (const Eigen::Vector3d& v : voxels) reported.insert(key(v));
+  }
+  EXPECT_EQ(reported, expected);
+  // Observing the unknown side closes frontiers: a frame from behind removes some.
+  const std::size_t before = reported.size();
+  map->Integrate(Frame({4.0, 0.05, 0.05}, M_PI, 1.5f));
+  std::size_t after = 0;
+  for (const FrontierBlock& block : map->FrontierBlocks()) after += block.frontier_voxels;
+  EXPECT_NE(after, before);
+}
+
+TEST_P(MapConformance, RegionQueriesAgreeWithBruteForce) {
+  const Handle<Map> map = Make();
+  IntegrateRandomFrames(*map, 4, 5);
+  std::mt19937 rng(2);
+  std::uniform_real_distribution<double> x(-0.5, 3.0), yz(-1.0, 1.0), radius(0.05, 0.6);
+  int each[3] = {0, 0, 0};
+  for (int i = 0; i < 300; ++i) {
+    const Eigen::Vector3d c(x(rng), yz(rng), 0.5 * yz(rng));
+    const double rr = radius(rng);
+    const RegionState expected = BruteSphere(*map, c, rr);
+    ASSERT_EQ(map->SphereState(c, rr), expected) << "sphere at " << c.transpose() << " r " << rr;
+    ++each[Rank(expected)];
+    // A swept sphere is at least as bad as the spheres at its ends.
+    const Eigen::Vector3d e = c + Eigen::Vector3d(0.3, 0.1, 0.0);
+    EXPECT_GE(Rank(map->SweptSphereState(c, e, rr)), std::max(Rank(expected), Rank(BruteSphere(*map, e, rr))));
+  }
+  EXPECT_GT(each[0], 0);  // free, unknown and occupied answers were all exercised
+  EXPECT_GT(each[1], 0);
+  EXPECT_GT(each[2], 0);
+  EXPECT_TRUE(map->IsSphereFree({1.0, 0.05, 0.05}, 0.2, UnknownSpace::kBlocked) ==
+              (BruteSphere(*map, {1.0, 0.05, 0.05}, 0.2) == VoxelState::kFree));
+}
+
+TEST_P(MapConformance, RaycastStopsAtTheFirstOccupiedVoxel) {
+  const Handle<Map> map = Make();
+  map->Integrate(Frame({0.05, 0.05, 0.05}, 0.0, 2.0f));
+  const RaycastResult hit = map->Raycast({0.05, 0.05, 0.05}, {1, 0, 0}, 5.0);
+  EXPECT_EQ(hit.status, RaycastResult::Status::kHit);
+  EXPECT_NEAR(hit.distance_m, 1.95, 0.11);  // the wall's first occupied voxel
+  EXPECT_GT(hit.entropy_bits, 0.0);
+  EXPECT_LT(hit.entropy_bits, hit.voxels_crossed * 1.0);  // known free voxels carry less than 1 bit
+  const RaycastResult up = map->Raycast({0.05, 0.05, 0.05}, {0, 0, 1}, 0.5);
+  EXPECT_EQ(up.status, RaycastResult::Status::kMaxRange);
+}
+
+TEST_P(MapConformance, SavesAndLoadsBtAndWritesPly) {
+  const Handle<Map> map = Make();
+  IntegrateRandomFrames(*map, 3, 7);
+  const auto dir = std::filesystem::temp_directory_path() / ("mavex_conformance_" + GetParam());
+  std::filesystem::create_directories(dir);
+  map->Save(dir / "map.bt");
+  map->Save(dir / "map.ply");
+  const Handle<Map> loaded = Make();
+  loaded->Load(dir / "map.bt");
+  int mismatches = 0, occupied = 0;
+  for (const Eigen::Vector3d& c : VoxelCentres(*map, {-1, -2, -1.5}, {3.5, 2, 1.5})) {
+    mismatches += loaded->State(c) != map->State(c);
+    occupied += map->State(c) == VoxelState::kOccupied;
+  }
+  EXPECT_EQ(mismatches, 0);
+  EXPECT_NEAR(loaded->KnownVolumeM3(), map->KnownVolumeM3(), 1e-9);
+  std::ifstream ply(dir / "map.ply");
+  std::string line;
+  std::getline(ply, line);
+  EXPECT_EQ(line, "ply");
+  int vertices = -1;
+  while (std::getline(ply, line)) {
+    if (line.rfind("element vertex ", 0) == 0) vertices = std::stoi(line.substr(15));
+  }
+  EXPECT_GE(vertices, occupied);
+  EXPECT_THROW(map->Save(dir / "map.obj"), UsageError);
+  EXPECT_THROW(loaded->Load(dir / "missing.bt"), RuntimeError);
+}
+
+TEST_P(MapConformance, RejectsBadFramesAndSkipsBadPixelsWithoutCorruption) {
+  const Handle<Map> map = Make();
+  map->Integrate(Frame({0.05, 0.05, 0.05}, 0.0, 2.0f));
+  const double known = map->KnownVolumeM3();
+  DepthFrame bad = Frame({NAN, 0.05, 0.05}, 0.0, 2.0f);
+  EXPECT_THROW(map->Integrate(bad), UsageError);
+  DepthFrame empty = Frame({0.05, 0.05, 0.05}, 0.0, 2.0f);
+  empty.depth_m.clear();
+  EXPECT_THROW(map->Integrate(empty), UsageError);
+  EXPECT_DOUBLE_EQ(map->KnownVolumeM3(), known);
+  DepthFrame junk = Frame({0.05, 0.05, 0.05}, M_PI, 0.0f);
+  for (std::size_t i = 0; i < junk.depth_m.size(); ++i) {
+    junk.depth_m[i] = i % 3 == 0 ? NAN : (i % 3 == 1 ? INFINITY : -1.0f);
+  }
+  const IntegrationStats stats = map->Integrate(junk);
+  EXPECT_EQ(stats.pixels_skipped, static_cast<std::int64_t>(junk.depth_m.size()));
+  EXPECT_DOUBLE_EQ(map->KnownVolumeM3(), known);
+  EXPECT_THROW(map->State({NAN, 0, 0}), UsageError);
+}
+
+}  // namespace mavex::conformance
