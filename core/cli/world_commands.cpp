@@ -300,13 +300,14 @@ int BenchMap(const BenchMapArgs& args) {
     context.block = "map";
     const std::string yaml = "{type: " + name + ", resolution_m: " + FormatNumber(args.resolution_m) + "}";
     const Handle<Map> map = registry.Create<Map>(name, ConfigBlock{YAML::Load(yaml), "map", &source, {"type"}}, context);
-    std::vector<double> total, integration, frontier;
+    std::vector<double> total, integration, frontier, updated;
     for (const DepthFrame& frame : frames) {
       const auto start = std::chrono::steady_clock::now();
       const IntegrationStats stats = map->Integrate(frame);
       total.push_back(MsSince(start));
       integration.push_back(stats.integration_ms);
       frontier.push_back(stats.frontier_ms);
+      updated.push_back(static_cast<double>(stats.voxels_updated));
     }
     const double known = map->KnownVolumeM3() / std::pow(args.resolution_m, 3);
     if (reference_known < 0.0) reference_known = known;
@@ -314,6 +315,7 @@ int BenchMap(const BenchMapArgs& args) {
                                    {"median_ms", Median(total)},
                                    {"integration_median_ms", Median(integration)},
                                    {"frontier_median_ms", Median(frontier)},
+                                   {"voxels_updated_median", Median(updated)},
                                    {"known_voxels", static_cast<long long>(std::llround(known))},
                                    {"known_voxels_vs_first", reference_known > 0 ? known / reference_known : 0.0},
                                    {"frontier_blocks", map->FrontierBlocks().size()},

@@ -73,28 +73,29 @@ Block& BlockGrid::GetOrCreate(const Eigen::Vector3i& block) {
 float BlockGrid::LogOdds(const Eigen::Vector3i& voxel) const {
   const Eigen::Vector3i b = BlockOfVoxel(voxel);
   const Block* block = FindBlock(b);
-  return block ? block->log_odds[LocalOf(voxel, b)] : 0.0f;
+  return block ? Decode(block->log_odds[LocalOf(voxel, b)]) : 0.0f;
 }
 
-void BlockGrid::UpdateVoxel(Block& block, int local, float delta, Pending& pending) {
-  float& value = block.log_odds[local];
-  const float old = value;
-  value = std::clamp(old + delta, static_cast<float>(config_.log_odds_min), static_cast<float>(config_.log_odds_max));
-  if (value == 0.0f) value = delta > 0.0f ? 1e-6f : -1e-6f;  // observed voxels never return to unknown
-  if (old == 0.0f) ++known_voxels_;
-  if (StateOf(old) != StateOf(value)) pending.changed.push_back(VoxelOfLocal(block, local));
+void BlockGrid::UpdateVoxel(Block& block, int local, int delta, Pending& pending) {
+  LogOddsCell& cell = block.log_odds[local];
+  const LogOddsCell old = cell;
+  int value = std::clamp(old + delta, static_cast<int>(Encode(config_.log_odds_min)), static_cast<int>(Encode(config_.log_odds_max)));
+  if (value == 0) value = delta > 0 ? 1 : -1;  // observed voxels never return to unknown
+  cell = static_cast<LogOddsCell>(value);
+  if (old == 0) ++known_voxels_;
+  if ((old > 0) != (value > 0) || (old < 0) != (value < 0)) pending.changed.push_back(VoxelOfLocal(block, local));
 }
 
 void BlockGrid::RefreshSummary(Block& block) const {
-  float max_value = -std::numeric_limits<float>::infinity();
+  int max_value = std::numeric_limits<int>::min();
   int known = 0;
-  for (const float value : block.log_odds) {
-    if (value == 0.0f) continue;
+  for (const LogOddsCell cell : block.log_odds) {
+    if (cell == 0) continue;
     ++known;
-    max_value = std::max(max_value, value);
+    max_value = std::max<int>(max_value, cell);
   }
   block.known_count = known;
-  block.max_log_odds = known ? max_value : 0.0f;
+  block.max_log_odds = known ? Decode(static_cast<LogOddsCell>(max_value)) : 0.0f;
 }
 
 IntegrationStats BlockGrid::Integrate(const DepthFrame& frame) {
@@ -136,47 +137,58 @@ IntegrationStats BlockGrid::Integrate(const DepthFrame& frame) {
   const Eigen::Matrix3d R_SW = X_SW.linear();
   const Eigen::Vector3d step[3] = {R_SW.col(0) * resolution_m_, R_SW.col(1) * resolution_m_, R_SW.col(2) * resolution_m_};
   const double block_radius = std::sqrt(3.0) * 0.5 * block_m;
-  const float hit = static_cast<float>(config_.log_odds_hit), miss = static_cast<float>(config_.log_odds_miss);
+  const std::int16_t hit = Encode(config_.log_odds_hit), miss = Encode(config_.log_odds_miss);
   const bool clear_invalid = config_.clear_invalid_to_max_range;
 
-  // The farthest depth of each 16 x 16 pixel tile (+inf where invalid pixels clear space), so
-  // blocks entirely behind the observed surfaces are skipped without touching their voxels.
+  // Per 16 x 16 pixel tile: the farthest reach (+inf where invalid pixels clear space) and the
+  // nearest valid depth (-inf where a pixel is invalid). A block behind every surface of its
+  // footprint is skipped; a block in front of every surface, inside the image, is all misses.
   constexpr int kTile = 16;
   const int tiles_x = (w + kTile - 1) / kTile, tiles_y = (h + kTile - 1) / kTile;
   std::vector<float> tile_far(static_cast<std::size_t>(tiles_x) * tiles_y, -1.0f);
+  std::vector<float> tile_near(static_cast<std::size_t>(tiles_x) * tiles_y, std::numeric_limits<float>::infinity());
   for (int v = 0; v < h; ++v) {
     for (int u = 0; u < w; ++u) {
       const float d = frame.depth_m[static_cast<std::size_t>(v) * w + u];
-      const float reach = std::isfinite(d) && d > 0.0f ? d : (clear_invalid ? std::numeric_limits<float>::infinity() : -1.0f);
-      float& tile = tile_far[static_cast<std::size_t>(v / kTile) * tiles_x + u / kTile];
-      tile = std::max(tile, reach);
+      const bool valid = std::isfinite(d) && d > 0.0f;
+      const std::size_t t = static_cast<std::size_t>(v / kTile) * tiles_x + u / kTile;
+      tile_far[t] = std::max(tile_far[t], valid ? d : (clear_invalid ? std::numeric_limits<float>::infinity() : -1.0f));
+      tile_near[t] = std::min(tile_near[t], valid ? d : -std::numeric_limits<float>::infinity());
     }
   }
-  auto behind_surfaces = [&](const Eigen::Vector3i& b) {
-    double z_near = std::numeric_limits<double>::infinity();
+  enum class Footprint { kMixed, kBehind, kInFront };
+  auto classify = [&](const Eigen::Vector3i& b) {
+    double z_near = std::numeric_limits<double>::infinity(), z_far = 0.0;
     double u_lo = w, u_hi = 0.0, v_lo = h, v_hi = 0.0;
     for (int corner = 0; corner < 8; ++corner) {
       const Eigen::Vector3d p = X_SW * ((b + Eigen::Vector3i(corner & 1, (corner >> 1) & 1, (corner >> 2) & 1)).cast<double>() * block_m);
-      if (p.z() <= 1e-6) return false;  // straddles the camera plane: no cheap answer
+      if (p.z() <= 1e-6) return Footprint::kMixed;  // straddles the camera plane: no cheap answer
       z_near = std::min(z_near, p.z());
+      z_far = std::max(z_far, p.z());
       const double u = k.fx_px * p.x() / p.z() + k.cx_px, v = k.fy_px * p.y() / p.z() + k.cy_px;
       u_lo = std::min(u_lo, u);
       u_hi = std::max(u_hi, u);
       v_lo = std::min(v_lo, v);
       v_hi = std::max(v_hi, v);
     }
+    const bool inside_image = u_lo >= 0.0 && v_lo >= 0.0 && u_hi < w && v_hi < h;
     const int tx0 = std::clamp(static_cast<int>(u_lo) / kTile, 0, tiles_x - 1), tx1 = std::clamp(static_cast<int>(u_hi) / kTile, 0, tiles_x - 1);
     const int ty0 = std::clamp(static_cast<int>(v_lo) / kTile, 0, tiles_y - 1), ty1 = std::clamp(static_cast<int>(v_hi) / kTile, 0, tiles_y - 1);
-    float reach = -1.0f;
+    float reach = -1.0f, nearest = std::numeric_limits<float>::infinity();
     for (int ty = ty0; ty <= ty1; ++ty) {
-      for (int tx = tx0; tx <= tx1; ++tx) reach = std::max(reach, tile_far[static_cast<std::size_t>(ty) * tiles_x + tx]);
+      for (int tx = tx0; tx <= tx1; ++tx) {
+        reach = std::max(reach, tile_far[static_cast<std::size_t>(ty) * tiles_x + tx]);
+        nearest = std::min(nearest, tile_near[static_cast<std::size_t>(ty) * tiles_x + tx]);
+      }
     }
-    return z_near > reach + sigma;
+    if (z_near > reach + sigma) return Footprint::kBehind;
+    if (inside_image && z_far < nearest - sigma && z_far <= far) return Footprint::kInFront;
+    return Footprint::kMixed;
   };
 
   Pending pending;
   touched_.clear();
-  std::array<float, kBlockVoxels> updates;
+  std::array<std::int16_t, kBlockVoxels> updates;
   for (int bz = b_lo.z(); bz <= b_hi.z(); ++bz) {
     for (int by = b_lo.y(); by <= b_hi.y(); ++by) {
       for (int bx = b_lo.x(); bx <= b_hi.x(); ++bx) {
@@ -185,15 +197,26 @@ IntegrationStats BlockGrid::Integrate(const DepthFrame& frame) {
         if (centre_S.z() < -block_radius || centre_S.z() > far + block_radius) continue;
         bool outside = false;
         for (const Eigen::Vector3d& n : planes) outside = outside || n.dot(centre_S) < -block_radius;
-        if (outside || behind_surfaces(b)) continue;
+        if (outside) continue;
+        const Footprint footprint = classify(b);
+        if (footprint == Footprint::kBehind) continue;
+        int count = 0;
+        if (footprint == Footprint::kInFront) {  // every voxel is between the camera and the surfaces
+          Block& block = GetOrCreate(b);
+          for (int i = 0; i < kBlockVoxels; ++i) UpdateVoxel(block, i, miss, pending);
+          RefreshSummary(block);
+          touched_.push_back(b);
+          stats.voxels_updated += kBlockVoxels;
+          ++stats.blocks_touched;
+          continue;
+        }
         // Project every voxel centre of the block; collect the updates before allocating.
         const Eigen::Vector3d base = X_SW * VoxelCentre(kBlockEdge * b);
-        int count = 0;
         for (int z = 0; z < kBlockEdge; ++z) {
           for (int y = 0; y < kBlockEdge; ++y) {
             Eigen::Vector3d p = base + z * step[2] + y * step[1];
             for (int x = 0; x < kBlockEdge; ++x, p += step[0]) {
-              float delta = 0.0f;
+              std::int16_t delta = 0;
               if (p.z() > 0.0 && p.z() <= far) {
                 const double inverse_z = 1.0 / p.z();
                 const double u = k.fx_px * p.x() * inverse_z + k.cx_px, v = k.fy_px * p.y() * inverse_z + k.cy_px;
@@ -211,14 +234,14 @@ IntegrationStats BlockGrid::Integrate(const DepthFrame& frame) {
                 }
               }
               updates[Block::Local(x, y, z)] = delta;
-              count += delta != 0.0f;
+              count += delta != 0;
             }
           }
         }
         if (count == 0) continue;
         Block& block = GetOrCreate(b);
         for (int i = 0; i < kBlockVoxels; ++i) {
-          if (updates[i] != 0.0f) UpdateVoxel(block, i, updates[i], pending);
+          if (updates[i] != 0) UpdateVoxel(block, i, updates[i], pending);
         }
         RefreshSummary(block);
         touched_.push_back(b);
@@ -235,22 +258,22 @@ IntegrationStats BlockGrid::Integrate(const DepthFrame& frame) {
 }
 
 bool BlockGrid::IsFrontier(const Block& block, int local) const {
-  if (StateOf(block.log_odds[local]) != VoxelState::kFree) return false;
+  if (block.log_odds[local] >= 0) return false;  // not free
   const int x = local % kBlockEdge, y = (local / kBlockEdge) % kBlockEdge, z = local / (kBlockEdge * kBlockEdge);
   const int coords[3] = {x, y, z};
   const int strides[3] = {1, kBlockEdge, kBlockEdge * kBlockEdge};
   for (int axis = 0; axis < 3; ++axis) {
     for (const int d : {-1, 1}) {
       const int c = coords[axis] + d;
-      float neighbour;
+      bool unknown;
       if (c >= 0 && c < kBlockEdge) {  // inside the block: no lookup
-        neighbour = block.log_odds[local + d * strides[axis]];
+        unknown = block.log_odds[local + d * strides[axis]] == 0;
       } else {
         Eigen::Vector3i voxel = VoxelOfLocal(block, local);
         voxel[axis] += d;
-        neighbour = LogOdds(voxel);
+        unknown = LogOdds(voxel) == 0.0f;
       }
-      if (neighbour == 0.0f) return true;
+      if (unknown) return true;
     }
   }
   return false;
@@ -357,7 +380,7 @@ RegionState BlockGrid::BlockSphereState(const Block& block, const Eigen::Vector3
         const Eigen::Vector3i v(x, y, z);
         const Eigen::Vector3d centre = VoxelCentre(v);
         if (BoxDistance(c, centre - half, centre + half) > radius) continue;
-        Worsen(worst, StateOf(block.log_odds[LocalOf(v, block.index)]));
+        Worsen(worst, StateOf(Decode(block.log_odds[LocalOf(v, block.index)])));
         if (worst == VoxelState::kOccupied) return worst;
       }
     }
@@ -419,11 +442,10 @@ void BlockGrid::SetLogOdds(const Eigen::Vector3i& voxel, float log_odds) {
   Block& block = GetOrCreate(b);
   const int local = LocalOf(voxel, b);
   Pending pending;
-  const float old = block.log_odds[local];
-  if (old != 0.0f) --known_voxels_;
-  block.log_odds[local] = log_odds;
-  if (log_odds != 0.0f) ++known_voxels_;
-  if (StateOf(old) != StateOf(log_odds)) pending.changed.push_back(voxel);
+  const LogOddsCell old = block.log_odds[local], value = Encode(log_odds);
+  known_voxels_ += (value != 0) - (old != 0);
+  block.log_odds[local] = value;
+  if (StateOf(Decode(old)) != StateOf(Decode(value))) pending.changed.push_back(voxel);
   RefreshSummary(block);
   touched_.assign(1, b);
   RetestFrontiers(pending);
@@ -435,7 +457,7 @@ void BlockGrid::Save(const std::filesystem::path& file) const {
     std::vector<Eigen::Vector3d> occupied;
     ForEachBlock([&](const Block& block) {
       for (int i = 0; i < kBlockVoxels; ++i) {
-        if (block.log_odds[i] > 0.0f) occupied.push_back(VoxelCentre(VoxelOfLocal(block, i)));
+        if (block.log_odds[i] > 0) occupied.push_back(VoxelCentre(VoxelOfLocal(block, i)));
       }
     });
     std::ofstream out(file);
@@ -447,9 +469,9 @@ void BlockGrid::Save(const std::filesystem::path& file) const {
     octomap::OcTree tree(resolution_m_);
     ForEachBlock([&](const Block& block) {
       for (int i = 0; i < kBlockVoxels; ++i) {
-        if (block.log_odds[i] == 0.0f) continue;
+        if (block.log_odds[i] == 0) continue;
         const Eigen::Vector3d c = VoxelCentre(VoxelOfLocal(block, i));
-        tree.setNodeValue(octomap::point3d(c.x(), c.y(), c.z()), block.log_odds[i]);
+        tree.setNodeValue(octomap::point3d(c.x(), c.y(), c.z()), Decode(block.log_odds[i]));
       }
     });
     tree.updateInnerOccupancy();
@@ -473,7 +495,7 @@ void BlockGrid::Load(const std::filesystem::path& file) {
   known_voxels_ = 0;
   Pending pending;
   for (auto it = tree.begin_leafs(); it != tree.end_leafs(); ++it) {
-    const float value = tree.isNodeOccupied(*it) ? static_cast<float>(config_.log_odds_max) : static_cast<float>(config_.log_odds_min);
+    const LogOddsCell value = Encode(tree.isNodeOccupied(*it) ? config_.log_odds_max : config_.log_odds_min);
     const int n = static_cast<int>(std::lround(it.getSize() / resolution_m_));
     const octomap::point3d c = it.getCoordinate();
     const Eigen::Vector3i first = VoxelOf(Eigen::Vector3d(c.x(), c.y(), c.z()) - Eigen::Vector3d::Constant(0.5 * it.getSize() - 0.5 * resolution_m_));
@@ -483,8 +505,8 @@ void BlockGrid::Load(const std::filesystem::path& file) {
           const Eigen::Vector3i voxel = first + Eigen::Vector3i(x, y, z);
           const Eigen::Vector3i b = BlockOfVoxel(voxel);
           Block& block = GetOrCreate(b);
-          float& slot = block.log_odds[LocalOf(voxel, b)];
-          if (slot == 0.0f) ++known_voxels_;
+          LogOddsCell& slot = block.log_odds[LocalOf(voxel, b)];
+          if (slot == 0) ++known_voxels_;
           slot = value;
           pending.changed.push_back(voxel);
         }

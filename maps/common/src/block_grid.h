@@ -5,6 +5,7 @@
 #include <Eigen/Geometry>
 #include <array>
 #include <bitset>
+#include <cmath>
 #include <cstdint>
 #include <filesystem>
 #include <map>
@@ -21,9 +22,16 @@ namespace mavex::maps {
 constexpr int kBlockEdge = 8;
 constexpr int kBlockVoxels = kBlockEdge * kBlockEdge * kBlockEdge;
 
+/// Log-odds are stored in thousandths as int16 (range +-32.767, step 0.001): half the memory of
+/// floats, well below any clamp or update value. 0 still means never observed.
+using LogOddsCell = std::int16_t;
+constexpr float kLogOddsScale = 1000.0f;
+inline float Decode(LogOddsCell cell) { return static_cast<float>(cell) / kLogOddsScale; }
+inline LogOddsCell Encode(double log_odds) { return static_cast<LogOddsCell>(std::lround(log_odds * kLogOddsScale)); }
+
 struct Block {
   Eigen::Vector3i index = Eigen::Vector3i::Zero();  // block coordinates
-  std::array<float, kBlockVoxels> log_odds{};       // 0: never observed
+  std::array<LogOddsCell, kBlockVoxels> log_odds{}; // 0: never observed
   std::bitset<kBlockVoxels> frontier;
   std::bitset<kBlockVoxels> retest;  // scratch of RetestFrontiers(): voxels to re-test
   int frontier_count = 0;
@@ -89,7 +97,7 @@ class BlockGrid {
   struct Pending;  // voxels whose state changed in the current update
   Block& GetOrCreate(const Eigen::Vector3i& block);
   Block* Find(const Eigen::Vector3i& block);
-  void UpdateVoxel(Block& block, int local, float delta, Pending& pending);
+  void UpdateVoxel(Block& block, int local, int delta, Pending& pending);
   void RefreshSummary(Block& block) const;
   void RetestFrontiers(Pending& pending);
   bool IsFrontier(const Block& block, int local) const;
