@@ -61,12 +61,14 @@ case "$mode" in
     install_missing
     build
     # The most that exists today: the closed-loop mission (`mavex run` on configs/default.yaml)
-    # needs the map and planner plugins and the mission loop of the coming issues. Until then
-    # this lists the built plugins, measures the default config's world (ground truth), and
-    # renders depth frames in it; `mavex run` itself names the plugins that are not built yet.
+    # needs the planner plugins and the mission loop of the coming issues. Until then this lists
+    # the built plugins, measures the default config's world (ground truth), renders depth frames
+    # in it and integrates them into every map backend; `mavex run` itself names the plugins
+    # that are not built yet.
     "$build_dir/bin/mavex" plugins
     "$build_dir/bin/mavex" world configs/default.yaml
     "$build_dir/bin/mavex" bench sensor --world apartment --frames 20
+    "$build_dir/bin/mavex" bench map --world apartment --frames 10
     echo "setup: built; the mission loop is not part of this build yet, so no exploration was flown"
     ;;
   *)

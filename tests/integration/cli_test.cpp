@@ -44,6 +44,17 @@ const char* const kValid =
     "  max_speed_mps: 1.5\n"
     "mission: {start: [0, 0, 1, 0], max_time_s: 100}\n";
 
+TEST(Cli, EveryExampleConfigValidates) {
+  int checked = 0;
+  for (const auto& item : fs::directory_iterator(MAVEX_SOURCE_DIR "/configs/examples")) {
+    if (item.path().extension() != ".yaml") continue;
+    const Outcome o = Mavex("validate " + item.path().string());
+    EXPECT_EQ(o.code, 0) << item.path() << "\n" << o.output;
+    ++checked;
+  }
+  EXPECT_GE(checked, 5);
+}
+
 TEST(Cli, HelpListsTheSubcommands) {
   const Outcome o = Mavex("--help");
   EXPECT_EQ(o.code, 0);
