@@ -18,7 +18,7 @@ packages=(
   g++ make cmake
   libeigen3-dev libyaml-cpp-dev libboost-dev libboost-filesystem-dev
   libcli11-dev nlohmann-json3-dev
-  libembree-dev libassimp-dev zlib1g-dev libfcl-dev  # zlib: named by Assimp's CMake package, not pulled in by it
+  libembree-dev libassimp-dev zlib1g-dev liboctomap-dev libfcl-dev  # zlib: named by Assimp's CMake package
   libgtest-dev libgmock-dev libbenchmark-dev
 )
 
