@@ -137,6 +137,10 @@ IntegrationStats BlockGrid::Integrate(const DepthFrame& frame) {
   const Eigen::Matrix3d R_SW = X_SW.linear();
   const Eigen::Vector3d step[3] = {R_SW.col(0) * resolution_m_, R_SW.col(1) * resolution_m_, R_SW.col(2) * resolution_m_};
   const double block_radius = std::sqrt(3.0) * 0.5 * block_m;
+  const float half_voxel_fx = static_cast<float>(0.5 * resolution_m_ * k.fx_px), half_voxel_fy = static_cast<float>(0.5 * resolution_m_ * k.fy_px);
+  const float fx = static_cast<float>(k.fx_px), fy = static_cast<float>(k.fy_px), cx = static_cast<float>(k.cx_px), cy = static_cast<float>(k.cy_px);
+  const float far_f = static_cast<float>(far), sigma_f = static_cast<float>(sigma), max_range_f = static_cast<float>(max_range);
+  const Eigen::Vector3f step_f[3] = {step[0].cast<float>(), step[1].cast<float>(), step[2].cast<float>()};
   const std::int16_t hit = Encode(config_.log_odds_hit), miss = Encode(config_.log_odds_miss);
   const bool clear_invalid = config_.clear_invalid_to_max_range;
 
@@ -210,25 +214,31 @@ IntegrationStats BlockGrid::Integrate(const DepthFrame& frame) {
           ++stats.blocks_touched;
           continue;
         }
-        // Project every voxel centre of the block; collect the updates before allocating.
-        const Eigen::Vector3d base = X_SW * VoxelCentre(kBlockEdge * b);
+        // Project every voxel centre of the block (float: 8 steps from the block's first
+        // voxel); collect the updates before allocating.
+        const Eigen::Vector3f base = (X_SW * VoxelCentre(kBlockEdge * b)).cast<float>();
         for (int z = 0; z < kBlockEdge; ++z) {
           for (int y = 0; y < kBlockEdge; ++y) {
-            Eigen::Vector3d p = base + z * step[2] + y * step[1];
-            for (int x = 0; x < kBlockEdge; ++x, p += step[0]) {
+            Eigen::Vector3f p = base + static_cast<float>(z) * step_f[2] + static_cast<float>(y) * step_f[1];
+            for (int x = 0; x < kBlockEdge; ++x, p += step_f[0]) {
               std::int16_t delta = 0;
-              if (p.z() > 0.0 && p.z() <= far) {
-                const double inverse_z = 1.0 / p.z();
-                const double u = k.fx_px * p.x() * inverse_z + k.cx_px, v = k.fy_px * p.y() * inverse_z + k.cy_px;
-                if (u >= 0.0 && v >= 0.0 && u < w && v < h) {
-                  const float d = frame.depth_m[static_cast<std::size_t>(v) * w + static_cast<std::size_t>(u)];
+              if (p.z() > 0.0f && p.z() <= far_f) {
+                const float inverse_z = 1.0f / p.z();
+                const float u = fx * p.x() * inverse_z + cx, v = fy * p.y() * inverse_z + cy;
+                // A voxel whose centre projects just outside the image but whose cube still meets
+                // the frustum (within half a voxel's image size) takes the nearest border pixel.
+                const float mu = half_voxel_fx * inverse_z, mv = half_voxel_fy * inverse_z;
+                if (u >= -mu && v >= -mv && u < w + mu && v < h + mv) {
+                  const int ui = u < 0.0f ? 0 : std::min(static_cast<int>(u), w - 1);
+                  const int vi = v < 0.0f ? 0 : std::min(static_cast<int>(v), h - 1);
+                  const float d = frame.depth_m[static_cast<std::size_t>(vi) * w + static_cast<std::size_t>(ui)];
                   if (std::isfinite(d) && d > 0.0f) {
-                    if (p.z() < d - sigma) {
+                    if (p.z() < d - sigma_f) {
                       delta = miss;
-                    } else if (p.z() <= d + sigma) {
+                    } else if (p.z() <= d + sigma_f) {
                       delta = hit;
                     }
-                  } else if (clear_invalid && p.z() <= max_range) {
+                  } else if (clear_invalid && p.z() <= max_range_f) {
                     delta = miss;
                   }
                 }
