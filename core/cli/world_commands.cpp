@@ -293,33 +293,44 @@ int BenchMap(const BenchMapArgs& args) {
   out["resolution_m"] = args.resolution_m;
   out["frames"] = args.frames;
   out["backends"] = Json::array();
-  double reference_known = -1.0;
+  // One backend after the other, each over all the frames. (Taking the frames in turn was tried:
+  // whichever backend followed OctoMap paid about 5 ms a frame for the pages OctoMap's frees
+  // had returned to the system, a cost no mission with one map has.)
+  struct Run {
+    std::string name;
+    Handle<Map> map;
+    std::vector<double> total, integration, frontier, updated;
+  };
+  std::vector<Run> runs;
   for (const std::string& name : backends) {
     static ConfigSource source{"bench", {}};
     Context context;
     context.block = "map";
     const std::string yaml = "{type: " + name + ", resolution_m: " + FormatNumber(args.resolution_m) + "}";
-    const Handle<Map> map = registry.Create<Map>(name, ConfigBlock{YAML::Load(yaml), "map", &source, {"type"}}, context);
-    std::vector<double> total, integration, frontier, updated;
+    Run run{name, registry.Create<Map>(name, ConfigBlock{YAML::Load(yaml), "map", &source, {"type"}}, context), {}, {}, {}, {}};
     for (const DepthFrame& frame : frames) {
       const auto start = std::chrono::steady_clock::now();
-      const IntegrationStats stats = map->Integrate(frame);
-      total.push_back(MsSince(start));
-      integration.push_back(stats.integration_ms);
-      frontier.push_back(stats.frontier_ms);
-      updated.push_back(static_cast<double>(stats.voxels_updated));
+      const IntegrationStats stats = run.map->Integrate(frame);
+      run.total.push_back(MsSince(start));
+      run.integration.push_back(stats.integration_ms);
+      run.frontier.push_back(stats.frontier_ms);
+      run.updated.push_back(static_cast<double>(stats.voxels_updated));
     }
-    const double known = map->KnownVolumeM3() / std::pow(args.resolution_m, 3);
+    runs.push_back(std::move(run));
+  }
+  double reference_known = -1.0;
+  for (const Run& run : runs) {
+    const double known = run.map->KnownVolumeM3() / std::pow(args.resolution_m, 3);
     if (reference_known < 0.0) reference_known = known;
-    out["backends"].push_back(Json{{"name", name},
-                                   {"median_ms", Median(total)},
-                                   {"integration_median_ms", Median(integration)},
-                                   {"frontier_median_ms", Median(frontier)},
-                                   {"voxels_updated_median", Median(updated)},
+    out["backends"].push_back(Json{{"name", run.name},
+                                   {"median_ms", Median(run.total)},
+                                   {"integration_median_ms", Median(run.integration)},
+                                   {"frontier_median_ms", Median(run.frontier)},
+                                   {"voxels_updated_median", Median(run.updated)},
                                    {"known_voxels", static_cast<long long>(std::llround(known))},
                                    {"known_voxels_vs_first", reference_known > 0 ? known / reference_known : 0.0},
-                                   {"frontier_blocks", map->FrontierBlocks().size()},
-                                   {"memory_bytes", map->MemoryBytes()}});
+                                   {"frontier_blocks", run.map->FrontierBlocks().size()},
+                                   {"memory_bytes", run.map->MemoryBytes()}});
   }
   if (args.json) {
     std::cout << out.dump(2) << "\n";
