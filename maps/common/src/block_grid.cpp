@@ -41,10 +41,11 @@ const Eigen::Vector3i kFaces[6] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0},
 }  // namespace
 
 struct BlockGrid::Pending {
-  std::vector<Eigen::Vector3i> changed;  // voxels whose state (unknown/free/occupied) changed
+  std::vector<std::pair<Block*, int>> changed;  // voxels whose state (unknown/free/occupied) changed
 };
 
-BlockGrid::BlockGrid(const OccupancyConfig& config) : config_(config), resolution_m_(config.resolution_m) {}
+BlockGrid::BlockGrid(const OccupancyConfig& config)
+    : config_(config), resolution_m_(config.resolution_m), min_cell_(Encode(config.log_odds_min)), max_cell_(Encode(config.log_odds_max)) {}
 
 Eigen::Vector3i BlockGrid::VoxelOf(const Eigen::Vector3d& p_W) const {
   return (p_W / resolution_m_).array().floor().cast<int>();
@@ -79,11 +80,11 @@ float BlockGrid::LogOdds(const Eigen::Vector3i& voxel) const {
 void BlockGrid::UpdateVoxel(Block& block, int local, int delta, Pending& pending) {
   LogOddsCell& cell = block.log_odds[local];
   const LogOddsCell old = cell;
-  int value = std::clamp(old + delta, static_cast<int>(Encode(config_.log_odds_min)), static_cast<int>(Encode(config_.log_odds_max)));
+  int value = std::clamp(old + delta, min_cell_, max_cell_);
   if (value == 0) value = delta > 0 ? 1 : -1;  // observed voxels never return to unknown
   cell = static_cast<LogOddsCell>(value);
   if (old == 0) ++known_voxels_;
-  if ((old > 0) != (value > 0) || (old < 0) != (value < 0)) pending.changed.push_back(VoxelOfLocal(block, local));
+  if ((old > 0) != (value > 0) || (old < 0) != (value < 0)) pending.changed.emplace_back(&block, local);
 }
 
 void BlockGrid::RefreshSummary(Block& block) const {
@@ -293,19 +294,27 @@ void BlockGrid::RetestFrontiers(Pending& pending) {
   // A voxel's frontier flag depends on its state and its face neighbours': re-test the voxels
   // that changed state and their neighbours, nothing else. Marks go into each block's scratch.
   std::vector<Block*> marked;
-  Block* last = nullptr;
-  Eigen::Vector3i last_index(INT32_MIN, INT32_MIN, INT32_MIN);
-  for (const Eigen::Vector3i& changed : pending.changed) {
-    for (int n = -1; n < 6; ++n) {
-      const Eigen::Vector3i voxel = n < 0 ? changed : Eigen::Vector3i(changed + kFaces[n]);
-      const Eigen::Vector3i b = BlockOfVoxel(voxel);
-      if (b != last_index) {
-        last_index = b;
-        last = Find(b);
+  auto mark = [&](Block* block, int local) {
+    if (block->retest.none()) marked.push_back(block);
+    block->retest.set(local);
+  };
+  constexpr int kStrides[3] = {1, kBlockEdge, kBlockEdge * kBlockEdge};
+  for (const auto& [block, local] : pending.changed) {
+    mark(block, local);
+    const int coords[3] = {local % kBlockEdge, (local / kBlockEdge) % kBlockEdge, local / (kBlockEdge * kBlockEdge)};
+    for (int axis = 0; axis < 3; ++axis) {
+      for (const int d : {-1, 1}) {
+        const int c = coords[axis] + d;
+        if (c >= 0 && c < kBlockEdge) {  // the neighbour is in the same block
+          mark(block, local + d * kStrides[axis]);
+          continue;
+        }
+        Eigen::Vector3i neighbour_block = block->index;
+        neighbour_block[axis] += d;
+        Block* neighbour = Find(neighbour_block);
+        if (!neighbour) continue;  // unallocated: unknown, never a frontier
+        mark(neighbour, local - d * (kBlockEdge - 1) * kStrides[axis]);
       }
-      if (!last) continue;  // unallocated: unknown, never a frontier
-      if (last->retest.none()) marked.push_back(last);
-      last->retest.set(LocalOf(voxel, b));
     }
   }
   for (Block* block : marked) {
@@ -455,7 +464,7 @@ void BlockGrid::SetLogOdds(const Eigen::Vector3i& voxel, float log_odds) {
   const LogOddsCell old = block.log_odds[local], value = Encode(log_odds);
   known_voxels_ += (value != 0) - (old != 0);
   block.log_odds[local] = value;
-  if (StateOf(Decode(old)) != StateOf(Decode(value))) pending.changed.push_back(voxel);
+  if (StateOf(Decode(old)) != StateOf(Decode(value))) pending.changed.emplace_back(&block, local);
   RefreshSummary(block);
   touched_.assign(1, b);
   RetestFrontiers(pending);
@@ -515,10 +524,11 @@ void BlockGrid::Load(const std::filesystem::path& file) {
           const Eigen::Vector3i voxel = first + Eigen::Vector3i(x, y, z);
           const Eigen::Vector3i b = BlockOfVoxel(voxel);
           Block& block = GetOrCreate(b);
-          LogOddsCell& slot = block.log_odds[LocalOf(voxel, b)];
+          const int local = LocalOf(voxel, b);
+          LogOddsCell& slot = block.log_odds[local];
           if (slot == 0) ++known_voxels_;
           slot = value;
-          pending.changed.push_back(voxel);
+          pending.changed.emplace_back(&block, local);
         }
       }
     }

@@ -94,7 +94,7 @@ class BlockGrid {
   }
 
  private:
-  struct Pending;  // voxels whose state changed in the current update
+  struct Pending;  // voxels (block, local index) whose state changed in the current update
   Block& GetOrCreate(const Eigen::Vector3i& block);
   Block* Find(const Eigen::Vector3i& block);
   void UpdateVoxel(Block& block, int local, int delta, Pending& pending);
@@ -104,6 +104,7 @@ class BlockGrid {
 
   OccupancyConfig config_;
   double resolution_m_;
+  int min_cell_, max_cell_;  // the clamps, encoded
   std::unordered_map<std::uint64_t, std::unique_ptr<Block>> blocks_;  // key: Morton code of the block index
   std::map<std::uint64_t, int> frontier_counts_;                     // sorted frontier-block list
   mutable std::vector<FrontierBlock> frontier_list_;
