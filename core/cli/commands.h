@@ -53,6 +53,7 @@ struct BenchMapArgs {
   std::string world = "apartment";
   double resolution_m = 0.1;
   int frames = 30;
+  int repeat = 3;                     // integrations of the frame sequence per backend (best per frame)
   std::vector<std::string> backends;  // empty: every registered one of octree, block, octomap
   bool json = false;
 };

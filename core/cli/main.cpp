@@ -77,6 +77,7 @@ int main(int argc, char** argv) {
   bench_map->add_option("--world", bench_map_args.world, "shipped world name or world file");
   bench_map->add_option("--resolution", bench_map_args.resolution_m, "voxel edge, m")->check(CLI::PositiveNumber);
   bench_map->add_option("--frames", bench_map_args.frames, "frames integrated")->check(CLI::PositiveNumber);
+  bench_map->add_option("--repeat", bench_map_args.repeat, "passes over the frames per backend; a frame counts its best")->check(CLI::PositiveNumber);
   bench_map->add_option("--backends", bench_map_args.backends, "map plugins to compare (default: octree, block, octomap)")->delimiter(',');
   bench_map->add_flag("--json", bench_map_args.json, "machine-readable output");
 

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <iomanip>
+#include <limits>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <thread>
@@ -270,7 +271,9 @@ int BenchSensor(const BenchSensorArgs& args) {
 }
 
 int BenchMap(const BenchMapArgs& args) {
-  if (args.frames < 1 || !(args.resolution_m > 0.0)) throw ConfigError("bench map: --frames and --resolution must be > 0");
+  if (args.frames < 1 || args.repeat < 1 || !(args.resolution_m > 0.0)) {
+    throw ConfigError("bench map: --frames, --repeat and --resolution must be > 0");
+  }
   sim::LoadedWorld loaded = sim::LoadWorld(sim::WorldConfigFor(args.world));
   Registry registry;
   registry.LoadFolders(Registry::SearchPath());
@@ -292,10 +295,13 @@ int BenchMap(const BenchMapArgs& args) {
   out["world"] = loaded.file.name;
   out["resolution_m"] = args.resolution_m;
   out["frames"] = args.frames;
+  out["repeat"] = args.repeat;
   out["backends"] = Json::array();
-  // One backend after the other, each over all the frames. (Taking the frames in turn was tried:
-  // whichever backend followed OctoMap paid about 5 ms a frame for the pages OctoMap's frees
-  // had returned to the system, a cost no mission with one map has.)
+  // One backend after the other, each over all the frames, `repeat` times into a fresh map; a
+  // frame's time is its best over the repeats (the machine's noise only ever adds), then the
+  // median over the frames. (Taking the frames in turn across backends was tried: whichever
+  // backend followed OctoMap paid about 5 ms a frame for the pages OctoMap's frees had returned
+  // to the system, a cost no mission with one map has.)
   struct Run {
     std::string name;
     Handle<Map> map;
@@ -307,14 +313,22 @@ int BenchMap(const BenchMapArgs& args) {
     Context context;
     context.block = "map";
     const std::string yaml = "{type: " + name + ", resolution_m: " + FormatNumber(args.resolution_m) + "}";
-    Run run{name, registry.Create<Map>(name, ConfigBlock{YAML::Load(yaml), "map", &source, {"type"}}, context), {}, {}, {}, {}};
-    for (const DepthFrame& frame : frames) {
-      const auto start = std::chrono::steady_clock::now();
-      const IntegrationStats stats = run.map->Integrate(frame);
-      run.total.push_back(MsSince(start));
-      run.integration.push_back(stats.integration_ms);
-      run.frontier.push_back(stats.frontier_ms);
-      run.updated.push_back(static_cast<double>(stats.voxels_updated));
+    Run run{name, nullptr, {}, {}, {}, {}};
+    const std::size_t n = frames.size();
+    run.total.assign(n, std::numeric_limits<double>::infinity());
+    run.integration = run.frontier = run.total;
+    run.updated.assign(n, 0.0);
+    for (int repeat = 0; repeat < args.repeat; ++repeat) {
+      run.map.reset();  // first: the next pass reuses its memory instead of faulting in new pages
+      run.map = registry.Create<Map>(name, ConfigBlock{YAML::Load(yaml), "map", &source, {"type"}}, context);
+      for (std::size_t f = 0; f < n; ++f) {
+        const auto start = std::chrono::steady_clock::now();
+        const IntegrationStats stats = run.map->Integrate(frames[f]);
+        run.total[f] = std::min(run.total[f], MsSince(start));
+        run.integration[f] = std::min(run.integration[f], stats.integration_ms);
+        run.frontier[f] = std::min(run.frontier[f], stats.frontier_ms);
+        run.updated[f] = static_cast<double>(stats.voxels_updated);
+      }
     }
     runs.push_back(std::move(run));
   }
@@ -337,7 +351,7 @@ int BenchMap(const BenchMapArgs& args) {
     return 0;
   }
   std::cout << "map integration on " << loaded.file.name << " at " << FormatNumber(args.resolution_m) << " m, " << args.frames
-            << " frames of 640x480 (same frames for every backend)\n";
+            << " frames of 640x480 (the same for every backend), best of " << args.repeat << " per frame, median over frames\n";
   for (const Json& b : out["backends"]) {
     std::cout << std::fixed << std::setprecision(2) << "  " << std::setw(8) << b["name"].get<std::string>() << ": "
               << b["median_ms"].get<double>() << " ms/frame (integration " << b["integration_median_ms"].get<double>()

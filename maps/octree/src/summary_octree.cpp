@@ -51,16 +51,20 @@ void SummaryOctree::Recompute(std::int32_t index, int level, const Eigen::Vector
 }
 
 void SummaryOctree::Update(const std::vector<Eigen::Vector3i>& touched_blocks) {
-  // Walk down to every touched block (creating nodes), remembering each level's nodes once; then
-  // recompute the summaries level by level from the blocks up, each node a single time.
+  // Walk down to every touched block (creating nodes), listing each node once per update (its
+  // stamp); then recompute the listed summaries level by level from the blocks up.
   std::vector<std::pair<std::int32_t, Eigen::Vector3i>> levels[kLevels + 1];
+  ++generation_;
   for (const Eigen::Vector3i& block : touched_blocks) {
     const Eigen::Vector3i u = block + Eigen::Vector3i::Constant(kHalfSpan);  // in [0, 2^kLevels)
     if ((u.array() < 0).any() || (u.array() >= 2 * kHalfSpan).any()) continue;  // beyond the root (> 26 km at 0.1 m)
     std::int32_t index = 0;
     Eigen::Vector3i corner = Eigen::Vector3i::Zero();
     for (int level = kLevels; level >= 1; --level) {
-      levels[level].emplace_back(index, corner);
+      if (nodes_[index].stamp != generation_) {
+        nodes_[index].stamp = generation_;
+        levels[level].emplace_back(index, corner);
+      }
       if (level == 1) break;
       const int bit = level - 1;
       const int child = ((u.x() >> bit) & 1) | (((u.y() >> bit) & 1) << 1) | (((u.z() >> bit) & 1) << 2);
@@ -75,10 +79,7 @@ void SummaryOctree::Update(const std::vector<Eigen::Vector3i>& touched_blocks) {
     }
   }
   for (int level = 1; level <= kLevels; ++level) {
-    auto& nodes = levels[level];
-    std::sort(nodes.begin(), nodes.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
-    nodes.erase(std::unique(nodes.begin(), nodes.end(), [](const auto& a, const auto& b) { return a.first == b.first; }), nodes.end());
-    for (const auto& [node, corner] : nodes) Recompute(node, level, corner);
+    for (const auto& [node, corner] : levels[level]) Recompute(node, level, corner);
   }
 }
 

@@ -33,6 +33,7 @@ class SummaryOctree {
     float max_log_odds = 0.0f;  // over the known voxels below (0 when none)
     bool has_known = false;
     bool has_unknown = true;
+    std::uint32_t stamp = 0;  // the Update() that last listed this node for recomputation
   };
   struct Summary {
     float max_log_odds = 0.0f;
@@ -46,6 +47,7 @@ class SummaryOctree {
 
   const BlockGrid& grid_;
   std::vector<Node> nodes_;  // [0] is the root
+  std::uint32_t generation_ = 0;
 };
 
 }  // namespace mavex::maps
