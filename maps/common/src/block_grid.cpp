@@ -36,7 +36,6 @@ void Worsen(RegionState& worst, RegionState s) {
 double BoxDistance(const Eigen::Vector3d& p, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
   return (p - p.cwiseMax(lo).cwiseMin(hi)).norm();
 }
-const Eigen::Vector3i kFaces[6] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
 
 }  // namespace
 

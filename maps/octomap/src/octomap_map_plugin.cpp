@@ -15,7 +15,7 @@
 #include "mavex/core/map.h"
 #include "mavex/core/morton.h"
 #include "mavex/core/plugin.h"
-#include "occupancy.h"
+#include "block_grid_map.h"
 
 namespace mavex::maps {
 namespace {
@@ -29,16 +29,10 @@ const Eigen::Vector3i kFaces[6] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0},
 int FloorDiv(int v, int d) { return v >= 0 ? v / d : -((-v + d - 1) / d); }
 int Rank(RegionState s) { return s == VoxelState::kOccupied ? 2 : s == VoxelState::kUnknown ? 1 : 0; }
 
-MapSpecs Specs(const OccupancyConfig& config) {
-  MapSpecs specs;
-  specs.resolution_m = config.resolution_m;
-  specs.block_size_voxels = kEdge;  // frontier blocks are reported as 8^3 groups, as by the other backends
-  return specs;
-}
 
 class OctomapMap final : public Map {
  public:
-  OctomapMap(const OccupancyConfig& config, const Context&) : Map(Specs(config)), config_(config), tree_(config.resolution_m) {
+  OctomapMap(const OccupancyConfig& config, const Context&) : Map(BlockGridSpecs(config)), config_(config), tree_(config.resolution_m) {  // frontier blocks are 8^3 groups here too
     tree_.setProbHit(ProbabilityOf(static_cast<float>(config.log_odds_hit)));
     tree_.setProbMiss(ProbabilityOf(static_cast<float>(config.log_odds_miss)));
     tree_.setClampingThresMin(ProbabilityOf(static_cast<float>(config.log_odds_min)));
