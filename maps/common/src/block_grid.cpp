@@ -28,10 +28,6 @@ int LocalOf(const Eigen::Vector3i& v, const Eigen::Vector3i& block) {
 Eigen::Vector3i VoxelOfLocal(const Block& block, int local) {
   return kBlockEdge * block.index + Eigen::Vector3i(local % kBlockEdge, (local / kBlockEdge) % kBlockEdge, local / (kBlockEdge * kBlockEdge));
 }
-int Rank(RegionState s) { return s == VoxelState::kOccupied ? 2 : s == VoxelState::kUnknown ? 1 : 0; }
-void Worsen(RegionState& worst, RegionState s) {
-  if (Rank(s) > Rank(worst)) worst = s;
-}
 // Distance from p to the closed box [lo, hi].
 double BoxDistance(const Eigen::Vector3d& p, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
   return (p - p.cwiseMax(lo).cwiseMin(hi)).norm();
@@ -407,13 +403,7 @@ RegionState BlockGrid::BlockSphereState(const Block& block, const Eigen::Vector3
 }
 
 RegionState BlockGrid::SweptSphereState(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double radius) const {
-  const double step = 0.25 * resolution_m_;
-  const int samples = std::max(1, static_cast<int>(std::ceil((b - a).norm() / step)));
-  RegionState worst = VoxelState::kFree;
-  for (int i = 0; i <= samples && worst != VoxelState::kOccupied; ++i) {
-    Worsen(worst, SphereState(a + (b - a) * (static_cast<double>(i) / samples), radius));
-  }
-  return worst;
+  return SweptBySpheres(a, b, radius, resolution_m_, [this](const Eigen::Vector3d& c, double r) { return SphereState(c, r); });
 }
 
 RaycastResult BlockGrid::Raycast(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, double max_range) const {

@@ -1,5 +1,7 @@
 #pragma once
 // Occupancy semantics shared by every map backend (see maps/README.md).
+#include <Eigen/Core>
+#include <algorithm>
 #include <cmath>
 #include <optional>
 
@@ -48,6 +50,27 @@ inline double EntropyOf(float log_odds) {
   const double p = ProbabilityOf(log_odds);
   if (p <= 0.0 || p >= 1.0) return 0.0;
   return -(p * std::log2(p) + (1.0 - p) * std::log2(1.0 - p));
+}
+
+/// Order of badness of region states: occupied > unknown > free.
+inline int Rank(VoxelState s) { return s == VoxelState::kOccupied ? 2 : s == VoxelState::kUnknown ? 1 : 0; }
+
+inline void Worsen(VoxelState& worst, VoxelState s) {
+  if (Rank(s) > Rank(worst)) worst = s;
+}
+
+/// A swept sphere as spheres every quarter voxel along the segment (every backend's swept-sphere
+/// semantics), stopping at the first occupied one. `sphere(centre, radius)` gives a RegionState.
+template <class SphereState>
+VoxelState SweptBySpheres(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double radius, double resolution_m,
+                          SphereState&& sphere) {
+  const double step = 0.25 * resolution_m;
+  const int samples = std::max(1, static_cast<int>(std::ceil((b - a).norm() / step)));
+  VoxelState worst = VoxelState::kFree;
+  for (int i = 0; i <= samples && worst != VoxelState::kOccupied; ++i) {
+    Worsen(worst, sphere(a + (b - a) * (static_cast<double>(i) / samples), radius));
+  }
+  return worst;
 }
 
 }  // namespace mavex::maps

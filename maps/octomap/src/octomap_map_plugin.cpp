@@ -27,7 +27,6 @@ constexpr int kKeyOffset = 32768;  // OctoMap's key of the voxel at the origin
 const Eigen::Vector3i kFaces[6] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
 
 int FloorDiv(int v, int d) { return v >= 0 ? v / d : -((-v + d - 1) / d); }
-int Rank(RegionState s) { return s == VoxelState::kOccupied ? 2 : s == VoxelState::kUnknown ? 1 : 0; }
 
 
 class OctomapMap final : public Map {
@@ -139,8 +138,7 @@ class OctomapMap final : public Map {
         for (int x = lo.x(); x <= hi.x(); ++x) {
           const Eigen::Vector3d centre = Centre({x, y, z});
           if ((c - c.cwiseMax(centre - half).cwiseMin(centre + half)).norm() > radius) continue;
-          const RegionState s = StateOfVoxel({x, y, z});
-          if (Rank(s) > Rank(worst)) worst = s;
+          Worsen(worst, StateOfVoxel({x, y, z}));
           if (worst == VoxelState::kOccupied) return worst;
         }
       }
@@ -148,14 +146,7 @@ class OctomapMap final : public Map {
     return worst;
   }
   RegionState DoSweptSphereState(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double radius) const override {
-    const double step = 0.25 * specs().resolution_m;
-    const int samples = std::max(1, static_cast<int>(std::ceil((b - a).norm() / step)));
-    RegionState worst = VoxelState::kFree;
-    for (int i = 0; i <= samples && worst != VoxelState::kOccupied; ++i) {
-      const RegionState s = DoSphereState(a + (b - a) * (static_cast<double>(i) / samples), radius);
-      if (Rank(s) > Rank(worst)) worst = s;
-    }
-    return worst;
+    return SweptBySpheres(a, b, radius, specs().resolution_m, [this](const Eigen::Vector3d& c, double r) { return DoSphereState(c, r); });
   }
   RaycastResult DoRaycast(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double range) const override {
     RaycastResult result;

@@ -23,15 +23,7 @@ class OctreeMap final : public BlockGridMap {
   }
   RegionState DoSphereState(const Eigen::Vector3d& c, double r) const override { return tree_.SphereState(c, r); }
   RegionState DoSweptSphereState(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double r) const override {
-    // Spheres every quarter voxel along the segment, each answered from the coarsest node.
-    const double step = 0.25 * grid_.resolution_m();
-    const int samples = std::max(1, static_cast<int>(std::ceil((b - a).norm() / step)));
-    RegionState worst = VoxelState::kFree;
-    for (int i = 0; i <= samples && worst != VoxelState::kOccupied; ++i) {
-      const RegionState s = tree_.SphereState(a + (b - a) * (static_cast<double>(i) / samples), r);
-      if (s == VoxelState::kOccupied || (s == VoxelState::kUnknown && worst == VoxelState::kFree)) worst = s;
-    }
-    return worst;
+    return SweptBySpheres(a, b, r, grid_.resolution_m(), [this](const Eigen::Vector3d& c, double rr) { return tree_.SphereState(c, rr); });
   }
   std::size_t DoMemoryBytes() const override { return BlockGridMap::DoMemoryBytes() + tree_.MemoryBytes(); }
   void DoLoad(const std::filesystem::path& file) override {

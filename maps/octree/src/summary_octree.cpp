@@ -9,10 +9,6 @@ namespace {
 
 constexpr int kHalfSpan = 1 << (SummaryOctree::kLevels - 1);
 
-int Rank(RegionState s) { return s == VoxelState::kOccupied ? 2 : s == VoxelState::kUnknown ? 1 : 0; }
-void Worsen(RegionState& worst, RegionState s) {
-  if (Rank(s) > Rank(worst)) worst = s;
-}
 Eigen::Vector3i ChildCorner(const Eigen::Vector3i& corner, int level, int child) {
   const int half = 1 << (level - 1);
   return corner + half * Eigen::Vector3i(child & 1, (child >> 1) & 1, (child >> 2) & 1);
