@@ -162,15 +162,21 @@ namespace {
 
 // The benchmarks' fixed trajectory: circling 0.3 m around a free point near the bounds' centre
 // while the yaw turns once.
-std::vector<Pose> BenchTrajectory(const sim::LoadedWorld& loaded, int frames, const std::string& world) {
+struct BenchTrajectory {
+  Eigen::Vector3d centre_W;  // the free point circled
+  std::vector<Pose> poses;
+};
+
+BenchTrajectory MakeBenchTrajectory(const sim::LoadedWorld& loaded, int frames, const std::string& world) {
+  constexpr double kRadiusM = 0.3;
   const std::optional<Eigen::Vector3d> free_point = sim::FindFreePoint(*loaded.world, loaded.bounds_W, 0.8);
   if (!free_point) throw RuntimeError("bench: no point with 0.8 m clearance in the bounds of " + world);
-  std::vector<Pose> poses;
+  BenchTrajectory trajectory{*free_point, {}};
   for (int i = 0; i < frames; ++i) {
     const double a = 2.0 * M_PI * i / frames;
-    poses.emplace_back(*free_point + 0.3 * Eigen::Vector3d(std::cos(a), std::sin(a), 0.0), a);
+    trajectory.poses.emplace_back(*free_point + kRadiusM * Eigen::Vector3d(std::cos(a), std::sin(a), 0.0), a);
   }
-  return poses;
+  return trajectory;
 }
 
 // The seed-001 apartment camera (640 x 480, 90 x 60 deg, 5 m) from the registry.
@@ -199,8 +205,9 @@ int BenchSensor(const BenchSensorArgs& args) {
   registry.LoadFolders(Registry::SearchPath());
   if (!registry.Find(Role::kSensor, "depth_camera")) throw PluginLoadError("bench sensor: the depth_camera plugin was not found");
 
-  const std::vector<Pose> poses = BenchTrajectory(loaded, args.frames, args.world);
-  const Eigen::Vector3d centre = poses.front().position_W - Eigen::Vector3d(0.3, 0.0, 0.0);
+  const BenchTrajectory trajectory = MakeBenchTrajectory(loaded, args.frames, args.world);
+  const std::vector<Pose>& poses = trajectory.poses;
+  const Eigen::Vector3d& centre = trajectory.centre_W;
 
   auto run = [&](int threads, double* valid_fraction) {
     const Handle<Sensor> sensor = BenchCamera(registry, *loaded.world, args.width_px, args.height_px, threads);
@@ -286,7 +293,7 @@ int BenchMap(const BenchMapArgs& args) {
   if (backends.empty()) throw PluginLoadError("bench map: no map plugin found");
 
   // Render the frames once; every backend integrates the same ones.
-  const std::vector<Pose> poses = BenchTrajectory(loaded, args.frames, args.world);
+  const std::vector<Pose> poses = MakeBenchTrajectory(loaded, args.frames, args.world).poses;
   const Handle<Sensor> camera = BenchCamera(registry, *loaded.world, 640, 480, 0);
   std::vector<DepthFrame> frames;
   for (const Pose& pose : poses) frames.push_back(camera->Render(pose, 0.0));
