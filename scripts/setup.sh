@@ -19,6 +19,7 @@ packages=(
   libeigen3-dev libyaml-cpp-dev libboost-dev libboost-filesystem-dev
   libcli11-dev nlohmann-json3-dev
   libembree-dev libassimp-dev zlib1g-dev liboctomap-dev libfcl-dev  # zlib: named by Assimp's CMake package
+  libompl-dev
   libgtest-dev libgmock-dev libbenchmark-dev
 )
 

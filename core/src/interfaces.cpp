@@ -130,6 +130,12 @@ RaycastResult Map::Raycast(const Eigen::Vector3d& origin_W, const Eigen::Vector3
   return DoRaycast(origin_W, direction_W, max_range_m);
 }
 
+void Map::MarkFree(const Eigen::Vector3d& centre_W, double radius_m) {
+  RequireFinite(centre_W, "Map::MarkFree", "centre");
+  RequireRadius(radius_m, "Map::MarkFree");
+  DoMarkFree(centre_W, radius_m);
+}
+
 std::vector<Eigen::Vector3d> Map::FrontierVoxels(const FrontierBlock& block) const {
   return DoFrontierVoxels(block);
 }

@@ -128,6 +128,33 @@ TEST_P(MapConformance, FrontierBlocksMatchAMapWideSearch) {
   EXPECT_NE(after, before);
 }
 
+TEST_P(MapConformance, MarkFreeFreesOnlyUnknownVoxelsAndUpdatesFrontiersAndRegions) {
+  const Handle<Map> map = Make();
+  map->Integrate(Frame({0.05, 0.05, 0.05}, 0.0, 2.0f));  // wall at x = 2
+  const Eigen::Vector3d centre(1.0, 0.05, -1.3);  // mostly below the frustum
+  const Eigen::Vector3d seen(1.3, 0.05, -0.9);     // in the sphere and observed free
+  ASSERT_EQ(map->State(centre), VoxelState::kUnknown);
+  ASSERT_EQ(map->State(seen), VoxelState::kFree);
+  const double seen_probability = map->OccupancyProbability(seen);
+  map->MarkFree(centre, 0.6);
+  std::size_t known = 0;
+  for (const Eigen::Vector3d& v : VoxelCentres(*map, centre.array() - 0.6, centre.array() + 0.6)) {
+    if ((v - centre).norm() <= 0.6) known += map->State(v) != VoxelState::kUnknown;
+  }
+  EXPECT_GT(known, 850u);  // ~ 4/3 pi 6^3 voxels
+  EXPECT_EQ(map->State(centre), VoxelState::kFree);
+  EXPECT_DOUBLE_EQ(map->OccupancyProbability(seen), seen_probability);  // observed: left alone
+  EXPECT_EQ(map->State({1.0, 0.05, -2.05}), VoxelState::kUnknown);  // outside the sphere
+  EXPECT_EQ(map->SphereState(centre + Eigen::Vector3d(-0.2, 0, 0), 0.2), VoxelState::kFree);
+  // The sphere's rim is a frontier now (free voxels with unknown neighbours below it).
+  bool rim = false;
+  for (const FrontierBlock& block : map->FrontierBlocks()) {
+    for (const Eigen::Vector3d& v : map->FrontierVoxels(block)) rim = rim || ((v - centre).norm() <= 0.6 && v.z() < centre.z() - 0.3);
+  }
+  EXPECT_TRUE(rim);
+  EXPECT_THROW(map->MarkFree({NAN, 0, 0}, 0.5), UsageError);
+}
+
 TEST_P(MapConformance, RegionQueriesAgreeWithBruteForce) {
   const Handle<Map> map = Make();
   IntegrateRandomFrames(*map, 4, 5);

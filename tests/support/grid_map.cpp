@@ -58,6 +58,19 @@ void GridMap::Fill(const Aabb& box_W, VoxelState state) {
   frontiers_valid_ = false;
 }
 
+void GridMap::DoMarkFree(const Eigen::Vector3d& centre_W, double radius_m) {
+  for (int z = 0; z < size_.z(); ++z) {
+    for (int y = 0; y < size_.y(); ++y) {
+      for (int x = 0; x < size_.x(); ++x) {
+        VoxelState& state = states_[(static_cast<std::size_t>(z) * size_.y() + y) * size_.x() + x];
+        if (state == VoxelState::kUnknown && (VoxelCentre({x, y, z}) - centre_W).norm() <= radius_m) state = VoxelState::kFree;
+      }
+    }
+  }
+  frontier_blocks_.clear();
+  frontiers_valid_ = false;
+}
+
 IntegrationStats GridMap::DoIntegrate(const DepthFrame&) {
   throw UsageError("testing::GridMap has no sensor model: set its voxels with Fill()");
 }

@@ -27,6 +27,7 @@ class GridMap final : public Map {
                           double max_range_m) const override;
   const std::vector<FrontierBlock>& DoFrontierBlocks() const override;
   std::vector<Eigen::Vector3d> DoFrontierVoxels(const FrontierBlock& block) const override;
+  void DoMarkFree(const Eigen::Vector3d& centre_W, double radius_m) override;
   double DoKnownVolumeM3() const override;
   std::size_t DoMemoryBytes() const override;
   void DoSave(const std::filesystem::path& file) const override;

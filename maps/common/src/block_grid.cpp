@@ -459,6 +459,34 @@ void BlockGrid::SetLogOdds(const Eigen::Vector3i& voxel, float log_odds) {
   RetestFrontiers(pending);
 }
 
+void BlockGrid::MarkFree(const Eigen::Vector3d& centre_W, double radius_m) {
+  const Eigen::Vector3i lo = VoxelOf(centre_W - Eigen::Vector3d::Constant(radius_m));
+  const Eigen::Vector3i hi = VoxelOf(centre_W + Eigen::Vector3d::Constant(radius_m));
+  const int miss = Encode(config_.log_odds_miss);
+  Pending pending;
+  touched_.clear();
+  for (int z = lo.z(); z <= hi.z(); ++z) {
+    for (int y = lo.y(); y <= hi.y(); ++y) {
+      for (int x = lo.x(); x <= hi.x(); ++x) {
+        const Eigen::Vector3i voxel(x, y, z);
+        if ((VoxelCentre(voxel) - centre_W).norm() > radius_m) continue;
+        const Eigen::Vector3i b = BlockOfVoxel(voxel);
+        Block& block = GetOrCreate(b);
+        const int local = LocalOf(voxel, b);
+        if (block.log_odds[local] != 0) continue;
+        UpdateVoxel(block, local, miss, pending);
+        if (touched_.empty() || touched_.back() != b) touched_.push_back(b);
+      }
+    }
+  }
+  std::sort(touched_.begin(), touched_.end(), [](const Eigen::Vector3i& a, const Eigen::Vector3i& b) {
+    return std::lexicographical_compare(a.data(), a.data() + 3, b.data(), b.data() + 3);
+  });
+  touched_.erase(std::unique(touched_.begin(), touched_.end()), touched_.end());
+  for (const Eigen::Vector3i& b : touched_) RefreshSummary(*Find(b));
+  RetestFrontiers(pending);
+}
+
 void BlockGrid::Save(const std::filesystem::path& file) const {
   const std::string extension = file.extension().string();
   if (extension == ".ply") {

@@ -86,6 +86,8 @@ class BlockGrid {
   /// Reads a ".bt" file: its leaves become voxels at the clamp values (occupied: max, free: min).
   void Load(const std::filesystem::path& file);
 
+  /// Map::MarkFree: unknown voxels with centres in the sphere get one miss; frontiers re-tested.
+  void MarkFree(const Eigen::Vector3d& centre_W, double radius_m);
   /// Sets one voxel (tests and loading); frontiers are re-tested around it.
   void SetLogOdds(const Eigen::Vector3i& voxel, float log_odds);
   template <class F>

@@ -33,6 +33,7 @@ class BlockGridMap : public Map {
   }
   const std::vector<FrontierBlock>& DoFrontierBlocks() const override { return grid_.FrontierBlocks(); }
   std::vector<Eigen::Vector3d> DoFrontierVoxels(const FrontierBlock& block) const override { return grid_.FrontierVoxels(block); }
+  void DoMarkFree(const Eigen::Vector3d& c, double r) override { grid_.MarkFree(c, r); }
   double DoKnownVolumeM3() const override { return static_cast<double>(grid_.known_voxels()) * std::pow(grid_.resolution_m(), 3); }
   std::size_t DoMemoryBytes() const override { return grid_.MemoryBytes(); }
   void DoSave(const std::filesystem::path& file) const override { grid_.Save(file); }

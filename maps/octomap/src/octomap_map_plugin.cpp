@@ -82,9 +82,17 @@ class OctomapMap final : public Map {
     if (misses.size() > 0) tree_.insertPointCloud(misses, origin, frame.max_range_m);
     stats.integration_ms = MsSince(start);
     const auto frontier_start = Clock::now();
+    stats.voxels_updated = RetestChanged();
+    stats.frontier_ms = MsSince(frontier_start);
+    return stats;
+  }
+
+  // Re-tests the frontier flags of the keys OctoMap saw change, and of their face neighbours.
+  std::int64_t RetestChanged() {
+    std::int64_t changed_count = 0;
     std::unordered_set<std::uint64_t> seen;
     for (auto it = tree_.changedKeysBegin(); it != tree_.changedKeysEnd(); ++it) {
-      ++stats.voxels_updated;
+      ++changed_count;
       const Eigen::Vector3i changed = VoxelOf(it->first);
       for (int n = -1; n < 6; ++n) {
         const Eigen::Vector3i voxel = n < 0 ? changed : Eigen::Vector3i(changed + kFaces[n]);
@@ -92,8 +100,22 @@ class OctomapMap final : public Map {
       }
     }
     tree_.resetChangeDetection();
-    stats.frontier_ms = MsSince(frontier_start);
-    return stats;
+    return changed_count;
+  }
+
+  void DoMarkFree(const Eigen::Vector3d& c, double r) override {
+    const Eigen::Vector3i lo = VoxelOf(Eigen::Vector3d(c - Eigen::Vector3d::Constant(r)));
+    const Eigen::Vector3i hi = VoxelOf(Eigen::Vector3d(c + Eigen::Vector3d::Constant(r)));
+    for (int z = lo.z(); z <= hi.z(); ++z) {
+      for (int y = lo.y(); y <= hi.y(); ++y) {
+        for (int x = lo.x(); x <= hi.x(); ++x) {
+          const Eigen::Vector3i v(x, y, z);
+          if ((Centre(v) - c).norm() > r || (v.array() < -kKeyOffset).any() || (v.array() >= kKeyOffset).any()) continue;
+          if (!tree_.search(KeyOf(v))) tree_.updateNode(KeyOf(v), false);
+        }
+      }
+    }
+    RetestChanged();
   }
 
   void Retest(const Eigen::Vector3i& voxel) {

@@ -25,6 +25,10 @@ class OctreeMap final : public BlockGridMap {
   RegionState DoSweptSphereState(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double r) const override {
     return SweptBySpheres(a, b, r, grid_.resolution_m(), [this](const Eigen::Vector3d& c, double rr) { return tree_.SphereState(c, rr); });
   }
+  void DoMarkFree(const Eigen::Vector3d& c, double r) override {
+    BlockGridMap::DoMarkFree(c, r);
+    tree_.Update(grid_.touched_blocks());
+  }
   std::size_t DoMemoryBytes() const override { return BlockGridMap::DoMemoryBytes() + tree_.MemoryBytes(); }
   void DoLoad(const std::filesystem::path& file) override {
     BlockGridMap::DoLoad(file);

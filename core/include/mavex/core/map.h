@@ -88,6 +88,11 @@ class MAVEX_API Map {
   /// Centres of the frontier voxels of one block, in a deterministic order.
   std::vector<Eigen::Vector3d> FrontierVoxels(const FrontierBlock& block) const;
 
+  /// Marks the unknown voxels whose centres lie in the sphere as free (as one miss each), leaving
+  /// observed voxels as they are, and updates the frontiers. The mission calls it once around the
+  /// start pose: the space the vehicle fills is free, but its camera never sees below itself.
+  void MarkFree(const Eigen::Vector3d& centre_W, double radius_m);
+
   double KnownVolumeM3() const { return DoKnownVolumeM3(); }
   std::size_t MemoryBytes() const { return DoMemoryBytes(); }
   /// Writes the map; the format follows the extension (".bt" OctoMap binary, ".ply" occupied
@@ -114,6 +119,7 @@ class MAVEX_API Map {
                                   const Eigen::Vector3d& direction_W, double max_range_m) const = 0;
   virtual const std::vector<FrontierBlock>& DoFrontierBlocks() const = 0;
   virtual std::vector<Eigen::Vector3d> DoFrontierVoxels(const FrontierBlock& block) const = 0;
+  virtual void DoMarkFree(const Eigen::Vector3d& centre_W, double radius_m) = 0;
   virtual double DoKnownVolumeM3() const = 0;
   virtual std::size_t DoMemoryBytes() const = 0;
   virtual void DoSave(const std::filesystem::path& file) const = 0;
