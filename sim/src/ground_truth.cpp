@@ -185,6 +185,77 @@ std::int64_t GroundTruth::CountExplored(const Map& map) const {
   return known;
 }
 
+// ---- FrustumCuller, ExploredCounter ---------------------------------------------------------
+
+FrustumCuller::FrustumCuller(const Eigen::Isometry3d& X_WS, const CameraIntrinsics& k, double min_range_m,
+                             double max_range_m) {
+  const Eigen::Matrix3d R = X_WS.linear();
+  const Eigen::Vector3d o = X_WS.translation();
+  const double x0 = -k.cx_px / k.fx_px, x1 = (k.width_px - k.cx_px) / k.fx_px;
+  const double y0 = -k.cy_px / k.fy_px, y1 = (k.height_px - k.cy_px) / k.fy_px;
+  const Eigen::Vector3d sides_S[4] = {Eigen::Vector3d(1, 0, -x0).normalized(), Eigen::Vector3d(-1, 0, x1).normalized(),
+                                      Eigen::Vector3d(0, 1, -y0).normalized(), Eigen::Vector3d(0, -1, y1).normalized()};
+  for (int p = 0; p < 4; ++p) {
+    normals_W_[p] = R * sides_S[p];
+    offsets_[p] = normals_W_[p].dot(o);
+  }
+  const Eigen::Vector3d axis_W = R.col(2);
+  normals_W_[4] = axis_W;
+  offsets_[4] = axis_W.dot(o) + min_range_m;
+  normals_W_[5] = -axis_W;
+  offsets_[5] = -(axis_W.dot(o) + max_range_m);
+}
+
+bool FrustumCuller::Outside(const Aabb& box_W, double margin_m) const {
+  const Eigen::Vector3d centre = 0.5 * (box_W.min_W + box_W.max_W);
+  const Eigen::Vector3d half = 0.5 * box_W.Size();
+  for (int p = 0; p < 6; ++p) {
+    if (normals_W_[p].dot(centre) + half.dot(normals_W_[p].cwiseAbs()) < offsets_[p] - margin_m) return true;
+  }
+  return false;
+}
+
+ExploredCounter::ExploredCounter(const GroundTruth& truth, double margin_m) : truth_(truth), margin_m_(margin_m) {
+  const Eigen::Vector3i& dims = truth.dims();
+  const Eigen::Vector3i chunks = (dims.array() + 7) / 8;
+  const double r = truth.resolution_m();
+  for (int cz = 0; cz < chunks.z(); ++cz) {
+    for (int cy = 0; cy < chunks.y(); ++cy) {
+      for (int cx = 0; cx < chunks.x(); ++cx) {
+        Chunk chunk;
+        const Eigen::Vector3i lo(8 * cx, 8 * cy, 8 * cz);
+        const Eigen::Vector3i hi = (lo.array() + 8).min(dims.array());
+        chunk.box_W = Aabb{truth.origin_W() + lo.cast<double>() * r, truth.origin_W() + hi.cast<double>() * r};
+        for (int z = lo.z(); z < hi.z(); ++z) {
+          for (int y = lo.y(); y < hi.y(); ++y) {
+            for (int x = lo.x(); x < hi.x(); ++x) {
+              if (truth.IsExplorable({x, y, z})) chunk.unknown_W.push_back(truth.Centre({x, y, z}));
+            }
+          }
+        }
+        if (!chunk.unknown_W.empty()) chunks_.push_back(std::move(chunk));
+      }
+    }
+  }
+}
+
+std::int64_t ExploredCounter::Update(const Map& map, const DepthFrame& frame) {
+  const FrustumCuller frustum(frame.X_WS, frame.intrinsics, 0.0, frame.max_range_m);
+  std::vector<VoxelState> states;
+  for (Chunk& chunk : chunks_) {
+    if (chunk.unknown_W.empty() || frustum.Outside(chunk.box_W, margin_m_)) continue;
+    states.resize(chunk.unknown_W.size());
+    map.States(chunk.unknown_W.data(), chunk.unknown_W.size(), states.data());
+    std::size_t kept = 0;
+    for (std::size_t i = 0; i < chunk.unknown_W.size(); ++i) {
+      if (states[i] == VoxelState::kUnknown) chunk.unknown_W[kept++] = chunk.unknown_W[i];
+    }
+    explored_ += static_cast<std::int64_t>(chunk.unknown_W.size() - kept);
+    chunk.unknown_W.resize(kept);
+  }
+  return explored_;
+}
+
 // ---- FaceObserver ----------------------------------------------------------------------------
 
 FaceObserver::FaceObserver(const GroundTruth& truth, const World& world, const CameraModel& camera,
@@ -243,29 +314,12 @@ FaceObserver::Test FaceObserver::Check(const SurfaceFace& face, const Eigen::Iso
 }
 
 std::int64_t FaceObserver::Observe(const Eigen::Isometry3d& X_WS) {
-  // Frustum planes in the world (normals pointing inside), for culling chunks conservatively.
-  const CameraIntrinsics& k = camera_.intrinsics;
-  const Eigen::Matrix3d R = X_WS.linear();
+  const FrustumCuller frustum(X_WS, camera_.intrinsics, camera_.min_range_m, camera_.max_range_m);
   const Eigen::Vector3d o = X_WS.translation();
-  const double x0 = -k.cx_px / k.fx_px, x1 = (k.width_px - k.cx_px) / k.fx_px;
-  const double y0 = -k.cy_px / k.fy_px, y1 = (k.height_px - k.cy_px) / k.fy_px;
-  const Eigen::Vector3d normals_S[4] = {Eigen::Vector3d(1, 0, -x0).normalized(), Eigen::Vector3d(-1, 0, x1).normalized(),
-                                        Eigen::Vector3d(0, 1, -y0).normalized(), Eigen::Vector3d(0, -1, y1).normalized()};
-  const Eigen::Vector3d axis_W = R.col(2);
   const auto& faces = truth_.faces();
   std::vector<std::uint32_t> candidates;
   for (const Chunk& chunk : chunks_) {
-    const Eigen::Vector3d centre = 0.5 * (chunk.box_W.min_W + chunk.box_W.max_W);
-    const Eigen::Vector3d half = 0.5 * chunk.box_W.Size();
-    auto outside = [&](const Eigen::Vector3d& n, double offset) {  // box fully on the negative side of n.x = offset
-      return n.dot(centre) + half.dot(n.cwiseAbs()) < offset;
-    };
-    bool culled = outside(axis_W, axis_W.dot(o) + camera_.min_range_m) || outside(-axis_W, -(axis_W.dot(o) + camera_.max_range_m));
-    for (int p = 0; p < 4 && !culled; ++p) {
-      const Eigen::Vector3d n = R * normals_S[p];
-      culled = outside(n, n.dot(o));
-    }
-    if (culled) continue;
+    if (frustum.Outside(chunk.box_W)) continue;
     for (const std::uint32_t f : chunk.faces) {
       if (!observed_[f] && Check(faces[f], X_WS) == Test::kVisible) candidates.push_back(f);
     }

@@ -13,8 +13,11 @@ namespace mavex {
 struct GoalRequest {
   Pose current_W;
   double time_s = 0.0;                           // simulated mission time
-  /// Frontier blocks (Morton codes) the mission gave up on after repeated planning failures.
+  /// Frontier blocks (Morton codes) the mission gave up on after repeated planning failures,
+  /// sorted.
   std::vector<std::uint64_t> blacklisted_blocks;
+  /// Frontier blocks with fewer frontier voxels than this are ignored (mission.min_frontier_voxels).
+  int min_frontier_voxels = 1;
 };
 
 /// One candidate the selector scored (kept for iterations.csv and debugging).

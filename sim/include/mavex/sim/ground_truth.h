@@ -85,6 +85,45 @@ class GroundTruth {
   std::vector<std::string> warnings_;
 };
 
+/// The planes of a camera's view volume in the world, for culling boxes conservatively.
+class FrustumCuller {
+ public:
+  /// From the camera pose X_WS (optical frame), its intrinsics and the depth range [min, max]
+  /// along the optical axis.
+  FrustumCuller(const Eigen::Isometry3d& X_WS, const CameraIntrinsics& intrinsics, double min_range_m,
+                double max_range_m);
+  /// True when the box lies wholly outside the view volume grown by `margin_m` on every side.
+  bool Outside(const Aabb& box_W, double margin_m = 0.0) const;
+
+ private:
+  Eigen::Vector3d normals_W_[6];  // pointing inside
+  double offsets_[6];             // inside: normal . p >= offset
+};
+
+/// DESIGN §6 "explored" kept up to date frame by frame: after a frame, only the explorable voxels
+/// of the 8^3-voxel chunks that meet the frame's view volume (grown by `margin_m`, which must
+/// cover the map's voxels and sensor model around it) and are not yet known are queried. A voxel
+/// once known stays known in every shipped backend; Recount() checks that claim at the end.
+class ExploredCounter {
+ public:
+  ExploredCounter(const GroundTruth& truth, double margin_m);
+  /// Updates after `map` integrated `frame`; returns the explored count.
+  std::int64_t Update(const Map& map, const DepthFrame& frame);
+  /// Every explorable voxel queried again (GroundTruth::CountExplored).
+  std::int64_t Recount(const Map& map) const { return truth_.CountExplored(map); }
+  std::int64_t explored() const { return explored_; }
+
+ private:
+  struct Chunk {
+    Aabb box_W;                          // of the voxel cubes
+    std::vector<Eigen::Vector3d> unknown_W;  // centres of explorable voxels not yet known
+  };
+  const GroundTruth& truth_;
+  double margin_m_;
+  std::vector<Chunk> chunks_;
+  std::int64_t explored_ = 0;
+};
+
 /// The camera a FaceObserver judges with (a depth sensor's specs).
 struct CameraModel {
   CameraIntrinsics intrinsics;

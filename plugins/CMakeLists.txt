@@ -1,0 +1,2 @@
+add_subdirectory(planners/rrt_star)
+add_subdirectory(goal_selectors/nearest_frontier)

@@ -1,0 +1,51 @@
+// Plugin glue: the `nearest_frontier` GoalSelector over SelectNearest, with the Context's map,
+// vehicle, path planner, exploration bounds and sampling band.
+#include <algorithm>
+
+#include "mavex/core/context.h"
+#include "mavex/core/plugin.h"
+#include "nearest_frontier.h"
+
+namespace mavex::nearest_frontier {
+namespace {
+
+class NearestFrontier final : public GoalSelector {
+ public:
+  NearestFrontier(const NearestFrontierConfig& config, const Context& context)
+      : config_(config),
+        map_(context.map()),
+        vehicle_(context.vehicle()),
+        planner_(context.path_planner()),
+        area_{context.exploration_bounds_W, context.sampling_min_z_m, context.sampling_max_z_m} {}
+
+ private:
+  GoalResult DoSelect(const GoalRequest& request, const StopCondition& stop) override {
+    min_frontier_voxels_ = request.min_frontier_voxels;
+    return SelectNearest(FrontierTargets(map_, request, area_), request, planner_, vehicle_, config_.max_plans, stop);
+  }
+  // Worth nothing once its frontier block is gone (or too small to count): the mission replans.
+  double DoCurrentUtility(const GoalResult& goal) override {
+    const auto& blocks = map_.FrontierBlocks();
+    const auto it = std::lower_bound(blocks.begin(), blocks.end(), goal.target_block,
+                                     [](const FrontierBlock& b, std::uint64_t key) { return b.morton < key; });
+    const bool alive = it != blocks.end() && it->morton == goal.target_block && it->frontier_voxels >= min_frontier_voxels_;
+    return alive ? goal.utility : 0.0;
+  }
+
+  NearestFrontierConfig config_;
+  const Map& map_;
+  const Vehicle& vehicle_;
+  PathPlanner& planner_;
+  Area area_;
+  int min_frontier_voxels_ = 1;
+};
+
+void RegisterPlugins(Registrar& registrar) {
+  registrar.AddGoalSelector<NearestFrontier, NearestFrontierConfig>(
+      "nearest_frontier", "classic frontier baseline: the reachable frontier with the shortest flight time");
+}
+
+}  // namespace
+}  // namespace mavex::nearest_frontier
+
+MAVEX_PLUGIN_LIBRARY(mavex::nearest_frontier::RegisterPlugins)

@@ -1,0 +1,290 @@
+#include "rrt_star.h"
+
+#include <ompl/base/MotionValidator.h>
+#include <ompl/base/ProblemDefinition.h>
+#include <ompl/base/SpaceInformation.h>
+#include <ompl/base/objectives/PathLengthOptimizationObjective.h>
+#include <ompl/base/samplers/InformedStateSampler.h>
+#include <ompl/base/spaces/RealVectorStateSpace.h>
+#include <ompl/geometric/PathGeometric.h>
+#include <ompl/geometric/planners/rrt/RRTstar.h>
+#include <ompl/util/Console.h>
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <random>
+
+namespace mavex::rrt_star {
+namespace ob = ompl::base;
+namespace og = ompl::geometric;
+
+namespace {
+
+Eigen::Vector3d ToVector(const ob::State* state) {
+  const auto* s = state->as<ob::RealVectorStateSpace::StateType>();
+  return Eigen::Vector3d(s->values[0], s->values[1], s->values[2]);
+}
+
+void FromVector(const Eigen::Vector3d& p, ob::State* state) {
+  auto* s = state->as<ob::RealVectorStateSpace::StateType>();
+  for (int i = 0; i < 3; ++i) s->values[i] = p[i];
+}
+
+// SplitMix64 step: decorrelates (seed, plan) pairs into 32-bit OMPL seeds (0 is not allowed).
+std::uint32_t MixSeed(std::uint64_t seed, std::uint64_t salt) {
+  std::uint64_t z = seed + 0x9e3779b97f4a7c15ULL * (salt + 1);
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+  z ^= z >> 31;
+  return static_cast<std::uint32_t>(z) | 1u;
+}
+
+class Motions final : public ob::MotionValidator {
+ public:
+  Motions(const ob::SpaceInformationPtr& si, const SphereCollision& collision) : ob::MotionValidator(si), collision_(collision) {}
+  bool checkMotion(const ob::State* a, const ob::State* b) const override {
+    return collision_.IsSegmentFree(ToVector(a), ToVector(b));
+  }
+  bool checkMotion(const ob::State* a, const ob::State* b, std::pair<ob::State*, double>& last_valid) const override {
+    // Only RRT-Connect-like planners ask where a motion stops being valid; bisect for it.
+    if (checkMotion(a, b)) return true;
+    const Eigen::Vector3d pa = ToVector(a), pb = ToVector(b);
+    double lo = 0.0, hi = 1.0;
+    for (int i = 0; i < 20; ++i) {
+      const double mid = 0.5 * (lo + hi);
+      (collision_.IsSegmentFree(pa, pa + mid * (pb - pa)) ? lo : hi) = mid;
+    }
+    if (last_valid.first) FromVector(pa + lo * (pb - pa), last_valid.first);
+    last_valid.second = lo;
+    return false;
+  }
+
+ private:
+  const SphereCollision& collision_;
+};
+
+// Uniform samples from the prolate spheroid {x : |x - start| + |x - goal| <= c} intersected with
+// the bounds (Gammell et al., Informed RRT*), from the plan's own seeded generator.
+class SpheroidSampler final : public ob::InformedSampler {
+ public:
+  SpheroidSampler(const ob::ProblemDefinitionPtr& problem, unsigned int max_calls, const Aabb& bounds_W,
+                  const Eigen::Vector3d& start_W, const Eigen::Vector3d& goal_W, std::uint32_t seed)
+      : ob::InformedSampler(problem, max_calls), bounds_W_(bounds_W), start_W_(start_W), goal_W_(goal_W), rng_(seed) {
+    c_min_ = (goal_W - start_W).norm();
+    centre_W_ = 0.5 * (start_W + goal_W);
+    const Eigen::Vector3d axis = c_min_ > 1e-9 ? Eigen::Vector3d((goal_W - start_W) / c_min_) : Eigen::Vector3d::UnitX();
+    rotation_ = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitX(), axis).toRotationMatrix();
+  }
+
+  bool sampleUniform(ob::State* state, const ob::Cost& max_cost) override {
+    const double c = max_cost.value();
+    const bool informed = std::isfinite(c) && SpheroidVolume(c) < bounds_W_.VolumeM3();
+    for (unsigned int i = 0; i < numIters_; ++i) {
+      const Eigen::Vector3d p = informed ? SpheroidPoint(c) : BoxPoint();
+      if (!bounds_W_.Contains(p)) continue;
+      if (std::isfinite(c) && (p - start_W_).norm() + (p - goal_W_).norm() > c) continue;
+      FromVector(p, state);
+      return true;
+    }
+    return false;
+  }
+  bool sampleUniform(ob::State* state, const ob::Cost& min_cost, const ob::Cost& max_cost) override {
+    for (unsigned int i = 0; i < numIters_; ++i) {
+      if (!sampleUniform(state, max_cost)) return false;
+      const Eigen::Vector3d p = ToVector(state);
+      if ((p - start_W_).norm() + (p - goal_W_).norm() >= min_cost.value()) return true;
+    }
+    return false;
+  }
+  bool hasInformedMeasure() const override { return true; }
+  double getInformedMeasure(const ob::Cost& cost) const override {
+    return std::isfinite(cost.value()) ? std::min(SpheroidVolume(cost.value()), bounds_W_.VolumeM3()) : bounds_W_.VolumeM3();
+  }
+
+ private:
+  double SpheroidVolume(double c) const {
+    const double b2 = std::max(0.0, c * c - c_min_ * c_min_) / 4.0;
+    return 4.0 / 3.0 * M_PI * (c / 2.0) * b2;
+  }
+  Eigen::Vector3d BoxPoint() {
+    Eigen::Vector3d p;
+    for (int i = 0; i < 3; ++i) p[i] = std::uniform_real_distribution<double>(bounds_W_.min_W[i], bounds_W_.max_W[i])(rng_);
+    return p;
+  }
+  Eigen::Vector3d SpheroidPoint(double c) {
+    std::uniform_real_distribution<double> unit(-1.0, 1.0);
+    Eigen::Vector3d ball;
+    do {
+      ball = Eigen::Vector3d(unit(rng_), unit(rng_), unit(rng_));
+    } while (ball.squaredNorm() > 1.0);
+    const double b = 0.5 * std::sqrt(std::max(0.0, c * c - c_min_ * c_min_));
+    return centre_W_ + rotation_ * Eigen::Vector3d(0.5 * c * ball.x(), b * ball.y(), b * ball.z());
+  }
+
+  Aabb bounds_W_;
+  Eigen::Vector3d start_W_, goal_W_, centre_W_;
+  Eigen::Matrix3d rotation_;
+  double c_min_ = 0.0;
+  std::mt19937_64 rng_;
+};
+
+class SeededPathLength final : public ob::PathLengthOptimizationObjective {
+ public:
+  SeededPathLength(const ob::SpaceInformationPtr& si, const Aabb& bounds_W, const Eigen::Vector3d& start_W,
+                   const Eigen::Vector3d& goal_W, std::uint32_t seed)
+      : ob::PathLengthOptimizationObjective(si), bounds_W_(bounds_W), start_W_(start_W), goal_W_(goal_W), seed_(seed) {}
+  ob::InformedSamplerPtr allocInformedStateSampler(const ob::ProblemDefinitionPtr& problem,
+                                                   unsigned int max_calls) const override {
+    return std::make_shared<SpheroidSampler>(problem, max_calls, bounds_W_, start_W_, goal_W_, seed_);
+  }
+
+ private:
+  Aabb bounds_W_;
+  Eigen::Vector3d start_W_, goal_W_;
+  std::uint32_t seed_;
+};
+
+// RRT* whose own generator (goal biasing) is seeded per plan.
+class SeededRrtStar final : public og::RRTstar {
+ public:
+  SeededRrtStar(const ob::SpaceInformationPtr& si, std::uint32_t seed) : og::RRTstar(si) { rng_.setLocalSeed(seed); }
+};
+
+}  // namespace
+
+SphereCollision::SphereCollision(const Map& map, double radius_m, UnknownSpace unknown)
+    : map_(map), radius_m_(radius_m), spacing_m_(std::max(0.5 * radius_m, 0.5 * map.specs().resolution_m)), unknown_(unknown) {}
+
+bool SphereCollision::IsSegmentFree(const Eigen::Vector3d& a_W, const Eigen::Vector3d& b_W) const {
+  const double length = (b_W - a_W).norm();
+  const int steps = std::max(1, static_cast<int>(std::ceil(length / spacing_m_)));
+  const double s = length / steps;
+  const double covering = std::sqrt(radius_m_ * radius_m_ + 0.25 * s * s);
+  // Ends first (they fail most often), then the inside points.
+  if (!map_.IsSphereFree(b_W, covering, unknown_) || !map_.IsSphereFree(a_W, covering, unknown_)) return false;
+  for (int i = 1; i < steps; ++i) {
+    if (!map_.IsSphereFree(a_W + (b_W - a_W) * (static_cast<double>(i) / steps), covering, unknown_)) return false;
+  }
+  return true;
+}
+
+RrtStar::RrtStar(const Map& map, const Aabb& bounds_W, double radius_m, const RrtStarConfig& config, std::uint64_t seed)
+    : bounds_W_(bounds_W),
+      config_(config),
+      collision_(map, radius_m, config.unknown_space == "free" ? UnknownSpace::kFree : UnknownSpace::kBlocked),
+      seed_(seed) {
+  ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+}
+
+RrtStarOutcome RrtStar::Plan(const Eigen::Vector3d& start_W, const Eigen::Vector3d& goal_W, bool allow_partial,
+                             const StopCondition& stop) {
+  using Status = PlanResult::Status;
+  RrtStarOutcome out;
+  const std::uint32_t seed = MixSeed(seed_, plans_++);
+  if (!bounds_W_.Contains(start_W) || !collision_.IsPointFree(start_W)) {
+    out.status = Status::kStartBlocked;
+    out.message = bounds_W_.Contains(start_W) ? "the start's safety sphere is not free" : "the start is outside the planning bounds";
+    return out;
+  }
+  const bool goal_free = bounds_W_.Contains(goal_W) && collision_.IsPointFree(goal_W);
+  if (!goal_free && !allow_partial) {
+    out.status = Status::kGoalBlocked;
+    out.message = bounds_W_.Contains(goal_W) ? "the goal's safety sphere is not free" : "the goal is outside the planning bounds";
+    return out;
+  }
+  if (goal_free && collision_.IsSegmentFree(start_W, goal_W)) {  // in plain sight: nothing to search
+    out.status = Status::kFound;
+    out.points_W = {start_W, goal_W};
+    out.message = "straight line";
+    return out;
+  }
+
+  auto space = std::make_shared<ob::RealVectorStateSpace>(3);
+  ob::RealVectorBounds bounds(3);
+  for (int i = 0; i < 3; ++i) {
+    bounds.setLow(i, bounds_W_.min_W[i]);
+    bounds.setHigh(i, bounds_W_.max_W[i]);
+  }
+  space->setBounds(bounds);
+  auto si = std::make_shared<ob::SpaceInformation>(space);
+  si->setStateValidityChecker([this](const ob::State* s) { return collision_.IsPointFree(ToVector(s)); });
+  si->setMotionValidator(std::make_shared<Motions>(si, collision_));
+  si->setup();
+
+  auto problem = std::make_shared<ob::ProblemDefinition>(si);
+  ob::ScopedState<> start(space), goal(space);
+  FromVector(start_W, start.get());
+  FromVector(bounds_W_.Contains(goal_W) ? goal_W : goal_W.cwiseMax(bounds_W_.min_W).cwiseMin(bounds_W_.max_W), goal.get());
+  problem->setStartAndGoalStates(start, goal, 1e-6);
+  problem->setOptimizationObjective(std::make_shared<SeededPathLength>(si, bounds_W_, start_W, goal_W, seed));
+
+  auto planner = std::make_shared<SeededRrtStar>(si, seed);
+  planner->setGoalBias(config_.goal_bias);
+  planner->setInformedSampling(true);
+  if (config_.range_m) planner->setRange(*config_.range_m);
+  planner->setProblemDefinition(problem);
+  planner->setup();
+
+  std::int64_t iterations = 0, since_solution = -1;
+  bool stopped = false;
+  const ob::PlannerTerminationCondition ptc([&] {
+    if (since_solution < 0 && problem->hasExactSolution()) since_solution = 0;
+    if (since_solution >= 0 && since_solution++ >= config_.refine_iterations) return true;
+    if (iterations >= config_.max_iterations) return true;
+    if (stop.ShouldStop(iterations)) {
+      stopped = true;
+      return true;
+    }
+    ++iterations;
+    return false;
+  });
+  const StopCondition budget = config_.solve_time_s ? StopCondition::AfterWallTime(*config_.solve_time_s) : StopCondition::Never();
+  const ob::PlannerTerminationCondition timed = config_.solve_time_s
+      ? ob::plannerOrTerminationCondition(ptc, ob::PlannerTerminationCondition([&] { return budget.ShouldStop(0); }))
+      : ptc;
+  const ob::PlannerStatus status = planner->solve(timed);
+  out.iterations = iterations;
+
+  const bool exact = status == ob::PlannerStatus::EXACT_SOLUTION;
+  const bool approximate = status == ob::PlannerStatus::APPROXIMATE_SOLUTION;
+  if (!exact && !approximate) {
+    out.status = stopped ? Status::kStopped : Status::kNoPath;
+    out.message = "no path within " + std::to_string(iterations) + " expansions";
+    return out;
+  }
+  const auto& geometric = *problem->getSolutionPath()->as<og::PathGeometric>();
+  for (std::size_t i = 0; i < geometric.getStateCount(); ++i) out.points_W.push_back(ToVector(geometric.getState(i)));
+  if (!exact) {
+    const double gap = (out.points_W.back() - goal_W).norm();
+    if (!allow_partial || goal_free || gap > config_.partial_max_gap_m) {
+      out.points_W.clear();
+      out.status = stopped ? Status::kStopped : Status::kNoPath;
+      out.message = "closest approach " + std::to_string(gap) + " m from the goal after " + std::to_string(iterations) + " expansions";
+      return out;
+    }
+    out.status = Status::kPartial;
+    out.message = "ends " + std::to_string(gap) + " m before the unsafe goal";
+  } else {
+    out.status = Status::kFound;
+    out.message = "found in " + std::to_string(iterations) + " expansions";
+  }
+  if (config_.simplify) out.points_W = Shortcut(out.points_W);
+  return out;
+}
+
+std::vector<Eigen::Vector3d> RrtStar::Shortcut(const std::vector<Eigen::Vector3d>& points_W) const {
+  if (points_W.size() <= 2) return points_W;
+  std::vector<Eigen::Vector3d> kept{points_W.front()};
+  std::size_t i = 0;
+  while (i + 1 < points_W.size()) {
+    std::size_t j = points_W.size() - 1;
+    while (j > i + 1 && !collision_.IsSegmentFree(points_W[i], points_W[j])) --j;
+    kept.push_back(points_W[j]);
+    i = j;
+  }
+  return kept;
+}
+
+}  // namespace mavex::rrt_star

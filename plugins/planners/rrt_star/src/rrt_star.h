@@ -1,0 +1,86 @@
+#pragma once
+// Informed RRT* (OMPL) in R^3 over a mavex Map, with deterministic seeding and greedy path
+// shortcutting. The algorithm alone: no plugin glue (rrt_star_plugin.cpp adds that).
+#include <Eigen/Core>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "mavex/core/map.h"
+#include "mavex/core/params.h"
+#include "mavex/core/path_planner.h"
+#include "mavex/core/stop_condition.h"
+
+namespace mavex::rrt_star {
+
+struct RrtStarConfig {
+  std::int64_t max_iterations = 1500;      // deterministic cap on tree expansions
+  std::int64_t refine_iterations = 300;    // expansions spent improving the first exact solution
+  std::optional<double> solve_time_s;      // wall budget per plan (results then depend on the machine)
+  std::optional<double> range_m;           // longest edge (null: OMPL's 0.2 * extent of the bounds)
+  double goal_bias = 0.05;
+  std::string unknown_space = "blocked";
+  double partial_max_gap_m = 1.5;
+  bool simplify = true;
+
+  template <class V>
+  void Visit(V& v) {
+    v("max_iterations", max_iterations, "tree expansions per plan at most (deterministic)").AtLeast(1);
+    v("refine_iterations", refine_iterations, "expansions after the first exact solution, to shorten it").NonNegative();
+    v("solve_time_s", solve_time_s, "wall-clock budget per plan, s (null: none; when hit, results depend on the machine)").Positive();
+    v("range_m", range_m, "longest tree edge, m (null: OMPL's default, 0.2 x the bounds' largest extent)").Positive();
+    v("goal_bias", goal_bias, "probability of sampling the goal").Within(0.0, 1.0);
+    v("unknown_space", unknown_space, "how unknown voxels count in collision checks").OneOf({"blocked", "free"});
+    v("partial_max_gap_m", partial_max_gap_m, "a partial path must end this close to an unsafe goal, m").Positive();
+    v("simplify", simplify, "shortcut the path greedily (deterministic) after solving");
+  }
+};
+
+/// The collision model: the vehicle is a sphere of the safety radius. A state is valid when its
+/// sphere is free; a segment when the spheres of radius sqrt(R^2 + s^2/4) placed every s along it
+/// (s = R/2, at least half a voxel) are free — a union that contains the whole capsule of radius R.
+class SphereCollision {
+ public:
+  SphereCollision(const Map& map, double radius_m, UnknownSpace unknown);
+  bool IsPointFree(const Eigen::Vector3d& p_W) const { return map_.IsSphereFree(p_W, radius_m_, unknown_); }
+  bool IsSegmentFree(const Eigen::Vector3d& a_W, const Eigen::Vector3d& b_W) const;
+  double radius_m() const { return radius_m_; }
+
+ private:
+  const Map& map_;
+  double radius_m_;
+  double spacing_m_;
+  UnknownSpace unknown_;
+};
+
+/// One planning problem's answer, positions only (yaws are the caller's).
+struct RrtStarOutcome {
+  PlanResult::Status status = PlanResult::Status::kNoPath;
+  std::vector<Eigen::Vector3d> points_W;
+  std::int64_t iterations = 0;
+  std::string message;
+};
+
+/// Plans in the box `bounds_W`. Each Plan() seeds its generators from (seed, plan count), so a
+/// sequence of plans is the same for the same seed and map, whatever else runs in the process.
+class RrtStar {
+ public:
+  RrtStar(const Map& map, const Aabb& bounds_W, double radius_m, const RrtStarConfig& config, std::uint64_t seed);
+
+  RrtStarOutcome Plan(const Eigen::Vector3d& start_W, const Eigen::Vector3d& goal_W, bool allow_partial,
+                      const StopCondition& stop);
+  /// Greedy shortcutting: from each kept point, jump to the farthest later point in free sight.
+  std::vector<Eigen::Vector3d> Shortcut(const std::vector<Eigen::Vector3d>& points_W) const;
+  const SphereCollision& collision() const { return collision_; }
+  void Reset() { plans_ = 0; }
+
+ private:
+  Aabb bounds_W_;
+  RrtStarConfig config_;
+  SphereCollision collision_;
+  std::uint64_t seed_;
+  std::uint64_t plans_ = 0;
+};
+
+}  // namespace mavex::rrt_star

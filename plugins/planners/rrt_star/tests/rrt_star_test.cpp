@@ -1,0 +1,120 @@
+#include "rrt_star.h"
+
+#include <gtest/gtest.h>
+
+#include <memory>
+
+#include "grid_map.h"
+
+namespace mavex::rrt_star {
+namespace {
+
+using Status = PlanResult::Status;
+using testing::GridMap;
+
+const Aabb kBounds{{0.0, 0.0, 0.0}, {10.0, 6.0, 3.0}};
+
+// Fewer expansions than the default: the brute-force GridMap answers sphere queries slowly.
+RrtStarConfig Small() {
+  RrtStarConfig config;
+  config.max_iterations = 600;
+  config.refine_iterations = 100;
+  return config;
+}
+
+// A free room with a wall at x = 5 (0.2 m thick) and a 1.4 m door at y in [2.3, 3.7].
+std::unique_ptr<GridMap> RoomWithDoor() {
+  auto map = std::make_unique<GridMap>(kBounds, 0.1);
+  map->Fill(kBounds, VoxelState::kFree);
+  map->Fill(Aabb{{4.9, 0.0, 0.0}, {5.1, 2.3, 3.0}}, VoxelState::kOccupied);
+  map->Fill(Aabb{{4.9, 3.7, 0.0}, {5.1, 6.0, 3.0}}, VoxelState::kOccupied);
+  return map;
+}
+
+void ExpectCollisionFree(const RrtStar& planner, const std::vector<Eigen::Vector3d>& points) {
+  ASSERT_GE(points.size(), 2u);
+  for (std::size_t i = 0; i + 1 < points.size(); ++i) {
+    EXPECT_TRUE(planner.collision().IsSegmentFree(points[i], points[i + 1])) << "segment " << i;
+  }
+}
+
+TEST(RrtStar, GoesThroughTheDoor) {
+  const auto map = RoomWithDoor();
+  RrtStar planner(*map, kBounds, 0.5, Small(), 7);
+  const Eigen::Vector3d start(2.0, 1.0, 1.5), goal(8.0, 1.0, 1.5);
+  const RrtStarOutcome out = planner.Plan(start, goal, false, StopCondition::Never());
+  ASSERT_EQ(out.status, Status::kFound) << out.message;
+  EXPECT_EQ(out.points_W.front(), start);
+  EXPECT_EQ(out.points_W.back(), goal);
+  ExpectCollisionFree(planner, out.points_W);
+  // Through the door: some waypoint near x = 5 lies in the door's span.
+  bool through = false;
+  for (std::size_t i = 0; i + 1 < out.points_W.size(); ++i) {
+    const Eigen::Vector3d& a = out.points_W[i];
+    const Eigen::Vector3d& b = out.points_W[i + 1];
+    if ((a.x() - 5.0) * (b.x() - 5.0) <= 0.0) {
+      const double y = a.y() + (b.y() - a.y()) * (5.0 - a.x()) / (b.x() - a.x());
+      through = y > 2.3 + 0.5 && y < 3.7 - 0.5;
+    }
+  }
+  EXPECT_TRUE(through);
+  EXPECT_LE(out.iterations, Small().max_iterations);
+  // Shortcut: no waypoint can be dropped.
+  EXPECT_EQ(planner.Shortcut(out.points_W).size(), out.points_W.size());
+  double length = 0.0;
+  for (std::size_t i = 0; i + 1 < out.points_W.size(); ++i) length += (out.points_W[i + 1] - out.points_W[i]).norm();
+  EXPECT_LT(length, 1.3 * (2 * std::hypot(3.0, 2.0)));  // near the shortest (~7.2 m)
+}
+
+TEST(RrtStar, StraightLineWhenInSight) {
+  const auto map = RoomWithDoor();
+  RrtStar planner(*map, kBounds, 0.5, Small(), 1);
+  const RrtStarOutcome out = planner.Plan({1, 1, 1.5}, {4, 5, 1.5}, false, StopCondition::Never());
+  ASSERT_EQ(out.status, Status::kFound);
+  EXPECT_EQ(out.points_W.size(), 2u);
+}
+
+TEST(RrtStar, SameSeedSamePath) {
+  const auto map = RoomWithDoor();
+  RrtStar a(*map, kBounds, 0.5, Small(), 42), b(*map, kBounds, 0.5, Small(), 42);
+  for (int i = 0; i < 2; ++i) {
+    const RrtStarOutcome pa = a.Plan({2, 1, 1.5}, {8, 1 + i, 1.5}, false, StopCondition::Never());
+    const RrtStarOutcome pb = b.Plan({2, 1, 1.5}, {8, 1 + i, 1.5}, false, StopCondition::Never());
+    ASSERT_EQ(pa.status, Status::kFound);
+    EXPECT_EQ(pa.points_W, pb.points_W);
+    EXPECT_EQ(pa.iterations, pb.iterations);
+  }
+}
+
+TEST(RrtStar, PartialPathEndsSafelyBeforeAGoalNextToUnknownSpace) {
+  GridMap map(kBounds, 0.1);
+  map.Fill(Aabb{{0.0, 0.0, 0.0}, {6.0, 6.0, 3.0}}, VoxelState::kFree);  // unknown beyond x = 6
+  RrtStar planner(map, kBounds, 0.5, Small(), 3);
+  const Eigen::Vector3d start(2, 3, 1.5), goal(6.1, 3, 1.5);
+  EXPECT_EQ(planner.Plan(start, goal, false, StopCondition::Never()).status, Status::kGoalBlocked);
+  const RrtStarOutcome out = planner.Plan(start, goal, true, StopCondition::Never());
+  ASSERT_EQ(out.status, Status::kPartial) << out.message;
+  EXPECT_TRUE(planner.collision().IsPointFree(out.points_W.back()));
+  EXPECT_LT((out.points_W.back() - goal).norm(), RrtStarConfig{}.partial_max_gap_m);
+  EXPECT_GT((out.points_W.back() - goal).norm(), 0.5);  // the safety radius keeps it off the frontier
+  ExpectCollisionFree(planner, out.points_W);
+}
+
+TEST(RrtStar, ReportsBlockedStartsAndUnreachableGoals) {
+  const auto map = RoomWithDoor();
+  map->Fill(Aabb{{7.0, 0.0, 0.0}, {10.0, 6.0, 3.0}}, VoxelState::kOccupied);
+  map->Fill(Aabb{{8.0, 2.0, 1.0}, {9.5, 4.0, 2.5}}, VoxelState::kFree);  // a sealed pocket
+  RrtStarConfig config;
+  config.max_iterations = 300;
+  RrtStar planner(*map, kBounds, 0.5, config, 5);
+  EXPECT_EQ(planner.Plan({5.0, 1.0, 1.5}, {2, 2, 1.5}, true, StopCondition::Never()).status, Status::kStartBlocked);
+  EXPECT_EQ(planner.Plan({-1.0, 1.0, 1.5}, {2, 2, 1.5}, true, StopCondition::Never()).status, Status::kStartBlocked);
+  const RrtStarOutcome out = planner.Plan({2, 3, 1.5}, {8.75, 3, 1.75}, false, StopCondition::Never());
+  EXPECT_EQ(out.status, Status::kNoPath) << out.message;
+  EXPECT_EQ(out.iterations, 300);
+  const RrtStarOutcome stopped = planner.Plan({2, 3, 1.5}, {8.75, 3, 1.75}, false, StopCondition::AfterIterations(10));
+  EXPECT_EQ(stopped.status, Status::kStopped);
+}
+
+}  // namespace
+}  // namespace mavex::rrt_star
