@@ -15,6 +15,7 @@ sensor:
   vfov_deg: 60.0
   range_m: 5.0
   rate_hz: 10.0
+  threads: 0          # all cores; the image does not depend on it
 vehicle:
   type: multirotor
   max_speed_mps: 1.5

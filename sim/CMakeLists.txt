@@ -4,9 +4,10 @@ add_library(mavex_sim STATIC
   src/ground_truth.cpp
   src/loaded_world.cpp
   src/mesh_world.cpp
+  src/mission.cpp
   src/world_file.cpp)
 target_include_directories(mavex_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(mavex_sim PUBLIC mavex_core PRIVATE embree assimp::assimp Boost::filesystem)
+target_link_libraries(mavex_sim PUBLIC mavex_core nlohmann_json::nlohmann_json PRIVATE embree assimp::assimp Boost::filesystem)
 target_compile_definitions(mavex_sim PRIVATE MAVEX_SOURCE_WORLDS_DIR="${PROJECT_SOURCE_DIR}/configs/worlds")
 
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/configs/worlds/ DESTINATION ${CMAKE_INSTALL_DATADIR}/mavex/worlds)

@@ -1,6 +1,13 @@
 #include "commands.h"
 
+#include <unistd.h>
+
+#include <atomic>
+#include <csignal>
+#include <ctime>
 #include <fstream>
+#include <iomanip>
+#include <sstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
 
@@ -9,6 +16,7 @@
 #include "mavex/core/registry.h"
 #include "mavex/core/version.h"
 #include "mavex/sim/catalog.h"
+#include "mavex/sim/mission.h"
 
 namespace mavex::cli {
 namespace fs = std::filesystem;
@@ -55,6 +63,32 @@ nlohmann::ordered_json DefaultJson(const ParamInfo& param) {
 
 }  // namespace
 
+namespace {
+
+std::atomic<bool> g_interrupt{false};
+extern "C" void OnInterrupt(int) { g_interrupt.store(true); }
+
+// output.dir/<world>-<goal selector>-seed<N>-<UTC time>, made unique with a counter.
+fs::path NewRunDir(const Experiment& experiment) {
+  const std::time_t now = std::time(nullptr);
+  char stamp[32];
+  std::strftime(stamp, sizeof stamp, "%Y%m%d-%H%M%S", std::gmtime(&now));
+  const std::string world = experiment.world->name.empty() ? fs::path(experiment.world->file).stem().string() : experiment.world->name;
+  const std::string base = world + "-" + experiment.plugins.at(Role::kGoalSelector).type + "-seed" + std::to_string(experiment.seed) + "-" + stamp;
+  fs::path dir = fs::path(experiment.output.dir) / base;
+  for (int i = 2; fs::exists(dir); ++i) dir = fs::path(experiment.output.dir) / (base + "-" + std::to_string(i));
+  return dir;
+}
+
+std::string Number(const nlohmann::ordered_json& value, int precision, double scale = 1.0) {
+  if (value.is_null()) return "-";
+  std::ostringstream out;
+  out << std::fixed << std::setprecision(precision) << value.get<double>() * scale;
+  return out.str();
+}
+
+}  // namespace
+
 int Run(const RunArgs& args) {
   Registry registry;
   const Experiment experiment = LoadExperiment(args.config, registry);
@@ -63,12 +97,28 @@ int Run(const RunArgs& args) {
     throw ConfigError(args.config.config.string() + ": a run needs the blocks " + JoinNames(missing) +
                       ", which the config does not give (see configs/default.yaml)");
   }
-  // Honest about what this build can do: the world loader, the simulated sensor and the
-  // mission loop are not part of it yet, so nothing is flown and no run directory is written.
-  throw RuntimeError(args.config.config.string() +
-                     ": the config is valid and its plugins load, but this build of mavex " + Version() +
-                     " has no mission loop yet (world loading, the simulated depth camera and the closed "
-                     "loop come with their issues); nothing was run");
+  sim::MissionOptions options;
+  options.run_dir = args.out_dir.empty() ? NewRunDir(experiment) : fs::path(args.out_dir);
+  options.interrupt = &g_interrupt;
+  options.progress = isatty(STDERR_FILENO) != 0;
+  std::signal(SIGINT, OnInterrupt);
+  std::signal(SIGTERM, OnInterrupt);
+  const nlohmann::ordered_json s = sim::RunMission(experiment, registry, options);
+  const auto& p = s["planning_ms"];
+  std::cout << "mavex run: " << s["world"].get<std::string>() << " with " << s["goal_selector"].get<std::string>() << " + "
+            << s["path_planner"].get<std::string>() << " on " << s["map"].get<std::string>() << ", seed " << s["seed"] << "\n"
+            << "  termination       " << s["termination"].get<std::string>() << " (" << s["termination_detail"].get<std::string>() << ")\n"
+            << "  simulated time    " << Number(s["sim_time_s"], 1) << " s in " << Number(s["wall_time_s"], 1) << " s wall ("
+            << Number(s["real_time_factor"], 1) << "x real time), " << s["frames"] << " frames\n"
+            << "  explored          " << Number(s["explored_fraction"], 1, 100.0) << " % of " << Number(s["explorable_volume_m3"], 1)
+            << " m^3 (90 % at " << Number(s["time_to_90_s"], 1) << " s, 95 % at " << Number(s["time_to_95_s"], 1) << " s)\n"
+            << "  surface coverage  " << Number(s["coverage_fraction"], 1, 100.0) << " % of " << s["surface_faces_total"] << " faces\n"
+            << "  path length       " << Number(s["path_length_m"], 1) << " m\n"
+            << "  planning          " << s["planning_iterations"] << " iterations, median " << Number(p["median"], 1) << " ms, p95 "
+            << Number(p["p95"], 1) << " ms, max " << Number(p["max"], 1) << " ms\n"
+            << "  collisions        " << s["collisions"] << " (min clearance " << Number(s["min_clearance_m"], 3) << " m)\n"
+            << "  run directory     " << options.run_dir.string() << "\n";
+  return s["termination"] == "interrupted" ? 130 : 0;
 }
 
 int Validate(const ValidateArgs& args) {

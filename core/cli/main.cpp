@@ -38,7 +38,7 @@ int main(int argc, char** argv) {
   std::int64_t seed = -1;
   CLI::App* run = app.add_subcommand("run", "fly one closed-loop exploration run from a config");
   AddConfigOptions(*run, run_args.config, false);
-  run->add_option("--out", run_args.out_dir, "folder for the run directory (default: output.dir of the config)");
+  run->add_option("--out", run_args.out_dir, "the run directory (default: a new folder under the config's output.dir)");
   run->add_option("--seed", seed, "run seed (same as --set seed=N)")->check(CLI::NonNegativeNumber);
 
   mavex::cli::ValidateArgs validate_args;

@@ -225,8 +225,9 @@ IntegrationStats BlockGrid::Integrate(const DepthFrame& frame) {
                 // the frustum (within half a voxel's image size) takes the nearest border pixel.
                 const float mu = half_voxel_fx * inverse_z, mv = half_voxel_fy * inverse_z;
                 if (u >= -mu && v >= -mv && u < w + mu && v < h + mv) {
-                  const int ui = u < 0.0f ? 0 : std::min(static_cast<int>(u), w - 1);
-                  const int vi = v < 0.0f ? 0 : std::min(static_cast<int>(v), h - 1);
+                  // Clamped as floats: near the camera plane u and v exceed the int range.
+                  const int ui = static_cast<int>(std::clamp(u, 0.0f, static_cast<float>(w - 1)));
+                  const int vi = static_cast<int>(std::clamp(v, 0.0f, static_cast<float>(h - 1)));
                   const float d = frame.depth_m[static_cast<std::size_t>(vi) * w + static_cast<std::size_t>(ui)];
                   if (std::isfinite(d) && d > 0.0f) {
                     if (p.z() < d - sigma_f) {

@@ -21,6 +21,7 @@ class MultirotorModel {
 
   const Pose& pose() const { return pose_; }
   bool idle() const { return next_ >= path_.waypoints_W.size(); }
+  std::size_t next_waypoint() const { return next_; }
 
  private:
   VehicleSpecs specs_;

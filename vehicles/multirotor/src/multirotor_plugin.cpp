@@ -39,6 +39,7 @@ class MultirotorVehicle final : public Vehicle {
   VehicleStep DoAdvance(double dt_s) override { return model_.Advance(dt_s); }
   const Pose& DoPose() const override { return model_.pose(); }
   bool DoIdle() const override { return model_.idle(); }
+  std::size_t DoNextWaypoint() const override { return model_.next_waypoint(); }
   double DoSegmentTimeS(const Pose& a_W, const Pose& b_W) const override { return model_.SegmentTime(a_W, b_W); }
 
   MultirotorModel model_;

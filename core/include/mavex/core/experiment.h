@@ -81,12 +81,26 @@ struct MissionConfig {
   double max_time_s = 600.0;
   std::optional<std::vector<double>> sampling_z_m;
   bool charge_planning_time = false;
+  std::optional<double> start_free_radius_m;
+  bool initial_turn = true;
+  int min_frontier_voxels = 4;
+  int blacklist_after_failures = 3;
+  int stuck_after_failures = 10;
+  double replan_utility_fraction = 0.5;
+  std::optional<double> planning_budget_s;
   template <class V>
   void Visit(V& v) {
     v("start", start, "start pose [x, y, z, yaw], world frame, m and rad").Size(4);
     v("max_time_s", max_time_s, "simulated time cap, s").Positive();
     v("sampling_z_m", sampling_z_m, "[min, max] height band for goal sampling, m (null: the bounds)").Size(2);
     v("charge_planning_time", charge_planning_time, "advance the mission clock by planning wall time");
+    v("start_free_radius_m", start_free_radius_m, "the map marks unknown space this close to the start free, m (null: twice the safety radius + 2 voxels, so the safety sphere can leave the start; 0: off)").NonNegative();
+    v("initial_turn", initial_turn, "turn a full circle in place before the first plan");
+    v("min_frontier_voxels", min_frontier_voxels, "frontier blocks with fewer frontier voxels are ignored (and do not keep the mission going)").AtLeast(1);
+    v("blacklist_after_failures", blacklist_after_failures, "a frontier block is given up after this many failed plans or visits that did not shrink it").AtLeast(1);
+    v("stuck_after_failures", stuck_after_failures, "consecutive planning iterations without a path before termination `stuck`").AtLeast(1);
+    v("replan_utility_fraction", replan_utility_fraction, "replan when the goal's utility falls below this fraction of its value at selection (0: never)").Within(0.0, 1.0);
+    v("planning_budget_s", planning_budget_s, "wall-clock budget per planning iteration, s (null: none; when hit, results depend on the machine)").Positive();
   }
   MAVEX_API void Validate(Rules& rules) const;
 };

@@ -1,4 +1,6 @@
 #pragma once
+#include <cstddef>
+
 #include "mavex/core/export.h"
 #include "mavex/core/types.h"
 
@@ -37,6 +39,8 @@ class MAVEX_API Vehicle {
   VehicleStep Advance(double dt_s);
   const Pose& pose() const { return DoPose(); }
   bool idle() const { return DoIdle(); }
+  /// Index, in the path being followed, of the waypoint flown to (the path's size when idle).
+  std::size_t next_waypoint() const { return DoNextWaypoint(); }
 
   /// Time to fly from a to b, s; at least max(|b-a| / v_max, |yaw_b - yaw_a| / w_max) (seed 001 §IV-F).
   double SegmentTimeS(const Pose& a_W, const Pose& b_W) const;
@@ -54,6 +58,7 @@ class MAVEX_API Vehicle {
   virtual VehicleStep DoAdvance(double dt_s) = 0;
   virtual const Pose& DoPose() const = 0;
   virtual bool DoIdle() const = 0;
+  virtual std::size_t DoNextWaypoint() const = 0;
   virtual double DoSegmentTimeS(const Pose& a_W, const Pose& b_W) const = 0;
 
   VehicleSpecs specs_;

@@ -20,6 +20,7 @@ class PointVehicle final : public Vehicle {
   VehicleStep DoAdvance(double) override { return {}; }
   const Pose& DoPose() const override { return pose_; }
   bool DoIdle() const override { return true; }
+  std::size_t DoNextWaypoint() const override { return 0; }
   double DoSegmentTimeS(const Pose& a, const Pose& b) const override {
     return std::max((b.position_W - a.position_W).norm(), YawDistance(a.yaw_rad, b.yaw_rad));
   }

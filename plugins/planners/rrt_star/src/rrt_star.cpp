@@ -178,23 +178,73 @@ RrtStar::RrtStar(const Map& map, const Aabb& bounds_W, double radius_m, const Rr
   ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
 }
 
+std::optional<Eigen::Vector3d> SphereCollision::NearestFreePoint(const Eigen::Vector3d& p_W, double max_distance_m) const {
+  const double step = std::max(0.5 * radius_m_, map_.specs().resolution_m);
+  const int n = static_cast<int>(std::ceil(max_distance_m / step));
+  std::vector<std::pair<double, Eigen::Vector3d>> lattice;
+  for (int z = -n; z <= n; ++z) {
+    for (int y = -n; y <= n; ++y) {
+      for (int x = -n; x <= n; ++x) {
+        const Eigen::Vector3d d = step * Eigen::Vector3d(x, y, z);
+        if (d.norm() <= max_distance_m) lattice.emplace_back(d.norm(), p_W + d);
+      }
+    }
+  }
+  std::stable_sort(lattice.begin(), lattice.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  for (const auto& [distance, q] : lattice) {
+    if (IsPointFree(q) && map_.IsSweptSphereFree(p_W, q, 0.5 * map_.specs().resolution_m, UnknownSpace::kFree)) return q;
+  }
+  return std::nullopt;
+}
+
 RrtStarOutcome RrtStar::Plan(const Eigen::Vector3d& start_W, const Eigen::Vector3d& goal_W, bool allow_partial,
                              const StopCondition& stop) {
   using Status = PlanResult::Status;
   RrtStarOutcome out;
-  const std::uint32_t seed = MixSeed(seed_, plans_++);
-  if (!bounds_W_.Contains(start_W) || !collision_.IsPointFree(start_W)) {
+  if (!bounds_W_.Contains(start_W)) {
     out.status = Status::kStartBlocked;
-    out.message = bounds_W_.Contains(start_W) ? "the start's safety sphere is not free" : "the start is outside the planning bounds";
+    out.message = "the start is outside the planning bounds";
     return out;
   }
+  // A blocked start is left first along the shortest free segment.
+  Eigen::Vector3d from = start_W;
+  if (!collision_.IsPointFree(start_W)) {
+    const std::optional<Eigen::Vector3d> escape = collision_.NearestFreePoint(start_W, 2.0 * collision_.radius_m());
+    if (!escape) {
+      out.status = Status::kStartBlocked;
+      out.message = "the start's safety sphere is not free and no free point is near";
+      return out;
+    }
+    from = *escape;
+  }
+  Eigen::Vector3d to = goal_W;
   const bool goal_free = bounds_W_.Contains(goal_W) && collision_.IsPointFree(goal_W);
-  if (!goal_free && !allow_partial) {
-    out.status = Status::kGoalBlocked;
-    out.message = bounds_W_.Contains(goal_W) ? "the goal's safety sphere is not free" : "the goal is outside the planning bounds";
-    return out;
+  if (!goal_free) {
+    const char* why = bounds_W_.Contains(goal_W) ? "the goal's safety sphere is not free" : "the goal is outside the planning bounds";
+    const std::optional<Eigen::Vector3d> safe = allow_partial ? collision_.NearestFreePoint(goal_W, config_.partial_max_gap_m) : std::nullopt;
+    if (!safe) {
+      out.status = Status::kGoalBlocked;
+      out.message = std::string(why) + (allow_partial ? " and no free point is near it" : "");
+      return out;
+    }
+    to = *safe;
   }
-  if (goal_free && collision_.IsSegmentFree(start_W, goal_W)) {  // in plain sight: nothing to search
+  RrtStarOutcome found = Search(from, to, stop);
+  if (!found.points_W.empty()) {
+    if (from != start_W) found.points_W.insert(found.points_W.begin(), start_W);
+    if (!goal_free) {
+      found.status = Status::kPartial;
+      found.message += "; ends " + FormatNumber((to - goal_W).norm()) + " m before the unsafe goal";
+    }
+  }
+  return found;
+}
+
+RrtStarOutcome RrtStar::Search(const Eigen::Vector3d& start_W, const Eigen::Vector3d& goal_W, const StopCondition& stop) {
+  using Status = PlanResult::Status;
+  RrtStarOutcome out;
+  const std::uint32_t seed = MixSeed(seed_, plans_++);
+  if (collision_.IsSegmentFree(start_W, goal_W)) {  // in plain sight: nothing to search
     out.status = Status::kFound;
     out.points_W = {start_W, goal_W};
     out.message = "straight line";
@@ -216,7 +266,7 @@ RrtStarOutcome RrtStar::Plan(const Eigen::Vector3d& start_W, const Eigen::Vector
   auto problem = std::make_shared<ob::ProblemDefinition>(si);
   ob::ScopedState<> start(space), goal(space);
   FromVector(start_W, start.get());
-  FromVector(bounds_W_.Contains(goal_W) ? goal_W : goal_W.cwiseMax(bounds_W_.min_W).cwiseMin(bounds_W_.max_W), goal.get());
+  FromVector(goal_W, goal.get());
   problem->setStartAndGoalStates(start, goal, 1e-6);
   problem->setOptimizationObjective(std::make_shared<SeededPathLength>(si, bounds_W_, start_W, goal_W, seed));
 
@@ -246,30 +296,15 @@ RrtStarOutcome RrtStar::Plan(const Eigen::Vector3d& start_W, const Eigen::Vector
       : ptc;
   const ob::PlannerStatus status = planner->solve(timed);
   out.iterations = iterations;
-
-  const bool exact = status == ob::PlannerStatus::EXACT_SOLUTION;
-  const bool approximate = status == ob::PlannerStatus::APPROXIMATE_SOLUTION;
-  if (!exact && !approximate) {
+  if (status != ob::PlannerStatus::EXACT_SOLUTION) {
     out.status = stopped ? Status::kStopped : Status::kNoPath;
     out.message = "no path within " + std::to_string(iterations) + " expansions";
     return out;
   }
   const auto& geometric = *problem->getSolutionPath()->as<og::PathGeometric>();
   for (std::size_t i = 0; i < geometric.getStateCount(); ++i) out.points_W.push_back(ToVector(geometric.getState(i)));
-  if (!exact) {
-    const double gap = (out.points_W.back() - goal_W).norm();
-    if (!allow_partial || goal_free || gap > config_.partial_max_gap_m) {
-      out.points_W.clear();
-      out.status = stopped ? Status::kStopped : Status::kNoPath;
-      out.message = "closest approach " + std::to_string(gap) + " m from the goal after " + std::to_string(iterations) + " expansions";
-      return out;
-    }
-    out.status = Status::kPartial;
-    out.message = "ends " + std::to_string(gap) + " m before the unsafe goal";
-  } else {
-    out.status = Status::kFound;
-    out.message = "found in " + std::to_string(iterations) + " expansions";
-  }
+  out.status = Status::kFound;
+  out.message = "found in " + std::to_string(iterations) + " expansions";
   if (config_.simplify) out.points_W = Shortcut(out.points_W);
   return out;
 }

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "mavex/core/config.h"
 #include "mavex/core/map.h"
 #include "mavex/core/params.h"
 #include "mavex/core/path_planner.h"
@@ -32,7 +33,7 @@ struct RrtStarConfig {
     v("range_m", range_m, "longest tree edge, m (null: OMPL's default, 0.2 x the bounds' largest extent)").Positive();
     v("goal_bias", goal_bias, "probability of sampling the goal").Within(0.0, 1.0);
     v("unknown_space", unknown_space, "how unknown voxels count in collision checks").OneOf({"blocked", "free"});
-    v("partial_max_gap_m", partial_max_gap_m, "a partial path must end this close to an unsafe goal, m").Positive();
+    v("partial_max_gap_m", partial_max_gap_m, "with allow_partial, an unsafe goal is replaced by the nearest valid point this close to it, m").Positive();
     v("simplify", simplify, "shortcut the path greedily (deterministic) after solving");
   }
 };
@@ -45,6 +46,10 @@ class SphereCollision {
   SphereCollision(const Map& map, double radius_m, UnknownSpace unknown);
   bool IsPointFree(const Eigen::Vector3d& p_W) const { return map_.IsSphereFree(p_W, radius_m_, unknown_); }
   bool IsSegmentFree(const Eigen::Vector3d& a_W, const Eigen::Vector3d& b_W) const;
+  /// The valid point nearest to `p_W` within `max_distance_m` (a lattice of half-radius steps,
+  /// searched by distance, ties in lattice order) whose segment from `p_W` passes no occupied
+  /// voxel; none if there is none.
+  std::optional<Eigen::Vector3d> NearestFreePoint(const Eigen::Vector3d& p_W, double max_distance_m) const;
   double radius_m() const { return radius_m_; }
 
  private:
@@ -62,7 +67,10 @@ struct RrtStarOutcome {
   std::string message;
 };
 
-/// Plans in the box `bounds_W`. Each Plan() seeds its generators from (seed, plan count), so a
+/// Plans in the box `bounds_W`. A start whose sphere is not free (the vehicle came too close to
+/// a newly seen surface) is left along the shortest free segment first; an unsafe goal, when
+/// partial paths are allowed, is replaced by the nearest valid point within partial_max_gap_m
+/// (seed 001 §IV-E: the path ends before the candidate). Each Plan() seeds its generators from (seed, plan count), so a
 /// sequence of plans is the same for the same seed and map, whatever else runs in the process.
 class RrtStar {
  public:
@@ -76,6 +84,9 @@ class RrtStar {
   void Reset() { plans_ = 0; }
 
  private:
+  // Informed RRT* between two valid points.
+  RrtStarOutcome Search(const Eigen::Vector3d& start_W, const Eigen::Vector3d& goal_W, const StopCondition& stop);
+
   Aabb bounds_W_;
   RrtStarConfig config_;
   SphereCollision collision_;

@@ -1,0 +1,569 @@
+#include "mavex/sim/mission.h"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "mavex/core/errors.h"
+#include "mavex/core/goal_selector.h"
+#include "mavex/core/map.h"
+#include "mavex/core/path_planner.h"
+#include "mavex/core/sensor.h"
+#include "mavex/core/utility.h"
+#include "mavex/core/vehicle.h"
+#include "mavex/core/version.h"
+#include "mavex/sim/ground_truth.h"
+#include "mavex/sim/loaded_world.h"
+
+namespace mavex::sim {
+namespace fs = std::filesystem;
+using Json = nlohmann::ordered_json;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+double MsSince(Clock::time_point start) { return std::chrono::duration<double, std::milli>(Clock::now() - start).count(); }
+
+// The node of a config key path ("mission.start"), for positions in messages.
+YAML::Node NodeAt(const ConfigDocument& document, const std::string& a, const std::string& b) {
+  return Lookup(Lookup(document.root(), a), b);
+}
+
+ConfigError StartError(const ConfigDocument& document, const std::string& message) {
+  const YAML::Node node = NodeAt(document, "mission", "start");
+  const std::string where = node ? document.source().Where("mission.start", node.Mark()) : document.source().file.string();
+  return ConfigError({Diagnostic{where, "mission.start", message}});
+}
+
+std::string Vec(const Eigen::Vector3d& v) {
+  std::ostringstream out;
+  out << "[" << FormatNumber(v.x()) << ", " << FormatNumber(v.y()) << ", " << FormatNumber(v.z()) << "]";
+  return out.str();
+}
+
+// The parts of a run, built in Context order and destroyed in reverse.
+struct Parts {
+  LoadedWorld world;
+  Aabb bounds_W;
+  double sampling_min_z = 0.0, sampling_max_z = 0.0;
+  Handle<Map> map;
+  Handle<Sensor> sensor;
+  Handle<Vehicle> vehicle;
+  std::vector<Handle<Utility>> utility_handles;
+  std::map<std::string, Utility*> utilities;
+  Handle<PathPlanner> planner;
+  Handle<GoalSelector> selector;
+};
+
+void BuildParts(const Experiment& experiment, const Registry& registry, StderrLogger& logger, Parts& parts) {
+  parts.world = LoadWorld(*experiment.world, &experiment.document);
+  parts.bounds_W = parts.world.bounds_W;
+  parts.sampling_min_z = parts.bounds_W.min_W.z();
+  parts.sampling_max_z = parts.bounds_W.max_W.z();
+  if (experiment.mission.sampling_z_m) {
+    parts.sampling_min_z = (*experiment.mission.sampling_z_m)[0];
+    parts.sampling_max_z = (*experiment.mission.sampling_z_m)[1];
+  }
+  const ConfigSource& source = experiment.document.source();
+  auto context_for = [&](const PluginBlock& block) {
+    Context context;
+    context.block = block.key_path;
+    context.seed = static_cast<std::uint64_t>(experiment.seed);
+    context.logger = &logger;
+    context.map_ptr = parts.map.get();
+    context.sensor_ptr = parts.sensor.get();
+    context.vehicle_ptr = parts.vehicle.get();
+    context.path_planner_ptr = parts.planner.get();
+    context.utilities_ptr = &parts.utilities;
+    context.exploration_bounds_W = parts.bounds_W;
+    context.sampling_min_z_m = parts.sampling_min_z;
+    context.sampling_max_z_m = parts.sampling_max_z;
+    return context;
+  };
+  auto block_of = [&](const PluginBlock& block) { return ConfigBlock{block.node, block.key_path, &source, {"type"}}; };
+  const PluginBlock& map = experiment.plugins.at(Role::kMap);
+  parts.map = registry.Create<Map>(map.type, block_of(map), context_for(map));
+  const PluginBlock& sensor = experiment.plugins.at(Role::kSensor);
+  Context sensor_context = context_for(sensor);
+  sensor_context.world_ptr = parts.world.world.get();  // the only part that sees the ground truth
+  parts.sensor = registry.Create<Sensor>(sensor.type, block_of(sensor), sensor_context);
+  const PluginBlock& vehicle = experiment.plugins.at(Role::kVehicle);
+  parts.vehicle = registry.Create<Vehicle>(vehicle.type, block_of(vehicle), context_for(vehicle));
+  for (const PluginBlock& utility : experiment.utilities) {
+    parts.utility_handles.push_back(registry.Create<Utility>(utility.type, block_of(utility), context_for(utility)));
+    parts.utilities[utility.key_path.substr(utility.key_path.find('.') + 1)] = parts.utility_handles.back().get();
+  }
+  const PluginBlock& planner = experiment.plugins.at(Role::kPathPlanner);
+  parts.planner = registry.Create<PathPlanner>(planner.type, block_of(planner), context_for(planner));
+  const PluginBlock& selector = experiment.plugins.at(Role::kGoalSelector);
+  parts.selector = registry.Create<GoalSelector>(selector.type, block_of(selector), context_for(selector));
+}
+
+// The judge's clearance: distance from the vehicle centre to the mesh along every flown segment,
+// sampled at most 2 cm apart; a collision is an entry into distance < body radius.
+class ClearanceJudge {
+ public:
+  ClearanceJudge(const MeshWorld& world, double body_radius_m) : world_(world), body_radius_m_(body_radius_m) {}
+
+  void Point(const Eigen::Vector3d& p_W, double t_s) {
+    const double d = world_.DistanceToSurface(p_W, kHorizonM);
+    min_clearance_m_ = std::min(min_clearance_m_, d);
+    const bool colliding = d < body_radius_m_;
+    if (colliding && !colliding_) events_.push_back(Json{{"t_s", t_s}, {"position_m", {p_W.x(), p_W.y(), p_W.z()}}, {"clearance_m", d}});
+    colliding_ = colliding;
+  }
+  void Segment(const Eigen::Vector3d& a_W, const Eigen::Vector3d& b_W, double t0_s, double t1_s) {
+    const int n = std::max(1, static_cast<int>(std::ceil((b_W - a_W).norm() / kStepM)));
+    for (int i = 1; i <= n; ++i) {
+      const double s = static_cast<double>(i) / n;
+      Point(a_W + s * (b_W - a_W), t0_s + s * (t1_s - t0_s));
+    }
+  }
+  double min_clearance_m() const { return min_clearance_m_; }
+  const Json& events() const { return events_; }
+
+ private:
+  static constexpr double kStepM = 0.02;
+  static constexpr double kHorizonM = 1e3;
+  const MeshWorld& world_;
+  double body_radius_m_;
+  double min_clearance_m_ = std::numeric_limits<double>::infinity();
+  bool colliding_ = false;
+  Json events_ = Json::array();
+};
+
+// Rows of the run directory, flushed as they are written so an interrupted run keeps them.
+class RunFiles {
+ public:
+  explicit RunFiles(const fs::path& dir) : dir_(dir) {
+    std::error_code ec;
+    fs::create_directories(dir, ec);
+    if (ec || !fs::is_directory(dir)) throw RuntimeError(dir.string() + ": cannot create the run directory (" + ec.message() + ")");
+    fs::remove(dir / "summary.json", ec);  // a stale summary never stands for this run
+    Open(timeseries_, "timeseries.csv") << "t_s,explored_volume_m3,explored_fraction,coverage_fraction,path_length_m\n";
+    Open(iterations_, "iterations.csv") << "iteration,t_s,planning_ms,candidates,goal_x,goal_y,goal_z,goal_yaw,utility,"
+                                           "path_length_m,status,plan_outcomes\n";
+    Open(trajectory_, "trajectory.tum") << "# t x y z qx qy qz qw\n";
+  }
+  void WriteText(const std::string& name, const std::string& text) const {
+    const fs::path tmp = dir_ / (name + ".tmp");
+    {
+      std::ofstream out(tmp);
+      if (!(out << text) || !out.flush()) throw RuntimeError((dir_ / name).string() + ": cannot write");
+    }
+    std::error_code ec;
+    fs::rename(tmp, dir_ / name, ec);
+    if (ec) throw RuntimeError((dir_ / name).string() + ": cannot write (" + ec.message() + ")");
+  }
+  std::ofstream& timeseries() { return timeseries_; }
+  std::ofstream& iterations() { return iterations_; }
+  std::ofstream& trajectory() { return trajectory_; }
+  const fs::path& dir() const { return dir_; }
+
+ private:
+  std::ofstream& Open(std::ofstream& out, const std::string& name) {
+    out.open(dir_ / name);
+    if (!out) throw RuntimeError((dir_ / name).string() + ": cannot write");
+    out << std::setprecision(10);
+    return out;
+  }
+  fs::path dir_;
+  std::ofstream timeseries_, iterations_, trajectory_;
+};
+
+Json Stats(std::vector<double> values) {
+  if (values.empty()) return Json{{"mean", nullptr}, {"median", nullptr}, {"p95", nullptr}, {"max", nullptr}};
+  std::sort(values.begin(), values.end());
+  double sum = 0.0;
+  for (const double v : values) sum += v;
+  auto quantile = [&](double q) { return values[static_cast<std::size_t>(std::ceil(q * values.size())) - 1]; };
+  const std::size_t n = values.size();
+  const double median = n % 2 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
+  return Json{{"mean", sum / n}, {"median", median}, {"p95", quantile(0.95)}, {"max", values.back()}};
+}
+
+// Frontier blocks that would keep a mission going.
+int UsableFrontierBlocks(const Map& map, int min_voxels, const std::vector<std::uint64_t>& blacklist) {
+  int n = 0;
+  for (const FrontierBlock& b : map.FrontierBlocks()) {
+    if (b.frontier_voxels >= min_voxels && !std::binary_search(blacklist.begin(), blacklist.end(), b.morton)) ++n;
+  }
+  return n;
+}
+
+int FrontierVoxelsOf(const Map& map, std::uint64_t morton) {
+  const auto& blocks = map.FrontierBlocks();
+  const auto it = std::lower_bound(blocks.begin(), blocks.end(), morton, [](const FrontierBlock& b, std::uint64_t key) { return b.morton < key; });
+  return it != blocks.end() && it->morton == morton ? it->frontier_voxels : 0;
+}
+
+// The loop and its bookkeeping.
+class Mission {
+ public:
+  Mission(const Experiment& experiment, Parts& parts, const GroundTruth& truth, RunFiles& files, const MissionOptions& options)
+      : experiment_(experiment),
+        config_(experiment.mission),
+        parts_(parts),
+        map_(*parts.map),
+        sensor_(*parts.sensor),
+        vehicle_(*parts.vehicle),
+        selector_(*parts.selector),
+        truth_(truth),
+        files_(files),
+        options_(options),
+        explored_(truth, 3.0 * map_.specs().resolution_m),
+        faces_(truth, *parts.world.world,
+               CameraModel{sensor_.specs().intrinsics, sensor_.specs().min_range_m, sensor_.specs().max_range_m},
+               FaceObservationOptions{experiment.metrics.max_incidence_deg, static_cast<double>(experiment.metrics.min_face_pixels)}),
+        clearance_(*parts.world.world, vehicle_.specs().body_radius_m),
+        dt_s_(1.0 / sensor_.specs().rate_hz) {}
+
+  void Run(const Pose& start) {
+    wall_start_ = Clock::now();
+    vehicle_.Reset(start);
+    const double free_radius = config_.start_free_radius_m.value_or(2.0 * vehicle_.specs().safety_radius_m + 2.0 * map_.specs().resolution_m);
+    if (free_radius > 0.0) map_.MarkFree(start.position_W, free_radius);
+    clearance_.Point(start.position_W, 0.0);
+    Capture(vehicle_.pose());
+    if (config_.initial_turn && !Fly(TurnInPlace(), nullptr)) return;
+    while (termination_.empty()) Iterate();
+  }
+
+  Json Summary(const std::string& mavex_version) {
+    Json s;
+    const double res3 = std::pow(truth_.resolution_m(), 3);
+    const std::int64_t explored = explored_.explored();
+    s["mavex_version"] = mavex_version;
+    s["seed"] = experiment_.seed;
+    s["world"] = parts_.world.file.name;
+    s["map"] = experiment_.plugins.at(Role::kMap).type;
+    s["goal_selector"] = experiment_.plugins.at(Role::kGoalSelector).type;
+    s["path_planner"] = experiment_.plugins.at(Role::kPathPlanner).type;
+    s["termination"] = termination_.empty() ? "error" : termination_;
+    s["sim_time_s"] = flight_s_;
+    s["mission_time_with_planning_s"] = flight_s_ + planning_s_;
+    s["wall_time_s"] = MsSince(wall_start_) / 1e3;
+    s["path_length_m"] = path_length_m_;
+    s["explorable_volume_m3"] = truth_.explorable_volume_m3();
+    s["explored_volume_m3"] = static_cast<double>(explored) * res3;
+    s["explored_fraction"] = Fraction();
+    s["time_to_90_s"] = time_to_90_ ? Json(*time_to_90_) : Json(nullptr);
+    s["time_to_95_s"] = time_to_95_ ? Json(*time_to_95_) : Json(nullptr);
+    s["surface_faces_total"] = faces_.total();
+    s["surface_faces_observed"] = faces_.observed();
+    s["coverage_fraction"] = faces_.coverage_fraction();
+    s["planning_iterations"] = planning_ms_.size();
+    s["planning_ms"] = Stats(planning_ms_);
+    s["collisions"] = clearance_.events().size();
+    s["min_clearance_m"] = std::isfinite(clearance_.min_clearance_m()) ? Json(clearance_.min_clearance_m()) : Json(nullptr);
+    s["frames"] = frames_;
+    // Extras.
+    s["termination_detail"] = detail_;
+    s["real_time_factor"] = flight_s_ / std::max(1e-9, MsSince(wall_start_) / 1e3);
+    s["metrics_resolution_m"] = truth_.resolution_m();
+    s["explorable_voxels"] = truth_.explorable_voxels();
+    s["explored_voxels"] = explored;
+    s["explored_voxels_recount"] = explored_.Recount(map_);
+    s["collision_events"] = clearance_.events();
+    s["blacklisted_blocks"] = blacklist_.size();
+    s["frontier_blocks_left"] = UsableFrontierBlocks(map_, config_.min_frontier_voxels, blacklist_);
+    s["replans"] = Json{{"path_blocked", replans_blocked_}, {"utility_dropped", replans_utility_}};
+    s["wall_ms"] = Json{{"render", render_ms_}, {"integrate", integrate_ms_}, {"judge", judge_ms_}, {"planning", planning_s_ * 1e3}};
+    return s;
+  }
+
+  void SetError(const std::string& message) {
+    termination_ = "error";
+    detail_ = message;
+  }
+  const std::string& termination() const { return termination_; }
+
+ private:
+  double Now() const { return flight_s_ + (config_.charge_planning_time ? planning_s_ : 0.0); }
+  double Fraction() const {
+    return truth_.explorable_voxels() ? static_cast<double>(explored_.explored()) / truth_.explorable_voxels() : 0.0;
+  }
+
+  Path TurnInPlace() const {
+    Path path;
+    const Pose p = vehicle_.pose();
+    for (int i = 0; i <= 3; ++i) path.waypoints_W.emplace_back(p.position_W, p.yaw_rad + i * 2.0 * M_PI / 3.0);
+    return path;
+  }
+
+  // One frame at the vehicle's pose: render, integrate, judge, write the rows.
+  void Capture(const Pose& pose) {
+    const double t = Now();
+    auto start = Clock::now();
+    const DepthFrame frame = sensor_.Render(pose, t);
+    render_ms_ += MsSince(start);
+    start = Clock::now();
+    map_.Integrate(frame);
+    integrate_ms_ += MsSince(start);
+    start = Clock::now();
+    explored_.Update(map_, frame);
+    faces_.Observe(frame.X_WS);
+    judge_ms_ += MsSince(start);
+    ++frames_;
+    const double fraction = Fraction();
+    if (!time_to_90_ && fraction >= 0.90) time_to_90_ = t;
+    if (!time_to_95_ && fraction >= 0.95) time_to_95_ = t;
+    files_.timeseries() << t << ',' << explored_.explored() * std::pow(truth_.resolution_m(), 3) << ',' << fraction << ','
+                        << faces_.coverage_fraction() << ',' << path_length_m_ << '\n';
+    const Eigen::Quaterniond q(Eigen::AngleAxisd(pose.yaw_rad, Eigen::Vector3d::UnitZ()));
+    files_.trajectory() << t << ' ' << pose.position_W.x() << ' ' << pose.position_W.y() << ' ' << pose.position_W.z() << ' ' << q.x()
+                        << ' ' << q.y() << ' ' << q.z() << ' ' << q.w() << '\n';
+    files_.timeseries().flush();
+    files_.trajectory().flush();
+    Progress(false);
+  }
+
+  void Progress(bool final) {
+    if (!options_.progress) return;
+    const auto now = Clock::now();
+    if (!final && now - last_progress_ < std::chrono::milliseconds(200)) return;
+    last_progress_ = now;
+    const double wall_s = MsSince(wall_start_) / 1e3;
+    const int width = 24;
+    const int filled = static_cast<int>(std::clamp(Now() / config_.max_time_s, 0.0, 1.0) * width);
+    std::fprintf(stderr, "\r[%s%s] t %6.1f / %.0f s | explored %5.1f %% | coverage %5.1f %% | iteration %zu | %.1fx real time ",
+                 std::string(filled, '#').c_str(), std::string(width - filled, '.').c_str(), Now(), config_.max_time_s, 100.0 * Fraction(),
+                 100.0 * faces_.coverage_fraction(), planning_ms_.size(), flight_s_ / std::max(wall_s, 1e-9));
+    if (final) std::fprintf(stderr, "\n");
+    std::fflush(stderr);
+  }
+
+  bool Interrupted() const { return options_.interrupt && options_.interrupt->load(); }
+
+  // The remaining path (from the vehicle on) meets an occupied voxel, within sensor range of it.
+  bool RemainingPathBlocked(const Path& path) const {
+    const double radius = vehicle_.specs().safety_radius_m;
+    const double reach = sensor_.specs().max_range_m + radius;
+    Eigen::Vector3d a = vehicle_.pose().position_W;
+    for (std::size_t i = vehicle_.next_waypoint(); i < path.size(); ++i) {
+      const Eigen::Vector3d& b = path.waypoints_W[i].position_W;
+      if (!map_.IsSweptSphereFree(a, b, radius, UnknownSpace::kFree)) return true;
+      if ((b - vehicle_.pose().position_W).norm() > reach) break;
+      a = b;
+    }
+    return false;
+  }
+
+  // Flies a path at the sensor rate; false when the mission must end (time cap, interrupt).
+  bool Fly(const Path& path, const GoalResult* goal) {
+    vehicle_.Follow(path);
+    while (true) {
+      if (Interrupted()) {
+        termination_ = "interrupted";
+        detail_ = "interrupted by a signal";
+        return false;
+      }
+      if (Now() >= config_.max_time_s) {
+        termination_ = "time_limit";
+        detail_ = "mission.max_time_s reached";
+        return false;
+      }
+      const Pose before = vehicle_.pose();
+      const VehicleStep step = vehicle_.Advance(dt_s_);
+      clearance_.Segment(before.position_W, step.pose_W.position_W, Now(), Now() + step.elapsed_s);
+      path_length_m_ += step.distance_m;
+      flight_s_ += dt_s_;  // frames stay on the sensor's clock; an idle vehicle hovers
+      Capture(step.pose_W);
+      if (step.path_done) return true;
+      if (RemainingPathBlocked(path)) {
+        ++replans_blocked_;
+        return true;
+      }
+      if (goal && config_.replan_utility_fraction > 0.0 &&
+          selector_.CurrentUtility(*goal) < config_.replan_utility_fraction * goal->utility) {
+        ++replans_utility_;
+        return true;
+      }
+    }
+  }
+
+  void Fail(std::uint64_t block) {
+    if (block == 0) return;
+    if (++failures_[block] >= config_.blacklist_after_failures) {
+      const auto it = std::lower_bound(blacklist_.begin(), blacklist_.end(), block);
+      if (it == blacklist_.end() || *it != block) blacklist_.insert(it, block);
+    }
+  }
+
+  void Iterate() {
+    if (Interrupted()) {
+      termination_ = "interrupted";
+      detail_ = "interrupted by a signal";
+      return;
+    }
+    if (Now() >= config_.max_time_s) {
+      termination_ = "time_limit";
+      detail_ = "mission.max_time_s reached";
+      return;
+    }
+    GoalRequest request;
+    request.current_W = vehicle_.pose();
+    request.time_s = Now();
+    request.blacklisted_blocks = blacklist_;
+    request.min_frontier_voxels = config_.min_frontier_voxels;
+    StopCondition stop;
+    if (options_.interrupt) stop.WithCancelFlag(options_.interrupt);
+    if (config_.planning_budget_s) stop.WithWallTime(*config_.planning_budget_s);
+    const auto start = Clock::now();
+    const GoalResult goal = selector_.Select(request, stop);
+    const double ms = MsSince(start);
+    const double t = Now();
+    planning_ms_.push_back(ms);
+    planning_s_ += ms / 1e3;
+
+    std::string outcomes;
+    for (const GoalCandidate& c : goal.candidates) {
+      if (!outcomes.empty()) outcomes += ' ';
+      outcomes += ToString(c.plan_status);
+      // Only the target's fault counts against its block: not a blocked start or a stopped plan.
+      if (c.plan_status == PlanResult::Status::kNoPath || c.plan_status == PlanResult::Status::kGoalBlocked) Fail(c.block);
+    }
+    const bool found = goal.status == GoalResult::Status::kFound;
+    const Pose& g = goal.goal_W;
+    files_.iterations() << planning_ms_.size() << ',' << t << ',' << ms << ',' << goal.candidates.size() << ',';
+    if (found) {
+      files_.iterations() << g.position_W.x() << ',' << g.position_W.y() << ',' << g.position_W.z() << ',' << g.yaw_rad << ','
+                          << goal.utility << ',' << goal.path_W.LengthM();
+    } else {
+      files_.iterations() << ",,,,,";
+    }
+    files_.iterations() << ',' << ToString(goal.status) << ',' << outcomes << '\n';
+    files_.iterations().flush();
+
+    switch (goal.status) {
+      case GoalResult::Status::kExhausted:
+        termination_ = "no_frontiers";
+        detail_ = goal.message;
+        return;
+      case GoalResult::Status::kFound: {
+        failed_streak_ = 0;
+        const int before = FrontierVoxelsOf(map_, goal.target_block);
+        if (!Fly(goal.path_W, &goal)) return;
+        // A visit that did not shrink its frontier block counts against the block.
+        if (goal.target_block != 0 && vehicle_.idle() && FrontierVoxelsOf(map_, goal.target_block) >= before) Fail(goal.target_block);
+        return;
+      }
+      case GoalResult::Status::kNoReachable:
+      case GoalResult::Status::kStopped:
+        if (Interrupted()) return;  // the next call ends the run
+        if (++failed_streak_ >= config_.stuck_after_failures) {
+          termination_ = "stuck";
+          detail_ = std::to_string(failed_streak_) + " planning iterations in a row without a path: " + goal.message;
+          return;
+        }
+        if (failed_streak_ == 1) Fly(TurnInPlace(), nullptr);  // look around once before trying again
+        return;
+    }
+  }
+
+ public:
+  void Finish() { Progress(true); }
+
+ private:
+  const Experiment& experiment_;
+  const MissionConfig& config_;
+  Parts& parts_;
+  Map& map_;
+  Sensor& sensor_;
+  Vehicle& vehicle_;
+  GoalSelector& selector_;
+  const GroundTruth& truth_;
+  RunFiles& files_;
+  const MissionOptions& options_;
+  ExploredCounter explored_;
+  FaceObserver faces_;
+  ClearanceJudge clearance_;
+  double dt_s_;
+
+  std::string termination_, detail_;
+  double flight_s_ = 0.0, planning_s_ = 0.0, path_length_m_ = 0.0;
+  double render_ms_ = 0.0, integrate_ms_ = 0.0, judge_ms_ = 0.0;
+  std::int64_t frames_ = 0;
+  std::optional<double> time_to_90_, time_to_95_;
+  std::vector<double> planning_ms_;
+  std::map<std::uint64_t, int> failures_;
+  std::vector<std::uint64_t> blacklist_;  // sorted
+  int failed_streak_ = 0;
+  int replans_blocked_ = 0, replans_utility_ = 0;
+  Clock::time_point wall_start_ = Clock::now(), last_progress_{};
+};
+
+// A start the judge would fault at once is a config error, found before anything is written.
+Pose CheckedStart(const Experiment& experiment, const Parts& parts) {
+  const std::vector<double>& s = experiment.mission.start;
+  const Pose start(Eigen::Vector3d(s[0], s[1], s[2]), s[3]);
+  if (!parts.bounds_W.Contains(start.position_W)) {
+    throw StartError(experiment.document, "the start " + Vec(start.position_W) + " is outside the exploration bounds " +
+                                              Vec(parts.bounds_W.min_W) + " - " + Vec(parts.bounds_W.max_W));
+  }
+  const double body = parts.vehicle->specs().body_radius_m;
+  const double clearance = parts.world.world->DistanceToSurface(start.position_W, 1e3);
+  if (clearance < body) {
+    throw StartError(experiment.document, "the start " + Vec(start.position_W) + " is " + FormatNumber(clearance) +
+                                              " m from the world's surface, closer than vehicle.body_radius_m (" + FormatNumber(body) + ")");
+  }
+  if (parts.world.world->IsInsideSolid(start.position_W)) {
+    throw StartError(experiment.document, "the start " + Vec(start.position_W) + " is inside a solid of the world");
+  }
+  return start;
+}
+
+}  // namespace
+
+Json RunMission(const Experiment& experiment, const Registry& registry, const MissionOptions& options) {
+  const std::vector<std::string> missing = experiment.MissingForRun();
+  if (!missing.empty()) throw ConfigError(experiment.document.source().file.string() + ": a run needs the blocks " + JoinNames(missing));
+  StderrLogger logger(LogLevel::kWarning);
+  Parts parts;
+  BuildParts(experiment, registry, logger, parts);
+  const Pose start = CheckedStart(experiment, parts);
+  const double metrics_resolution = experiment.metrics.resolution_m.value_or(parts.map->specs().resolution_m);
+  const GroundTruth truth(*parts.world.world, GroundTruthOptions{metrics_resolution, parts.bounds_W, start.position_W});
+  for (const std::string& warning : truth.warnings()) logger.Log(LogLevel::kWarning, warning);
+
+  RunFiles files(options.run_dir);
+  files.WriteText("config.yaml", experiment.EffectiveYaml(registry));
+  Mission mission(experiment, parts, truth, files, options);
+  std::exception_ptr failure;
+  try {
+    mission.Run(start);
+  } catch (const std::exception& e) {
+    mission.SetError(e.what());
+    failure = std::current_exception();
+  }
+  mission.Finish();
+  // The map: OctoMap's .bt where the backend writes it, else PLY of the occupied voxels.
+  Json map_file = "map.bt";
+  try {
+    try {
+      parts.map->Save(options.run_dir / "map.bt");
+    } catch (const UsageError&) {
+      map_file = "map.ply";
+      parts.map->Save(options.run_dir / "map.ply");
+    }
+  } catch (const std::exception& e) {
+    logger.Log(LogLevel::kError, std::string("the final map was not written: ") + e.what());
+    map_file = nullptr;
+  }
+  Json summary = mission.Summary(Version());
+  summary["map_file"] = map_file;
+  files.WriteText("summary.json", summary.dump(2) + "\n");
+  if (failure) std::rethrow_exception(failure);
+  return summary;
+}
+
+}  // namespace mavex::sim
