@@ -446,11 +446,18 @@ class Mission {
 
     switch (goal.status) {
       case GoalResult::Status::kExhausted:
+        // Confirmed after one look around from where the vehicle stands.
+        if (!looked_around_) {
+          looked_around_ = true;
+          Fly(TurnInPlace(), nullptr);
+          return;
+        }
         termination_ = "no_frontiers";
         detail_ = goal.message;
         return;
       case GoalResult::Status::kFound: {
         failed_streak_ = 0;
+        looked_around_ = false;
         const int before = FrontierVoxelsOf(map_, goal.target_block);
         if (!Fly(goal.path_W, &goal)) return;
         // A visit that did not shrink its frontier block counts against the block.
@@ -498,6 +505,7 @@ class Mission {
   std::map<std::uint64_t, int> failures_;
   std::vector<std::uint64_t> blacklist_;  // sorted
   int failed_streak_ = 0;
+  bool looked_around_ = false;  // since the last flight to a goal
   int replans_blocked_ = 0, replans_utility_ = 0;
   Clock::time_point wall_start_ = Clock::now(), last_progress_{};
 };

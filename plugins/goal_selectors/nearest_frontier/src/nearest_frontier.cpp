@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <queue>
 
 namespace mavex::nearest_frontier {
 
@@ -47,56 +48,139 @@ void AssignTravelYaws(Path& path_W, const Eigen::Vector3d& look_at_W) {
   if (d.head<2>().norm() > 0.1) w.back().yaw_rad = std::atan2(d.y(), d.x());
 }
 
-GoalResult SelectNearest(const std::vector<FrontierTarget>& targets, const GoalRequest& request, PathPlanner& planner,
-                         const Vehicle& vehicle, int max_plans, const StopCondition& stop) {
+namespace {
+
+std::uint64_t LatticeKey(const Eigen::Vector3i& i) {
+  const auto u = (i.array() + (1 << 20)).cast<std::uint64_t>();
+  return u.x() | (u.y() << 21) | (u.z() << 42);
+}
+
+}  // namespace
+
+Wavefront::Wavefront(const Map& map, const Eigen::Vector3d& origin_W, double step_m, double radius_m, const Aabb& bounds_W,
+                     const std::vector<Eigen::Vector3d>& targets_W, double reach_m, std::size_t wanted)
+    : costs_(targets_W.size(), std::numeric_limits<double>::infinity()) {
+  // Which targets each lattice point is within reach of.
+  std::unordered_multimap<std::uint64_t, std::pair<std::uint32_t, double>> near;
+  const int n = static_cast<int>(std::ceil(reach_m / step_m));
+  for (std::uint32_t t = 0; t < targets_W.size(); ++t) {
+    const Eigen::Vector3i c = ((targets_W[t] - origin_W) / step_m).array().round().cast<int>();
+    for (int z = -n; z <= n; ++z) {
+      for (int y = -n; y <= n; ++y) {
+        for (int x = -n; x <= n; ++x) {
+          const Eigen::Vector3i i = c + Eigen::Vector3i(x, y, z);
+          const double gap = (origin_W + step_m * i.cast<double>() - targets_W[t]).norm();
+          if (gap <= reach_m) near.emplace(LatticeKey(i), std::make_pair(t, gap));
+        }
+      }
+    }
+  }
+  // The origin is entered whatever its state (the vehicle is there); every other point must have
+  // a free safety sphere, tested once.
+  std::unordered_map<std::uint64_t, bool> valid;
+  auto is_valid = [&](const Eigen::Vector3i& i) {
+    const auto [it, inserted] = valid.emplace(LatticeKey(i), false);
+    if (inserted) {
+      const Eigen::Vector3d p = origin_W + step_m * i.cast<double>();
+      it->second = (!bounds_W.IsValid() || bounds_W.Contains(p)) && map.IsSphereFree(p, radius_m, UnknownSpace::kBlocked);
+    }
+    return it->second;
+  };
+  using Entry = std::pair<double, Eigen::Vector3i>;
+  auto later = [](const Entry& a, const Entry& b) {
+    if (a.first != b.first) return a.first > b.first;
+    return std::lexicographical_compare(b.second.data(), b.second.data() + 3, a.second.data(), a.second.data() + 3);
+  };
+  std::priority_queue<Entry, std::vector<Entry>, decltype(later)> open(later);
+  std::unordered_map<std::uint64_t, double> distance;
+  open.emplace(0.0, Eigen::Vector3i::Zero());
+  distance[LatticeKey(Eigen::Vector3i::Zero())] = 0.0;
+  std::vector<std::uint32_t> touched;  // targets with a cost
+  std::vector<bool> has_cost(targets_W.size(), false);
+  while (!open.empty()) {
+    const auto [d, i] = open.top();
+    open.pop();
+    const std::uint64_t key = LatticeKey(i);
+    if (d > distance[key]) continue;
+    // Done when `wanted` targets cost no more than anything still to come (>= d).
+    std::size_t settled = 0;
+    for (const std::uint32_t t : touched) settled += costs_[t] <= d;
+    if (wanted > 0 && settled >= wanted) break;
+    ++expanded_;
+    const auto [lo, hi] = near.equal_range(key);
+    for (auto it = lo; it != hi; ++it) {
+      const auto [t, gap] = it->second;
+      if (d + gap >= costs_[t]) continue;
+      costs_[t] = d + gap;
+      if (!has_cost[t]) touched.push_back(t);
+      has_cost[t] = true;
+    }
+    for (int dz = -1; dz <= 1; ++dz) {
+      for (int dy = -1; dy <= 1; ++dy) {
+        for (int dx = -1; dx <= 1; ++dx) {
+          if (!dx && !dy && !dz) continue;
+          const Eigen::Vector3i j = i + Eigen::Vector3i(dx, dy, dz);
+          if (!is_valid(j)) continue;
+          const double nd = d + step_m * std::sqrt(static_cast<double>(dx * dx + dy * dy + dz * dz));
+          const auto [it, inserted] = distance.emplace(LatticeKey(j), nd);
+          if (!inserted && it->second <= nd) continue;
+          it->second = nd;
+          open.emplace(nd, j);
+        }
+      }
+    }
+  }
+}
+
+GoalResult SelectNearest(const std::vector<FrontierTarget>& targets, const std::vector<double>& costs,
+                         const GoalRequest& request, PathPlanner& planner, const Vehicle& vehicle, int max_plans,
+                         const StopCondition& stop) {
   GoalResult result;
-  if (targets.empty()) {
+  std::vector<std::pair<double, const FrontierTarget*>> ranked;
+  for (std::size_t t = 0; t < targets.size(); ++t) {
+    if (std::isfinite(costs[t])) ranked.emplace_back(costs[t], &targets[t]);
+  }
+  if (ranked.empty()) {  // what is left cannot be reached through known free space
     result.status = GoalResult::Status::kExhausted;
-    result.message = "no usable frontier";
+    result.message = "none of the " + std::to_string(targets.size()) + " frontier targets is reachable through known free space";
     return result;
   }
-  const double v_max = vehicle.specs().max_speed_mps;
-  const FrontierTarget* best = nullptr;
-  PlanResult best_plan;
+  std::stable_sort(ranked.begin(), ranked.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
   int plans = 0;
-  for (const FrontierTarget& target : targets) {
+  for (const auto& [cost, target] : ranked) {
     if (plans >= max_plans || stop.ShouldStop(plans)) break;
-    if (best && target.distance_m / v_max >= best_plan.cost_s) break;  // no later target can be sooner
     PlanRequest plan_request;
     plan_request.start_W = request.current_W;
-    plan_request.goal_W = Pose(target.goal_W, request.current_W.yaw_rad);
+    plan_request.goal_W = Pose(target->goal_W, request.current_W.yaw_rad);
     plan_request.allow_partial = true;
     PlanResult plan = planner.Plan(plan_request, stop);
     ++plans;
     GoalCandidate candidate;
     candidate.pose_W = plan_request.goal_W;
     candidate.plan_status = plan.status;
-    candidate.block = target.block;
-    candidate.gain = target.frontier_voxels;
-    if (plan.ok()) {
-      AssignTravelYaws(plan.path_W, target.voxel_W);
-      plan.cost_s = vehicle.PathTimeS(plan.path_W);
-      candidate.pose_W = plan.path_W.waypoints_W.back();
-      candidate.cost_s = plan.cost_s;
-      candidate.utility = 1.0 / (1.0 + plan.cost_s);
-      if (!best || plan.cost_s < best_plan.cost_s) {
-        best = &target;
-        best_plan = plan;
-      }
+    candidate.block = target->block;
+    candidate.gain = target->frontier_voxels;
+    if (!plan.ok()) {
+      result.candidates.push_back(candidate);
+      continue;
     }
+    AssignTravelYaws(plan.path_W, target->voxel_W);
+    plan.cost_s = vehicle.PathTimeS(plan.path_W);
+    candidate.pose_W = plan.path_W.waypoints_W.back();
+    candidate.cost_s = plan.cost_s;
+    candidate.utility = 1.0 / (1.0 + plan.cost_s);
     result.candidates.push_back(candidate);
-  }
-  if (!best) {
-    result.status = stop.ShouldStop(plans) ? GoalResult::Status::kStopped : GoalResult::Status::kNoReachable;
-    result.message = "no path to any of the " + std::to_string(plans) + " nearest frontiers";
+    result.status = GoalResult::Status::kFound;
+    result.path_W = plan.path_W;
+    result.goal_W = plan.path_W.waypoints_W.back();
+    result.utility = candidate.utility;
+    result.target_block = target->block;
+    result.message = std::string(ToString(plan.status)) + " path to frontier block " + std::to_string(target->block) +
+                     " (wavefront " + std::to_string(cost) + " m)";
     return result;
   }
-  result.status = GoalResult::Status::kFound;
-  result.path_W = best_plan.path_W;
-  result.goal_W = best_plan.path_W.waypoints_W.back();
-  result.utility = 1.0 / (1.0 + best_plan.cost_s);
-  result.target_block = best->block;
-  result.message = std::string(ToString(best_plan.status)) + " path to the frontier block " + std::to_string(best->block);
+  result.status = stop.ShouldStop(plans) ? GoalResult::Status::kStopped : GoalResult::Status::kNoReachable;
+  result.message = "no path to the " + std::to_string(plans) + " nearest frontier targets";
   return result;
 }
 

@@ -3,6 +3,7 @@
 // frontier with the shortest path. The algorithm alone, over the core interfaces.
 #include <Eigen/Core>
 #include <cstdint>
+#include <unordered_map>
 #include <vector>
 
 #include "mavex/core/goal_selector.h"
@@ -14,10 +15,14 @@
 namespace mavex::nearest_frontier {
 
 struct NearestFrontierConfig {
-  int max_plans = 12;
+  int max_plans = 4;
+  double lattice_step_m = 0.25;
+  double reach_m = 1.0;
   template <class V>
   void Visit(V& v) {
-    v("max_plans", max_plans, "paths planned per selection at most, to the nearest targets first").AtLeast(1);
+    v("max_plans", max_plans, "paths planned per selection at most, to the targets of lowest wavefront cost first").AtLeast(1);
+    v("lattice_step_m", lattice_step_m, "spacing of the wavefront lattice over known free space, m").Within(0.02, 5.0);
+    v("reach_m", reach_m, "a target counts as reachable when a reached lattice point is this close to it, m").Positive();
   }
 };
 
@@ -44,10 +49,31 @@ std::vector<FrontierTarget> FrontierTargets(const Map& map, const GoalRequest& r
 /// the last faces `look_at_W` (horizontally) unless it is within 0.1 m.
 void AssignTravelYaws(Path& path_W, const Eigen::Vector3d& look_at_W);
 
-/// Plans to the targets in order, at most `max_plans`, stopping once the straight-line time to
-/// the next target (an admissible bound) is no better than the best path found; picks the
-/// shortest flight time (ties: the nearer target). Utility is 1 / (1 + flight time in s).
-GoalResult SelectNearest(const std::vector<FrontierTarget>& targets, const GoalRequest& request, PathPlanner& planner,
-                         const Vehicle& vehicle, int max_plans, const StopCondition& stop);
+/// Dijkstra over a 26-connected lattice from the vehicle through points whose safety sphere is
+/// free (unknown space blocked) — the wavefront of the classic method — giving each target the
+/// lattice path length to a reached point within `reach_m` of it plus that gap. The search stops
+/// once `wanted` targets have a cost below every cost still to come (they are then the nearest
+/// `wanted`); the others keep what they had then (+infinity if none). The flown path comes from
+/// the path planner.
+class Wavefront {
+ public:
+  /// `radius_m`: the vehicle's safety radius. Points outside `bounds_W` (if valid) are not entered.
+  Wavefront(const Map& map, const Eigen::Vector3d& origin_W, double step_m, double radius_m, const Aabb& bounds_W,
+            const std::vector<Eigen::Vector3d>& targets_W, double reach_m, std::size_t wanted);
+  const std::vector<double>& costs() const { return costs_; }
+  std::size_t expanded() const { return expanded_; }
+
+ private:
+  std::vector<double> costs_;
+  std::size_t expanded_ = 0;
+};
+
+/// Ranks the targets by wavefront cost (ties: the straight-line order of `targets`), then plans
+/// to them in that order, at most `max_plans`, taking the first path found. Utility is
+/// 1 / (1 + flight time in s). kExhausted when the wavefront reaches no target: what frontier is
+/// left cannot be reached through known free space.
+GoalResult SelectNearest(const std::vector<FrontierTarget>& targets, const std::vector<double>& costs,
+                         const GoalRequest& request, PathPlanner& planner, const Vehicle& vehicle, int max_plans,
+                         const StopCondition& stop);
 
 }  // namespace mavex::nearest_frontier

@@ -21,7 +21,18 @@ class NearestFrontier final : public GoalSelector {
  private:
   GoalResult DoSelect(const GoalRequest& request, const StopCondition& stop) override {
     min_frontier_voxels_ = request.min_frontier_voxels;
-    return SelectNearest(FrontierTargets(map_, request, area_), request, planner_, vehicle_, config_.max_plans, stop);
+    const std::vector<FrontierTarget> targets = FrontierTargets(map_, request, area_);
+    if (targets.empty()) {
+      GoalResult exhausted;
+      exhausted.status = GoalResult::Status::kExhausted;
+      exhausted.message = "no usable frontier";
+      return exhausted;
+    }
+    std::vector<Eigen::Vector3d> goals;
+    for (const FrontierTarget& t : targets) goals.push_back(t.goal_W);
+    const Wavefront wavefront(map_, request.current_W.position_W, config_.lattice_step_m, vehicle_.specs().safety_radius_m,
+                              area_.bounds_W, goals, config_.reach_m, static_cast<std::size_t>(config_.max_plans));
+    return SelectNearest(targets, wavefront.costs(), request, planner_, vehicle_, config_.max_plans, stop);
   }
   // Worth nothing once its frontier block is gone (or too small to count): the mission replans.
   double DoCurrentUtility(const GoalResult& goal) override {

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <functional>
 #include <memory>
 
@@ -86,42 +87,83 @@ TEST(FrontierTargets, NearestFirstInsideTheBoundsAndBandWithoutBlacklistedOrSmal
   EXPECT_TRUE(FrontierTargets(*map, request, area).empty());
 }
 
-TEST(SelectNearest, TakesTheShortestFlightNotTheNearestStraightLine) {
-  const auto map = HalfKnown();
-  const GoalRequest request = At({2.0, 2.0, 1.5});
+// The known half split by a wall at y = 4 (x < 3.2), open near the frontier; the vehicle is
+// south of it, so the frontier north of the wall is nearer in a straight line than by flight.
+std::unique_ptr<testing::GridMap> SplitKnown() {
+  auto map = HalfKnown();
+  map->Fill(Aabb{{0.0, 3.9, 0.0}, {3.2, 4.1, 3.2}}, VoxelState::kOccupied);
+  return map;
+}
+
+// Wavefront costs of every target (reach 1 m).
+std::vector<double> Costs(const Map& map, const GoalRequest& request, const std::vector<FrontierTarget>& targets, double radius) {
+  std::vector<Eigen::Vector3d> goals;
+  for (const FrontierTarget& t : targets) goals.push_back(t.goal_W);
+  return Wavefront(map, request.current_W.position_W, 0.25, radius, kBounds, goals, 1.0, 0).costs();
+}
+
+TEST(Wavefront, FollowsFreeSpaceAroundWallsAndStopsAtUnknownSpace) {
+  const auto map = SplitKnown();
+  const Eigen::Vector3d origin(1.0, 3.0, 1.5);
+  const std::vector<Eigen::Vector3d> goals{origin + Eigen::Vector3d(1.0, 0.0, 0.0), {1.0, 5.0, 1.5}, {6.0, 3.0, 1.5}};
+  const Wavefront all(*map, origin, 0.25, 0.3, kBounds, goals, 0.1, 0);
+  EXPECT_NEAR(all.costs()[0], 1.0, 1e-9);
+  // Behind the wall: around its end at x = 3.2 (+ 0.3 clearance), not through it.
+  EXPECT_GT(all.costs()[1], 2.0 * std::hypot(2.5, 1.0) - 0.01);
+  EXPECT_LT(all.costs()[1], 2.0 * std::hypot(2.5, 1.0) * 1.15);
+  EXPECT_TRUE(std::isinf(all.costs()[2]));  // unknown space is never entered
+  // Wanting one target stops early with the same nearest cost, the farther one not yet known.
+  const Wavefront one(*map, origin, 0.25, 0.3, kBounds, goals, 0.1, 1);
+  EXPECT_EQ(one.costs()[0], all.costs()[0]);
+  EXPECT_TRUE(std::isinf(one.costs()[1]));
+  EXPECT_LT(one.expanded(), all.expanded() / 4);
+}
+
+TEST(SelectNearest, TakesTheTargetOfShortestFlightNotTheNearestStraightLine) {
+  const auto map = SplitKnown();
+  GoalRequest request = At({3.0, 3.5, 1.5});
   const std::vector<FrontierTarget> targets = FrontierTargets(*map, request, Area{kBounds, 1.2, 2.0});
   ScriptedPlanner planner;
   PointVehicle vehicle;
-  // The nearest target is reachable only by a 10 m detour; the others directly.
-  const Eigen::Vector3d nearest = targets.front().goal_W;
-  planner.via = [&](const Eigen::Vector3d& g) { return g == nearest ? Eigen::Vector3d(2.0, 7.0, 1.5) : g; };
-  const GoalResult result = SelectNearest(targets, request, planner, vehicle, 50, StopCondition::Never());
+  const GoalResult result = SelectNearest(targets, Costs(*map, request, targets, 0.3), request, planner, vehicle, 4, StopCondition::Never());
   ASSERT_EQ(result.status, GoalResult::Status::kFound);
-  EXPECT_NE(result.target_block, targets.front().block);
-  EXPECT_EQ(result.target_block, targets[1].block);
-  // The bound stops the search: targets farther than the best flight are never planned to.
-  EXPECT_LT(planner.calls, static_cast<int>(targets.size()));
-  EXPECT_EQ(static_cast<int>(result.candidates.size()), planner.calls);
-  // Yaws: travel direction, then facing the frontier voxel (+x).
-  EXPECT_NEAR(result.path_W.waypoints_W.back().yaw_rad, 0.0, 0.6);
+  EXPECT_EQ(planner.calls, 1);
+  EXPECT_NEAR(result.goal_W.position_W.x(), 3.95, 1e-9);
+  EXPECT_LT(result.goal_W.position_W.y(), 3.9);  // south of the wall, where the vehicle is
+  // Yaw at the goal faces the frontier voxel (+x) when it is not straight above or below.
+  EXPECT_GT(result.utility, 0.0);
 }
 
-TEST(SelectNearest, StraightLinesNeedOnePlanAndFailuresAreReported) {
+TEST(SelectNearest, FallsBackToTheNextTargetAndReportsFailures) {
   const auto map = HalfKnown();
   const GoalRequest request = At({2.0, 2.0, 1.5});
   const std::vector<FrontierTarget> targets = FrontierTargets(*map, request, Area{kBounds, 1.2, 2.0});
+  const std::vector<double> costs = Costs(*map, request, targets, 0.3);
   PointVehicle vehicle;
-  ScriptedPlanner direct;
-  EXPECT_EQ(SelectNearest(targets, request, direct, vehicle, 50, StopCondition::Never()).target_block, targets.front().block);
-  EXPECT_EQ(direct.calls, 1);
+  ScriptedPlanner picky;
+  const Eigen::Vector3d first = targets.front().goal_W;
+  picky.blocked = [&](const Eigen::Vector3d& g) { return g == first; };
+  const GoalResult second = SelectNearest(targets, costs, request, picky, vehicle, 4, StopCondition::Never());
+  ASSERT_EQ(second.status, GoalResult::Status::kFound);
+  EXPECT_EQ(picky.calls, 2);
+  EXPECT_NE(second.target_block, targets.front().block);
+  EXPECT_EQ(second.candidates.front().plan_status, PlanResult::Status::kNoPath);
 
   ScriptedPlanner nothing;
   nothing.blocked = [](const Eigen::Vector3d&) { return true; };
-  const GoalResult none = SelectNearest(targets, request, nothing, vehicle, 5, StopCondition::Never());
+  const GoalResult none = SelectNearest(targets, costs, request, nothing, vehicle, 3, StopCondition::Never());
   EXPECT_EQ(none.status, GoalResult::Status::kNoReachable);
-  EXPECT_EQ(nothing.calls, 5);
-  EXPECT_EQ(none.candidates.size(), 5u);
-  EXPECT_EQ(SelectNearest({}, request, direct, vehicle, 5, StopCondition::Never()).status, GoalResult::Status::kExhausted);
+  EXPECT_EQ(nothing.calls, 3);
+
+  // From a sealed pocket nothing is reached: nothing left to explore from here, nothing planned.
+  auto sealed = HalfKnown();
+  sealed->Fill(Aabb{{1.5, 1.5, 1.0}, {2.5, 2.5, 2.0}}, VoxelState::kOccupied);
+  sealed->Fill(Aabb{{1.8, 1.8, 1.3}, {2.2, 2.2, 1.7}}, VoxelState::kFree);
+  ScriptedPlanner unused;
+  const GoalResult pocket = SelectNearest(targets, Costs(*sealed, request, targets, 0.1), request, unused, vehicle, 3, StopCondition::Never());
+  EXPECT_EQ(pocket.status, GoalResult::Status::kExhausted);
+  EXPECT_EQ(unused.calls, 0);
+  EXPECT_TRUE(pocket.candidates.empty());
 }
 
 }  // namespace

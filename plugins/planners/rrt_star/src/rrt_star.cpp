@@ -162,8 +162,8 @@ bool SphereCollision::IsSegmentFree(const Eigen::Vector3d& a_W, const Eigen::Vec
   const int steps = std::max(1, static_cast<int>(std::ceil(length / spacing_m_)));
   const double s = length / steps;
   const double covering = std::sqrt(radius_m_ * radius_m_ + 0.25 * s * s);
-  // Ends first (they fail most often), then the inside points.
-  if (!map_.IsSphereFree(b_W, covering, unknown_) || !map_.IsSphereFree(a_W, covering, unknown_)) return false;
+  // The ends at the radius itself (a valid state must be able to move), first: they fail most.
+  if (!IsPointFree(b_W) || !IsPointFree(a_W)) return false;
   for (int i = 1; i < steps; ++i) {
     if (!map_.IsSphereFree(a_W + (b_W - a_W) * (static_cast<double>(i) / steps), covering, unknown_)) return false;
   }

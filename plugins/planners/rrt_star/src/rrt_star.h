@@ -38,9 +38,10 @@ struct RrtStarConfig {
   }
 };
 
-/// The collision model: the vehicle is a sphere of the safety radius. A state is valid when its
-/// sphere is free; a segment when the spheres of radius sqrt(R^2 + s^2/4) placed every s along it
-/// (s = R/2, at least half a voxel) are free — a union that contains the whole capsule of radius R.
+/// The collision model: the vehicle is a sphere of the safety radius R. A state is valid when its
+/// sphere is free; a segment when its end spheres are and the spheres of radius sqrt(R^2 + s^2/4)
+/// at the inner points every s (s = R/2, at least half a voxel) are free: a union that holds the
+/// capsule of radius R, but for slivers within s^2/(32 R) of it next to the ends (4 mm at R = 0.5).
 class SphereCollision {
  public:
   SphereCollision(const Map& map, double radius_m, UnknownSpace unknown);
