@@ -376,7 +376,7 @@ class Mission {
       const VehicleStep step = vehicle_.Advance(dt_s_);
       clearance_.Segment(before.position_W, step.pose_W.position_W, Now(), Now() + step.elapsed_s);
       path_length_m_ += step.distance_m;
-      flight_s_ += dt_s_;  // frames stay on the sensor's clock; an idle vehicle hovers
+      flight_s_ = static_cast<double>(++steps_) * dt_s_;  // the sensor's clock; an idle vehicle hovers
       Capture(step.pose_W);
       if (step.path_done) return true;
       if (RemainingPathBlocked(path)) {
@@ -499,7 +499,7 @@ class Mission {
   std::string termination_, detail_;
   double flight_s_ = 0.0, planning_s_ = 0.0, path_length_m_ = 0.0;
   double render_ms_ = 0.0, integrate_ms_ = 0.0, judge_ms_ = 0.0;
-  std::int64_t frames_ = 0;
+  std::int64_t frames_ = 0, steps_ = 0;
   std::optional<double> time_to_90_, time_to_95_;
   std::vector<double> planning_ms_;
   std::map<std::uint64_t, int> failures_;

@@ -59,7 +59,7 @@ std::uint64_t LatticeKey(const Eigen::Vector3i& i) {
 
 Wavefront::Wavefront(const Map& map, const Eigen::Vector3d& origin_W, double step_m, double radius_m, const Aabb& bounds_W,
                      const std::vector<Eigen::Vector3d>& targets_W, double reach_m, std::size_t wanted)
-    : costs_(targets_W.size(), std::numeric_limits<double>::infinity()) {
+    : costs_(targets_W.size(), std::numeric_limits<double>::infinity()), viewpoints_(targets_W.size(), origin_W) {
   // Which targets each lattice point is within reach of.
   std::unordered_multimap<std::uint64_t, std::pair<std::uint32_t, double>> near;
   const int n = static_cast<int>(std::ceil(reach_m / step_m));
@@ -112,6 +112,7 @@ Wavefront::Wavefront(const Map& map, const Eigen::Vector3d& origin_W, double ste
       const auto [t, gap] = it->second;
       if (d + gap >= costs_[t]) continue;
       costs_[t] = d + gap;
+      viewpoints_[t] = origin_W + step_m * i.cast<double>();
       if (!has_cost[t]) touched.push_back(t);
       has_cost[t] = true;
     }
@@ -132,13 +133,12 @@ Wavefront::Wavefront(const Map& map, const Eigen::Vector3d& origin_W, double ste
   }
 }
 
-GoalResult SelectNearest(const std::vector<FrontierTarget>& targets, const std::vector<double>& costs,
-                         const GoalRequest& request, PathPlanner& planner, const Vehicle& vehicle, int max_plans,
+GoalResult SelectNearest(const std::vector<FrontierTarget>& targets, const Wavefront& wavefront, const GoalRequest& request, PathPlanner& planner, const Vehicle& vehicle, int max_plans,
                          const StopCondition& stop) {
   GoalResult result;
-  std::vector<std::pair<double, const FrontierTarget*>> ranked;
+  std::vector<std::pair<double, std::size_t>> ranked;
   for (std::size_t t = 0; t < targets.size(); ++t) {
-    if (std::isfinite(costs[t])) ranked.emplace_back(costs[t], &targets[t]);
+    if (std::isfinite(wavefront.costs()[t])) ranked.emplace_back(wavefront.costs()[t], t);
   }
   if (ranked.empty()) {  // what is left cannot be reached through known free space
     result.status = GoalResult::Status::kExhausted;
@@ -147,11 +147,12 @@ GoalResult SelectNearest(const std::vector<FrontierTarget>& targets, const std::
   }
   std::stable_sort(ranked.begin(), ranked.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
   int plans = 0;
-  for (const auto& [cost, target] : ranked) {
+  for (const auto& [cost, t] : ranked) {
     if (plans >= max_plans || stop.ShouldStop(plans)) break;
+    const FrontierTarget* target = &targets[t];
     PlanRequest plan_request;
     plan_request.start_W = request.current_W;
-    plan_request.goal_W = Pose(target->goal_W, request.current_W.yaw_rad);
+    plan_request.goal_W = Pose(wavefront.viewpoints()[t], request.current_W.yaw_rad);
     plan_request.allow_partial = true;
     PlanResult plan = planner.Plan(plan_request, stop);
     ++plans;

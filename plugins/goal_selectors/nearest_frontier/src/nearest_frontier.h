@@ -61,19 +61,21 @@ class Wavefront {
   Wavefront(const Map& map, const Eigen::Vector3d& origin_W, double step_m, double radius_m, const Aabb& bounds_W,
             const std::vector<Eigen::Vector3d>& targets_W, double reach_m, std::size_t wanted);
   const std::vector<double>& costs() const { return costs_; }
+  /// For each target with a cost, the reached lattice point that gives it: a valid viewpoint.
+  const std::vector<Eigen::Vector3d>& viewpoints() const { return viewpoints_; }
   std::size_t expanded() const { return expanded_; }
 
  private:
   std::vector<double> costs_;
+  std::vector<Eigen::Vector3d> viewpoints_;
   std::size_t expanded_ = 0;
 };
 
 /// Ranks the targets by wavefront cost (ties: the straight-line order of `targets`), then plans
-/// to them in that order, at most `max_plans`, taking the first path found. Utility is
+/// to their viewpoints in that order, at most `max_plans`, taking the first path found. Utility is
 /// 1 / (1 + flight time in s). kExhausted when the wavefront reaches no target: what frontier is
 /// left cannot be reached through known free space.
-GoalResult SelectNearest(const std::vector<FrontierTarget>& targets, const std::vector<double>& costs,
-                         const GoalRequest& request, PathPlanner& planner, const Vehicle& vehicle, int max_plans,
+GoalResult SelectNearest(const std::vector<FrontierTarget>& targets, const Wavefront& wavefront, const GoalRequest& request, PathPlanner& planner, const Vehicle& vehicle, int max_plans,
                          const StopCondition& stop);
 
 }  // namespace mavex::nearest_frontier

@@ -32,7 +32,7 @@ class NearestFrontier final : public GoalSelector {
     for (const FrontierTarget& t : targets) goals.push_back(t.goal_W);
     const Wavefront wavefront(map_, request.current_W.position_W, config_.lattice_step_m, vehicle_.specs().safety_radius_m,
                               area_.bounds_W, goals, config_.reach_m, static_cast<std::size_t>(config_.max_plans));
-    return SelectNearest(targets, wavefront.costs(), request, planner_, vehicle_, config_.max_plans, stop);
+    return SelectNearest(targets, wavefront, request, planner_, vehicle_, config_.max_plans, stop);
   }
   // Worth nothing once its frontier block is gone (or too small to count): the mission replans.
   double DoCurrentUtility(const GoalResult& goal) override {

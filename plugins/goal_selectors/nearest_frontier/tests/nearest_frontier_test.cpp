@@ -95,11 +95,11 @@ std::unique_ptr<testing::GridMap> SplitKnown() {
   return map;
 }
 
-// Wavefront costs of every target (reach 1 m).
-std::vector<double> Costs(const Map& map, const GoalRequest& request, const std::vector<FrontierTarget>& targets, double radius) {
+// The wavefront to every target (reach 1 m).
+Wavefront Costs(const Map& map, const GoalRequest& request, const std::vector<FrontierTarget>& targets, double radius) {
   std::vector<Eigen::Vector3d> goals;
   for (const FrontierTarget& t : targets) goals.push_back(t.goal_W);
-  return Wavefront(map, request.current_W.position_W, 0.25, radius, kBounds, goals, 1.0, 0).costs();
+  return Wavefront(map, request.current_W.position_W, 0.25, radius, kBounds, goals, 1.0, 0);
 }
 
 TEST(Wavefront, FollowsFreeSpaceAroundWallsAndStopsAtUnknownSpace) {
@@ -128,7 +128,7 @@ TEST(SelectNearest, TakesTheTargetOfShortestFlightNotTheNearestStraightLine) {
   const GoalResult result = SelectNearest(targets, Costs(*map, request, targets, 0.3), request, planner, vehicle, 4, StopCondition::Never());
   ASSERT_EQ(result.status, GoalResult::Status::kFound);
   EXPECT_EQ(planner.calls, 1);
-  EXPECT_NEAR(result.goal_W.position_W.x(), 3.95, 1e-9);
+  EXPECT_GT(result.goal_W.position_W.x(), 2.9);  // a viewpoint within reach of a frontier voxel
   EXPECT_LT(result.goal_W.position_W.y(), 3.9);  // south of the wall, where the vehicle is
   // Yaw at the goal faces the frontier voxel (+x) when it is not straight above or below.
   EXPECT_GT(result.utility, 0.0);
@@ -138,15 +138,15 @@ TEST(SelectNearest, FallsBackToTheNextTargetAndReportsFailures) {
   const auto map = HalfKnown();
   const GoalRequest request = At({2.0, 2.0, 1.5});
   const std::vector<FrontierTarget> targets = FrontierTargets(*map, request, Area{kBounds, 1.2, 2.0});
-  const std::vector<double> costs = Costs(*map, request, targets, 0.3);
+  const Wavefront costs = Costs(*map, request, targets, 0.3);
   PointVehicle vehicle;
   ScriptedPlanner picky;
-  const Eigen::Vector3d first = targets.front().goal_W;
+  const Eigen::Vector3d first = costs.viewpoints()[0];  // the nearest target's viewpoint
   picky.blocked = [&](const Eigen::Vector3d& g) { return g == first; };
   const GoalResult second = SelectNearest(targets, costs, request, picky, vehicle, 4, StopCondition::Never());
   ASSERT_EQ(second.status, GoalResult::Status::kFound);
-  EXPECT_EQ(picky.calls, 2);
-  EXPECT_NE(second.target_block, targets.front().block);
+  EXPECT_GE(picky.calls, 2);  // targets sharing the refused viewpoint are passed over
+  EXPECT_NE(second.goal_W.position_W, first);
   EXPECT_EQ(second.candidates.front().plan_status, PlanResult::Status::kNoPath);
 
   ScriptedPlanner nothing;

@@ -279,8 +279,10 @@ RrtStarOutcome RrtStar::Search(const Eigen::Vector3d& start_W, const Eigen::Vect
 
   std::int64_t iterations = 0, since_solution = -1;
   bool stopped = false;
+  // RRTstar hands its solution to the problem only when solve() returns: its best cost tells
+  // when the first exact solution exists (finite; NaN or infinite before).
   const ob::PlannerTerminationCondition ptc([&] {
-    if (since_solution < 0 && problem->hasExactSolution()) since_solution = 0;
+    if (since_solution < 0 && std::isfinite(planner->bestCost().value())) since_solution = 0;
     if (since_solution >= 0 && since_solution++ >= config_.refine_iterations) return true;
     if (iterations >= config_.max_iterations) return true;
     if (stop.ShouldStop(iterations)) {
