@@ -373,7 +373,9 @@ std::string Experiment::EffectiveYaml(const Registry& registry) const {
       }
       out << YAML::EndMap;
     } else if (key == "world" && world) {
-      EmitHostBlock(out, key, *world, root);
+      WorldConfig resolved = *world;  // the effective config runs from any folder
+      if (!resolved.file.empty()) resolved.file = fs::absolute(document.Resolve(resolved.file)).lexically_normal().string();
+      EmitHostBlock(out, key, resolved, root);
     } else if (key == "mission") {
       EmitHostBlock(out, key, mission, root);
     } else if (key == "metrics") {

@@ -179,15 +179,124 @@ TEST(Cli, RunSaysWhichBlocksARunNeeds) {
   EXPECT_THAT(o.output, HasSubstr("a run needs the blocks world, map, sensor, path_planner, goal_selector"));
 }
 
-TEST(Cli, RunOfTheDefaultConfigNamesThePluginsThisBuildLacks) {
-  // Until the planner plugins land, the default config cannot run: it must say so as a config
-  // error (exit 2), not pretend or crash. Update when they land.
-  const Outcome o = Mavex("run " MAVEX_SOURCE_DIR "/configs/default.yaml");
-  EXPECT_EQ(o.code, 2) << o.output;
-  EXPECT_THAT(o.output, HasSubstr("path_planner.type: no path_planner plugin 'rrt_star'"));
-  EXPECT_THAT(o.output, HasSubstr("goal_selector.type: no goal_selector plugin 'nearest_frontier'"));
-  EXPECT_THAT(o.output, ::testing::Not(HasSubstr("sensor")));  // the shipped plugins accept their blocks
-  EXPECT_THAT(o.output, ::testing::Not(HasSubstr("map.type")));
+const std::string kSmallRun = MAVEX_SOURCE_DIR "/tests/data/configs/two_rooms_run.yaml";
+
+nlohmann::json ReadJson(const fs::path& file) {
+  std::ifstream in(file);
+  return nlohmann::json::parse(in);
+}
+
+std::vector<std::string> Lines(const fs::path& file) {
+  std::ifstream in(file);
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
+}
+
+fs::path FreshDir(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / "mavex_cli_test" / name;
+  fs::remove_all(dir);
+  return dir;
+}
+
+TEST(CliRun, FliesASmallWorldAndWritesTheRunDirectoryOfDesign5) {
+  const fs::path dir = FreshDir("run_small");
+  const Outcome o = Mavex("run " + kSmallRun + " --out " + dir.string());
+  ASSERT_EQ(o.code, 0) << o.output;
+  EXPECT_THAT(o.output, HasSubstr("run directory     " + dir.string()));
+  for (const char* file : {"config.yaml", "summary.json", "timeseries.csv", "iterations.csv", "trajectory.tum", "map.bt"}) {
+    EXPECT_TRUE(fs::is_regular_file(dir / file)) << file;
+  }
+  const nlohmann::json s = ReadJson(dir / "summary.json");
+  for (const char* key : {"mavex_version", "seed", "world", "map", "goal_selector", "path_planner", "termination", "sim_time_s",
+                          "mission_time_with_planning_s", "wall_time_s", "path_length_m", "explorable_volume_m3",
+                          "explored_volume_m3", "explored_fraction", "time_to_90_s", "time_to_95_s", "surface_faces_total",
+                          "surface_faces_observed", "coverage_fraction", "planning_iterations", "planning_ms", "collisions",
+                          "min_clearance_m", "frames"}) {
+    EXPECT_TRUE(s.contains(key)) << key;
+  }
+  for (const char* key : {"mean", "median", "p95", "max"}) EXPECT_TRUE(s["planning_ms"].contains(key)) << key;
+  EXPECT_EQ(s["termination"], "no_frontiers");
+  EXPECT_EQ(s["world"], "two_rooms");
+  EXPECT_EQ(s["seed"], 5);
+  EXPECT_EQ(s["collisions"], 0);
+  EXPECT_GT(s["min_clearance_m"].get<double>(), 0.2);
+  EXPECT_GT(s["explored_fraction"].get<double>(), 0.8);
+  EXPECT_GT(s["coverage_fraction"].get<double>(), 0.3);
+  EXPECT_GT(s["path_length_m"].get<double>(), 3.0);
+  EXPECT_EQ(s["explored_voxels"], s["explored_voxels_recount"]);  // the incremental count is exact
+  // One timeseries and trajectory row per frame, one iterations row per planning iteration.
+  const auto series = Lines(dir / "timeseries.csv");
+  ASSERT_FALSE(series.empty());
+  EXPECT_EQ(series[0], "t_s,explored_volume_m3,explored_fraction,coverage_fraction,path_length_m");
+  EXPECT_EQ(static_cast<long>(series.size()) - 1, s["frames"].get<long>());
+  EXPECT_EQ(static_cast<long>(Lines(dir / "trajectory.tum").size()) - 1, s["frames"].get<long>());
+  const auto iterations = Lines(dir / "iterations.csv");
+  EXPECT_EQ(iterations[0].rfind("iteration,t_s,planning_ms,candidates,goal_x,goal_y,goal_z,goal_yaw,utility,path_length_m", 0), 0u);
+  EXPECT_EQ(static_cast<long>(iterations.size()) - 1, s["planning_iterations"].get<long>());
+  // The effective config runs again as it is.
+  EXPECT_EQ(Mavex("validate " + (dir / "config.yaml").string()).code, 0);
+}
+
+TEST(CliRun, TheSameSeedGivesTheSameRun) {
+  const fs::path a = FreshDir("same_a"), b = FreshDir("same_b");
+  ASSERT_EQ(Mavex("run " + kSmallRun + " --out " + a.string()).code, 0);
+  ASSERT_EQ(Mavex("run " + kSmallRun + " --out " + b.string()).code, 0);
+  nlohmann::json sa = ReadJson(a / "summary.json"), sb = ReadJson(b / "summary.json");
+  for (const char* wall : {"wall_time_s", "mission_time_with_planning_s", "planning_ms", "real_time_factor", "wall_ms"}) {
+    sa.erase(wall);
+    sb.erase(wall);
+  }
+  EXPECT_EQ(sa, sb);
+  for (const char* file : {"timeseries.csv", "trajectory.tum"}) EXPECT_EQ(Lines(a / file), Lines(b / file)) << file;
+  auto without_wall = [](std::vector<std::string> rows) {  // iterations.csv minus its planning_ms column
+    for (std::string& row : rows) {
+      const std::size_t first = row.find(','), second = row.find(',', first + 1), third = row.find(',', second + 1);
+      row.erase(second, third - second);
+    }
+    return rows;
+  };
+  EXPECT_EQ(without_wall(Lines(a / "iterations.csv")), without_wall(Lines(b / "iterations.csv")));
+}
+
+TEST(CliRun, BadStartsAndPluginValuesAreConfigErrorsAndWriteNothing) {
+  struct Case {
+    std::string set, expected;
+  };
+  const Case cases[] = {
+      {"mission.start=[1.8,0.8,0.4,0]", "mission.start: the start [1.8, 0.8, 0.4] is"},  // inside the crate
+      {"mission.start=[9,0,1,0]", "mission.start: the start [9.0, 0.0, 1.0] is outside the exploration bounds"},
+      {"mission.start=[-2.95,0,1.2,0]", "closer than vehicle.body_radius_m (0.2)"},  // against the west wall
+      {"vehicle.max_speed_mps=-1", "vehicle.max_speed_mps"},
+      {"sensor.width_px=0", "sensor.width_px"},
+      {"world.file=nowhere.yaml", "world.file"},
+  };
+  for (const Case& c : cases) {
+    const fs::path dir = FreshDir("bad_start");
+    const Outcome o = Mavex("run " + kSmallRun + " --out " + dir.string() + " --set '" + c.set + "'");
+    EXPECT_EQ(o.code, 2) << c.set << ": " << o.output;
+    EXPECT_THAT(o.output, HasSubstr(c.expected)) << c.set;
+    EXPECT_FALSE(fs::exists(dir)) << c.set << ": nothing is written for a config error";
+  }
+  const Outcome unknown = Mavex("run " + kSmallRun + " --set world.name=atlantis --set \"world.file=''\"");
+  EXPECT_EQ(unknown.code, 2) << unknown.output;
+  EXPECT_THAT(unknown.output, HasSubstr("atlantis"));
+}
+
+TEST(CliRun, AnInterruptedRunSaysSoInItsSummary) {
+  const fs::path dir = FreshDir("interrupted");
+  const std::string command = "sh -c 'MAVEX_PLUGIN_PATH= " MAVEX_EXE " run " MAVEX_SOURCE_DIR "/configs/default.yaml --out " +
+                              dir.string() + " > /dev/null 2>&1 & pid=$!; sleep 3; kill -INT $pid; wait $pid; echo \"exit $?\"'";
+  FILE* pipe = popen(command.c_str(), "r");
+  ASSERT_NE(pipe, nullptr);
+  char buffer[256] = {};
+  const std::size_t n = fread(buffer, 1, sizeof(buffer) - 1, pipe);
+  pclose(pipe);
+  EXPECT_THAT(std::string(buffer, n), HasSubstr("exit 130"));
+  const nlohmann::json s = ReadJson(dir / "summary.json");
+  EXPECT_EQ(s["termination"], "interrupted");
+  EXPECT_GT(s["frames"].get<long>(), 0);
+  EXPECT_EQ(static_cast<long>(Lines(dir / "timeseries.csv").size()) - 1, s["frames"].get<long>());
 }
 
 }  // namespace
