@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # One-command set-up for a Debian 12 machine, even a minimal one (no compiler, no cmake).
-#   scripts/setup.sh run    install what is missing, build, run the default exploration
+#   scripts/setup.sh run    install what is missing, build, fly the default exploration
 #   scripts/setup.sh test   install what is missing, build, run every test (CI calls this)
 #   scripts/setup.sh build  install what is missing and build
 # Run as root, or as a user with sudo. Installing is idempotent: only missing packages are
@@ -61,16 +61,9 @@ case "$mode" in
   run)
     install_missing
     build
-    # The most that exists today: the closed-loop mission (`mavex run` on configs/default.yaml)
-    # needs the planner plugins and the mission loop of the coming issues. Until then this lists
-    # the built plugins, measures the default config's world (ground truth), renders depth frames
-    # in it and integrates them into every map backend; `mavex run` itself names the plugins
-    # that are not built yet.
-    "$build_dir/bin/mavex" plugins
-    "$build_dir/bin/mavex" world configs/default.yaml
-    "$build_dir/bin/mavex" bench sensor --world apartment --frames 20
-    "$build_dir/bin/mavex" bench map --world apartment --frames 10
-    echo "setup: built; the mission loop is not part of this build yet, so no exploration was flown"
+    # The default exploration: configs/default.yaml (the seed-001 apartment with the frontier
+    # baseline), progress on stderr, a summary and the run directory's path at the end.
+    "$build_dir/bin/mavex" run configs/default.yaml
     ;;
   *)
     echo "usage: scripts/setup.sh [run|test|build]" >&2

@@ -59,7 +59,11 @@ std::uint64_t LatticeKey(const Eigen::Vector3i& i) {
 
 Wavefront::Wavefront(const Map& map, const Eigen::Vector3d& origin_W, double step_m, double radius_m, const Aabb& bounds_W,
                      const std::vector<Eigen::Vector3d>& targets_W, double reach_m, std::size_t wanted)
-    : costs_(targets_W.size(), std::numeric_limits<double>::infinity()), viewpoints_(targets_W.size(), origin_W) {
+    : costs_(targets_W.size(), std::numeric_limits<double>::infinity()),
+      viewpoints_(targets_W.size(), origin_W),
+      viewpoint_cells_(targets_W.size(), Eigen::Vector3i::Zero()),
+      origin_W_(origin_W),
+      step_m_(step_m) {
   // Which targets each lattice point is within reach of.
   std::unordered_multimap<std::uint64_t, std::pair<std::uint32_t, double>> near;
   const int n = static_cast<int>(std::ceil(reach_m / step_m));
@@ -113,6 +117,7 @@ Wavefront::Wavefront(const Map& map, const Eigen::Vector3d& origin_W, double ste
       if (d + gap >= costs_[t]) continue;
       costs_[t] = d + gap;
       viewpoints_[t] = origin_W + step_m * i.cast<double>();
+      viewpoint_cells_[t] = i;
       if (!has_cost[t]) touched.push_back(t);
       has_cost[t] = true;
     }
@@ -126,6 +131,7 @@ Wavefront::Wavefront(const Map& map, const Eigen::Vector3d& origin_W, double ste
           const auto [it, inserted] = distance.emplace(LatticeKey(j), nd);
           if (!inserted && it->second <= nd) continue;
           it->second = nd;
+          parents_[LatticeKey(j)] = i;
           open.emplace(nd, j);
         }
       }
@@ -133,8 +139,37 @@ Wavefront::Wavefront(const Map& map, const Eigen::Vector3d& origin_W, double ste
   }
 }
 
-GoalResult SelectNearest(const std::vector<FrontierTarget>& targets, const Wavefront& wavefront, const GoalRequest& request, PathPlanner& planner, const Vehicle& vehicle, int max_plans,
-                         const StopCondition& stop) {
+std::vector<Eigen::Vector3d> Wavefront::PathTo(std::size_t target) const {
+  std::vector<Eigen::Vector3d> path;
+  Eigen::Vector3i cell = viewpoint_cells_[target];
+  while (true) {
+    path.push_back(origin_W_ + step_m_ * cell.cast<double>());
+    const auto it = parents_.find(LatticeKey(cell));
+    if (it == parents_.end()) break;  // the origin
+    cell = it->second;
+  }
+  std::reverse(path.begin(), path.end());
+  return path;
+}
+
+std::vector<Eigen::Vector3d> ShortcutLatticePath(const Map& map, const std::vector<Eigen::Vector3d>& points_W, double radius_m,
+                                                 std::size_t lookahead) {
+  if (points_W.size() <= 2) return points_W;
+  // The first hop leaves the vehicle's own position, which need not be valid: kept as searched.
+  std::vector<Eigen::Vector3d> kept{points_W[0], points_W[1]};
+  std::size_t i = 1;
+  while (i + 1 < points_W.size()) {
+    std::size_t j = std::min(points_W.size() - 1, i + lookahead);
+    while (j > i + 1 && !map.IsSweptSphereFree(points_W[i], points_W[j], radius_m, UnknownSpace::kBlocked)) --j;
+    kept.push_back(points_W[j]);
+    i = j;
+  }
+  return kept;
+}
+
+GoalResult SelectNearest(const std::vector<FrontierTarget>& targets, const Wavefront& wavefront, const GoalRequest& request,
+                         PathPlanner& planner, const Vehicle& vehicle, int max_plans, const StopCondition& stop,
+                         const std::function<std::vector<Eigen::Vector3d>(std::size_t target)>& fallback) {
   GoalResult result;
   std::vector<std::pair<double, std::size_t>> ranked;
   for (std::size_t t = 0; t < targets.size(); ++t) {
@@ -161,6 +196,16 @@ GoalResult SelectNearest(const std::vector<FrontierTarget>& targets, const Wavef
     candidate.plan_status = plan.status;
     candidate.block = target->block;
     candidate.gain = target->frontier_voxels;
+    if (!plan.ok() && fallback) {
+      const std::vector<Eigen::Vector3d> points = fallback(t);
+      if (points.size() >= 2) {
+        plan.message = std::string("wavefront path (the planner: ") + ToString(plan.status) + ")";
+        plan.status = PlanResult::Status::kFound;
+        plan.path_W.waypoints_W.clear();
+        for (const Eigen::Vector3d& p : points) plan.path_W.waypoints_W.emplace_back(p, request.current_W.yaw_rad);
+        candidate.plan_status = plan.status;
+      }
+    }
     if (!plan.ok()) {
       result.candidates.push_back(candidate);
       continue;
@@ -176,7 +221,7 @@ GoalResult SelectNearest(const std::vector<FrontierTarget>& targets, const Wavef
     result.goal_W = plan.path_W.waypoints_W.back();
     result.utility = candidate.utility;
     result.target_block = target->block;
-    result.message = std::string(ToString(plan.status)) + " path to frontier block " + std::to_string(target->block) +
+    result.message = (plan.message.rfind("wavefront", 0) == 0 ? plan.message : std::string(ToString(plan.status))) + " path to frontier block " + std::to_string(target->block) +
                      " (wavefront " + std::to_string(cost) + " m)";
     return result;
   }

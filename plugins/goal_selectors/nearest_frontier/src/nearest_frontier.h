@@ -3,6 +3,7 @@
 // frontier with the shortest path. The algorithm alone, over the core interfaces.
 #include <Eigen/Core>
 #include <cstdint>
+#include <functional>
 #include <unordered_map>
 #include <vector>
 
@@ -18,11 +19,13 @@ struct NearestFrontierConfig {
   int max_plans = 4;
   double lattice_step_m = 0.25;
   double reach_m = 1.0;
+  bool wavefront_fallback = true;
   template <class V>
   void Visit(V& v) {
     v("max_plans", max_plans, "paths planned per selection at most, to the targets of lowest wavefront cost first").AtLeast(1);
     v("lattice_step_m", lattice_step_m, "spacing of the wavefront lattice over known free space, m").Within(0.02, 5.0);
     v("reach_m", reach_m, "a target counts as reachable when a reached lattice point is this close to it, m").Positive();
+    v("wavefront_fallback", wavefront_fallback, "fly the shortcut wavefront path where the path planner finds none");
   }
 };
 
@@ -63,19 +66,33 @@ class Wavefront {
   const std::vector<double>& costs() const { return costs_; }
   /// For each target with a cost, the reached lattice point that gives it: a valid viewpoint.
   const std::vector<Eigen::Vector3d>& viewpoints() const { return viewpoints_; }
+  /// The lattice path from the origin to a target's viewpoint (the origin first).
+  std::vector<Eigen::Vector3d> PathTo(std::size_t target) const;
   std::size_t expanded() const { return expanded_; }
 
  private:
   std::vector<double> costs_;
   std::vector<Eigen::Vector3d> viewpoints_;
+  std::vector<Eigen::Vector3i> viewpoint_cells_;
+  std::unordered_map<std::uint64_t, Eigen::Vector3i> parents_;
+  Eigen::Vector3d origin_W_;
+  double step_m_;
   std::size_t expanded_ = 0;
 };
 
+/// Greedy shortcutting of a lattice path: from each kept point, the farthest of the next
+/// `lookahead` points reachable by a free swept sphere (Map::IsSweptSphereFree, unknown blocked).
+std::vector<Eigen::Vector3d> ShortcutLatticePath(const Map& map, const std::vector<Eigen::Vector3d>& points_W, double radius_m,
+                                                 std::size_t lookahead);
+
 /// Ranks the targets by wavefront cost (ties: the straight-line order of `targets`), then plans
-/// to their viewpoints in that order, at most `max_plans`, taking the first path found. Utility is
+/// to their viewpoints in that order, at most `max_plans`, taking the first path found; where the
+/// planner finds none (a narrow passage its sampling missed), `fallback` (if given) turns the
+/// target's lattice path into one. Utility is
 /// 1 / (1 + flight time in s). kExhausted when the wavefront reaches no target: what frontier is
 /// left cannot be reached through known free space.
-GoalResult SelectNearest(const std::vector<FrontierTarget>& targets, const Wavefront& wavefront, const GoalRequest& request, PathPlanner& planner, const Vehicle& vehicle, int max_plans,
-                         const StopCondition& stop);
+GoalResult SelectNearest(const std::vector<FrontierTarget>& targets, const Wavefront& wavefront, const GoalRequest& request,
+                         PathPlanner& planner, const Vehicle& vehicle, int max_plans, const StopCondition& stop,
+                         const std::function<std::vector<Eigen::Vector3d>(std::size_t target)>& fallback = {});
 
 }  // namespace mavex::nearest_frontier

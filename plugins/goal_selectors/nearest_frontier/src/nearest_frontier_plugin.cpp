@@ -32,7 +32,10 @@ class NearestFrontier final : public GoalSelector {
     for (const FrontierTarget& t : targets) goals.push_back(t.goal_W);
     const Wavefront wavefront(map_, request.current_W.position_W, config_.lattice_step_m, vehicle_.specs().safety_radius_m,
                               area_.bounds_W, goals, config_.reach_m, static_cast<std::size_t>(config_.max_plans));
-    return SelectNearest(targets, wavefront, request, planner_, vehicle_, config_.max_plans, stop);
+    const double radius = vehicle_.specs().safety_radius_m;
+    auto fallback = [&](std::size_t t) { return ShortcutLatticePath(map_, wavefront.PathTo(t), radius, 16); };
+    return SelectNearest(targets, wavefront, request, planner_, vehicle_, config_.max_plans, stop,
+                         config_.wavefront_fallback ? std::function<std::vector<Eigen::Vector3d>(std::size_t)>(fallback) : nullptr);
   }
   // Worth nothing once its frontier block is gone (or too small to count): the mission replans.
   double DoCurrentUtility(const GoalResult& goal) override {
