@@ -113,6 +113,32 @@ TEST(GroundTruth, CountsExploredVoxelsOfAMap) {
   EXPECT_EQ(truth.CountExplored(map), 400 + 4000 + 800);
 }
 
+TEST(ExploredCounter, CountsWhatAFrameCanChangeAsARecountDoes) {
+  const MeshWorld world = WorldOf(Room());
+  const GroundTruth truth(world, RoomOptions());
+  testing::GridMap map(Aabb{{0, 0, 0}, {3, 3, 3}}, 0.1);
+  ExploredCounter counter(truth, 0.3);
+  DepthFrame frame;  // at the cavity's centre looking along +x, 90 deg, to 5 m
+  frame.intrinsics = CameraIntrinsics::FromHorizontalFov(64, 48, M_PI / 2.0);
+  frame.max_range_m = 5.0;
+  Eigen::Matrix3d R_BS;
+  R_BS << 0, 0, 1, -1, 0, 0, 0, -1, 0;
+  frame.X_WS.linear() = R_BS;
+  frame.X_WS.translation() = Eigen::Vector3d(1.5, 1.5, 1.5);
+  EXPECT_EQ(counter.Update(map, frame), 0);
+  map.Fill(Aabb{{1.5, 1.0, 1.0}, {3.0, 2.0, 2.0}}, VoxelState::kFree);  // in view
+  EXPECT_EQ(counter.Update(map, frame), truth.CountExplored(map));
+  EXPECT_GT(counter.explored(), 0);
+  // A change behind the camera is not this frame's doing: the counter does not look there.
+  const std::int64_t before = counter.explored();
+  map.Fill(Aabb{{0.3, 1.2, 1.2}, {0.7, 1.8, 1.8}}, VoxelState::kFree);
+  EXPECT_EQ(counter.Update(map, frame), before);
+  EXPECT_GT(counter.Recount(map), before);
+  // Seen from the other side, it is counted, and the two agree again.
+  frame.X_WS.linear() = Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ()).toRotationMatrix() * R_BS;
+  EXPECT_EQ(counter.Update(map, frame), counter.Recount(map));
+}
+
 // Faces seen by a camera at the cavity's centre looking along +x at the wall x = 2.55.
 class FaceObservation : public ::testing::Test {
  protected:

@@ -1,0 +1,11 @@
+# The rrt_star path planner with every parameter at its default (plugins/planners/rrt_star/README.md).
+path_planner:
+  type: rrt_star
+  max_iterations: 1500
+  refine_iterations: 200
+  solve_time_s: null
+  range_m: null
+  goal_bias: 0.05
+  unknown_space: blocked
+  partial_max_gap_m: 1.5
+  simplify: true
