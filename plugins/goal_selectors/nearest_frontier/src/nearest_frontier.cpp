@@ -57,28 +57,35 @@ std::uint64_t LatticeKey(const Eigen::Vector3i& i) {
 
 }  // namespace
 
-Wavefront::Wavefront(const Map& map, const Eigen::Vector3d& origin_W, double step_m, double radius_m, const Aabb& bounds_W,
-                     const std::vector<Eigen::Vector3d>& targets_W, double reach_m, std::size_t wanted)
+Wavefront::Wavefront(const Map& map, const Eigen::Vector3d& origin_W, const std::vector<Eigen::Vector3d>& targets_W,
+                     const WavefrontOptions& o)
     : costs_(targets_W.size(), std::numeric_limits<double>::infinity()),
       viewpoints_(targets_W.size(), origin_W),
       viewpoint_cells_(targets_W.size(), Eigen::Vector3i::Zero()),
       origin_W_(origin_W),
-      step_m_(step_m) {
-  // Which targets each lattice point is within reach of.
-  std::unordered_multimap<std::uint64_t, std::pair<std::uint32_t, double>> near;
-  const int n = static_cast<int>(std::ceil(reach_m / step_m));
-  for (std::uint32_t t = 0; t < targets_W.size(); ++t) {
-    const Eigen::Vector3i c = ((targets_W[t] - origin_W) / step_m).array().round().cast<int>();
-    for (int z = -n; z <= n; ++z) {
-      for (int y = -n; y <= n; ++y) {
-        for (int x = -n; x <= n; ++x) {
-          const Eigen::Vector3i i = c + Eigen::Vector3i(x, y, z);
-          const double gap = (origin_W + step_m * i.cast<double>() - targets_W[t]).norm();
-          if (gap <= reach_m) near.emplace(LatticeKey(i), std::make_pair(t, gap));
-        }
-      }
-    }
-  }
+      step_m_(o.step_m) {
+  const double step_m = o.step_m;
+  const Aabb& bounds_W = o.bounds_W;
+  const std::size_t wanted = o.wanted;
+  // Targets bucketed in cells of the reach, so a lattice point finds the ones it may view.
+  auto bucket_of = [&](const Eigen::Vector3d& p) { return LatticeKey(((p - origin_W) / o.reach_m).array().floor().cast<int>()); };
+  std::unordered_multimap<std::uint64_t, std::uint32_t> buckets;
+  for (std::uint32_t t = 0; t < targets_W.size(); ++t) buckets.emplace(bucket_of(targets_W[t]), t);
+  const double max_slope = std::tan(o.max_elevation_rad);
+  // A viewpoint: in the band, within reach, the target no steeper above or below than allowed.
+  auto view = [&](const Eigen::Vector3d& p, std::uint32_t t, double* gap) {
+    const Eigen::Vector3d d = targets_W[t] - p;
+    *gap = d.norm();
+    if (*gap > o.reach_m) return false;
+    const double horizontal = d.head<2>().norm();
+    return horizontal >= o.min_view_distance_m && std::abs(d.z()) <= max_slope * horizontal;
+  };
+  // No occupied voxel of the map between a viewpoint and its target.
+  auto in_sight = [&](const Eigen::Vector3d& p, std::uint32_t t, double gap) {
+    if (gap < 1e-9) return true;
+    const RaycastResult ray = map.Raycast(p, (targets_W[t] - p) / gap, gap);
+    return ray.status != RaycastResult::Status::kHit;
+  };
   // The origin is entered whatever its state (the vehicle is there); every other point must have
   // a free safety sphere, tested once.
   std::unordered_map<std::uint64_t, bool> valid;
@@ -86,7 +93,7 @@ Wavefront::Wavefront(const Map& map, const Eigen::Vector3d& origin_W, double ste
     const auto [it, inserted] = valid.emplace(LatticeKey(i), false);
     if (inserted) {
       const Eigen::Vector3d p = origin_W + step_m * i.cast<double>();
-      it->second = (!bounds_W.IsValid() || bounds_W.Contains(p)) && map.IsSphereFree(p, radius_m, UnknownSpace::kBlocked);
+      it->second = (!bounds_W.IsValid() || bounds_W.Contains(p)) && map.IsSphereFree(p, o.radius_m, UnknownSpace::kBlocked);
     }
     return it->second;
   };
@@ -111,15 +118,26 @@ Wavefront::Wavefront(const Map& map, const Eigen::Vector3d& origin_W, double ste
     for (const std::uint32_t t : touched) settled += costs_[t] <= d;
     if (wanted > 0 && settled >= wanted) break;
     ++expanded_;
-    const auto [lo, hi] = near.equal_range(key);
-    for (auto it = lo; it != hi; ++it) {
-      const auto [t, gap] = it->second;
-      if (d + gap >= costs_[t]) continue;
-      costs_[t] = d + gap;
-      viewpoints_[t] = origin_W + step_m * i.cast<double>();
-      viewpoint_cells_[t] = i;
-      if (!has_cost[t]) touched.push_back(t);
-      has_cost[t] = true;
+    const Eigen::Vector3d p = origin_W + step_m * i.cast<double>();
+    if (p.z() >= o.min_z_m && p.z() <= o.max_z_m) {
+      const Eigen::Vector3i b = ((p - origin_W) / o.reach_m).array().floor().cast<int>();
+      for (int bz = -1; bz <= 1; ++bz) {
+        for (int by = -1; by <= 1; ++by) {
+          for (int bx = -1; bx <= 1; ++bx) {
+            const auto [lo, hi] = buckets.equal_range(LatticeKey(b + Eigen::Vector3i(bx, by, bz)));
+            for (auto it = lo; it != hi; ++it) {
+              const std::uint32_t t = it->second;
+              double gap = 0.0;
+              if (!view(p, t, &gap) || d + gap >= costs_[t] || !in_sight(p, t, gap)) continue;
+              costs_[t] = d + gap;
+              viewpoints_[t] = p;
+              viewpoint_cells_[t] = i;
+              if (!has_cost[t]) touched.push_back(t);
+              has_cost[t] = true;
+            }
+          }
+        }
+      }
     }
     for (int dz = -1; dz <= 1; ++dz) {
       for (int dy = -1; dy <= 1; ++dy) {

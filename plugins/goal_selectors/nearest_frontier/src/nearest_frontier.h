@@ -18,19 +18,21 @@ namespace mavex::nearest_frontier {
 struct NearestFrontierConfig {
   int max_plans = 4;
   double lattice_step_m = 0.25;
-  double reach_m = 1.0;
+  double reach_m = 3.0;
+  double max_elevation_deg = 22.0;
   bool wavefront_fallback = true;
   template <class V>
   void Visit(V& v) {
     v("max_plans", max_plans, "paths planned per selection at most, to the targets of lowest wavefront cost first").AtLeast(1);
     v("lattice_step_m", lattice_step_m, "spacing of the wavefront lattice over known free space, m").Within(0.02, 5.0);
-    v("reach_m", reach_m, "a target counts as reachable when a reached lattice point is this close to it, m").Positive();
+    v("reach_m", reach_m, "farthest a viewpoint (a reached lattice point) may be from its frontier voxel, m").Positive();
+    v("max_elevation_deg", max_elevation_deg, "steepest angle above or below the horizon from a viewpoint to its frontier voxel, deg").Within(1.0, 89.0);
     v("wavefront_fallback", wavefront_fallback, "fly the shortcut wavefront path where the path planner finds none");
   }
 };
 
-/// One frontier block's target: its frontier voxel nearest to the vehicle (inside the bounds),
-/// and the goal position — that voxel lifted or lowered into the sampling band.
+/// One frontier block's target: its frontier voxel nearest to the vehicle (inside the bounds).
+/// `goal_W` is that voxel lifted or lowered into the sampling band.
 struct FrontierTarget {
   std::uint64_t block = 0;
   int frontier_voxels = 0;
@@ -52,17 +54,28 @@ std::vector<FrontierTarget> FrontierTargets(const Map& map, const GoalRequest& r
 /// the last faces `look_at_W` (horizontally) unless it is within 0.1 m.
 void AssignTravelYaws(Path& path_W, const Eigen::Vector3d& look_at_W);
 
+struct WavefrontOptions {
+  double step_m = 0.25;      // lattice spacing
+  double radius_m = 0.5;     // the vehicle's safety radius
+  Aabb bounds_W;             // points outside (if valid) are not entered
+  double reach_m = 3.0;      // farthest a viewpoint may be from its target
+  double min_z_m = -1e9, max_z_m = 1e9;  // viewpoints lie in this band (the sampling band)
+  double max_elevation_rad = 0.4;        // the target at most this far above or below the horizon
+  double min_view_distance_m = 0.3;      // horizontally, from a viewpoint to its target
+  std::size_t wanted = 0;    // stop once this many targets are settled (0: search everything)
+};
+
 /// Dijkstra over a 26-connected lattice from the vehicle through points whose safety sphere is
-/// free (unknown space blocked) — the wavefront of the classic method — giving each target the
-/// lattice path length to a reached point within `reach_m` of it plus that gap. The search stops
-/// once `wanted` targets have a cost below every cost still to come (they are then the nearest
-/// `wanted`); the others keep what they had then (+infinity if none). The flown path comes from
-/// the path planner.
+/// free (unknown space blocked) — the wavefront of the classic method. A target's cost is the
+/// lattice path to its best viewpoint plus the straight gap from there: a reached point in the
+/// band, within reach, from which the target is no steeper than `max_elevation_rad` and in sight
+/// (no occupied voxel on the way: `Map::Raycast`), so a camera facing it sees it. The search stops once `wanted` targets have a cost below every cost still
+/// to come (they are then the nearest `wanted`); the others keep what they had then (+infinity
+/// if none). The flown path comes from the path planner.
 class Wavefront {
  public:
-  /// `radius_m`: the vehicle's safety radius. Points outside `bounds_W` (if valid) are not entered.
-  Wavefront(const Map& map, const Eigen::Vector3d& origin_W, double step_m, double radius_m, const Aabb& bounds_W,
-            const std::vector<Eigen::Vector3d>& targets_W, double reach_m, std::size_t wanted);
+  Wavefront(const Map& map, const Eigen::Vector3d& origin_W, const std::vector<Eigen::Vector3d>& targets_W,
+            const WavefrontOptions& options);
   const std::vector<double>& costs() const { return costs_; }
   /// For each target with a cost, the reached lattice point that gives it: a valid viewpoint.
   const std::vector<Eigen::Vector3d>& viewpoints() const { return viewpoints_; }

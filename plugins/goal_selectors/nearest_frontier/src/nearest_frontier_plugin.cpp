@@ -1,6 +1,7 @@
 // Plugin glue: the `nearest_frontier` GoalSelector over SelectNearest, with the Context's map,
 // vehicle, path planner, exploration bounds and sampling band.
 #include <algorithm>
+#include <cmath>
 
 #include "mavex/core/context.h"
 #include "mavex/core/plugin.h"
@@ -28,10 +29,18 @@ class NearestFrontier final : public GoalSelector {
       exhausted.message = "no usable frontier";
       return exhausted;
     }
-    std::vector<Eigen::Vector3d> goals;
-    for (const FrontierTarget& t : targets) goals.push_back(t.goal_W);
-    const Wavefront wavefront(map_, request.current_W.position_W, config_.lattice_step_m, vehicle_.specs().safety_radius_m,
-                              area_.bounds_W, goals, config_.reach_m, static_cast<std::size_t>(config_.max_plans));
+    std::vector<Eigen::Vector3d> voxels;
+    for (const FrontierTarget& t : targets) voxels.push_back(t.voxel_W);
+    WavefrontOptions options;
+    options.step_m = config_.lattice_step_m;
+    options.radius_m = vehicle_.specs().safety_radius_m;
+    options.bounds_W = area_.bounds_W;
+    options.reach_m = config_.reach_m;
+    options.min_z_m = area_.min_z_m;
+    options.max_z_m = area_.max_z_m;
+    options.max_elevation_rad = config_.max_elevation_deg * M_PI / 180.0;
+    options.wanted = static_cast<std::size_t>(config_.max_plans);
+    const Wavefront wavefront(map_, request.current_W.position_W, voxels, options);
     const double radius = vehicle_.specs().safety_radius_m;
     auto fallback = [&](std::size_t t) { return ShortcutLatticePath(map_, wavefront.PathTo(t), radius, 16); };
     return SelectNearest(targets, wavefront, request, planner_, vehicle_, config_.max_plans, stop,

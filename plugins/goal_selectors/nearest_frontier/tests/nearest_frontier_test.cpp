@@ -95,28 +95,61 @@ std::unique_ptr<testing::GridMap> SplitKnown() {
   return map;
 }
 
-// The wavefront to every target (reach 1 m).
+WavefrontOptions Options(double radius, double reach, std::size_t wanted) {
+  WavefrontOptions o;
+  o.step_m = 0.25;
+  o.radius_m = radius;
+  o.bounds_W = kBounds;
+  o.reach_m = reach;
+  o.max_elevation_rad = 1.5;  // any angle
+  o.min_view_distance_m = 0.0;
+  o.wanted = wanted;
+  return o;
+}
+
+// The wavefront to every target's frontier voxel (reach 1 m).
 Wavefront Costs(const Map& map, const GoalRequest& request, const std::vector<FrontierTarget>& targets, double radius) {
-  std::vector<Eigen::Vector3d> goals;
-  for (const FrontierTarget& t : targets) goals.push_back(t.goal_W);
-  return Wavefront(map, request.current_W.position_W, 0.25, radius, kBounds, goals, 1.0, 0);
+  std::vector<Eigen::Vector3d> voxels;
+  for (const FrontierTarget& t : targets) voxels.push_back(t.voxel_W);
+  return Wavefront(map, request.current_W.position_W, voxels, Options(radius, 1.0, 0));
 }
 
 TEST(Wavefront, FollowsFreeSpaceAroundWallsAndStopsAtUnknownSpace) {
   const auto map = SplitKnown();
   const Eigen::Vector3d origin(1.0, 3.0, 1.5);
   const std::vector<Eigen::Vector3d> goals{origin + Eigen::Vector3d(1.0, 0.0, 0.0), {1.0, 5.0, 1.5}, {6.0, 3.0, 1.5}};
-  const Wavefront all(*map, origin, 0.25, 0.3, kBounds, goals, 0.1, 0);
+  const Wavefront all(*map, origin, goals, Options(0.3, 0.1, 0));
   EXPECT_NEAR(all.costs()[0], 1.0, 1e-9);
   // Behind the wall: around its end at x = 3.2 (+ 0.3 clearance), not through it.
   EXPECT_GT(all.costs()[1], 2.0 * std::hypot(2.5, 1.0) - 0.01);
   EXPECT_LT(all.costs()[1], 2.0 * std::hypot(2.5, 1.0) * 1.15);
   EXPECT_TRUE(std::isinf(all.costs()[2]));  // unknown space is never entered
   // Wanting one target stops early with the same nearest cost, the farther one not yet known.
-  const Wavefront one(*map, origin, 0.25, 0.3, kBounds, goals, 0.1, 1);
+  const Wavefront one(*map, origin, goals, Options(0.3, 0.1, 1));
   EXPECT_EQ(one.costs()[0], all.costs()[0]);
   EXPECT_TRUE(std::isinf(one.costs()[1]));
   EXPECT_LT(one.expanded(), all.expanded() / 4);
+}
+
+TEST(Wavefront, ViewpointsLieInTheBandAndSeeTheirTargetWithinTheElevationLimit) {
+  const auto map = HalfKnown();
+  const Eigen::Vector3d origin(2.0, 4.0, 1.5);
+  const Eigen::Vector3d low(3.95, 4.05, 0.35);  // a frontier voxel near the floor
+  WavefrontOptions o = Options(0.3, 3.0, 0);
+  o.min_z_m = 1.2;
+  o.max_z_m = 2.0;
+  o.max_elevation_rad = 30.0 * M_PI / 180.0;
+  o.min_view_distance_m = 0.3;
+  const Wavefront wavefront(*map, origin, {low}, o);
+  ASSERT_TRUE(std::isfinite(wavefront.costs()[0]));
+  const Eigen::Vector3d v = wavefront.viewpoints()[0];
+  EXPECT_GE(v.z(), 1.2);
+  EXPECT_LE(v.z(), 2.0);
+  const Eigen::Vector3d d = low - v;
+  EXPECT_LE(std::abs(d.z()), std::tan(o.max_elevation_rad) * d.head<2>().norm() + 1e-9);
+  EXPECT_LE(d.norm(), 3.0);
+  // Straight above it would be nearer but sees nothing of it: not chosen.
+  EXPECT_GT(d.head<2>().norm(), 1.5);
 }
 
 TEST(SelectNearest, TakesTheTargetOfShortestFlightNotTheNearestStraightLine) {
