@@ -33,13 +33,8 @@ namespace {
 
 double MsSince(Clock::time_point start) { return std::chrono::duration<double, std::milli>(Clock::now() - start).count(); }
 
-// The node of a config key path ("mission.start"), for positions in messages.
-YAML::Node NodeAt(const ConfigDocument& document, const std::string& a, const std::string& b) {
-  return Lookup(Lookup(document.root(), a), b);
-}
-
 ConfigError StartError(const ConfigDocument& document, const std::string& message) {
-  const YAML::Node node = NodeAt(document, "mission", "start");
+  const YAML::Node node = Lookup(Lookup(document.root(), "mission"), "start");
   const std::string where = node ? document.source().Where("mission.start", node.Mark()) : document.source().file.string();
   return ConfigError({Diagnostic{where, "mission.start", message}});
 }
@@ -285,7 +280,7 @@ class Mission {
     termination_ = "error";
     detail_ = message;
   }
-  const std::string& termination() const { return termination_; }
+  void Finish() { Progress(true); }
 
  private:
   double Now() const { return flight_s_ + (config_.charge_planning_time ? planning_s_ : 0.0); }
@@ -344,6 +339,18 @@ class Mission {
 
   bool Interrupted() const { return options_.interrupt && options_.interrupt->load(); }
 
+  // An interrupt or the time cap ends the mission (recorded as its termination).
+  bool MustEnd() {
+    if (Interrupted()) {
+      termination_ = "interrupted";
+      detail_ = "interrupted by a signal";
+    } else if (Now() >= config_.max_time_s) {
+      termination_ = "time_limit";
+      detail_ = "mission.max_time_s reached";
+    }
+    return !termination_.empty();
+  }
+
   // The remaining path (from the vehicle on) meets an occupied voxel, within sensor range of it.
   bool RemainingPathBlocked(const Path& path) const {
     const double radius = vehicle_.specs().safety_radius_m;
@@ -362,16 +369,7 @@ class Mission {
   bool Fly(const Path& path, const GoalResult* goal) {
     vehicle_.Follow(path);
     while (true) {
-      if (Interrupted()) {
-        termination_ = "interrupted";
-        detail_ = "interrupted by a signal";
-        return false;
-      }
-      if (Now() >= config_.max_time_s) {
-        termination_ = "time_limit";
-        detail_ = "mission.max_time_s reached";
-        return false;
-      }
+      if (MustEnd()) return false;
       const Pose before = vehicle_.pose();
       const VehicleStep step = vehicle_.Advance(dt_s_);
       clearance_.Segment(before.position_W, step.pose_W.position_W, Now(), Now() + step.elapsed_s);
@@ -400,16 +398,7 @@ class Mission {
   }
 
   void Iterate() {
-    if (Interrupted()) {
-      termination_ = "interrupted";
-      detail_ = "interrupted by a signal";
-      return;
-    }
-    if (Now() >= config_.max_time_s) {
-      termination_ = "time_limit";
-      detail_ = "mission.max_time_s reached";
-      return;
-    }
+    if (MustEnd()) return;
     GoalRequest request;
     request.current_W = vehicle_.pose();
     request.time_s = Now();
@@ -477,10 +466,6 @@ class Mission {
     }
   }
 
- public:
-  void Finish() { Progress(true); }
-
- private:
   const Experiment& experiment_;
   const MissionConfig& config_;
   Parts& parts_;

@@ -259,6 +259,17 @@ TEST(CliRun, TheSameSeedGivesTheSameRun) {
   EXPECT_EQ(without_wall(Lines(a / "iterations.csv")), without_wall(Lines(b / "iterations.csv")));
 }
 
+TEST(CliRun, ChargedPlanningTimeRunsOnTheMissionClock) {
+  const fs::path dir = FreshDir("charged");
+  ASSERT_EQ(Mavex("run " + kSmallRun + " --out " + dir.string() + " --set mission.charge_planning_time=true").code, 0);
+  const nlohmann::json s = ReadJson(dir / "summary.json");
+  const double planning_s = s["planning_ms"]["mean"].get<double>() * s["planning_iterations"].get<double>() / 1e3;
+  EXPECT_NEAR(s["mission_time_with_planning_s"].get<double>(), s["sim_time_s"].get<double>() + planning_s, 1e-6);
+  const std::vector<std::string> rows = Lines(dir / "timeseries.csv");
+  const double last_t = std::stod(rows.back().substr(0, rows.back().find(',')));
+  EXPECT_GT(last_t, s["sim_time_s"].get<double>());  // frames are stamped with the mission clock
+}
+
 TEST(CliRun, BadStartsAndPluginValuesAreConfigErrorsAndWriteNothing) {
   struct Case {
     std::string set, expected;
