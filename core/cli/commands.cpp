@@ -90,6 +90,8 @@ std::string Number(const nlohmann::ordered_json& value, int precision, double sc
 }  // namespace
 
 int Run(const RunArgs& args) {
+  std::signal(SIGINT, OnInterrupt);  // first: a Ctrl-C while loading still ends in a summary
+  std::signal(SIGTERM, OnInterrupt);
   Registry registry;
   const Experiment experiment = LoadExperiment(args.config, registry);
   const std::vector<std::string> missing = experiment.MissingForRun();
@@ -101,8 +103,6 @@ int Run(const RunArgs& args) {
   options.run_dir = args.out_dir.empty() ? NewRunDir(experiment) : fs::path(args.out_dir);
   options.interrupt = &g_interrupt;
   options.progress = isatty(STDERR_FILENO) != 0;
-  std::signal(SIGINT, OnInterrupt);
-  std::signal(SIGTERM, OnInterrupt);
   const nlohmann::ordered_json s = sim::RunMission(experiment, registry, options);
   const auto& p = s["planning_ms"];
   std::cout << "mavex run: " << s["world"].get<std::string>() << " with " << s["goal_selector"].get<std::string>() << " + "
