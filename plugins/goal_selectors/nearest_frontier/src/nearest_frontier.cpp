@@ -191,7 +191,14 @@ GoalResult SelectNearest(const std::vector<FrontierTarget>& targets, const Wavef
   GoalResult result;
   std::vector<std::pair<double, std::size_t>> ranked;
   for (std::size_t t = 0; t < targets.size(); ++t) {
-    if (std::isfinite(wavefront.costs()[t])) ranked.emplace_back(wavefront.costs()[t], t);
+    if (!std::isfinite(wavefront.costs()[t])) continue;
+    // Flight time as the vehicle model counts it, from the lattice path and the final turn to
+    // face the voxel: max(length / v_max, |yaw change| / w_max).
+    const Eigen::Vector3d look = targets[t].voxel_W - wavefront.viewpoints()[t];
+    const double yaw = look.head<2>().norm() > 1e-6 ? std::atan2(look.y(), look.x()) : request.current_W.yaw_rad;
+    const double time_s = std::max(wavefront.costs()[t] / vehicle.specs().max_speed_mps,
+                                   YawDistance(request.current_W.yaw_rad, yaw) / vehicle.specs().max_yaw_rate_radps);
+    ranked.emplace_back(time_s, t);
   }
   if (ranked.empty()) {  // what is left cannot be reached through known free space
     result.status = GoalResult::Status::kExhausted;
@@ -240,7 +247,7 @@ GoalResult SelectNearest(const std::vector<FrontierTarget>& targets, const Wavef
     result.utility = candidate.utility;
     result.target_block = target->block;
     result.message = (plan.message.rfind("wavefront", 0) == 0 ? plan.message : std::string(ToString(plan.status))) + " path to frontier block " + std::to_string(target->block) +
-                     " (wavefront " + std::to_string(cost) + " m)";
+                     " (wavefront " + std::to_string(cost) + " s)";
     return result;
   }
   result.status = stop.ShouldStop(plans) ? GoalResult::Status::kStopped : GoalResult::Status::kNoReachable;

@@ -98,7 +98,9 @@ class Wavefront {
 std::vector<Eigen::Vector3d> ShortcutLatticePath(const Map& map, const std::vector<Eigen::Vector3d>& points_W, double radius_m,
                                                  std::size_t lookahead);
 
-/// Ranks the targets by wavefront cost (ties: the straight-line order of `targets`), then plans
+/// Ranks the targets by flight time along the wavefront — max(lattice path / v_max, turn to face
+/// the voxel / w_max), the vehicle model's segment time — (ties: the straight-line order of
+/// `targets`), then plans
 /// to their viewpoints in that order, at most `max_plans`, taking the first path found; where the
 /// planner finds none (a narrow passage its sampling missed), `fallback` (if given) turns the
 /// target's lattice path into one. Utility is
