@@ -389,9 +389,9 @@ class Mission {
     }
   }
 
-  void Fail(std::uint64_t block) {
+  void Fail(std::uint64_t block, int count = 1) {
     if (block == 0) return;
-    if (++failures_[block] >= config_.blacklist_after_failures) {
+    if ((failures_[block] += count) >= config_.blacklist_after_failures) {
       const auto it = std::lower_bound(blacklist_.begin(), blacklist_.end(), block);
       if (it == blacklist_.end() || *it != block) blacklist_.insert(it, block);
     }
@@ -448,9 +448,15 @@ class Mission {
         failed_streak_ = 0;
         looked_around_ = false;
         const int before = FrontierVoxelsOf(map_, goal.target_block);
+        const Pose from = vehicle_.pose();
         if (!Fly(goal.path_W, &goal)) return;
-        // A visit that did not shrink its frontier block counts against the block.
-        if (goal.target_block != 0 && vehicle_.idle() && FrontierVoxelsOf(map_, goal.target_block) >= before) Fail(goal.target_block);
+        // A visit that did not shrink its frontier block counts against the block; a "visit" to
+        // where the vehicle already was, facing as it was, shows it cannot be cleared from there.
+        if (goal.target_block != 0 && vehicle_.idle() && FrontierVoxelsOf(map_, goal.target_block) >= before) {
+          const bool stayed = (vehicle_.pose().position_W - from.position_W).norm() < map_.specs().resolution_m &&
+                              YawDistance(from.yaw_rad, vehicle_.pose().yaw_rad) < 0.2;
+          Fail(goal.target_block, stayed ? config_.blacklist_after_failures : 1);
+        }
         return;
       }
       case GoalResult::Status::kNoReachable:

@@ -83,6 +83,8 @@ TEST(FrontierTargets, NearestFirstInsideTheBoundsAndBandWithoutBlacklistedOrSmal
   const auto without = FrontierTargets(*map, request, area);
   EXPECT_EQ(without.size(), targets.size() - 1);
   for (const FrontierTarget& t : without) EXPECT_NE(t.block, targets.front().block);
+  // Unknown space only beyond the bounds is never a target: bounds that end at x = 4 leave none.
+  EXPECT_TRUE(FrontierTargets(*map, request, Area{Aabb{{0.0, 0.0, 0.0}, {4.0, 8.0, 3.2}}, 1.2, 2.0}).empty());
   request.min_frontier_voxels = 1000;  // more than a block holds
   EXPECT_TRUE(FrontierTargets(*map, request, area).empty());
 }
