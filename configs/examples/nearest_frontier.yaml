@@ -4,5 +4,6 @@ goal_selector:
   type: nearest_frontier
   max_plans: 4
   lattice_step_m: 0.25
-  reach_m: 1.0
+  reach_m: 3.0
+  max_elevation_deg: 22.0
   wavefront_fallback: true

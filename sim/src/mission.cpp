@@ -1,16 +1,12 @@
 #include "mavex/sim/mission.h"
 
-#include <unistd.h>
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <iomanip>
-#include <iostream>
 #include <map>
-#include <set>
 #include <sstream>
 
 #include "mavex/core/errors.h"
