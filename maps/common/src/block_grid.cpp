@@ -9,6 +9,7 @@
 #include <limits>
 
 #include "mavex/core/errors.h"
+#include "octomap_file.h"
 #include "mavex/core/morton.h"
 
 namespace mavex::maps {
@@ -512,7 +513,7 @@ void BlockGrid::Save(const std::filesystem::path& file) const {
       }
     });
     tree.updateInnerOccupancy();
-    if (!tree.writeBinary(file.string())) throw RuntimeError("cannot write " + file.string());
+    WriteBinaryTree(tree, file);
   } else {
     throw UsageError("map: cannot write '" + file.string() + "': the formats are .bt (OctoMap) and .ply");
   }

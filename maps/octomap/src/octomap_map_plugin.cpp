@@ -16,6 +16,7 @@
 #include "mavex/core/morton.h"
 #include "mavex/core/plugin.h"
 #include "block_grid_map.h"
+#include "octomap_file.h"
 
 namespace mavex::maps {
 namespace {
@@ -222,7 +223,7 @@ class OctomapMap final : public Map {
     const std::string extension = file.extension().string();
     if (extension == ".bt") {
       octomap::OcTree copy(tree_);
-      if (!copy.writeBinary(file.string())) throw RuntimeError("cannot write " + file.string());
+      WriteBinaryTree(copy, file);
       return;
     }
     if (extension != ".ply") throw UsageError("map: cannot write '" + file.string() + "': the formats are .bt (OctoMap) and .ply");
