@@ -9,8 +9,8 @@
 #include <limits>
 
 #include "mavex/core/errors.h"
-#include "octomap_file.h"
 #include "mavex/core/morton.h"
+#include "octomap_file.h"
 
 namespace mavex::maps {
 namespace {
