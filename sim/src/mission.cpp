@@ -444,11 +444,15 @@ class Mission {
         failed_streak_ = 0;
         looked_around_ = false;
         const int before = FrontierVoxelsOf(map_, goal.target_block);
+        const double known_before_m3 = map_.KnownVolumeM3();
         const Pose from = vehicle_.pose();
         if (!Fly(goal.path_W, &goal)) return;
-        // A visit that did not shrink its frontier block counts against the block; a "visit" to
-        // where the vehicle already was, facing as it was, shows it cannot be cleared from there.
-        if (goal.target_block != 0 && vehicle_.idle() && FrontierVoxelsOf(map_, goal.target_block) >= before) {
+        // A visit whose block is still there and that taught the map less than the block's
+        // frontier is worth counts against the block; a "visit" to where the vehicle already was,
+        // facing as it was, shows it cannot be cleared from there.
+        const double learned_m3 = map_.KnownVolumeM3() - known_before_m3;
+        const bool useless = learned_m3 < before * std::pow(map_.specs().resolution_m, 3);
+        if (goal.target_block != 0 && vehicle_.idle() && FrontierVoxelsOf(map_, goal.target_block) > 0 && useless) {
           const bool stayed = (vehicle_.pose().position_W - from.position_W).norm() < map_.specs().resolution_m &&
                               YawDistance(from.yaw_rad, vehicle_.pose().yaw_rad) < 0.2;
           Fail(goal.target_block, stayed ? config_.blacklist_after_failures : 1);
