@@ -294,6 +294,22 @@ TEST(CliRun, BadStartsAndPluginValuesAreConfigErrorsAndWriteNothing) {
   EXPECT_THAT(unknown.output, HasSubstr("atlantis"));
 }
 
+TEST(CliRun, APluginErrorMidRunExitsThreeAndKeepsWhatWasWritten) {
+  const fs::path dir = FreshDir("plugin_error");
+  const std::string probes = std::string(MAVEX_PROBE_DIR) + "/probe_failing_selector";
+  const Outcome o = Mavex("run " + kSmallRun + " --out " + dir.string() + " --set plugin_paths=[" + probes +
+                          "] --set 'goal_selector={type: probe_failing_selector, fail_at: 3}'");
+  EXPECT_EQ(o.code, 3) << o.output;
+  EXPECT_THAT(o.output, HasSubstr("probe selector failed at selection 3"));
+  const nlohmann::json s = ReadJson(dir / "summary.json");
+  EXPECT_EQ(s["termination"], "error");
+  EXPECT_THAT(s["termination_detail"].get<std::string>(), HasSubstr("probe selector failed at selection 3"));
+  EXPECT_EQ(s["planning_iterations"], 2);  // the two that worked
+  EXPECT_GT(s["frames"].get<long>(), 1);
+  EXPECT_EQ(static_cast<long>(Lines(dir / "timeseries.csv").size()) - 1, s["frames"].get<long>());
+  EXPECT_TRUE(fs::is_regular_file(dir / "map.bt"));
+}
+
 TEST(CliRun, AnInterruptedRunSaysSoInItsSummary) {
   const fs::path dir = FreshDir("interrupted");
   const std::string command = "sh -c 'MAVEX_PLUGIN_PATH= " MAVEX_EXE " run " MAVEX_SOURCE_DIR "/configs/default.yaml --out " +
