@@ -1,5 +1,6 @@
 // Out-of-line destructors (they pin each interface's vtable and typeinfo in libmavex_core, so
 // dynamic_cast and catch work across plugins) and the checks of the non-virtual public calls.
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -134,6 +135,13 @@ void Map::MarkFree(const Eigen::Vector3d& centre_W, double radius_m) {
   RequireFinite(centre_W, "Map::MarkFree", "centre");
   RequireRadius(radius_m, "Map::MarkFree");
   DoMarkFree(centre_W, radius_m);
+}
+
+int Map::FrontierVoxelsIn(std::uint64_t morton) const {
+  const auto& blocks = FrontierBlocks();
+  const auto it = std::lower_bound(blocks.begin(), blocks.end(), morton,
+                                   [](const FrontierBlock& b, std::uint64_t key) { return b.morton < key; });
+  return it != blocks.end() && it->morton == morton ? it->frontier_voxels : 0;
 }
 
 std::vector<Eigen::Vector3d> Map::FrontierVoxels(const FrontierBlock& block) const {

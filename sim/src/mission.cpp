@@ -191,12 +191,6 @@ int UsableFrontierBlocks(const Map& map, int min_voxels, const std::vector<std::
   return n;
 }
 
-int FrontierVoxelsOf(const Map& map, std::uint64_t morton) {
-  const auto& blocks = map.FrontierBlocks();
-  const auto it = std::lower_bound(blocks.begin(), blocks.end(), morton, [](const FrontierBlock& b, std::uint64_t key) { return b.morton < key; });
-  return it != blocks.end() && it->morton == morton ? it->frontier_voxels : 0;
-}
-
 // The loop and its bookkeeping.
 class Mission {
  public:
@@ -443,7 +437,7 @@ class Mission {
       case GoalResult::Status::kFound: {
         failed_streak_ = 0;
         looked_around_ = false;
-        const int before = FrontierVoxelsOf(map_, goal.target_block);
+        const int before = map_.FrontierVoxelsIn(goal.target_block);
         const double known_before_m3 = map_.KnownVolumeM3();
         const Pose from = vehicle_.pose();
         if (!Fly(goal.path_W, &goal)) return;
@@ -452,7 +446,7 @@ class Mission {
         // facing as it was, shows it cannot be cleared from there.
         const double learned_m3 = map_.KnownVolumeM3() - known_before_m3;
         const bool useless = learned_m3 < before * std::pow(map_.specs().resolution_m, 3);
-        if (goal.target_block != 0 && vehicle_.idle() && FrontierVoxelsOf(map_, goal.target_block) > 0 && useless) {
+        if (goal.target_block != 0 && vehicle_.idle() && map_.FrontierVoxelsIn(goal.target_block) > 0 && useless) {
           const bool stayed = (vehicle_.pose().position_W - from.position_W).norm() < map_.specs().resolution_m &&
                               YawDistance(from.yaw_rad, vehicle_.pose().yaw_rad) < 0.2;
           Fail(goal.target_block, stayed ? config_.blacklist_after_failures : 1);

@@ -85,6 +85,8 @@ class MAVEX_API Map {
 
   /// Blocks holding frontier voxels, sorted by Morton code, kept up to date by Integrate().
   const std::vector<FrontierBlock>& FrontierBlocks() const { return DoFrontierBlocks(); }
+  /// Frontier voxels of the block with this Morton code (0 when it is not a frontier block).
+  int FrontierVoxelsIn(std::uint64_t morton) const;
   /// Centres of the frontier voxels of one block, in a deterministic order.
   std::vector<Eigen::Vector3d> FrontierVoxels(const FrontierBlock& block) const;
 

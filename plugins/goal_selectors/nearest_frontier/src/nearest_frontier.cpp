@@ -73,7 +73,6 @@ std::uint64_t LatticeKey(const Eigen::Vector3i& i) {
 Wavefront::Wavefront(const Map& map, const Eigen::Vector3d& origin_W, const std::vector<Eigen::Vector3d>& targets_W,
                      const WavefrontOptions& o)
     : costs_(targets_W.size(), std::numeric_limits<double>::infinity()),
-      viewpoints_(targets_W.size(), origin_W),
       viewpoint_cells_(targets_W.size(), Eigen::Vector3i::Zero()),
       origin_W_(origin_W),
       step_m_(o.step_m) {
@@ -120,7 +119,6 @@ Wavefront::Wavefront(const Map& map, const Eigen::Vector3d& origin_W, const std:
   open.emplace(0.0, Eigen::Vector3i::Zero());
   distance[LatticeKey(Eigen::Vector3i::Zero())] = 0.0;
   std::vector<std::uint32_t> touched;  // targets with a cost
-  std::vector<bool> has_cost(targets_W.size(), false);
   while (!open.empty()) {
     const auto [d, i] = open.top();
     open.pop();
@@ -142,11 +140,9 @@ Wavefront::Wavefront(const Map& map, const Eigen::Vector3d& origin_W, const std:
               const std::uint32_t t = it->second;
               double gap = 0.0;
               if (!view(p, t, &gap) || d + gap >= costs_[t] || !in_sight(p, t, gap)) continue;
+              if (!std::isfinite(costs_[t])) touched.push_back(t);
               costs_[t] = d + gap;
-              viewpoints_[t] = p;
               viewpoint_cells_[t] = i;
-              if (!has_cost[t]) touched.push_back(t);
-              has_cost[t] = true;
             }
           }
         }
@@ -207,7 +203,7 @@ GoalResult SelectNearest(const std::vector<FrontierTarget>& targets, const Wavef
     if (!std::isfinite(wavefront.costs()[t])) continue;
     // Flight time as the vehicle model counts it, from the lattice path and the final turn to
     // face the voxel: max(length / v_max, |yaw change| / w_max).
-    const Eigen::Vector3d look = targets[t].voxel_W - wavefront.viewpoints()[t];
+    const Eigen::Vector3d look = targets[t].voxel_W - wavefront.Viewpoint(t);
     const double yaw = look.head<2>().norm() > 1e-6 ? std::atan2(look.y(), look.x()) : request.current_W.yaw_rad;
     const double time_s = std::max(wavefront.costs()[t] / vehicle.specs().max_speed_mps,
                                    YawDistance(request.current_W.yaw_rad, yaw) / vehicle.specs().max_yaw_rate_radps);
@@ -225,7 +221,7 @@ GoalResult SelectNearest(const std::vector<FrontierTarget>& targets, const Wavef
     const FrontierTarget* target = &targets[t];
     PlanRequest plan_request;
     plan_request.start_W = request.current_W;
-    plan_request.goal_W = Pose(wavefront.viewpoints()[t], request.current_W.yaw_rad);
+    plan_request.goal_W = Pose(wavefront.Viewpoint(t), request.current_W.yaw_rad);
     plan_request.allow_partial = true;
     PlanResult plan = planner.Plan(plan_request, stop);
     ++plans;

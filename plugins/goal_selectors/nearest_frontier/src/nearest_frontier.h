@@ -84,14 +84,13 @@ class Wavefront {
             const WavefrontOptions& options);
   const std::vector<double>& costs() const { return costs_; }
   /// For each target with a cost, the reached lattice point that gives it: a valid viewpoint.
-  const std::vector<Eigen::Vector3d>& viewpoints() const { return viewpoints_; }
+  Eigen::Vector3d Viewpoint(std::size_t target) const { return origin_W_ + step_m_ * viewpoint_cells_[target].cast<double>(); }
   /// The lattice path from the origin to a target's viewpoint (the origin first).
   std::vector<Eigen::Vector3d> PathTo(std::size_t target) const;
   std::size_t expanded() const { return expanded_; }
 
  private:
   std::vector<double> costs_;
-  std::vector<Eigen::Vector3d> viewpoints_;
   std::vector<Eigen::Vector3i> viewpoint_cells_;
   std::unordered_map<std::uint64_t, Eigen::Vector3i> parents_;
   Eigen::Vector3d origin_W_;

@@ -48,11 +48,7 @@ class NearestFrontier final : public GoalSelector {
   }
   // Worth nothing once its frontier block is gone (or too small to count): the mission replans.
   double DoCurrentUtility(const GoalResult& goal) override {
-    const auto& blocks = map_.FrontierBlocks();
-    const auto it = std::lower_bound(blocks.begin(), blocks.end(), goal.target_block,
-                                     [](const FrontierBlock& b, std::uint64_t key) { return b.morton < key; });
-    const bool alive = it != blocks.end() && it->morton == goal.target_block && it->frontier_voxels >= min_frontier_voxels_;
-    return alive ? goal.utility : 0.0;
+    return map_.FrontierVoxelsIn(goal.target_block) >= min_frontier_voxels_ ? goal.utility : 0.0;
   }
 
   NearestFrontierConfig config_;

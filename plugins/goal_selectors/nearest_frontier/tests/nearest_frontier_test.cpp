@@ -74,7 +74,9 @@ TEST(FrontierTargets, NearestFirstInsideTheBoundsAndBandWithoutBlacklistedOrSmal
     EXPECT_LE(targets[i].voxel_W.y(), 6.0);  // the bounds cut y > 6
     EXPECT_GE(targets[i].goal_W.z(), 1.2);
     EXPECT_LE(targets[i].goal_W.z(), 2.0);
-    if (i > 0) EXPECT_LE(targets[i - 1].distance_m, targets[i].distance_m);
+    if (i > 0) {
+      EXPECT_LE(targets[i - 1].distance_m, targets[i].distance_m);
+    }
   }
   EXPECT_NEAR(targets.front().voxel_W.y(), 2.0, 0.051);
   EXPECT_NEAR(targets.front().goal_W.z(), 1.5, 0.051);
@@ -144,7 +146,7 @@ TEST(Wavefront, ViewpointsLieInTheBandAndSeeTheirTargetWithinTheElevationLimit) 
   o.min_view_distance_m = 0.3;
   const Wavefront wavefront(*map, origin, {low}, o);
   ASSERT_TRUE(std::isfinite(wavefront.costs()[0]));
-  const Eigen::Vector3d v = wavefront.viewpoints()[0];
+  const Eigen::Vector3d v = wavefront.Viewpoint(0);
   EXPECT_GE(v.z(), 1.2);
   EXPECT_LE(v.z(), 2.0);
   const Eigen::Vector3d d = low - v;
@@ -176,7 +178,7 @@ TEST(SelectNearest, FallsBackToTheNextTargetAndReportsFailures) {
   const Wavefront costs = Costs(*map, request, targets, 0.3);
   PointVehicle vehicle;
   ScriptedPlanner picky;
-  const Eigen::Vector3d first = costs.viewpoints()[0];  // the nearest target's viewpoint
+  const Eigen::Vector3d first = costs.Viewpoint(0);  // the nearest target's viewpoint
   picky.blocked = [&](const Eigen::Vector3d& g) { return g == first; };
   const GoalResult second = SelectNearest(targets, costs, request, picky, vehicle, 4, StopCondition::Never());
   ASSERT_EQ(second.status, GoalResult::Status::kFound);

@@ -78,8 +78,8 @@ TEST(RrtStar, SameSeedSamePath) {
   const auto map = RoomWithDoor();
   RrtStar a(*map, kBounds, 0.5, Small(), 42), b(*map, kBounds, 0.5, Small(), 42);
   for (int i = 0; i < 2; ++i) {
-    const RrtStarOutcome pa = a.Plan({2, 1, 1.5}, {8, 1 + i, 1.5}, false, StopCondition::Never());
-    const RrtStarOutcome pb = b.Plan({2, 1, 1.5}, {8, 1 + i, 1.5}, false, StopCondition::Never());
+    const RrtStarOutcome pa = a.Plan({2, 1, 1.5}, {8.0, 1.0 + i, 1.5}, false, StopCondition::Never());
+    const RrtStarOutcome pb = b.Plan({2, 1, 1.5}, {8.0, 1.0 + i, 1.5}, false, StopCondition::Never());
     ASSERT_EQ(pa.status, Status::kFound);
     EXPECT_EQ(pa.points_W, pb.points_W);
     EXPECT_EQ(pa.iterations, pb.iterations);
