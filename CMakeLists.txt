@@ -54,6 +54,7 @@ endif()
 
 add_subdirectory(core)
 add_subdirectory(sim)
+add_subdirectory(experiments)
 add_subdirectory(maps)
 add_subdirectory(sensors)
 add_subdirectory(vehicles)

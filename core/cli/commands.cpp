@@ -21,9 +21,6 @@
 namespace mavex::cli {
 namespace fs = std::filesystem;
 
-namespace {
-
-// Checks the config, then that a named world is shipped (the core does not know the catalog).
 Experiment LoadExperiment(const ConfigArgs& args, Registry& registry) {
   Experiment experiment = CheckExperiment(ConfigDocument::Load(args.config, args.overrides), registry);
   if (experiment.world && !experiment.world->name.empty()) {
@@ -36,6 +33,8 @@ Experiment LoadExperiment(const ConfigArgs& args, Registry& registry) {
   }
   return experiment;
 }
+
+namespace {
 
 // A parameter's default as JSON, typed as the parameter is.
 nlohmann::ordered_json DefaultJson(const ParamInfo& param) {

@@ -6,12 +6,17 @@
 #include <string>
 #include <vector>
 
+#include "mavex/core/experiment.h"
+#include "mavex/core/registry.h"
+
 namespace mavex::cli {
 
 struct ConfigArgs {
   std::filesystem::path config;
   std::vector<std::string> overrides;  // --set KEY.PATH=VALUE, in order
 };
+/// Checks the config, then that a named world is shipped (the core does not know the catalog).
+Experiment LoadExperiment(const ConfigArgs& args, Registry& registry);
 
 struct RunArgs {
   ConfigArgs config;
@@ -58,5 +63,21 @@ struct BenchMapArgs {
   bool json = false;
 };
 int BenchMap(const BenchMapArgs& args);
+
+struct SweepArgs {
+  std::filesystem::path sweep;  // the sweep file
+  std::string out_dir;          // --out; empty: runs/<sweep name>
+  int jobs = 1;
+  std::string emit;             // "", "gnu-parallel" or "slurm"
+  bool dry_run = false;
+};
+int Sweep(const SweepArgs& args);
+
+struct ReportArgs {
+  std::vector<std::filesystem::path> folders;
+  std::string out_dir;  // --out; empty: FOLDER/report for one folder, else ./report
+  bool plots = true;
+};
+int MakeReport(const ReportArgs& args);
 
 }  // namespace mavex::cli

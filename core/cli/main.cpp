@@ -62,6 +62,21 @@ int main(int argc, char** argv) {
   world->add_flag("--include-optional", world_args.include_optional, "also load the world's optional elements");
   world->add_flag("--json", world_args.json, "machine-readable output");
 
+  mavex::cli::SweepArgs sweep_args;
+  CLI::App* sweep = app.add_subcommand("sweep", "run the runs of a sweep file (a base config and axes), resumably, N at a time");
+  sweep->add_option("sweep", sweep_args.sweep, "sweep file (YAML; configs/sweeps/)")->required();
+  sweep->add_option("--out", sweep_args.out_dir, "the sweep folder: manifest.jsonl and runs/<id>/ (default: runs/<sweep name>)");
+  sweep->add_option("--jobs,-j", sweep_args.jobs, "runs at once (with --emit slurm: the array's limit)")->check(CLI::PositiveNumber);
+  sweep->add_option("--emit", sweep_args.emit, "write job files for another engine and run nothing")
+      ->check(CLI::IsMember({"gnu-parallel", "slurm"}));
+  sweep->add_flag("--dry-run", sweep_args.dry_run, "write the manifest and list every run with its state; run nothing");
+
+  mavex::cli::ReportArgs report_args;
+  CLI::App* report = app.add_subcommand("report", "tables and plots from sweep folders and run directories, grouped by the sweeps' axes");
+  report->add_option("folders", report_args.folders, "sweep folders, run directories, or folders holding them")->required();
+  report->add_option("--out", report_args.out_dir, "report folder (default: FOLDER/report for one folder, else ./report)");
+  report->add_flag("!--no-plots", report_args.plots, "tables only (no matplotlib needed)");
+
   CLI::App* bench = app.add_subcommand("bench", "benchmarks, side by side with their anchors");
   bench->require_subcommand(1);
   mavex::cli::BenchSensorArgs bench_sensor_args;
@@ -94,6 +109,8 @@ int main(int argc, char** argv) {
       return mavex::cli::Run(run_args);
     }
     if (*validate) return mavex::cli::Validate(validate_args);
+    if (*sweep) return mavex::cli::Sweep(sweep_args);
+    if (*report) return mavex::cli::MakeReport(report_args);
     if (*plugins) return mavex::cli::Plugins(plugins_args);
     if (*world) return mavex::cli::World(world_args);
     if (*bench_sensor) return mavex::cli::BenchSensor(bench_sensor_args);
