@@ -23,6 +23,7 @@ except ImportError as error:
     sys.exit(4)
 
 WIDTH_IN = 7.0
+LINE_STYLES = ["-", "--", ":", "-."]
 plt.rcParams.update({
     "font.size": 8, "axes.titlesize": 8, "axes.labelsize": 8, "legend.fontsize": 7,
     "xtick.labelsize": 7, "ytick.labelsize": 7, "lines.linewidth": 1.2, "svg.fonttype": "none",
@@ -55,10 +56,11 @@ def band_plot(data, out_dir, name, key, ylabel, scale, reference=None):
     fig, axes = grid_of(len(panels))
     for ax, panel in zip(axes, panels):
         t = panel["t_s"]
-        for group in panel["groups"]:
+        for k, group in enumerate(panel["groups"]):
             mean = [m * scale if m is not None else float("nan") for m in group[key + "_mean"]]
             std = [s * scale if s is not None else float("nan") for s in group[key + "_std"]]
-            line, = ax.plot(t, mean, label=legend_text(group))
+            # Line styles as well as colours: groups that coincide stay visible, and print in grey.
+            line, = ax.plot(t, mean, label=legend_text(group), linestyle=LINE_STYLES[k % len(LINE_STYLES)])
             ax.fill_between(t, [m - s for m, s in zip(mean, std)], [m + s for m, s in zip(mean, std)],
                             color=line.get_color(), alpha=0.2, linewidth=0)
         if reference:
@@ -98,16 +100,25 @@ def planning_plot(data, out_dir):
 
 def topdown_plot(data, out_dir):
     entries = data["topdown"]
-    fig, axes = grid_of(len(entries), panel_height_in=3.0)
+    columns = max(1, min(3, len(entries)))
+    rows = int(math.ceil(len(entries) / columns))
+    # Panel height from the maps' aspect, so that equal-aspect maps do not leave gaps.
+    aspect = max([e["height"] / e["width"] for e in entries if "width" in e] or [1.0])
+    panel_width = WIDTH_IN / columns
+    fig, axes = plt.subplots(rows, columns, figsize=(WIDTH_IN, rows * (0.75 * panel_width * aspect + 0.7)), squeeze=False)
+    flat = [a for row in axes for a in row]
+    for extra in flat[len(entries):]:
+        extra.set_visible(False)
     colours = ListedColormap(["white", "#d0d0d0", "black"])
-    line = None
-    for ax, entry in zip(axes, entries):
-        ax.set_title("%s: %s" % (entry["world"], entry["label"]) if entry["label"] != entry["world"] else entry["world"])
+    for ax, entry in zip(flat, entries):
         ax.grid(False)
         if "error" in entry:
-            ax.text(0.5, 0.5, entry["error"], ha="center", va="center", wrap=True, transform=ax.transAxes)
+            ax.set_title(entry["label"])
+            ax.text(0.5, 0.5, entry["error"], ha="center", va="center", wrap=True, fontsize=6, transform=ax.transAxes)
             ax.set_axis_off()
             continue
+        z0, z1 = entry["z_band_m"]
+        ax.set_title(entry["label"])
         w, h, r = entry["width"], entry["height"], entry["resolution_m"]
         cells = entry["cells"]
         image = [[int(cells[j * w + i]) for i in range(w)] for j in range(h)]
@@ -120,15 +131,14 @@ def topdown_plot(data, out_dir):
             line = LineCollection(segments, cmap="viridis", linewidth=1.0)
             line.set_array([p[0] for p in track[:-1]])
             ax.add_collection(line)
-            ax.plot(*points[0], marker="o", color="tab:green", markersize=4, label="start")
-            ax.plot(*points[-1], marker="s", color="tab:red", markersize=4, label="end")
-            ax.legend(loc="upper right", fontsize=6)
-            fig.colorbar(line, ax=ax, fraction=0.046, pad=0.02).set_label("simulated time (s)")
-        ax.set_xlabel("x (m)")
+            ax.plot(*points[0], marker="o", color="tab:green", markersize=4, markeredgecolor="white", markeredgewidth=0.5)
+            ax.plot(*points[-1], marker="s", color="tab:red", markersize=4, markeredgecolor="white", markeredgewidth=0.5)
+            bar = fig.colorbar(line, ax=ax, fraction=0.04, pad=0.02)
+            bar.set_label("time (s)", fontsize=6)
+            bar.ax.tick_params(labelsize=6)
+        ax.set_xlabel("x (m); map slice z %.1f-%.1f m" % (z0, z1))
         ax.set_ylabel("y (m)")
         ax.set_aspect("equal")
-        z0, z1 = entry["z_band_m"]
-        ax.text(0.01, 0.01, "slice z %.2f-%.2f m" % (z0, z1), transform=ax.transAxes, fontsize=6, va="bottom")
     fig.tight_layout()
     save(fig, out_dir, "topdown")
 

@@ -296,7 +296,8 @@ std::string MarkdownReport(const std::vector<fs::path>& folders, const std::vect
        << "\n## Surface coverage over time\n\n![coverage](coverage.png)\n"
        << "\n## Planning time per iteration\n\n![planning time](planning_time.png)\n"
        << "\n## Final maps, top down\n\nOne run per group (its first seed): the final map sliced through the sampling "
-          "height band (occupied black, free light grey, unknown white) and the flown path, coloured by time.\n\n"
+          "height band (occupied black, free light grey, unknown white) and the flown path, coloured by time, from "
+          "the green circle to the red square.\n\n"
           "![top-down maps](topdown.png)\n";
   }
   return md.str();

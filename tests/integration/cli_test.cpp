@@ -8,27 +8,12 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "cli_support.h"
+
 namespace {
 
 using ::testing::HasSubstr;
-namespace fs = std::filesystem;
-
-struct Outcome {
-  int code = -1;
-  std::string output;  // stdout and stderr
-};
-
-Outcome Mavex(const std::string& args) {
-  const std::string command = "MAVEX_PLUGIN_PATH= " MAVEX_EXE " " + args + " 2>&1";
-  Outcome outcome;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (!pipe) return outcome;
-  char buffer[4096];
-  while (const std::size_t n = fread(buffer, 1, sizeof(buffer), pipe)) outcome.output.append(buffer, n);
-  const int status = pclose(pipe);
-  outcome.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  return outcome;
-}
+using namespace mavex_test;
 
 fs::path Write(const std::string& name, const std::string& yaml) {
   const fs::path dir = fs::temp_directory_path() / "mavex_cli_test";
@@ -181,24 +166,6 @@ TEST(Cli, RunSaysWhichBlocksARunNeeds) {
 
 const std::string kSmallRun = MAVEX_SOURCE_DIR "/tests/data/configs/two_rooms_run.yaml";
 
-nlohmann::json ReadJson(const fs::path& file) {
-  std::ifstream in(file);
-  return nlohmann::json::parse(in);
-}
-
-std::vector<std::string> Lines(const fs::path& file) {
-  std::ifstream in(file);
-  std::vector<std::string> lines;
-  for (std::string line; std::getline(in, line);) lines.push_back(line);
-  return lines;
-}
-
-fs::path FreshDir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / "mavex_cli_test" / name;
-  fs::remove_all(dir);
-  return dir;
-}
-
 TEST(CliRun, FliesASmallWorldAndWritesTheRunDirectoryOfDesign5) {
   const fs::path dir = FreshDir("run_small");
   const Outcome o = Mavex("run " + kSmallRun + " --out " + dir.string());
@@ -242,12 +209,7 @@ TEST(CliRun, TheSameSeedGivesTheSameRun) {
   const fs::path a = FreshDir("same_a"), b = FreshDir("same_b");
   ASSERT_EQ(Mavex("run " + kSmallRun + " --out " + a.string()).code, 0);
   ASSERT_EQ(Mavex("run " + kSmallRun + " --out " + b.string()).code, 0);
-  nlohmann::json sa = ReadJson(a / "summary.json"), sb = ReadJson(b / "summary.json");
-  for (const char* wall : {"wall_time_s", "mission_time_with_planning_s", "planning_ms", "real_time_factor", "wall_ms"}) {
-    sa.erase(wall);
-    sb.erase(wall);
-  }
-  EXPECT_EQ(sa, sb);
+  EXPECT_EQ(WithoutWallTimes(ReadJson(a / "summary.json")), WithoutWallTimes(ReadJson(b / "summary.json")));
   for (const char* file : {"timeseries.csv", "trajectory.tum"}) EXPECT_EQ(Lines(a / file), Lines(b / file)) << file;
   auto without_wall = [](std::vector<std::string> rows) {  // iterations.csv minus its planning_ms column
     for (std::string& row : rows) {

@@ -1,0 +1,61 @@
+#pragma once
+// Helpers of the CLI tests: run the mavex executable as a user does, read what it wrote.
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+namespace mavex_test {
+
+namespace fs = std::filesystem;
+
+struct Outcome {
+  int code = -1;
+  std::string output;  // stdout and stderr
+};
+
+/// `mavex ARGS` through the shell, with no extra plugin folders.
+inline Outcome Mavex(const std::string& args) {
+  const std::string command = "MAVEX_PLUGIN_PATH= " MAVEX_EXE " " + args + " 2>&1";
+  Outcome outcome;
+  FILE* pipe = popen(command.c_str(), "r");
+  if (!pipe) return outcome;
+  char buffer[4096];
+  while (const std::size_t n = fread(buffer, 1, sizeof(buffer), pipe)) outcome.output.append(buffer, n);
+  const int status = pclose(pipe);
+  outcome.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  return outcome;
+}
+
+inline nlohmann::json ReadJson(const fs::path& file) {
+  std::ifstream in(file);
+  return nlohmann::json::parse(in);
+}
+
+inline std::vector<std::string> Lines(const fs::path& file) {
+  std::ifstream in(file);
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
+}
+
+/// An empty scratch folder path (removed if it exists; not created).
+inline fs::path FreshDir(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / "mavex_cli_test" / name;
+  fs::remove_all(dir);
+  return dir;
+}
+
+/// A summary without the fields that hold wall-clock times.
+inline nlohmann::json WithoutWallTimes(nlohmann::json summary) {
+  for (const char* wall : {"wall_time_s", "mission_time_with_planning_s", "planning_ms", "real_time_factor", "wall_ms"}) {
+    summary.erase(wall);
+  }
+  return summary;
+}
+
+}  // namespace mavex_test
