@@ -67,9 +67,11 @@ std::string Number(const nlohmann::json& value, int precision, double scale = 1.
   return out.str();
 }
 
-std::string Outcome(const ex::RunOutcome& outcome) {
+std::string Outcome(const ex::RunOutcome& outcome, bool stopping) {
   std::ostringstream line;
-  if (outcome.state == ex::RunState::kComplete) {
+  if (stopping && outcome.state != ex::RunState::kComplete) {
+    line << "stopped " << outcome.run->id << "  summary " << ex::ToString(outcome.state);
+  } else if (outcome.state == ex::RunState::kComplete) {
     std::ifstream in(outcome.run->run_dir / "summary.json");
     const nlohmann::json s = nlohmann::json::parse(in, nullptr, false);
     line << "done    " << outcome.run->id << "  " << s.value("termination", std::string("?")) << ", explored "
@@ -111,7 +113,7 @@ int Sweep(const SweepArgs& args) {
   }
   const std::size_t complete = runs.size() - todo.size();
   std::cout << "mavex sweep " << sweep.name << ": " << runs.size() << " runs (" << complete << " complete, " << todo.size()
-            << " to run); manifest " << manifest.string() << "\n";
+            << " to run); manifest " << manifest.string() << std::endl;
   const fs::path mavex = ex::SelfExecutable();
   if (args.emit == "gnu-parallel") {
     const fs::path jobs = ex::EmitGnuParallel(todo, out_dir, mavex);
@@ -134,19 +136,30 @@ int Sweep(const SweepArgs& args) {
   }
 
   std::size_t done = complete;
-  int failed = 0;
+  int failed = 0, finished = 0;
+  double wall_sum_s = 0.0;
   const int width = static_cast<int>(std::to_string(runs.size()).size());
   ex::RunnerOptions options;
   options.jobs = args.jobs;
   options.mavex = mavex;
   options.interrupt = &g_stop;
   const ex::RunnerResult result = ex::RunAll(todo, options, [&](const ex::RunOutcome& outcome) {
+    const bool stopping = g_stop.load();
     if (outcome.state == ex::RunState::kComplete) {
       ++done;
-    } else if (!g_stop.load()) {
+    } else if (!stopping) {
       ++failed;
     }
-    std::cout << "[" << std::setw(width) << done << "/" << runs.size() << "] " << Outcome(outcome) << std::endl;
+    wall_sum_s += outcome.wall_s;
+    ++finished;
+    std::cout << "[" << std::setw(width) << done << "/" << runs.size() << "] " << Outcome(outcome, stopping);
+    const std::size_t left = todo.size() - finished;
+    if (left > 0 && !stopping) {
+      // Runs left x mean wall time so far / workers: a rough figure, runs differ.
+      const double eta_s = left * (wall_sum_s / finished) / std::min<std::size_t>(left, args.jobs);
+      std::cout << "  ~" << std::fixed << std::setprecision(0) << std::max(1.0, eta_s / 60.0) << " min left";
+    }
+    std::cout << std::endl;
   });
   close(lock);
   if (result.interrupted) {

@@ -223,6 +223,19 @@ TEST(CliSweep, BadSweepsAndChangedRunsAreConfigErrorsAndRunNothing) {
   EXPECT_FALSE(fs::exists(out / "runs" / "block" / "summary.json"));
 }
 
+TEST(CliSweep, EveryShippedSweepIsValid) {
+  int checked = 0;
+  for (const auto& item : fs::directory_iterator(MAVEX_SOURCE_DIR "/configs/sweeps")) {
+    if (item.path().extension() != ".yaml") continue;
+    const fs::path out = FreshDir("shipped_" + item.path().stem().string());
+    const Outcome o = Mavex("sweep " + item.path().string() + " --out " + out.string() + " --dry-run");
+    EXPECT_EQ(o.code, 0) << item.path() << "\n" << o.output;
+    EXPECT_THAT(o.output, HasSubstr("missing")) << item.path();  // every run listed, none run
+    ++checked;
+  }
+  EXPECT_GE(checked, 2);
+}
+
 TEST(CliReport, MissingFoldersAndFoldersWithoutRunsAreErrors) {
   EXPECT_EQ(Mavex("report /nonexistent").code, 2);
   const fs::path empty = FreshDir("report_empty");
