@@ -1,2 +1,3 @@
 add_subdirectory(planners/rrt_star)
 add_subdirectory(goal_selectors/nearest_frontier)
+add_subdirectory(goal_selectors/nbvp)

@@ -1,0 +1,102 @@
+// Plugin glue: the `nbvp` GoalSelector over Nbvp, with the Context's map, sensor (the view's
+// frustum and range), vehicle (safety radius), exploration bounds and sampling band. It needs no
+// path planner: the flown path is the first edge of the tree, checked as the tree grew.
+#include <algorithm>
+#include <cmath>
+
+#include "mavex/core/context.h"
+#include "mavex/core/errors.h"
+#include "mavex/core/goal_selector.h"
+#include "mavex/core/plugin.h"
+#include "mavex/core/sensor.h"
+#include "mavex/core/vehicle.h"
+#include "nbvp.h"
+
+namespace mavex::nbvp {
+namespace {
+
+ViewModel ViewOf(const Sensor& sensor, const NbvpConfig& config) {
+  const SensorSpecs& specs = sensor.specs();
+  ViewModel view;
+  view.X_BS = specs.X_BS;
+  view.tan_half_hfov = std::tan(0.5 * specs.hfov_rad);
+  view.tan_half_vfov = std::tan(0.5 * specs.vfov_rad);
+  view.range_m = config.gain_range_m.value_or(specs.max_range_m);
+  return view;
+}
+
+Workspace WorkspaceOf(const Context& context) {
+  if (!context.exploration_bounds_W.IsValid()) {
+    throw UsageError(context.block + ": nbvp samples its tree in the exploration bounds, and the host gave none");
+  }
+  const VehicleSpecs& vehicle = context.vehicle().specs();
+  return Workspace{context.exploration_bounds_W, context.sampling_min_z_m, context.sampling_max_z_m, vehicle.safety_radius_m,
+                   vehicle.body_radius_m};
+}
+
+class NbvpSelector final : public GoalSelector {
+ public:
+  NbvpSelector(const NbvpConfig& config, const Context& context)
+      : map_(context.map()),
+        max_speed_mps_(context.vehicle().specs().max_speed_mps),
+        planner_(config, ViewOf(context.sensor(), config), WorkspaceOf(context), context.PluginSeed()) {}
+
+ private:
+  GoalResult DoSelect(const GoalRequest& request, const StopCondition& stop) override {
+    GoalResult result;
+    if (!AnyFrontier(request)) {
+      result.status = GoalResult::Status::kExhausted;
+      result.message = "no frontier left";
+      return result;
+    }
+    const PlanOutcome plan = planner_.Plan(map_, request.current_W, stop);
+    result.message = plan.message;
+    for (std::size_t n = 1; n < plan.tree.size(); ++n) {
+      GoalCandidate candidate;
+      candidate.pose_W = plan.tree[n].pose_W;
+      candidate.utility = plan.tree[n].gain;
+      candidate.gain = plan.tree[n].view_m3;
+      candidate.cost_s = plan.tree[n].distance_m / max_speed_mps_;
+      candidate.plan_status = PlanResult::Status::kFound;
+      result.candidates.push_back(candidate);
+    }
+    switch (plan.status) {
+      case PlanOutcome::Status::kFound:
+        result.status = GoalResult::Status::kFound;
+        result.goal_W = plan.tree[plan.first].pose_W;
+        result.path_W.waypoints_W = {request.current_W, result.goal_W};
+        result.utility = plan.tree[plan.best].gain;
+        break;
+      case PlanOutcome::Status::kNoGain: result.status = GoalResult::Status::kExhausted; break;
+      case PlanOutcome::Status::kNoEdge: result.status = GoalResult::Status::kNoReachable; break;
+      case PlanOutcome::Status::kStopped: result.status = GoalResult::Status::kStopped; break;
+    }
+    return result;
+  }
+  void DoReset() override { planner_.Reset(); }
+
+  // The usual end of exploration: no frontier block worth the name (and not given up on).
+  bool AnyFrontier(const GoalRequest& request) const {
+    for (const FrontierBlock& block : map_.FrontierBlocks()) {
+      if (block.frontier_voxels >= request.min_frontier_voxels &&
+          !std::binary_search(request.blacklisted_blocks.begin(), request.blacklisted_blocks.end(), block.morton)) {
+        return true;
+      }
+    }
+    return false;
+  }
+
+  const Map& map_;
+  double max_speed_mps_;
+  Nbvp planner_;
+};
+
+void RegisterPlugins(Registrar& registrar) {
+  registrar.AddGoalSelector<NbvpSelector, NbvpConfig>(
+      "nbvp", "receding-horizon next-best-view (Bircher et al. 2016): RRT of viewpoints, unknown volume seen, first edge flown");
+}
+
+}  // namespace
+}  // namespace mavex::nbvp
+
+MAVEX_PLUGIN_LIBRARY(mavex::nbvp::RegisterPlugins)
