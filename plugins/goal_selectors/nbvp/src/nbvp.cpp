@@ -62,8 +62,20 @@ Nbvp::Nbvp(const NbvpConfig& config, const ViewModel& view, const Workspace& wor
 
 double Nbvp::Uniform() { return static_cast<double>(rng_() >> 11) * 0x1.0p-53; }
 
+double Nbvp::TreeRadius(const Map& map, const Eigen::Vector3d& root_W) const {
+  const double full = workspace_.radius_m, least = std::min(workspace_.min_radius_m, full);
+  if (map.IsSphereFree(root_W, full, UnknownSpace::kBlocked)) return full;
+  if (!map.IsSphereFree(root_W, least, UnknownSpace::kBlocked)) return least;  // no edge will be free
+  double lo = least, hi = full;  // free at lo, not at hi
+  for (int i = 0; i < 10; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (map.IsSphereFree(root_W, mid, UnknownSpace::kBlocked) ? lo : hi) = mid;
+  }
+  return lo;
+}
+
 bool Nbvp::Insert(const Map& map, std::vector<TreeNode>& tree, Eigen::Vector3d target, double yaw, bool reused,
-                  bool root_blocked) const {
+                  double radius_m) const {
   int parent = 0;
   double nearest = std::numeric_limits<double>::infinity();
   for (std::size_t n = 0; n < tree.size(); ++n) {
@@ -80,11 +92,7 @@ bool Nbvp::Insert(const Map& map, std::vector<TreeNode>& tree, Eigen::Vector3d t
   if (length > config_.extension_range_m) direction *= config_.extension_range_m / length;
   const Eigen::Vector3d to = from + direction;
   const Eigen::Vector3d beyond = to + direction.normalized() * config_.overshoot_m;
-  const bool free = parent == 0 && root_blocked
-                        ? map.IsSweptSphereFree(from, to, workspace_.escape_radius_m, UnknownSpace::kBlocked) &&
-                              map.IsSweptSphereFree(to, beyond, workspace_.radius_m, UnknownSpace::kBlocked)
-                        : map.IsSweptSphereFree(from, beyond, workspace_.radius_m, UnknownSpace::kBlocked);
-  if (!free) return false;
+  if (!map.IsSweptSphereFree(from, beyond, radius_m, UnknownSpace::kBlocked)) return false;
   TreeNode node;
   node.pose_W = Pose(to, WrapAngle(yaw));
   node.parent = parent;
@@ -104,7 +112,7 @@ PlanOutcome Nbvp::Plan(const Map& map, const Pose& current_W, const StopConditio
   root.gain = config_.zero_gain_m3;
   out.tree.push_back(root);
   double best_gain = config_.zero_gain_m3;
-  const bool root_blocked = !map.IsSphereFree(current_W.position_W, workspace_.radius_m, UnknownSpace::kBlocked);
+  out.radius_m = TreeRadius(map, current_W.position_W);
   auto note_best = [&] {
     const TreeNode& node = out.tree.back();
     if (node.gain > best_gain) {
@@ -114,7 +122,7 @@ PlanOutcome Nbvp::Plan(const Map& map, const Pose& current_W, const StopConditio
   };
   if (config_.reuse_best_branch) {
     for (const Pose& pose : memory_) {
-      if (Insert(map, out.tree, pose.position_W, pose.yaw_rad, true, root_blocked)) {
+      if (Insert(map, out.tree, pose.position_W, pose.yaw_rad, true, out.radius_m)) {
         ++out.reused;
         note_best();
       }
@@ -137,14 +145,15 @@ PlanOutcome Nbvp::Plan(const Map& map, const Pose& current_W, const StopConditio
     for (int a = 0; a < 3; ++a) target[a] = lo[a] + Uniform() * (hi[a] - lo[a]);
     const double yaw = -M_PI + 2.0 * M_PI * Uniform();
     ++out.samples;
-    if (Insert(map, out.tree, target, yaw, false, root_blocked)) note_best();
+    if (Insert(map, out.tree, target, yaw, false, out.radius_m)) note_best();
   }
 
   memory_.clear();
   if (out.best < 0) {
     out.status = stopped ? PlanOutcome::Status::kStopped : out.tree.size() == 1 ? PlanOutcome::Status::kNoEdge : PlanOutcome::Status::kNoGain;
     out.message = out.tree.size() == 1
-                      ? "no free edge from the current pose in " + std::to_string(out.samples) + " samples"
+                      ? "no free edge from the current pose in " + std::to_string(out.samples) + " samples" +
+                            (out.radius_m < workspace_.radius_m ? " at a clearance of " + std::to_string(out.radius_m) + " m" : "")
                       : "no branch sees more than " + std::to_string(config_.zero_gain_m3) + " m^3 of unknown space after " +
                             std::to_string(out.samples) + " samples (" + std::to_string(out.tree.size() - 1) + " nodes)";
     return out;
@@ -157,7 +166,7 @@ PlanOutcome Nbvp::Plan(const Map& map, const Pose& current_W, const StopConditio
   out.status = PlanOutcome::Status::kFound;
   out.message = "best branch: " + std::to_string(branch.size()) + " nodes, gain " + std::to_string(best_gain) + " m^3; tree of " +
                 std::to_string(out.tree.size()) + " nodes (" + std::to_string(out.reused) + " reused) from " +
-                std::to_string(out.samples) + " samples";
+                std::to_string(out.samples) + " samples, clearance " + std::to_string(out.radius_m) + " m";
   return out;
 }
 

@@ -77,6 +77,7 @@ struct PlanOutcome {
   int first = -1;              // the first node of the best branch (the pose to fly to)
   int samples = 0;             // samples drawn
   int reused = 0;              // nodes re-inserted from the previous best branch
+  double radius_m = 0.0;       // the clearance the tree's edges keep
   std::string message;
 };
 
@@ -84,8 +85,8 @@ struct Workspace {
   Aabb bounds_W;                         // where nodes may lie (and gain is counted)
   double min_z_m = -1e9, max_z_m = 1e9;  // the sampling band nodes lie in
   double radius_m = 0.5;                 // the vehicle's safety radius
-  double escape_radius_m = 0.2;          // the body radius: how edges leave a root whose safety
-                                         // sphere touches an occupied voxel (a mavex addition)
+  double min_radius_m = 0.2;             // the body radius: the least clearance a tree may keep
+                                         // where the safety sphere does not fit (a mavex addition)
 };
 
 /// One NBVP planner across a mission: the random stream and the remembered branch.
@@ -96,10 +97,11 @@ class Nbvp {
   /// Grows a tree from `current_W` until `initial_iterations` samples are drawn and some node
   /// has gain above zero_gain (or `cutoff_iterations` samples are drawn); then remembers the best
   /// branch beyond its first node. An edge is free when the safety sphere swept along it and
-  /// `overshoot_m` beyond is free of occupied and unknown voxels; from a root whose own sphere
-  /// is not free (voxels are coarser than the clearance), the way out is checked at the escape
-  /// radius and the node onward at the full one. kNoEdge: no edge from the root is free;
-  /// kNoGain: nothing worth seeing after the cutoff. Polls `stop` once per sample.
+  /// `overshoot_m` beyond is free of occupied and unknown voxels. Where the root's own safety
+  /// sphere is not free (a corridor narrower than the sphere plus a voxel on each side), the
+  /// tree keeps the largest clearance in [min_radius_m, radius_m] that the root has.
+  /// kNoEdge: no edge from the root is free; kNoGain: nothing worth seeing after the cutoff.
+  /// Polls `stop` once per sample.
   PlanOutcome Plan(const Map& map, const Pose& current_W, const StopCondition& stop);
 
   /// Poses of the remembered branch, from the node after the first outward.
@@ -107,7 +109,8 @@ class Nbvp {
   void Reset() { memory_.clear(); }
 
  private:
-  bool Insert(const Map& map, std::vector<TreeNode>& tree, Eigen::Vector3d target, double yaw, bool reused, bool root_blocked) const;
+  bool Insert(const Map& map, std::vector<TreeNode>& tree, Eigen::Vector3d target, double yaw, bool reused, double radius_m) const;
+  double TreeRadius(const Map& map, const Eigen::Vector3d& root_W) const;
   double Uniform();
 
   NbvpConfig config_;

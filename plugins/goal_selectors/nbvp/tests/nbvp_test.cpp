@@ -183,7 +183,7 @@ TEST(Nbvp, EndsWhenNothingIsWorthSeeingOrNothingIsReachable) {
   EXPECT_EQ(stopped.samples, 5);
 }
 
-TEST(Nbvp, LeavesARootWhoseSafetySphereIsNotFree) {
+TEST(Nbvp, WhereTheSafetySphereDoesNotFitTheTreeKeepsTheLargestClearanceTheRootHas) {
   Corridor c;
   // 0.25 m from the voxels along the left wall (free space ends at y = 1.0): the 0.3 m sphere
   // touches them, the 0.1 m body does not.
@@ -192,10 +192,17 @@ TEST(Nbvp, LeavesARootWhoseSafetySphereIsNotFree) {
   Nbvp nbvp(Config(), Camera(3.0), c.Space(), 2);
   const PlanOutcome out = nbvp.Plan(c.map, start, StopCondition::Never());
   ASSERT_EQ(out.status, PlanOutcome::Status::kFound) << out.message;
-  // The first edge goes where the full sphere is free.
-  EXPECT_TRUE(c.map.IsSphereFree(out.tree[out.first].pose_W.position_W, 0.3, UnknownSpace::kBlocked));
+  EXPECT_GE(out.radius_m, 0.1);
+  EXPECT_NEAR(out.radius_m, 0.25, 0.01);  // the distance from the root to those voxels
+  EXPECT_TRUE(c.map.IsSphereFree(start.position_W, out.radius_m, UnknownSpace::kBlocked));
+  for (std::size_t n = 1; n < out.tree.size(); ++n) {
+    const Eigen::Vector3d& a = out.tree[out.tree[n].parent].pose_W.position_W;
+    EXPECT_TRUE(c.map.IsSweptSphereFree(a, out.tree[n].pose_W.position_W, out.radius_m, UnknownSpace::kBlocked));
+  }
+  // From the middle of the corridor the full clearance.
+  EXPECT_DOUBLE_EQ(nbvp.Plan(c.map, Pose(Eigen::Vector3d(0.5, 0.0, 1.2), 0.0), StopCondition::Never()).radius_m, 0.3);
   Workspace tight = c.Space();
-  tight.escape_radius_m = 0.3;  // no escape: nothing leaves
+  tight.min_radius_m = 0.3;  // no less than the safety radius: nothing leaves
   Nbvp stuck(Config(), Camera(3.0), tight, 2);
   EXPECT_EQ(stuck.Plan(c.map, start, StopCondition::Never()).status, PlanOutcome::Status::kNoEdge);
 }
