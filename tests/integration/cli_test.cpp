@@ -221,6 +221,20 @@ TEST(CliRun, TheSameSeedGivesTheSameRun) {
   EXPECT_EQ(without_wall(Lines(a / "iterations.csv")), without_wall(Lines(b / "iterations.csv")));
 }
 
+TEST(CliRun, NbvpExploresTheSmallWorldTheSameWayTwice) {
+  const fs::path a = FreshDir("nbvp_a"), b = FreshDir("nbvp_b");
+  const Outcome o = Mavex("run " + kSmallRun + " --set goal_selector.type=nbvp --out " + a.string());
+  ASSERT_EQ(o.code, 0) << o.output;
+  ASSERT_EQ(Mavex("run " + kSmallRun + " --set goal_selector.type=nbvp --out " + b.string()).code, 0);
+  const nlohmann::json s = ReadJson(a / "summary.json");
+  EXPECT_EQ(s["goal_selector"], "nbvp");
+  EXPECT_EQ(s["termination"], "no_frontiers") << s["termination_detail"];
+  EXPECT_EQ(s["collisions"], 0);
+  EXPECT_GT(s["explored_fraction"].get<double>(), 0.9);
+  EXPECT_EQ(WithoutWallTimes(s), WithoutWallTimes(ReadJson(b / "summary.json")));
+  EXPECT_EQ(Lines(a / "trajectory.tum"), Lines(b / "trajectory.tum"));
+}
+
 TEST(CliRun, ChargedPlanningTimeRunsOnTheMissionClock) {
   const fs::path dir = FreshDir("charged");
   ASSERT_EQ(Mavex("run " + kSmallRun + " --out " + dir.string() + " --set mission.charge_planning_time=true").code, 0);
