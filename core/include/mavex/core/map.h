@@ -130,4 +130,9 @@ class MAVEX_API Map {
   MapSpecs specs_;
 };
 
+/// True when a face neighbour of the voxel is unknown and inside the bounds (if valid): a
+/// frontier voxel whose unknown side lies only beyond the bounds (below the floor, past a wall
+/// on the bounds' face) can never be observed from inside them. Goal selectors filter with it.
+MAVEX_API bool FacesUnknownInBounds(const Map& map, const Eigen::Vector3d& voxel_W, const Aabb& bounds_W);
+
 }  // namespace mavex

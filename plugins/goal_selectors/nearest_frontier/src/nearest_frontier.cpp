@@ -7,18 +7,6 @@
 
 namespace mavex::nearest_frontier {
 
-bool FacesUnknownInBounds(const Map& map, const Eigen::Vector3d& voxel_W, const Aabb& bounds_W) {
-  const double r = map.specs().resolution_m;
-  for (int axis = 0; axis < 3; ++axis) {
-    for (const double d : {-r, r}) {
-      Eigen::Vector3d n = voxel_W;
-      n[axis] += d;
-      if ((!bounds_W.IsValid() || bounds_W.Contains(n)) && map.State(n) == VoxelState::kUnknown) return true;
-    }
-  }
-  return false;
-}
-
 std::vector<FrontierTarget> FrontierTargets(const Map& map, const GoalRequest& request, const Area& area) {
   const Eigen::Vector3d& p = request.current_W.position_W;
   std::vector<FrontierTarget> targets;

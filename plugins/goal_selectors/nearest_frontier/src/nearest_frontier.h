@@ -46,11 +46,6 @@ struct Area {
   double min_z_m = -1e9, max_z_m = 1e9;  // sampling band
 };
 
-/// True when a face neighbour of the voxel is unknown and inside the bounds (if valid): a
-/// frontier voxel whose unknown side lies only beyond the bounds (below the floor, past a wall
-/// on the bounds' face) can never be observed from inside them.
-bool FacesUnknownInBounds(const Map& map, const Eigen::Vector3d& voxel_W, const Aabb& bounds_W);
-
 /// Usable frontier targets, nearest first (ties by Morton code): blocks with at least
 /// `request.min_frontier_voxels` voxels, not blacklisted, with a frontier voxel in the bounds
 /// that faces unknown space in the bounds.

@@ -7,45 +7,13 @@
 #include <memory>
 
 #include "grid_map.h"
+#include "test_doubles.h"
 
 namespace mavex::nearest_frontier {
 namespace {
 
-class PointVehicle final : public Vehicle {
- public:
-  PointVehicle() : Vehicle(VehicleSpecs{1.0, 1.0, 0.5, 0.2}) {}
-
- private:
-  void DoReset(const Pose& p) override { pose_ = p; }
-  void DoFollow(const Path&) override {}
-  VehicleStep DoAdvance(double) override { return {}; }
-  const Pose& DoPose() const override { return pose_; }
-  bool DoIdle() const override { return true; }
-  std::size_t DoNextWaypoint() const override { return 0; }
-  double DoSegmentTimeS(const Pose& a, const Pose& b) const override {
-    return std::max((b.position_W - a.position_W).norm(), YawDistance(a.yaw_rad, b.yaw_rad));
-  }
-  Pose pose_;
-};
-
-// Answers with a path through `via(goal)` (a detour) or fails where `blocked(goal)`.
-class ScriptedPlanner final : public PathPlanner {
- public:
-  std::function<Eigen::Vector3d(const Eigen::Vector3d&)> via = [](const Eigen::Vector3d& g) { return g; };
-  std::function<bool(const Eigen::Vector3d&)> blocked = [](const Eigen::Vector3d&) { return false; };
-  int calls = 0;
-  ScriptedPlanner() : PathPlanner(PlannerSpecs{}) {}
-
- private:
-  PlanResult DoPlan(const PlanRequest& request, const StopCondition&) override {
-    ++calls;
-    PlanResult result;
-    if (blocked(request.goal_W.position_W)) return result;
-    result.status = PlanResult::Status::kFound;
-    result.path_W.waypoints_W = {request.start_W, Pose(via(request.goal_W.position_W), 0.0), request.goal_W};
-    return result;
-  }
-};
+using testing::PointVehicle;
+using testing::ScriptedPlanner;
 
 const Aabb kBounds{{0.0, 0.0, 0.0}, {8.0, 8.0, 3.2}};
 

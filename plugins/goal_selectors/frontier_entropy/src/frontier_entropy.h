@@ -1,0 +1,85 @@
+#pragma once
+// Seed 001 §IV-D to IV-F (Dai et al. 2020, "Fast Frontier-based Information-driven Autonomous
+// Exploration with an MAV"): candidates sampled from the Morton-sorted frontier blocks, each scored
+// by the map entropy its best yaw sees over the time to fly there, u = H(x) / T(W). The algorithm
+// alone, over the core interfaces.
+#include <Eigen/Core>
+#include <cstdint>
+#include <optional>
+#include <random>
+#include <vector>
+
+#include "mavex/core/goal_selector.h"
+#include "mavex/core/map.h"
+#include "mavex/core/params.h"
+#include "mavex/core/path_planner.h"
+#include "mavex/core/utility.h"
+#include "mavex/core/vehicle.h"
+
+namespace mavex::frontier_entropy {
+
+struct FrontierEntropyConfig {
+  int candidates = 20;                    // N_c (seed 001, Table I)
+  std::optional<int> min_frontier_voxels; // the block filter; null: mission.min_frontier_voxels
+  UtilityRef utility{"entropy"};          // a utility that optimises yaw (sparse_entropy)
+  bool plan_only_possible_winners = true; // rank by the admissible bound H / straight-line time
+  bool optimise_path_yaws = true;         // intermediate waypoints get the best yaw too (§IV-F.2)
+  double min_turn_deg = 5.0;              // a turn in place smaller than this is no candidate
+  template <class V>
+  void Visit(V& v) {
+    v("candidates", candidates, "N_c: frontier candidates sampled per iteration (the current position is added)").Within(1, 10000);
+    v("min_frontier_voxels", min_frontier_voxels,
+      "blocks with fewer frontier voxels are not sampled; null: mission.min_frontier_voxels");
+    v("utility", utility, "the entry of `utilities:` scoring a position and choosing its yaw (type sparse_entropy)");
+    v("plan_only_possible_winners", plan_only_possible_winners,
+      "plan candidates in order of H / straight-line time and stop once none can beat the best path found");
+    v("optimise_path_yaws", optimise_path_yaws, "give each intermediate waypoint of the chosen path its best yaw");
+    v("min_turn_deg", min_turn_deg,
+      "the current position is a candidate only for a turn at least this large, deg (half of sparse_entropy's 10 deg step)").Within(0.0, 180.0);
+  }
+  template <class R>
+  void Validate(R& rules) {
+    rules.Check(!min_frontier_voxels || *min_frontier_voxels >= 1, "min_frontier_voxels", "must be at least 1 (or null)");
+  }
+};
+
+/// Where candidates may lie.
+struct Area {
+  Aabb bounds_W;                          // exploration bounds (invalid: everywhere)
+  double min_z_m = -1e9, max_z_m = 1e9;   // sampling band
+};
+
+struct Candidate {
+  Eigen::Vector3d position_W = Eigen::Vector3d::Zero();
+  std::uint64_t block = 0;  // Morton code of its frontier block; 0 for the current position
+  bool current = false;     // the vehicle's own position (a turn in place)
+};
+
+/// §IV-D: the blocks with at least `min_frontier_voxels` frontier voxels, not blacklisted, holding
+/// a frontier voxel inside the bounds that faces unknown space inside them (F~, in Morton order);
+/// every ceil(N_rem / N_c)-th of them from the first; in each, one of those voxels drawn uniformly
+/// from `rng`, its height clamped into the sampling band. Then the current position.
+std::vector<Candidate> SampleCandidates(const Map& map, const GoalRequest& request, const Area& area, int n_c,
+                                        int min_frontier_voxels, std::mt19937_64& rng);
+
+/// What the selection needs besides the map.
+struct Tools {
+  PathPlanner& planner;
+  const Vehicle& vehicle;
+  Utility& utility;         // optimises yaw
+  double min_turn_rad;      // a turn in place smaller than this is no candidate
+};
+
+/// §IV-E/F: scores every candidate's best yaw and entropy, plans to them (partial paths allowed:
+/// an unsafe candidate moves to the safe end of its path, where its entropy is evaluated again),
+/// utility = H / max(length / v_max, |yaw change| / w_max). With `plan_only_possible_winners`,
+/// candidates are planned in order of the upper bound H / straight-line time and planning stops
+/// when no remaining bound beats the best utility found (candidates not planned report
+/// PlanResult::Status::kStopped). The current position is a pure turn, skipped when its best yaw
+/// is less than `min_turn_rad` from the current one. Intermediate waypoints of the chosen path get
+/// their best yaw (`optimise_path_yaws`). kExhausted without candidates; kNoReachable when no
+/// candidate has a path.
+GoalResult SelectByEntropy(const std::vector<Candidate>& candidates, const GoalRequest& request, const Tools& tools,
+                           bool plan_only_possible_winners, bool optimise_path_yaws, const StopCondition& stop);
+
+}  // namespace mavex::frontier_entropy
