@@ -1,5 +1,7 @@
-# The default exploration: the seed-001 apartment (DESIGN §8) with the frontier baseline.
-# `mavex run` with no argument runs this file. Plugin names are the contracts of DESIGN §2.
+# The default exploration: the seed-001 apartment (DESIGN §8) explored by the seed-001 planner
+# (frontier_entropy over the sparse_entropy utility; Table I's parameters are the plugins'
+# defaults). `mavex run` with no argument runs this file. Plugin names are the contracts of DESIGN §2.
+# The frontier baseline on the same world: configs/missions/apartment.yaml.
 seed: 1
 world:
   name: apartment
@@ -24,8 +26,13 @@ vehicle:
   body_radius_m: 0.2
 path_planner:
   type: rrt_star
+utilities:
+  entropy:
+    type: sparse_entropy   # 36 x 10 rays to the sensor's range, a window of its horizontal FOV
 goal_selector:
-  type: nearest_frontier
+  type: frontier_entropy
+  utility: entropy
+  candidates: 20
 mission:
   start: [0.0, 0.0, 1.0, 0.0]
   max_time_s: 600.0

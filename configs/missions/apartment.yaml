@@ -1,6 +1,6 @@
 # Seed-001 protocol (DESIGN §8), apartment at r = 0.1 m: bounds (-5, -10, 0)-(5, 10, 3), sampling
 # band 1.2-2.0 m, cap 600 s, 90 x 60 deg camera to 5 m, v_max 1.5 m/s, w_max 0.75 rad/s, R 0.5 m.
-# The same as configs/default.yaml; here beside the other worlds. Start: the free centre at 1 m.
+# configs/default.yaml flies the same world with the seed-001 planner. Start: the free centre at 1 m.
 seed: 1
 world: {name: apartment, bounds_m: {min: [-5.0, -10.0, 0.0], max: [5.0, 10.0, 3.0]}}
 map: {type: octree, resolution_m: 0.1}

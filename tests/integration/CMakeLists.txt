@@ -6,7 +6,7 @@ target_compile_definitions(cli_tests PRIVATE
   MAVEX_EXE="$<TARGET_FILE:mavex>"
   MAVEX_PROBE_DIR="${PROJECT_BINARY_DIR}/tests/plugins"
   MAVEX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-add_dependencies(cli_tests mavex mavex_octree_map mavex_block_map mavex_depth_camera mavex_multirotor mavex_rrt_star_planner mavex_nearest_frontier_selector mavex_nbvp_selector probe_wrong_api probe_failing_selector)
+add_dependencies(cli_tests mavex mavex_octree_map mavex_block_map mavex_depth_camera mavex_multirotor mavex_rrt_star_planner mavex_nearest_frontier_selector mavex_nbvp_selector mavex_frontier_entropy_selector mavex_sparse_entropy_utility probe_wrong_api probe_failing_selector)
 gtest_discover_tests(cli_tests PROPERTIES LABELS integration)
 
 # Install this build into a scratch prefix, build docs/examples/acme_planner against it with

@@ -221,18 +221,21 @@ TEST(CliRun, TheSameSeedGivesTheSameRun) {
   EXPECT_EQ(without_wall(Lines(a / "iterations.csv")), without_wall(Lines(b / "iterations.csv")));
 }
 
-TEST(CliRun, NbvpExploresTheSmallWorldTheSameWayTwice) {
-  const fs::path a = FreshDir("nbvp_a"), b = FreshDir("nbvp_b");
-  const Outcome o = Mavex("run " + kSmallRun + " --set goal_selector.type=nbvp --out " + a.string());
-  ASSERT_EQ(o.code, 0) << o.output;
-  ASSERT_EQ(Mavex("run " + kSmallRun + " --set goal_selector.type=nbvp --out " + b.string()).code, 0);
-  const nlohmann::json s = ReadJson(a / "summary.json");
-  EXPECT_EQ(s["goal_selector"], "nbvp");
-  EXPECT_EQ(s["termination"], "no_frontiers") << s["termination_detail"];
-  EXPECT_EQ(s["collisions"], 0);
-  EXPECT_GT(s["explored_fraction"].get<double>(), 0.9);
-  EXPECT_EQ(WithoutWallTimes(s), WithoutWallTimes(ReadJson(b / "summary.json")));
-  EXPECT_EQ(Lines(a / "trajectory.tum"), Lines(b / "trajectory.tum"));
+TEST(CliRun, EveryGoalSelectorExploresTheSmallWorldTheSameWayTwice) {
+  for (const std::string selector : {"nbvp", "frontier_entropy"}) {
+    const fs::path a = FreshDir(selector + "_a"), b = FreshDir(selector + "_b");
+    const std::string args = "run " + kSmallRun + " --set utilities.entropy.type=sparse_entropy --set goal_selector.type=" + selector;
+    const Outcome o = Mavex(args + " --out " + a.string());
+    ASSERT_EQ(o.code, 0) << o.output;
+    ASSERT_EQ(Mavex(args + " --out " + b.string()).code, 0);
+    const nlohmann::json s = ReadJson(a / "summary.json");
+    EXPECT_EQ(s["goal_selector"], selector);
+    EXPECT_EQ(s["termination"], "no_frontiers") << selector << ": " << s["termination_detail"];
+    EXPECT_EQ(s["collisions"], 0) << selector;
+    EXPECT_GT(s["explored_fraction"].get<double>(), 0.9) << selector;
+    EXPECT_EQ(WithoutWallTimes(s), WithoutWallTimes(ReadJson(b / "summary.json"))) << selector;
+    EXPECT_EQ(Lines(a / "trajectory.tum"), Lines(b / "trajectory.tum")) << selector;
+  }
 }
 
 TEST(CliRun, ChargedPlanningTimeRunsOnTheMissionClock) {

@@ -93,7 +93,9 @@ GoalResult SelectByEntropy(const std::vector<Candidate>& candidates, const GoalR
     s.report.utility = s.bound;
     s.report.cost_s = t;
     s.report.block = c.block;
-    s.report.plan_status = PlanResult::Status::kStopped;  // "not planned" until it is
+    // "Not planned" until it is. A frontier candidate that sees nothing (its rays start inside an
+    // occupied voxel) is unusable as a goal: it counts against its block like a blocked goal.
+    s.report.plan_status = !c.current && s.entropy <= 0.0 ? PlanResult::Status::kGoalBlocked : PlanResult::Status::kStopped;
     scored.push_back(s);
   }
   std::vector<std::size_t> order(scored.size());

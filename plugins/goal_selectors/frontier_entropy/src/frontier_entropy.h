@@ -75,7 +75,8 @@ struct Tools {
 /// utility = H / max(length / v_max, |yaw change| / w_max). With `plan_only_possible_winners`,
 /// candidates are planned in order of the upper bound H / straight-line time and planning stops
 /// when no remaining bound beats the best utility found (candidates not planned report
-/// PlanResult::Status::kStopped). The current position is a pure turn, skipped when its best yaw
+/// PlanResult::Status::kStopped; a frontier candidate seeing no entropy at all reports
+/// kGoalBlocked, so the mission gives up on its block). The current position is a pure turn, skipped when its best yaw
 /// is less than `min_turn_rad` from the current one. Intermediate waypoints of the chosen path get
 /// their best yaw (`optimise_path_yaws`). kExhausted without candidates; kNoReachable when no
 /// candidate has a path.

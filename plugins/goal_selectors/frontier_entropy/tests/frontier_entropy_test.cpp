@@ -227,6 +227,13 @@ TEST(SelectByEntropy, TurnsInPlaceMovesUnsafeCandidatesAndSaysWhenNothingIsLeft)
   EXPECT_EQ(r.candidates[0].plan_status, PlanResult::Status::kNoPath);  // counts against its block
   r = SelectByEntropy(Line({}), At({0.0, 0.0, 1.5}), tools, true, false, StopCondition::Never());
   EXPECT_EQ(r.status, GoalResult::Status::kExhausted);
+  // A candidate that sees nothing is not planned, and counts against its block.
+  utility.field = [](const Eigen::Vector3d&) { return 0.0; };
+  planner.calls = 0;
+  r = SelectByEntropy(Line({4}), At({0.0, 0.0, 1.5}), tools, true, false, StopCondition::Never());
+  EXPECT_EQ(r.status, GoalResult::Status::kNoReachable);
+  EXPECT_EQ(r.candidates[0].plan_status, PlanResult::Status::kGoalBlocked);
+  EXPECT_EQ(planner.calls, 0);
 }
 
 }  // namespace

@@ -1,0 +1,12 @@
+# The frontier_entropy goal selector with every parameter at its default, and the utility it uses
+# (plugins/goal_selectors/frontier_entropy/README.md).
+utilities:
+  entropy: {type: sparse_entropy}
+goal_selector:
+  type: frontier_entropy
+  candidates: 20
+  min_frontier_voxels: null   # mission.min_frontier_voxels
+  utility: entropy
+  plan_only_possible_winners: true
+  optimise_path_yaws: true
+  min_turn_deg: 5.0
