@@ -102,10 +102,15 @@ def topdown_plot(data, out_dir):
     entries = data["topdown"]
     columns = max(1, min(3, len(entries)))
     rows = int(math.ceil(len(entries) / columns))
-    # Panel height from the maps' aspect, so that equal-aspect maps do not leave gaps.
-    aspect = max([e["height"] / e["width"] for e in entries if "width" in e] or [1.0])
+    # Row heights from the maps' aspects, so that equal-aspect maps do not leave gaps.
     panel_width = WIDTH_IN / columns
-    fig, axes = plt.subplots(rows, columns, figsize=(WIDTH_IN, rows * (0.75 * panel_width * aspect + 0.7)), squeeze=False)
+    heights = []
+    for r in range(rows):
+        row = [e for e in entries[r * columns:(r + 1) * columns] if "width" in e]
+        aspect = max([e["height"] / e["width"] for e in row] or [1.0])
+        heights.append(0.75 * panel_width * aspect + 0.7)
+    fig, axes = plt.subplots(rows, columns, figsize=(WIDTH_IN, sum(heights)), squeeze=False,
+                             gridspec_kw={"height_ratios": heights})
     flat = [a for row in axes for a in row]
     for extra in flat[len(entries):]:
         extra.set_visible(False)

@@ -49,6 +49,20 @@ bool SamplingBand(const fs::path& config, double& lo, double& hi) {
   }
 }
 
+// world.bounds_m of the run's effective config, if given: the picture is clipped to it.
+bool ConfigBounds(const fs::path& config, Eigen::Vector2d& lo, Eigen::Vector2d& hi) {
+  try {
+    const YAML::Node bounds = Lookup(Lookup(YAML::LoadFile(config.string()), "world"), "bounds_m");
+    const YAML::Node min = Lookup(bounds, "min"), max = Lookup(bounds, "max");
+    if (!min.IsSequence() || !max.IsSequence() || min.size() != 3 || max.size() != 3) return false;
+    lo = Eigen::Vector2d(min[0].as<double>(), min[1].as<double>());
+    hi = Eigen::Vector2d(max[0].as<double>(), max[1].as<double>());
+    return (hi.array() > lo.array()).all();
+  } catch (const YAML::Exception&) {
+    return false;
+  }
+}
+
 }  // namespace
 
 TopDown TopDownOf(const fs::path& run_dir, int max_cells) {
@@ -80,12 +94,23 @@ TopDown TopDownOf(const fs::path& run_dir, int max_cells) {
   double x_min, y_min, z_min, x_max, y_max, z_max;
   tree.getMetricMin(x_min, y_min, z_min);
   tree.getMetricMax(x_max, y_max, z_max);
+  Eigen::Vector2d lo, hi;
+  if (ConfigBounds(run_dir / "config.yaml", lo, hi)) {
+    x_min = std::max(x_min, lo.x());
+    y_min = std::max(y_min, lo.y());
+    x_max = std::min(x_max, hi.x());
+    y_max = std::min(y_max, hi.y());
+  }
   if (tree.size() == 0 || !(x_max > x_min) || !(y_max > y_min)) throw RuntimeError(file.string() + ": the map is empty");
   top.resolution_m = tree.getResolution();
   auto cells_along = [&](double extent) { return static_cast<int>(std::ceil(extent / top.resolution_m - 1e-9)); };
   while (static_cast<double>(cells_along(x_max - x_min)) * cells_along(y_max - y_min) > max_cells) top.resolution_m *= 2.0;
-  top.x0 = x_min;
-  top.y0 = y_min;
+  // Cells on the map's own grid (voxel v covers [v, v + 1) * resolution), so that no cell centre
+  // falls on a voxel face.
+  top.x0 = std::floor(x_min / tree.getResolution() + 1e-9) * tree.getResolution();
+  top.y0 = std::floor(y_min / tree.getResolution() + 1e-9) * tree.getResolution();
+  x_min = top.x0;
+  y_min = top.y0;
   top.width = std::max(1, cells_along(x_max - x_min));
   top.height = std::max(1, cells_along(y_max - y_min));
   top.cells.assign(static_cast<std::size_t>(top.width) * top.height, 0);

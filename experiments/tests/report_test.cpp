@@ -186,6 +186,12 @@ TEST(TopDown, SlicesTheMapThroughTheSamplingBand) {
   ASSERT_EQ(top.trajectory.size(), 2u);
   EXPECT_DOUBLE_EQ(top.trajectory[1].x, 0.5);
   EXPECT_DOUBLE_EQ(top.trajectory[1].t_s, 1.0);
+  // Clipped to the config's bounds.
+  WriteFile(run / "config.yaml", "world: {bounds_m: {min: [0, 0, 0], max: [1, 1, 3]}}\nmission: {sampling_z_m: [1.0, 2.0]}\n");
+  const TopDown clipped = TopDownOf(run);
+  EXPECT_DOUBLE_EQ(clipped.x0, 0.0);
+  ASSERT_EQ(clipped.width, 2);
+  EXPECT_EQ(clipped.cells, (std::vector<std::uint8_t>{2, 1, 0, 0}));
   EXPECT_THROW(TopDownOf(Fresh("no_map")), RuntimeError);
   WriteFile(Fresh("bad_map") / "map.bt", "not a tree");
   EXPECT_THROW(TopDownOf(fs::temp_directory_path() / "mavex_report_test" / "bad_map"), RuntimeError);

@@ -75,7 +75,8 @@ struct TopDown {
   std::vector<TrackPoint> trajectory;  // the flown path, at most ~4000 points
 };
 /// From <run_dir>/map.bt and trajectory.tum; the band is the config's mission.sampling_z_m, else
-/// the flown heights. Throws RuntimeError when the map is missing or not an OctoMap file.
+/// the flown heights; the picture covers the map's known extent, clipped to world.bounds_m if the
+/// config gives them. Throws RuntimeError when the map is missing or not an OctoMap file.
 TopDown TopDownOf(const std::filesystem::path& run_dir, int max_cells = 1 << 21);
 
 struct ReportOptions {
