@@ -3,7 +3,7 @@
 goal_selector:
   type: nbvp
   extension_range_m: 1.0
-  initial_iterations: 15
+  initial_iterations: 30
   cutoff_iterations: 200
   degressive_coeff: 0.5
   zero_gain_m3: 0.0

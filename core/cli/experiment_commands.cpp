@@ -31,18 +31,30 @@ std::string Describe(const ex::RunSpec& run) {
   return text;
 }
 
-// Every run's config must be valid before the first one starts.
-void ValidateRuns(const ex::Sweep& sweep, const std::vector<ex::RunSpec>& runs) {
+// Every run's config must be valid before the first one starts. Returns each run's effective
+// config, as `mavex run` will write it into config.yaml.
+std::vector<std::string> ValidateRuns(const ex::Sweep& sweep, const std::vector<ex::RunSpec>& runs) {
   Registry registry;
+  std::vector<std::string> effective;
   for (const ex::RunSpec& run : runs) {
     try {
       const Experiment experiment = LoadExperiment(ConfigArgs{run.config, run.overrides}, registry);
       const std::vector<std::string> missing = experiment.MissingForRun();
       if (!missing.empty()) throw ConfigError("a run needs the blocks " + JoinNames(missing) + ", which the config does not give");
+      effective.push_back(experiment.EffectiveYaml(registry));
     } catch (const ConfigError& e) {
       throw ConfigError(sweep.file.string() + ": run '" + run.id + "' (" + Describe(run) + ") has a bad config:\n" + e.what());
     }
   }
+  return effective;
+}
+
+// A complete run whose config.yaml is not today's effective config (a plugin's default, a base
+// config or a world changed since) would be mistaken for a result of this sweep.
+bool Stale(const ex::RunSpec& run, const std::string& effective) {
+  std::ifstream in(run.run_dir / "config.yaml", std::ios::binary);
+  const std::string written((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  return written != effective;
 }
 
 // Holds OUT/.sweep.lock while this sweep runs. The descriptor is inherited by the runs, so a
@@ -97,7 +109,7 @@ int Sweep(const SweepArgs& args) {
   const ex::Sweep sweep = ex::LoadSweep(args.sweep);
   const fs::path out_dir = fs::absolute(args.out_dir.empty() ? fs::path("runs") / sweep.name : fs::path(args.out_dir)).lexically_normal();
   const std::vector<ex::RunSpec> runs = ex::Expand(sweep, out_dir);
-  ValidateRuns(sweep, runs);
+  const std::vector<std::string> effective = ValidateRuns(sweep, runs);
 
   std::error_code ec;
   fs::create_directories(out_dir, ec);
@@ -108,12 +120,19 @@ int Sweep(const SweepArgs& args) {
   ex::WriteManifest(out_dir, runs);
 
   std::vector<ex::RunSpec> todo;
-  for (const ex::RunSpec& run : runs) {
-    if (ex::StateOf(run.run_dir) != ex::RunState::kComplete) todo.push_back(run);
+  std::vector<std::string> states;
+  int stale = 0;
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    const ex::RunState state = ex::StateOf(runs[i].run_dir);
+    const bool old = state == ex::RunState::kComplete && Stale(runs[i], effective[i]);
+    states.push_back(old ? "stale" : ex::ToString(state));
+    stale += old;
+    if (state != ex::RunState::kComplete || old) todo.push_back(runs[i]);
   }
   const std::size_t complete = runs.size() - todo.size();
   std::cout << "mavex sweep " << sweep.name << ": " << runs.size() << " runs (" << complete << " complete, " << todo.size()
-            << " to run); manifest " << manifest.string() << std::endl;
+            << " to run" << (stale ? ", of which " + std::to_string(stale) + " stale: their config.yaml is not today's effective config" : "")
+            << "); manifest " << manifest.string() << std::endl;
   const fs::path mavex = ex::SelfExecutable();
   if (args.emit == "gnu-parallel") {
     const fs::path jobs = ex::EmitGnuParallel(todo, out_dir, mavex);
@@ -129,8 +148,8 @@ int Sweep(const SweepArgs& args) {
     return 0;
   }
   if (args.dry_run) {
-    for (const ex::RunSpec& run : runs) {
-      std::cout << "  " << std::left << std::setw(12) << ex::ToString(ex::StateOf(run.run_dir)) << run.id << "  " << Describe(run) << "\n";
+    for (std::size_t i = 0; i < runs.size(); ++i) {
+      std::cout << "  " << std::left << std::setw(12) << states[i] << runs[i].id << "  " << Describe(runs[i]) << "\n";
     }
     return 0;
   }

@@ -182,6 +182,12 @@ TEST(CliSweep, GnuParallelRunsTheSameManifestToTheSameSummariesAndTheReportHasEv
   }
   const Outcome resume = Mavex("sweep " + sweep.string() + " --out " + gnu.string());
   EXPECT_THAT(resume.output, HasSubstr("2 runs (2 complete, 0 to run)"));
+  // A finished run whose config.yaml is not today's effective config (as when a plugin's default
+  // changed) is run again.
+  std::ofstream(gnu / "runs" / "block" / "config.yaml", std::ios::app) << "# edited\n";
+  const Outcome stale = Mavex("sweep " + sweep.string() + " --out " + gnu.string() + " --dry-run");
+  EXPECT_THAT(stale.output, HasSubstr("2 runs (1 complete, 1 to run, of which 1 stale"));
+  EXPECT_THAT(stale.output, HasSubstr("  stale       block"));
 
   // Both folders in one report: the same axes, so two groups of two runs.
   const fs::path report = FreshDir("sweep_report");

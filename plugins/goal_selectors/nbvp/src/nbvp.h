@@ -19,10 +19,10 @@
 namespace mavex::nbvp {
 
 /// Parameters, named and defaulted as in the authors' public configuration
-/// (ethz-asl/nbvplanner, interface_nbvp_rotors/resource/exploration.yaml) where it has them.
+/// (ethz-asl/nbvplanner, nbvplanner/resource/exploration.yaml) where it has them.
 struct NbvpConfig {
   double extension_range_m = 1.0;       // nbvp/tree/extension_range
-  int initial_iterations = 15;          // nbvp/tree/initial_iterations
+  int initial_iterations = 30;          // nbvp/tree/initial_iterations (15 in the later rotors interface)
   int cutoff_iterations = 200;          // nbvp/tree/cuttoff_iterations
   double degressive_coeff = 0.5;        // nbvp/gain/degressive_coeff, lambda, 1/m
   double zero_gain_m3 = 0.0;            // nbvp/gain/zero
