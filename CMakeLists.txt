@@ -45,6 +45,7 @@ endif()
 add_compile_options(-Wall -Wextra -Wpedantic)
 
 include(cmake/MavexPlugin.cmake)
+include(cmake/MavexInternal.cmake)
 
 if(MAVEX_BUILD_TESTS)
   enable_testing()

@@ -1,8 +1,6 @@
 # Occupancy semantics and the 8^3 block storage shared by the map backends (no plugin glue).
-add_library(mavex_map_common STATIC src/block_grid.cpp)
-target_include_directories(mavex_map_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(mavex_map_common PUBLIC mavex_core PRIVATE octomap)
-set_target_properties(mavex_map_common PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+mavex_algorithm(mavex_map_common SOURCES src/block_grid.cpp)
+target_link_libraries(mavex_map_common PRIVATE octomap)
 
 if(MAVEX_BUILD_TESTS)
   add_executable(map_common_tests tests/block_grid_test.cpp)

@@ -1,6 +1,3 @@
-add_library(mavex_summary_octree STATIC src/summary_octree.cpp)
-target_include_directories(mavex_summary_octree PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(mavex_summary_octree PUBLIC mavex_map_common)
-set_target_properties(mavex_summary_octree PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+mavex_algorithm(mavex_summary_octree SOURCES src/summary_octree.cpp LINK mavex_map_common)
 
 mavex_add_plugin(mavex_octree_map SOURCES src/octree_map_plugin.cpp LINK mavex_summary_octree)

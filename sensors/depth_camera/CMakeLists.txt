@@ -1,7 +1,4 @@
-add_library(mavex_depth_camera_renderer STATIC src/pinhole_renderer.cpp)
-target_include_directories(mavex_depth_camera_renderer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(mavex_depth_camera_renderer PUBLIC mavex_core Threads::Threads)
-set_target_properties(mavex_depth_camera_renderer PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+mavex_algorithm(mavex_depth_camera_renderer SOURCES src/pinhole_renderer.cpp LINK Threads::Threads)
 
 mavex_add_plugin(mavex_depth_camera SOURCES src/depth_camera_plugin.cpp LINK mavex_depth_camera_renderer)
 

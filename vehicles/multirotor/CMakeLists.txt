@@ -1,8 +1,5 @@
 # The model is a plain static library so its tests need no plugin loader; the plugin wraps it.
-add_library(mavex_multirotor_model STATIC src/multirotor_model.cpp)
-target_include_directories(mavex_multirotor_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(mavex_multirotor_model PUBLIC mavex_core)
-set_target_properties(mavex_multirotor_model PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+mavex_algorithm(mavex_multirotor_model SOURCES src/multirotor_model.cpp)
 
 mavex_add_plugin(mavex_multirotor SOURCES src/multirotor_plugin.cpp LINK mavex_multirotor_model)
 
