@@ -128,13 +128,10 @@ PlanOutcome Nbvp::Plan(const Map& map, const Pose& current_W, const StopConditio
       }
     }
   }
-  // Samples uniform in the bounds (less the safety radius) within the sampling band: the
-  // original samples a ball around the root that holds the bounds, rejecting what falls outside.
-  Eigen::Vector3d lo = workspace_.bounds_W.min_W + Eigen::Vector3d::Constant(workspace_.radius_m);
-  Eigen::Vector3d hi = workspace_.bounds_W.max_W - Eigen::Vector3d::Constant(workspace_.radius_m);
-  lo.z() = std::max(lo.z(), workspace_.min_z_m);
-  hi.z() = std::min(hi.z(), workspace_.max_z_m);
-  hi = hi.cwiseMax(lo);
+  // Samples uniform in the bounds less the safety radius: the original samples a ball around the
+  // root that holds the bounds, rejecting what falls outside (the same distribution).
+  const Eigen::Vector3d lo = workspace_.bounds_W.min_W + Eigen::Vector3d::Constant(workspace_.radius_m);
+  const Eigen::Vector3d hi = (workspace_.bounds_W.max_W - Eigen::Vector3d::Constant(workspace_.radius_m)).cwiseMax(lo);
   bool stopped = false;
   while (out.samples < config_.initial_iterations || (out.best < 0 && out.samples < config_.cutoff_iterations)) {
     if (stop.ShouldStop(out.samples)) {

@@ -83,7 +83,6 @@ struct PlanOutcome {
 
 struct Workspace {
   Aabb bounds_W;                         // where nodes may lie (and gain is counted)
-  double min_z_m = -1e9, max_z_m = 1e9;  // the sampling band nodes lie in
   double radius_m = 0.5;                 // the vehicle's safety radius
   double min_radius_m = 0.2;             // the body radius: the least clearance a tree may keep
                                          // where the safety sphere does not fit (a mavex addition)

@@ -1,5 +1,5 @@
 // Plugin glue: the `nbvp` GoalSelector over Nbvp, with the Context's map, sensor (the view's
-// frustum and range), vehicle (safety radius), exploration bounds and sampling band. It needs no
+// frustum and range), vehicle (safety radius) and exploration bounds. It needs no
 // path planner: the flown path is the first edge of the tree, checked as the tree grew.
 #include <algorithm>
 #include <cmath>
@@ -30,8 +30,7 @@ Workspace WorkspaceOf(const Context& context) {
     throw UsageError(context.block + ": nbvp samples its tree in the exploration bounds, and the host gave none");
   }
   const VehicleSpecs& vehicle = context.vehicle().specs();
-  return Workspace{context.exploration_bounds_W, context.sampling_min_z_m, context.sampling_max_z_m, vehicle.safety_radius_m,
-                   vehicle.body_radius_m};
+  return Workspace{context.exploration_bounds_W, vehicle.safety_radius_m, vehicle.body_radius_m};
 }
 
 class NbvpSelector final : public GoalSelector {

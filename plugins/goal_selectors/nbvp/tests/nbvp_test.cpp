@@ -97,7 +97,7 @@ struct Corridor {
     map.Fill(Box(-1.0, 1.2, 0.0, 12.0, 2.0, 2.4), VoxelState::kOccupied);
     map.Fill(Box(6.0, -1.0, 0.0, 12.0, 1.0, 2.4), VoxelState::kUnknown);  // its far half unexplored
   }
-  Workspace Space() const { return Workspace{bounds, 0.6, 1.8, 0.3, 0.1}; }
+  Workspace Space() const { return Workspace{bounds, 0.3, 0.1}; }
 };
 
 NbvpConfig Config() {
@@ -113,7 +113,7 @@ TEST(Nbvp, EveryNodesGainIsItsParentsPlusItsViewDiscountedByDistance) {
   const PlanOutcome out = nbvp.Plan(c.map, Pose(Eigen::Vector3d(0.5, 0.0, 1.2), 0.0), StopCondition::Never());
   ASSERT_EQ(out.status, PlanOutcome::Status::kFound) << out.message;
   EXPECT_EQ(out.samples, 80);
-  ASSERT_GT(out.tree.size(), 10u);
+  ASSERT_GT(out.tree.size(), 5u);
   const double voxel = 0.2 * 0.2 * 0.2;
   for (std::size_t n = 1; n < out.tree.size(); ++n) {
     const TreeNode& node = out.tree[n];
@@ -123,7 +123,7 @@ TEST(Nbvp, EveryNodesGainIsItsParentsPlusItsViewDiscountedByDistance) {
     EXPECT_NEAR(node.distance_m, parent.distance_m + (node.pose_W.position_W - parent.pose_W.position_W).norm(), 1e-9);
     EXPECT_DOUBLE_EQ(node.view_m3, voxel * VisibleUnknownVoxels(c.map, node.pose_W, Camera(3.0), c.bounds));
     EXPECT_NEAR(node.gain, parent.gain + node.view_m3 * std::exp(-0.5 * node.distance_m), 1e-9);
-    EXPECT_GE(node.pose_W.position_W.z(), 0.6 - 1e-9);
+    EXPECT_GE(node.pose_W.position_W.z(), 0.3 - 1e-9);  // in the bounds less the safety radius
     EXPECT_TRUE(c.map.IsSweptSphereFree(parent.pose_W.position_W, node.pose_W.position_W, 0.3, UnknownSpace::kBlocked));
   }
   // The best node has the highest gain; the first node of its branch is a child of the root.
