@@ -53,6 +53,16 @@ AxisValues DerivedAxes(const fs::path& run_dir, const nlohmann::json& summary) {
   return axes;
 }
 
+// ", r = 0.1 m" from the run's config.yaml: explored volumes compare only at one resolution.
+std::string PanelResolution(const fs::path& run_dir) {
+  try {
+    const YAML::Node r = Lookup(Lookup(YAML::LoadFile((run_dir / "config.yaml").string()), "map"), "resolution_m");
+    if (r.IsScalar()) return ", r = " + r.Scalar() + " m";
+  } catch (const YAML::Exception&) {
+  }
+  return "";
+}
+
 void AddRunDir(const fs::path& dir, const AxisValues* sweep_axes, CollectedRuns& out, std::set<fs::path>& seen) {
   const fs::path key = fs::weakly_canonical(dir);
   if (!seen.insert(key).second) return;
@@ -307,15 +317,15 @@ std::string MarkdownReport(const std::vector<fs::path>& folders, const std::vect
 Json PlotData(const std::vector<Group>& groups) {
   Json data;
   data["mavex_version"] = Version();
-  std::vector<std::string> worlds;
+  std::vector<std::string> worlds;  // panels: a world at one map resolution
   for (const Group& g : groups) {
-    if (std::find(worlds.begin(), worlds.end(), g.world) == worlds.end()) worlds.push_back(g.world);
+    if (std::find(worlds.begin(), worlds.end(), g.panel) == worlds.end()) worlds.push_back(g.panel);
   }
   data["panels"] = Json::array();
   for (const std::string& world : worlds) {
     std::vector<const Group*> in_world;
     for (const Group& g : groups) {
-      if (g.world == world) in_world.push_back(&g);
+      if (g.panel == world) in_world.push_back(&g);
     }
     // Legends name only what differs between the groups of a panel.
     std::vector<std::string> varying;
@@ -447,6 +457,7 @@ std::vector<Group> GroupRuns(const std::vector<ReportRun>& runs) {
       for (const auto& axis : run.axes) group.label += (group.label.empty() ? "" : " / ") + axis.second;
       if (group.label.empty()) group.label = "all runs";
       group.world = run.summary.value("world", std::string("?"));
+      group.panel = group.world + PanelResolution(run.dir);
       groups.push_back(std::move(group));
       it = groups.end() - 1;
     }

@@ -124,6 +124,7 @@ TEST(CollectRuns, TakesTheSweepsAxesButTheSeedAndLeavesOutIncompleteRuns) {
   EXPECT_EQ(groups[0].label, "octree");
   EXPECT_EQ(groups[0].runs.size(), 2u);
   EXPECT_EQ(groups[0].world, "apartment");
+  EXPECT_EQ(groups[0].panel, "apartment, r = 0.2 m");  // plots compare explored volumes at one resolution
   // A folder holding run directories (no manifest): grouped by what the summaries say.
   const fs::path loose = Fresh("loose");
   FakeRun(loose / "a" / "x", "maze", 1, 0.5, std::nullopt, {1.0});

@@ -33,6 +33,7 @@ struct Group {
   AxisValues axes;
   std::string label;                   // the values, " / "-joined
   std::string world;                   // summary `world` of its first run
+  std::string panel;                   // the plots' panel: world and map resolution ("maze, r = 0.2 m")
   std::vector<const ReportRun*> runs;  // seed order as found
 };
 /// Groups by equal axis values, in order of first appearance.
