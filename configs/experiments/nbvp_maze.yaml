@@ -2,7 +2,10 @@
 # map.resolution_m=0.1): bounds = the maze's extent, band 1.2-1.8 m, cap 600 s, 115 x 60 deg
 # camera to 5 m. Start: a free pose near the centre of the bounds at 1 m.
 seed: 1
-world: {name: maze, bounds_m: {min: [-10.1, -15.8, 0.0], max: [9.9, 4.5, 2.5]}}
+# include_optional: the floor and ceiling slabs of the authors' copy of the maze (semanticeight-ros):
+# seed 001 flew a closed volume. Without the ceiling, rays to the open sky return nothing and the
+# space above the walls' tops is never cleared (the frontier baseline then stops near 85 %).
+world: {name: maze, include_optional: true, bounds_m: {min: [-10.1, -15.8, 0.0], max: [9.9, 4.5, 2.5]}}
 map: {type: octree, resolution_m: 0.2}
 sensor: {type: depth_camera, width_px: 640, height_px: 480, hfov_deg: 115.0, vfov_deg: 60.0, range_m: 5.0, rate_hz: 10.0, threads: 0}
 vehicle: {type: multirotor, max_speed_mps: 1.5, max_yaw_rate_radps: 0.75, safety_radius_m: 0.5, body_radius_m: 0.2}
