@@ -9,4 +9,4 @@ goal_selector:
   utility: entropy
   plan_only_possible_winners: true
   optimise_path_yaws: true
-  min_turn_deg: 5.0
+  min_turn_deg: null   # half the camera's horizontal field of view

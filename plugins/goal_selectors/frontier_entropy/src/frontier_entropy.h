@@ -24,7 +24,7 @@ struct FrontierEntropyConfig {
   UtilityRef utility{"entropy"};          // a utility that optimises yaw (sparse_entropy)
   bool plan_only_possible_winners = true; // rank by the admissible bound H / straight-line time
   bool optimise_path_yaws = true;         // intermediate waypoints get the best yaw too (§IV-F.2)
-  double min_turn_deg = 5.0;              // a turn in place smaller than this is no candidate
+  std::optional<double> min_turn_deg;     // a smaller turn in place is no candidate; null: hfov / 2
   template <class V>
   void Visit(V& v) {
     v("candidates", candidates, "N_c: frontier candidates sampled per iteration (the current position is added)").Within(1, 10000);
@@ -35,11 +35,12 @@ struct FrontierEntropyConfig {
       "plan candidates in order of H / straight-line time and stop once none can beat the best path found");
     v("optimise_path_yaws", optimise_path_yaws, "give each intermediate waypoint of the chosen path its best yaw");
     v("min_turn_deg", min_turn_deg,
-      "the current position is a candidate only for a turn at least this large, deg (half of sparse_entropy's 10 deg step)").Within(0.0, 180.0);
+      "the current position is a candidate only for a turn at least this large, deg; null: half the camera's horizontal field of view");
   }
   template <class R>
   void Validate(R& rules) {
     rules.Check(!min_frontier_voxels || *min_frontier_voxels >= 1, "min_frontier_voxels", "must be at least 1 (or null)");
+    rules.Check(!min_turn_deg || (*min_turn_deg >= 0.0 && *min_turn_deg <= 180.0), "min_turn_deg", "must be in [0, 180] (or null)");
   }
 };
 

@@ -7,6 +7,7 @@
 #include "mavex/core/context.h"
 #include "mavex/core/errors.h"
 #include "mavex/core/plugin.h"
+#include "mavex/core/sensor.h"
 
 namespace mavex::frontier_entropy {
 namespace {
@@ -25,7 +26,8 @@ class FrontierEntropy final : public GoalSelector {
   FrontierEntropy(const FrontierEntropyConfig& config, const Context& context)
       : config_(config),
         map_(context.map()),
-        tools_{context.path_planner(), context.vehicle(), YawUtility(context, config.utility.name), config.min_turn_deg * M_PI / 180.0},
+        tools_{context.path_planner(), context.vehicle(), YawUtility(context, config.utility.name),
+               config.min_turn_deg ? *config.min_turn_deg * M_PI / 180.0 : 0.5 * context.sensor().specs().hfov_rad},
         area_{context.exploration_bounds_W, context.sampling_min_z_m, context.sampling_max_z_m},
         rng_(context.PluginSeed()) {}
 
