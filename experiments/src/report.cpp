@@ -164,6 +164,19 @@ std::vector<double> Values(const Group& group, const std::string& metric) {
   return values;
 }
 
+// The median over every run of the group, a run that never got there counting as +infinity
+// ("—" when the median run did not get there).
+std::string MedianOverRuns(std::vector<double> values) {
+  for (double& v : values) {
+    if (!std::isfinite(v)) v = std::numeric_limits<double>::infinity();
+  }
+  if (values.empty()) return "—";
+  std::sort(values.begin(), values.end());
+  const std::size_t n = values.size();
+  const double median = n % 2 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
+  return std::isfinite(median) ? Fixed(median, 1) : "—";
+}
+
 std::vector<double> PooledPlanningMs(const Group& group) {
   std::vector<double> all;
   for (const ReportRun* run : group.runs) {
@@ -277,7 +290,7 @@ std::string MarkdownReport(const std::vector<fs::path>& folders, const std::vect
   const std::vector<std::string> axes = AxisNames(groups);
   md << "|";
   for (const std::string& a : axes) md << " " << a << " |";
-  md << " runs | termination | explored % | 90 % at (s) | 95 % at (s) | 95 % at, median (s) | coverage % | path (m) |"
+  md << " runs | termination | explored % | 90 % at (s) | 95 % at (s) | 95 % at, median of all runs (s) | coverage % | path (m) |"
         " planning per iteration (ms) | collisions | wall (s) |\n|";
   for (std::size_t i = 0; i < axes.size() + 11; ++i) md << (i < axes.size() + 2 ? "---|" : "---:|");
   md << "\n";
@@ -289,15 +302,16 @@ std::string MarkdownReport(const std::vector<fs::path>& folders, const std::vect
     const Stats planning = Describe(PooledPlanningMs(group));
     md << " " << n << " | " << Terminations(group) << " | " << Cell(Describe(Values(group, "explored_fraction")), n, 100.0, 1) << " | "
        << Cell(Describe(Values(group, "time_to_90_s")), n, 1.0, 1) << " | " << Cell(t95, n, 1.0, 1) << " | "
-       << (t95.n > 0 ? Fixed(t95.median, 1) : std::string("—")) << " | "
+       << MedianOverRuns(Values(group, "time_to_95_s")) << " | "
        << Cell(Describe(Values(group, "coverage_fraction")), n, 100.0, 1) << " | "
        << Cell(Describe(Values(group, "path_length_m")), n, 1.0, 1) << " | "
-       << Cell(planning, planning.n, 1.0, 1)
+       << Cell(planning, planning.n, 1.0, 1) << (planning.n > 0 ? " (median " + Fixed(planning.median, 1) + ")" : std::string())
        << " | " << Cell(Describe(Values(group, "collisions")), n, 1.0, 1) << " | "
        << Cell(Describe(Values(group, "wall_time_s")), n, 1.0, 1) << " |\n";
   }
   md << "\nMean ± sample standard deviation over the runs of a group (simulated seconds unless marked wall). "
-        "Times to 90 / 95 % are over the runs that reached them, `(k/n)` when only k of n did. Planning per "
+        "Times to 90 / 95 % are over the runs that reached them, `(k/n)` when only k of n did; the median "
+        "counts a run that never reached 95 % as never (— when the median run did not). Planning per "
         "iteration: mean ± std over every planning iteration of every run of the group, as seed 001's Table II. "
         "Every metric of summary.json with median and extremes: `summary.csv`; one row per run: `runs.csv`.\n";
   if (plots) {

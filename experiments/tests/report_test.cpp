@@ -151,7 +151,7 @@ TEST(WriteReport, TablesHoldMeanStdAndCountsPerGroup) {
   EXPECT_THAT(md, HasSubstr("| map.type | runs | termination | explored % |"));
   EXPECT_THAT(md, HasSubstr("| octree | 2 | 2 no_frontiers | 93.0 ± 1.4 | 15.0 ± 7.1 | 150.0 ± 70.7 | 150.0 | 50.0 ± 0.0 |"));
   EXPECT_THAT(md, HasSubstr("| block | 2 | 2 no_frontiers | 80.0 ± 0.0 | 15.0 ± 7.1 | — | — |"));
-  EXPECT_THAT(md, HasSubstr("| 2.0 ± 0.9 |"));  // planning: six iterations of 1, 2, 3 ms
+  EXPECT_THAT(md, HasSubstr("| 2.0 ± 0.9 (median 2.0) |"));  // planning: six iterations of 1, 2, 3 ms
   EXPECT_THAT(md, HasSubstr("octree-seed3: interrupted"));
   const std::string summary = ReadText(out / "report" / "summary.csv");
   EXPECT_THAT(summary, HasSubstr("group,map.type,metric,n,mean,std,median,min,max\n"));
