@@ -71,9 +71,21 @@ def band_plot(data, out_dir, name, key, ylabel, scale, reference=None):
         ax.set_ylabel(ylabel)
         ax.set_xlim(0, t[-1] if t and t[-1] > 0 else 1)
         ax.set_ylim(bottom=0)
-        ax.legend(loc="lower right")
-    fig.tight_layout()
+    shared_legend(fig, axes)
     save(fig, out_dir, name)
+
+
+def shared_legend(fig, axes):
+    """One legend under the panels (a legend inside each small panel hides its curves)."""
+    handles, labels = [], []
+    for ax in axes:
+        for h, l in zip(*ax.get_legend_handles_labels()):
+            if l not in labels:
+                handles.append(h)
+                labels.append(l)
+    fig.tight_layout()
+    if handles:
+        fig.legend(handles, labels, loc="upper center", bbox_to_anchor=(0.5, 0.0), ncol=min(4, len(labels)), frameon=False)
 
 
 def planning_plot(data, out_dir):
