@@ -8,6 +8,14 @@
 
 namespace mavex::testing {
 
+/// The box (x0, y0, z0)-(x1, y1, z1), m: the hand-built maps' regions.
+inline Aabb Box(double x0, double y0, double z0, double x1, double y1, double z1) {
+  Aabb b;
+  b.min_W = Eigen::Vector3d(x0, y0, z0);
+  b.max_W = Eigen::Vector3d(x1, y1, z1);
+  return b;
+}
+
 class GridMap final : public Map {
  public:
   /// Every voxel of the bounds starts unknown; outside the bounds is unknown too.

@@ -12,14 +12,8 @@
 namespace mavex::nbvp {
 namespace {
 
+using mavex::testing::Box;
 using mavex::testing::GridMap;
-
-Aabb Box(double x0, double y0, double z0, double x1, double y1, double z1) {
-  Aabb b;
-  b.min_W = Eigen::Vector3d(x0, y0, z0);
-  b.max_W = Eigen::Vector3d(x1, y1, z1);
-  return b;
-}
 
 // A 90 x 60 deg camera looking along the body's x axis (x_S right = -y_B, y_S down = -z_B).
 ViewModel Camera(double range_m) {

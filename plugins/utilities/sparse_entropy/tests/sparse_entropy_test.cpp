@@ -11,14 +11,8 @@
 namespace mavex::sparse_entropy {
 namespace {
 
+using mavex::testing::Box;
 using mavex::testing::GridMap;
-
-Aabb Box(double x0, double y0, double z0, double x1, double y1, double z1) {
-  Aabb b;
-  b.min_W = Eigen::Vector3d(x0, y0, z0);
-  b.max_W = Eigen::Vector3d(x1, y1, z1);
-  return b;
-}
 
 double H(double p) { return -(p * std::log2(p) + (1 - p) * std::log2(1 - p)); }
 
