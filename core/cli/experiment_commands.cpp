@@ -119,7 +119,7 @@ int Sweep(const SweepArgs& args) {
   ex::CheckCompatible(ex::ReadManifest(manifest), runs, manifest);
   ex::WriteManifest(out_dir, runs);
 
-  std::vector<ex::RunSpec> todo;
+  std::vector<ex::RunSpec> pending;
   std::vector<std::string> states;
   int stale = 0;
   for (std::size_t i = 0; i < runs.size(); ++i) {
@@ -127,23 +127,23 @@ int Sweep(const SweepArgs& args) {
     const bool old = state == ex::RunState::kComplete && Stale(runs[i], effective[i]);
     states.push_back(old ? "stale" : ex::ToString(state));
     stale += old;
-    if (state != ex::RunState::kComplete || old) todo.push_back(runs[i]);
+    if (state != ex::RunState::kComplete || old) pending.push_back(runs[i]);
   }
-  const std::size_t complete = runs.size() - todo.size();
-  std::cout << "mavex sweep " << sweep.name << ": " << runs.size() << " runs (" << complete << " complete, " << todo.size()
+  const std::size_t complete = runs.size() - pending.size();
+  std::cout << "mavex sweep " << sweep.name << ": " << runs.size() << " runs (" << complete << " complete, " << pending.size()
             << " to run" << (stale ? ", of which " + std::to_string(stale) + " stale: their config.yaml is not today's effective config" : "")
             << "); manifest " << manifest.string() << std::endl;
   const fs::path mavex = ex::SelfExecutable();
   if (args.emit == "gnu-parallel") {
-    const fs::path jobs = ex::EmitGnuParallel(todo, out_dir, mavex);
-    std::cout << "wrote " << jobs.string() << " (" << todo.size() << " jobs). Run them with\n"
+    const fs::path jobs = ex::EmitGnuParallel(pending, out_dir, mavex);
+    std::cout << "wrote " << jobs.string() << " (" << pending.size() << " jobs). Run them with\n"
               << "  parallel --jobs " << std::max(1, args.jobs) << " --joblog " << (out_dir / "parallel.joblog").string() << " < "
               << jobs.string() << "\nthen `mavex report " << out_dir.string() << "`.\n";
     return 0;
   }
   if (args.emit == "slurm") {
-    const fs::path script = ex::EmitSlurm(todo, out_dir, mavex, "mavex-" + sweep.name, args.jobs > 1 ? args.jobs : 0);
-    std::cout << "wrote " << script.string() << " (an array of " << todo.size() << " tasks over " << (out_dir / "jobs.txt").string()
+    const fs::path script = ex::EmitSlurm(pending, out_dir, mavex, "mavex-" + sweep.name, args.jobs > 1 ? args.jobs : 0);
+    std::cout << "wrote " << script.string() << " (an array of " << pending.size() << " tasks over " << (out_dir / "jobs.txt").string()
               << "). Submit it with\n  sbatch " << script.string() << "\nthen `mavex report " << out_dir.string() << "`.\n";
     return 0;
   }
@@ -162,7 +162,7 @@ int Sweep(const SweepArgs& args) {
   options.jobs = args.jobs;
   options.mavex = mavex;
   options.interrupt = &g_stop;
-  const ex::RunnerResult result = ex::RunAll(todo, options, [&](const ex::RunOutcome& outcome) {
+  const ex::RunnerResult result = ex::RunAll(pending, options, [&](const ex::RunOutcome& outcome) {
     const bool stopping = g_stop.load();
     if (outcome.state == ex::RunState::kComplete) {
       ++done;
@@ -172,7 +172,7 @@ int Sweep(const SweepArgs& args) {
     wall_sum_s += outcome.wall_s;
     ++finished;
     std::cout << "[" << std::setw(width) << done << "/" << runs.size() << "] " << Outcome(outcome, stopping);
-    const std::size_t left = todo.size() - finished;
+    const std::size_t left = pending.size() - finished;
     if (left > 0 && !stopping) {
       // Runs left x mean wall time so far / workers: a rough figure, runs differ.
       const double eta_s = left * (wall_sum_s / finished) / std::min<std::size_t>(left, args.jobs);
