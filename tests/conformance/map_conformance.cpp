@@ -39,13 +39,14 @@ std::vector<Eigen::Vector3d> VoxelCentres(const Map& map, const Eigen::Vector3d&
 
 int Rank(RegionState s) { return s == VoxelState::kOccupied ? 2 : s == VoxelState::kUnknown ? 1 : 0; }
 
-// The worst state over the voxels whose cubes meet the sphere, one State() per voxel.
+// The worst state over the voxels whose centres lie in the sphere or that hold its centre, one
+// State() per voxel (written out here rather than calling SphereCoversVoxel: it is the contract).
 RegionState BruteSphere(const Map& map, const Eigen::Vector3d& c, double radius) {
   const double r = map.specs().resolution_m;
   RegionState worst = VoxelState::kFree;
   for (const Eigen::Vector3d& v : VoxelCentres(map, c.array() - radius, c.array() + radius)) {
-    const Eigen::Vector3d half = Eigen::Vector3d::Constant(0.5 * r);
-    if ((c - c.cwiseMax(v - half).cwiseMin(v + half)).norm() > radius) continue;
+    const bool holds_centre = (c - v).cwiseAbs().maxCoeff() <= 0.5 * r;
+    if ((c - v).norm() > radius && !holds_centre) continue;
     const RegionState s = map.State(v);
     if (Rank(s) > Rank(worst)) worst = s;
   }

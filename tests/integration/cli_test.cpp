@@ -223,10 +223,6 @@ TEST(CliRun, TheSameSeedGivesTheSameRun) {
 }
 
 TEST(CliRun, EveryGoalSelectorExploresTheSmallWorldTheSameWayTwice) {
-  // frontier_entropy leaves a fifth of this small world: with turns in place of at least half the
-  // 64 x 48 camera's FOV (its default) the blocks behind the door are given up after failed plans;
-  // with min_turn_deg 10 it explores 99.6 %. Kept as measured, an open problem of the planner.
-  const std::map<std::string, double> at_least{{"nbvp", 0.9}, {"frontier_entropy", 0.75}};
   for (const std::string selector : {"nbvp", "frontier_entropy"}) {
     const fs::path a = FreshDir(selector + "_a"), b = FreshDir(selector + "_b");
     const std::string args = "run " + kSmallRun + " --set utilities.entropy.type=sparse_entropy --set goal_selector.type=" + selector;
@@ -237,7 +233,7 @@ TEST(CliRun, EveryGoalSelectorExploresTheSmallWorldTheSameWayTwice) {
     EXPECT_EQ(s["goal_selector"], selector);
     EXPECT_EQ(s["termination"], "no_frontiers") << selector << ": " << s["termination_detail"];
     EXPECT_EQ(s["collisions"], 0) << selector;
-    EXPECT_GT(s["explored_fraction"].get<double>(), at_least.at(selector)) << selector;
+    EXPECT_GT(s["explored_fraction"].get<double>(), 0.9) << selector;
     EXPECT_EQ(WithoutWallTimes(s), WithoutWallTimes(ReadJson(b / "summary.json"))) << selector;
     EXPECT_EQ(Lines(a / "trajectory.tum"), Lines(b / "trajectory.tum")) << selector;
   }

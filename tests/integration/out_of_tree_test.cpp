@@ -58,8 +58,10 @@ TEST_F(OutOfTreeExample, StopsAtTheLastSafePointBeforeAWall) {
   const PlanResult partial = planner_->Plan(request, StopCondition::AfterIterations(1000));
   ASSERT_EQ(partial.status, PlanResult::Status::kPartial);
   const double end_x = partial.path_W.waypoints_W.back().position_W.x();
-  EXPECT_LE(end_x, 3.0 - 0.3);          // keeps the 0.3 m safety radius of example.yaml
-  EXPECT_GE(end_x, 3.0 - 0.3 - 0.06);   // within one 0.05 m step of it
+  // Keeps the 0.3 m safety radius of example.yaml from the wall's voxel centres (x = 3.05),
+  // within one 0.05 m step.
+  EXPECT_LE(end_x, 3.05 - 0.3 + 1e-9);
+  EXPECT_GE(end_x, 3.05 - 0.3 - 0.06);
 }
 
 }  // namespace

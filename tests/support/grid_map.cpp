@@ -91,10 +91,7 @@ void GridMap::Accumulate(const Eigen::Vector3d& p_W, double radius_m, RegionStat
   for (int z = lo.z(); z <= hi.z(); ++z) {
     for (int y = lo.y(); y <= hi.y(); ++y) {
       for (int x = lo.x(); x <= hi.x(); ++x) {
-        const Eigen::Vector3d c = VoxelCentre({x, y, z});
-        const Eigen::Vector3d half = Eigen::Vector3d::Constant(0.5 * r);
-        const Eigen::Vector3d nearest = p_W.cwiseMax(c - half).cwiseMin(c + half);
-        if ((nearest - p_W).norm() > radius_m) continue;
+        if (!SphereCoversVoxel(p_W, radius_m, VoxelCentre({x, y, z}), r)) continue;
         const RegionState s = At({x, y, z});
         if (Rank(s) > Rank(worst)) worst = s;
       }

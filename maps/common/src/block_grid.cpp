@@ -29,10 +29,6 @@ int LocalOf(const Eigen::Vector3i& v, const Eigen::Vector3i& block) {
 Eigen::Vector3i VoxelOfLocal(const Block& block, int local) {
   return kBlockEdge * block.index + Eigen::Vector3i(local % kBlockEdge, (local / kBlockEdge) % kBlockEdge, local / (kBlockEdge * kBlockEdge));
 }
-// Distance from p to the closed box [lo, hi].
-double BoxDistance(const Eigen::Vector3d& p, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
-  return (p - p.cwiseMax(lo).cwiseMin(hi)).norm();
-}
 
 }  // namespace
 
@@ -368,7 +364,7 @@ RegionState BlockGrid::SphereState(const Eigen::Vector3d& c, double radius) cons
       for (int bx = b_lo.x(); bx <= b_hi.x(); ++bx) {
         const Eigen::Vector3i b(bx, by, bz);
         const Eigen::Vector3d lo = b.cast<double>() * block_m;
-        if (BoxDistance(c, lo, lo + Eigen::Vector3d::Constant(block_m)) > radius) continue;
+        if (!SphereMayCoverBox(c, radius, lo, lo + Eigen::Vector3d::Constant(block_m), resolution_m_)) continue;
         const Block* block = FindBlock(b);
         if (!block) {  // never observed: all unknown
           Worsen(worst, VoxelState::kUnknown);
@@ -385,7 +381,6 @@ RegionState BlockGrid::SphereState(const Eigen::Vector3d& c, double radius) cons
 
 RegionState BlockGrid::BlockSphereState(const Block& block, const Eigen::Vector3d& c, double radius) const {
   RegionState worst = VoxelState::kFree;
-  const Eigen::Vector3d half = Eigen::Vector3d::Constant(0.5 * resolution_m_);
   const Eigen::Vector3i v_lo = ((c.array() - radius) / resolution_m_).floor().cast<int>();
   const Eigen::Vector3i v_hi = ((c.array() + radius) / resolution_m_).floor().cast<int>();
   const Eigen::Vector3i first = v_lo.cwiseMax(kBlockEdge * block.index);
@@ -394,8 +389,7 @@ RegionState BlockGrid::BlockSphereState(const Block& block, const Eigen::Vector3
     for (int y = first.y(); y <= last.y(); ++y) {
       for (int x = first.x(); x <= last.x(); ++x) {
         const Eigen::Vector3i v(x, y, z);
-        const Eigen::Vector3d centre = VoxelCentre(v);
-        if (BoxDistance(c, centre - half, centre + half) > radius) continue;
+        if (!SphereCoversVoxel(c, radius, VoxelCentre(v), resolution_m_)) continue;
         Worsen(worst, StateOf(Decode(block.log_odds[LocalOf(v, block.index)])));
         if (worst == VoxelState::kOccupied) return worst;
       }

@@ -61,10 +61,10 @@ class BlockGrid {
   VoxelState State(const Eigen::Vector3i& voxel) const { return StateOf(LogOdds(voxel)); }
   const Block* FindBlock(const Eigen::Vector3i& block) const;
 
-  /// Worst state of the voxels whose cubes meet the sphere: block summaries first, voxels only
+  /// Worst state of the voxels the sphere covers (SphereCoversVoxel): block summaries first, voxels only
   /// in blocks that are neither all free nor unallocated (= all unknown).
   RegionState SphereState(const Eigen::Vector3d& centre_W, double radius_m) const;
-  /// Worst state of the voxels of one block whose cubes meet the sphere.
+  /// Worst state of the voxels of one block the sphere covers.
   RegionState BlockSphereState(const Block& block, const Eigen::Vector3d& centre_W, double radius_m) const;
   /// The segment swept by the sphere, as spheres every quarter voxel along it.
   RegionState SweptSphereState(const Eigen::Vector3d& a_W, const Eigen::Vector3d& b_W, double radius_m) const;

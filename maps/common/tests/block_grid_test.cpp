@@ -120,10 +120,15 @@ TEST(BlockGrid, SphereStatesUseSummariesAndVoxels) {
   grid.SetLogOdds({5, 0, 0}, 2.0f);
   EXPECT_EQ(grid.SphereState({0.05, 0.05, 0.05}, 0.3), VoxelState::kFree);
   EXPECT_EQ(grid.SphereState({0.3, 0.05, 0.05}, 0.3), VoxelState::kOccupied);  // reaches voxel 5
+  // Voxel 5's cube is 0.45 m away, its centre 0.5 m: a sphere covers voxels by their centres...
+  EXPECT_EQ(grid.SphereState({0.05, 0.05, 0.05}, 0.46), VoxelState::kFree);
+  EXPECT_EQ(grid.SphereState({0.05, 0.05, 0.05}, 0.5), VoxelState::kOccupied);
+  // ...and the voxel holding its centre, however small it is.
+  EXPECT_EQ(grid.SphereState({0.52, 0.05, 0.05}, 0.01), VoxelState::kOccupied);
   EXPECT_EQ(grid.SphereState({0.05, 0.05, 0.05}, 1.2), VoxelState::kOccupied);
   EXPECT_EQ(grid.SphereState({-0.5, -0.5, -0.5}, 0.75), VoxelState::kUnknown);  // pokes out below -1
   EXPECT_EQ(grid.SweptSphereState({-0.5, 0.05, 0.05}, {0.1, 0.05, 0.05}, 0.2), VoxelState::kFree);
-  EXPECT_EQ(grid.SweptSphereState({-0.5, 0.05, 0.05}, {0.35, 0.05, 0.05}, 0.2), VoxelState::kOccupied);
+  EXPECT_EQ(grid.SweptSphereState({-0.5, 0.05, 0.05}, {0.36, 0.05, 0.05}, 0.2), VoxelState::kOccupied);
 }
 
 TEST(BlockGrid, RaycastStopsAtTheFirstOccupiedVoxel) {

@@ -151,16 +151,14 @@ class OctomapMap final : public Map {
   VoxelState DoState(const Eigen::Vector3d& p_W) const override { return StateOfVoxel(VoxelOf(p_W)); }
 
   RegionState DoSphereState(const Eigen::Vector3d& c, double radius) const override {
-    // Every voxel whose cube meets the sphere, by OctoMap's key search.
+    // Every voxel the sphere covers (SphereCoversVoxel), by OctoMap's key search.
     const double r = specs().resolution_m;
     const Eigen::Vector3i lo = VoxelOf(Eigen::Vector3d(c.array() - radius)), hi = VoxelOf(Eigen::Vector3d(c.array() + radius));
     RegionState worst = VoxelState::kFree;
-    const Eigen::Vector3d half = Eigen::Vector3d::Constant(0.5 * r);
     for (int z = lo.z(); z <= hi.z(); ++z) {
       for (int y = lo.y(); y <= hi.y(); ++y) {
         for (int x = lo.x(); x <= hi.x(); ++x) {
-          const Eigen::Vector3d centre = Centre({x, y, z});
-          if ((c - c.cwiseMax(centre - half).cwiseMin(centre + half)).norm() > radius) continue;
+          if (!SphereCoversVoxel(c, radius, Centre({x, y, z}), r)) continue;
           Worsen(worst, StateOfVoxel({x, y, z}));
           if (worst == VoxelState::kOccupied) return worst;
         }

@@ -84,7 +84,8 @@ void SummaryOctree::Visit(std::int32_t index, int level, const Eigen::Vector3i& 
   const double block_m = kBlockEdge * grid_.resolution_m();
   const Eigen::Vector3d lo = (corner - Eigen::Vector3i::Constant(kHalfSpan)).cast<double>() * block_m;
   const Eigen::Vector3d hi = lo + Eigen::Vector3d::Constant((1 << level) * block_m);
-  if ((c - c.cwiseMax(lo).cwiseMin(hi)).norm() > r) return;  // the node's cube misses the sphere
+  const double voxel_m = grid_.resolution_m();
+  if (!SphereMayCoverBox(c, r, lo, hi, voxel_m)) return;  // no voxel of the node is covered
   if (index < 0) {  // nothing ever observed there
     Worsen(worst, VoxelState::kUnknown);
     return;
@@ -95,8 +96,9 @@ void SummaryOctree::Visit(std::int32_t index, int level, const Eigen::Vector3i& 
     return;
   }
   if (!node.has_unknown && node.max_log_odds < 0.0f) return;  // all free
-  const Eigen::Vector3d far_corner = (c - lo).cwiseAbs().cwiseMax((c - hi).cwiseAbs());
-  if (far_corner.norm() <= r) {  // the whole node is inside the sphere: its summary answers
+  const Eigen::Vector3d half = Eigen::Vector3d::Constant(0.5 * voxel_m);
+  const Eigen::Vector3d far_centre = (c - lo - half).cwiseAbs().cwiseMax((c - hi + half).cwiseAbs());
+  if (far_centre.norm() <= r) {  // every voxel centre of the node is in the sphere: its summary answers
     Worsen(worst, node.max_log_odds > 0.0f ? VoxelState::kOccupied : VoxelState::kUnknown);
     return;
   }
@@ -108,7 +110,7 @@ void SummaryOctree::Visit(std::int32_t index, int level, const Eigen::Vector3i& 
     }
     const Eigen::Vector3i block = child_corner - Eigen::Vector3i::Constant(kHalfSpan);
     const Eigen::Vector3d b_lo = block.cast<double>() * block_m;
-    if ((c - c.cwiseMax(b_lo).cwiseMin(b_lo + Eigen::Vector3d::Constant(block_m))).norm() > r) continue;
+    if (!SphereMayCoverBox(c, r, b_lo, b_lo + Eigen::Vector3d::Constant(block_m), voxel_m)) continue;
     const Block* b = grid_.FindBlock(block);
     if (!b) {
       Worsen(worst, VoxelState::kUnknown);

@@ -21,7 +21,7 @@ class SummaryOctree {
   void Clear() { nodes_.assign(1, Node{}); }
   /// Up-propagation after the blocks changed: their ancestors' summaries are recomputed.
   void Update(const std::vector<Eigen::Vector3i>& touched_blocks);
-  /// Worst state of the voxels whose cubes meet the sphere (as BlockGrid::SphereState).
+  /// Worst state of the voxels the sphere covers (as BlockGrid::SphereState).
   RegionState SphereState(const Eigen::Vector3d& centre_W, double radius_m) const;
 
   std::size_t node_count() const { return nodes_.size(); }

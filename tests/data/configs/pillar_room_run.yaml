@@ -3,7 +3,7 @@ seed: 5
 world: {file: ../worlds/pillar_room.yaml}
 map: {type: octree, resolution_m: 0.2}
 sensor: {type: depth_camera, width_px: 64, height_px: 48, hfov_deg: 90.0, vfov_deg: 60.0, range_m: 5.0, rate_hz: 5.0}
-vehicle: {type: multirotor, max_speed_mps: 1.0, max_yaw_rate_radps: 1.0, safety_radius_m: 0.3, body_radius_m: 0.2}
+vehicle: {type: multirotor, max_speed_mps: 1.0, max_yaw_rate_radps: 1.0, safety_radius_m: 0.35, body_radius_m: 0.2}
 path_planner: {type: rrt_star, max_iterations: 800}
 goal_selector: {type: nearest_frontier}
 mission: {start: [-1.5, 0.0, 1.2, 0.0], max_time_s: 120.0, sampling_z_m: [0.8, 1.6]}

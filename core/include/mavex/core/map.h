@@ -1,5 +1,6 @@
 #pragma once
 #include <Eigen/Core>
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
@@ -13,9 +14,32 @@ namespace mavex {
 /// How a free-space query treats unknown voxels. Planners block unknown space by default.
 enum class UnknownSpace { kBlocked, kFree };
 
-/// Aggregate state of a region (a sphere or a swept sphere):
-/// kOccupied if any voxel touching it is occupied, else kUnknown if any is unknown, else kFree.
+/// Aggregate state of a region (a sphere or a swept sphere) over the voxels it covers (see
+/// SphereCoversVoxel): kOccupied if any is occupied, else kUnknown if any is unknown, else kFree.
 using RegionState = VoxelState;
+
+/// The voxels a sphere query covers: those whose centre lies in the closed sphere, and the one
+/// holding the sphere's centre. This is the sphere rasterised to voxels (as MarkFree), not every
+/// voxel whose cube meets it: a wall voxel reaches up to a voxel edge into a passage, and counting
+/// cubes made passages narrower than 2 (R + r) impassable (1.8 m at R = 0.5, r = 0.4). The price:
+/// a free sphere of radius R keeps occupied and unknown voxels' faces R - r/2 from its centre,
+/// their edges R - (sqrt(2)/2) r and their corners R - (sqrt(3)/2) r. Every backend answers this.
+inline bool SphereCoversVoxel(const Eigen::Vector3d& centre_W, double radius_m, const Eigen::Vector3d& voxel_centre_W,
+                              double resolution_m) {
+  const Eigen::Vector3d d = centre_W - voxel_centre_W;
+  return d.squaredNorm() <= radius_m * radius_m || d.cwiseAbs().maxCoeff() <= 0.5 * resolution_m;
+}
+
+/// Whether an axis-aligned box made of whole voxels, [lo, hi], may hold a voxel the sphere covers:
+/// false guarantees it holds none (the box of its voxel centres is out of reach), for pruning.
+inline bool SphereMayCoverBox(const Eigen::Vector3d& centre_W, double radius_m, const Eigen::Vector3d& lo_W,
+                              const Eigen::Vector3d& hi_W, double resolution_m) {
+  const double half = 0.5 * resolution_m;
+  const Eigen::Vector3d first = lo_W.array() + half, last = hi_W.array() - half;  // voxel centres span
+  const Eigen::Vector3d nearest = centre_W.cwiseMax(first).cwiseMin(last);
+  const double reach = std::max(radius_m, 0.8660254037844386 * resolution_m);  // sqrt(3)/2 r: the holding voxel
+  return (centre_W - nearest).squaredNorm() <= reach * reach;
+}
 
 /// Fixed properties of a map, set at construction.
 struct MapSpecs {
@@ -69,9 +93,11 @@ class MAVEX_API Map {
   /// States of many points at once (the lattice utilities query thousands per view).
   void States(const Eigen::Vector3d* points_W, std::size_t count, VoxelState* states) const;
 
-  /// Worst state of the voxels touching a sphere, answered at the coarsest level that suffices.
+  /// Worst state of the voxels the sphere covers (SphereCoversVoxel), answered at the coarsest
+  /// level that suffices.
   RegionState SphereState(const Eigen::Vector3d& centre_W, double radius_m) const;
-  /// Worst state of the voxels touching the segment a-b swept by a sphere (a capsule).
+  /// Worst state of the voxels covered by the segment a-b swept by a sphere (a capsule): spheres
+  /// every quarter voxel along it.
   RegionState SweptSphereState(const Eigen::Vector3d& a_W, const Eigen::Vector3d& b_W,
                                double radius_m) const;
   bool IsSphereFree(const Eigen::Vector3d& centre_W, double radius_m, UnknownSpace unknown) const;

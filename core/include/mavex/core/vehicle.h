@@ -10,7 +10,9 @@ namespace mavex {
 struct VehicleSpecs {
   double max_speed_mps = 1.5;
   double max_yaw_rate_radps = 0.75;
-  double safety_radius_m = 0.5;  // planners keep this clearance from occupied (and unknown) space
+  // Planners keep the voxels a sphere of this radius covers free (Map::SphereState): the body
+  // clears voxel edges when it is at least body_radius_m + 0.71 x the map resolution.
+  double safety_radius_m = 0.5;
   double body_radius_m = 0.2;    // the judge counts a collision below this distance to the mesh
 };
 

@@ -179,15 +179,15 @@ TEST(Nbvp, EndsWhenNothingIsWorthSeeingOrNothingIsReachable) {
 
 TEST(Nbvp, WhereTheSafetySphereDoesNotFitTheTreeKeepsTheLargestClearanceTheRootHas) {
   Corridor c;
-  // 0.25 m from the voxels along the left wall (free space ends at y = 1.0): the 0.3 m sphere
-  // touches them, the 0.1 m body does not.
-  const Pose start(Eigen::Vector3d(0.5, 0.75, 1.2), 0.0);
+  // 0.25 m from the centres of the voxels along the left wall (free space ends at y = 1.0, the
+  // next voxels' centres are at y = 1.1): the 0.3 m sphere covers them, the 0.1 m body does not.
+  const Pose start(Eigen::Vector3d(0.5, 0.85, 1.2), 0.0);
   ASSERT_FALSE(c.map.IsSphereFree(start.position_W, 0.3, UnknownSpace::kBlocked));
   Nbvp nbvp(Config(), Camera(3.0), c.Space(), 2);
   const PlanOutcome out = nbvp.Plan(c.map, start, StopCondition::Never());
   ASSERT_EQ(out.status, PlanOutcome::Status::kFound) << out.message;
   EXPECT_GE(out.radius_m, 0.1);
-  EXPECT_NEAR(out.radius_m, 0.25, 0.01);  // the distance from the root to those voxels
+  EXPECT_NEAR(out.radius_m, std::hypot(0.25, 0.1), 0.01);  // to the nearest centre (z centres at 1.1, 1.3)
   EXPECT_TRUE(c.map.IsSphereFree(start.position_W, out.radius_m, UnknownSpace::kBlocked));
   for (std::size_t n = 1; n < out.tree.size(); ++n) {
     const Eigen::Vector3d& a = out.tree[out.tree[n].parent].pose_W.position_W;

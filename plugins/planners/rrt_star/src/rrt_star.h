@@ -16,7 +16,7 @@
 namespace mavex::rrt_star {
 
 struct RrtStarConfig {
-  std::int64_t max_iterations = 1500;      // deterministic cap on tree expansions
+  std::int64_t max_iterations = 5000;      // deterministic cap on tree expansions
   std::int64_t refine_iterations = 200;    // expansions spent improving the first exact solution
   std::optional<double> solve_time_s;      // wall budget per plan (results then depend on the machine)
   std::optional<double> range_m;           // longest edge (null: OMPL's 0.2 * extent of the bounds)
