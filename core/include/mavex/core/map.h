@@ -30,6 +30,12 @@ inline bool SphereCoversVoxel(const Eigen::Vector3d& centre_W, double radius_m, 
   return d.squaredNorm() <= radius_m * radius_m || d.cwiseAbs().maxCoeff() <= 0.5 * resolution_m;
 }
 
+/// The least radius whose free sphere keeps every occupied and unknown voxel at least clearance_m
+/// from its centre, corners included: clearance + (sqrt(3)/2) r.
+inline double SphereRadiusForClearance(double clearance_m, double resolution_m) {
+  return clearance_m + 0.8660254037844386 * resolution_m;
+}
+
 /// Whether an axis-aligned box made of whole voxels, [lo, hi], may hold a voxel the sphere covers:
 /// false guarantees it holds none (the box of its voxel centres is out of reach), for pruning.
 inline bool SphereMayCoverBox(const Eigen::Vector3d& centre_W, double radius_m, const Eigen::Vector3d& lo_W,

@@ -84,7 +84,7 @@ struct PlanOutcome {
 struct Workspace {
   Aabb bounds_W;                         // where nodes may lie (and gain is counted)
   double radius_m = 0.5;                 // the vehicle's safety radius
-  double min_radius_m = 0.2;             // the body radius: the least clearance a tree may keep
+  double min_radius_m = 0.2;             // the least clearance a tree may keep (the plugin: the body's, SphereRadiusForClearance)
                                          // where the safety sphere does not fit (a mavex addition)
 };
 

@@ -30,7 +30,9 @@ Workspace WorkspaceOf(const Context& context) {
     throw UsageError(context.block + ": nbvp samples its tree in the exploration bounds, and the host gave none");
   }
   const VehicleSpecs& vehicle = context.vehicle().specs();
-  return Workspace{context.exploration_bounds_W, vehicle.safety_radius_m, vehicle.body_radius_m};
+  // The least clearance keeps the body off every voxel corner the sphere does not cover.
+  const double least = SphereRadiusForClearance(vehicle.body_radius_m, context.map().specs().resolution_m);
+  return Workspace{context.exploration_bounds_W, vehicle.safety_radius_m, least};
 }
 
 class NbvpSelector final : public GoalSelector {
