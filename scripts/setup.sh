@@ -62,8 +62,8 @@ case "$mode" in
   run)
     install_missing
     build
-    # The default exploration: configs/default.yaml (the seed-001 apartment with the frontier
-    # baseline), progress on stderr, a summary and the run directory's path at the end.
+    # The default exploration: configs/default.yaml (the seed-001 apartment flown by the seed-001
+    # planner), progress on stderr, a summary and the run directory's path at the end.
     "$build_dir/bin/mavex" run configs/default.yaml
     ;;
   *)

@@ -312,6 +312,9 @@ UtilityResult Utility::Evaluate(const UtilityRequest& request) {
   if (request.optimise_yaw && !specs_.optimises_yaw) {
     throw UsageError("Utility::Evaluate: optimise_yaw asked of a utility that does not optimise yaw");
   }
+  if (!(request.max_turn_rad >= 0.0)) {  // also NaN
+    throw UsageError("Utility::Evaluate: max_turn_rad must be >= 0, got " + std::to_string(request.max_turn_rad));
+  }
   if (request.given_W && !specs_.marginal) {
     throw UsageError("Utility::Evaluate: given views passed to a utility that is not marginal");
   }

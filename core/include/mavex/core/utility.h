@@ -17,6 +17,9 @@ struct UtilitySpecs {
 struct UtilityRequest {
   Pose view_W;                  // the vehicle pose the sensor would see from
   bool optimise_yaw = false;    // ignore view_W.yaw_rad and return the best yaw (needs specs().optimises_yaw)
+  /// With optimise_yaw: only yaws at most this far from view_W.yaw_rad, rad (the turn a path
+  /// segment allows at full speed); none within it keeps view_W's yaw. Default: any yaw.
+  double max_turn_rad = 3.141592653589793;
   /// Views already taken or planned (the set S of C(s | S)); marginal utilities score only what
   /// they add. Not owned; may be null.
   const std::vector<Pose>* given_W = nullptr;

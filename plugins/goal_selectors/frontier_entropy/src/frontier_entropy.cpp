@@ -57,10 +57,12 @@ struct Scored {
   bool planned = false;
 };
 
-double BestYawEntropy(Utility& utility, const Eigen::Vector3d& p, double yaw_hint, double& yaw) {
+double BestYawEntropy(Utility& utility, const Eigen::Vector3d& p, double yaw_hint, double& yaw,
+                      double max_turn_rad = M_PI) {
   UtilityRequest request;
   request.view_W = Pose(p, yaw_hint);
   request.optimise_yaw = true;
+  request.max_turn_rad = max_turn_rad;
   const UtilityResult r = utility.Evaluate(request);
   yaw = r.yaw_rad;
   return r.value;
@@ -152,10 +154,14 @@ GoalResult SelectByEntropy(const std::vector<Candidate>& candidates, const GoalR
   }
   Scored& chosen = scored[best];
   if (optimise_path_yaws) {
+    // Each waypoint's best yaw among those the segment reaching it allows at full speed
+    // (w_max x length / v_max), so looking around never slows the flight.
+    const VehicleSpecs& v = tools.vehicle.specs();
     auto& w = chosen.path.waypoints_W;
     for (std::size_t i = 1; i + 1 < w.size(); ++i) {
+      const double turn = v.max_yaw_rate_radps * (w[i].position_W - w[i - 1].position_W).norm() / v.max_speed_mps;
       double yaw = w[i - 1].yaw_rad;
-      BestYawEntropy(tools.utility, w[i].position_W, yaw, yaw);
+      BestYawEntropy(tools.utility, w[i].position_W, yaw, yaw, turn);
       w[i].yaw_rad = yaw;
     }
   }

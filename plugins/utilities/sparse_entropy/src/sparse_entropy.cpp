@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 #include "mavex/core/types.h"
 
@@ -59,13 +60,21 @@ YawWindow Window(const EntropyImage& image, const std::vector<double>& sums, int
 }  // namespace
 
 YawWindow BestWindow(const EntropyImage& image, int window_columns) {
+  return BestWindowWithin(image, window_columns, 0.0, M_PI);  // every yaw is within pi
+}
+
+YawWindow BestWindowWithin(const EntropyImage& image, int window_columns, double from_yaw_rad, double max_turn_rad) {
   const std::vector<double> sums = ColumnSums(image);
-  YawWindow best = Window(image, sums, window_columns, 0);
-  for (int first = 1; first < image.fan.width; ++first) {
+  std::optional<YawWindow> best;
+  for (int first = 0; first < image.fan.width; ++first) {
     const YawWindow w = Window(image, sums, window_columns, first);
-    if (w.entropy_bits > best.entropy_bits) best = w;
+    if (YawDistance(from_yaw_rad, w.yaw_rad) > max_turn_rad + 1e-12) continue;
+    if (!best || w.entropy_bits > best->entropy_bits) best = w;
   }
-  return best;
+  if (best) return *best;
+  YawWindow here = WindowAt(image, window_columns, from_yaw_rad);
+  here.yaw_rad = from_yaw_rad;
+  return here;
 }
 
 YawWindow WindowAt(const EntropyImage& image, int window_columns, double yaw_rad) {

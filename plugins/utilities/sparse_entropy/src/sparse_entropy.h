@@ -60,6 +60,9 @@ struct YawWindow {
 int WindowColumns(const RayFan& fan, double window_rad);
 /// The window of highest entropy (the first of equal ones): the optimised yaw and H(x).
 YawWindow BestWindow(const EntropyImage& image, int window_columns);
+/// The window of highest entropy whose centre is at most max_turn_rad from from_yaw_rad (the first
+/// of equal ones); none: the window at from_yaw_rad, its yaw kept as from_yaw_rad.
+YawWindow BestWindowWithin(const EntropyImage& image, int window_columns, double from_yaw_rad, double max_turn_rad);
 /// The window centred nearest to `yaw_rad`.
 YawWindow WindowAt(const EntropyImage& image, int window_columns, double yaw_rad);
 

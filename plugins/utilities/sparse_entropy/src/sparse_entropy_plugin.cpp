@@ -30,7 +30,9 @@ class SparseEntropy final : public Utility {
     // sensors) is left out, the rays go all around anyway.
     const Eigen::Vector3d origin = request.view_W.ToIsometry() * X_BS_.translation();
     const EntropyImage image = Raycast360(map_, origin, fan_);
-    const YawWindow window = request.optimise_yaw ? BestWindow(image, columns_) : WindowAt(image, columns_, request.view_W.yaw_rad);
+    const double yaw = request.view_W.yaw_rad;
+    const YawWindow window = request.optimise_yaw ? BestWindowWithin(image, columns_, yaw, request.max_turn_rad)
+                                                  : WindowAt(image, columns_, yaw);
     return UtilityResult{window.entropy_bits, request.optimise_yaw ? window.yaw_rad : request.view_W.yaw_rad};
   }
 

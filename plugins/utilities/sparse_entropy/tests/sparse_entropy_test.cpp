@@ -87,6 +87,22 @@ TEST(YawWindow, TheSlidingWindowPicksTheYawOfMostEntropy) {
   EXPECT_DOUBLE_EQ(at.entropy_bits, 7 + 6 + 5 + 4 + 3 + 2 + 1 + 0 + 0);
 }
 
+TEST(YawWindow, WithinATurnItPicksTheBestReachableYaw) {
+  // The peak at 120 deg again; from 0 deg with 60 deg of turn the best reachable centre is 60 deg.
+  std::vector<double> sums(36);
+  for (int i = 0; i < 36; ++i) sums[i] = std::max(0, 10 - std::abs(i - 12));
+  const EntropyImage image = Columns(sums);
+  const double deg = M_PI / 180.0;
+  EXPECT_NEAR(BestWindowWithin(image, 9, 0.0, 60.0 * deg).yaw_rad, 60.0 * deg, 1e-12);
+  EXPECT_NEAR(BestWindowWithin(image, 9, 0.0, M_PI).yaw_rad, BestWindow(image, 9).yaw_rad, 1e-12);
+  // Across the wrap: from -170 deg, 40 deg of turn reaches 150 deg (the side nearer the peak).
+  EXPECT_NEAR(BestWindowWithin(image, 9, -170.0 * deg, 40.0 * deg).yaw_rad, 150.0 * deg, 1e-12);
+  // No window centre within the turn: the yaw is kept, the entropy is the window's there.
+  const YawWindow kept = BestWindowWithin(image, 9, 3.0 * deg, 1.0 * deg);
+  EXPECT_DOUBLE_EQ(kept.yaw_rad, 3.0 * deg);
+  EXPECT_DOUBLE_EQ(kept.entropy_bits, WindowAt(image, 9, 3.0 * deg).entropy_bits);
+}
+
 TEST(YawWindow, OnAMapItFacesTheUnknownSide) {
   // Free all around but for an unknown box towards yaw 120 deg.
   GridMap map(Box(-6, -6, 0, 6, 6, 3), 0.2);
