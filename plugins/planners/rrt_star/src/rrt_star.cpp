@@ -179,9 +179,7 @@ RrtStar::RrtStar(const Map& map, const Aabb& bounds_W, double radius_m, const Rr
 }
 
 std::optional<Eigen::Vector3d> SphereCollision::NearestFreePoint(const Eigen::Vector3d& p_W, double max_distance_m) const {
-  // Fine enough for the narrow windows where a sphere fits between coarse voxels (a door at
-  // 0.4 m leaves its centre about 0.2 m of play), coarse enough to stay cheap on fine maps.
-  const double step = std::max(0.25 * radius_m_, 0.5 * map_.specs().resolution_m);
+  const double step = std::max(0.5 * radius_m_, map_.specs().resolution_m);
   const int n = static_cast<int>(std::ceil(max_distance_m / step));
   std::vector<std::pair<double, Eigen::Vector3d>> lattice;
   for (int z = -n; z <= n; ++z) {
