@@ -82,7 +82,12 @@ TEST(CliSweep, AKilledSweepFinishesOnASecondCallWithoutRedoingFinishedRuns) {
   const fs::path out = FreshDir("sweep_resume");
   const pid_t sweep = StartSweep({kTwoWorlds, "--out", out.string(), "--jobs", "2"});
   ASSERT_GT(sweep, 0);
-  ASSERT_TRUE(WaitFor([&] { return CountComplete(out) >= 3; }));
+  // Killed while a run is under way (its folder exists, unfinished): between one run's end and the
+  // next one's folder there is a moment with none, and a kill there tests nothing.
+  ASSERT_TRUE(WaitFor([&] {
+    const int complete = CountComplete(out);
+    return complete >= 3 && complete < static_cast<int>(RunDirs(out).size());
+  }));
   kill(sweep, SIGKILL);  // a crash: no chance to clean up
   int status = 0;
   waitpid(sweep, &status, 0);

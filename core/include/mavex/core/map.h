@@ -30,10 +30,13 @@ inline bool SphereCoversVoxel(const Eigen::Vector3d& centre_W, double radius_m, 
   return d.squaredNorm() <= radius_m * radius_m || d.cwiseAbs().maxCoeff() <= 0.5 * resolution_m;
 }
 
+/// Half a voxel's diagonal over its edge, sqrt(3)/2: how far a voxel's corners lie from its centre.
+inline constexpr double kVoxelHalfDiagonal = 0.8660254037844386;
+
 /// The least radius whose free sphere keeps every occupied and unknown voxel at least clearance_m
 /// from its centre, corners included: clearance + (sqrt(3)/2) r.
 inline double SphereRadiusForClearance(double clearance_m, double resolution_m) {
-  return clearance_m + 0.8660254037844386 * resolution_m;
+  return clearance_m + kVoxelHalfDiagonal * resolution_m;
 }
 
 /// Whether an axis-aligned box made of whole voxels, [lo, hi], may hold a voxel the sphere covers:
@@ -43,7 +46,7 @@ inline bool SphereMayCoverBox(const Eigen::Vector3d& centre_W, double radius_m, 
   const double half = 0.5 * resolution_m;
   const Eigen::Vector3d first = lo_W.array() + half, last = hi_W.array() - half;  // voxel centres span
   const Eigen::Vector3d nearest = centre_W.cwiseMax(first).cwiseMin(last);
-  const double reach = std::max(radius_m, 0.8660254037844386 * resolution_m);  // sqrt(3)/2 r: the holding voxel
+  const double reach = std::max(radius_m, kVoxelHalfDiagonal * resolution_m);  // the voxel holding the centre
   return (centre_W - nearest).squaredNorm() <= reach * reach;
 }
 
