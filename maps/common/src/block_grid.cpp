@@ -11,6 +11,7 @@
 #include "mavex/core/errors.h"
 #include "mavex/core/morton.h"
 #include "octomap_file.h"
+#include "surface_band.h"
 
 namespace mavex::maps {
 namespace {
@@ -96,17 +97,19 @@ IntegrationStats BlockGrid::Integrate(const DepthFrame& frame) {
   const auto start = Clock::now();
   const CameraIntrinsics& k = frame.intrinsics;
   const int w = k.width_px, h = k.height_px;
+  // Per pixel, the half-width of the surface band along z (sigma, wider where seen obliquely).
+  const std::vector<float> band = SurfaceBands(frame, config_.Sigma(), config_.NormalSigma());
   float farthest = 0.0f;
-  for (const float d : frame.depth_m) {
+  for (std::size_t i = 0; i < frame.depth_m.size(); ++i) {
+    const float d = frame.depth_m[i];
     if (std::isfinite(d) && d > 0.0f) {
-      farthest = std::max(farthest, d);
+      farthest = std::max(farthest, d + band[i]);
     } else {
       ++stats.pixels_skipped;
     }
   }
-  const double sigma = config_.Sigma();
   const double max_range = frame.max_range_m;
-  const double far = config_.clear_invalid_to_max_range ? max_range : std::min(max_range, farthest + sigma);
+  const double far = config_.clear_invalid_to_max_range ? max_range : std::min(max_range, static_cast<double>(farthest));
   if (far <= 0.0) return stats;
 
   // The frustum: its planes in the camera frame (normals point inside) and its world AABB.
@@ -132,25 +135,26 @@ IntegrationStats BlockGrid::Integrate(const DepthFrame& frame) {
   const double block_radius = std::sqrt(3.0) * 0.5 * block_m;
   const float half_voxel_fx = static_cast<float>(0.5 * resolution_m_ * k.fx_px), half_voxel_fy = static_cast<float>(0.5 * resolution_m_ * k.fy_px);
   const float fx = static_cast<float>(k.fx_px), fy = static_cast<float>(k.fy_px), cx = static_cast<float>(k.cx_px), cy = static_cast<float>(k.cy_px);
-  const float far_f = static_cast<float>(far), sigma_f = static_cast<float>(sigma), max_range_f = static_cast<float>(max_range);
+  const float far_f = static_cast<float>(far), max_range_f = static_cast<float>(max_range);
   const Eigen::Vector3f step_f[3] = {step[0].cast<float>(), step[1].cast<float>(), step[2].cast<float>()};
   const std::int16_t hit = Encode(config_.log_odds_hit), miss = Encode(config_.log_odds_miss);
   const bool clear_invalid = config_.clear_invalid_to_max_range;
 
-  // Per 16 x 16 pixel tile: the farthest reach (+inf where invalid pixels clear space) and the
-  // nearest valid depth (-inf where a pixel is invalid). A block behind every surface of its
-  // footprint is skipped; a block in front of every surface, inside the image, is all misses.
+  // Per 16 x 16 pixel tile: the farthest reach of a band (+inf where invalid pixels clear space)
+  // and the nearest start of one (-inf where a pixel is invalid). A block behind every band of its
+  // footprint is skipped; a block in front of every band, inside the image, is all misses.
   constexpr int kTile = 16;
   const int tiles_x = (w + kTile - 1) / kTile, tiles_y = (h + kTile - 1) / kTile;
   std::vector<float> tile_far(static_cast<std::size_t>(tiles_x) * tiles_y, -1.0f);
   std::vector<float> tile_near(static_cast<std::size_t>(tiles_x) * tiles_y, std::numeric_limits<float>::infinity());
   for (int v = 0; v < h; ++v) {
     for (int u = 0; u < w; ++u) {
-      const float d = frame.depth_m[static_cast<std::size_t>(v) * w + u];
+      const std::size_t i = static_cast<std::size_t>(v) * w + u;
+      const float d = frame.depth_m[i];
       const bool valid = std::isfinite(d) && d > 0.0f;
       const std::size_t t = static_cast<std::size_t>(v / kTile) * tiles_x + u / kTile;
-      tile_far[t] = std::max(tile_far[t], valid ? d : (clear_invalid ? std::numeric_limits<float>::infinity() : -1.0f));
-      tile_near[t] = std::min(tile_near[t], valid ? d : -std::numeric_limits<float>::infinity());
+      tile_far[t] = std::max(tile_far[t], valid ? d + band[i] : (clear_invalid ? std::numeric_limits<float>::infinity() : -1.0f));
+      tile_near[t] = std::min(tile_near[t], valid ? d - band[i] : -std::numeric_limits<float>::infinity());
     }
   }
   enum class Footprint { kMixed, kBehind, kInFront };
@@ -178,8 +182,8 @@ IntegrationStats BlockGrid::Integrate(const DepthFrame& frame) {
         nearest = std::min(nearest, tile_near[static_cast<std::size_t>(ty) * tiles_x + tx]);
       }
     }
-    if (z_near > reach + sigma) return Footprint::kBehind;
-    if (inside_image && z_far < nearest - sigma && z_far <= far) return Footprint::kInFront;
+    if (z_near > reach) return Footprint::kBehind;
+    if (inside_image && z_far < nearest && z_far <= far) return Footprint::kInFront;
     return Footprint::kMixed;
   };
 
@@ -225,11 +229,12 @@ IntegrationStats BlockGrid::Integrate(const DepthFrame& frame) {
                   // Clamped as floats: near the camera plane u and v exceed the int range.
                   const int ui = static_cast<int>(std::clamp(u, 0.0f, static_cast<float>(w - 1)));
                   const int vi = static_cast<int>(std::clamp(v, 0.0f, static_cast<float>(h - 1)));
-                  const float d = frame.depth_m[static_cast<std::size_t>(vi) * w + static_cast<std::size_t>(ui)];
+                  const std::size_t i = static_cast<std::size_t>(vi) * w + static_cast<std::size_t>(ui);
+                  const float d = frame.depth_m[i];
                   if (std::isfinite(d) && d > 0.0f) {
-                    if (p.z() < d - sigma_f) {
+                    if (p.z() < d - band[i]) {
                       delta = miss;
-                    } else if (p.z() <= d + sigma_f) {
+                    } else if (p.z() <= d + band[i]) {
                       delta = hit;
                     }
                   } else if (clear_invalid && p.z() <= max_range_f) {

@@ -12,9 +12,10 @@ namespace mavex::maps {
 
 /// Log-odds occupancy with clamping. A voxel never observed has log-odds exactly 0 (P = 0.5) and
 /// is unknown; log-odds > 0 (P > 0.5) is occupied, < 0 free — the convention of both seeds.
-/// Inverse sensor model (beam based, per pixel): along the pixel's depth d, free before d - sigma,
-/// occupied within d +- sigma, untouched behind; invalid pixels clear free space up to the max
-/// range only when clear_invalid_to_max_range is set.
+/// Inverse sensor model (beam based, per pixel): along the pixel's depth d, free before d - b,
+/// occupied within d +- b, untouched behind, where b is sigma along z or normal sigma along the
+/// surface normal, whichever is wider (SurfaceBands()); invalid pixels clear free space up to the
+/// max range only when clear_invalid_to_max_range is set.
 struct OccupancyConfig {
   double resolution_m = 0.1;
   double log_odds_hit = 0.85;   // P = 0.70
@@ -22,6 +23,7 @@ struct OccupancyConfig {
   double log_odds_min = -2.0;   // P = 0.12
   double log_odds_max = 3.5;    // P = 0.97
   std::optional<double> surface_thickness_m;
+  std::optional<double> surface_normal_thickness_m;
   bool clear_invalid_to_max_range = false;
 
   template <class V>
@@ -32,6 +34,7 @@ struct OccupancyConfig {
     v("log_odds_min", log_odds_min, "lower clamp of the log-odds").AtMost(-1e-6);
     v("log_odds_max", log_odds_max, "upper clamp of the log-odds").Positive();
     v("surface_thickness_m", surface_thickness_m, "sigma of the sensor model, m (null: half a voxel)").Positive();
+    v("surface_normal_thickness_m", surface_normal_thickness_m, "least half-width of the band along the surface normal, m (null: a quarter voxel; 0: none)").AtLeast(0.0);
     v("clear_invalid_to_max_range", clear_invalid_to_max_range, "invalid pixels mark free space up to the max range");
   }
   void Validate(Rules& rules) const {
@@ -39,6 +42,7 @@ struct OccupancyConfig {
     rules.Check(log_odds_max >= log_odds_hit, "log_odds_max", "must be >= log_odds_hit");
   }
   double Sigma() const { return surface_thickness_m.value_or(0.5 * resolution_m); }
+  double NormalSigma() const { return surface_normal_thickness_m.value_or(0.25 * resolution_m); }
 };
 
 inline VoxelState StateOf(float log_odds) {

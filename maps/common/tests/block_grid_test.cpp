@@ -67,6 +67,47 @@ TEST(BlockGrid, AWallAheadIsOccupiedTheSpaceBeforeFreeAndBehindUnknown) {
   EXPECT_GT(grid.known_voxels(), 0);
 }
 
+// A camera at `eye` (level, y_S down) looking along `forward` at the plane x = wall_x, rendered
+// exactly; rays beyond the max range are invalid.
+DepthFrame FacingPlaneX(const Eigen::Vector3d& eye, const Eigen::Vector3d& forward, double wall_x) {
+  DepthFrame frame = FacingX(eye, 0.0f, 96, 48);
+  const Eigen::Vector3d z_S = forward.normalized(), y_S(0.0, 0.0, -1.0);
+  frame.X_WS.linear() << y_S.cross(z_S), y_S, z_S;
+  const CameraIntrinsics& k = frame.intrinsics;
+  for (int v = 0; v < k.height_px; ++v) {
+    for (int u = 0; u < k.width_px; ++u) {
+      const Eigen::Vector3d ray_W = frame.X_WS.linear() * Eigen::Vector3d((u + 0.5 - k.cx_px) / k.fx_px, (v + 0.5 - k.cy_px) / k.fy_px, 1.0);
+      const double z = ray_W.x() > 0.0 ? (wall_x - eye.x()) / ray_W.x() : INFINITY;  // ray z_S component is 1
+      frame.depth_m[static_cast<std::size_t>(v) * k.width_px + u] = z <= frame.max_range_m ? static_cast<float>(z) : NAN;
+    }
+  }
+  return frame;
+}
+
+TEST(BlockGrid, AThinWallSeenObliquelyIsNotCarvedAway) {
+  // The maze's case: a 0.15 m wall at x = 0.12..0.27 lies between the centres of 0.2 m voxels
+  // (x = 0.1 is 0.02 m in front of it); seen from x = -0.4 at 25-115 degrees of incidence.
+  const Eigen::Vector3d eye(-0.4, 0.0, 1.1), forward(std::cos(70.0 * M_PI / 180.0), std::sin(70.0 * M_PI / 180.0), 0.0);
+  auto states_along_wall = [&](std::optional<double> normal_thickness_m, double x) {
+    OccupancyConfig config = Config(0.2);
+    config.surface_normal_thickness_m = normal_thickness_m;  // null: a quarter voxel
+    BlockGrid grid(config);
+    grid.Integrate(FacingPlaneX(eye, forward, 0.12));
+    std::map<VoxelState, int> counts;
+    for (double y = 0.1; y < 4.8; y += 0.2) ++counts[grid.State(grid.VoxelOf({x, y, 1.1}))];
+    return counts;
+  };
+  const auto touching = states_along_wall(std::nullopt, 0.1);
+  EXPECT_EQ(touching.count(VoxelState::kFree), 0u);
+  EXPECT_GT(touching.at(VoxelState::kOccupied), 20);
+  EXPECT_GT(states_along_wall(0.0, 0.1).at(VoxelState::kFree), 5);  // the plain model carves the wall
+  // The voxels before the wall's voxels are as free as under the plain model: no thickening.
+  const auto before = states_along_wall(std::nullopt, -0.1);
+  EXPECT_EQ(before, states_along_wall(0.0, -0.1));
+  EXPECT_EQ(before.count(VoxelState::kOccupied), 0u);
+  EXPECT_GT(before.at(VoxelState::kFree), 10);
+}
+
 TEST(BlockGrid, InvalidPixelsAreSkippedUnlessConfiguredToClear) {
   DepthFrame frame = FacingX({0.05, 0.05, 0.05}, NAN);
   BlockGrid keep(Config());
