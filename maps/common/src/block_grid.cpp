@@ -98,7 +98,8 @@ IntegrationStats BlockGrid::Integrate(const DepthFrame& frame) {
   const CameraIntrinsics& k = frame.intrinsics;
   const int w = k.width_px, h = k.height_px;
   // Per pixel, the half-width of the surface band along z (sigma, wider where seen obliquely).
-  const std::vector<float> band = SurfaceBands(frame, config_.Sigma(), config_.NormalSigma());
+  SurfaceBands(frame, config_.Sigma(), config_.NormalSigma(), band_);
+  const std::vector<float>& band = band_;
   float farthest = 0.0f;
   for (std::size_t i = 0; i < frame.depth_m.size(); ++i) {
     const float d = frame.depth_m[i];

@@ -113,6 +113,7 @@ class BlockGrid {
   mutable bool frontier_list_dirty_ = true;
   std::int64_t known_voxels_ = 0;
   std::vector<Eigen::Vector3i> touched_;
+  std::vector<float> band_;  // scratch of Integrate(): the surface band of each pixel
 };
 
 }  // namespace mavex::maps

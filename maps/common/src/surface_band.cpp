@@ -1,58 +1,54 @@
 #include "surface_band.h"
 
-#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
 namespace mavex::maps {
-
-std::vector<float> SurfaceBands(const DepthFrame& frame, double sigma_m, double normal_sigma_m) {
+void SurfaceBands(const DepthFrame& frame, double sigma_m, double normal_sigma_m, std::vector<float>& band) {
   const CameraIntrinsics& k = frame.intrinsics;
   const int w = k.width_px, h = k.height_px;
   const float sigma = static_cast<float>(sigma_m);
-  std::vector<float> band(static_cast<std::size_t>(w) * h, sigma);
-  if (normal_sigma_m <= 0.0) return band;
+  band.assign(static_cast<std::size_t>(w) * h, sigma);
+  if (normal_sigma_m <= 0.0 || w < 3 || h < 3) return;
   const float normal_sigma = static_cast<float>(normal_sigma_m);
-  const float min_cos = static_cast<float>(std::cos(kMaxBandIncidenceDeg * M_PI / 180.0));
-  std::vector<float> mx(static_cast<std::size_t>(w)), my(static_cast<std::size_t>(h));
-  for (int u = 0; u < w; ++u) mx[u] = static_cast<float>((u + 0.5 - k.cx_px) / k.fx_px);
-  for (int v = 0; v < h; ++v) my[v] = static_cast<float>((v + 0.5 - k.cy_px) / k.fy_px);
-  auto valid = [](float d) { return std::isfinite(d) && d > 0.0f; };
-  auto point = [&](int u, int v, float d) { return Eigen::Vector3f(d * mx[u], d * my[v], d); };
-  // To the neighbour along one image axis whose depth is closer to d, and that depth step;
-  // false when neither neighbour is valid.
-  auto tangent = [&](int u, int v, float d, int du, int dv, Eigen::Vector3f& t, float& step) {
-    step = std::numeric_limits<float>::infinity();
-    for (const int s : {-1, 1}) {
-      const int un = u + s * du, vn = v + s * dv;
-      if (un < 0 || vn < 0 || un >= w || vn >= h) continue;
-      const float dn = frame.At(un, vn);
-      if (!valid(dn) || std::abs(dn - d) >= step) continue;
-      step = std::abs(dn - d);
-      t = point(un, vn, dn) - point(u, v, d);
-    }
-    return std::isfinite(step);
-  };
-  for (int v = 0; v < h; ++v) {
-    for (int u = 0; u < w; ++u) {
-      const float d = frame.At(u, v);
-      Eigen::Vector3f tu, tv;
-      float step_u = 0.0f, step_v = 0.0f;
-      if (!valid(d) || !tangent(u, v, d, 1, 0, tu, step_u) || !tangent(u, v, d, 0, 1, tv, step_v)) continue;
-      const Eigen::Vector3f n = tu.cross(tv);
-      const Eigen::Vector3f m(mx[u], my[v], 1.0f);
-      const float n_norm = n.norm(), m_norm = m.norm();
-      if (!(n_norm > 0.0f)) continue;
-      // A point delta off the plane along the normal is delta / |n . m| off it along z.
-      const float cos_incidence = std::max(std::abs(n.dot(m)) / (n_norm * m_norm), min_cos);
+  const float max_secant = static_cast<float>(1.0 / std::cos(kMaxBandIncidenceDeg * M_PI / 180.0));
+  const float fx = static_cast<float>(k.fx_px), fy = static_cast<float>(k.fy_px);
+  const float inverse_fx = 1.0f / fx, x0 = (0.5f - static_cast<float>(k.cx_px)) / fx;
+  constexpr float kInf = std::numeric_limits<float>::infinity();
+  // A plane n . p = c seen through rays p = d (x, y, 1) has 1/d = (n / c) . (x, y, 1): the
+  // gradient of the inverse depth over (x, y) gives q = n / c = (g_x, g_y, 1/d - g_x x - g_y y).
+  // A point delta off the plane along n is delta / |n . m| off it along z, which is delta d |q|
+  // (d |q| |m| = 1 / cos(incidence)). Branch-free so that the loop vectorises; invalid depths
+  // (NaN, inf, <= 0) fail `valid` and give an infinite step.
+  auto valid = [](float d) { return (d > 0.0f) & (d < kInf); };
+  for (int v = 1; v + 1 < h; ++v) {
+    const float* __restrict up = frame.depth_m.data() + static_cast<std::size_t>(v - 1) * w;
+    const float* __restrict mid = up + w;
+    const float* __restrict down = mid + w;
+    float* __restrict out = band.data() + static_cast<std::size_t>(v) * w;
+    const float y = static_cast<float>((v + 0.5 - k.cy_px) / k.fy_px);
+    for (int u = 1; u + 1 < w; ++u) {
+      const float d = mid[u], l = mid[u - 1], r = mid[u + 1], a = up[u], b = down[u];
+      // On each axis the neighbour whose depth is closer (a depth edge is not a slanted surface).
+      const float step_l = valid(l) ? std::abs(l - d) : kInf, step_r = valid(r) ? std::abs(r - d) : kInf;
+      const float step_a = valid(a) ? std::abs(a - d) : kInf, step_b = valid(b) ? std::abs(b - d) : kInf;
+      const bool right = step_r < step_l, below = step_b < step_a;
+      const float nu = right ? r : l, nv = below ? b : a;
+      const float step_u = std::min(step_l, step_r), step_v = std::min(step_a, step_b);
+      // Change of 1/d towards +u and +v, per unit of x and y.
+      const float gx = (right ? fx : -fx) * (d - nu) / (nu * d);
+      const float gy = (below ? fy : -fy) * (d - nv) / (nv * d);
+      const float x = x0 + static_cast<float>(u) * inverse_fx;
+      const float gz = 1.0f / d - gx * x - gy * y;
+      const float z_per_normal = std::min(d * std::sqrt(gx * gx + gy * gy + gz * gz), max_secant);
       // A voxel centre projects anywhere in the pixel, where the surface's depth differs from
       // the pixel centre's by up to half a step on each axis.
       const float slope = 0.5f * std::min(step_u + step_v, d);
-      band[static_cast<std::size_t>(v) * w + u] = std::max(sigma, normal_sigma / (cos_incidence * m_norm) + slope);
+      const bool estimated = valid(d) & (step_u < kInf) & (step_v < kInf);
+      out[u] = estimated ? std::max(sigma, normal_sigma * z_per_normal + slope) : sigma;
     }
   }
-  return band;
 }
 
 }  // namespace mavex::maps

@@ -17,13 +17,15 @@ constexpr double kMaxBandIncidenceDeg = 80.0;
 /// voxel centre falls in), whichever is wider. The surface's plane
 /// is estimated from the pixel and, on each image axis, the neighbour whose depth is closer (so a
 /// depth edge does not pass for a slanted surface); beyond kMaxBandIncidenceDeg the band of that
-/// incidence is used. Pixels without a valid neighbour on an axis, and invalid pixels, get
-/// `sigma_m`; so does every pixel when `normal_sigma_m` is 0 (the plain projective model).
+/// incidence is used. Pixels without a valid neighbour on an axis, on the image border, and
+/// invalid pixels get `sigma_m`; so does every pixel when `normal_sigma_m` is 0 (the plain
+/// projective model).
 /// Why: a wall thinner than a voxel can lie between two voxel centres, which are then d1 and d2
 /// in front of its two faces with d1 + d2 = r - thickness. Seen at 80 degrees, a centre 0.03 m in
 /// front lies 0.03 / cos(80) = 0.17 m before the measured depth, outside a fixed band of 0.1 m, and
 /// each such view frees it: the maze's 0.15 m walls vanished from 0.2 m maps. With a band of
 /// normal_sigma along the normal, a wall at least r - 2 normal_sigma thick always keeps a voxel.
-std::vector<float> SurfaceBands(const DepthFrame& frame, double sigma_m, double normal_sigma_m);
+/// `band` is resized to the image (row-major); pass the same vector every frame to reuse it.
+void SurfaceBands(const DepthFrame& frame, double sigma_m, double normal_sigma_m, std::vector<float>& band);
 
 }  // namespace mavex::maps

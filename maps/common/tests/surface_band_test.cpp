@@ -29,6 +29,12 @@ DepthFrame TiltedPlane(double incidence_deg, int w = 65, int h = 49) {
   return frame;
 }
 
+std::vector<float> SurfaceBands(const DepthFrame& frame, double sigma_m, double normal_sigma_m) {
+  std::vector<float> band;
+  maps::SurfaceBands(frame, sigma_m, normal_sigma_m, band);
+  return band;
+}
+
 float Centre(const std::vector<float>& band, const DepthFrame& frame) {
   return band[static_cast<std::size_t>(frame.intrinsics.height_px / 2) * frame.intrinsics.width_px + frame.intrinsics.width_px / 2];
 }
