@@ -49,11 +49,15 @@ class SphereCollision {
   bool IsSegmentFree(const Eigen::Vector3d& a_W, const Eigen::Vector3d& b_W) const;
   /// The valid point nearest to `p_W` within `max_distance_m` (a lattice of half-radius steps,
   /// searched by distance, ties in lattice order) whose segment from `p_W` passes no occupied
-  /// voxel; none if there is none.
+  /// voxel but the one holding `p_W` (a vehicle whose own voxel turned occupied must get out);
+  /// none if there is none.
   std::optional<Eigen::Vector3d> NearestFreePoint(const Eigen::Vector3d& p_W, double max_distance_m) const;
   double radius_m() const { return radius_m_; }
 
  private:
+  // Where the segment p-q leaves the voxel holding p (q if it never does).
+  Eigen::Vector3d LeavingVoxel(const Eigen::Vector3d& p_W, const Eigen::Vector3d& q_W) const;
+
   const Map& map_;
   double radius_m_;
   double spacing_m_;

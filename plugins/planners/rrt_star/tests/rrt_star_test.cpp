@@ -107,13 +107,27 @@ TEST(RrtStar, ReportsBlockedStartsAndUnreachableGoals) {
   RrtStarConfig config;
   config.max_iterations = 300;
   RrtStar planner(*map, kBounds, 0.5, config, 5);
-  EXPECT_EQ(planner.Plan({5.0, 1.0, 1.5}, {2, 2, 1.5}, true, StopCondition::Never()).status, Status::kStartBlocked);
+  EXPECT_EQ(planner.Plan({7.55, 1.0, 1.5}, {2, 2, 1.5}, true, StopCondition::Never()).status, Status::kStartBlocked);
   EXPECT_EQ(planner.Plan({-1.0, 1.0, 1.5}, {2, 2, 1.5}, true, StopCondition::Never()).status, Status::kStartBlocked);
   const RrtStarOutcome out = planner.Plan({2, 3, 1.5}, {8.75, 3, 1.75}, false, StopCondition::Never());
   EXPECT_EQ(out.status, Status::kNoPath) << out.message;
   EXPECT_EQ(out.iterations, 300);
   const RrtStarOutcome stopped = planner.Plan({2, 3, 1.5}, {8.75, 3, 1.75}, false, StopCondition::AfterIterations(10));
   EXPECT_EQ(stopped.status, Status::kStopped);
+}
+
+TEST(RrtStar, AStartWhoseOwnVoxelTurnedOccupiedLeavesIt) {
+  // The map's coarse voxels: the vehicle's own voxel can be marked occupied by a surface inside
+  // it that the vehicle itself keeps clear of. The way out may cross that voxel, no other.
+  const auto map = RoomWithDoor();
+  map->Fill(Aabb{{2.0, 2.0, 1.4}, {2.1, 2.1, 1.5}}, VoxelState::kOccupied);
+  RrtStar planner(*map, kBounds, 0.5, Small(), 5);
+  const RrtStarOutcome out = planner.Plan({2.05, 2.05, 1.45}, {2.0, 4.0, 1.5}, false, StopCondition::Never());
+  ASSERT_EQ(out.status, Status::kFound) << out.message;
+  ASSERT_GE(out.points_W.size(), 3u);
+  EXPECT_TRUE(planner.collision().IsPointFree(out.points_W[1]));
+  EXPECT_LE((out.points_W[1] - out.points_W[0]).norm(), 1.0 + 1e-9);  // within 2 R
+  ExpectCollisionFree(planner, {out.points_W.begin() + 1, out.points_W.end()});
 }
 
 }  // namespace
