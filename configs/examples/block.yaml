@@ -7,4 +7,5 @@ map:
   log_odds_min: -2.0
   log_odds_max: 3.5
   surface_thickness_m: null
+  surface_normal_thickness_m: null
   clear_invalid_to_max_range: false
