@@ -49,7 +49,8 @@ class BlockGrid {
   explicit BlockGrid(const OccupancyConfig& config);
 
   /// Projective integration: every voxel of the blocks that meet the frustum (up to the frame's
-  /// farthest valid depth + sigma) is projected into the image and updated by the sensor model;
+  /// farthest valid depth + its band, SurfaceBands()) is projected into the image and updated by
+  /// the sensor model;
   /// blocks are allocated only where a voxel is updated. Then the frontier flags of the voxels
   /// whose state changed, and of their face neighbours, are re-tested.
   IntegrationStats Integrate(const DepthFrame& frame);
