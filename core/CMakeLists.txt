@@ -1,5 +1,12 @@
 # libmavex_core: interfaces, value types, strict config reader, plugin loader. The mavex CLI.
 configure_file(include/mavex/core/version.h.in ${CMAKE_CURRENT_BINARY_DIR}/include/mavex/core/version.h @ONLY)
+# The source id (cmake/SourceId.cmake), recomputed at every build; only version.cpp includes it.
+set(MAVEX_SOURCE_ID_HEADER ${CMAKE_CURRENT_BINARY_DIR}/generated/mavex_source_id.h)
+add_custom_target(mavex_source_id
+  COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -DOUT=${MAVEX_SOURCE_ID_HEADER} -P ${PROJECT_SOURCE_DIR}/cmake/SourceId.cmake
+  BYPRODUCTS ${MAVEX_SOURCE_ID_HEADER}
+  COMMENT "mavex source id"
+  VERBATIM)
 
 add_library(mavex_core SHARED
   src/config.cpp
@@ -24,6 +31,8 @@ target_include_directories(mavex_core PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(mavex_core PUBLIC Eigen3::Eigen yaml-cpp Boost::headers Boost::filesystem ${CMAKE_DL_LIBS})
 target_compile_features(mavex_core PUBLIC cxx_std_17)
+add_dependencies(mavex_core mavex_source_id)
+set_source_files_properties(src/version.cpp PROPERTIES INCLUDE_DIRECTORIES ${CMAKE_CURRENT_BINARY_DIR}/generated OBJECT_DEPENDS ${MAVEX_SOURCE_ID_HEADER})
 target_compile_definitions(mavex_core PRIVATE
   MAVEX_PLUGIN_SUBDIR="${MAVEX_PLUGIN_SUBDIR}"
   MAVEX_BUILD_LIB_DIR="${PROJECT_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}"

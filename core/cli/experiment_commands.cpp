@@ -131,7 +131,7 @@ int Sweep(const SweepArgs& args) {
   }
   const std::size_t complete = runs.size() - pending.size();
   std::cout << "mavex sweep " << sweep.name << ": " << runs.size() << " runs (" << complete << " complete, " << pending.size()
-            << " to run" << (stale ? ", of which " + std::to_string(stale) + " stale: their config.yaml is not today's effective config" : "")
+            << " to run" << (stale ? ", of which " + std::to_string(stale) + " stale: their config.yaml is not today's effective config (or source id)" : "")
             << "); manifest " << manifest.string() << std::endl;
   const fs::path mavex = ex::SelfExecutable();
   if (args.emit == "gnu-parallel") {

@@ -343,8 +343,8 @@ std::string Experiment::EffectiveYaml(const Registry& registry) const {
   const YAML::Node& root = document.root();
   const ConfigSource& source = document.source();
   YAML::Emitter out;
-  out << YAML::Comment("effective config written by mavex " + std::string(Version()) +
-                       "; '# default' marks values the config did not set");
+  out << YAML::Comment("effective config written by mavex " + std::string(Version()) + " (source " + SourceId() +
+                       "); '# default' marks values the config did not set");
   out << YAML::BeginMap;
   RootConfig top;
   top.seed = seed;

@@ -228,6 +228,7 @@ class Mission {
     const double res3 = std::pow(truth_.resolution_m(), 3);
     const std::int64_t explored = explored_.explored();
     s["mavex_version"] = mavex_version;
+    s["source_id"] = SourceId();
     s["seed"] = experiment_.seed;
     s["world"] = parts_.world.file.name;
     s["map"] = experiment_.plugins.at(Role::kMap).type;

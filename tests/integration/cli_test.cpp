@@ -176,7 +176,7 @@ TEST(CliRun, FliesASmallWorldAndWritesTheRunDirectoryOfDesign5) {
     EXPECT_TRUE(fs::is_regular_file(dir / file)) << file;
   }
   const nlohmann::json s = ReadJson(dir / "summary.json");
-  for (const char* key : {"mavex_version", "seed", "world", "map", "goal_selector", "path_planner", "termination", "sim_time_s",
+  for (const char* key : {"mavex_version", "source_id", "seed", "world", "map", "goal_selector", "path_planner", "termination", "sim_time_s",
                           "mission_time_with_planning_s", "wall_time_s", "path_length_m", "explorable_volume_m3",
                           "explored_volume_m3", "explored_fraction", "time_to_90_s", "time_to_95_s", "surface_faces_total",
                           "surface_faces_observed", "coverage_fraction", "planning_iterations", "planning_ms", "collisions",

@@ -193,6 +193,15 @@ TEST(CliSweep, GnuParallelRunsTheSameManifestToTheSameSummariesAndTheReportHasEv
   const Outcome stale = Mavex("sweep " + sweep.string() + " --out " + gnu.string() + " --dry-run");
   EXPECT_THAT(stale.output, HasSubstr("2 runs (1 complete, 1 to run, of which 1 stale"));
   EXPECT_THAT(stale.output, HasSubstr("  stale       block"));
+  // So is one made by other code: its config.yaml names another source id.
+  const fs::path octree_config = gnu / "runs" / "octree" / "config.yaml";
+  std::string text = ReadText(octree_config);
+  const std::size_t at = text.find("(source ");
+  ASSERT_NE(at, std::string::npos) << text.substr(0, 200);
+  text.replace(at, text.find(')', at) - at, "(source other-code");
+  std::ofstream(octree_config, std::ios::trunc) << text;
+  const Outcome other_code = Mavex("sweep " + sweep.string() + " --out " + gnu.string() + " --dry-run");
+  EXPECT_THAT(other_code.output, HasSubstr("2 runs (0 complete, 2 to run, of which 2 stale"));
 
   // Both folders in one report: the same axes, so two groups of two runs.
   const fs::path report = FreshDir("sweep_report");
