@@ -5,6 +5,7 @@
 #include <limits>
 
 namespace mavex::maps {
+
 void SurfaceBands(const DepthFrame& frame, double sigma_m, double normal_sigma_m, std::vector<float>& band) {
   const CameraIntrinsics& k = frame.intrinsics;
   const int w = k.width_px, h = k.height_px;
