@@ -1,5 +1,7 @@
 #include "rrt_star.h"
 
+#include "lattice_search.h"
+
 #include <ompl/base/MotionValidator.h>
 #include <ompl/base/ProblemDefinition.h>
 #include <ompl/base/SpaceInformation.h>
@@ -243,6 +245,15 @@ RrtStarOutcome RrtStar::Plan(const Eigen::Vector3d& start_W, const Eigen::Vector
     to = *safe;
   }
   RrtStarOutcome found = Search(from, to, stop);
+  if (found.status == Status::kNoPath && config_.lattice_max_nodes > 0) {
+    const LatticeOutcome lattice = LatticeSearch(collision_, bounds_W_, from, to, config_.lattice_max_nodes, stop);
+    found.message += "; lattice search: " + std::to_string(lattice.nodes) + " points checked";
+    if (!lattice.points_W.empty()) {
+      found.status = Status::kFound;
+      found.points_W = config_.simplify ? Shortcut(lattice.points_W) : lattice.points_W;
+      found.message += ", path found";
+    }
+  }
   if (!found.points_W.empty()) {
     if (from != start_W) found.points_W.insert(found.points_W.begin(), start_W);
     if (!goal_free) {

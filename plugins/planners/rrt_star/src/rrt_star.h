@@ -24,6 +24,7 @@ struct RrtStarConfig {
   std::string unknown_space = "blocked";
   double partial_max_gap_m = 1.5;
   bool simplify = true;
+  std::int64_t lattice_max_nodes = 200000;
 
   template <class V>
   void Visit(V& v) {
@@ -35,6 +36,7 @@ struct RrtStarConfig {
     v("unknown_space", unknown_space, "how unknown voxels count in collision checks").OneOf({"blocked", "free"});
     v("partial_max_gap_m", partial_max_gap_m, "with allow_partial, an unsafe goal is replaced by the nearest valid point this close to it, m").Positive();
     v("simplify", simplify, "shortcut the path greedily (deterministic) after solving");
+    v("lattice_max_nodes", lattice_max_nodes, "when the tree finds no path, an A* lattice search checks this many points at most (0: none)").NonNegative();
   }
 };
 
@@ -53,6 +55,9 @@ class SphereCollision {
   /// none if there is none.
   std::optional<Eigen::Vector3d> NearestFreePoint(const Eigen::Vector3d& p_W, double max_distance_m) const;
   double radius_m() const { return radius_m_; }
+  /// The step between the spheres of a segment check, m.
+  double segment_step_m() const { return spacing_m_; }
+  double resolution_m() const { return map_.specs().resolution_m; }
 
  private:
   // Where the segment p-q leaves the voxel holding p (q if it never does).
@@ -75,8 +80,10 @@ struct RrtStarOutcome {
 /// Plans in the box `bounds_W`. A start whose sphere is not free (the vehicle came too close to
 /// a newly seen surface) is left along the shortest free segment first; an unsafe goal, when
 /// partial paths are allowed, is replaced by the nearest valid point within partial_max_gap_m
-/// (seed 001 §IV-E: the path ends before the candidate). Each Plan() seeds its generators from (seed, plan count), so a
-/// sequence of plans is the same for the same seed and map, whatever else runs in the process.
+/// (seed 001 §IV-E: the path ends before the candidate). When the tree finds no path, a lattice
+/// search (LatticeSearch) looks for one through passages too narrow for uniform samples. Each
+/// Plan() seeds its generators from (seed, plan count), so a sequence of plans is the same for
+/// the same seed and map, whatever else runs in the process.
 class RrtStar {
  public:
   RrtStar(const Map& map, const Aabb& bounds_W, double radius_m, const RrtStarConfig& config, std::uint64_t seed);

@@ -5,6 +5,7 @@
 #include <memory>
 
 #include "grid_map.h"
+#include "lattice_search.h"
 
 namespace mavex::rrt_star {
 namespace {
@@ -128,6 +129,55 @@ TEST(RrtStar, AStartWhoseOwnVoxelTurnedOccupiedLeavesIt) {
   EXPECT_TRUE(planner.collision().IsPointFree(out.points_W[1]));
   EXPECT_LE((out.points_W[1] - out.points_W[0]).norm(), 1.0 + 1e-9);  // within 2 R
   ExpectCollisionFree(planner, {out.points_W.begin() + 1, out.points_W.end()});
+}
+
+// Rock at r = 0.2 m with an L-shaped duct whose free voxels are five by five (1.0 m): a sphere of
+// R = 0.5 fits only within 0.1 m of each leg's axis (the maze's dead ends at 0.2 m are as narrow
+// across, though taller).
+const Aabb kRock{{0.0, 0.0, 0.0}, {6.0, 4.0, 3.0}};
+std::unique_ptr<GridMap> NarrowL() {
+  auto map = std::make_unique<GridMap>(kRock, 0.2);
+  map->Fill(kRock, VoxelState::kOccupied);
+  map->Fill(Aabb{{0.4, 1.0, 1.0}, {5.0, 2.0, 2.0}}, VoxelState::kFree);   // along x: centres y, z 1.1-1.9
+  map->Fill(Aabb{{4.0, 1.0, 1.0}, {5.0, 3.95, 2.0}}, VoxelState::kFree);  // along y: centres x 4.1-4.9
+  return map;
+}
+
+TEST(RrtStar, FindsANarrowPassageThroughTheLattice) {
+  const auto map = NarrowL();
+  const Eigen::Vector3d start(1.0, 1.5, 1.5), goal(4.5, 3.3, 1.5);
+  RrtStarConfig tree_only = Small();
+  tree_only.lattice_max_nodes = 0;
+  EXPECT_EQ(RrtStar(*map, kRock, 0.5, tree_only, 7).Plan(start, goal, false, StopCondition::Never()).status, Status::kNoPath);
+  RrtStar planner(*map, kRock, 0.5, Small(), 7);
+  const RrtStarOutcome out = planner.Plan(start, goal, false, StopCondition::Never());
+  ASSERT_EQ(out.status, Status::kFound) << out.message;
+  EXPECT_EQ(out.points_W.front(), start);
+  EXPECT_EQ(out.points_W.back(), goal);
+  EXPECT_LE(out.points_W.size(), 4u);  // straightened about the corner
+  double length = 0.0;
+  for (std::size_t i = 0; i + 1 < out.points_W.size(); ++i) length += (out.points_W[i + 1] - out.points_W[i]).norm();
+  EXPECT_LT(length, 1.05 * (3.5 + 1.8));
+  ExpectCollisionFree(planner, out.points_W);
+}
+
+TEST(LatticeSearch, GivesUpOnASealedPocketWithinItsBudget) {
+  const auto map = NarrowL();
+  map->Fill(Aabb{{2.0, 3.0, 0.5}, {3.2, 3.95, 2.5}}, VoxelState::kFree);  // sealed from the duct
+  const SphereCollision collision(*map, 0.5, UnknownSpace::kBlocked);
+  const Eigen::Vector3d start(1.0, 1.5, 1.5), pocket(2.6, 3.5, 1.5);
+  ASSERT_TRUE(collision.IsPointFree(pocket));
+  const LatticeOutcome flood = LatticeSearch(collision, kRock, start, pocket, 1000000, StopCondition::Never());
+  EXPECT_TRUE(flood.points_W.empty());
+  EXPECT_GT(flood.nodes, 100);
+  const LatticeOutcome capped = LatticeSearch(collision, kRock, start, pocket, 50, StopCondition::Never());
+  EXPECT_TRUE(capped.points_W.empty());
+  EXPECT_EQ(capped.nodes, 50);
+  // Reachable, and the same answer twice.
+  const Eigen::Vector3d goal(4.5, 3.3, 1.5);
+  const LatticeOutcome a = LatticeSearch(collision, kRock, start, goal, 1000000, StopCondition::Never());
+  ASSERT_FALSE(a.points_W.empty());
+  EXPECT_EQ(a.points_W, LatticeSearch(collision, kRock, start, goal, 1000000, StopCondition::Never()).points_W);
 }
 
 }  // namespace

@@ -1,0 +1,34 @@
+#pragma once
+// A* over a lattice of sphere centres: the fallback of rrt_star for passages too narrow for
+// uniform sampling to find. Complete at the lattice's spacing: where a path runs through lattice
+// points, it is found (or the search runs out of nodes).
+#include <Eigen/Core>
+#include <cstdint>
+#include <vector>
+
+#include "mavex/core/stop_condition.h"
+#include "mavex/core/types.h"
+
+namespace mavex::rrt_star {
+
+class SphereCollision;
+
+struct LatticeOutcome {
+  std::vector<Eigen::Vector3d> points_W;  // start, turning points, goal; empty when none found
+  std::int64_t nodes = 0;                 // lattice points whose sphere was checked
+};
+
+/// Lattice points lie at the voxel centres of the map and at every `spacing_m` between them:
+/// spacing = r / ceil(r / s), where s is the collision model's segment step, so that an edge
+/// between 6-neighbours is free exactly when both its spheres are (one sphere check a node). A
+/// corridor whose free centres form a slab one voxel wide (1.2 m walls apart at R = 0.5,
+/// r = 0.2) is found through its voxel centres. The start and goal join the lattice through the
+/// corners of the lattice cell holding them (free segments). Costs are lengths, the heuristic the
+/// straight distance to the goal; ties break on lattice order, so the result is deterministic.
+/// The path returned is shortened greedily (each kept point jumps to the farthest point of the
+/// run ahead in free sight). At most `max_nodes` sphere checks, then no path; `stop` is polled
+/// for its deadline and cancel flag only.
+LatticeOutcome LatticeSearch(const SphereCollision& collision, const Aabb& bounds_W, const Eigen::Vector3d& start_W,
+                             const Eigen::Vector3d& goal_W, std::int64_t max_nodes, const StopCondition& stop);
+
+}  // namespace mavex::rrt_star
