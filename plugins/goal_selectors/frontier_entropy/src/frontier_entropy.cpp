@@ -70,6 +70,21 @@ double BestYawEntropy(Utility& utility, const Eigen::Vector3d& p, double yaw_hin
 
 }  // namespace
 
+YawArc IntersectYawArcs(const YawArc& a, const YawArc& b) {
+  if (b.half_width_rad >= M_PI) return a;
+  if (a.half_width_rad >= M_PI) return b;
+  // On the line of yaws relative to a's centre, a is [-w_a, w_a] and b one of its 2 pi copies.
+  const double d = WrapAngle(b.centre_rad - a.centre_rad);
+  double lo = 0.0, hi = -1.0;
+  for (int k = -1; k <= 1; ++k) {
+    const double l = std::max(-a.half_width_rad, d + 2.0 * M_PI * k - b.half_width_rad);
+    const double h = std::min(a.half_width_rad, d + 2.0 * M_PI * k + b.half_width_rad);
+    if (h - l > hi - lo) lo = l, hi = h;
+  }
+  if (hi < lo) return {WrapAngle(a.centre_rad + std::copysign(a.half_width_rad, d)), 0.0};
+  return {WrapAngle(a.centre_rad + 0.5 * (lo + hi)), 0.5 * (hi - lo)};
+}
+
 GoalResult SelectByEntropy(const std::vector<Candidate>& candidates, const GoalRequest& request, const Tools& tools,
                            bool plan_only_possible_winners, bool optimise_path_yaws, const StopCondition& stop) {
   GoalResult result;
@@ -154,14 +169,18 @@ GoalResult SelectByEntropy(const std::vector<Candidate>& candidates, const GoalR
   }
   Scored& chosen = scored[best];
   if (optimise_path_yaws) {
-    // Each waypoint's best yaw among those the segment reaching it allows at full speed
-    // (w_max x length / v_max), so looking around never slows the flight.
+    // Each waypoint's best yaw among those that slow no segment: within w_max x length / v_max of
+    // the previous waypoint's yaw, and with the goal's yaw as reachable over the rest of the path.
     const VehicleSpecs& v = tools.vehicle.specs();
+    const double rad_per_m = v.max_yaw_rate_radps / v.max_speed_mps;
     auto& w = chosen.path.waypoints_W;
+    double remaining_m = chosen.path.LengthM();
     for (std::size_t i = 1; i + 1 < w.size(); ++i) {
-      const double turn = v.max_yaw_rate_radps * (w[i].position_W - w[i - 1].position_W).norm() / v.max_speed_mps;
-      double yaw = w[i - 1].yaw_rad;
-      BestYawEntropy(tools.utility, w[i].position_W, yaw, yaw, turn);
+      const double step_m = (w[i].position_W - w[i - 1].position_W).norm();
+      remaining_m -= step_m;
+      const YawArc arc = IntersectYawArcs({w[i - 1].yaw_rad, rad_per_m * step_m}, {w.back().yaw_rad, rad_per_m * remaining_m});
+      double yaw = arc.centre_rad;
+      BestYawEntropy(tools.utility, w[i].position_W, yaw, yaw, arc.half_width_rad);
       w[i].yaw_rad = yaw;
     }
   }

@@ -4,6 +4,7 @@
 // by the map entropy its best yaw sees over the time to fly there, u = H(x) / T(W). The algorithm
 // alone, over the core interfaces.
 #include <Eigen/Core>
+#include <cmath>
 #include <cstdint>
 #include <optional>
 #include <random>
@@ -63,6 +64,16 @@ struct Candidate {
 std::vector<Candidate> SampleCandidates(const Map& map, const GoalRequest& request, const Area& area, int n_c,
                                         int min_frontier_voxels, std::mt19937_64& rng);
 
+/// The yaws within half_width_rad of centre_rad (half_width >= pi: every yaw).
+struct YawArc {
+  double centre_rad = 0.0;
+  double half_width_rad = M_PI;
+};
+
+/// The yaws in both arcs (the larger piece when they meet twice). When they do not meet, the yaw
+/// of `a` nearest to `b`, as an arc of width 0.
+YawArc IntersectYawArcs(const YawArc& a, const YawArc& b);
+
 /// What the selection needs besides the map.
 struct Tools {
   PathPlanner& planner;
@@ -79,7 +90,9 @@ struct Tools {
 /// PlanResult::Status::kStopped; a frontier candidate seeing no entropy at all reports
 /// kGoalBlocked, so the mission gives up on its block). The current position is a pure turn, skipped when its best yaw
 /// is less than `min_turn_rad` from the current one. Intermediate waypoints of the chosen path get
-/// their best yaw (`optimise_path_yaws`). kExhausted without candidates; kNoReachable when no
+/// their best yaw (`optimise_path_yaws`) among those that slow no segment: reachable at w_max
+/// from the previous waypoint's yaw within the segment's flight time at v_max, and leaving the
+/// goal's yaw reachable the same way over the rest of the path. kExhausted without candidates; kNoReachable when no
 /// candidate has a path.
 GoalResult SelectByEntropy(const std::vector<Candidate>& candidates, const GoalRequest& request, const Tools& tools,
                            bool plan_only_possible_winners, bool optimise_path_yaws, const StopCondition& stop);

@@ -236,5 +236,52 @@ TEST(SelectByEntropy, TurnsInPlaceMovesUnsafeCandidatesAndSaysWhenNothingIsLeft)
   EXPECT_EQ(planner.calls, 0);
 }
 
+TEST(IntersectYawArcs, OverlapsAcrossPiDisjointAndFull) {
+  const auto expect = [](const YawArc& got, double centre, double half) {
+    EXPECT_NEAR(YawDistance(got.centre_rad, centre), 0.0, 1e-12);
+    EXPECT_NEAR(got.half_width_rad, half, 1e-12);
+  };
+  expect(IntersectYawArcs({0.0, 0.5}, {0.8, 0.5}), 0.4, 0.1);
+  expect(IntersectYawArcs({3.0, 0.3}, {-3.0, 0.3}), M_PI, 0.3 - (M_PI - 3.0));  // meets across +-pi
+  expect(IntersectYawArcs({0.0, 0.2}, {2.0, 0.3}), 0.2, 0.0);                   // apart: a's edge towards b
+  expect(IntersectYawArcs({0.0, 0.2}, {-2.0, 0.3}), -0.2, 0.0);
+  expect(IntersectYawArcs({1.0, 0.2}, {-2.0, M_PI}), 1.0, 0.2);                 // b is every yaw
+  expect(IntersectYawArcs({1.0, 4.0}, {-2.0, 0.3}), -2.0, 0.3);
+}
+
+// Best yaw by position, the nearest yaw to it that the request's turn allows.
+class TurnLimitedUtility final : public Utility {
+ public:
+  std::function<double(const Eigen::Vector3d&)> best_yaw;
+  TurnLimitedUtility() : Utility(UtilitySpecs{"bits", true, false}) {}
+
+ private:
+  UtilityResult DoEvaluate(const UtilityRequest& request) override {
+    const double from = request.view_W.yaw_rad;
+    const double turn = std::clamp(WrapAngle(best_yaw(request.view_W.position_W) - from), -request.max_turn_rad, request.max_turn_rad);
+    return UtilityResult{request.view_W.position_W.x(), WrapAngle(from + turn)};
+  }
+};
+
+TEST(SelectByEntropy, PathYawsNeverSlowASegment) {
+  PointVehicle vehicle;  // 1 m/s, 1 rad/s
+  TurnLimitedUtility utility;
+  // Halfway the best view is to the right (-1 rad), at the goal to the left (1.8 rad).
+  utility.best_yaw = [](const Eigen::Vector3d& p) { return p.x() < 1.5 ? -1.0 : 1.8; };
+  ScriptedPlanner planner;
+  planner.via = [](const Eigen::Vector3d& g) { return Eigen::Vector3d(g.x() / 2, 0.0, g.z()); };
+  const Tools tools{planner, vehicle, utility, 5.0 * M_PI / 180.0};
+  const GoalResult r = SelectByEntropy(Line({2}), At({0.0, 0.0, 1.5}), tools, true, true, StopCondition::Never());
+  ASSERT_EQ(r.status, GoalResult::Status::kFound);
+  const std::vector<Pose>& w = r.path_W.waypoints_W;
+  ASSERT_EQ(w.size(), 3u);
+  EXPECT_DOUBLE_EQ(w[2].yaw_rad, 1.8);
+  // Within 1 rad of the start's yaw 0 and of the goal's 1.8: [0.8, 1], nearest to -1.
+  EXPECT_NEAR(w[1].yaw_rad, 0.8, 1e-12);
+  for (std::size_t i = 0; i + 1 < w.size(); ++i) {
+    EXPECT_NEAR(vehicle.SegmentTimeS(w[i], w[i + 1]), (w[i + 1].position_W - w[i].position_W).norm(), 1e-12) << i;
+  }
+}
+
 }  // namespace
 }  // namespace mavex::frontier_entropy

@@ -23,8 +23,9 @@ struct LatticeOutcome {
 /// between 6-neighbours is free exactly when both its spheres are (one sphere check a node). A
 /// corridor whose free centres form a slab one voxel wide (1.2 m walls apart at R = 0.5,
 /// r = 0.2) is found through its voxel centres. The start and goal join the lattice through the
-/// corners of the lattice cell holding them (free segments). Costs are lengths, the heuristic the
-/// straight distance to the goal; ties break on lattice order, so the result is deterministic.
+/// corners of the lattice cell holding them (free segments). Costs are lengths, the heuristic
+/// twice the straight distance to the goal (weighted A*: at most twice the shortest lattice path,
+/// for far fewer checks); ties break on lattice order, so the result is deterministic.
 /// The path returned is shortened greedily (each kept point jumps to the farthest point of the
 /// run ahead in free sight). At most `max_nodes` sphere checks, then no path; `stop` is polled
 /// for its deadline and cancel flag only.

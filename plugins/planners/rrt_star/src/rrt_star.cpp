@@ -1,7 +1,5 @@
 #include "rrt_star.h"
 
-#include "lattice_search.h"
-
 #include <ompl/base/MotionValidator.h>
 #include <ompl/base/ProblemDefinition.h>
 #include <ompl/base/SpaceInformation.h>
@@ -17,6 +15,8 @@
 #include <cmath>
 #include <limits>
 #include <random>
+
+#include "lattice_search.h"
 
 namespace mavex::rrt_star {
 namespace ob = ompl::base;

@@ -24,7 +24,7 @@ struct RrtStarConfig {
   std::string unknown_space = "blocked";
   double partial_max_gap_m = 1.5;
   bool simplify = true;
-  std::int64_t lattice_max_nodes = 200000;
+  std::int64_t lattice_max_nodes = 100000;
 
   template <class V>
   void Visit(V& v) {
