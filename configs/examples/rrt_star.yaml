@@ -1,7 +1,7 @@
 # The rrt_star path planner with every parameter at its default (plugins/planners/rrt_star/README.md).
 path_planner:
   type: rrt_star
-  max_iterations: 1500
+  max_iterations: 5000
   refine_iterations: 200
   solve_time_s: null
   range_m: null
@@ -9,3 +9,4 @@ path_planner:
   unknown_space: blocked
   partial_max_gap_m: 1.5
   simplify: true
+  lattice_max_nodes: 100000
