@@ -201,6 +201,10 @@ VehicleStep Vehicle::Advance(double dt_s) {
   return DoAdvance(dt_s);
 }
 
+double VehicleSpecs::PlanningRadiusM(double resolution_m) const {
+  return std::max(safety_radius_m, SphereRadiusForClearance(body_radius_m, resolution_m));
+}
+
 double Vehicle::SegmentTimeS(const Pose& a_W, const Pose& b_W) const {
   RequireFinite(a_W, "Vehicle::SegmentTimeS", "start");
   RequireFinite(b_W, "Vehicle::SegmentTimeS", "end");

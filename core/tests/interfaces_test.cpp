@@ -11,6 +11,7 @@
 #include "mavex/core/path_planner.h"
 #include "mavex/core/sensor.h"
 #include "mavex/core/utility.h"
+#include "mavex/core/vehicle.h"
 
 namespace mavex {
 namespace {
@@ -170,7 +171,7 @@ class CountUtility final : public Utility {
   CountUtility() : Utility(UtilitySpecs{"voxels", false, false}) {}
 
  private:
-  UtilityResult DoEvaluate(const UtilityRequest& request) override { return {1.0, request.view_W.yaw_rad}; }
+  UtilityResult DoEvaluate(const UtilityRequest& request) override { return {1.0, request.view_W.yaw_rad, {}}; }
 };
 
 TEST(Utility, EvaluateRefusesWhatTheSpecsDoNotOffer) {
@@ -195,6 +196,19 @@ TEST(GoalSelector, SelectRejectsANonFinitePose) {
   EXPECT_EQ(selector.Select(request, StopCondition::Never()).status, GoalResult::Status::kExhausted);
   request.current_W.position_W.z() = NAN;
   EXPECT_THROW((void)selector.Select(request, StopCondition::Never()), UsageError);
+}
+
+TEST(VehicleSpecs, ThePlanningRadiusGrowsOnlyWhereVoxelsAreTooCoarseForTheBody) {
+  VehicleSpecs v;  // R 0.5, body 0.2
+  EXPECT_DOUBLE_EQ(v.PlanningRadiusM(0.1), 0.5);
+  EXPECT_DOUBLE_EQ(v.PlanningRadiusM(0.2), 0.5);
+  EXPECT_DOUBLE_EQ(v.PlanningRadiusM(0.4), 0.2 + kVoxelHalfDiagonal * 0.4);  // 0.546: the corners of 0.4 m voxels
+  // The worst voxel a free sphere leaves out, its centre just outside along a diagonal: its
+  // nearest corner is the body's radius away with the planning radius, 0.15 m with R = 0.5.
+  const Eigen::Vector3d diagonal = Eigen::Vector3d::Ones().normalized();
+  const auto corner_distance = [&](double radius) { return (radius * diagonal - Eigen::Vector3d::Constant(0.2)).norm(); };
+  EXPECT_NEAR(corner_distance(v.PlanningRadiusM(0.4)), 0.2, 1e-12);
+  EXPECT_LT(corner_distance(v.safety_radius_m), 0.16);
 }
 
 }  // namespace

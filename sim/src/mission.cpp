@@ -344,7 +344,7 @@ class Mission {
 
   // The remaining path (from the vehicle on) meets an occupied voxel, within sensor range of it.
   bool RemainingPathBlocked(const Path& path) const {
-    const double radius = vehicle_.specs().safety_radius_m;
+    const double radius = vehicle_.specs().PlanningRadiusM(map_.specs().resolution_m);
     const double reach = sensor_.specs().max_range_m + radius;
     Eigen::Vector3d a = vehicle_.pose().position_W;
     for (std::size_t i = vehicle_.next_waypoint(); i < path.size(); ++i) {

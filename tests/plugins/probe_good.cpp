@@ -28,7 +28,7 @@ class GainUtility final : public mavex::Utility {
   mavex::UtilityResult DoEvaluate(const mavex::UtilityRequest& request) override {
     double value = gain_ * request.view_W.position_W.z();
     if (base_) value += base_->Evaluate(request).value;
-    return {value, request.view_W.yaw_rad};
+    return {value, request.view_W.yaw_rad, {}};
   }
   double gain_;
   mavex::Utility* base_;

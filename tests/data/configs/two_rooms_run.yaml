@@ -1,5 +1,5 @@
-# A closed-loop run small enough for tests: two rooms at 0.2 m, a 64 x 48 camera. R = 0.35 m keeps
-# the 0.2 m body clear of voxel edges: a free sphere keeps them R - 0.71 r away (core/map.h).
+# A closed-loop run small enough for tests: two rooms at 0.2 m, a 64 x 48 camera. R = 0.35 m; the
+# planners grow it to 0.2 + 0.87 r = 0.373 m, so the 0.2 m body clears voxel corners (VehicleSpecs).
 seed: 5
 world: {file: ../worlds/two_rooms.yaml}
 map: {type: octree, resolution_m: 0.2}

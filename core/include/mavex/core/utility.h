@@ -25,9 +25,19 @@ struct UtilityRequest {
   const std::vector<Pose>* given_W = nullptr;
 };
 
+/// A yaw and the value of the view facing it.
+struct YawValue {
+  double yaw_rad = 0.0;
+  double value = 0.0;
+};
+
 struct UtilityResult {
   double value = 0.0;   // in specs().unit, >= 0
   double yaw_rad = 0.0; // the yaw the value is for (the best one when optimise_yaw)
+  /// With optimise_yaw, from utilities that weigh discrete yaws: every yaw weighed within
+  /// max_turn_rad and its value, so a caller can trade value against the time to turn. May be
+  /// empty (then only the best is known).
+  std::vector<YawValue> yaw_values;
 };
 
 /// Scores a view against the current map: information gain, entropy, coverage.

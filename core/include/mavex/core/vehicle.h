@@ -10,10 +10,15 @@ namespace mavex {
 struct VehicleSpecs {
   double max_speed_mps = 1.5;
   double max_yaw_rate_radps = 0.75;
-  // Planners keep the voxels a sphere of this radius covers free (Map::SphereState): the body
-  // clears voxel edges when it is at least body_radius_m + 0.71 x the map resolution.
+  // Planners keep the voxels a sphere of this radius covers free (Map::SphereState), or of
+  // PlanningRadiusM() where the map's voxels are too coarse for it.
   double safety_radius_m = 0.5;
   double body_radius_m = 0.2;    // the judge counts a collision below this distance to the mesh
+
+  /// The radius planners keep free on a map of voxels resolution_m wide: safety_radius_m, grown
+  /// where it must be for the body to clear the corners of every occupied and unknown voxel,
+  /// max(safety_radius_m, body_radius_m + (sqrt(3) / 2) resolution_m) (SphereRadiusForClearance).
+  MAVEX_API double PlanningRadiusM(double resolution_m) const;
 };
 
 /// What one Advance() did.

@@ -21,7 +21,7 @@ struct StraightLineConfig {
   void Visit(V& v) {
     v("step_m", step_m, "step of the search for the last safe point, m").Positive();
     v("unknown_is_free", unknown_is_free, "fly through unknown space (default: treat it as blocked)");
-    v("clearance_m", clearance_m, "clearance to keep, m (null: the vehicle's safety_radius_m)").NonNegative();
+    v("clearance_m", clearance_m, "clearance to keep, m (null: the vehicle's planning radius, VehicleSpecs::PlanningRadiusM)").NonNegative();
   }
 };
 
@@ -32,7 +32,7 @@ class StraightLinePlanner final : public mavex::PathPlanner {
         config_(config),
         map_(context.map()),          // throws UsageError if the host gave no map
         vehicle_(context.vehicle()),
-        clearance_m_(config.clearance_m.value_or(vehicle_.specs().safety_radius_m)),
+        clearance_m_(config.clearance_m.value_or(vehicle_.specs().PlanningRadiusM(map_.specs().resolution_m))),
         unknown_(config.unknown_is_free ? mavex::UnknownSpace::kFree : mavex::UnknownSpace::kBlocked) {}
 
  private:

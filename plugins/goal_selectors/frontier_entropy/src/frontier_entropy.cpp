@@ -49,26 +49,46 @@ namespace {
 
 struct Scored {
   Candidate candidate;
-  Pose pose_W;          // position with its best yaw
-  double entropy = 0.0; // H(x), in the utility's unit
-  double bound = 0.0;   // H / straight-line time: no path is shorter
+  Pose pose_W;                  // position with its chosen yaw
+  double entropy = 0.0;         // H(x) at that yaw, in the utility's unit
+  std::vector<YawValue> views;  // the yaws it may take and their H
+  double bound = 0.0;           // best H / T over the straight line: no path is shorter
   GoalCandidate report;
   Path path;
   bool planned = false;
 };
 
-double BestYawEntropy(Utility& utility, const Eigen::Vector3d& p, double yaw_hint, double& yaw,
-                      double max_turn_rad = M_PI) {
+UtilityResult BestYaw(Utility& utility, const Eigen::Vector3d& p, double yaw_hint, double max_turn_rad = M_PI) {
   UtilityRequest request;
   request.view_W = Pose(p, yaw_hint);
   request.optimise_yaw = true;
   request.max_turn_rad = max_turn_rad;
-  const UtilityResult r = utility.Evaluate(request);
-  yaw = r.yaw_rad;
-  return r.value;
+  return utility.Evaluate(request);
+}
+
+// The yaws a view may take: all the utility weighed when trading, else (or when it weighed none
+// it reports) its best.
+std::vector<YawValue> Views(const UtilityResult& r, bool trade_yaw_for_time) {
+  if (trade_yaw_for_time && !r.yaw_values.empty()) return r.yaw_values;
+  return {YawValue{r.yaw_rad, r.value}};
 }
 
 }  // namespace
+
+YawRate BestYawRate(const std::vector<YawValue>& views, double start_yaw_rad, double length_m, const VehicleSpecs& vehicle,
+                    double min_turn_rad) {
+  YawRate best;
+  bool any = false;
+  for (const YawValue& view : views) {
+    const double turn = YawDistance(start_yaw_rad, view.yaw_rad);
+    if (turn < min_turn_rad) continue;
+    const double t = std::max(length_m / vehicle.max_speed_mps, turn / vehicle.max_yaw_rate_radps);
+    const double u = view.value / std::max(t, 1e-6);
+    if (!any || u > best.utility) best = YawRate{view.yaw_rad, view.value, t, u};
+    any = true;
+  }
+  return best;
+}
 
 YawArc IntersectYawArcs(const YawArc& a, const YawArc& b) {
   if (b.half_width_rad >= M_PI) return a;
@@ -86,9 +106,10 @@ YawArc IntersectYawArcs(const YawArc& a, const YawArc& b) {
 }
 
 GoalResult SelectByEntropy(const std::vector<Candidate>& candidates, const GoalRequest& request, const Tools& tools,
-                           bool plan_only_possible_winners, bool optimise_path_yaws, const StopCondition& stop) {
+                           const SelectOptions& options, const StopCondition& stop) {
   GoalResult result;
   const Pose& start = request.current_W;
+  const VehicleSpecs& v = tools.vehicle.specs();
   const bool any_frontier = std::any_of(candidates.begin(), candidates.end(), [](const Candidate& c) { return !c.current; });
   if (!any_frontier) {
     result.status = GoalResult::Status::kExhausted;
@@ -99,20 +120,24 @@ GoalResult SelectByEntropy(const std::vector<Candidate>& candidates, const GoalR
   for (const Candidate& c : candidates) {
     Scored s;
     s.candidate = c;
-    double yaw = start.yaw_rad;
-    s.entropy = BestYawEntropy(tools.utility, c.position_W, start.yaw_rad, yaw);
-    s.pose_W = Pose(c.position_W, yaw);
-    const double t = tools.vehicle.SegmentTimeS(start, s.pose_W);
-    const bool no_turn = c.current && YawDistance(start.yaw_rad, yaw) < tools.min_turn_rad;
-    s.bound = no_turn || s.entropy <= 0.0 ? 0.0 : s.entropy / std::max(t, 1e-6);
+    // A turn in place keeps the best yaw: one to a lesser yaw would find that yaw's entropy (say
+    // beyond the sensor's range) still there when it arrives, and turn back and forth for ever.
+    s.views = Views(BestYaw(tools.utility, c.position_W, start.yaw_rad), options.trade_yaw_for_time && !c.current);
+    // A turn in place (length 0) must turn far enough to be one.
+    const double straight_m = (c.position_W - start.position_W).norm();
+    const YawRate rate = BestYawRate(s.views, start.yaw_rad, straight_m, v, c.current ? tools.min_turn_rad : 0.0);
+    s.entropy = rate.entropy;
+    s.pose_W = Pose(c.position_W, rate.yaw_rad);
+    s.bound = rate.utility;
     s.report.pose_W = s.pose_W;
     s.report.gain = s.entropy;
     s.report.utility = s.bound;
-    s.report.cost_s = t;
+    s.report.cost_s = rate.time_s;
     s.report.block = c.block;
     // "Not planned" until it is. A frontier candidate that sees nothing (its rays start inside an
     // occupied voxel) is unusable as a goal: it counts against its block like a blocked goal.
-    s.report.plan_status = !c.current && s.entropy <= 0.0 ? PlanResult::Status::kGoalBlocked : PlanResult::Status::kStopped;
+    const bool blind = std::all_of(s.views.begin(), s.views.end(), [](const YawValue& y) { return y.value <= 0.0; });
+    s.report.plan_status = !c.current && blind ? PlanResult::Status::kGoalBlocked : PlanResult::Status::kStopped;
     scored.push_back(s);
   }
   std::vector<std::size_t> order(scored.size());
@@ -125,7 +150,7 @@ GoalResult SelectByEntropy(const std::vector<Candidate>& candidates, const GoalR
   for (const std::size_t k : order) {
     Scored& s = scored[k];
     if (s.bound <= 0.0) break;  // nothing to see there, or a turn to where it already looks
-    if (plan_only_possible_winners && best >= 0 && s.bound <= best_utility) break;
+    if (options.plan_only_possible_winners && best >= 0 && s.bound <= best_utility) break;
     if (stop.ShouldStop(evaluated++)) break;
     if (s.candidate.current) {
       s.path.waypoints_W = {start, s.pose_W};
@@ -140,19 +165,21 @@ GoalResult SelectByEntropy(const std::vector<Candidate>& candidates, const GoalR
       if (!r.ok() || r.path_W.empty()) continue;
       s.path = r.path_W;
       // An unsafe candidate moves to the safe end of its path (§IV-E); its view is scored there.
-      if ((s.path.waypoints_W.back().position_W - s.pose_W.position_W).norm() > 1e-6) {
-        double yaw = s.pose_W.yaw_rad;
-        s.entropy = BestYawEntropy(tools.utility, s.path.waypoints_W.back().position_W, s.pose_W.yaw_rad, yaw);
-        s.pose_W = Pose(s.path.waypoints_W.back().position_W, yaw);
-        s.report.gain = s.entropy;
-        s.report.pose_W = s.pose_W;
+      const Eigen::Vector3d& end = s.path.waypoints_W.back().position_W;
+      if ((end - s.pose_W.position_W).norm() > 1e-6) {
+        s.views = Views(BestYaw(tools.utility, end, s.pose_W.yaw_rad), options.trade_yaw_for_time);
+        s.pose_W.position_W = end;
       }
+      // T(W) = max(length / v_max, |yaw change| / w_max) (§IV-F.2), now over the path.
+      const YawRate rate = BestYawRate(s.views, start.yaw_rad, s.path.LengthM(), v);
+      s.entropy = rate.entropy;
+      s.pose_W.yaw_rad = rate.yaw_rad;
+      s.report.gain = s.entropy;
+      s.report.pose_W = s.pose_W;
       s.path.waypoints_W.front() = start;
       s.path.waypoints_W.back() = s.pose_W;
     }
     s.planned = true;
-    // T(W) = max(length / v_max, |yaw change| / w_max) (§IV-F.2).
-    const VehicleSpecs& v = tools.vehicle.specs();
     const double t = std::max(s.path.LengthM() / v.max_speed_mps, YawDistance(start.yaw_rad, s.pose_W.yaw_rad) / v.max_yaw_rate_radps);
     s.report.cost_s = t;
     s.report.utility = s.entropy / std::max(t, 1e-6);
@@ -168,10 +195,9 @@ GoalResult SelectByEntropy(const std::vector<Candidate>& candidates, const GoalR
     return result;
   }
   Scored& chosen = scored[best];
-  if (optimise_path_yaws) {
+  if (options.optimise_path_yaws) {
     // Each waypoint's best yaw among those that slow no segment: within w_max x length / v_max of
     // the previous waypoint's yaw, and with the goal's yaw as reachable over the rest of the path.
-    const VehicleSpecs& v = tools.vehicle.specs();
     const double rad_per_m = v.max_yaw_rate_radps / v.max_speed_mps;
     auto& w = chosen.path.waypoints_W;
     double remaining_m = chosen.path.LengthM();
@@ -179,9 +205,7 @@ GoalResult SelectByEntropy(const std::vector<Candidate>& candidates, const GoalR
       const double step_m = (w[i].position_W - w[i - 1].position_W).norm();
       remaining_m -= step_m;
       const YawArc arc = IntersectYawArcs({w[i - 1].yaw_rad, rad_per_m * step_m}, {w.back().yaw_rad, rad_per_m * remaining_m});
-      double yaw = arc.centre_rad;
-      BestYawEntropy(tools.utility, w[i].position_W, yaw, yaw, arc.half_width_rad);
-      w[i].yaw_rad = yaw;
+      w[i].yaw_rad = BestYaw(tools.utility, w[i].position_W, arc.centre_rad, arc.half_width_rad).yaw_rad;
     }
   }
   result.status = GoalResult::Status::kFound;

@@ -25,6 +25,7 @@ struct FrontierEntropyConfig {
   UtilityRef utility{"entropy"};          // a utility that optimises yaw (sparse_entropy)
   bool plan_only_possible_winners = true; // rank by the admissible bound H / straight-line time
   bool optimise_path_yaws = true;         // intermediate waypoints get the best yaw too (§IV-F.2)
+  bool trade_yaw_for_time = true;         // the goal's yaw maximises H / T, not H (the paper's)
   std::optional<double> min_turn_deg;     // a smaller turn in place is no candidate; null: hfov / 2
   template <class V>
   void Visit(V& v) {
@@ -35,6 +36,8 @@ struct FrontierEntropyConfig {
     v("plan_only_possible_winners", plan_only_possible_winners,
       "plan candidates in order of H / straight-line time and stop once none can beat the best path found");
     v("optimise_path_yaws", optimise_path_yaws, "give each intermediate waypoint of the chosen path its best yaw");
+    v("trade_yaw_for_time", trade_yaw_for_time,
+      "give each candidate the yaw of highest entropy over travel time, not of highest entropy (the paper's)");
     v("min_turn_deg", min_turn_deg,
       "the current position is a candidate only for a turn at least this large, deg; null: half the camera's horizontal field of view");
   }
@@ -82,12 +85,32 @@ struct Tools {
   double min_turn_rad;      // a turn in place smaller than this is no candidate
 };
 
-/// §IV-E/F: scores every candidate's best yaw and entropy, plans to them (partial paths allowed:
+/// How SelectByEntropy chooses (FrontierEntropyConfig's switches).
+struct SelectOptions {
+  bool plan_only_possible_winners = true;
+  bool optimise_path_yaws = true;
+  bool trade_yaw_for_time = true;
+};
+
+/// A yaw for a view and what it is worth after a flight of `length_m`.
+struct YawRate {
+  double yaw_rad = 0.0;
+  double entropy = 0.0;  // H at that yaw
+  double time_s = 0.0;   // T = max(length / v_max, |yaw change| / w_max)
+  double utility = 0.0;  // H / T; 0 when no yaw is allowed
+};
+/// The yaw of highest H / T among `views` (the first of equal ones), turns smaller than
+/// min_turn_rad from start_yaw_rad left out.
+YawRate BestYawRate(const std::vector<YawValue>& views, double start_yaw_rad, double length_m, const VehicleSpecs& vehicle,
+                    double min_turn_rad = 0.0);
+
+/// §IV-E/F: scores every candidate's yaw and entropy (its best yaw; with `trade_yaw_for_time`,
+/// the yaw of best H / T among those the utility weighed, T growing with the turn), plans to them (partial paths allowed:
 /// an unsafe candidate moves to the safe end of its path, where its entropy is evaluated again),
 /// utility = H / max(length / v_max, |yaw change| / w_max). With `plan_only_possible_winners`,
 /// candidates are planned in order of the upper bound H / straight-line time and planning stops
 /// when no remaining bound beats the best utility found (candidates not planned report
-/// PlanResult::Status::kStopped; a frontier candidate seeing no entropy at all reports
+/// PlanResult::Status::kStopped; with `trade_yaw_for_time` the bound is taken over every yaw; a frontier candidate seeing no entropy at all reports
 /// kGoalBlocked, so the mission gives up on its block). The current position is a pure turn, skipped when its best yaw
 /// is less than `min_turn_rad` from the current one. Intermediate waypoints of the chosen path get
 /// their best yaw (`optimise_path_yaws`) among those that slow no segment: reachable at w_max
@@ -95,6 +118,6 @@ struct Tools {
 /// goal's yaw reachable the same way over the rest of the path. kExhausted without candidates; kNoReachable when no
 /// candidate has a path.
 GoalResult SelectByEntropy(const std::vector<Candidate>& candidates, const GoalRequest& request, const Tools& tools,
-                           bool plan_only_possible_winners, bool optimise_path_yaws, const StopCondition& stop);
+                           const SelectOptions& options, const StopCondition& stop);
 
 }  // namespace mavex::frontier_entropy

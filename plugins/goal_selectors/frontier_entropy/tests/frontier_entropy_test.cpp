@@ -124,7 +124,7 @@ class FieldUtility final : public Utility {
  private:
   UtilityResult DoEvaluate(const UtilityRequest& request) override {
     ++evaluations;
-    return UtilityResult{field(request.view_W.position_W), request.optimise_yaw ? best_yaw : request.view_W.yaw_rad};
+    return UtilityResult{field(request.view_W.position_W), request.optimise_yaw ? best_yaw : request.view_W.yaw_rad, {}};
   }
 };
 
@@ -143,7 +143,7 @@ TEST(SelectByEntropy, PicksTheBestEntropyOverTimeAndPlansOnlyWhatCanStillWin) {
     ScriptedPlanner planner;
     planner.via = [](const Eigen::Vector3d& g) { return Eigen::Vector3d(g.x() / 2, 1.0, g.z()); };  // a 1 m detour sideways
     const Tools tools{planner, vehicle, utility, 5.0 * M_PI / 180.0};
-    const GoalResult r = SelectByEntropy(Line({1, 2, 3, 8, 16}), At({0.0, 0.0, 1.5}), tools, prune, false, StopCondition::Never());
+    const GoalResult r = SelectByEntropy(Line({1, 2, 3, 8, 16}), At({0.0, 0.0, 1.5}), tools, {prune, false}, StopCondition::Never());
     ASSERT_EQ(r.status, GoalResult::Status::kFound) << r.message;
     // u = 10 sqrt(x) / path length, the path 2 sqrt((x/2)^2 + 1) long: x = 1: 4.47, 2: 5.00, 3: 4.80, 8: 3.43.
     EXPECT_EQ(r.goal_W.position_W.x(), 2.0) << prune;
@@ -186,7 +186,7 @@ TEST(SelectByEntropy, PruningNeverChangesTheChoice) {
       planner.via = [&](const Eigen::Vector3d& g) { return Eigen::Vector3d(g.x() / 2, 0.2 * g.x(), g.z()); };
       planner.blocked = [&](const Eigen::Vector3d& g) { return std::fmod(g.x() * 7.0, 1.0) < 0.2; };
       const Tools tools{planner, vehicle, utility, 0.1};
-      const GoalResult r = SelectByEntropy(Line(xs), At({0.0, 0.0, 1.5}), tools, prune, false, StopCondition::Never());
+      const GoalResult r = SelectByEntropy(Line(xs), At({0.0, 0.0, 1.5}), tools, {prune, false}, StopCondition::Never());
       chosen.push_back(r.status == GoalResult::Status::kFound ? r.goal_W.position_W : Eigen::Vector3d::Constant(-1));
     }
     EXPECT_EQ(chosen[0], chosen[1]) << trial;
@@ -200,7 +200,7 @@ TEST(SelectByEntropy, TurnsInPlaceMovesUnsafeCandidatesAndSaysWhenNothingIsLeft)
   utility.best_yaw = M_PI;
   ScriptedPlanner planner;
   const Tools tools{planner, vehicle, utility, 5.0 * M_PI / 180.0};
-  GoalResult r = SelectByEntropy(Line({3}), At({0.0, 0.0, 1.5}), tools, true, false, StopCondition::Never());
+  GoalResult r = SelectByEntropy(Line({3}), At({0.0, 0.0, 1.5}), tools, {true, false}, StopCondition::Never());
   ASSERT_EQ(r.status, GoalResult::Status::kFound);
   EXPECT_EQ(r.target_block, 0u);  // the current position
   ASSERT_EQ(r.path_W.size(), 2u);
@@ -212,7 +212,7 @@ TEST(SelectByEntropy, TurnsInPlaceMovesUnsafeCandidatesAndSaysWhenNothingIsLeft)
   utility.field = [](const Eigen::Vector3d& p) { return p.x() > 0.5 ? p.x() : 0.0; };
   utility.best_yaw = 0.3;
   planner.ends = [](const Eigen::Vector3d& g) { return Eigen::Vector3d(g.x() - 1.0, g.y(), g.z()); };
-  r = SelectByEntropy(Line({4}), At({0.0, 0.0, 1.5}), tools, true, true, StopCondition::Never());
+  r = SelectByEntropy(Line({4}), At({0.0, 0.0, 1.5}), tools, {true, true}, StopCondition::Never());
   ASSERT_EQ(r.status, GoalResult::Status::kFound);
   EXPECT_EQ(r.goal_W.position_W.x(), 3.0);
   EXPECT_EQ(r.candidates[0].plan_status, PlanResult::Status::kPartial);
@@ -222,18 +222,72 @@ TEST(SelectByEntropy, TurnsInPlaceMovesUnsafeCandidatesAndSaysWhenNothingIsLeft)
   EXPECT_EQ(r.path_W.waypoints_W[1].yaw_rad, 0.3);
 
   planner.blocked = [](const Eigen::Vector3d&) { return true; };
-  r = SelectByEntropy(Line({4}), At({0.0, 0.0, 1.5}), tools, true, false, StopCondition::Never());
+  r = SelectByEntropy(Line({4}), At({0.0, 0.0, 1.5}), tools, {true, false}, StopCondition::Never());
   EXPECT_EQ(r.status, GoalResult::Status::kNoReachable);
   EXPECT_EQ(r.candidates[0].plan_status, PlanResult::Status::kNoPath);  // counts against its block
-  r = SelectByEntropy(Line({}), At({0.0, 0.0, 1.5}), tools, true, false, StopCondition::Never());
+  r = SelectByEntropy(Line({}), At({0.0, 0.0, 1.5}), tools, {true, false}, StopCondition::Never());
   EXPECT_EQ(r.status, GoalResult::Status::kExhausted);
   // A candidate that sees nothing is not planned, and counts against its block.
   utility.field = [](const Eigen::Vector3d&) { return 0.0; };
   planner.calls = 0;
-  r = SelectByEntropy(Line({4}), At({0.0, 0.0, 1.5}), tools, true, false, StopCondition::Never());
+  r = SelectByEntropy(Line({4}), At({0.0, 0.0, 1.5}), tools, {true, false}, StopCondition::Never());
   EXPECT_EQ(r.status, GoalResult::Status::kNoReachable);
   EXPECT_EQ(r.candidates[0].plan_status, PlanResult::Status::kGoalBlocked);
   EXPECT_EQ(planner.calls, 0);
+}
+
+TEST(BestYawRate, TradesEntropyAgainstTheTimeToTurn) {
+  const VehicleSpecs v{1.0, 0.5, 0.5, 0.2};  // 1 m/s, 0.5 rad/s
+  const std::vector<YawValue> views{{0.0, 4.0}, {M_PI / 2, 6.0}, {M_PI, 9.0}};
+  // 2 m: T = 2, pi, 2 pi s; H / T = 2, 1.91, 1.43.
+  YawRate r = BestYawRate(views, 0.0, 2.0, v);
+  EXPECT_EQ(r.yaw_rad, 0.0);
+  EXPECT_DOUBLE_EQ(r.utility, 2.0);
+  // 8 m: every turn fits in the flight; the most entropy wins.
+  r = BestYawRate(views, 0.0, 8.0, v);
+  EXPECT_EQ(r.yaw_rad, M_PI);
+  EXPECT_DOUBLE_EQ(r.time_s, 8.0);
+  EXPECT_DOUBLE_EQ(r.entropy, 9.0);
+  // In place, turns below the floor are left out; with all of them out, nothing is allowed.
+  r = BestYawRate(views, 0.0, 0.0, v, 0.1);
+  EXPECT_EQ(r.yaw_rad, M_PI / 2);
+  EXPECT_DOUBLE_EQ(r.utility, 6.0 / M_PI);
+  EXPECT_EQ(BestYawRate(views, 0.0, 0.0, v, 4.0).utility, 0.0);
+}
+
+// Entropy by yaw, the same everywhere: a little straight ahead (yaw 0), much behind (yaw pi).
+class BehindUtility final : public Utility {
+ public:
+  BehindUtility() : Utility(UtilitySpecs{"bits", true, false}) {}
+
+ private:
+  UtilityResult DoEvaluate(const UtilityRequest&) override { return UtilityResult{12.0, M_PI, {{0.0, 5.0}, {M_PI / 2, 1.0}, {M_PI, 12.0}}}; }
+};
+
+TEST(SelectByEntropy, TradesTheGoalsYawForTimeOrKeepsThePapersBestYaw) {
+  PointVehicle vehicle;  // 1 m/s, 1 rad/s
+  BehindUtility utility;
+  ScriptedPlanner planner;
+  const Tools tools{planner, vehicle, utility, 5.0 * M_PI / 180.0};
+  // A candidate 1 m ahead: facing on, 5 / 1 s; turning round, 12 / pi s (also the turn in place).
+  GoalResult r = SelectByEntropy(Line({1}), At({0.0, 0.0, 1.5}), tools, {true, false, true}, StopCondition::Never());
+  ASSERT_EQ(r.status, GoalResult::Status::kFound);
+  EXPECT_EQ(r.target_block, 101u);
+  EXPECT_EQ(r.goal_W.yaw_rad, 0.0);
+  EXPECT_DOUBLE_EQ(r.utility, 5.0);
+  // The paper's: the best yaw, whatever the turn costs; the turn in place then ties and loses to the first.
+  r = SelectByEntropy(Line({1}), At({0.0, 0.0, 1.5}), tools, {true, false, false}, StopCondition::Never());
+  ASSERT_EQ(r.status, GoalResult::Status::kFound);
+  EXPECT_EQ(r.target_block, 101u);
+  EXPECT_EQ(r.goal_W.yaw_rad, M_PI);
+  EXPECT_DOUBLE_EQ(r.utility, 12.0 / M_PI);
+  // Far away (8 m) the turn costs nothing: both face behind (and turn in place instead).
+  for (const bool trade : {false, true}) {
+    r = SelectByEntropy(Line({8}), At({0.0, 0.0, 1.5}), tools, {false, false, trade}, StopCondition::Never());
+    EXPECT_EQ(r.candidates[0].pose_W.yaw_rad, M_PI) << trade;
+    EXPECT_DOUBLE_EQ(r.candidates[0].utility, 12.0 / 8.0) << trade;
+    EXPECT_EQ(r.target_block, 0u) << trade;
+  }
 }
 
 TEST(IntersectYawArcs, OverlapsAcrossPiDisjointAndFull) {
@@ -259,7 +313,7 @@ class TurnLimitedUtility final : public Utility {
   UtilityResult DoEvaluate(const UtilityRequest& request) override {
     const double from = request.view_W.yaw_rad;
     const double turn = std::clamp(WrapAngle(best_yaw(request.view_W.position_W) - from), -request.max_turn_rad, request.max_turn_rad);
-    return UtilityResult{request.view_W.position_W.x(), WrapAngle(from + turn)};
+    return UtilityResult{request.view_W.position_W.x(), WrapAngle(from + turn), {}};
   }
 };
 
@@ -271,7 +325,7 @@ TEST(SelectByEntropy, PathYawsNeverSlowASegment) {
   ScriptedPlanner planner;
   planner.via = [](const Eigen::Vector3d& g) { return Eigen::Vector3d(g.x() / 2, 0.0, g.z()); };
   const Tools tools{planner, vehicle, utility, 5.0 * M_PI / 180.0};
-  const GoalResult r = SelectByEntropy(Line({2}), At({0.0, 0.0, 1.5}), tools, true, true, StopCondition::Never());
+  const GoalResult r = SelectByEntropy(Line({2}), At({0.0, 0.0, 1.5}), tools, {true, true}, StopCondition::Never());
   ASSERT_EQ(r.status, GoalResult::Status::kFound);
   const std::vector<Pose>& w = r.path_W.waypoints_W;
   ASSERT_EQ(w.size(), 3u);

@@ -31,8 +31,8 @@ Workspace WorkspaceOf(const Context& context) {
   }
   const VehicleSpecs& vehicle = context.vehicle().specs();
   // The least clearance keeps the body off every voxel corner the sphere does not cover.
-  const double least = SphereRadiusForClearance(vehicle.body_radius_m, context.map().specs().resolution_m);
-  return Workspace{context.exploration_bounds_W, vehicle.safety_radius_m, least};
+  const double resolution_m = context.map().specs().resolution_m;
+  return Workspace{context.exploration_bounds_W, vehicle.PlanningRadiusM(resolution_m), SphereRadiusForClearance(vehicle.body_radius_m, resolution_m)};
 }
 
 class NbvpSelector final : public GoalSelector {

@@ -33,7 +33,8 @@ class NearestFrontier final : public GoalSelector {
     for (const FrontierTarget& t : targets) voxels.push_back(t.voxel_W);
     WavefrontOptions options;
     options.step_m = config_.lattice_step_m;
-    options.radius_m = vehicle_.specs().safety_radius_m;
+    const double radius = vehicle_.specs().PlanningRadiusM(map_.specs().resolution_m);
+    options.radius_m = radius;
     options.bounds_W = area_.bounds_W;
     options.reach_m = config_.reach_m;
     options.min_z_m = area_.min_z_m;
@@ -41,7 +42,6 @@ class NearestFrontier final : public GoalSelector {
     options.max_elevation_rad = config_.max_elevation_deg * M_PI / 180.0;
     options.wanted = static_cast<std::size_t>(config_.max_plans);
     const Wavefront wavefront(map_, request.current_W.position_W, voxels, options);
-    const double radius = vehicle_.specs().safety_radius_m;
     auto fallback = [&](std::size_t t) { return ShortcutLatticePath(map_, wavefront.PathTo(t), radius, 16); };
     return SelectNearest(targets, wavefront, request, planner_, vehicle_, config_.max_plans, stop,
                          config_.wavefront_fallback ? std::function<std::vector<Eigen::Vector3d>(std::size_t)>(fallback) : nullptr);

@@ -20,7 +20,7 @@ class RrtStarPlanner final : public PathPlanner {
   RrtStarPlanner(const RrtStarConfig& config, const Context& context)
       : PathPlanner(PlannerSpecs{}),
         vehicle_(context.vehicle()),
-        planner_(context.map(), PlanningBounds(context), context.vehicle().specs().safety_radius_m, config, context.PluginSeed()) {}
+        planner_(context.map(), PlanningBounds(context), context.vehicle().specs().PlanningRadiusM(context.map().specs().resolution_m), config, context.PluginSeed()) {}
 
  private:
   PlanResult DoPlan(const PlanRequest& request, const StopCondition& stop) override {

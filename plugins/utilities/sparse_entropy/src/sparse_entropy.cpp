@@ -59,15 +59,20 @@ YawWindow Window(const EntropyImage& image, const std::vector<double>& sums, int
 
 }  // namespace
 
+std::vector<YawWindow> Windows(const EntropyImage& image, int window_columns) {
+  const std::vector<double> sums = ColumnSums(image);
+  std::vector<YawWindow> windows;
+  for (int first = 0; first < image.fan.width; ++first) windows.push_back(Window(image, sums, window_columns, first));
+  return windows;
+}
+
 YawWindow BestWindow(const EntropyImage& image, int window_columns) {
   return BestWindowWithin(image, window_columns, 0.0, M_PI);  // every yaw is within pi
 }
 
 YawWindow BestWindowWithin(const EntropyImage& image, int window_columns, double from_yaw_rad, double max_turn_rad) {
-  const std::vector<double> sums = ColumnSums(image);
   std::optional<YawWindow> best;
-  for (int first = 0; first < image.fan.width; ++first) {
-    const YawWindow w = Window(image, sums, window_columns, first);
+  for (const YawWindow& w : Windows(image, window_columns)) {
     if (YawDistance(from_yaw_rad, w.yaw_rad) > max_turn_rad + 1e-12) continue;
     if (!best || w.entropy_bits > best->entropy_bits) best = w;
   }

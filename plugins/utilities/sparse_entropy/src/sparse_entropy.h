@@ -58,6 +58,8 @@ struct YawWindow {
 };
 /// Columns of an angular window: round(window / column spacing), at least 1, at most all.
 int WindowColumns(const RayFan& fan, double window_rad);
+/// Every window, by first column (0 .. width - 1).
+std::vector<YawWindow> Windows(const EntropyImage& image, int window_columns);
 /// The window of highest entropy (the first of equal ones): the optimised yaw and H(x).
 YawWindow BestWindow(const EntropyImage& image, int window_columns);
 /// The window of highest entropy whose centre is at most max_turn_rad from from_yaw_rad (the first

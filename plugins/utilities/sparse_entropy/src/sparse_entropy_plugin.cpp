@@ -31,9 +31,13 @@ class SparseEntropy final : public Utility {
     const Eigen::Vector3d origin = request.view_W.ToIsometry() * X_BS_.translation();
     const EntropyImage image = Raycast360(map_, origin, fan_);
     const double yaw = request.view_W.yaw_rad;
-    const YawWindow window = request.optimise_yaw ? BestWindowWithin(image, columns_, yaw, request.max_turn_rad)
-                                                  : WindowAt(image, columns_, yaw);
-    return UtilityResult{window.entropy_bits, request.optimise_yaw ? window.yaw_rad : request.view_W.yaw_rad};
+    if (!request.optimise_yaw) return UtilityResult{WindowAt(image, columns_, yaw).entropy_bits, yaw, {}};
+    const YawWindow best = BestWindowWithin(image, columns_, yaw, request.max_turn_rad);
+    UtilityResult result{best.entropy_bits, best.yaw_rad, {}};
+    for (const YawWindow& w : Windows(image, columns_)) {
+      if (YawDistance(yaw, w.yaw_rad) <= request.max_turn_rad + 1e-12) result.yaw_values.push_back({w.yaw_rad, w.entropy_bits});
+    }
+    return result;
   }
 
   const Map& map_;

@@ -85,6 +85,12 @@ TEST(YawWindow, TheSlidingWindowPicksTheYawOfMostEntropy) {
   const YawWindow at = WindowAt(image, 9, -170.0 * M_PI / 180.0);  // column 19
   EXPECT_EQ(at.first_column, 15);
   EXPECT_DOUBLE_EQ(at.entropy_bits, 7 + 6 + 5 + 4 + 3 + 2 + 1 + 0 + 0);
+  // Every window, by first column: the best is among them, the one at a yaw too.
+  const std::vector<YawWindow> all = Windows(image, 9);
+  ASSERT_EQ(all.size(), 36u);
+  EXPECT_DOUBLE_EQ(all[8].entropy_bits, best.entropy_bits);
+  EXPECT_DOUBLE_EQ(all[15].entropy_bits, at.entropy_bits);
+  for (int i = 0; i < 36; ++i) EXPECT_LE(all[i].entropy_bits, best.entropy_bits) << i;
 }
 
 TEST(YawWindow, WithinATurnItPicksTheBestReachableYaw) {
