@@ -1,15 +1,18 @@
 # Script mode (cmake -DSRC=<source dir> -DOUT=<header> -P SourceId.cmake), run at every build:
 # writes MAVEX_SOURCE_ID, a hash of the committed state and the uncommitted changes of what a
-# run's results depend on (code, CMake, world files; not docs, tests or scripts), so that a run
+# run's results depend on (code, CMake, world files; not docs, tests or scripts: *.md files and
+# tests/ folders inside those paths are left out too), so that a run
 # records which code made it and `mavex sweep` reruns runs made by other code. "unknown" outside
 # a git work tree. The header is rewritten only when the id changes (no needless rebuilds).
 set(paths CMakeLists.txt cmake core maps plugins sensors vehicles sim experiments configs/worlds)
 set(id "unknown")
 find_package(Git QUIET)
 if(GIT_FOUND)
-  execute_process(COMMAND ${GIT_EXECUTABLE} -C ${SRC} ls-tree HEAD -- ${paths}
+  execute_process(COMMAND ${GIT_EXECUTABLE} -C ${SRC} ls-tree -r HEAD -- ${paths}
                   OUTPUT_VARIABLE tree RESULT_VARIABLE tree_failed ERROR_QUIET)
+  string(REGEX REPLACE "[^\n]*\t([^\n]*/tests/[^\n]*|[^\n]*\\.md)\n" "" tree "${tree}")
   execute_process(COMMAND ${GIT_EXECUTABLE} -C ${SRC} diff HEAD --no-ext-diff --binary -- ${paths}
+                          ":(exclude,glob)**/*.md" ":(exclude,glob)**/tests/**"
                   OUTPUT_VARIABLE diff RESULT_VARIABLE diff_failed ERROR_QUIET)
   if(NOT tree_failed AND NOT diff_failed AND NOT tree STREQUAL "")
     string(SHA1 hash "${tree}${diff}")
