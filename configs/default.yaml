@@ -9,6 +9,12 @@ world:
 map:
   type: octree
   resolution_m: 0.1
+  # Log-odds x 9 (maps/README.md): the same states as the defaults, but known voxels hold little
+  # entropy (0.18 bits after one free frame, not 0.97), as in the authors' supereight map.
+  log_odds_hit: 7.65
+  log_odds_miss: -3.6
+  log_odds_min: -18.0
+  log_odds_max: 31.5
 sensor:
   type: depth_camera
   width_px: 640

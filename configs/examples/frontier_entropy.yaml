@@ -9,4 +9,5 @@ goal_selector:
   utility: entropy
   plan_only_possible_winners: true
   optimise_path_yaws: true
+  trade_yaw_for_time: false   # true: the goal's yaw maximises entropy over travel time (a mavex option)
   min_turn_deg: null   # half the camera's horizontal field of view

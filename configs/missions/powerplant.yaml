@@ -4,7 +4,9 @@
 # the open hall east of the centre (the centre itself is inside the plant).
 seed: 1
 world: {name: powerplant, include_optional: true}
-map: {type: octree, resolution_m: 0.2}
+# Log-odds x 9 (maps/README.md): the same states as the defaults, but known voxels hold little
+# entropy (0.18 bits after one free frame, not 0.97), as in the authors' supereight map.
+map: {type: octree, resolution_m: 0.2, log_odds_hit: 7.65, log_odds_miss: -3.6, log_odds_min: -18.0, log_odds_max: 31.5}
 sensor: {type: depth_camera, width_px: 640, height_px: 480, hfov_deg: 115.0, vfov_deg: 60.0, range_m: 7.0, rate_hz: 10.0, threads: 0}
 vehicle: {type: multirotor, max_speed_mps: 2.5, max_yaw_rate_radps: 0.75, safety_radius_m: 0.5, body_radius_m: 0.2}
 path_planner: {type: rrt_star}

@@ -16,6 +16,9 @@ namespace mavex::maps {
 /// occupied within d +- b, untouched behind, where b is sigma along z or normal sigma along the
 /// surface normal, whichever is wider (SurfaceBands()); invalid pixels clear free space up to the
 /// max range only when clear_invalid_to_max_range is set.
+/// The largest log-odds magnitude a map stores (block_grid.h: thousandths in an int16).
+constexpr double kMaxAbsLogOdds = 32.767;
+
 struct OccupancyConfig {
   double resolution_m = 0.1;
   double log_odds_hit = 0.85;   // P = 0.70
@@ -40,6 +43,8 @@ struct OccupancyConfig {
   void Validate(Rules& rules) const {
     rules.Check(log_odds_min <= log_odds_miss, "log_odds_min", "must be <= log_odds_miss");
     rules.Check(log_odds_max >= log_odds_hit, "log_odds_max", "must be >= log_odds_hit");
+    rules.Check(log_odds_min >= -kMaxAbsLogOdds, "log_odds_min", "must be >= -32.767 (log-odds are stored in thousandths as int16)");
+    rules.Check(log_odds_max <= kMaxAbsLogOdds, "log_odds_max", "must be <= 32.767 (log-odds are stored in thousandths as int16)");
   }
   double Sigma() const { return surface_thickness_m.value_or(0.5 * resolution_m); }
   double NormalSigma() const { return surface_normal_thickness_m.value_or(0.25 * resolution_m); }

@@ -143,6 +143,55 @@ TEST(BlockGrid, FrontiersMatchAMapWideSearchOverRandomFrames) {
   EXPECT_EQ(grid.FrontierVoxels(blocks[0]).size(), static_cast<std::size_t>(blocks[0].frontier_voxels));
 }
 
+TEST(BlockGrid, ScaledLogOddsKeepEveryStateAndLowerTheEntropyOfWhatIsKnown) {
+  // The seed-001 missions' map: every update and clamp x 9. Integer multiples of the defaults'
+  // thousandths, so every sum and clamp is 9 x the default's: the same state everywhere, but
+  // a voxel seen free once holds 0.18 bits, not 0.97 (what the entropy utility sums).
+  OccupancyConfig scaled = Config(0.1);
+  scaled.log_odds_hit = 7.65, scaled.log_odds_miss = -3.6, scaled.log_odds_min = -18.0, scaled.log_odds_max = 31.5;
+  BlockGrid a(Config(0.1)), b(scaled);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> pos(-1.0, 1.0), yaw(-M_PI, M_PI);
+  std::uniform_real_distribution<float> depth(0.5f, 4.0f), noise(0.0f, 1.0f);
+  for (int f = 0; f < 20; ++f) {
+    DepthFrame frame = FacingX({pos(rng), pos(rng), 0.5 * pos(rng)}, 0.0f, 32, 24);
+    Eigen::Matrix3d R_WS;
+    R_WS << 0, 0, 1, -1, 0, 0, 0, -1, 0;
+    frame.X_WS.linear() = Eigen::AngleAxisd(yaw(rng), Eigen::Vector3d::UnitZ()).toRotationMatrix() * R_WS;
+    const float base = depth(rng);
+    for (float& d : frame.depth_m) d = base + 0.3f * noise(rng);
+    a.Integrate(frame);
+    b.Integrate(frame);
+  }
+  ASSERT_EQ(a.block_count(), b.block_count());
+  int checked = 0;
+  a.ForEachBlock([&](const Block& block) {
+    for (int i = 0; i < kBlockVoxels; ++i) {
+      const Eigen::Vector3i v = kBlockEdge * block.index + Eigen::Vector3i(i % 8, (i / 8) % 8, i / 64);
+      ASSERT_EQ(a.State(v), b.State(v)) << v.transpose();
+      EXPECT_FLOAT_EQ(b.LogOdds(v), 9.0f * a.LogOdds(v)) << v.transpose();
+      ++checked;
+    }
+  });
+  EXPECT_GT(checked, 10000);
+  EXPECT_EQ(Incremental(a), Incremental(b));
+  EXPECT_NEAR(EntropyOf(-0.4f), 0.971, 1e-3);
+  EXPECT_NEAR(EntropyOf(-3.6f), 0.177, 1e-3);
+  // Beyond the int16 store: a config error naming the key, not a wrapped value.
+  struct Failures final : Rules {
+    std::vector<std::string> keys;
+    void Check(bool ok, const char* key, const std::string&) override {
+      if (!ok) keys.push_back(key);
+    }
+  } failures;
+  scaled.Validate(failures);
+  EXPECT_TRUE(failures.keys.empty());
+  scaled.log_odds_max = 40.0;
+  scaled.log_odds_min = -33.0;
+  scaled.Validate(failures);
+  EXPECT_EQ(failures.keys, (std::vector<std::string>{"log_odds_min", "log_odds_max"}));
+}
+
 TEST(BlockGrid, FrontiersDisappearWhenTheUnknownBesideThemIsObserved) {
   BlockGrid grid(Config(0.1));
   grid.SetLogOdds({0, 0, 0}, -1.0f);

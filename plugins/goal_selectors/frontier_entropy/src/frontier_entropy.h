@@ -25,7 +25,7 @@ struct FrontierEntropyConfig {
   UtilityRef utility{"entropy"};          // a utility that optimises yaw (sparse_entropy)
   bool plan_only_possible_winners = true; // rank by the admissible bound H / straight-line time
   bool optimise_path_yaws = true;         // intermediate waypoints get the best yaw too (§IV-F.2)
-  bool trade_yaw_for_time = true;         // the goal's yaw maximises H / T, not H (the paper's)
+  bool trade_yaw_for_time = false;        // the goal's yaw maximises H / T, not H (the paper's)
   std::optional<double> min_turn_deg;     // a smaller turn in place is no candidate; null: hfov / 2
   template <class V>
   void Visit(V& v) {
@@ -89,7 +89,7 @@ struct Tools {
 struct SelectOptions {
   bool plan_only_possible_winners = true;
   bool optimise_path_yaws = true;
-  bool trade_yaw_for_time = true;
+  bool trade_yaw_for_time = false;
 };
 
 /// A yaw for a view and what it is worth after a flight of `length_m`.
