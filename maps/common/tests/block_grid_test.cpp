@@ -122,19 +122,25 @@ TEST(BlockGrid, InvalidPixelsAreSkippedUnlessConfiguredToClear) {
   EXPECT_EQ(carve.State(carve.VoxelOf({5.5, 0.05, 0.05})), VoxelState::kUnknown);
 }
 
-TEST(BlockGrid, FrontiersMatchAMapWideSearchOverRandomFrames) {
-  std::mt19937 rng(3);
+// A 32 x 24 frame from a random pose near the origin at a random yaw, depths around one random
+// distance, a fraction of them invalid.
+DepthFrame RandomFrame(std::mt19937& rng, float invalid_fraction) {
   std::uniform_real_distribution<double> pos(-1.0, 1.0), yaw(-M_PI, M_PI);
   std::uniform_real_distribution<float> depth(0.5f, 4.0f), noise(0.0f, 1.0f);
+  DepthFrame frame = FacingX({pos(rng), pos(rng), 0.5 * pos(rng)}, 0.0f, 32, 24);
+  Eigen::Matrix3d R_WS;
+  R_WS << 0, 0, 1, -1, 0, 0, 0, -1, 0;
+  frame.X_WS.linear() = Eigen::AngleAxisd(yaw(rng), Eigen::Vector3d::UnitZ()).toRotationMatrix() * R_WS;
+  const float base = depth(rng);
+  for (float& d : frame.depth_m) d = noise(rng) < invalid_fraction ? NAN : base + 0.3f * noise(rng);
+  return frame;
+}
+
+TEST(BlockGrid, FrontiersMatchAMapWideSearchOverRandomFrames) {
+  std::mt19937 rng(3);
   BlockGrid grid(Config(0.1));
   for (int f = 0; f < 12; ++f) {
-    DepthFrame frame = FacingX({pos(rng), pos(rng), 0.5 * pos(rng)}, 0.0f, 32, 24);
-    Eigen::Matrix3d R_WS;
-    R_WS << 0, 0, 1, -1, 0, 0, 0, -1, 0;
-    frame.X_WS.linear() = Eigen::AngleAxisd(yaw(rng), Eigen::Vector3d::UnitZ()).toRotationMatrix() * R_WS;
-    const float base = depth(rng);
-    for (float& d : frame.depth_m) d = noise(rng) < 0.1f ? NAN : base + 0.3f * noise(rng);
-    grid.Integrate(frame);
+    grid.Integrate(RandomFrame(rng, 0.1f));
     ASSERT_EQ(Incremental(grid), BruteForceFrontiers(grid)) << "after frame " << f;
   }
   EXPECT_FALSE(grid.FrontierBlocks().empty());
@@ -151,15 +157,8 @@ TEST(BlockGrid, ScaledLogOddsKeepEveryStateAndLowerTheEntropyOfWhatIsKnown) {
   scaled.log_odds_hit = 7.65, scaled.log_odds_miss = -3.6, scaled.log_odds_min = -18.0, scaled.log_odds_max = 31.5;
   BlockGrid a(Config(0.1)), b(scaled);
   std::mt19937 rng(5);
-  std::uniform_real_distribution<double> pos(-1.0, 1.0), yaw(-M_PI, M_PI);
-  std::uniform_real_distribution<float> depth(0.5f, 4.0f), noise(0.0f, 1.0f);
   for (int f = 0; f < 20; ++f) {
-    DepthFrame frame = FacingX({pos(rng), pos(rng), 0.5 * pos(rng)}, 0.0f, 32, 24);
-    Eigen::Matrix3d R_WS;
-    R_WS << 0, 0, 1, -1, 0, 0, 0, -1, 0;
-    frame.X_WS.linear() = Eigen::AngleAxisd(yaw(rng), Eigen::Vector3d::UnitZ()).toRotationMatrix() * R_WS;
-    const float base = depth(rng);
-    for (float& d : frame.depth_m) d = base + 0.3f * noise(rng);
+    const DepthFrame frame = RandomFrame(rng, 0.0f);
     a.Integrate(frame);
     b.Integrate(frame);
   }
