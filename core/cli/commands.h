@@ -60,6 +60,8 @@ struct BenchMapArgs {
   int frames = 30;
   int repeat = 3;                     // integrations of the frame sequence per backend (best per frame)
   std::vector<std::string> backends;  // empty: every registered one of octree, block, octomap
+  int queries = 20000;                // sphere queries on the integrated map
+  double query_radius_m = 0.5;        // the planners' safety radius
   bool json = false;
 };
 int BenchMap(const BenchMapArgs& args);

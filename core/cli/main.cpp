@@ -94,6 +94,8 @@ int main(int argc, char** argv) {
   bench_map->add_option("--frames", bench_map_args.frames, "frames integrated")->check(CLI::PositiveNumber);
   bench_map->add_option("--repeat", bench_map_args.repeat, "passes over the frames per backend; a frame counts its best")->check(CLI::PositiveNumber);
   bench_map->add_option("--backends", bench_map_args.backends, "map plugins to compare (default: octree, block, octomap)")->delimiter(',');
+  bench_map->add_option("--queries", bench_map_args.queries, "sphere queries on the integrated map, at random centres within 3 m (0.6 m vertically)")->check(CLI::PositiveNumber);
+  bench_map->add_option("--query-radius", bench_map_args.query_radius_m, "radius of the sphere queries, m")->check(CLI::PositiveNumber);
   bench_map->add_flag("--json", bench_map_args.json, "machine-readable output");
 
   try {

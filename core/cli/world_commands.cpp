@@ -4,6 +4,7 @@
 #include <cmath>
 #include <iomanip>
 #include <limits>
+#include <random>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <thread>
@@ -190,6 +191,31 @@ Handle<Sensor> BenchCamera(const Registry& registry, const mavex::World& world, 
   return registry.Create<Sensor>("depth_camera", ConfigBlock{YAML::Load(yaml), "sensor", &source, {"type"}}, context);
 }
 
+// Microseconds per query of IsSphereFree (unknown blocked: it may stop at the first voxel that
+// is not free) and of SphereState (the worst state: it stops only at an occupied voxel), each the
+// best of `passes` passes over the centres.
+struct SphereTimes {
+  double free_us = 0.0, state_us = 0.0;
+  long long free = 0, occupied = 0;
+};
+SphereTimes TimeSphereQueries(const Map& map, const std::vector<Eigen::Vector3d>& centres, double radius_m, int passes) {
+  SphereTimes times;
+  times.free_us = times.state_us = std::numeric_limits<double>::infinity();
+  const double per_query_us = 1000.0 / static_cast<double>(centres.size());
+  for (int pass = 0; pass < passes; ++pass) {
+    long long free = 0, occupied = 0;
+    auto start = std::chrono::steady_clock::now();
+    for (const Eigen::Vector3d& c : centres) free += map.IsSphereFree(c, radius_m, UnknownSpace::kBlocked);
+    times.free_us = std::min(times.free_us, MsSince(start) * per_query_us);
+    start = std::chrono::steady_clock::now();
+    for (const Eigen::Vector3d& c : centres) occupied += map.SphereState(c, radius_m) == VoxelState::kOccupied;
+    times.state_us = std::min(times.state_us, MsSince(start) * per_query_us);
+    times.free = free;
+    times.occupied = occupied;
+  }
+  return times;
+}
+
 double Median(std::vector<double> values) {
   if (values.empty()) return 0.0;
   std::nth_element(values.begin(), values.begin() + values.size() / 2, values.end());
@@ -278,8 +304,8 @@ int BenchSensor(const BenchSensorArgs& args) {
 }
 
 int BenchMap(const BenchMapArgs& args) {
-  if (args.frames < 1 || args.repeat < 1 || !(args.resolution_m > 0.0)) {
-    throw ConfigError("bench map: --frames, --repeat and --resolution must be > 0");
+  if (args.frames < 1 || args.repeat < 1 || args.queries < 1 || !(args.resolution_m > 0.0) || !(args.query_radius_m > 0.0)) {
+    throw ConfigError("bench map: --frames, --repeat, --queries, --resolution and --query-radius must be > 0");
   }
   sim::LoadedWorld loaded = sim::LoadWorld(sim::WorldConfigFor(args.world));
   Registry registry;
@@ -293,7 +319,8 @@ int BenchMap(const BenchMapArgs& args) {
   if (backends.empty()) throw PluginLoadError("bench map: no map plugin found");
 
   // Render the frames once; every backend integrates the same ones.
-  const std::vector<Pose> poses = MakeBenchTrajectory(loaded, args.frames, args.world).poses;
+  const BenchTrajectory trajectory = MakeBenchTrajectory(loaded, args.frames, args.world);
+  const std::vector<Pose>& poses = trajectory.poses;
   const Handle<Sensor> camera = BenchCamera(registry, *loaded.world, 640, 480, 0);
   std::vector<DepthFrame> frames;
   for (const Pose& pose : poses) frames.push_back(camera->Render(pose, 0.0));
@@ -313,14 +340,23 @@ int BenchMap(const BenchMapArgs& args) {
     std::string name;
     Handle<Map> map;
     std::vector<double> total, integration, frontier, updated;
+    SphereTimes spheres;
   };
+  // The planners' queries: spheres anywhere within the camera's range, over known free space,
+  // walls and unknown space alike.
+  std::vector<Eigen::Vector3d> centres;
+  std::mt19937_64 rng(1);
+  std::uniform_real_distribution<double> offset(-3.0, 3.0);
+  for (int i = 0; i < args.queries; ++i) centres.push_back(trajectory.centre_W + Eigen::Vector3d(offset(rng), offset(rng), 0.2 * offset(rng)));
+  out["queries"] = args.queries;
+  out["query_radius_m"] = args.query_radius_m;
   std::vector<Run> runs;
   for (const std::string& name : backends) {
     static ConfigSource source{"bench", {}};
     Context context;
     context.block = "map";
     const std::string yaml = "{type: " + name + ", resolution_m: " + FormatNumber(args.resolution_m) + "}";
-    Run run{name, nullptr, {}, {}, {}, {}};
+    Run run{name, nullptr, {}, {}, {}, {}, {}};
     const std::size_t n = frames.size();
     run.total.assign(n, std::numeric_limits<double>::infinity());
     run.integration = run.frontier = run.total;
@@ -337,6 +373,7 @@ int BenchMap(const BenchMapArgs& args) {
         run.updated[f] = static_cast<double>(stats.voxels_updated);
       }
     }
+    run.spheres = TimeSphereQueries(*run.map, centres, args.query_radius_m, args.repeat);
     runs.push_back(std::move(run));
   }
   double reference_known = -1.0;
@@ -351,6 +388,10 @@ int BenchMap(const BenchMapArgs& args) {
                                    {"known_voxels", static_cast<long long>(std::llround(known))},
                                    {"known_voxels_vs_first", reference_known > 0 ? known / reference_known : 0.0},
                                    {"frontier_blocks", run.map->FrontierBlocks().size()},
+                                   {"sphere_free_us", run.spheres.free_us},
+                                   {"sphere_state_us", run.spheres.state_us},
+                                   {"spheres_free", run.spheres.free},
+                                   {"spheres_occupied", run.spheres.occupied},
                                    {"memory_bytes", run.map->MemoryBytes()}});
   }
   if (args.json) {
@@ -365,6 +406,13 @@ int BenchMap(const BenchMapArgs& args) {
               << ", frontiers " << b["frontier_median_ms"].get<double>() << "), " << b["known_voxels"] << " known voxels ("
               << 100.0 * b["known_voxels_vs_first"].get<double>() << " % of the first), " << b["frontier_blocks"]
               << " frontier blocks, " << b["memory_bytes"].get<std::size_t>() / 1024 << " KiB\n";
+  }
+  std::cout << "sphere queries, r " << FormatNumber(args.query_radius_m) << " m at " << args.queries
+            << " random centres within 3 m (unknown blocked), best of " << args.repeat << " passes\n";
+  for (const Json& b : out["backends"]) {
+    std::cout << std::fixed << std::setprecision(2) << "  " << std::setw(8) << b["name"].get<std::string>()
+              << ": IsSphereFree " << b["sphere_free_us"].get<double>() << " us, SphereState " << b["sphere_state_us"].get<double>()
+              << " us per query; " << b["spheres_free"] << " free, " << b["spheres_occupied"] << " occupied\n";
   }
   return 0;
 }

@@ -114,12 +114,26 @@ RegionState Map::SweptSphereState(const Eigen::Vector3d& a_W, const Eigen::Vecto
 }
 
 bool Map::IsSphereFree(const Eigen::Vector3d& centre_W, double radius_m, UnknownSpace unknown) const {
-  return IsFree(SphereState(centre_W, radius_m), unknown);
+  RequireFinite(centre_W, "Map::IsSphereFree", "centre");
+  RequireRadius(radius_m, "Map::IsSphereFree");
+  return DoIsSphereFree(centre_W, radius_m, unknown);
 }
 
 bool Map::IsSweptSphereFree(const Eigen::Vector3d& a_W, const Eigen::Vector3d& b_W, double radius_m,
                             UnknownSpace unknown) const {
-  return IsFree(SweptSphereState(a_W, b_W, radius_m), unknown);
+  RequireFinite(a_W, "Map::IsSweptSphereFree", "start");
+  RequireFinite(b_W, "Map::IsSweptSphereFree", "end");
+  RequireRadius(radius_m, "Map::IsSweptSphereFree");
+  return DoIsSweptSphereFree(a_W, b_W, radius_m, unknown);
+}
+
+bool Map::DoIsSphereFree(const Eigen::Vector3d& centre_W, double radius_m, UnknownSpace unknown) const {
+  return IsFree(DoSphereState(centre_W, radius_m), unknown);
+}
+
+bool Map::DoIsSweptSphereFree(const Eigen::Vector3d& a_W, const Eigen::Vector3d& b_W, double radius_m,
+                              UnknownSpace unknown) const {
+  return IsFree(DoSweptSphereState(a_W, b_W, radius_m), unknown);
 }
 
 RaycastResult Map::Raycast(const Eigen::Vector3d& origin_W, const Eigen::Vector3d& direction_W,

@@ -168,15 +168,19 @@ TEST_P(MapConformance, RegionQueriesAgreeWithBruteForce) {
     const RegionState expected = BruteSphere(*map, c, rr);
     ASSERT_EQ(map->SphereState(c, rr), expected) << "sphere at " << c.transpose() << " r " << rr;
     ++each[Rank(expected)];
+    // The free-space queries, which may stop early, give the answers of the full states.
+    EXPECT_EQ(map->IsSphereFree(c, rr, UnknownSpace::kBlocked), expected == VoxelState::kFree);
+    EXPECT_EQ(map->IsSphereFree(c, rr, UnknownSpace::kFree), expected != VoxelState::kOccupied);
     // A swept sphere is at least as bad as the spheres at its ends.
     const Eigen::Vector3d e = c + Eigen::Vector3d(0.3, 0.1, 0.0);
-    EXPECT_GE(Rank(map->SweptSphereState(c, e, rr)), std::max(Rank(expected), Rank(BruteSphere(*map, e, rr))));
+    const RegionState swept = map->SweptSphereState(c, e, rr);
+    EXPECT_GE(Rank(swept), std::max(Rank(expected), Rank(BruteSphere(*map, e, rr))));
+    EXPECT_EQ(map->IsSweptSphereFree(c, e, rr, UnknownSpace::kBlocked), swept == VoxelState::kFree);
+    EXPECT_EQ(map->IsSweptSphereFree(c, e, rr, UnknownSpace::kFree), swept != VoxelState::kOccupied);
   }
   EXPECT_GT(each[0], 0);  // free, unknown and occupied answers were all exercised
   EXPECT_GT(each[1], 0);
   EXPECT_GT(each[2], 0);
-  EXPECT_TRUE(map->IsSphereFree({1.0, 0.05, 0.05}, 0.2, UnknownSpace::kBlocked) ==
-              (BruteSphere(*map, {1.0, 0.05, 0.05}, 0.2) == VoxelState::kFree));
 }
 
 TEST_P(MapConformance, RaycastStopsAtTheFirstOccupiedVoxel) {
@@ -238,6 +242,8 @@ TEST_P(MapConformance, RejectsBadFramesAndSkipsBadPixelsWithoutCorruption) {
   EXPECT_EQ(stats.pixels_skipped, static_cast<std::int64_t>(junk.depth_m.size()));
   EXPECT_DOUBLE_EQ(map->KnownVolumeM3(), known);
   EXPECT_THROW(map->State({NAN, 0, 0}), UsageError);
+  EXPECT_THROW(map->IsSphereFree({0, NAN, 0}, 0.5, UnknownSpace::kBlocked), UsageError);
+  EXPECT_THROW(map->IsSweptSphereFree({0, 0, 0}, {0, 0, 1}, NAN, UnknownSpace::kFree), UsageError);
 }
 
 }  // namespace mavex::conformance

@@ -360,7 +360,7 @@ std::vector<Eigen::Vector3d> BlockGrid::FrontierVoxels(const FrontierBlock& fron
   return voxels;
 }
 
-RegionState BlockGrid::SphereState(const Eigen::Vector3d& c, double radius) const {
+RegionState BlockGrid::SphereState(const Eigen::Vector3d& c, double radius, VoxelState enough) const {
   RegionState worst = VoxelState::kFree;
   const double block_m = kBlockEdge * resolution_m_;
   const Eigen::Vector3i b_lo = ((c.array() - radius) / block_m).floor().cast<int>();
@@ -374,38 +374,46 @@ RegionState BlockGrid::SphereState(const Eigen::Vector3d& c, double radius) cons
         const Block* block = FindBlock(b);
         if (!block) {  // never observed: all unknown
           Worsen(worst, VoxelState::kUnknown);
-          continue;
+        } else if (!block->AllFree()) {
+          Worsen(worst, BlockSphereState(*block, c, radius, enough));
         }
-        if (block->AllFree()) continue;
-        Worsen(worst, BlockSphereState(*block, c, radius));
-        if (worst == VoxelState::kOccupied) return worst;
+        if (Rank(worst) >= Rank(enough)) return worst;
       }
     }
   }
   return worst;
 }
 
-RegionState BlockGrid::BlockSphereState(const Block& block, const Eigen::Vector3d& c, double radius) const {
+RegionState BlockGrid::BlockSphereState(const Block& block, const Eigen::Vector3d& c, double radius, VoxelState enough) const {
+  // Only a cell that can worsen the answer takes the coverage test: free cells never do, and
+  // unknown ones no longer once an unknown voxel is covered. The order of the cells does not
+  // change the answer (the worst state up to `enough`).
   RegionState worst = VoxelState::kFree;
+  if (Rank(worst) >= Rank(enough)) return worst;
+  const Eigen::Vector3i base = kBlockEdge * block.index;
   const Eigen::Vector3i v_lo = ((c.array() - radius) / resolution_m_).floor().cast<int>();
   const Eigen::Vector3i v_hi = ((c.array() + radius) / resolution_m_).floor().cast<int>();
-  const Eigen::Vector3i first = v_lo.cwiseMax(kBlockEdge * block.index);
-  const Eigen::Vector3i last = v_hi.cwiseMin(kBlockEdge * block.index + Eigen::Vector3i::Constant(kBlockEdge - 1));
+  const Eigen::Vector3i first = v_lo.cwiseMax(base) - base;
+  const Eigen::Vector3i last = v_hi.cwiseMin(base + Eigen::Vector3i::Constant(kBlockEdge - 1)) - base;
+  LogOddsCell least = 0;  // the least cell that can worsen `worst`: 0 (unknown), then 1 (occupied)
   for (int z = first.z(); z <= last.z(); ++z) {
     for (int y = first.y(); y <= last.y(); ++y) {
+      const LogOddsCell* row = &block.log_odds[Block::Local(0, y, z)];
       for (int x = first.x(); x <= last.x(); ++x) {
-        const Eigen::Vector3i v(x, y, z);
-        if (!SphereCoversVoxel(c, radius, VoxelCentre(v), resolution_m_)) continue;
-        Worsen(worst, StateOf(Decode(block.log_odds[LocalOf(v, block.index)])));
-        if (worst == VoxelState::kOccupied) return worst;
+        if (row[x] < least) continue;
+        if (!SphereCoversVoxel(c, radius, VoxelCentre(base + Eigen::Vector3i(x, y, z)), resolution_m_)) continue;
+        Worsen(worst, row[x] > 0 ? VoxelState::kOccupied : VoxelState::kUnknown);
+        if (Rank(worst) >= Rank(enough)) return worst;
+        least = 1;
       }
     }
   }
   return worst;
 }
 
-RegionState BlockGrid::SweptSphereState(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double radius) const {
-  return SweptBySpheres(a, b, radius, resolution_m_, [this](const Eigen::Vector3d& c, double r) { return SphereState(c, r); });
+RegionState BlockGrid::SweptSphereState(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double radius, VoxelState enough) const {
+  return SweptBySpheres(
+      a, b, radius, resolution_m_, [&](const Eigen::Vector3d& c, double r) { return SphereState(c, r, enough); }, enough);
 }
 
 RaycastResult BlockGrid::Raycast(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, double max_range) const {

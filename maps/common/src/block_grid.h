@@ -63,12 +63,15 @@ class BlockGrid {
   const Block* FindBlock(const Eigen::Vector3i& block) const;
 
   /// Worst state of the voxels the sphere covers (SphereCoversVoxel): block summaries first, voxels only
-  /// in blocks that are neither all free nor unallocated (= all unknown).
-  RegionState SphereState(const Eigen::Vector3d& centre_W, double radius_m) const;
-  /// Worst state of the voxels of one block the sphere covers.
-  RegionState BlockSphereState(const Block& block, const Eigen::Vector3d& centre_W, double radius_m) const;
-  /// The segment swept by the sphere, as spheres every quarter voxel along it.
-  RegionState SweptSphereState(const Eigen::Vector3d& a_W, const Eigen::Vector3d& b_W, double radius_m) const;
+  /// in blocks that are neither all free nor unallocated (= all unknown). The search stops once
+  /// the worst state reaches `enough` (Forbidden(): a free-space query's answer is known then).
+  RegionState SphereState(const Eigen::Vector3d& centre_W, double radius_m, VoxelState enough = VoxelState::kOccupied) const;
+  /// Worst state of the voxels of one block the sphere covers, up to `enough`.
+  RegionState BlockSphereState(const Block& block, const Eigen::Vector3d& centre_W, double radius_m,
+                               VoxelState enough = VoxelState::kOccupied) const;
+  /// The segment swept by the sphere, as spheres every quarter voxel along it, up to `enough`.
+  RegionState SweptSphereState(const Eigen::Vector3d& a_W, const Eigen::Vector3d& b_W, double radius_m,
+                               VoxelState enough = VoxelState::kOccupied) const;
   /// Voxel traversal (Amanatides-Woo) summing entropies until the first occupied voxel.
   RaycastResult Raycast(const Eigen::Vector3d& origin_W, const Eigen::Vector3d& direction_W, double max_range_m) const;
 

@@ -28,6 +28,12 @@ class BlockGridMap : public Map {
   RegionState DoSweptSphereState(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double r) const override {
     return grid_.SweptSphereState(a, b, r);
   }
+  bool DoIsSphereFree(const Eigen::Vector3d& c, double r, UnknownSpace unknown) const override {
+    return Allowed(grid_.SphereState(c, r, Forbidden(unknown)), unknown);
+  }
+  bool DoIsSweptSphereFree(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double r, UnknownSpace unknown) const override {
+    return Allowed(grid_.SweptSphereState(a, b, r, Forbidden(unknown)), unknown);
+  }
   RaycastResult DoRaycast(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double range) const override {
     return grid_.Raycast(o, d, range);
   }

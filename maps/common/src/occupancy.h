@@ -5,6 +5,7 @@
 #include <cmath>
 #include <optional>
 
+#include "mavex/core/map.h"
 #include "mavex/core/params.h"
 #include "mavex/core/types.h"
 
@@ -68,15 +69,24 @@ inline void Worsen(VoxelState& worst, VoxelState s) {
   if (Rank(s) > Rank(worst)) worst = s;
 }
 
+/// The least state that makes a region not free under the policy: a free-space query may stop
+/// as soon as its worst state reaches it.
+inline VoxelState Forbidden(UnknownSpace unknown) {
+  return unknown == UnknownSpace::kBlocked ? VoxelState::kUnknown : VoxelState::kOccupied;
+}
+/// Whether a region whose worst state (searched up to Forbidden(unknown)) is `worst` is free.
+inline bool Allowed(VoxelState worst, UnknownSpace unknown) { return Rank(worst) < Rank(Forbidden(unknown)); }
+
 /// A swept sphere as spheres every quarter voxel along the segment (every backend's swept-sphere
-/// semantics), stopping at the first occupied one. `sphere(centre, radius)` gives a RegionState.
+/// semantics), stopping once the worst state reaches `enough`. `sphere(centre, radius)` gives a
+/// RegionState.
 template <class SphereState>
 VoxelState SweptBySpheres(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double radius, double resolution_m,
-                          SphereState&& sphere) {
+                          SphereState&& sphere, VoxelState enough = VoxelState::kOccupied) {
   const double step = 0.25 * resolution_m;
   const int samples = std::max(1, static_cast<int>(std::ceil((b - a).norm() / step)));
   VoxelState worst = VoxelState::kFree;
-  for (int i = 0; i <= samples && worst != VoxelState::kOccupied; ++i) {
+  for (int i = 0; i <= samples && Rank(worst) < Rank(enough); ++i) {
     Worsen(worst, sphere(a + (b - a) * (static_cast<double>(i) / samples), radius));
   }
   return worst;

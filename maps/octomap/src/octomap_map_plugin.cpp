@@ -150,8 +150,21 @@ class OctomapMap final : public Map {
   }
   VoxelState DoState(const Eigen::Vector3d& p_W) const override { return StateOfVoxel(VoxelOf(p_W)); }
 
-  RegionState DoSphereState(const Eigen::Vector3d& c, double radius) const override {
-    // Every voxel the sphere covers (SphereCoversVoxel), by OctoMap's key search.
+  RegionState DoSphereState(const Eigen::Vector3d& c, double radius) const override { return SphereState(c, radius, VoxelState::kOccupied); }
+  RegionState DoSweptSphereState(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double radius) const override {
+    return SweptBySpheres(a, b, radius, specs().resolution_m, [this](const Eigen::Vector3d& c, double r) { return DoSphereState(c, r); });
+  }
+  bool DoIsSphereFree(const Eigen::Vector3d& c, double radius, UnknownSpace unknown) const override {
+    return Allowed(SphereState(c, radius, Forbidden(unknown)), unknown);
+  }
+  bool DoIsSweptSphereFree(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double radius, UnknownSpace unknown) const override {
+    const VoxelState enough = Forbidden(unknown);
+    return Allowed(
+        SweptBySpheres(a, b, radius, specs().resolution_m, [&](const Eigen::Vector3d& c, double r) { return SphereState(c, r, enough); }, enough),
+        unknown);
+  }
+  // Every voxel the sphere covers (SphereCoversVoxel), by OctoMap's key search, up to `enough`.
+  RegionState SphereState(const Eigen::Vector3d& c, double radius, VoxelState enough) const {
     const double r = specs().resolution_m;
     const Eigen::Vector3i lo = VoxelOf(Eigen::Vector3d(c.array() - radius)), hi = VoxelOf(Eigen::Vector3d(c.array() + radius));
     RegionState worst = VoxelState::kFree;
@@ -160,14 +173,11 @@ class OctomapMap final : public Map {
         for (int x = lo.x(); x <= hi.x(); ++x) {
           if (!SphereCoversVoxel(c, radius, Centre({x, y, z}), r)) continue;
           Worsen(worst, StateOfVoxel({x, y, z}));
-          if (worst == VoxelState::kOccupied) return worst;
+          if (Rank(worst) >= Rank(enough)) return worst;
         }
       }
     }
     return worst;
-  }
-  RegionState DoSweptSphereState(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double radius) const override {
-    return SweptBySpheres(a, b, radius, specs().resolution_m, [this](const Eigen::Vector3d& c, double r) { return DoSphereState(c, r); });
   }
   RaycastResult DoRaycast(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double range) const override {
     RaycastResult result;

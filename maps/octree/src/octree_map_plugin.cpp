@@ -25,6 +25,16 @@ class OctreeMap final : public BlockGridMap {
   RegionState DoSweptSphereState(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double r) const override {
     return SweptBySpheres(a, b, r, grid_.resolution_m(), [this](const Eigen::Vector3d& c, double rr) { return tree_.SphereState(c, rr); });
   }
+  bool DoIsSphereFree(const Eigen::Vector3d& c, double r, UnknownSpace unknown) const override {
+    return Allowed(tree_.SphereState(c, r, Forbidden(unknown)), unknown);
+  }
+  bool DoIsSweptSphereFree(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double r, UnknownSpace unknown) const override {
+    const VoxelState enough = Forbidden(unknown);
+    return Allowed(SweptBySpheres(
+                       a, b, r, grid_.resolution_m(), [&](const Eigen::Vector3d& c, double rr) { return tree_.SphereState(c, rr, enough); },
+                       enough),
+                   unknown);
+  }
   void DoMarkFree(const Eigen::Vector3d& c, double r) override {
     BlockGridMap::DoMarkFree(c, r);
     tree_.Update(grid_.touched_blocks());

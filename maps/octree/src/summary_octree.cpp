@@ -9,7 +9,7 @@ namespace {
 
 constexpr int kHalfSpan = 1 << (SummaryOctree::kLevels - 1);
 
-Eigen::Vector3i ChildCorner(const Eigen::Vector3i& corner, int level, int child) {
+inline Eigen::Vector3i ChildCorner(const Eigen::Vector3i& corner, int level, int child) {
   const int half = 1 << (level - 1);
   return corner + half * Eigen::Vector3i(child & 1, (child >> 1) & 1, (child >> 2) & 1);
 }
@@ -79,8 +79,9 @@ void SummaryOctree::Update(const std::vector<Eigen::Vector3i>& touched_blocks) {
   }
 }
 
-void SummaryOctree::Visit(std::int32_t index, int level, const Eigen::Vector3i& corner, const Eigen::Vector3d& c,
-                          double r, RegionState& worst) const {
+void SummaryOctree::Visit(std::int32_t index, int level, const Eigen::Vector3i& corner, const Query& q, RegionState& worst) const {
+  const Eigen::Vector3d& c = q.centre_W;
+  const double r = q.radius_m;
   const double block_m = kBlockEdge * grid_.resolution_m();
   const Eigen::Vector3d lo = (corner - Eigen::Vector3i::Constant(kHalfSpan)).cast<double>() * block_m;
   const Eigen::Vector3d hi = lo + Eigen::Vector3d::Constant((1 << level) * block_m);
@@ -102,10 +103,19 @@ void SummaryOctree::Visit(std::int32_t index, int level, const Eigen::Vector3i& 
     Worsen(worst, node.max_log_odds > 0.0f ? VoxelState::kOccupied : VoxelState::kUnknown);
     return;
   }
-  for (int child = 0; child < 8 && worst != VoxelState::kOccupied; ++child) {
+  // Children beyond the blocks within reach would fail the box test: integers say it sooner.
+  const int span = 1 << (level - 1);
+  bool half_ok[3][2];  // per axis: may the lower (0) and the upper (1) half hold blocks within reach?
+  for (int axis = 0; axis < 3; ++axis) {
+    const int middle = corner[axis] + span;
+    half_ok[axis][0] = q.lo[axis] < middle && corner[axis] <= q.hi[axis];
+    half_ok[axis][1] = q.lo[axis] < middle + span && middle <= q.hi[axis];
+  }
+  for (int child = 0; child < 8 && Rank(worst) < Rank(q.enough); ++child) {
+    if (!half_ok[0][child & 1] || !half_ok[1][(child >> 1) & 1] || !half_ok[2][(child >> 2) & 1]) continue;
     const Eigen::Vector3i child_corner = ChildCorner(corner, level, child);
     if (level > 1) {
-      Visit(node.children[child], level - 1, child_corner, c, r, worst);
+      Visit(node.children[child], level - 1, child_corner, q, worst);
       continue;
     }
     const Eigen::Vector3i block = child_corner - Eigen::Vector3i::Constant(kHalfSpan);
@@ -115,14 +125,40 @@ void SummaryOctree::Visit(std::int32_t index, int level, const Eigen::Vector3i& 
     if (!b) {
       Worsen(worst, VoxelState::kUnknown);
     } else if (!b->AllFree()) {
-      Worsen(worst, grid_.BlockSphereState(*b, c, r));
+      Worsen(worst, grid_.BlockSphereState(*b, c, r, q.enough));
     }
   }
 }
 
-RegionState SummaryOctree::SphereState(const Eigen::Vector3d& centre_W, double radius_m) const {
+RegionState SummaryOctree::SphereState(const Eigen::Vector3d& centre_W, double radius_m, VoxelState enough) const {
+  // Every node that may hold a covered voxel lies in the blocks within reach of the centre (one
+  // voxel more for rounding); the smallest node holding those blocks is found by their shared
+  // index bits, and the nodes above it would only pass the query down.
+  const double voxel_m = grid_.resolution_m();
+  const double reach = std::max(radius_m, kVoxelHalfDiagonal * voxel_m) + voxel_m;
+  const double block_m = kBlockEdge * voxel_m;
+  const Eigen::Array3d lo_blocks = ((centre_W.array() - reach) / block_m).floor() + kHalfSpan;
+  const Eigen::Array3d hi_blocks = ((centre_W.array() + reach) / block_m).floor() + kHalfSpan;
   RegionState worst = VoxelState::kFree;
-  Visit(0, kLevels, Eigen::Vector3i::Zero(), centre_W, radius_m, worst);
+  constexpr double kLimit = 2.0 * kHalfSpan;
+  const Query q{centre_W, radius_m, enough, lo_blocks.max(-1.0).min(kLimit).cast<int>(), hi_blocks.max(-1.0).min(kLimit).cast<int>()};
+  if ((lo_blocks < 0.0).any() || (hi_blocks >= kLimit).any()) {  // beyond the root: search it all
+    Visit(0, kLevels, Eigen::Vector3i::Zero(), q, worst);
+    return worst;
+  }
+  const int spread = (q.lo.x() ^ q.hi.x()) | (q.lo.y() ^ q.hi.y()) | (q.lo.z() ^ q.hi.z());
+  int first_level = 1;  // a node of level L spans 2^L blocks: the first whose index holds no differing bit
+  while ((spread >> first_level) != 0) ++first_level;
+  std::int32_t index = 0;
+  Eigen::Vector3i corner = Eigen::Vector3i::Zero();
+  int level = kLevels;
+  for (; level > first_level && index >= 0; --level) {  // a missing node holds only unknown voxels: Visit says so
+    const int bit = level - 1;
+    const int child = ((q.lo.x() >> bit) & 1) | (((q.lo.y() >> bit) & 1) << 1) | (((q.lo.z() >> bit) & 1) << 2);
+    corner = ChildCorner(corner, level, child);
+    index = nodes_[index].children[child];
+  }
+  Visit(index, level, corner, q, worst);
   return worst;
 }
 

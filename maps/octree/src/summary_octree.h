@@ -21,8 +21,9 @@ class SummaryOctree {
   void Clear() { nodes_.assign(1, Node{}); }
   /// Up-propagation after the blocks changed: their ancestors' summaries are recomputed.
   void Update(const std::vector<Eigen::Vector3i>& touched_blocks);
-  /// Worst state of the voxels the sphere covers (as BlockGrid::SphereState).
-  RegionState SphereState(const Eigen::Vector3d& centre_W, double radius_m) const;
+  /// Worst state of the voxels the sphere covers, searched up to `enough` (as
+  /// BlockGrid::SphereState), from the smallest node that holds the sphere.
+  RegionState SphereState(const Eigen::Vector3d& centre_W, double radius_m, VoxelState enough = VoxelState::kOccupied) const;
 
   std::size_t node_count() const { return nodes_.size(); }
   std::size_t MemoryBytes() const { return nodes_.capacity() * sizeof(Node); }
@@ -42,8 +43,13 @@ class SummaryOctree {
   };
   Summary BlockSummary(const Eigen::Vector3i& block) const;
   void Recompute(std::int32_t node, int level, const Eigen::Vector3i& corner);
-  void Visit(std::int32_t node, int level, const Eigen::Vector3i& corner, const Eigen::Vector3d& c, double r,
-             RegionState& worst) const;
+  struct Query {
+    Eigen::Vector3d centre_W;
+    double radius_m;
+    VoxelState enough;
+    Eigen::Vector3i lo, hi;  // the blocks within reach (in node corner coordinates), inclusive
+  };
+  void Visit(std::int32_t node, int level, const Eigen::Vector3i& corner, const Query& q, RegionState& worst) const;
 
   const BlockGrid& grid_;
   std::vector<Node> nodes_;  // [0] is the root

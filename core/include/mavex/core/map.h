@@ -109,6 +109,8 @@ class MAVEX_API Map {
   /// every quarter voxel along it.
   RegionState SweptSphereState(const Eigen::Vector3d& a_W, const Eigen::Vector3d& b_W,
                                double radius_m) const;
+  /// Whether the region holds no voxel the policy forbids (occupied; unknown too when blocked).
+  /// The same answer as testing SphereState(), but a backend may stop at the first such voxel.
   bool IsSphereFree(const Eigen::Vector3d& centre_W, double radius_m, UnknownSpace unknown) const;
   bool IsSweptSphereFree(const Eigen::Vector3d& a_W, const Eigen::Vector3d& b_W, double radius_m,
                          UnknownSpace unknown) const;
@@ -152,6 +154,10 @@ class MAVEX_API Map {
   virtual RegionState DoSphereState(const Eigen::Vector3d& centre_W, double radius_m) const = 0;
   virtual RegionState DoSweptSphereState(const Eigen::Vector3d& a_W, const Eigen::Vector3d& b_W,
                                          double radius_m) const = 0;
+  // Default: from DoSphereState() / DoSweptSphereState().
+  virtual bool DoIsSphereFree(const Eigen::Vector3d& centre_W, double radius_m, UnknownSpace unknown) const;
+  virtual bool DoIsSweptSphereFree(const Eigen::Vector3d& a_W, const Eigen::Vector3d& b_W, double radius_m,
+                                   UnknownSpace unknown) const;
   virtual RaycastResult DoRaycast(const Eigen::Vector3d& origin_W,
                                   const Eigen::Vector3d& direction_W, double max_range_m) const = 0;
   virtual const std::vector<FrontierBlock>& DoFrontierBlocks() const = 0;
