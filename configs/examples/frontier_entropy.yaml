@@ -11,3 +11,4 @@ goal_selector:
   optimise_path_yaws: true
   trade_yaw_for_time: false   # true: the goal's yaw maximises entropy over travel time (a mavex option)
   min_turn_deg: null   # half the camera's horizontal field of view
+  min_entropy_bits: 0.0   # > 0: frontier candidates seeing less entropy are given up (a mavex option)

@@ -135,9 +135,12 @@ GoalResult SelectByEntropy(const std::vector<Candidate>& candidates, const GoalR
     s.report.cost_s = rate.time_s;
     s.report.block = c.block;
     // "Not planned" until it is. A frontier candidate that sees nothing (its rays start inside an
-    // occupied voxel) is unusable as a goal: it counts against its block like a blocked goal.
+    // occupied voxel), or less than the floor, is unusable as a goal: it counts against its block
+    // like a blocked goal.
     const bool blind = std::all_of(s.views.begin(), s.views.end(), [](const YawValue& y) { return y.value <= 0.0; });
-    s.report.plan_status = !c.current && blind ? PlanResult::Status::kGoalBlocked : PlanResult::Status::kStopped;
+    const bool poor = !c.current && rate.entropy < options.min_entropy_bits;
+    if (poor) s.bound = 0.0;
+    s.report.plan_status = !c.current && (blind || poor) ? PlanResult::Status::kGoalBlocked : PlanResult::Status::kStopped;
     scored.push_back(s);
   }
   std::vector<std::size_t> order(scored.size());

@@ -27,6 +27,7 @@ struct FrontierEntropyConfig {
   bool optimise_path_yaws = true;         // intermediate waypoints get the best yaw too (§IV-F.2)
   bool trade_yaw_for_time = false;        // the goal's yaw maximises H / T, not H (the paper's)
   std::optional<double> min_turn_deg;     // a smaller turn in place is no candidate; null: hfov / 2
+  double min_entropy_bits = 0.0;          // a frontier candidate seeing less is unusable (0: none)
   template <class V>
   void Visit(V& v) {
     v("candidates", candidates, "N_c: frontier candidates sampled per iteration (the current position is added)").Within(1, 10000);
@@ -38,6 +39,8 @@ struct FrontierEntropyConfig {
     v("optimise_path_yaws", optimise_path_yaws, "give each intermediate waypoint of the chosen path its best yaw");
     v("trade_yaw_for_time", trade_yaw_for_time,
       "give each candidate the yaw of highest entropy over travel time, not of highest entropy (the paper's)");
+    v("min_entropy_bits", min_entropy_bits,
+      "a frontier candidate whose best view sees less entropy, bits, counts against its block like a blocked goal (0: none)").NonNegative();
     v("min_turn_deg", min_turn_deg,
       "the current position is a candidate only for a turn at least this large, deg; null: half the camera's horizontal field of view");
   }
@@ -90,6 +93,7 @@ struct SelectOptions {
   bool plan_only_possible_winners = true;
   bool optimise_path_yaws = true;
   bool trade_yaw_for_time = false;
+  double min_entropy_bits = 0.0;
 };
 
 /// A yaw for a view and what it is worth after a flight of `length_m`.
@@ -110,8 +114,8 @@ YawRate BestYawRate(const std::vector<YawValue>& views, double start_yaw_rad, do
 /// utility = H / max(length / v_max, |yaw change| / w_max). With `plan_only_possible_winners`,
 /// candidates are planned in order of the upper bound H / straight-line time and planning stops
 /// when no remaining bound beats the best utility found (candidates not planned report
-/// PlanResult::Status::kStopped; with `trade_yaw_for_time` the bound is taken over every yaw; a frontier candidate seeing no entropy at all reports
-/// kGoalBlocked, so the mission gives up on its block). The current position is a pure turn, skipped when its best yaw
+/// PlanResult::Status::kStopped; with `trade_yaw_for_time` the bound is taken over every yaw; a frontier candidate seeing no entropy at all,
+/// or less than `min_entropy_bits`, is not planned and reports kGoalBlocked, so the mission gives up on its block). The current position is a pure turn, skipped when its best yaw
 /// is less than `min_turn_rad` from the current one. Intermediate waypoints of the chosen path get
 /// their best yaw (`optimise_path_yaws`) among those that slow no segment: reachable at w_max
 /// from the previous waypoint's yaw within the segment's flight time at v_max, and leaving the

@@ -35,7 +35,7 @@ class FrontierEntropy final : public GoalSelector {
   GoalResult DoSelect(const GoalRequest& request, const StopCondition& stop) override {
     const int threshold = config_.min_frontier_voxels.value_or(request.min_frontier_voxels);
     const std::vector<Candidate> candidates = SampleCandidates(map_, request, area_, config_.candidates, threshold, rng_);
-    const SelectOptions options{config_.plan_only_possible_winners, config_.optimise_path_yaws, config_.trade_yaw_for_time};
+    const SelectOptions options{config_.plan_only_possible_winners, config_.optimise_path_yaws, config_.trade_yaw_for_time, config_.min_entropy_bits};
     return SelectByEntropy(candidates, request, tools_, options, stop);
   }
 

@@ -236,6 +236,34 @@ TEST(SelectByEntropy, TurnsInPlaceMovesUnsafeCandidatesAndSaysWhenNothingIsLeft)
   EXPECT_EQ(planner.calls, 0);
 }
 
+TEST(SelectByEntropy, AnEntropyFloorLeavesPoorCandidatesUnplannedAndCountedAgainstTheirBlocks) {
+  PointVehicle vehicle;
+  FieldUtility utility;
+  utility.field = [](const Eigen::Vector3d& p) { return p.x() < 0.5 ? 0.0 : p.x() < 3.0 ? 3.0 : 6.0; };
+  ScriptedPlanner planner;
+  const Tools tools{planner, vehicle, utility, 5.0 * M_PI / 180.0};
+  SelectOptions options;
+  // Without a floor the near candidate wins (3 bits over 2 s against 6 over 6 s).
+  GoalResult r = SelectByEntropy(Line({2, 6}), At({0.0, 0.0, 1.5}), tools, options, StopCondition::Never());
+  ASSERT_EQ(r.status, GoalResult::Status::kFound);
+  EXPECT_EQ(r.goal_W.position_W.x(), 2.0);
+  // With 4 bits it is not planned and counts against its block; the far one wins.
+  options.min_entropy_bits = 4.0;
+  planner.calls = 0;
+  r = SelectByEntropy(Line({2, 6}), At({0.0, 0.0, 1.5}), tools, options, StopCondition::Never());
+  ASSERT_EQ(r.status, GoalResult::Status::kFound);
+  EXPECT_EQ(r.goal_W.position_W.x(), 6.0);
+  EXPECT_EQ(r.candidates[0].plan_status, PlanResult::Status::kGoalBlocked);
+  EXPECT_EQ(planner.calls, 1);
+  // Above every candidate's entropy nothing is planned.
+  options.min_entropy_bits = 7.0;
+  planner.calls = 0;
+  r = SelectByEntropy(Line({2, 6}), At({0.0, 0.0, 1.5}), tools, options, StopCondition::Never());
+  EXPECT_EQ(r.status, GoalResult::Status::kNoReachable);
+  EXPECT_EQ(r.candidates[1].plan_status, PlanResult::Status::kGoalBlocked);
+  EXPECT_EQ(planner.calls, 0);
+}
+
 TEST(BestYawRate, TradesEntropyAgainstTheTimeToTurn) {
   const VehicleSpecs v{1.0, 0.5, 0.5, 0.2};  // 1 m/s, 0.5 rad/s
   const std::vector<YawValue> views{{0.0, 4.0}, {M_PI / 2, 6.0}, {M_PI, 9.0}};
