@@ -92,4 +92,14 @@ VoxelState SweptBySpheres(const Eigen::Vector3d& a, const Eigen::Vector3d& b, do
   return worst;
 }
 
+/// Whether the segment swept by the sphere is free under the policy: SweptBySpheres searched only
+/// up to Forbidden(unknown). `sphere(centre, radius, enough)` gives a RegionState searched up to `enough`.
+template <class SphereStateUpTo>
+bool SweptSpheresAllowed(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double radius, double resolution_m,
+                         SphereStateUpTo&& sphere, UnknownSpace unknown) {
+  const VoxelState enough = Forbidden(unknown);
+  const auto up_to_enough = [&](const Eigen::Vector3d& c, double r) { return sphere(c, r, enough); };
+  return Allowed(SweptBySpheres(a, b, radius, resolution_m, up_to_enough, enough), unknown);
+}
+
 }  // namespace mavex::maps

@@ -150,21 +150,19 @@ class OctomapMap final : public Map {
   }
   VoxelState DoState(const Eigen::Vector3d& p_W) const override { return StateOfVoxel(VoxelOf(p_W)); }
 
-  RegionState DoSphereState(const Eigen::Vector3d& c, double radius) const override { return SphereState(c, radius, VoxelState::kOccupied); }
+  RegionState DoSphereState(const Eigen::Vector3d& c, double radius) const override { return SphereStateUpTo(c, radius, VoxelState::kOccupied); }
   RegionState DoSweptSphereState(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double radius) const override {
     return SweptBySpheres(a, b, radius, specs().resolution_m, [this](const Eigen::Vector3d& c, double r) { return DoSphereState(c, r); });
   }
   bool DoIsSphereFree(const Eigen::Vector3d& c, double radius, UnknownSpace unknown) const override {
-    return Allowed(SphereState(c, radius, Forbidden(unknown)), unknown);
+    return Allowed(SphereStateUpTo(c, radius, Forbidden(unknown)), unknown);
   }
   bool DoIsSweptSphereFree(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double radius, UnknownSpace unknown) const override {
-    const VoxelState enough = Forbidden(unknown);
-    return Allowed(
-        SweptBySpheres(a, b, radius, specs().resolution_m, [&](const Eigen::Vector3d& c, double r) { return SphereState(c, r, enough); }, enough),
-        unknown);
+    const auto sphere = [this](const Eigen::Vector3d& c, double r, VoxelState enough) { return SphereStateUpTo(c, r, enough); };
+    return SweptSpheresAllowed(a, b, radius, specs().resolution_m, sphere, unknown);
   }
   // Every voxel the sphere covers (SphereCoversVoxel), by OctoMap's key search, up to `enough`.
-  RegionState SphereState(const Eigen::Vector3d& c, double radius, VoxelState enough) const {
+  RegionState SphereStateUpTo(const Eigen::Vector3d& c, double radius, VoxelState enough) const {
     const double r = specs().resolution_m;
     const Eigen::Vector3i lo = VoxelOf(Eigen::Vector3d(c.array() - radius)), hi = VoxelOf(Eigen::Vector3d(c.array() + radius));
     RegionState worst = VoxelState::kFree;

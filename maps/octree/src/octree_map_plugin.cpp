@@ -29,11 +29,8 @@ class OctreeMap final : public BlockGridMap {
     return Allowed(tree_.SphereState(c, r, Forbidden(unknown)), unknown);
   }
   bool DoIsSweptSphereFree(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double r, UnknownSpace unknown) const override {
-    const VoxelState enough = Forbidden(unknown);
-    return Allowed(SweptBySpheres(
-                       a, b, r, grid_.resolution_m(), [&](const Eigen::Vector3d& c, double rr) { return tree_.SphereState(c, rr, enough); },
-                       enough),
-                   unknown);
+    const auto sphere = [this](const Eigen::Vector3d& c, double rr, VoxelState enough) { return tree_.SphereState(c, rr, enough); };
+    return SweptSpheresAllowed(a, b, r, grid_.resolution_m(), sphere, unknown);
   }
   void DoMarkFree(const Eigen::Vector3d& c, double r) override {
     BlockGridMap::DoMarkFree(c, r);
