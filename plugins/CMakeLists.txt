@@ -1,3 +1,4 @@
+add_subdirectory(lattice)
 add_subdirectory(planners/rrt_star)
 add_subdirectory(goal_selectors/nearest_frontier)
 add_subdirectory(goal_selectors/nbvp)

@@ -99,6 +99,25 @@ void Map::DoStates(const Eigen::Vector3d* points_W, std::size_t count, VoxelStat
   for (std::size_t i = 0; i < count; ++i) states[i] = DoState(points_W[i]);
 }
 
+void Map::StatesInBox(const Eigen::Vector3i& first_voxel, const Eigen::Vector3i& size, VoxelState* states) const {
+  if ((size.array() < 0).any()) throw UsageError("Map::StatesInBox: the box size must not be negative");
+  if ((size.array() == 0).any()) return;
+  DoStatesInBox(first_voxel, size, states);
+}
+
+void Map::DoStatesInBox(const Eigen::Vector3i& first_voxel, const Eigen::Vector3i& size, VoxelState* states) const {
+  const double r = specs_.resolution_m;
+  std::vector<Eigen::Vector3d> row(static_cast<std::size_t>(size.x()));
+  for (int z = 0; z < size.z(); ++z) {
+    for (int y = 0; y < size.y(); ++y) {
+      for (int x = 0; x < size.x(); ++x) {
+        row[x] = ((first_voxel + Eigen::Vector3i(x, y, z)).cast<double>().array() + 0.5).matrix() * r;
+      }
+      DoStates(row.data(), row.size(), states + (static_cast<std::size_t>(z) * size.y() + y) * size.x());
+    }
+  }
+}
+
 RegionState Map::SphereState(const Eigen::Vector3d& centre_W, double radius_m) const {
   RequireFinite(centre_W, "Map::SphereState", "centre");
   RequireRadius(radius_m, "Map::SphereState");

@@ -53,6 +53,36 @@ const Block* BlockGrid::FindBlock(const Eigen::Vector3i& block) const {
   return it == blocks_.end() ? nullptr : it->second.get();
 }
 
+void BlockGrid::StatesInBox(const Eigen::Vector3i& first, const Eigen::Vector3i& size, VoxelState* states) const {
+  const Eigen::Vector3i last = first + size - Eigen::Vector3i::Ones();
+  const Eigen::Vector3i b0 = BlockOfVoxel(first), b1 = BlockOfVoxel(last);
+  const auto out = [&](int x, int y, int z) -> VoxelState& {
+    return states[(static_cast<std::size_t>(z - first.z()) * size.y() + (y - first.y())) * size.x() + (x - first.x())];
+  };
+  for (int bz = b0.z(); bz <= b1.z(); ++bz) {
+    for (int by = b0.y(); by <= b1.y(); ++by) {
+      for (int bx = b0.x(); bx <= b1.x(); ++bx) {
+        const Eigen::Vector3i b(bx, by, bz);
+        const Block* block = FindBlock(b);
+        const Eigen::Vector3i lo = (b * kBlockEdge).cwiseMax(first), hi = (b * kBlockEdge + Eigen::Vector3i::Constant(kBlockEdge - 1)).cwiseMin(last);
+        for (int z = lo.z(); z <= hi.z(); ++z) {
+          for (int y = lo.y(); y <= hi.y(); ++y) {
+            VoxelState* row = &out(lo.x(), y, z);
+            if (!block) {
+              std::fill(row, row + (hi.x() - lo.x() + 1), VoxelState::kUnknown);
+              continue;
+            }
+            const LogOddsCell* cells = &block->log_odds[Block::Local(lo.x() - bx * kBlockEdge, y - by * kBlockEdge, z - bz * kBlockEdge)];
+            for (int x = 0; x <= hi.x() - lo.x(); ++x) {
+              row[x] = cells[x] > 0 ? VoxelState::kOccupied : cells[x] < 0 ? VoxelState::kFree : VoxelState::kUnknown;
+            }
+          }
+        }
+      }
+    }
+  }
+}
+
 Block* BlockGrid::Find(const Eigen::Vector3i& block) { return const_cast<Block*>(FindBlock(block)); }
 
 Block& BlockGrid::GetOrCreate(const Eigen::Vector3i& block) {

@@ -61,6 +61,9 @@ class BlockGrid {
   float LogOdds(const Eigen::Vector3i& voxel) const;  // 0 where nothing is allocated
   VoxelState State(const Eigen::Vector3i& voxel) const { return StateOf(LogOdds(voxel)); }
   const Block* FindBlock(const Eigen::Vector3i& block) const;
+  /// Map::StatesInBox: the states of the voxels first .. first + size - 1, x fastest, one block
+  /// look-up per block the box meets (unallocated blocks are unknown).
+  void StatesInBox(const Eigen::Vector3i& first, const Eigen::Vector3i& size, VoxelState* states) const;
 
   /// Worst state of the voxels the sphere covers (SphereCoversVoxel): block summaries first, voxels only
   /// in blocks that are neither all free nor unallocated (= all unknown). The search stops once

@@ -24,6 +24,9 @@ class BlockGridMap : public Map {
   IntegrationStats DoIntegrate(const DepthFrame& frame) override { return grid_.Integrate(frame); }
   double DoOccupancyProbability(const Eigen::Vector3d& p_W) const override { return ProbabilityOf(grid_.LogOdds(grid_.VoxelOf(p_W))); }
   VoxelState DoState(const Eigen::Vector3d& p_W) const override { return grid_.State(grid_.VoxelOf(p_W)); }
+  void DoStatesInBox(const Eigen::Vector3i& first, const Eigen::Vector3i& size, VoxelState* states) const override {
+    grid_.StatesInBox(first, size, states);
+  }
   RegionState DoSphereState(const Eigen::Vector3d& c, double r) const override { return grid_.SphereState(c, r); }
   RegionState DoSweptSphereState(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double r) const override {
     return grid_.SweptSphereState(a, b, r);

@@ -101,6 +101,11 @@ class MAVEX_API Map {
   double EntropyBits(const Eigen::Vector3d& p_W) const;
   /// States of many points at once (the lattice utilities query thousands per view).
   void States(const Eigen::Vector3d* points_W, std::size_t count, VoxelState* states) const;
+  /// States of every voxel of an integer box: voxel v is the cube [v r, (v + 1) r) of the map's
+  /// grid (r = specs().resolution_m), the box holds the voxels first .. first + size - 1, and
+  /// `states` receives size.prod() values, x fastest, then y, then z. Block backends answer a
+  /// block at a time (the lattice utilities' batched look-ups). Throws UsageError on a negative size.
+  void StatesInBox(const Eigen::Vector3i& first_voxel, const Eigen::Vector3i& size, VoxelState* states) const;
 
   /// Worst state of the voxels the sphere covers (SphereCoversVoxel), answered at the coarsest
   /// level that suffices.
@@ -151,6 +156,8 @@ class MAVEX_API Map {
   virtual double DoOccupancyProbability(const Eigen::Vector3d& p_W) const = 0;
   virtual VoxelState DoState(const Eigen::Vector3d& p_W) const;  // from the probability
   virtual void DoStates(const Eigen::Vector3d* points_W, std::size_t count, VoxelState* states) const;
+  // Default: DoStates() at the voxel centres.
+  virtual void DoStatesInBox(const Eigen::Vector3i& first_voxel, const Eigen::Vector3i& size, VoxelState* states) const;
   virtual RegionState DoSphereState(const Eigen::Vector3d& centre_W, double radius_m) const = 0;
   virtual RegionState DoSweptSphereState(const Eigen::Vector3d& a_W, const Eigen::Vector3d& b_W,
                                          double radius_m) const = 0;

@@ -1,4 +1,5 @@
 #pragma once
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -12,6 +13,9 @@ struct UtilitySpecs {
   std::string unit;             // "bits" (entropy), "faces" (coverage), "voxels" (information gain)
   bool optimises_yaw = false;   // Evaluate() can choose the best yaw for a position (seed 001 §IV-F)
   bool marginal = false;        // honours UtilityRequest::given_W: value of a view given others (seed 000 Alg. 2)
+  /// An upper bound of value over every view (seed 000's max(I) = max |V_psi|), for selectors
+  /// that stop evaluating once no view can win; infinity when none is known.
+  double max_value = std::numeric_limits<double>::infinity();
 };
 
 struct UtilityRequest {

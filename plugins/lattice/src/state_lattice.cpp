@@ -1,0 +1,284 @@
+#include "state_lattice.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "mavex/core/errors.h"
+
+namespace mavex::lattice {
+namespace {
+
+// Where the segment p-q leaves the voxel holding p (q if it never does); voxels are [k r, (k + 1) r).
+Eigen::Vector3d LeavingVoxel(const Eigen::Vector3d& p_W, const Eigen::Vector3d& q_W, double r) {
+  const Eigen::Vector3d d = q_W - p_W;
+  const Eigen::Vector3d lo = (p_W / r).array().floor().matrix() * r;
+  double exit = 1.0;
+  for (int i = 0; i < 3; ++i) {
+    if (d[i] > 0.0) exit = std::min(exit, (lo[i] + r - p_W[i]) / d[i]);
+    if (d[i] < 0.0) exit = std::min(exit, (lo[i] - p_W[i]) / d[i]);
+  }
+  return p_W + std::min(1.0, exit + 1e-9) * d;
+}
+
+// Distance from a point to the segment a-b.
+double SegmentDistance(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  const Eigen::Vector3d ab = b - a;
+  const double l2 = ab.squaredNorm();
+  const double t = l2 > 0.0 ? std::clamp((p - a).dot(ab) / l2, 0.0, 1.0) : 0.0;
+  return (a + t * ab - p).norm();
+}
+
+}  // namespace
+
+const std::array<Heading, 16>& Headings() {
+  static const std::array<Heading, 16> headings = [] {
+    const int steps[16][2] = {{1, 0}, {2, 1}, {1, 1}, {1, 2}, {0, 1}, {-1, 2}, {-1, 1}, {-2, 1},
+                              {-1, 0}, {-2, -1}, {-1, -1}, {-1, -2}, {0, -1}, {1, -2}, {1, -1}, {2, -1}};
+    std::array<Heading, 16> h;
+    for (int i = 0; i < 16; ++i) h[i] = {Eigen::Vector2i(steps[i][0], steps[i][1]), std::atan2(steps[i][1], steps[i][0])};
+    return h;
+  }();
+  return headings;
+}
+
+int NearestHeading(double yaw_rad) {
+  int best = 0;
+  for (int i = 1; i < 16; ++i) {
+    if (YawDistance(yaw_rad, Headings()[i].yaw_rad) < YawDistance(yaw_rad, Headings()[best].yaw_rad) - 1e-12) best = i;
+  }
+  return best;
+}
+
+LatticeSetup MakeSetup(const LatticeConfig& config, const std::string& block, double resolution_m, double hfov_rad,
+                       double safety_radius_m, const Aabb& bounds_W, double band_min_z_m, double band_max_z_m) {
+  if (!bounds_W.IsValid()) throw UsageError(block + ": the state lattice lies inside the exploration bounds, which the host did not give");
+  LatticeSetup s;
+  s.resolution_m = resolution_m;
+  s.safety_radius_m = safety_radius_m;
+  s.bounds_W = bounds_W;
+  s.spacing_m = config.spacing_m.value_or(std::ceil(0.2 / resolution_m - 1e-9) * resolution_m);
+  const double voxels = s.spacing_m / resolution_m;
+  if (std::abs(voxels - std::round(voxels)) > 1e-6 * std::max(1.0, voxels) || std::round(voxels) < 1.0) {
+    const double below = std::max(1.0, std::floor(voxels)) * resolution_m, above = std::ceil(voxels) * resolution_m;
+    throw ConfigError(block + ".spacing_m: " + FormatNumber(s.spacing_m) + " m is not a whole number of map voxels (map.resolution_m " +
+                      FormatNumber(resolution_m) + " m); allowed: multiples of it, e.g. " + FormatNumber(below) + " or " + FormatNumber(above));
+  }
+  s.spacing_m = std::round(voxels) * resolution_m;
+  s.max_move_angle_rad = config.max_move_angle_deg ? *config.max_move_angle_deg * M_PI / 180.0 : 0.5 * hfov_rad;
+  const double z_lo = std::max(band_min_z_m, bounds_W.min_W.z()), z_hi = std::min(band_max_z_m, bounds_W.max_W.z());
+  if (config.fixed_height_m) {
+    const double z = *config.fixed_height_m;
+    if (!(z >= bounds_W.min_W.z() && z <= bounds_W.max_W.z())) {
+      throw ConfigError(block + ".fixed_height_m: " + FormatNumber(z) + " m is outside the exploration bounds (z from " +
+                        FormatNumber(bounds_W.min_W.z()) + " to " + FormatNumber(bounds_W.max_W.z()) + " m)");
+    }
+    s.origin_z_m = z;
+    s.levels = 1;
+  } else {
+    if (!(z_hi >= z_lo)) throw ConfigError(block + ": the sampling band lies outside the exploration bounds; the lattice has no level");
+    s.origin_z_m = z_lo;
+    s.levels = static_cast<int>(std::floor((z_hi - z_lo) / s.spacing_m + 1e-9)) + 1;
+  }
+  s.vertical_moves = config.vertical_moves && s.levels > 1;
+  return s;
+}
+
+StateLattice::StateLattice(const LatticeSetup& setup, const Vehicle& vehicle) : setup_(setup) {
+  const double r = setup.resolution_m;
+  voxels_per_step_ = static_cast<int>(std::lround(setup.spacing_m / r));
+  // x and y at voxel centres, z at the first level; the origin's voxel by a floor robust to the
+  // rounding of heights such as 1.0 at 0.1 m (any consistent choice works: offsets are integers).
+  origin_W_ = Eigen::Vector3d(0.5 * r, 0.5 * r, setup.origin_z_m);
+  origin_voxel_ = (origin_W_ / r + Eigen::Vector3d::Constant(1e-9)).array().floor().cast<int>();
+  sub_voxel_ = origin_W_ / r - origin_voxel_.cast<double>();
+  const Eigen::Vector3d p0 = sub_voxel_ * r;  // a lattice point, in its voxel's frame (voxel 0 = [0, r)^3)
+  const double R = setup.safety_radius_m;
+
+  // The sphere: voxels whose centres lie within R, and the one holding the point.
+  const int n = static_cast<int>(std::ceil(R / r)) + 1;
+  for (int z = -n; z <= n; ++z) {
+    for (int y = -n; y <= n; ++y) {
+      for (int x = -n; x <= n; ++x) {
+        const Eigen::Vector3i v(x, y, z);
+        if (SphereCoversVoxel(p0, R, (v.cast<double>().array() + 0.5).matrix() * r, r)) sphere_.push_back(v);
+      }
+    }
+  }
+  const auto less = [](const Eigen::Vector3i& a, const Eigen::Vector3i& b) {
+    return std::lexicographical_compare(a.data(), a.data() + 3, b.data(), b.data() + 3);
+  };
+  std::sort(sphere_.begin(), sphere_.end(), less);
+  const auto in_sphere = [&](const Eigen::Vector3i& v, const Eigen::Vector3i& centre_voxel) {
+    return std::binary_search(sphere_.begin(), sphere_.end(), Eigen::Vector3i(v - centre_voxel), less);
+  };
+
+  // The swath of a move by `step`: voxels whose centres lie within R of the segment, or that hold
+  // one of its points (every quarter voxel), less both end spheres.
+  const auto swath = [&](const Eigen::Vector3i& step) {
+    const Eigen::Vector3d p1 = p0 + setup.spacing_m * step.cast<double>();
+    const Eigen::Vector3i end_voxel = voxels_per_step_ * step;
+    std::vector<Eigen::Vector3i> out;
+    const Eigen::Vector3i lo = (p0.cwiseMin(p1).array() / r - R / r - 1).floor().cast<int>();
+    const Eigen::Vector3i hi = (p0.cwiseMax(p1).array() / r + R / r + 1).floor().cast<int>();
+    std::vector<Eigen::Vector3i> held;
+    const int samples = std::max(1, static_cast<int>(std::ceil((p1 - p0).norm() / (0.25 * r))));
+    for (int i = 0; i <= samples; ++i) held.push_back(((p0 + (p1 - p0) * (static_cast<double>(i) / samples)) / r).array().floor().cast<int>());
+    for (int z = lo.z(); z <= hi.z(); ++z) {
+      for (int y = lo.y(); y <= hi.y(); ++y) {
+        for (int x = lo.x(); x <= hi.x(); ++x) {
+          const Eigen::Vector3i v(x, y, z);
+          const bool covered = SegmentDistance((v.cast<double>().array() + 0.5).matrix() * r, p0, p1) <= R ||
+                               std::find(held.begin(), held.end(), v) != held.end();
+          if (covered && !in_sphere(v, Eigen::Vector3i::Zero()) && !in_sphere(v, end_voxel)) out.push_back(v);
+        }
+      }
+    }
+    return out;
+  };
+
+  for (int h = 0; h < 16; ++h) {
+    const double yaw = Headings()[h].yaw_rad;
+    const Pose here(Eigen::Vector3d::Zero(), yaw);
+    std::vector<Primitive>& prims = primitives_[h];
+    for (int m = 0; m < 16; ++m) {
+      if (YawDistance(yaw, Headings()[m].yaw_rad) > setup.max_move_angle_rad + 1e-9) continue;
+      Primitive p;
+      p.step = Eigen::Vector3i(Headings()[m].step.x(), Headings()[m].step.y(), 0);
+      p.to_heading = h;
+      prims.push_back(p);
+    }
+    if (setup.vertical_moves) {
+      for (int dz : {1, -1}) {
+        Primitive p;
+        p.step = Eigen::Vector3i(0, 0, dz);
+        p.to_heading = h;
+        prims.push_back(p);
+      }
+    }
+    for (int dh : {1, 15}) {
+      Primitive p;
+      p.to_heading = (h + dh) % 16;
+      prims.push_back(p);
+    }
+    for (Primitive& p : prims) {
+      const Pose to(setup.spacing_m * p.step.cast<double>(), Headings()[p.to_heading].yaw_rad);
+      p.cost_s = vehicle.SegmentTimeS(here, to);
+      if (p.step != Eigen::Vector3i::Zero()) p.swath = swath(p.step);
+    }
+  }
+}
+
+Eigen::Vector3i StateLattice::Nearest(const Eigen::Vector3d& p_W) const {
+  Eigen::Vector3i i = ((p_W - origin_W_) / setup_.spacing_m).array().round().cast<int>();
+  i.z() = std::clamp(i.z(), 0, setup_.levels - 1);
+  return i;
+}
+
+bool StateLattice::InLattice(const Eigen::Vector3i& index) const {
+  return index.z() >= 0 && index.z() < setup_.levels && setup_.bounds_W.Contains(Position(index)) && FitsKey(index);
+}
+
+std::size_t StateLattice::SwathVoxels() const {
+  std::size_t n = 0;
+  for (const auto& prims : primitives_) {
+    for (const Primitive& p : prims) n += p.swath.size();
+  }
+  return n;
+}
+
+LatticeCollision::LatticeCollision(const StateLattice& lattice, const Map& map) : lattice_(lattice), map_(map), cache_(map) { Reset(); }
+
+void LatticeCollision::Reset() {
+  const LatticeSetup& s = lattice_.setup();
+  const double margin = s.safety_radius_m + s.resolution_m;
+  cache_.Reset(((s.bounds_W.min_W.array() - margin) / s.resolution_m).floor().cast<int>(),
+               ((s.bounds_W.max_W.array() + margin) / s.resolution_m).floor().cast<int>(), VoxelState::kUnknown);
+  states_.clear();
+}
+
+bool LatticeCollision::AllFree(const Eigen::Vector3i& voxel, const std::vector<Eigen::Vector3i>& offsets) {
+  for (const Eigen::Vector3i& o : offsets) {
+    if (cache_.At(voxel + o) != VoxelState::kFree) return false;
+  }
+  return true;
+}
+
+bool LatticeCollision::IsStateFree(const Eigen::Vector3i& index) {
+  const auto [it, inserted] = states_.try_emplace(PackKey(index), false);
+  if (inserted) it->second = lattice_.InLattice(index) && AllFree(lattice_.VoxelOf(index), lattice_.SphereOffsets());
+  return it->second;
+}
+
+bool LatticeCollision::IsMoveFree(const Eigen::Vector3i& from, const Primitive& primitive) {
+  return IsStateFree(from + primitive.step) && AllFree(lattice_.VoxelOf(from), primitive.swath);
+}
+
+LatticeSearch::LatticeSearch(const StateLattice& lattice, LatticeCollision& collision, const Vehicle& vehicle, const Pose& start_W,
+                             BestFirstSearch::Heuristic heuristic)
+    : lattice_(lattice), collision_(collision), start_W_(start_W), search_(std::move(heuristic)) {
+  const LatticeSetup& s = lattice.setup();
+  const Map& map = collision.map();
+  const int heading = NearestHeading(start_W.yaw_rad);
+  const double reach = 2.0 * s.safety_radius_m;
+  const int n = static_cast<int>(std::ceil(reach / s.spacing_m)) + 1;
+  const Eigen::Vector3i centre = lattice.Nearest(start_W.position_W);
+  std::vector<std::pair<double, Eigen::Vector3i>> near;
+  for (int dz = (s.levels > 1 ? -n : 0); dz <= (s.levels > 1 ? n : 0); ++dz) {
+    for (int dy = -n; dy <= n; ++dy) {
+      for (int dx = -n; dx <= n; ++dx) {
+        const Eigen::Vector3i i = centre + Eigen::Vector3i(dx, dy, dz);
+        const double d = (lattice.Position(i) - start_W.position_W).norm();
+        if (d <= reach) near.emplace_back(d, i);
+      }
+    }
+  }
+  std::stable_sort(near.begin(), near.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  const auto join = [&](bool escape) {
+    for (const auto& [d, i] : near) {
+      if (!escape && d > s.spacing_m * 1.8) break;  // the states around the start's cell
+      if (!collision.IsStateFree(i)) continue;
+      const Eigen::Vector3d p = lattice.Position(i);
+      const bool free = escape ? map.IsSweptSphereFree(LeavingVoxel(start_W.position_W, p, s.resolution_m), p, 0.5 * s.resolution_m, UnknownSpace::kFree)
+                               : map.IsSweptSphereFree(start_W.position_W, p, s.safety_radius_m, UnknownSpace::kBlocked);
+      if (!free) continue;
+      search_.AddStart(PackKey(i, heading), vehicle.SegmentTimeS(start_W, Pose(p, Headings()[heading].yaw_rad)));
+      started_ = true;
+      if (escape) return;  // the nearest way out only
+    }
+  };
+  join(false);
+  if (!started_) join(true);
+}
+
+std::optional<BestFirstSearch::Settled> LatticeSearch::Next() {
+  return search_.Next([&](LatticeKey key, const auto& emit) {
+    const LatticeState s = LatticeState::FromKey(key);
+    for (const Primitive& p : lattice_.Primitives(s.heading)) {
+      if (p.step == Eigen::Vector3i::Zero()) {
+        emit(PackKey(s.index, p.to_heading), p.cost_s);
+      } else if (collision_.IsMoveFree(s.index, p)) {
+        emit(PackKey(s.index + p.step, p.to_heading), p.cost_s);
+      }
+    }
+  });
+}
+
+Path LatticeSearch::PathTo(LatticeKey key) const {
+  Path path;
+  path.waypoints_W.push_back(start_W_);
+  const std::vector<LatticeKey> keys = search_.PathTo(key);
+  std::vector<LatticeState> states;
+  for (LatticeKey k : keys) states.push_back(LatticeState::FromKey(k));
+  for (std::size_t i = 0; i < states.size(); ++i) {
+    // A state between two moves of the same step and heading is no turning point.
+    if (i >= 1 && i + 1 < states.size() && states[i - 1].heading == states[i].heading && states[i].heading == states[i + 1].heading &&
+        states[i].index - states[i - 1].index == states[i + 1].index - states[i].index && states[i].index != states[i - 1].index) {
+      continue;
+    }
+    path.waypoints_W.push_back(lattice_.StatePose(states[i]));
+  }
+  return path;
+}
+
+}  // namespace mavex::lattice

@@ -1,0 +1,499 @@
+#include "view_tables.h"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+#include <unordered_map>
+
+#include "grid_search.h"
+#include "mavex/core/errors.h"
+#include "mavex/core/params.h"
+#include "state_lattice.h"
+
+namespace mavex::lattice {
+namespace {
+
+constexpr char kMagic[8] = {'M', 'A', 'V', 'E', 'X', 'V', 'T', '1'};
+constexpr std::uint32_t kFormat = 1;
+
+double MsSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+}
+
+std::uint64_t Fnv1a(const char* data, std::size_t n, std::uint64_t h = 1469598103934665603ULL) {
+  for (std::size_t i = 0; i < n; ++i) h = (h ^ static_cast<unsigned char>(data[i])) * 1099511628211ULL;
+  return h;
+}
+
+// The camera of a heading in the frame of the lattice point's voxel (voxel 0 = [0, r)^3).
+struct Camera {
+  Eigen::Isometry3d X_LS, X_SL;
+  const CameraIntrinsics* k;
+  double near_m, far_m;
+  Eigen::Vector3d centre() const { return X_LS.translation(); }
+  bool Contains(const Eigen::Vector3d& q) const {
+    const Eigen::Vector3d p = X_SL * q;
+    if (!(p.z() >= near_m && p.z() <= far_m)) return false;
+    const double u = k->fx_px * p.x() / p.z() + k->cx_px, v = k->fy_px * p.y() / p.z() + k->cy_px;
+    return u >= 0.0 && u <= k->width_px && v >= 0.0 && v <= k->height_px;
+  }
+  // Image coordinates, false behind the camera.
+  bool Project(const Eigen::Vector3d& q, Eigen::Vector2d* uv) const {
+    const Eigen::Vector3d p = X_SL * q;
+    if (p.z() <= 1e-9) return false;
+    *uv = Eigen::Vector2d(k->fx_px * p.x() / p.z() + k->cx_px, k->fy_px * p.y() / p.z() + k->cy_px);
+    return true;
+  }
+  // Voxel box holding the frustum.
+  void Box(double r, Eigen::Vector3i* lo, Eigen::Vector3i* hi) const {
+    Eigen::Vector3d mn = Eigen::Vector3d::Constant(1e300), mx = -mn;
+    for (double z : {near_m, far_m}) {
+      for (double u : {0.0, static_cast<double>(k->width_px)}) {
+        for (double v : {0.0, static_cast<double>(k->height_px)}) {
+          const Eigen::Vector3d q = X_LS * Eigen::Vector3d((u - k->cx_px) / k->fx_px * z, (v - k->cy_px) / k->fy_px * z, z);
+          mn = mn.cwiseMin(q);
+          mx = mx.cwiseMax(q);
+        }
+      }
+    }
+    *lo = (mn / r).array().floor().cast<int>();
+    *hi = (mx / r).array().floor().cast<int>();
+  }
+};
+
+Camera MakeCamera(const ViewSetup& s, double yaw_rad) {
+  Camera c;
+  c.X_LS = Pose(s.sub_voxel * s.resolution_m, yaw_rad).ToIsometry() * s.X_BS;
+  c.X_SL = c.X_LS.inverse();
+  c.k = &s.intrinsics;
+  c.near_m = std::max(s.min_range_m, 1e-6);
+  c.far_m = s.max_range_m;
+  return c;
+}
+
+Eigen::Vector3d Centre(const Eigen::Vector3i& v, double r) { return (v.cast<double>().array() + 0.5).matrix() * r; }
+
+// The voxels the ray from c to the centre of w crosses (Amanatides-Woo), in order, after c's own
+// voxel and before w: `visit(voxel)` returns false to stop. The one traversal of the tables and
+// of the brute-force reference.
+template <class Visit>
+void Traverse(const Eigen::Vector3d& c, const Eigen::Vector3i& w, double r, Visit&& visit) {
+  const Eigen::Vector3d d = Centre(w, r) - c;
+  Eigen::Vector3i v = (c / r).array().floor().cast<int>(), step;
+  Eigen::Vector3d t_max, t_delta;
+  for (int i = 0; i < 3; ++i) {
+    step[i] = d[i] > 0 ? 1 : (d[i] < 0 ? -1 : 0);
+    t_max[i] = step[i] ? ((v[i] + (step[i] > 0 ? 1 : 0)) * r - c[i]) / d[i] : 1e300;
+    t_delta[i] = step[i] ? r / std::abs(d[i]) : 1e300;
+  }
+  while (v != w) {
+    int axis = 0;
+    if (t_max[1] < t_max[axis]) axis = 1;
+    if (t_max[2] < t_max[axis]) axis = 2;
+    if (t_max[axis] >= 1.0) return;  // the centre comes first (only by rounding)
+    v[axis] += step[axis];
+    t_max[axis] += t_delta[axis];
+    if (v == w || !visit(v)) return;
+  }
+}
+
+ViewTable BuildTable(const ViewSetup& s, double yaw_rad) {
+  const double r = s.resolution_m;
+  const Camera cam = MakeCamera(s, yaw_rad);
+  const Eigen::Vector3d c = cam.centre();
+  const Eigen::Vector3i camera_voxel = (c / r).array().floor().cast<int>();
+  Eigen::Vector3i lo, hi;
+  cam.Box(r, &lo, &hi);
+
+  // The ray tree: a node's parent is the voxel its ray crosses just before entering it (an
+  // occluder outside the frustum joins as an uncounted node).
+  struct Node {
+    Eigen::Vector3i v;
+    int parent = -1;
+    bool counted = false;
+    double distance = 0.0;
+  };
+  std::vector<Node> nodes;
+  std::unordered_map<LatticeKey, int> ids;
+  for (int z = lo.z(); z <= hi.z(); ++z) {
+    for (int y = lo.y(); y <= hi.y(); ++y) {
+      for (int x = lo.x(); x <= hi.x(); ++x) {
+        const Eigen::Vector3i v(x, y, z);
+        if (v == camera_voxel || !cam.Contains(Centre(v, r))) continue;
+        ids.emplace(PackKey(v), static_cast<int>(nodes.size()));
+        nodes.push_back({v, -1, true, (Centre(v, r) - c).norm()});
+      }
+    }
+  }
+  for (std::size_t i = 0; i < nodes.size(); ++i) {  // grows with the occluders outside the frustum
+    std::optional<Eigen::Vector3i> before;
+    const Eigen::Vector3i w = nodes[i].v;
+    Traverse(c, w, r, [&](const Eigen::Vector3i& v) {
+      before = v;
+      return true;
+    });
+    if (!before) continue;  // next to the camera's voxel: a root
+    const auto [it, inserted] = ids.emplace(PackKey(*before), static_cast<int>(nodes.size()));
+    if (inserted) nodes.push_back({*before, -1, false, (Centre(*before, r) - c).norm()});
+    nodes[i].parent = it->second;
+  }
+  // Children nearest first (ties: by offset), then depth-first.
+  const auto nearer = [&](int a, int b) {
+    if (nodes[a].distance != nodes[b].distance) return nodes[a].distance < nodes[b].distance;
+    return std::lexicographical_compare(nodes[a].v.data(), nodes[a].v.data() + 3, nodes[b].v.data(), nodes[b].v.data() + 3);
+  };
+  std::vector<std::vector<int>> children(nodes.size());
+  std::vector<int> roots;
+  for (std::size_t i = 0; i < nodes.size(); ++i) (nodes[i].parent < 0 ? roots : children[nodes[i].parent]).push_back(static_cast<int>(i));
+  std::sort(roots.begin(), roots.end(), nearer);
+  for (auto& ch : children) std::sort(ch.begin(), ch.end(), nearer);
+
+  ViewTable t;
+  std::vector<int> position(nodes.size(), -1);  // node -> DFS index
+  std::vector<std::pair<int, std::size_t>> stack;  // (node, next child)
+  for (int root : roots) {
+    stack.emplace_back(root, 0);
+    position[root] = static_cast<int>(t.offset.size());
+    t.offset.push_back({static_cast<std::int16_t>(nodes[root].v.x()), static_cast<std::int16_t>(nodes[root].v.y()), static_cast<std::int16_t>(nodes[root].v.z())});
+    t.counted.push_back(nodes[root].counted);
+    t.end.push_back(0);
+    while (!stack.empty()) {
+      auto& [n, next] = stack.back();
+      if (next < children[n].size()) {
+        const int ch = children[n][next++];
+        position[ch] = static_cast<int>(t.offset.size());
+        t.offset.push_back({static_cast<std::int16_t>(nodes[ch].v.x()), static_cast<std::int16_t>(nodes[ch].v.y()), static_cast<std::int16_t>(nodes[ch].v.z())});
+        t.counted.push_back(nodes[ch].counted);
+        t.end.push_back(0);
+        stack.emplace_back(ch, 0);
+      } else {
+        t.end[position[n]] = static_cast<std::int32_t>(t.offset.size());
+        stack.pop_back();
+      }
+    }
+  }
+  t.lo = Eigen::Vector3i::Constant(1 << 30);
+  t.hi = -t.lo;
+  for (const Node& n : nodes) {
+    t.lo = t.lo.cwiseMin(n.v);
+    t.hi = t.hi.cwiseMax(n.v);
+  }
+  std::vector<int> counted_nodes;
+  for (std::size_t i = 0; i < nodes.size(); ++i) {
+    if (nodes[i].counted) counted_nodes.push_back(static_cast<int>(i));
+  }
+  std::sort(counted_nodes.begin(), counted_nodes.end(), nearer);
+  t.frustum_voxels = static_cast<std::int32_t>(counted_nodes.size());
+
+  // Faces observed from the camera under the judge's rules (DESIGN §6).
+  const double cos_max = std::cos(s.max_incidence_rad);
+  for (int n : counted_nodes) {
+    t.by_distance.push_back(position[n]);
+    const Eigen::Vector3i& v = nodes[n].v;
+    for (int f = 0; f < 6; ++f) {
+      const int axis = f / 2;
+      const double sign = (f % 2) ? 1.0 : -1.0;
+      Eigen::Vector3d normal = Eigen::Vector3d::Zero();
+      normal[axis] = sign;
+      const Eigen::Vector3d face_centre = Centre(v, r) + 0.5 * r * normal;
+      const Eigen::Vector3d ray = face_centre - c;
+      if (ray.dot(normal) >= 0.0) continue;  // seen from behind
+      if (-ray.normalized().dot(normal) < cos_max - 1e-12 || !cam.Contains(face_centre)) continue;
+      const int a = (axis + 1) % 3, b = (axis + 2) % 3;
+      const double corners[4][2] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+      FaceProjection face;
+      face.node = position[n];
+      face.face = static_cast<std::uint8_t>(f);
+      Eigen::Vector2d uv[4];
+      bool ok = true;
+      for (int k = 0; k < 4 && ok; ++k) {
+        Eigen::Vector3d q = v.cast<double>() * r;
+        q[axis] += (f % 2) ? r : 0.0;
+        q[a] += corners[k][0] * r;
+        q[b] += corners[k][1] * r;
+        ok = cam.Project(q, &uv[k]) && (uv[k].array().abs() < 4000.0).all();
+      }
+      if (!ok) continue;
+      double area = 0.0;
+      for (int k = 0; k < 4; ++k) area += uv[k].x() * uv[(k + 1) % 4].y() - uv[(k + 1) % 4].x() * uv[k].y();
+      if (0.5 * std::abs(area) < s.min_face_pixels) continue;
+      for (int k = 0; k < 4; ++k) {
+        face.uv[2 * k] = static_cast<std::int16_t>(std::lround(uv[k].x() * 8.0));
+        face.uv[2 * k + 1] = static_cast<std::int16_t>(std::lround(uv[k].y() * 8.0));
+      }
+      t.faces.push_back(face);
+    }
+  }
+  return t;
+}
+
+// Appends raw bytes; reads them back with bounds checks.
+struct Writer {
+  std::string bytes;
+  template <class T>
+  void Put(const T& v) { bytes.append(reinterpret_cast<const char*>(&v), sizeof(T)); }
+  template <class T>
+  void PutVector(const std::vector<T>& v) {
+    Put<std::uint64_t>(v.size());
+    bytes.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
+  }
+};
+struct Reader {
+  const std::string& bytes;
+  std::size_t at = 0;
+  bool ok = true;
+  template <class T>
+  T Get() {
+    T v{};
+    if (at + sizeof(T) > bytes.size()) {
+      ok = false;
+      return v;
+    }
+    std::memcpy(&v, bytes.data() + at, sizeof(T));
+    at += sizeof(T);
+    return v;
+  }
+  template <class T>
+  void GetVector(std::vector<T>& v, std::uint64_t max_count) {
+    const auto n = Get<std::uint64_t>();
+    if (!ok || n > max_count || at + n * sizeof(T) > bytes.size()) {
+      ok = false;
+      return;
+    }
+    v.resize(n);
+    std::memcpy(v.data(), bytes.data() + at, n * sizeof(T));
+    at += n * sizeof(T);
+  }
+};
+
+}  // namespace
+
+std::string ViewSetup::Key() const {
+  std::ostringstream k;
+  k << "view_tables format " << kFormat << "; resolution_m " << FormatNumber(resolution_m) << "; sub_voxel";
+  for (int i = 0; i < 3; ++i) k << ' ' << FormatNumber(sub_voxel[i]);
+  k << "; camera " << intrinsics.width_px << 'x' << intrinsics.height_px << ' ' << FormatNumber(intrinsics.fx_px) << ' '
+    << FormatNumber(intrinsics.fy_px) << ' ' << FormatNumber(intrinsics.cx_px) << ' ' << FormatNumber(intrinsics.cy_px) << "; X_BS";
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 4; ++j) k << ' ' << FormatNumber(X_BS.matrix()(i, j));
+  }
+  k << "; range_m " << FormatNumber(min_range_m) << ' ' << FormatNumber(max_range_m) << "; max_incidence_rad "
+    << FormatNumber(max_incidence_rad) << "; min_face_pixels " << FormatNumber(min_face_pixels) << "; headings 16";
+  return k.str();
+}
+
+ViewTables ViewTables::Build(const ViewSetup& setup) {
+  const auto start = std::chrono::steady_clock::now();
+  ViewTables out;
+  out.setup_ = setup;
+  for (int h = 0; h < 16; ++h) out.tables_[h] = BuildTable(setup, Headings()[h].yaw_rad);
+  out.Derive();
+  out.build_ms = MsSince(start);
+  return out;
+}
+
+void ViewTables::Derive() {
+  for (ViewTable& t : tables_) {
+    const Eigen::Vector3i size = t.hi - t.lo + Eigen::Vector3i::Ones();
+    t.linear.resize(t.offset.size());
+    for (std::size_t i = 0; i < t.offset.size(); ++i) {
+      const auto& o = t.offset[i];
+      t.linear[i] = ((o[2] - t.lo.z()) * size.y() + (o[1] - t.lo.y())) * size.x() + (o[0] - t.lo.x());
+    }
+  }
+}
+
+std::int32_t ViewTables::max_frustum_voxels() const {
+  std::int32_t m = 0;
+  for (const ViewTable& t : tables_) m = std::max(m, t.frustum_voxels);
+  return m;
+}
+
+std::size_t ViewTables::Bytes() const {
+  std::size_t n = 0;
+  for (const ViewTable& t : tables_) {
+    n += t.offset.size() * (sizeof(t.offset[0]) + sizeof(t.end[0]) + sizeof(t.counted[0]) + sizeof(t.linear[0])) +
+         t.by_distance.size() * sizeof(std::int32_t) + t.faces.size() * sizeof(FaceProjection);
+  }
+  return n;
+}
+
+std::filesystem::path ViewTables::CacheFile(const ViewSetup& setup, const std::filesystem::path& dir) {
+  const std::string key = setup.Key();
+  char name[64];
+  std::snprintf(name, sizeof(name), "view_tables-%016llx.bin", static_cast<unsigned long long>(Fnv1a(key.data(), key.size())));
+  return dir / name;
+}
+
+void ViewTables::Save(const std::filesystem::path& file) const {
+  Writer w;
+  w.bytes.append(kMagic, sizeof(kMagic));
+  w.Put(kFormat);
+  const std::string key = setup_.Key();
+  w.Put<std::uint32_t>(static_cast<std::uint32_t>(key.size()));
+  w.bytes += key;
+  for (const ViewTable& t : tables_) {
+    for (int i = 0; i < 3; ++i) w.Put<std::int32_t>(t.lo[i]);
+    for (int i = 0; i < 3; ++i) w.Put<std::int32_t>(t.hi[i]);
+    w.Put(t.frustum_voxels);
+    w.PutVector(t.offset);
+    w.PutVector(t.end);
+    w.PutVector(t.counted);
+    w.PutVector(t.by_distance);
+    w.PutVector(t.faces);
+  }
+  w.Put(Fnv1a(w.bytes.data(), w.bytes.size()));
+  std::ofstream out(file, std::ios::binary | std::ios::trunc);
+  out.write(w.bytes.data(), static_cast<std::streamsize>(w.bytes.size()));
+  out.close();
+  if (!out) throw RuntimeError("cannot write the lattice view tables to " + file.string());
+}
+
+std::optional<ViewTables> ViewTables::Load(const std::filesystem::path& file, const ViewSetup& setup, std::string* why) {
+  const auto start = std::chrono::steady_clock::now();
+  std::ifstream in(file, std::ios::binary);
+  if (!in) {
+    *why = "cannot be read";
+    return std::nullopt;
+  }
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (bytes.size() < sizeof(kMagic) + 16 || std::memcmp(bytes.data(), kMagic, sizeof(kMagic)) != 0) {
+    *why = "is not a mavex view-table file";
+    return std::nullopt;
+  }
+  std::uint64_t stored = 0;
+  std::memcpy(&stored, bytes.data() + bytes.size() - sizeof(stored), sizeof(stored));
+  if (Fnv1a(bytes.data(), bytes.size() - sizeof(stored)) != stored) {
+    *why = "is truncated or corrupt (checksum mismatch)";
+    return std::nullopt;
+  }
+  Reader r{bytes, sizeof(kMagic)};
+  if (r.Get<std::uint32_t>() != kFormat) {
+    *why = "has another format version";
+    return std::nullopt;
+  }
+  const auto key_size = r.Get<std::uint32_t>();
+  if (!r.ok || r.at + key_size > bytes.size() || bytes.compare(r.at, key_size, setup.Key()) != 0) {
+    *why = "was built from other parameters";
+    return std::nullopt;
+  }
+  r.at += key_size;
+  ViewTables out;
+  out.setup_ = setup;
+  const std::uint64_t max_count = bytes.size();
+  for (ViewTable& t : out.tables_) {
+    for (int i = 0; i < 3; ++i) t.lo[i] = r.Get<std::int32_t>();
+    for (int i = 0; i < 3; ++i) t.hi[i] = r.Get<std::int32_t>();
+    t.frustum_voxels = r.Get<std::int32_t>();
+    r.GetVector(t.offset, max_count);
+    r.GetVector(t.end, max_count);
+    r.GetVector(t.counted, max_count);
+    r.GetVector(t.by_distance, max_count);
+    r.GetVector(t.faces, max_count);
+    const std::size_t n = t.offset.size();
+    bool valid = r.ok && t.end.size() == n && t.counted.size() == n && (t.lo.array() <= t.hi.array()).all();
+    for (std::size_t i = 0; valid && i < n; ++i) {
+      valid = t.end[i] > static_cast<std::int32_t>(i) && t.end[i] <= static_cast<std::int32_t>(n);
+      for (int a = 0; a < 3 && valid; ++a) valid = t.offset[i][a] >= t.lo[a] && t.offset[i][a] <= t.hi[a];
+    }
+    for (std::size_t i = 0; valid && i < t.by_distance.size(); ++i) valid = t.by_distance[i] >= 0 && t.by_distance[i] < static_cast<std::int32_t>(n);
+    for (std::size_t i = 0; valid && i < t.faces.size(); ++i) valid = t.faces[i].node >= 0 && t.faces[i].node < static_cast<std::int32_t>(n) && t.faces[i].face < 6;
+    if (!valid) {
+      *why = "holds inconsistent tables";
+      return std::nullopt;
+    }
+  }
+  if (r.at + sizeof(stored) != bytes.size()) {
+    *why = "has trailing bytes";
+    return std::nullopt;
+  }
+  out.Derive();
+  out.load_ms = MsSince(start);
+  return out;
+}
+
+ViewTables ViewTables::LoadOrBuild(const ViewSetup& setup, const std::filesystem::path& dir, const std::function<void(const std::string&)>& log) {
+  if (dir.empty()) return Build(setup);
+  const std::filesystem::path file = CacheFile(setup, dir);
+  std::error_code ec;
+  if (std::filesystem::exists(file, ec)) {
+    std::string why;
+    if (std::optional<ViewTables> loaded = Load(file, setup, &why)) return std::move(*loaded);
+    log("lattice view tables: " + file.string() + " " + why + "; rebuilding them");
+  }
+  ViewTables built = Build(setup);
+  std::filesystem::create_directories(dir, ec);
+  const std::filesystem::path tmp = file.string() + ".tmp" + std::to_string(::getpid());
+  try {
+    built.Save(tmp);
+    std::filesystem::rename(tmp, file);
+    log("lattice view tables: built in " + FormatNumber(std::round(built.build_ms) / 1000.0) + " s (" +
+        std::to_string(built.Bytes() >> 20) + " MiB), cached in " + file.string());
+  } catch (const std::exception& e) {
+    std::filesystem::remove(tmp, ec);
+    log("lattice view tables: built in " + FormatNumber(std::round(built.build_ms) / 1000.0) + " s; not cached (" + e.what() + ")");
+  }
+  return built;
+}
+
+int InformationGain(const ViewTable& t, const Map& map, const Eigen::Vector3i& voxel, const Eigen::Vector3i& count_lo,
+                    const Eigen::Vector3i& count_hi, std::vector<VoxelState>& states) {
+  const Eigen::Vector3i size = t.hi - t.lo + Eigen::Vector3i::Ones();
+  states.resize(static_cast<std::size_t>(size.prod()));
+  map.StatesInBox(voxel + t.lo, size, states.data());
+  // The bounds in offsets from `voxel`.
+  const Eigen::Vector3i lo = count_lo - voxel, hi = count_hi - voxel;
+  const std::int32_t n = static_cast<std::int32_t>(t.offset.size());
+  int gain = 0;
+  for (std::int32_t i = 0; i < n;) {
+    const VoxelState s = states[t.linear[i]];
+    if (s == VoxelState::kOccupied) {
+      i = t.end[i];  // its subtree is occluded
+      continue;
+    }
+    if (s == VoxelState::kUnknown && t.counted[i]) {
+      const auto& o = t.offset[i];
+      gain += o[0] >= lo.x() && o[0] <= hi.x() && o[1] >= lo.y() && o[1] <= hi.y() && o[2] >= lo.z() && o[2] <= hi.z();
+    }
+    ++i;
+  }
+  return gain;
+}
+
+int BruteForceInformationGain(const Map& map, const Eigen::Isometry3d& X_WS, const CameraIntrinsics& k, double min_range_m,
+                              double max_range_m, const Eigen::Vector3i& count_lo, const Eigen::Vector3i& count_hi) {
+  const double r = map.specs().resolution_m;
+  Camera cam;
+  cam.X_LS = X_WS;
+  cam.X_SL = X_WS.inverse();
+  cam.k = &k;
+  cam.near_m = std::max(min_range_m, 1e-6);
+  cam.far_m = max_range_m;
+  const Eigen::Vector3d c = X_WS.translation();
+  const Eigen::Vector3i camera_voxel = (c / r).array().floor().cast<int>();
+  Eigen::Vector3i lo, hi;
+  cam.Box(r, &lo, &hi);
+  lo = lo.cwiseMax(count_lo);
+  hi = hi.cwiseMin(count_hi);
+  int gain = 0;
+  for (int z = lo.z(); z <= hi.z(); ++z) {
+    for (int y = lo.y(); y <= hi.y(); ++y) {
+      for (int x = lo.x(); x <= hi.x(); ++x) {
+        const Eigen::Vector3i w(x, y, z);
+        const Eigen::Vector3d t = Centre(w, r);
+        if (w == camera_voxel || !cam.Contains(t) || map.State(t) != VoxelState::kUnknown) continue;
+        bool occluded = false;
+        Traverse(c, w, r, [&](const Eigen::Vector3i& v) { return !(occluded = map.State(Centre(v, r)) == VoxelState::kOccupied); });
+        gain += !occluded;
+      }
+    }
+  }
+  return gain;
+}
+
+}  // namespace mavex::lattice

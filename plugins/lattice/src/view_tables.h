@@ -1,0 +1,103 @@
+#pragma once
+// Seed 000 §II-A.2 (Heng et al. 2015): per lattice heading, the view frustum's voxels, each with
+// the voxels it would occlude if occupied and the image projections of its faces, precomputed
+// once and cached in a file keyed by every parameter that changes them. Alg. 1 (information gain
+// without raycasting) reads them with memory look-ups and integer arithmetic only.
+//
+// "Occluded by v" is stored as a ray tree: a voxel's parent is the voxel the ray from the camera
+// to its centre crosses just before entering it, and the voxels are kept in depth-first order,
+// so those v occludes are the run after v up to the end of its subtree. A voxel's ancestors are
+// the voxels the rays to its ancestors cross, one voxel on from each other: the chain of voxels a
+// 26-connected path takes towards the camera. It equals the literal definition (the voxels the
+// ray to the voxel's centre crosses) wherever occupied voxels form surfaces the chain cannot slip
+// past (walls, floors and boxes seen face on, tested); at a surface's rim the chain and the ray
+// may pass on different sides. `mavex bench utility` measures the agreement on recorded maps.
+#include <Eigen/Geometry>
+#include <array>
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "mavex/core/map.h"
+#include "mavex/core/types.h"
+
+namespace mavex::lattice {
+
+/// What the tables depend on; Key() names every value, for the cache.
+struct ViewSetup {
+  double resolution_m = 0.1;
+  Eigen::Vector3d sub_voxel = Eigen::Vector3d::Constant(0.5);  // lattice points inside their voxel, in voxels
+  CameraIntrinsics intrinsics;
+  Eigen::Isometry3d X_BS = Eigen::Isometry3d::Identity();      // camera mount on the body
+  double min_range_m = 0.0, max_range_m = 5.0;                 // depth along the optical axis
+  double max_incidence_rad = M_PI / 3.0;                       // theta_max of the faces
+  double min_face_pixels = 25.0;                               // p
+  std::string Key() const;
+};
+
+/// One face of a frustum voxel that a camera at the heading observes: incidence of the ray to
+/// the face's centre at most theta_max, projection at least p pixels (DESIGN §6's rules, whose
+/// ray goes to the face centre), the face's centre in the image.
+struct FaceProjection {
+  std::int32_t node = 0;             // the voxel, an index into the table's nodes
+  std::uint8_t face = 0;             // 0..5: -x, +x, -y, +y, -z, +z
+  std::array<std::int16_t, 8> uv{};  // image coordinates of its 4 corners, 1/8 pixel, in order around the face
+};
+
+/// The tables of one heading. Nodes are voxel offsets from the lattice point's voxel.
+struct ViewTable {
+  std::vector<std::array<std::int16_t, 3>> offset;  // depth-first order of the ray tree
+  std::vector<std::int32_t> end;        // one past the last node of each node's subtree
+  std::vector<std::uint8_t> counted;    // 1: in the frustum; 0: an occluder outside it (a ray's voxel whose centre is not)
+  std::vector<std::int32_t> by_distance;  // the counted nodes, by increasing distance of their centres from the camera
+  std::vector<FaceProjection> faces;    // in the order of by_distance
+  Eigen::Vector3i lo = Eigen::Vector3i::Zero(), hi = Eigen::Vector3i::Zero();  // box of the offsets
+  std::int32_t frustum_voxels = 0;      // |V_psi|
+  std::vector<std::int32_t> linear;     // derived: each node's index in the box lo..hi, x fastest
+};
+
+class ViewTables {
+ public:
+  /// Builds the tables of the 16 lattice headings (state_lattice.h's Headings()).
+  static ViewTables Build(const ViewSetup& setup);
+  /// The tables from `dir` when a file there was built from the same setup; otherwise built and
+  /// written there (atomically). A file that cannot be read, is truncated, corrupt or of other
+  /// parameters is never used: `log` gets a line saying why, and the tables are rebuilt. An empty
+  /// `dir` builds without a cache.
+  static ViewTables LoadOrBuild(const ViewSetup& setup, const std::filesystem::path& dir,
+                                const std::function<void(const std::string&)>& log);
+  /// Reads a file; none (with `why`) when unreadable, corrupt or of another setup.
+  static std::optional<ViewTables> Load(const std::filesystem::path& file, const ViewSetup& setup, std::string* why);
+  void Save(const std::filesystem::path& file) const;
+  static std::filesystem::path CacheFile(const ViewSetup& setup, const std::filesystem::path& dir);
+
+  const ViewTable& table(int heading) const { return tables_[heading]; }
+  const ViewSetup& setup() const { return setup_; }
+  /// max |V_psi| over the headings: the bound of Alg. 1 (seed 000 §II-B).
+  std::int32_t max_frustum_voxels() const;
+  std::size_t Bytes() const;
+  double build_ms = 0.0, load_ms = 0.0;  // how this instance was made (one of them is 0)
+
+ private:
+  void Derive();  // the box indices of every table
+  ViewSetup setup_;
+  std::array<ViewTable, 16> tables_;
+};
+
+/// Alg. 1: the unknown voxels of the heading's frustum, seen from the lattice point in `voxel`,
+/// that no occupied voxel occludes, counting only voxels inside [count_lo, count_hi] (the
+/// exploration bounds, in voxels). `states` is scratch, resized to the table's box.
+int InformationGain(const ViewTable& table, const Map& map, const Eigen::Vector3i& voxel, const Eigen::Vector3i& count_lo,
+                    const Eigen::Vector3i& count_hi, std::vector<VoxelState>& states);
+
+/// The paper's definition by brute force, for tests and benchmarks: every voxel whose centre lies
+/// in the camera's frustum (six planes: the image's four edges, the min and max depth), unknown
+/// and inside [count_lo, count_hi], with no occupied voxel on the ray from the camera to its centre
+/// (Amanatides-Woo, the camera's own voxel and the voxel itself left out).
+int BruteForceInformationGain(const Map& map, const Eigen::Isometry3d& X_WS, const CameraIntrinsics& intrinsics, double min_range_m,
+                              double max_range_m, const Eigen::Vector3i& count_lo, const Eigen::Vector3i& count_hi);
+
+}  // namespace mavex::lattice

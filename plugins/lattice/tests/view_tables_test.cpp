@@ -1,0 +1,187 @@
+#include "view_tables.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "grid_map.h"
+#include "state_lattice.h"
+
+namespace mavex::lattice {
+namespace {
+
+using testing::Box;
+
+// A small camera (64 x 48, 90 deg, 2 m) so that brute force stays quick; the mount of the
+// shipped depth camera (optical z along body x).
+ViewSetup SmallCamera() {
+  ViewSetup s;
+  s.resolution_m = 0.1;
+  s.sub_voxel = Eigen::Vector3d(0.5, 0.5, 0.0);  // height 1.0 at 0.1 m lies on a voxel face
+  s.intrinsics = CameraIntrinsics::FromHorizontalFov(64, 48, M_PI / 2.0);
+  Eigen::Matrix3d R_BS;
+  R_BS << 0, 0, 1, -1, 0, 0, 0, -1, 0;
+  s.X_BS.linear() = R_BS;
+  s.X_BS.translation() = Eigen::Vector3d(0.05, 0.0, 0.0);
+  s.max_range_m = 2.0;
+  return s;
+}
+
+struct View {
+  Eigen::Vector3i voxel;
+  int heading;
+};
+
+// Alg. 1 from the tables and the brute-force definition, for a lattice point in `voxel`.
+std::pair<int, int> BothGains(const ViewTables& tables, const Map& map, const View& view, const Eigen::Vector3i& lo,
+                              const Eigen::Vector3i& hi) {
+  const ViewSetup& s = tables.setup();
+  std::vector<VoxelState> scratch;
+  const int fast = InformationGain(tables.table(view.heading), map, view.voxel, lo, hi, scratch);
+  const Eigen::Vector3d p = (view.voxel.cast<double>() + s.sub_voxel) * s.resolution_m;
+  const Eigen::Isometry3d X_WS = Pose(p, Headings()[view.heading].yaw_rad).ToIsometry() * s.X_BS;
+  const int slow = BruteForceInformationGain(map, X_WS, s.intrinsics, s.min_range_m, s.max_range_m, lo, hi);
+  return {fast, slow};
+}
+
+class HandBuiltMaps : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() { tables_ = new ViewTables(ViewTables::Build(SmallCamera())); }
+  static void TearDownTestSuite() { delete tables_; }
+  void ExpectEqualEverywhere(const testing::GridMap& map) {
+    const Eigen::Vector3i lo(-40, -40, -10), hi(40, 40, 30);
+    for (const View& v : {View{{0, 0, 10}, 0}, View{{0, 0, 10}, 1}, View{{0, 0, 10}, 2}, View{{3, -2, 9}, 5}, View{{-1, 4, 12}, 9},
+                          View{{2, 2, 10}, 14}}) {
+      const auto [fast, slow] = BothGains(*tables_, map, v, lo, hi);
+      EXPECT_EQ(fast, slow) << "heading " << v.heading;
+    }
+  }
+  static ViewTables* tables_;
+};
+ViewTables* HandBuiltMaps::tables_ = nullptr;
+
+TEST_F(HandBuiltMaps, UnknownSpaceCountsTheWholeFrustum) {
+  testing::GridMap map(Box(-4, -4, -1, 4, 4, 3), 0.1);
+  ExpectEqualEverywhere(map);
+  std::vector<VoxelState> scratch;
+  const int gain = InformationGain(tables_->table(0), map, {0, 0, 10}, Eigen::Vector3i::Constant(-1000), Eigen::Vector3i::Constant(1000), scratch);
+  EXPECT_EQ(gain, tables_->table(0).frustum_voxels);
+  EXPECT_GT(gain, 5000);  // about a third of 2 x 2 x 1.5 m^3 at 1 dm^3
+}
+
+TEST_F(HandBuiltMaps, KnownFreeSpaceCountsNothing) {
+  testing::GridMap map(Box(-4, -4, -1, 4, 4, 3), 0.1);
+  map.Fill(Box(-4, -4, -1, 4, 4, 3), VoxelState::kFree);
+  std::vector<VoxelState> scratch;
+  EXPECT_EQ(InformationGain(tables_->table(3), map, {0, 0, 10}, Eigen::Vector3i::Constant(-1000), Eigen::Vector3i::Constant(1000), scratch), 0);
+  ExpectEqualEverywhere(map);
+}
+
+TEST_F(HandBuiltMaps, AWallHidesWhatLiesBehindIt) {
+  testing::GridMap map(Box(-4, -4, -1, 4, 4, 3), 0.1);
+  map.Fill(Box(-4, -4, -1, 1.02, 4, 3), VoxelState::kFree);
+  map.Fill(Box(1.02, -4, -1, 1.08, 4, 3), VoxelState::kOccupied);  // the voxels of x in [1.0, 1.1]: unknown behind
+  ExpectEqualEverywhere(map);
+  std::vector<VoxelState> scratch;
+  EXPECT_EQ(InformationGain(tables_->table(0), map, {0, 0, 10}, Eigen::Vector3i::Constant(-1000), Eigen::Vector3i::Constant(1000), scratch), 0);
+}
+
+TEST_F(HandBuiltMaps, ARoomWithFloorCeilingAndWallsCountsItsUnknownInside) {
+  testing::GridMap map(Box(-4, -4, -1, 4, 4, 3), 0.1);
+  // Box faces between voxel centres (centres lie at k/10 + 0.05 m), so that rounding picks no side.
+  map.Fill(Box(-1.52, -1.52, 0.18, 1.52, 1.52, 1.82), VoxelState::kFree);
+  map.Fill(Box(-1.52, -1.52, 0.12, 1.52, 1.52, 0.18), VoxelState::kOccupied);  // floor
+  map.Fill(Box(-1.52, -1.52, 1.82, 1.52, 1.52, 1.88), VoxelState::kOccupied);  // ceiling
+  map.Fill(Box(1.52, -1.58, 0.12, 1.58, 1.58, 1.88), VoxelState::kOccupied);   // walls, joined at the corners
+  map.Fill(Box(-1.58, 1.52, 0.12, 1.58, 1.58, 1.88), VoxelState::kOccupied);
+  map.Fill(Box(-1.58, -1.58, 0.12, 1.58, -1.52, 1.88), VoxelState::kOccupied);
+  map.Fill(Box(-1.58, -1.58, 0.12, -1.52, 1.58, 1.88), VoxelState::kOccupied);
+  map.Fill(Box(0.52, -1.38, 0.22, 1.38, -0.52, 1.78), VoxelState::kUnknown);  // an unknown corner inside
+  ExpectEqualEverywhere(map);
+  std::vector<VoxelState> scratch;
+  EXPECT_GT(InformationGain(tables_->table(14), map, {2, 2, 10}, Eigen::Vector3i::Constant(-1000), Eigen::Vector3i::Constant(1000), scratch), 100);
+}
+
+// Where a surface ends in view, the chain of a voxel's ancestors and its own ray may pass the rim
+// on different sides: the tree's stated approximation. A floor and a ceiling that end 1.5 m away,
+// unknown beyond: the counts differ by the voxels along the shadows' edges.
+TEST_F(HandBuiltMaps, AtASurfacesRimTheTreeApproximatesTheRay) {
+  testing::GridMap map(Box(-4, -4, -1, 4, 4, 3), 0.1);
+  map.Fill(Box(-1.52, -1.52, 0.18, 1.52, 1.52, 1.82), VoxelState::kFree);
+  map.Fill(Box(-1.52, -1.52, 0.12, 1.52, 1.52, 0.18), VoxelState::kOccupied);
+  map.Fill(Box(-1.52, -1.52, 1.82, 1.52, 1.52, 1.88), VoxelState::kOccupied);
+  for (int h = 0; h < 16; h += 3) {
+    const auto [fast, slow] = BothGains(*tables_, map, {{0, 0, 10}, h}, Eigen::Vector3i(-40, -40, -10), Eigen::Vector3i(40, 40, 30));
+    EXPECT_NEAR(fast, slow, 0.25 * slow) << "heading " << h;
+    EXPECT_GT(slow, 500);
+  }
+}
+
+TEST_F(HandBuiltMaps, OnlyVoxelsInsideTheBoundsCount) {
+  testing::GridMap map(Box(-4, -4, -1, 4, 4, 3), 0.1);
+  const auto [inside, slow] = BothGains(*tables_, map, {{0, 0, 10}, 0}, Eigen::Vector3i(-40, -40, -10), Eigen::Vector3i(9, 40, 30));  // x < 1 m
+  EXPECT_EQ(inside, slow);
+  EXPECT_LT(inside, tables_->table(0).frustum_voxels / 4);
+}
+
+TEST(ViewTables, FacesPassTheIncidenceAndAreaRulesInOrderOfDistance) {
+  const ViewTables tables = ViewTables::Build(SmallCamera());
+  const ViewTable& t = tables.table(0);
+  ASSERT_FALSE(t.faces.empty());
+  EXPECT_EQ(t.by_distance.size(), static_cast<std::size_t>(t.frustum_voxels));
+  EXPECT_EQ(tables.max_frustum_voxels(), std::max(tables.table(0).frustum_voxels, tables.table(1).frustum_voxels));
+  for (const FaceProjection& f : t.faces) {
+    double area = 0.0;
+    for (int k = 0; k < 4; ++k) area += t.faces.empty() ? 0 : (f.uv[2 * k] * f.uv[(2 * k + 3) % 8] - f.uv[(2 * k + 2) % 8] * f.uv[2 * k + 1]);
+    EXPECT_GE(0.5 * std::abs(area) / 64.0, 25.0 - 1.0);  // 1/8-pixel rounding
+    EXPECT_TRUE(t.counted[f.node]);
+  }
+}
+
+TEST(ViewTables, TheCacheIsReusedOnlyWhenItMatches) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / ("mavex_view_tables_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  std::vector<std::string> log;
+  const auto sink = [&](const std::string& line) { log.push_back(line); };
+  ViewSetup setup = SmallCamera();
+  const ViewTables built = ViewTables::LoadOrBuild(setup, dir, sink);
+  ASSERT_EQ(log.size(), 1u);
+  EXPECT_THAT(log[0], ::testing::HasSubstr("built in"));
+  const std::filesystem::path file = ViewTables::CacheFile(setup, dir);
+  ASSERT_TRUE(std::filesystem::exists(file));
+  const ViewTables loaded = ViewTables::LoadOrBuild(setup, dir, sink);
+  EXPECT_EQ(log.size(), 1u);  // silent: loaded
+  EXPECT_GT(loaded.load_ms, 0.0);
+  for (int h = 0; h < 16; ++h) {
+    EXPECT_EQ(loaded.table(h).offset, built.table(h).offset);
+    EXPECT_EQ(loaded.table(h).end, built.table(h).end);
+    EXPECT_EQ(loaded.table(h).faces.size(), built.table(h).faces.size());
+  }
+  // Another parameter: another file.
+  ViewSetup other = setup;
+  other.max_incidence_rad = 1.2;
+  EXPECT_NE(ViewTables::CacheFile(other, dir), file);
+  // A file of other parameters under this name, a truncated and a corrupt one: rebuilt, logged.
+  std::filesystem::copy_file(file, ViewTables::CacheFile(other, dir));
+  (void)ViewTables::LoadOrBuild(other, dir, sink);
+  ASSERT_EQ(log.size(), 3u);
+  EXPECT_THAT(log[1], ::testing::HasSubstr("was built from other parameters; rebuilding"));
+  std::filesystem::resize_file(file, std::filesystem::file_size(file) / 2);
+  (void)ViewTables::LoadOrBuild(setup, dir, sink);
+  EXPECT_THAT(log[3], ::testing::HasSubstr("truncated or corrupt"));
+  {
+    std::fstream f(file, std::ios::in | std::ios::out | std::ios::binary);
+    f.seekp(200);
+    f.put('\x7f');
+  }
+  std::string why;
+  EXPECT_FALSE(ViewTables::Load(file, setup, &why));
+  EXPECT_THAT(why, ::testing::HasSubstr("corrupt"));
+  std::filesystem::remove_all(dir);
+  EXPECT_FALSE(ViewTables::Load(file, setup, &why));
+  EXPECT_EQ(why, "cannot be read");
+}
+
+}  // namespace
+}  // namespace mavex::lattice
