@@ -1,0 +1,18 @@
+# The lattice_gain goal selector (seed 000 §II-B) with every parameter at its default, the utility
+# it reads and the planner of its lattice (plugins/goal_selectors/lattice_gain/README.md).
+utilities:
+  gain: {type: lattice_info_gain}
+path_planner: {type: lattice_shortest}
+goal_selector:
+  type: lattice_gain
+  spacing_m: null
+  fixed_height_m: null
+  vertical_moves: true
+  max_move_angle_deg: null
+  utility: gain
+  lambda_per_s: 0.25
+  min_gain_fraction: 0.002
+  min_frontier_voxels: null   # mission.min_frontier_voxels
+  frontier_reach_m: null      # planning radius + 2 spacings
+  max_states: 1000000
+  recorded_candidates: 20

@@ -1,0 +1,19 @@
+# Seed 000's Table I "variant" row (lattice_gain + lattice_shortest at a fixed 1 m) on the seed
+# worlds and the office, 5 seeds, beside nearest_frontier and frontier_entropy on the same runs
+# (their own planner, rrt_star). Every world clears free space on empty pixels (DESIGN §7).
+#   mavex sweep configs/sweeps/heng2015.yaml --jobs 2 && mavex report runs/heng2015
+name: heng2015
+set:
+  map.clear_invalid_to_max_range: true
+  utilities.gain: {type: lattice_info_gain, fixed_height_m: 1.0}
+  utilities.entropy: {type: sparse_entropy}
+axes:
+  world:
+    apartment_r0.1: {base: ../missions/apartment.yaml, set: {map.resolution_m: 0.1}}
+    maze_r0.2: {base: ../missions/maze.yaml, set: {map.resolution_m: 0.2}}
+    office_larics: {base: ../missions/heng2015_office_larics.yaml}
+  planner:
+    variant: {set: {goal_selector: {type: lattice_gain, fixed_height_m: 1.0, utility: gain}, path_planner: {type: lattice_shortest, fixed_height_m: 1.0}}}
+    nearest_frontier: {set: {goal_selector: {type: nearest_frontier}, path_planner: {type: rrt_star}}}
+    frontier_entropy: {set: {goal_selector: {type: frontier_entropy, utility: entropy}, path_planner: {type: rrt_star}}}
+  seed: [1..5]

@@ -1,0 +1,133 @@
+// Plugin glue: the `lattice_info_gain` Utility, seed 000's Alg. 1 over the lattice library's view
+// tables built from the Context's map resolution, sensor (intrinsics, mount, range) and lattice
+// height, cached on disk. A view is scored from the lattice-aligned position and the lattice
+// heading nearest to it (at most half a voxel and half a heading step away).
+#include <cmath>
+#include <cstdlib>
+
+#include "mavex/core/context.h"
+#include "mavex/core/errors.h"
+#include "mavex/core/map.h"
+#include "mavex/core/plugin.h"
+#include "mavex/core/sensor.h"
+#include "mavex/core/utility.h"
+#include "state_lattice.h"
+#include "view_tables.h"
+
+namespace mavex::lattice {
+namespace {
+
+struct LatticeInfoGainConfig {
+  std::optional<double> fixed_height_m;
+  double max_incidence_deg = 60.0;
+  double min_face_pixels = 25.0;
+  std::optional<std::string> cache_dir;
+  std::string method = "tables";
+  template <class V>
+  void Visit(V& v) {
+    v("fixed_height_m", fixed_height_m, "the lattice's fixed flight height, m, as in the planner and selector (null: the sampling band's floor)");
+    v("max_incidence_deg", max_incidence_deg, "theta_max of the face tables (Alg. 2's), deg").Within(0.0, 90.0);
+    v("min_face_pixels", min_face_pixels, "p: least projected area of a tabled face, pixels").NonNegative();
+    v("cache_dir", cache_dir, "folder of the table cache (null: $MAVEX_CACHE_DIR, else $XDG_CACHE_HOME/mavex, else ~/.cache/mavex; \"\": no cache)");
+    v("method", method, "tables: Alg. 1; brute_force: the definition by ray marching (a reference, slow)").OneOf({"tables", "brute_force"});
+  }
+};
+
+std::filesystem::path CacheDir(const std::optional<std::string>& configured) {
+  if (configured) return *configured;
+  if (const char* d = std::getenv("MAVEX_CACHE_DIR"); d && *d) return d;
+  if (const char* d = std::getenv("XDG_CACHE_HOME"); d && *d) return std::filesystem::path(d) / "mavex";
+  if (const char* d = std::getenv("HOME"); d && *d) return std::filesystem::path(d) / ".cache" / "mavex";
+  return {};
+}
+
+ViewSetup MakeViewSetup(const LatticeInfoGainConfig& config, const Context& context) {
+  const SensorSpecs& sensor = context.sensor().specs();
+  ViewSetup s;
+  s.resolution_m = context.map().specs().resolution_m;
+  const Aabb& bounds = context.exploration_bounds_W;
+  if (!bounds.IsValid()) throw UsageError(context.block + ": lattice_info_gain counts voxels inside the exploration bounds, which the host did not give");
+  const double z = config.fixed_height_m.value_or(std::max(context.sampling_min_z_m, bounds.min_W.z()));
+  if (config.fixed_height_m && !(z >= bounds.min_W.z() && z <= bounds.max_W.z())) {
+    throw ConfigError(context.block + ".fixed_height_m: " + FormatNumber(z) + " m is outside the exploration bounds (z from " +
+                      FormatNumber(bounds.min_W.z()) + " to " + FormatNumber(bounds.max_W.z()) + " m)");
+  }
+  const double zr = z / s.resolution_m;
+  s.sub_voxel = Eigen::Vector3d(0.5, 0.5, zr - std::floor(zr + 1e-9));  // as StateLattice places its points
+  s.sub_voxel.z() = std::max(0.0, s.sub_voxel.z());
+  s.intrinsics = sensor.intrinsics;
+  s.X_BS = sensor.X_BS;
+  s.min_range_m = sensor.min_range_m;
+  s.max_range_m = sensor.max_range_m;
+  s.max_incidence_rad = config.max_incidence_deg * M_PI / 180.0;
+  s.min_face_pixels = config.min_face_pixels;
+  return s;
+}
+
+class LatticeInfoGain final : public Utility {
+ public:
+  LatticeInfoGain(const LatticeInfoGainConfig& config, const Context& context)
+      : LatticeInfoGain(config, context,
+                        ViewTables::LoadOrBuild(MakeViewSetup(config, context), CacheDir(config.cache_dir),
+                                                [&](const std::string& line) { context.log().Log(LogLevel::kInfo, line); })) {}
+
+ private:
+  LatticeInfoGain(const LatticeInfoGainConfig& config, const Context& context, ViewTables&& tables)
+      : Utility(UtilitySpecs{"voxels", true, false, static_cast<double>(tables.max_frustum_voxels())}),
+        map_(context.map()),
+        brute_force_(config.method == "brute_force"),
+        tables_(std::move(tables)) {
+    // Voxels whose centres lie in the bounds.
+    const double r = map_.specs().resolution_m;
+    const Aabb& b = context.exploration_bounds_W;
+    count_lo_ = (b.min_W.array() / r - 0.5).ceil().cast<int>();
+    count_hi_ = (b.max_W.array() / r - 0.5).floor().cast<int>();
+  }
+
+  UtilityResult DoEvaluate(const UtilityRequest& request) override {
+    const ViewSetup& s = tables_.setup();
+    // The lattice-aligned point nearest to the view: its voxel, the point at sub_voxel inside.
+    const Eigen::Vector3i voxel = (request.view_W.position_W / s.resolution_m - s.sub_voxel).array().round().cast<int>();
+    const double yaw = request.view_W.yaw_rad;
+    if (!request.optimise_yaw) {
+      const int h = NearestHeading(yaw);
+      return UtilityResult{Gain(voxel, h), Headings()[h].yaw_rad, {}};
+    }
+    UtilityResult result{-1.0, yaw, {}};
+    for (int h = 0; h < 16; ++h) {
+      if (YawDistance(yaw, Headings()[h].yaw_rad) > request.max_turn_rad + 1e-12) continue;
+      const double gain = Gain(voxel, h);
+      result.yaw_values.push_back({Headings()[h].yaw_rad, gain});
+      if (gain > result.value) {
+        result.value = gain;
+        result.yaw_rad = Headings()[h].yaw_rad;
+      }
+    }
+    if (result.value < 0.0) result = UtilityResult{Gain(voxel, NearestHeading(yaw)), yaw, {}};  // no heading within the turn
+    return result;
+  }
+
+  double Gain(const Eigen::Vector3i& voxel, int heading) {
+    if (!brute_force_) return InformationGain(tables_.table(heading), map_, voxel, count_lo_, count_hi_, scratch_);
+    const ViewSetup& s = tables_.setup();
+    const Eigen::Vector3d p = (voxel.cast<double>() + s.sub_voxel) * s.resolution_m;
+    const Eigen::Isometry3d X_WS = Pose(p, Headings()[heading].yaw_rad).ToIsometry() * s.X_BS;
+    return BruteForceInformationGain(map_, X_WS, s.intrinsics, s.min_range_m, s.max_range_m, count_lo_, count_hi_);
+  }
+
+  const Map& map_;
+  bool brute_force_;
+  ViewTables tables_;
+  Eigen::Vector3i count_lo_, count_hi_;
+  std::vector<VoxelState> scratch_;
+};
+
+void RegisterPlugins(Registrar& registrar) {
+  registrar.AddUtility<LatticeInfoGain, LatticeInfoGainConfig>(
+      "lattice_info_gain", "seed 000 Alg. 1: unknown, unoccluded voxels of a lattice state's frustum from precomputed tables (no raycasting)");
+}
+
+}  // namespace
+}  // namespace mavex::lattice
+
+MAVEX_PLUGIN_LIBRARY(mavex::lattice::RegisterPlugins)
