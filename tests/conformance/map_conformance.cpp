@@ -92,6 +92,35 @@ TEST_P(MapConformance, AWallAheadGivesFreeOccupiedAndUnknown) {
   EXPECT_GT(map->MemoryBytes(), 0u);
 }
 
+// StatesInBox answers as State() at every voxel centre of the box, x fastest, in boxes that cut
+// blocks anywhere (negative coordinates included).
+TEST_P(MapConformance, StatesInBoxMatchesStateAtEveryVoxel) {
+  const Handle<Map> map = Make();
+  IntegrateRandomFrames(*map, 6, 7);
+  const double r = map->specs().resolution_m;
+  for (const auto& [first, size] : {std::pair{Eigen::Vector3i(-13, -9, -5), Eigen::Vector3i(37, 21, 11)},
+                                     std::pair{Eigen::Vector3i(3, -1, 0), Eigen::Vector3i(1, 1, 1)},
+                                     std::pair{Eigen::Vector3i(-40, -40, -40), Eigen::Vector3i(9, 8, 17)}}) {
+    std::vector<VoxelState> states(static_cast<std::size_t>(size.prod()), VoxelState::kFree);
+    map->StatesInBox(first, size, states.data());
+    int known = 0;
+    for (int z = 0; z < size.z(); ++z) {
+      for (int y = 0; y < size.y(); ++y) {
+        for (int x = 0; x < size.x(); ++x) {
+          const Eigen::Vector3d c = ((first + Eigen::Vector3i(x, y, z)).cast<double>().array() + 0.5) * r;
+          const VoxelState s = states[(static_cast<std::size_t>(z) * size.y() + y) * size.x() + x];
+          ASSERT_EQ(s, map->State(c)) << c.transpose();
+          known += s != VoxelState::kUnknown;
+        }
+      }
+    }
+    if (size.x() > 30) {
+      EXPECT_GT(known, 100);
+    }
+  }
+  EXPECT_THROW(map->StatesInBox({0, 0, 0}, {-1, 1, 1}, nullptr), UsageError);
+}
+
 TEST_P(MapConformance, FrontierBlocksMatchAMapWideSearch) {
   const Handle<Map> map = Make();
   EXPECT_TRUE(map->FrontierBlocks().empty());
