@@ -66,6 +66,18 @@ struct BenchMapArgs {
 };
 int BenchMap(const BenchMapArgs& args);
 
+struct BenchUtilityArgs {
+  std::string world = "apartment";
+  double resolution_m = 0.1;
+  std::filesystem::path map_file;     // a recorded map (a run's map.bt); empty: the bench trajectory's frames
+  int frames = 30;                    // frames integrated when no map file is given
+  int views = 200;                    // views scored by every utility
+  int reference_views = 20;           // of those, views also scored by the brute-force reference
+  std::vector<std::string> utilities; // empty: lattice_info_gain and sparse_entropy
+  bool json = false;
+};
+int BenchUtility(const BenchUtilityArgs& args);
+
 struct SweepArgs {
   std::filesystem::path sweep;  // the sweep file
   std::string out_dir;          // --out; empty: runs/<sweep name>

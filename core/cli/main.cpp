@@ -98,6 +98,17 @@ int main(int argc, char** argv) {
   bench_map->add_option("--query-radius", bench_map_args.query_radius_m, "radius of the sphere queries, m")->check(CLI::PositiveNumber);
   bench_map->add_flag("--json", bench_map_args.json, "machine-readable output");
 
+  mavex::cli::BenchUtilityArgs bench_utility_args;
+  CLI::App* bench_utility = bench->add_subcommand("utility", "utilities on the same views of one map: us per evaluation, agreement with brute force");
+  bench_utility->add_option("--world", bench_utility_args.world, "shipped world name or world file");
+  bench_utility->add_option("--resolution", bench_utility_args.resolution_m, "voxel edge, m")->check(CLI::PositiveNumber);
+  bench_utility->add_option("--map", bench_utility_args.map_file, "a recorded map to score views in (a run's map.bt; default: the bench trajectory's frames)")->check(CLI::ExistingFile);
+  bench_utility->add_option("--frames", bench_utility_args.frames, "frames integrated when no --map is given")->check(CLI::PositiveNumber);
+  bench_utility->add_option("--views", bench_utility_args.views, "views scored by every utility")->check(CLI::PositiveNumber);
+  bench_utility->add_option("--reference-views", bench_utility_args.reference_views, "of those, views scored by the brute-force reference too")->check(CLI::NonNegativeNumber);
+  bench_utility->add_option("--utilities", bench_utility_args.utilities, "utility plugins (default: lattice_info_gain, sparse_entropy)")->delimiter(',');
+  bench_utility->add_flag("--json", bench_utility_args.json, "machine-readable output");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -117,6 +128,7 @@ int main(int argc, char** argv) {
     if (*world) return mavex::cli::World(world_args);
     if (*bench_sensor) return mavex::cli::BenchSensor(bench_sensor_args);
     if (*bench_map) return mavex::cli::BenchMap(bench_map_args);
+    if (*bench_utility) return mavex::cli::BenchUtility(bench_utility_args);
   } catch (const mavex::ConfigError& e) {
     return Report("config error", e, kExitConfig);
   } catch (const mavex::PluginLoadError& e) {

@@ -37,10 +37,10 @@ inline int KeyLayer(LatticeKey key) { return static_cast<int>(key >> (3 * kKeyCo
 /// Whether every coordinate fits a key.
 inline bool FitsKey(const Eigen::Vector3i& i) { return (i.array().abs() < kKeyOffset - 1).all(); }
 
-/// Best-first search over lattice keys. Next() settles the node of least cost (plus heuristic:
-/// A*; Dijkstra without one) and expands it through `neighbours(key, emit)`, which calls
-/// emit(next_key, edge_cost) for each edge; the caller decides when to stop (a goal settled, a
-/// bound reached, a node budget). Ties break on the key, so a search is deterministic.
+/// Best-first search over lattice keys. Pop() settles the node of least cost (plus heuristic:
+/// A*; Dijkstra without one), Expand() relaxes its edges through the caller's neighbourhood; the
+/// caller decides when to stop (a goal settled, a bound reached, a node budget), before or after
+/// expanding. Ties break on the key (z, then y, then x, then the layer), so a search is deterministic.
 class BestFirstSearch {
  public:
   using Heuristic = std::function<double(LatticeKey)>;
@@ -53,21 +53,30 @@ class BestFirstSearch {
     LatticeKey key;
     double cost;  // of the cheapest path from a start
   };
-  /// Settles and expands the next node; none when the open set is empty.
-  template <class Neighbours>
-  std::optional<Settled> Next(Neighbours&& neighbours) {
+  /// Settles the open node of least priority (its cost is final); none when the open set is empty.
+  std::optional<Settled> Pop() {
     while (!open_.empty()) {
-      const auto [priority, key] = open_.top();
+      const LatticeKey key = open_.top().second;
       open_.pop();
       Node& node = nodes_.at(key);
       if (node.closed) continue;
       node.closed = true;
       ++settled_;
-      const double cost = node.cost;
-      neighbours(key, [&](LatticeKey next, double edge_cost) { Relax(next, cost + edge_cost, key); });
-      return Settled{key, cost};
+      return Settled{key, node.cost};
     }
     return std::nullopt;
+  }
+  /// Relaxes the edges of a settled node: `neighbours(key, emit)` calls emit(next_key, edge_cost).
+  template <class Neighbours>
+  void Expand(const Settled& settled, Neighbours&& neighbours) {
+    neighbours(settled.key, [&](LatticeKey next, double edge_cost) { Relax(next, settled.cost + edge_cost, settled.key); });
+  }
+  /// Pop() then Expand(): the next node in order, expanded.
+  template <class Neighbours>
+  std::optional<Settled> Next(Neighbours&& neighbours) {
+    const std::optional<Settled> s = Pop();
+    if (s) Expand(*s, neighbours);
+    return s;
   }
 
   /// Cost of the cheapest path found so far to `key` (infinity: not reached).

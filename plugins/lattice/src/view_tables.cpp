@@ -19,7 +19,9 @@ namespace mavex::lattice {
 namespace {
 
 constexpr char kMagic[8] = {'M', 'A', 'V', 'E', 'X', 'V', 'T', '1'};
-constexpr std::uint32_t kFormat = 1;
+constexpr std::uint32_t kFormat = 2;
+// How far back along a voxel's ray its parent may be (the extra occluders between: at most this - 1).
+constexpr std::size_t kParentReach = 4;
 
 double MsSince(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
@@ -117,6 +119,7 @@ ViewTable BuildTable(const ViewSetup& s, double yaw_rad) {
     int parent = -1;
     bool counted = false;
     double distance = 0.0;
+    std::vector<Eigen::Vector3i> extras;  // the ray's voxels between the parent and this one
   };
   std::vector<Node> nodes;
   std::unordered_map<LatticeKey, int> ids;
@@ -126,20 +129,35 @@ ViewTable BuildTable(const ViewSetup& s, double yaw_rad) {
         const Eigen::Vector3i v(x, y, z);
         if (v == camera_voxel || !cam.Contains(Centre(v, r))) continue;
         ids.emplace(PackKey(v), static_cast<int>(nodes.size()));
-        nodes.push_back({v, -1, true, (Centre(v, r) - c).norm()});
+        nodes.push_back({v, -1, true, (Centre(v, r) - c).norm(), {}});
       }
     }
   }
   for (std::size_t i = 0; i < nodes.size(); ++i) {  // grows with the occluders outside the frustum
-    std::optional<Eigen::Vector3i> before;
     const Eigen::Vector3i w = nodes[i].v;
+    std::vector<Eigen::Vector3i> ray;
     Traverse(c, w, r, [&](const Eigen::Vector3i& v) {
-      before = v;
+      ray.push_back(v);
       return true;
     });
-    if (!before) continue;  // next to the camera's voxel: a root
-    const auto [it, inserted] = ids.emplace(PackKey(*before), static_cast<int>(nodes.size()));
-    if (inserted) nodes.push_back({*before, -1, false, (Centre(*before, r) - c).norm()});
+    if (ray.empty()) continue;  // next to the camera's voxel: a root
+    // The parent: of the ray's last kParentReach voxels, the one whose centre lies nearest to the
+    // ray, so that the parent's own ray nearly is this one and the chain of ancestors stays on it;
+    // the voxels between them are this node's extra occluders.
+    const Eigen::Vector3d dir = (Centre(w, r) - c).normalized();
+    std::size_t pick = ray.size() - 1;
+    double best = 1e300;
+    for (std::size_t k = ray.size() - std::min<std::size_t>(ray.size(), kParentReach); k < ray.size(); ++k) {
+      const Eigen::Vector3d q = Centre(ray[k], r) - c;
+      const double off = (q - q.dot(dir) * dir).squaredNorm();
+      if (off < best - 1e-15) {
+        best = off;
+        pick = k;
+      }
+    }
+    nodes[i].extras.assign(ray.begin() + static_cast<std::ptrdiff_t>(pick) + 1, ray.end());
+    const auto [it, inserted] = ids.emplace(PackKey(ray[pick]), static_cast<int>(nodes.size()));
+    if (inserted) nodes.push_back({ray[pick], -1, false, (Centre(ray[pick], r) - c).norm(), {}});
     nodes[i].parent = it->second;
   }
   // Children nearest first (ties: by offset), then depth-first.
@@ -156,12 +174,20 @@ ViewTable BuildTable(const ViewSetup& s, double yaw_rad) {
   ViewTable t;
   std::vector<int> position(nodes.size(), -1);  // node -> DFS index
   std::vector<std::pair<int, std::size_t>> stack;  // (node, next child)
+  const auto offset16 = [](const Eigen::Vector3i& v) {
+    return std::array<std::int16_t, 3>{static_cast<std::int16_t>(v.x()), static_cast<std::int16_t>(v.y()), static_cast<std::int16_t>(v.z())};
+  };
+  const auto emit_extras = [&](int n) {
+    t.extra_begin.push_back(static_cast<std::int32_t>(t.extras.size()));
+    for (const Eigen::Vector3i& e : nodes[n].extras) t.extras.push_back(offset16(e));
+  };
   for (int root : roots) {
     stack.emplace_back(root, 0);
     position[root] = static_cast<int>(t.offset.size());
     t.offset.push_back({static_cast<std::int16_t>(nodes[root].v.x()), static_cast<std::int16_t>(nodes[root].v.y()), static_cast<std::int16_t>(nodes[root].v.z())});
     t.counted.push_back(nodes[root].counted);
     t.end.push_back(0);
+    emit_extras(root);
     while (!stack.empty()) {
       auto& [n, next] = stack.back();
       if (next < children[n].size()) {
@@ -170,6 +196,7 @@ ViewTable BuildTable(const ViewSetup& s, double yaw_rad) {
         t.offset.push_back({static_cast<std::int16_t>(nodes[ch].v.x()), static_cast<std::int16_t>(nodes[ch].v.y()), static_cast<std::int16_t>(nodes[ch].v.z())});
         t.counted.push_back(nodes[ch].counted);
         t.end.push_back(0);
+        emit_extras(ch);
         stack.emplace_back(ch, 0);
       } else {
         t.end[position[n]] = static_cast<std::int32_t>(t.offset.size());
@@ -177,9 +204,10 @@ ViewTable BuildTable(const ViewSetup& s, double yaw_rad) {
       }
     }
   }
+  t.extra_begin.push_back(static_cast<std::int32_t>(t.extras.size()));
   t.lo = Eigen::Vector3i::Constant(1 << 30);
   t.hi = -t.lo;
-  for (const Node& n : nodes) {
+  for (const Node& n : nodes) {  // extras lie on rays between nodes: inside the nodes' box
     t.lo = t.lo.cwiseMin(n.v);
     t.hi = t.hi.cwiseMax(n.v);
   }
@@ -283,7 +311,7 @@ std::string ViewSetup::Key() const {
     for (int j = 0; j < 4; ++j) k << ' ' << FormatNumber(X_BS.matrix()(i, j));
   }
   k << "; range_m " << FormatNumber(min_range_m) << ' ' << FormatNumber(max_range_m) << "; max_incidence_rad "
-    << FormatNumber(max_incidence_rad) << "; min_face_pixels " << FormatNumber(min_face_pixels) << "; headings 16";
+    << FormatNumber(max_incidence_rad) << "; min_face_pixels " << FormatNumber(min_face_pixels) << "; headings 16; parent_reach " << kParentReach;
   return k.str();
 }
 
@@ -300,11 +328,18 @@ ViewTables ViewTables::Build(const ViewSetup& setup) {
 void ViewTables::Derive() {
   for (ViewTable& t : tables_) {
     const Eigen::Vector3i size = t.hi - t.lo + Eigen::Vector3i::Ones();
-    t.linear.resize(t.offset.size());
+    const auto linear = [&](const std::array<std::int16_t, 3>& o) {
+      return ((o[2] - t.lo.z()) * size.y() + (o[1] - t.lo.y())) * size.x() + (o[0] - t.lo.x());
+    };
+    t.walk.resize(t.offset.size() + 1);
     for (std::size_t i = 0; i < t.offset.size(); ++i) {
-      const auto& o = t.offset[i];
-      t.linear[i] = ((o[2] - t.lo.z()) * size.y() + (o[1] - t.lo.y())) * size.x() + (o[0] - t.lo.x());
+      t.walk[i].linear = linear(t.offset[i]);
+      t.walk[i].end_counted = t.end[i] << 1 | (t.counted[i] ? 1 : 0);
+      t.walk[i].extra_begin = t.extra_begin[i];
     }
+    t.walk.back() = {0, 0, t.extra_begin.back()};  // the sentinel's extra_begin ends the last node's extras
+    t.extra_linear.resize(t.extras.size());
+    for (std::size_t e = 0; e < t.extras.size(); ++e) t.extra_linear[e] = linear(t.extras[e]);
   }
 }
 
@@ -317,7 +352,8 @@ std::int32_t ViewTables::max_frustum_voxels() const {
 std::size_t ViewTables::Bytes() const {
   std::size_t n = 0;
   for (const ViewTable& t : tables_) {
-    n += t.offset.size() * (sizeof(t.offset[0]) + sizeof(t.end[0]) + sizeof(t.counted[0]) + sizeof(t.linear[0])) +
+    n += t.offset.size() * (sizeof(t.offset[0]) + sizeof(t.end[0]) + sizeof(t.counted[0]) + sizeof(t.walk[0]) + sizeof(std::int32_t)) +
+         t.extras.size() * (sizeof(t.extras[0]) + sizeof(std::int32_t)) +
          t.by_distance.size() * sizeof(std::int32_t) + t.faces.size() * sizeof(FaceProjection);
   }
   return n;
@@ -344,6 +380,8 @@ void ViewTables::Save(const std::filesystem::path& file) const {
     w.PutVector(t.offset);
     w.PutVector(t.end);
     w.PutVector(t.counted);
+    w.PutVector(t.extra_begin);
+    w.PutVector(t.extras);
     w.PutVector(t.by_distance);
     w.PutVector(t.faces);
   }
@@ -393,10 +431,17 @@ std::optional<ViewTables> ViewTables::Load(const std::filesystem::path& file, co
     r.GetVector(t.offset, max_count);
     r.GetVector(t.end, max_count);
     r.GetVector(t.counted, max_count);
+    r.GetVector(t.extra_begin, max_count);
+    r.GetVector(t.extras, max_count);
     r.GetVector(t.by_distance, max_count);
     r.GetVector(t.faces, max_count);
     const std::size_t n = t.offset.size();
-    bool valid = r.ok && t.end.size() == n && t.counted.size() == n && (t.lo.array() <= t.hi.array()).all();
+    bool valid = r.ok && t.end.size() == n && t.counted.size() == n && t.extra_begin.size() == n + 1 && (t.lo.array() <= t.hi.array()).all() &&
+                 t.extra_begin.front() == 0 && t.extra_begin.back() == static_cast<std::int32_t>(t.extras.size());
+    for (std::size_t i = 0; valid && i < n; ++i) valid = t.extra_begin[i] <= t.extra_begin[i + 1];
+    for (std::size_t i = 0; valid && i < t.extras.size(); ++i) {
+      for (int a = 0; a < 3 && valid; ++a) valid = t.extras[i][a] >= t.lo[a] && t.extras[i][a] <= t.hi[a];
+    }
     for (std::size_t i = 0; valid && i < n; ++i) {
       valid = t.end[i] > static_cast<std::int32_t>(i) && t.end[i] <= static_cast<std::int32_t>(n);
       for (int a = 0; a < 3 && valid; ++a) valid = t.offset[i][a] >= t.lo[a] && t.offset[i][a] <= t.hi[a];
@@ -445,21 +490,39 @@ int InformationGain(const ViewTable& t, const Map& map, const Eigen::Vector3i& v
                     const Eigen::Vector3i& count_hi, std::vector<VoxelState>& states) {
   const Eigen::Vector3i size = t.hi - t.lo + Eigen::Vector3i::Ones();
   states.resize(static_cast<std::size_t>(size.prod()));
-  map.StatesInBox(voxel + t.lo, size, states.data());
-  // The bounds in offsets from `voxel`.
-  const Eigen::Vector3i lo = count_lo - voxel, hi = count_hi - voxel;
+  const Eigen::Vector3i first = voxel + t.lo;
+  map.StatesInBox(first, size, states.data());
+  // Unknown voxels outside the bounds count for nothing and occlude nothing: as free ones.
+  const Eigen::Vector3i lo = (count_lo - first).cwiseMax(0).cwiseMin(size), hi = (count_hi - first + Eigen::Vector3i::Ones()).cwiseMax(0).cwiseMin(size);
+  const auto clear = [](VoxelState* a, VoxelState* b) {
+    for (; a < b; ++a) *a = *a == VoxelState::kUnknown ? VoxelState::kFree : *a;
+  };
+  for (int z = 0; z < size.z(); ++z) {
+    for (int y = 0; y < size.y(); ++y) {
+      VoxelState* row = &states[(static_cast<std::size_t>(z) * size.y() + y) * size.x()];
+      if (z < lo.z() || z >= hi.z() || y < lo.y() || y >= hi.y()) {
+        clear(row, row + size.x());
+      } else {
+        clear(row, row + lo.x());
+        clear(row + hi.x(), row + size.x());
+      }
+    }
+  }
+  // One pass in depth-first order; an occupied voxel's subtree is occluded and skipped.
+  const ViewTable::Walk* walk = t.walk.data();
+  const std::int32_t* extra = t.extra_linear.data();
+  const VoxelState* s = states.data();
   const std::int32_t n = static_cast<std::int32_t>(t.offset.size());
   int gain = 0;
   for (std::int32_t i = 0; i < n;) {
-    const VoxelState s = states[t.linear[i]];
-    if (s == VoxelState::kOccupied) {
-      i = t.end[i];  // its subtree is occluded
+    const VoxelState v = s[walk[i].linear];
+    bool occluded = v == VoxelState::kOccupied;
+    for (std::int32_t e = walk[i].extra_begin; e < walk[i + 1].extra_begin; ++e) occluded |= s[extra[e]] == VoxelState::kOccupied;
+    if (occluded) {
+      i = walk[i].end_counted >> 1;
       continue;
     }
-    if (s == VoxelState::kUnknown && t.counted[i]) {
-      const auto& o = t.offset[i];
-      gain += o[0] >= lo.x() && o[0] <= hi.x() && o[1] >= lo.y() && o[1] <= hi.y() && o[2] >= lo.z() && o[2] <= hi.z();
-    }
+    gain += (v == VoxelState::kUnknown) & (walk[i].end_counted & 1);
     ++i;
   }
   return gain;

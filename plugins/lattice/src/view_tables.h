@@ -52,11 +52,21 @@ struct ViewTable {
   std::vector<std::array<std::int16_t, 3>> offset;  // depth-first order of the ray tree
   std::vector<std::int32_t> end;        // one past the last node of each node's subtree
   std::vector<std::uint8_t> counted;    // 1: in the frustum; 0: an occluder outside it (a ray's voxel whose centre is not)
+  std::vector<std::int32_t> extra_begin;  // per node (and one past the last): its extra occluders in `extras`
+  std::vector<std::array<std::int16_t, 3>> extras;  // the ray's voxels between a node's parent and the node
   std::vector<std::int32_t> by_distance;  // the counted nodes, by increasing distance of their centres from the camera
   std::vector<FaceProjection> faces;    // in the order of by_distance
   Eigen::Vector3i lo = Eigen::Vector3i::Zero(), hi = Eigen::Vector3i::Zero();  // box of the offsets
   std::int32_t frustum_voxels = 0;      // |V_psi|
-  std::vector<std::int32_t> linear;     // derived: each node's index in the box lo..hi, x fastest
+  /// Derived, what Alg. 1 reads, one 8-byte record a node in depth-first order: its index in the
+  /// box lo..hi (x fastest) and its subtree's end shifted left by one, with `counted` in bit 0.
+  struct Walk {
+    std::int32_t linear;
+    std::int32_t end_counted;
+    std::int32_t extra_begin;
+  };
+  std::vector<Walk> walk;                // one more than the nodes: a sentinel
+  std::vector<std::int32_t> extra_linear;  // derived: the extras' box indices
 };
 
 class ViewTables {

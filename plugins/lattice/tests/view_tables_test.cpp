@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <random>
 
 #include "grid_map.h"
 #include "state_lattice.h"
@@ -116,6 +117,23 @@ TEST_F(HandBuiltMaps, AtASurfacesRimTheTreeApproximatesTheRay) {
     EXPECT_NEAR(fast, slow, 0.25 * slow) << "heading " << h;
     EXPECT_GT(slow, 500);
   }
+}
+
+// A wall with 200 small holes: the ray tree's chains stay near their rays (parents whose centres
+// lie nearest to the ray, the voxels skipped checked as extra occluders), so what is seen through
+// the holes is near the literal count (a plain previous-voxel tree saw 187 voxels, 2.3 x).
+TEST_F(HandBuiltMaps, AWallWithHolesIsSeenThroughAboutAsTheRaysSee) {
+  testing::GridMap map(Box(-4, -4, -1, 4, 4, 3), 0.1);
+  map.Fill(Box(-4, -4, -1, 1.02, 4, 3), VoxelState::kFree);
+  map.Fill(Box(1.02, -4, -1, 1.08, 4, 3), VoxelState::kOccupied);
+  std::mt19937 rng(3);
+  for (int i = 0; i < 200; ++i) {
+    const double y = -2.0 + 4.0 * (rng() % 1000) / 1000.0, z = 2.0 * (rng() % 1000) / 1000.0;
+    map.Fill(Box(1.02, y, z, 1.08, y + 0.05, z + 0.05), VoxelState::kFree);
+  }
+  const auto [fast, slow] = BothGains(*tables_, map, {{0, 0, 10}, 0}, Eigen::Vector3i(-40, -40, -10), Eigen::Vector3i(40, 40, 30));
+  EXPECT_EQ(slow, 81);
+  EXPECT_NEAR(fast, slow, 0.15 * slow);
 }
 
 TEST_F(HandBuiltMaps, OnlyVoxelsInsideTheBoundsCount) {

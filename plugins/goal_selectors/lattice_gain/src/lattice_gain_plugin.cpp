@@ -36,7 +36,7 @@ struct LatticeGainConfig {
     v("lambda_per_s", lambda_per_s, "lambda of U1 = I exp(-lambda l), 1/s (l: flight time); chosen by the sweep in docs/results/heng2015.md").NonNegative();
     v("min_gain_fraction", min_gain_fraction, "a state seeing fewer unknown voxels than this fraction of max(I) is no candidate").Within(0.0, 1.0);
     v("min_frontier_voxels", min_frontier_voxels, "blocks with fewer frontier voxels are ignored; null: mission.min_frontier_voxels");
-    v("frontier_reach_m", frontier_reach_m, "a state is on a frontier when a usable frontier voxel lies this close, m (null: planning radius + 2 spacings)").Positive();
+    v("frontier_reach_m", frontier_reach_m, "a state is on a frontier when the lattice position nearest to a usable frontier voxel (levels clamped) lies this close, m (null: planning radius + 2 spacings)").Positive();
     v("max_states", max_states, "lattice states settled per selection at most").AtLeast(1);
     v("recorded_candidates", recorded_candidates, "the best evaluated states kept in iterations.csv").Within(1, 10000);
   }
@@ -72,31 +72,35 @@ class LatticeGain final : public GoalSelector {
     std::uint64_t block;
   };
 
-  // Lattice positions within reach of a usable frontier voxel, with the nearest one's block.
+  // Lattice positions within reach of the lattice position nearest to a usable frontier voxel
+  // (levels clamped: with a fixed height, frontiers at every height count), with the block of
+  // the nearest such position's first voxel.
   std::unordered_map<LatticeKey, OnFrontier> FrontierStates(const GoalRequest& request) const {
     const int threshold = config_.min_frontier_voxels.value_or(request.min_frontier_voxels);
     const double h = lattice_.setup().spacing_m;
     const double reach = config_.frontier_reach_m.value_or(lattice_.setup().safety_radius_m + 2.0 * h);
     const int n = static_cast<int>(std::ceil(reach / h));
-    std::unordered_map<LatticeKey, OnFrontier> states;
+    std::unordered_map<LatticeKey, std::uint64_t> cells;  // lattice positions nearest to frontier voxels
     for (const FrontierBlock& block : map_.FrontierBlocks()) {
       if (block.frontier_voxels < threshold) continue;
       if (std::binary_search(request.blacklisted_blocks.begin(), request.blacklisted_blocks.end(), block.morton)) continue;
       for (const Eigen::Vector3d& voxel : map_.FrontierVoxels(block)) {
         if (!bounds_W_.Contains(voxel) || !FacesUnknownInBounds(map_, voxel, bounds_W_)) continue;
-        const Eigen::Vector3i c = lattice_.Nearest(voxel);
-        for (int dz = std::max(-n, -c.z()); dz <= std::min(n, lattice_.setup().levels - 1 - c.z()); ++dz) {
-          for (int dy = -n; dy <= n; ++dy) {
-            for (int dx = -n; dx <= n; ++dx) {
-              const Eigen::Vector3i i = c + Eigen::Vector3i(dx, dy, dz);
-              if (!lattice_.InLattice(i)) continue;
-              const double d = (lattice_.Position(i) - voxel).norm();
-              if (d > reach) continue;
-              const auto [it, inserted] = states.try_emplace(PackKey(i), OnFrontier{d, block.morton});
-              if (!inserted && (d < it->second.distance_m || (d == it->second.distance_m && block.morton < it->second.block))) {
-                it->second = OnFrontier{d, block.morton};
-              }
-            }
+        const auto [it, inserted] = cells.try_emplace(PackKey(lattice_.Nearest(voxel)), block.morton);
+        if (!inserted) it->second = std::min(it->second, block.morton);
+      }
+    }
+    std::unordered_map<LatticeKey, OnFrontier> states;
+    for (const auto& [key, morton] : cells) {
+      const Eigen::Vector3i c = KeyIndex(key);
+      for (int dz = std::max(-n, -c.z()); dz <= std::min(n, lattice_.setup().levels - 1 - c.z()); ++dz) {
+        for (int dy = -n; dy <= n; ++dy) {
+          for (int dx = -n; dx <= n; ++dx) {
+            const double d = h * Eigen::Vector3d(dx, dy, dz).norm();
+            const Eigen::Vector3i i = c + Eigen::Vector3i(dx, dy, dz);
+            if (d > reach || !lattice_.InLattice(i)) continue;
+            const auto [it, inserted] = states.try_emplace(PackKey(i), OnFrontier{d, morton});
+            if (!inserted && (d < it->second.distance_m || (d == it->second.distance_m && morton < it->second.block))) it->second = OnFrontier{d, morton};
           }
         }
       }

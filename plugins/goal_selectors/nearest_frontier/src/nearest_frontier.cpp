@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <queue>
 
 namespace mavex::nearest_frontier {
 
@@ -49,14 +48,7 @@ void AssignTravelYaws(Path& path_W, const Eigen::Vector3d& look_at_W) {
   if (d.head<2>().norm() > 0.1) w.back().yaw_rad = std::atan2(d.y(), d.x());
 }
 
-namespace {
-
-std::uint64_t LatticeKey(const Eigen::Vector3i& i) {
-  const auto u = (i.array() + (1 << 20)).cast<std::uint64_t>();
-  return u.x() | (u.y() << 21) | (u.z() << 42);
-}
-
-}  // namespace
+using lattice::PackKey;
 
 Wavefront::Wavefront(const Map& map, const Eigen::Vector3d& origin_W, const std::vector<Eigen::Vector3d>& targets_W,
                      const WavefrontOptions& o)
@@ -68,7 +60,7 @@ Wavefront::Wavefront(const Map& map, const Eigen::Vector3d& origin_W, const std:
   const Aabb& bounds_W = o.bounds_W;
   const std::size_t wanted = o.wanted;
   // Targets bucketed in cells of the reach, so a lattice point finds the ones it may view.
-  auto bucket_of = [&](const Eigen::Vector3d& p) { return LatticeKey(((p - origin_W) / o.reach_m).array().floor().cast<int>()); };
+  auto bucket_of = [&](const Eigen::Vector3d& p) { return PackKey(((p - origin_W) / o.reach_m).array().floor().cast<int>()); };
   std::unordered_multimap<std::uint64_t, std::uint32_t> buckets;
   for (std::uint32_t t = 0; t < targets_W.size(); ++t) buckets.emplace(bucket_of(targets_W[t]), t);
   const double max_slope = std::tan(o.max_elevation_rad);
@@ -90,32 +82,34 @@ Wavefront::Wavefront(const Map& map, const Eigen::Vector3d& origin_W, const std:
   // a free safety sphere, tested once.
   std::unordered_map<std::uint64_t, bool> valid;
   auto is_valid = [&](const Eigen::Vector3i& i) {
-    const auto [it, inserted] = valid.emplace(LatticeKey(i), false);
+    const auto [it, inserted] = valid.emplace(PackKey(i), false);
     if (inserted) {
       const Eigen::Vector3d p = origin_W + step_m * i.cast<double>();
       it->second = (!bounds_W.IsValid() || bounds_W.Contains(p)) && map.IsSphereFree(p, o.radius_m, UnknownSpace::kBlocked);
     }
     return it->second;
   };
-  using Entry = std::pair<double, Eigen::Vector3i>;
-  auto later = [](const Entry& a, const Entry& b) {
-    if (a.first != b.first) return a.first > b.first;
-    return std::lexicographical_compare(b.second.data(), b.second.data() + 3, a.second.data(), a.second.data() + 3);
+  const auto neighbours = [&](lattice::LatticeKey key, const auto& emit) {
+    const Eigen::Vector3i i = lattice::KeyIndex(key);
+    for (int dz = -1; dz <= 1; ++dz) {
+      for (int dy = -1; dy <= 1; ++dy) {
+        for (int dx = -1; dx <= 1; ++dx) {
+          if (!dx && !dy && !dz) continue;
+          const Eigen::Vector3i j = i + Eigen::Vector3i(dx, dy, dz);
+          if (is_valid(j)) emit(PackKey(j), step_m * std::sqrt(static_cast<double>(dx * dx + dy * dy + dz * dz)));
+        }
+      }
+    }
   };
-  std::priority_queue<Entry, std::vector<Entry>, decltype(later)> open(later);
-  std::unordered_map<std::uint64_t, double> distance;
-  open.emplace(0.0, Eigen::Vector3i::Zero());
-  distance[LatticeKey(Eigen::Vector3i::Zero())] = 0.0;
+  search_.AddStart(PackKey(Eigen::Vector3i::Zero()), 0.0);
   std::vector<std::uint32_t> touched;  // targets with a cost
-  while (!open.empty()) {
-    const auto [d, i] = open.top();
-    open.pop();
-    const std::uint64_t key = LatticeKey(i);
-    if (d > distance[key]) continue;
+  while (const auto settled = search_.Pop()) {
+    const double d = settled->cost;
+    const Eigen::Vector3i i = lattice::KeyIndex(settled->key);
     // Done when `wanted` targets cost no more than anything still to come (>= d).
-    std::size_t settled = 0;
-    for (const std::uint32_t t : touched) settled += costs_[t] <= d;
-    if (wanted > 0 && settled >= wanted) break;
+    std::size_t done = 0;
+    for (const std::uint32_t t : touched) done += costs_[t] <= d;
+    if (wanted > 0 && done >= wanted) break;
     ++expanded_;
     const Eigen::Vector3d p = origin_W + step_m * i.cast<double>();
     if (p.z() >= o.min_z_m && p.z() <= o.max_z_m) {
@@ -123,7 +117,7 @@ Wavefront::Wavefront(const Map& map, const Eigen::Vector3d& origin_W, const std:
       for (int bz = -1; bz <= 1; ++bz) {
         for (int by = -1; by <= 1; ++by) {
           for (int bx = -1; bx <= 1; ++bx) {
-            const auto [lo, hi] = buckets.equal_range(LatticeKey(b + Eigen::Vector3i(bx, by, bz)));
+            const auto [lo, hi] = buckets.equal_range(PackKey(b + Eigen::Vector3i(bx, by, bz)));
             for (auto it = lo; it != hi; ++it) {
               const std::uint32_t t = it->second;
               double gap = 0.0;
@@ -136,50 +130,16 @@ Wavefront::Wavefront(const Map& map, const Eigen::Vector3d& origin_W, const std:
         }
       }
     }
-    for (int dz = -1; dz <= 1; ++dz) {
-      for (int dy = -1; dy <= 1; ++dy) {
-        for (int dx = -1; dx <= 1; ++dx) {
-          if (!dx && !dy && !dz) continue;
-          const Eigen::Vector3i j = i + Eigen::Vector3i(dx, dy, dz);
-          if (!is_valid(j)) continue;
-          const double nd = d + step_m * std::sqrt(static_cast<double>(dx * dx + dy * dy + dz * dz));
-          const auto [it, inserted] = distance.emplace(LatticeKey(j), nd);
-          if (!inserted && it->second <= nd) continue;
-          it->second = nd;
-          parents_[LatticeKey(j)] = i;
-          open.emplace(nd, j);
-        }
-      }
-    }
+    search_.Expand(*settled, neighbours);
   }
 }
 
 std::vector<Eigen::Vector3d> Wavefront::PathTo(std::size_t target) const {
   std::vector<Eigen::Vector3d> path;
-  Eigen::Vector3i cell = viewpoint_cells_[target];
-  while (true) {
-    path.push_back(origin_W_ + step_m_ * cell.cast<double>());
-    const auto it = parents_.find(LatticeKey(cell));
-    if (it == parents_.end()) break;  // the origin
-    cell = it->second;
+  for (const lattice::LatticeKey k : search_.PathTo(PackKey(viewpoint_cells_[target]))) {
+    path.push_back(origin_W_ + step_m_ * lattice::KeyIndex(k).cast<double>());
   }
-  std::reverse(path.begin(), path.end());
   return path;
-}
-
-std::vector<Eigen::Vector3d> ShortcutLatticePath(const Map& map, const std::vector<Eigen::Vector3d>& points_W, double radius_m,
-                                                 std::size_t lookahead) {
-  if (points_W.size() <= 2) return points_W;
-  // The first hop leaves the vehicle's own position, which need not be valid: kept as searched.
-  std::vector<Eigen::Vector3d> kept{points_W[0], points_W[1]};
-  std::size_t i = 1;
-  while (i + 1 < points_W.size()) {
-    std::size_t j = std::min(points_W.size() - 1, i + lookahead);
-    while (j > i + 1 && !map.IsSweptSphereFree(points_W[i], points_W[j], radius_m, UnknownSpace::kBlocked)) --j;
-    kept.push_back(points_W[j]);
-    i = j;
-  }
-  return kept;
 }
 
 GoalResult SelectNearest(const std::vector<FrontierTarget>& targets, const Wavefront& wavefront, const GoalRequest& request,

@@ -7,6 +7,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "grid_search.h"
 #include "mavex/core/goal_selector.h"
 #include "mavex/core/map.h"
 #include "mavex/core/params.h"
@@ -66,7 +67,7 @@ struct WavefrontOptions {
   std::size_t wanted = 0;    // stop once this many targets are settled (0: search everything)
 };
 
-/// Dijkstra over a 26-connected lattice from the vehicle through points whose safety sphere is
+/// Dijkstra (lattice::BestFirstSearch) over a 26-connected lattice from the vehicle through points whose safety sphere is
 /// free (unknown space blocked) — the wavefront of the classic method. A target's cost is the
 /// lattice path to its best viewpoint plus the straight gap from there: a reached point in the
 /// band, within reach, from which the target is no steeper than `max_elevation_rad` and in sight
@@ -87,16 +88,11 @@ class Wavefront {
  private:
   std::vector<double> costs_;
   std::vector<Eigen::Vector3i> viewpoint_cells_;
-  std::unordered_map<std::uint64_t, Eigen::Vector3i> parents_;
+  lattice::BestFirstSearch search_;
   Eigen::Vector3d origin_W_;
   double step_m_;
   std::size_t expanded_ = 0;
 };
-
-/// Greedy shortcutting of a lattice path: from each kept point, the farthest of the next
-/// `lookahead` points reachable by a free swept sphere (Map::IsSweptSphereFree, unknown blocked).
-std::vector<Eigen::Vector3d> ShortcutLatticePath(const Map& map, const std::vector<Eigen::Vector3d>& points_W, double radius_m,
-                                                 std::size_t lookahead);
 
 /// Ranks the targets by flight time along the wavefront — max(lattice path / v_max, turn to face
 /// the voxel / w_max), the vehicle model's segment time — (ties: the straight-line order of

@@ -26,8 +26,8 @@ struct LatticeOutcome {
 /// corners of the lattice cell holding them (free segments). Costs are lengths, the heuristic
 /// twice the straight distance to the goal (weighted A*: at most twice the shortest lattice path,
 /// for far fewer checks); ties break on lattice order, so the result is deterministic.
-/// The path returned is shortened greedily (each kept point jumps to the farthest point of the
-/// run ahead in free sight). At most `max_nodes` sphere checks, then no path; `stop` is polled
+/// The path returned is shortened greedily (lattice::ShortcutPath: each kept point jumps to the
+/// farthest later point in free sight). At most `max_nodes` sphere checks, then no path; `stop` is polled
 /// for its deadline and cancel flag only.
 LatticeOutcome LatticeSearch(const SphereCollision& collision, const Aabb& bounds_W, const Eigen::Vector3d& start_W,
                              const Eigen::Vector3d& goal_W, std::int64_t max_nodes, const StopCondition& stop);

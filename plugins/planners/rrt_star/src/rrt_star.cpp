@@ -16,6 +16,7 @@
 #include <limits>
 #include <random>
 
+#include "grid_search.h"
 #include "lattice_search.h"
 
 namespace mavex::rrt_star {
@@ -250,7 +251,7 @@ RrtStarOutcome RrtStar::Plan(const Eigen::Vector3d& start_W, const Eigen::Vector
     found.message += "; lattice search: " + std::to_string(lattice.nodes) + " points checked";
     if (!lattice.points_W.empty()) {
       found.status = Status::kFound;
-      found.points_W = config_.simplify ? Shortcut(lattice.points_W) : lattice.points_W;
+      found.points_W = lattice.points_W;  // shortcut already
       found.message += ", path found";
     }
   }
@@ -331,21 +332,10 @@ RrtStarOutcome RrtStar::Search(const Eigen::Vector3d& start_W, const Eigen::Vect
   for (std::size_t i = 0; i < geometric.getStateCount(); ++i) out.points_W.push_back(ToVector(geometric.getState(i)));
   out.status = Status::kFound;
   out.message = "found in " + std::to_string(iterations) + " expansions";
-  if (config_.simplify) out.points_W = Shortcut(out.points_W);
-  return out;
-}
-
-std::vector<Eigen::Vector3d> RrtStar::Shortcut(const std::vector<Eigen::Vector3d>& points_W) const {
-  if (points_W.size() <= 2) return points_W;
-  std::vector<Eigen::Vector3d> kept{points_W.front()};
-  std::size_t i = 0;
-  while (i + 1 < points_W.size()) {
-    std::size_t j = points_W.size() - 1;
-    while (j > i + 1 && !collision_.IsSegmentFree(points_W[i], points_W[j])) --j;
-    kept.push_back(points_W[j]);
-    i = j;
+  if (config_.simplify) {
+    out.points_W = lattice::ShortcutPath(out.points_W, [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b) { return collision_.IsSegmentFree(a, b); });
   }
-  return kept;
+  return out;
 }
 
 }  // namespace mavex::rrt_star

@@ -90,8 +90,6 @@ class RrtStar {
 
   RrtStarOutcome Plan(const Eigen::Vector3d& start_W, const Eigen::Vector3d& goal_W, bool allow_partial,
                       const StopCondition& stop);
-  /// Greedy shortcutting: from each kept point, jump to the farthest later point in free sight.
-  std::vector<Eigen::Vector3d> Shortcut(const std::vector<Eigen::Vector3d>& points_W) const;
   const SphereCollision& collision() const { return collision_; }
   void Reset() { plans_ = 0; }
 

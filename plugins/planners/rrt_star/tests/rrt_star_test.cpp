@@ -1,3 +1,4 @@
+#include "grid_search.h"
 #include "rrt_star.h"
 
 #include <gtest/gtest.h>
@@ -61,7 +62,8 @@ TEST(RrtStar, GoesThroughTheDoor) {
   EXPECT_TRUE(through);
   EXPECT_LE(out.iterations, Small().max_iterations);
   // Shortcut: no waypoint can be dropped.
-  EXPECT_EQ(planner.Shortcut(out.points_W).size(), out.points_W.size());
+  EXPECT_EQ(lattice::ShortcutPath(out.points_W, [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b) { return planner.collision().IsSegmentFree(a, b); }).size(),
+            out.points_W.size());
   double length = 0.0;
   for (std::size_t i = 0; i + 1 < out.points_W.size(); ++i) length += (out.points_W[i + 1] - out.points_W[i]).norm();
   EXPECT_LT(length, 1.3 * (2 * std::hypot(3.0, 2.0)));  // near the shortest (~7.2 m)
