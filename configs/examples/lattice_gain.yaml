@@ -13,6 +13,7 @@ goal_selector:
   lambda_per_s: 0.25
   min_gain_fraction: 0.002
   min_frontier_voxels: null   # mission.min_frontier_voxels
-  frontier_reach_m: null      # planning radius + 2 spacings
+  frontier_reach_m: null      # planning radius + 1 spacing
   max_states: 1000000
+  max_evaluations: 64         # once one state is a candidate (a mavex bound on planning time)
   recorded_candidates: 20

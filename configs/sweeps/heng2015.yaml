@@ -1,10 +1,10 @@
 # Seed 000's Table I "variant" row (lattice_gain + lattice_shortest at a fixed 1 m) on the seed
-# worlds and the office, 5 seeds, beside nearest_frontier and frontier_entropy on the same runs
-# (their own planner, rrt_star). Every world clears free space on empty pixels (DESIGN §7).
+# worlds and the office, 5 seeds, beside nearest_frontier and frontier_entropy on the same worlds
+# (their own planner, rrt_star): in the apartment and the maze these are dai2020.yaml's runs of
+# seeds 1-5 (the same configs); the office clears free space on empty pixels (its open top, DESIGN §7).
 #   mavex sweep configs/sweeps/heng2015.yaml --jobs 2 && mavex report runs/heng2015
 name: heng2015
 set:
-  map.clear_invalid_to_max_range: true
   utilities.gain: {type: lattice_info_gain, fixed_height_m: 1.0}
   utilities.entropy: {type: sparse_entropy}
 axes:

@@ -41,6 +41,30 @@ TEST(Cli, EveryExampleConfigValidates) {
   EXPECT_GE(checked, 5);
 }
 
+// Seed 000's Alg. 1 from the view tables against the definition by ray marching, on the apartment
+// map the bench records (30 rendered frames integrated into an octree at 0.1 m): the ray tree's
+// stated approximation (plugins/lattice/README.md), and the bench's JSON contract.
+TEST(Cli, BenchUtilityAgreesWithBruteForceOnARecordedApartmentMap) {
+  const fs::path cache = fs::temp_directory_path() / "mavex_cli_test" / "view_cache";  // kept: tables are reused
+  ::setenv("MAVEX_CACHE_DIR", cache.c_str(), 1);
+  const Outcome o = Mavex("bench utility --world apartment --views 12 --reference-views 12 --utilities lattice_info_gain --json");
+  ::unsetenv("MAVEX_CACHE_DIR");
+  ASSERT_EQ(o.code, 0) << o.output;
+  const nlohmann::json out = nlohmann::json::parse(o.output.substr(o.output.find('{')));
+  ASSERT_EQ(out["utilities"].size(), 1u);
+  const nlohmann::json& u = out["utilities"][0];
+  EXPECT_EQ(u["name"], "lattice_info_gain");
+  EXPECT_EQ(u["evaluations"], 12);
+  EXPECT_GT(u["median_us"].get<double>(), 0.0);
+  EXPECT_GE(u["agreement"].get<double>(), 0.9) << u.dump();
+  double seen = 0.0;
+  for (const auto& v : u["reference_values"]) seen += v.get<double>();
+  EXPECT_GT(seen, 1000.0);  // the views see unknown space: the agreement is not of zeros
+  const Outcome unknown = Mavex("bench utility --utilities no_such_utility");
+  EXPECT_EQ(unknown.code, 2);  // a bad value, named with what is allowed
+  EXPECT_THAT(unknown.output, HasSubstr("no utility plugin 'no_such_utility'; registered: lattice_info_gain, sparse_entropy"));
+}
+
 TEST(Cli, HelpListsTheSubcommands) {
   const Outcome o = Mavex("--help");
   EXPECT_EQ(o.code, 0);

@@ -73,9 +73,10 @@ void BlockGrid::StatesInBox(const Eigen::Vector3i& first, const Eigen::Vector3i&
               continue;
             }
             const LogOddsCell* cells = &block->log_odds[Block::Local(lo.x() - bx * kBlockEdge, y - by * kBlockEdge, z - bz * kBlockEdge)];
-            for (int x = 0; x <= hi.x() - lo.x(); ++x) {
-              row[x] = cells[x] > 0 ? VoxelState::kOccupied : cells[x] < 0 ? VoxelState::kFree : VoxelState::kUnknown;
-            }
+            // Branch-free, so that it vectorises: kUnknown 0, kFree 1, kOccupied 2.
+            static_assert(static_cast<int>(VoxelState::kUnknown) == 0 && static_cast<int>(VoxelState::kFree) == 1 &&
+                          static_cast<int>(VoxelState::kOccupied) == 2);
+            for (int x = 0; x <= hi.x() - lo.x(); ++x) row[x] = static_cast<VoxelState>(2 * (cells[x] > 0) + (cells[x] < 0));
           }
         }
       }

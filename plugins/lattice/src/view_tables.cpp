@@ -19,7 +19,7 @@ namespace mavex::lattice {
 namespace {
 
 constexpr char kMagic[8] = {'M', 'A', 'V', 'E', 'X', 'V', 'T', '1'};
-constexpr std::uint32_t kFormat = 2;
+constexpr std::uint32_t kFormat = 3;
 // How far back along a voxel's ray its parent may be (the extra occluders between: at most this - 1).
 constexpr std::size_t kParentReach = 4;
 
@@ -27,8 +27,16 @@ double MsSince(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 }
 
+// FNV-1a over 8-byte words (then the tail bytes): a checksum of the cache files and the hash of
+// their keys, fast enough to check 100 MB in a fraction of the 1 s load budget.
 std::uint64_t Fnv1a(const char* data, std::size_t n, std::uint64_t h = 1469598103934665603ULL) {
-  for (std::size_t i = 0; i < n; ++i) h = (h ^ static_cast<unsigned char>(data[i])) * 1099511628211ULL;
+  std::size_t i = 0;
+  for (; i + 8 <= n; i += 8) {
+    std::uint64_t w;
+    std::memcpy(&w, data + i, 8);
+    h = (h ^ w) * 1099511628211ULL;
+  }
+  for (; i < n; ++i) h = (h ^ static_cast<unsigned char>(data[i])) * 1099511628211ULL;
   return h;
 }
 
@@ -394,12 +402,17 @@ void ViewTables::Save(const std::filesystem::path& file) const {
 
 std::optional<ViewTables> ViewTables::Load(const std::filesystem::path& file, const ViewSetup& setup, std::string* why) {
   const auto start = std::chrono::steady_clock::now();
-  std::ifstream in(file, std::ios::binary);
+  std::ifstream in(file, std::ios::binary | std::ios::ate);
   if (!in) {
     *why = "cannot be read";
     return std::nullopt;
   }
-  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::string bytes(static_cast<std::size_t>(std::max<std::streamoff>(0, in.tellg())), '\0');
+  in.seekg(0);
+  if (!in.read(bytes.data(), static_cast<std::streamsize>(bytes.size()))) {
+    *why = "cannot be read";
+    return std::nullopt;
+  }
   if (bytes.size() < sizeof(kMagic) + 16 || std::memcmp(bytes.data(), kMagic, sizeof(kMagic)) != 0) {
     *why = "is not a mavex view-table file";
     return std::nullopt;

@@ -1,0 +1,137 @@
+#include "lattice_gain.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+namespace mavex::lattice {
+
+std::unordered_map<LatticeKey, OnFrontier> FrontierStates(const StateLattice& lattice, const Map& map, const Aabb& bounds_W,
+                                                        const GoalRequest& request, int min_frontier_voxels, double reach_m) {
+  const double h = lattice.setup().spacing_m;
+  const double reach = reach_m;
+  const int n = static_cast<int>(std::ceil(reach / h));
+  std::unordered_map<LatticeKey, std::uint64_t> cells;  // lattice positions nearest to frontier voxels
+  for (const FrontierBlock& block : map.FrontierBlocks()) {
+    if (block.frontier_voxels < min_frontier_voxels) continue;
+    if (std::binary_search(request.blacklisted_blocks.begin(), request.blacklisted_blocks.end(), block.morton)) continue;
+    for (const Eigen::Vector3d& voxel : map.FrontierVoxels(block)) {
+      if (!bounds_W.Contains(voxel) || !FacesUnknownInBounds(map, voxel, bounds_W)) continue;
+      const auto [it, inserted] = cells.try_emplace(PackKey(lattice.Nearest(voxel)), block.morton);
+      if (!inserted) it->second = std::min(it->second, block.morton);
+    }
+  }
+  std::unordered_map<LatticeKey, OnFrontier> states;
+  for (const auto& [key, morton] : cells) {
+    const Eigen::Vector3i c = KeyIndex(key);
+    for (int dz = std::max(-n, -c.z()); dz <= std::min(n, lattice.setup().levels - 1 - c.z()); ++dz) {
+      for (int dy = -n; dy <= n; ++dy) {
+        for (int dx = -n; dx <= n; ++dx) {
+          const double d = h * Eigen::Vector3d(dx, dy, dz).norm();
+          const Eigen::Vector3i i = c + Eigen::Vector3i(dx, dy, dz);
+          if (d > reach || !lattice.InLattice(i)) continue;
+          const auto [it, inserted] = states.try_emplace(PackKey(i), OnFrontier{d, morton});
+          if (!inserted && (d < it->second.distance_m || (d == it->second.distance_m && morton < it->second.block))) it->second = OnFrontier{d, morton};
+        }
+      }
+    }
+  }
+  return states;
+}
+
+GoalResult SelectByGain(const LatticeGainConfig& config, const GainTools& tools, const Map& map, const Aabb& bounds_W,
+                      const GoalRequest& request, const StopCondition& stop, double* chosen_gain) {
+  GoalResult result;
+  const std::unordered_map<LatticeKey, OnFrontier> frontier = FrontierStates(
+    tools.lattice, map, bounds_W, request, config.min_frontier_voxels.value_or(request.min_frontier_voxels),
+    config.frontier_reach_m.value_or(tools.lattice.setup().safety_radius_m + tools.lattice.setup().spacing_m));
+  if (frontier.empty()) {
+    result.status = GoalResult::Status::kExhausted;
+    result.message = "no lattice state lies near a usable frontier voxel";
+    return result;
+  }
+  tools.collision.Reset();
+  LatticeSearch search(tools.lattice, tools.collision, tools.vehicle, request.current_W);
+  if (!search.started()) {
+    result.status = GoalResult::Status::kNoReachable;
+    result.message = "no free lattice state joins the current pose";
+    return result;
+  }
+  const double max_gain = tools.utility.specs().max_value;
+  const double min_gain = config.min_gain_fraction * max_gain;
+  struct Scored {
+    double utility;
+    GoalCandidate candidate;
+    LatticeKey key;
+  };
+  std::vector<Scored> scored;
+  double best = 0.0;
+  std::size_t evaluated = 0;
+  bool stopped = false, bounded = false;
+  while (const auto s = search.Next()) {
+    if (max_gain * std::exp(-config.lambda_per_s * s->cost) < best) {
+      bounded = true;  // no state still to come can beat the best (seed 000's lazy evaluation)
+      break;
+    }
+    const auto settled = static_cast<std::int64_t>(search.search().settled());
+    if (settled >= config.max_states) break;
+    if ((settled & 255) == 0 && stop.ShouldStop(settled)) {
+      stopped = true;
+      break;
+    }
+    const LatticeState state = LatticeState::FromKey(s->key);
+    const auto it = frontier.find(PackKey(state.index));
+    if (it == frontier.end()) continue;
+    UtilityRequest view;
+    view.view_W = tools.lattice.StatePose(state);
+    // The view the camera has now: what it counts, the camera cannot observe from here.
+    if ((view.view_W.position_W - request.current_W.position_W).norm() < 1e-6 &&
+        YawDistance(view.view_W.yaw_rad, request.current_W.yaw_rad) < 0.1) {
+      continue;
+    }
+    if (!scored.empty() && static_cast<int>(evaluated) >= config.max_evaluations) break;  // (never before a candidate)
+    const double gain = tools.utility.Evaluate(view).value;
+    ++evaluated;
+    if (gain < min_gain || gain <= 0.0) continue;
+    GoalCandidate c;
+    c.pose_W = view.view_W;
+    c.gain = gain;
+    c.cost_s = s->cost;
+    c.utility = gain * std::exp(-config.lambda_per_s * s->cost);
+    c.plan_status = PlanResult::Status::kFound;  // the lattice reaches it
+    c.block = it->second.block;
+    best = std::max(best, c.utility);
+    scored.push_back({c.utility, c, s->key});
+  }
+  const std::string summary = std::to_string(evaluated) + " frontier states evaluated of " + std::to_string(search.search().settled()) +
+                              " settled" + (bounded ? " (stopped by the bound)" : "");
+  if (scored.empty()) {
+    result.status = stopped ? GoalResult::Status::kStopped : GoalResult::Status::kExhausted;
+    result.message = "no reachable lattice state near a frontier sees unknown space: " + summary;
+    return result;
+  }
+  std::stable_sort(scored.begin(), scored.end(), [](const Scored& a, const Scored& b) { return a.utility > b.utility; });
+  const Scored& chosen = scored.front();
+  for (std::size_t i = 0; i < scored.size() && static_cast<int>(i) < config.recorded_candidates; ++i) result.candidates.push_back(scored[i].candidate);
+
+  PlanRequest plan_request;
+  plan_request.start_W = request.current_W;
+  plan_request.goal_W = chosen.candidate.pose_W;
+  PlanResult plan = tools.planner.Plan(plan_request, stop);
+  std::string how = "planned";
+  if (!plan.ok()) {  // another planner may miss what the lattice found: fly the lattice's path
+    how = std::string("lattice path (the planner: ") + ToString(plan.status) + ")";
+    plan.path_W = search.PathTo(chosen.key);
+  }
+  result.status = GoalResult::Status::kFound;
+  result.path_W = plan.path_W;
+  result.goal_W = plan.path_W.waypoints_W.back();
+  result.utility = chosen.utility;
+  result.target_block = chosen.candidate.block;
+  result.message = how + ": I " + std::to_string(static_cast<long long>(chosen.candidate.gain)) + " voxels at " +
+                   FormatNumber(std::round(chosen.candidate.cost_s * 100.0) / 100.0) + " s; " + summary;
+  if (chosen_gain) *chosen_gain = chosen.candidate.gain;
+  return result;
+}
+
+}  // namespace mavex::lattice
