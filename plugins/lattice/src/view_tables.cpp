@@ -1,5 +1,8 @@
 #include "view_tables.h"
 
+#include <fcntl.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -8,6 +11,7 @@
 #include <cstring>
 #include <fstream>
 #include <sstream>
+#include <string_view>
 #include <unordered_map>
 
 #include "grid_search.h"
@@ -279,8 +283,41 @@ struct Writer {
     bytes.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
   }
 };
+// A file mapped read-only: its pages are the page cache's, so loading touches no fresh memory
+// for the file itself (fresh pages are what a load's time goes into on a new VM: ~3 ms per MB).
+class MappedFile {
+ public:
+  explicit MappedFile(const std::filesystem::path& file) {
+    const int fd = ::open(file.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd < 0) return;
+    struct stat st {};
+    if (::fstat(fd, &st) == 0 && st.st_size > 0) {
+      void* p = ::mmap(nullptr, static_cast<std::size_t>(st.st_size), PROT_READ, MAP_PRIVATE | MAP_POPULATE, fd, 0);
+      if (p != MAP_FAILED) {
+        data_ = static_cast<const char*>(p);
+        size_ = static_cast<std::size_t>(st.st_size);
+      }
+    } else if (st.st_size == 0) {
+      opened_empty_ = true;
+    }
+    ::close(fd);
+  }
+  ~MappedFile() {
+    if (data_ != nullptr) ::munmap(const_cast<char*>(data_), size_);
+  }
+  MappedFile(const MappedFile&) = delete;
+  MappedFile& operator=(const MappedFile&) = delete;
+  bool readable() const { return data_ != nullptr || opened_empty_; }
+  std::string_view bytes() const { return data_ == nullptr ? std::string_view() : std::string_view(data_, size_); }
+
+ private:
+  const char* data_ = nullptr;
+  std::size_t size_ = 0;
+  bool opened_empty_ = false;
+};
+
 struct Reader {
-  const std::string& bytes;
+  std::string_view bytes;
   std::size_t at = 0;
   bool ok = true;
   template <class T>
@@ -402,17 +439,12 @@ void ViewTables::Save(const std::filesystem::path& file) const {
 
 std::optional<ViewTables> ViewTables::Load(const std::filesystem::path& file, const ViewSetup& setup, std::string* why) {
   const auto start = std::chrono::steady_clock::now();
-  std::ifstream in(file, std::ios::binary | std::ios::ate);
-  if (!in) {
+  const MappedFile mapped(file);
+  if (!mapped.readable()) {
     *why = "cannot be read";
     return std::nullopt;
   }
-  std::string bytes(static_cast<std::size_t>(std::max<std::streamoff>(0, in.tellg())), '\0');
-  in.seekg(0);
-  if (!in.read(bytes.data(), static_cast<std::streamsize>(bytes.size()))) {
-    *why = "cannot be read";
-    return std::nullopt;
-  }
+  const std::string_view bytes = mapped.bytes();
   if (bytes.size() < sizeof(kMagic) + 16 || std::memcmp(bytes.data(), kMagic, sizeof(kMagic)) != 0) {
     *why = "is not a mavex view-table file";
     return std::nullopt;
