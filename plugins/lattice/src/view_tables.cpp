@@ -507,26 +507,31 @@ std::optional<ViewTables> ViewTables::Load(const std::filesystem::path& file, co
   return out;
 }
 
-ViewTables ViewTables::LoadOrBuild(const ViewSetup& setup, const std::filesystem::path& dir, const std::function<void(const std::string&)>& log) {
+ViewTables ViewTables::LoadOrBuild(const ViewSetup& setup, const std::filesystem::path& dir,
+                                   const std::function<void(LogLevel, const std::string&)>& log) {
   if (dir.empty()) return Build(setup);
   const std::filesystem::path file = CacheFile(setup, dir);
   std::error_code ec;
   if (std::filesystem::exists(file, ec)) {
     std::string why;
-    if (std::optional<ViewTables> loaded = Load(file, setup, &why)) return std::move(*loaded);
-    log("lattice view tables: " + file.string() + " " + why + "; rebuilding them");
+    if (std::optional<ViewTables> loaded = Load(file, setup, &why)) {
+      log(LogLevel::kInfo, "lattice view tables: loaded " + file.string() + " in " + FormatNumber(std::round(loaded->load_ms) / 1000.0) + " s");
+      return std::move(*loaded);
+    }
+    log(LogLevel::kWarning, "lattice view tables: " + file.string() + " " + why + "; rebuilding them");
   }
   ViewTables built = Build(setup);
+  const std::string how = "lattice view tables: built in " + FormatNumber(std::round(built.build_ms) / 1000.0) + " s (" +
+                          std::to_string(built.Bytes() >> 20) + " MiB)";
   std::filesystem::create_directories(dir, ec);
   const std::filesystem::path tmp = file.string() + ".tmp" + std::to_string(::getpid());
   try {
     built.Save(tmp);
     std::filesystem::rename(tmp, file);
-    log("lattice view tables: built in " + FormatNumber(std::round(built.build_ms) / 1000.0) + " s (" +
-        std::to_string(built.Bytes() >> 20) + " MiB), cached in " + file.string());
+    log(LogLevel::kInfo, how + ", cached in " + file.string());
   } catch (const std::exception& e) {
     std::filesystem::remove(tmp, ec);
-    log("lattice view tables: built in " + FormatNumber(std::round(built.build_ms) / 1000.0) + " s; not cached (" + e.what() + ")");
+    log(LogLevel::kWarning, how + "; not cached (" + e.what() + ")");
   }
   return built;
 }

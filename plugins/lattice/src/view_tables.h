@@ -21,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "mavex/core/context.h"
 #include "mavex/core/map.h"
 #include "mavex/core/types.h"
 
@@ -75,10 +76,11 @@ class ViewTables {
   static ViewTables Build(const ViewSetup& setup);
   /// The tables from `dir` when a file there was built from the same setup; otherwise built and
   /// written there (atomically). A file that cannot be read, is truncated, corrupt or of other
-  /// parameters is never used: `log` gets a line saying why, and the tables are rebuilt. An empty
+  /// parameters is never used: `log` gets a warning saying why, and the tables are rebuilt (a
+  /// load or a build is logged at info, a cache that cannot be written is a warning). An empty
   /// `dir` builds without a cache.
   static ViewTables LoadOrBuild(const ViewSetup& setup, const std::filesystem::path& dir,
-                                const std::function<void(const std::string&)>& log);
+                                const std::function<void(LogLevel, const std::string&)>& log);
   /// Reads a file; none (with `why`) when unreadable, corrupt or of another setup.
   static std::optional<ViewTables> Load(const std::filesystem::path& file, const ViewSetup& setup, std::string* why);
   void Save(const std::filesystem::path& file) const;

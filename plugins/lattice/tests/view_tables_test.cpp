@@ -160,16 +160,19 @@ TEST(ViewTables, FacesPassTheIncidenceAndAreaRulesInOrderOfDistance) {
 TEST(ViewTables, TheCacheIsReusedOnlyWhenItMatches) {
   const std::filesystem::path dir = std::filesystem::temp_directory_path() / ("mavex_view_tables_" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
-  std::vector<std::string> log;
-  const auto sink = [&](const std::string& line) { log.push_back(line); };
+  std::vector<std::string> log;  // "info: ..." or "warning: ..."
+  const auto sink = [&](LogLevel level, const std::string& line) {
+    log.push_back((level == LogLevel::kInfo ? "info: " : level == LogLevel::kWarning ? "warning: " : "other: ") + line);
+  };
   ViewSetup setup = SmallCamera();
   const ViewTables built = ViewTables::LoadOrBuild(setup, dir, sink);
   ASSERT_EQ(log.size(), 1u);
-  EXPECT_THAT(log[0], ::testing::HasSubstr("built in"));
+  EXPECT_THAT(log[0], ::testing::StartsWith("info: lattice view tables: built in"));
   const std::filesystem::path file = ViewTables::CacheFile(setup, dir);
   ASSERT_TRUE(std::filesystem::exists(file));
   const ViewTables loaded = ViewTables::LoadOrBuild(setup, dir, sink);
-  EXPECT_EQ(log.size(), 1u);  // silent: loaded
+  ASSERT_EQ(log.size(), 2u);
+  EXPECT_THAT(log[1], ::testing::StartsWith("info: lattice view tables: loaded"));
   EXPECT_GT(loaded.load_ms, 0.0);
   for (int h = 0; h < 16; ++h) {
     EXPECT_EQ(loaded.table(h).offset, built.table(h).offset);
@@ -183,11 +186,15 @@ TEST(ViewTables, TheCacheIsReusedOnlyWhenItMatches) {
   // A file of other parameters under this name, a truncated and a corrupt one: rebuilt, logged.
   std::filesystem::copy_file(file, ViewTables::CacheFile(other, dir));
   (void)ViewTables::LoadOrBuild(other, dir, sink);
-  ASSERT_EQ(log.size(), 3u);
-  EXPECT_THAT(log[1], ::testing::HasSubstr("was built from other parameters; rebuilding"));
+  ASSERT_EQ(log.size(), 4u);
+  EXPECT_THAT(log[2], ::testing::StartsWith("warning: "));
+  EXPECT_THAT(log[2], ::testing::HasSubstr("was built from other parameters; rebuilding"));
+  EXPECT_THAT(log[3], ::testing::StartsWith("info: lattice view tables: built in"));
   std::filesystem::resize_file(file, std::filesystem::file_size(file) / 2);
   (void)ViewTables::LoadOrBuild(setup, dir, sink);
-  EXPECT_THAT(log[3], ::testing::HasSubstr("truncated or corrupt"));
+  ASSERT_EQ(log.size(), 6u);
+  EXPECT_THAT(log[4], ::testing::StartsWith("warning: "));
+  EXPECT_THAT(log[4], ::testing::HasSubstr("truncated or corrupt"));
   {
     std::fstream f(file, std::ios::in | std::ios::out | std::ios::binary);
     f.seekp(200);

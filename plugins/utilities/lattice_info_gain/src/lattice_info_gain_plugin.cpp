@@ -69,7 +69,7 @@ class LatticeInfoGain final : public Utility {
   LatticeInfoGain(const LatticeInfoGainConfig& config, const Context& context)
       : LatticeInfoGain(config, context,
                         ViewTables::LoadOrBuild(MakeViewSetup(config, context), CacheDir(config.cache_dir),
-                                                [&](const std::string& line) { context.log().Log(LogLevel::kInfo, line); })) {}
+                                                [&](LogLevel level, const std::string& line) { context.log().Log(level, line); })) {}
 
  private:
   LatticeInfoGain(const LatticeInfoGainConfig& config, const Context& context, ViewTables&& tables)
