@@ -358,4 +358,9 @@ UtilityResult Utility::Evaluate(const UtilityRequest& request) {
   return DoEvaluate(request);
 }
 
+void Utility::Observed(const Pose& view_W) {
+  RequireFinite(view_W, "Utility::Observed", "view");
+  DoObserved(view_W);
+}
+
 }  // namespace mavex

@@ -42,6 +42,7 @@ std::unordered_map<LatticeKey, OnFrontier> FrontierStates(const StateLattice& la
 GoalResult SelectByGain(const LatticeGainConfig& config, const GainTools& tools, const Map& map, const Aabb& bounds_W,
                       const GoalRequest& request, const StopCondition& stop, double* chosen_gain) {
   GoalResult result;
+  tools.utility.Observed(request.current_W);  // the mission's latest frame is from here
   const std::unordered_map<LatticeKey, OnFrontier> frontier = FrontierStates(
     tools.lattice, map, bounds_W, request, config.min_frontier_voxels.value_or(request.min_frontier_voxels),
     config.frontier_reach_m.value_or(tools.lattice.setup().safety_radius_m + tools.lattice.setup().spacing_m));

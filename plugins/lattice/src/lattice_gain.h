@@ -63,7 +63,8 @@ struct GainTools {
 
 /// One selection: kExhausted when no state near a frontier is reachable with a gain of at least
 /// min_gain_fraction max(I); the chosen state's path from the planner (the lattice's own path
-/// when the planner finds none). The current view is no candidate. At most max_evaluations states
+/// when the planner finds none). The utility is told first that the current pose has been
+/// observed from (Utility::Observed). The current view is no candidate. At most max_evaluations states
 /// are evaluated once one is a candidate (after which the best so far wins).
 GoalResult SelectByGain(const LatticeGainConfig& config, const GainTools& tools, const Map& map, const Aabb& bounds_W,
                         const GoalRequest& request, const StopCondition& stop, double* chosen_gain);

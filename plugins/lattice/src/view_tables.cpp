@@ -536,12 +536,62 @@ ViewTables ViewTables::LoadOrBuild(const ViewSetup& setup, const std::filesystem
   return built;
 }
 
+namespace {
+
+// The block of a voxel (8^3, as the maps' blocks) packed in a key, and the voxel's bit in it.
+std::uint64_t BlockKey(const Eigen::Vector3i& block) { return PackKey(block); }
+int BitInBlock(const Eigen::Vector3i& voxel) { return (voxel.z() & 7) << 6 | (voxel.y() & 7) << 3 | (voxel.x() & 7); }
+Eigen::Vector3i BlockOf(const Eigen::Vector3i& voxel) { return Eigen::Vector3i(voxel.x() >> 3, voxel.y() >> 3, voxel.z() >> 3); }
+
+}  // namespace
+
+void VoxelSet::Insert(const Eigen::Vector3i& voxel) {
+  std::array<std::uint64_t, 8>& bits = blocks_.try_emplace(BlockKey(BlockOf(voxel))).first->second;
+  const int b = BitInBlock(voxel);
+  const std::uint64_t mask = std::uint64_t{1} << (b & 63);
+  if ((bits[b >> 6] & mask) == 0) ++size_;
+  bits[b >> 6] |= mask;
+}
+
+bool VoxelSet::Contains(const Eigen::Vector3i& voxel) const {
+  const auto it = blocks_.find(BlockKey(BlockOf(voxel)));
+  const int b = BitInBlock(voxel);
+  return it != blocks_.end() && (it->second[b >> 6] >> (b & 63) & 1) != 0;
+}
+
+void VoxelSet::ClearIn(const Eigen::Vector3i& first, const Eigen::Vector3i& size, VoxelState* states) const {
+  if (blocks_.empty()) return;
+  const Eigen::Vector3i last = first + size - Eigen::Vector3i::Ones();
+  const Eigen::Vector3i b0 = BlockOf(first), b1 = BlockOf(last);
+  for (int bz = b0.z(); bz <= b1.z(); ++bz) {
+    for (int by = b0.y(); by <= b1.y(); ++by) {
+      for (int bx = b0.x(); bx <= b1.x(); ++bx) {
+        const auto it = blocks_.find(BlockKey(Eigen::Vector3i(bx, by, bz)));
+        if (it == blocks_.end()) continue;
+        const Eigen::Vector3i lo = first.cwiseMax(Eigen::Vector3i(bx, by, bz) * 8), hi = last.cwiseMin(Eigen::Vector3i(bx, by, bz) * 8 + Eigen::Vector3i::Constant(7));
+        for (int z = lo.z(); z <= hi.z(); ++z) {
+          for (int y = lo.y(); y <= hi.y(); ++y) {
+            for (int x = lo.x(); x <= hi.x(); ++x) {
+              const int b = BitInBlock(Eigen::Vector3i(x, y, z));
+              if ((it->second[b >> 6] >> (b & 63) & 1) == 0) continue;
+              VoxelState& v = states[(static_cast<std::size_t>(z - first.z()) * size.y() + (y - first.y())) * size.x() + (x - first.x())];
+              if (v == VoxelState::kUnknown) v = VoxelState::kFree;
+            }
+          }
+        }
+      }
+    }
+  }
+}
+
 int InformationGain(const ViewTable& t, const Map& map, const Eigen::Vector3i& voxel, const Eigen::Vector3i& count_lo,
-                    const Eigen::Vector3i& count_hi, std::vector<VoxelState>& states) {
+                    const Eigen::Vector3i& count_hi, std::vector<VoxelState>& states, const VoxelSet* ignored,
+                    std::vector<Eigen::Vector3i>* counted) {
   const Eigen::Vector3i size = t.hi - t.lo + Eigen::Vector3i::Ones();
   states.resize(static_cast<std::size_t>(size.prod()));
   const Eigen::Vector3i first = voxel + t.lo;
   map.StatesInBox(first, size, states.data());
+  if (ignored != nullptr) ignored->ClearIn(first, size, states.data());
   // Unknown voxels outside the bounds count for nothing and occlude nothing: as free ones.
   const Eigen::Vector3i lo = (count_lo - first).cwiseMax(0).cwiseMin(size), hi = (count_hi - first + Eigen::Vector3i::Ones()).cwiseMax(0).cwiseMin(size);
   const auto clear = [](VoxelState* a, VoxelState* b) {
@@ -572,7 +622,9 @@ int InformationGain(const ViewTable& t, const Map& map, const Eigen::Vector3i& v
       i = walk[i].end_counted >> 1;
       continue;
     }
-    gain += (v == VoxelState::kUnknown) & (walk[i].end_counted & 1);
+    const bool count = (v == VoxelState::kUnknown) & (walk[i].end_counted & 1);
+    gain += count;
+    if (counted != nullptr && count) counted->push_back(voxel + Eigen::Vector3i(t.offset[i][0], t.offset[i][1], t.offset[i][2]));
     ++i;
   }
   return gain;

@@ -19,6 +19,7 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "mavex/core/context.h"
@@ -99,11 +100,28 @@ class ViewTables {
   std::array<ViewTable, 16> tables_;
 };
 
+/// Voxels Alg. 1 leaves out: a bit per voxel, stored per 8^3 block of the map's voxel grid.
+class VoxelSet {
+ public:
+  void Insert(const Eigen::Vector3i& voxel);
+  bool Contains(const Eigen::Vector3i& voxel) const;
+  std::size_t size() const { return size_; }
+  /// Every voxel of the set inside the box [first, first + size) whose state is unknown becomes
+  /// free in `states` (the box's states, x fastest): counted for nothing, occluding nothing.
+  void ClearIn(const Eigen::Vector3i& first, const Eigen::Vector3i& size, VoxelState* states) const;
+
+ private:
+  std::unordered_map<std::uint64_t, std::array<std::uint64_t, 8>> blocks_;  // 512 bits a block
+  std::size_t size_ = 0;
+};
+
 /// Alg. 1: the unknown voxels of the heading's frustum, seen from the lattice point in `voxel`,
 /// that no occupied voxel occludes, counting only voxels inside [count_lo, count_hi] (the
-/// exploration bounds, in voxels). `states` is scratch, resized to the table's box.
+/// exploration bounds, in voxels) and not in `ignored` (may be null). `states` is scratch,
+/// resized to the table's box. With `counted`, the counted voxels are appended to it.
 int InformationGain(const ViewTable& table, const Map& map, const Eigen::Vector3i& voxel, const Eigen::Vector3i& count_lo,
-                    const Eigen::Vector3i& count_hi, std::vector<VoxelState>& states);
+                    const Eigen::Vector3i& count_hi, std::vector<VoxelState>& states, const VoxelSet* ignored = nullptr,
+                    std::vector<Eigen::Vector3i>* counted = nullptr);
 
 /// The paper's definition by brute force, for tests and benchmarks: every voxel whose centre lies
 /// in the camera's frustum (six planes: the image's four edges, the min and max depth), unknown

@@ -3,6 +3,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
 #include <random>
 
@@ -141,6 +142,39 @@ TEST_F(HandBuiltMaps, OnlyVoxelsInsideTheBoundsCount) {
   const auto [inside, slow] = BothGains(*tables_, map, {{0, 0, 10}, 0}, Eigen::Vector3i(-40, -40, -10), Eigen::Vector3i(9, 40, 30));  // x < 1 m
   EXPECT_EQ(inside, slow);
   EXPECT_LT(inside, tables_->table(0).frustum_voxels / 4);
+}
+
+// What a view counts, listed, and left out of every view afterwards: the learning of
+// lattice_info_gain's learn_unobserved (voxels a reached view still counts are unobservable).
+TEST_F(HandBuiltMaps, IgnoredVoxelsCountForNothing) {
+  testing::GridMap map(Box(-4, -4, -1, 4, 4, 3), 0.1);
+  map.Fill(Box(-4, -4, -1, 4, 4, 3), VoxelState::kFree);
+  map.Fill(Box(0.52, -0.48, 0.52, 1.48, 0.48, 1.48), VoxelState::kUnknown);  // an unknown cube ahead, at x 0.6-1.4
+  const Eigen::Vector3i lo = Eigen::Vector3i::Constant(-1000), hi = Eigen::Vector3i::Constant(1000);
+  std::vector<VoxelState> scratch;
+  std::vector<Eigen::Vector3i> counted;
+  VoxelSet ignored;
+  const int gain = InformationGain(tables_->table(0), map, {0, 0, 10}, lo, hi, scratch, &ignored, &counted);
+  ASSERT_GT(gain, 300);
+  ASSERT_EQ(counted.size(), static_cast<std::size_t>(gain));
+  for (const Eigen::Vector3i& v : counted) {
+    EXPECT_EQ(map.State((v.cast<double>() + Eigen::Vector3d::Constant(0.5)) * 0.1), VoxelState::kUnknown);
+    ignored.Insert(v);
+  }
+  ignored.Insert(counted.front());  // a second time: no new member
+  EXPECT_EQ(ignored.size(), counted.size());
+  EXPECT_TRUE(ignored.Contains(counted.back()));
+  EXPECT_FALSE(ignored.Contains({0, 0, 10}));
+  EXPECT_EQ(InformationGain(tables_->table(0), map, {0, 0, 10}, lo, hi, scratch, &ignored), 0);
+  // From the side (heading 4: +y), with more unknown space beside the cube: the voxels the first
+  // view counted count no more, the others still do.
+  map.Fill(Box(1.52, -0.48, 0.52, 1.98, 0.48, 1.48), VoxelState::kUnknown);
+  std::vector<Eigen::Vector3i> side_counted;
+  const int side = InformationGain(tables_->table(4), map, {10, -10, 10}, lo, hi, scratch, nullptr, &side_counted);
+  const auto first_view = std::count_if(side_counted.begin(), side_counted.end(), [&](const Eigen::Vector3i& v) { return ignored.Contains(v); });
+  EXPECT_GT(first_view, 100);
+  EXPECT_LT(first_view, side);
+  EXPECT_EQ(InformationGain(tables_->table(4), map, {10, -10, 10}, lo, hi, scratch, &ignored), side - first_view);
 }
 
 TEST(ViewTables, FacesPassTheIncidenceAndAreaRulesInOrderOfDistance) {

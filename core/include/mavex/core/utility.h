@@ -56,6 +56,11 @@ class MAVEX_API Utility {
   /// Throws UsageError on a non-finite pose, or optimise_yaw / given_W on a utility whose specs
   /// do not support them.
   UtilityResult Evaluate(const UtilityRequest& request);
+  /// The sensor has observed the map from `view_W` (its frame is integrated): a utility may learn
+  /// what its value for that view counted and the sensor did not see (unknown voxels behind a
+  /// surface the map does not hold as occupied), and leave it out from then on. Callers pass the
+  /// pose of the latest integrated frame only. Default: nothing. UsageError on a non-finite pose.
+  void Observed(const Pose& view_W);
   const UtilitySpecs& specs() const { return specs_; }
 
  protected:
@@ -63,6 +68,7 @@ class MAVEX_API Utility {
 
  private:
   virtual UtilityResult DoEvaluate(const UtilityRequest& request) = 0;
+  virtual void DoObserved(const Pose& /*view_W*/) {}
   UtilitySpecs specs_;
 };
 

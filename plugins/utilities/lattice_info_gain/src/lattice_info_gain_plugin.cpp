@@ -2,6 +2,7 @@
 // tables built from the Context's map resolution, sensor (intrinsics, mount, range) and lattice
 // height, cached on disk. A view is scored from the lattice-aligned position and the lattice
 // heading nearest to it (at most half a voxel and half a heading step away).
+#include <array>
 #include <cmath>
 #include <cstdlib>
 
@@ -23,6 +24,7 @@ struct LatticeInfoGainConfig {
   double min_face_pixels = 25.0;
   std::optional<std::string> cache_dir;
   std::string method = "tables";
+  bool learn_unobserved = true;
   template <class V>
   void Visit(V& v) {
     v("fixed_height_m", fixed_height_m, "the lattice's fixed flight height, m, as in the planner and selector (null: the sampling band's floor)");
@@ -30,6 +32,8 @@ struct LatticeInfoGainConfig {
     v("min_face_pixels", min_face_pixels, "p: least projected area of a tabled face, pixels").NonNegative();
     v("cache_dir", cache_dir, "folder of the table cache (null: $MAVEX_CACHE_DIR, else $XDG_CACHE_HOME/mavex, else ~/.cache/mavex; \"\": no cache)");
     v("method", method, "tables: Alg. 1; brute_force: the definition by ray marching (a reference, slow)").OneOf({"tables", "brute_force"});
+    v("learn_unobserved", learn_unobserved, "voxels a lattice view counted that stayed unknown once the sensor observed from that view "
+      "(behind surfaces the map does not hold as occupied) count no more (tables only; false: Alg. 1 as published)");
   }
 };
 
@@ -76,6 +80,7 @@ class LatticeInfoGain final : public Utility {
       : Utility(UtilitySpecs{"voxels", true, false, static_cast<double>(tables.max_frustum_voxels())}),
         map_(context.map()),
         brute_force_(config.method == "brute_force"),
+        learn_(config.learn_unobserved && !brute_force_),
         tables_(std::move(tables)) {
     // Voxels whose centres lie in the bounds.
     const double r = map_.specs().resolution_m;
@@ -84,10 +89,32 @@ class LatticeInfoGain final : public Utility {
     count_hi_ = (b.max_W.array() / r - 0.5).floor().cast<int>();
   }
 
-  UtilityResult DoEvaluate(const UtilityRequest& request) override {
+  // The voxel of the lattice-aligned point nearest to a position: the point at sub_voxel inside.
+  Eigen::Vector3i VoxelOf(const Eigen::Vector3d& p_W) const {
     const ViewSetup& s = tables_.setup();
-    // The lattice-aligned point nearest to the view: its voxel, the point at sub_voxel inside.
-    const Eigen::Vector3i voxel = (request.view_W.position_W / s.resolution_m - s.sub_voxel).array().round().cast<int>();
+    return (p_W / s.resolution_m - s.sub_voxel).array().round().cast<int>();
+  }
+
+  // Only a view on a lattice point at a lattice heading is a table's view: what it counts and the
+  // frame from there left unknown is not counted again by views of that heading (from elsewhere
+  // the voxel may be in sight: ignored by every heading, whole rooms behind a leaky wall were, and
+  // the office run stopped at 84.8 % explored).
+  void DoObserved(const Pose& view_W) override {
+    if (!learn_) return;
+    const ViewSetup& s = tables_.setup();
+    const Eigen::Vector3i voxel = VoxelOf(view_W.position_W);
+    const int h = NearestHeading(view_W.yaw_rad);
+    if (((voxel.cast<double>() + s.sub_voxel) * s.resolution_m - view_W.position_W).norm() > 1e-3 ||
+        YawDistance(view_W.yaw_rad, Headings()[h].yaw_rad) > 1e-3) {
+      return;
+    }
+    counted_.clear();
+    InformationGain(tables_.table(h), map_, voxel, count_lo_, count_hi_, scratch_, &unobserved_[h], &counted_);
+    for (const Eigen::Vector3i& v : counted_) unobserved_[h].Insert(v);
+  }
+
+  UtilityResult DoEvaluate(const UtilityRequest& request) override {
+    const Eigen::Vector3i voxel = VoxelOf(request.view_W.position_W);
     const double yaw = request.view_W.yaw_rad;
     if (!request.optimise_yaw) {
       const int h = NearestHeading(yaw);
@@ -108,7 +135,7 @@ class LatticeInfoGain final : public Utility {
   }
 
   double Gain(const Eigen::Vector3i& voxel, int heading) {
-    if (!brute_force_) return InformationGain(tables_.table(heading), map_, voxel, count_lo_, count_hi_, scratch_);
+    if (!brute_force_) return InformationGain(tables_.table(heading), map_, voxel, count_lo_, count_hi_, scratch_, &unobserved_[heading]);
     const ViewSetup& s = tables_.setup();
     const Eigen::Vector3d p = (voxel.cast<double>() + s.sub_voxel) * s.resolution_m;
     const Eigen::Isometry3d X_WS = Pose(p, Headings()[heading].yaw_rad).ToIsometry() * s.X_BS;
@@ -116,8 +143,10 @@ class LatticeInfoGain final : public Utility {
   }
 
   const Map& map_;
-  bool brute_force_;
+  bool brute_force_, learn_;
   ViewTables tables_;
+  std::array<VoxelSet, 16> unobserved_;  // per heading, learnt by DoObserved
+  std::vector<Eigen::Vector3i> counted_;
   Eigen::Vector3i count_lo_, count_hi_;
   std::vector<VoxelState> scratch_;
 };
