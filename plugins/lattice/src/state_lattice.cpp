@@ -5,6 +5,7 @@
 #include <string>
 
 #include "mavex/core/errors.h"
+#include "mavex/core/sensor.h"
 
 namespace mavex::lattice {
 namespace {
@@ -82,6 +83,12 @@ LatticeSetup MakeSetup(const LatticeConfig& config, const std::string& block, do
   }
   s.vertical_moves = config.vertical_moves && s.levels > 1;
   return s;
+}
+
+LatticeSetup MakeSetup(const LatticeConfig& config, const Context& context) {
+  const double r = context.map().specs().resolution_m;
+  return MakeSetup(config, context.block, r, context.sensor().specs().hfov_rad, context.vehicle().specs().PlanningRadiusM(r),
+                   context.exploration_bounds_W, context.sampling_min_z_m, context.sampling_max_z_m);
 }
 
 StateLattice::StateLattice(const LatticeSetup& setup, const Vehicle& vehicle) : setup_(setup) {

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "grid_search.h"
+#include "mavex/core/context.h"
 #include "mavex/core/map.h"
 #include "mavex/core/params.h"
 #include "mavex/core/stop_condition.h"
@@ -84,6 +85,9 @@ struct LatticeSetup {
 /// bounds or the sampling band.
 LatticeSetup MakeSetup(const LatticeConfig& config, const std::string& block, double resolution_m, double hfov_rad,
                        double safety_radius_m, const Aabb& bounds_W, double band_min_z_m, double band_max_z_m);
+/// The same from a plugin's Context: its map's resolution, its sensor's horizontal FOV, its
+/// vehicle's planning radius, the exploration bounds and the sampling band.
+LatticeSetup MakeSetup(const LatticeConfig& config, const Context& context);
 
 /// The lattice geometry and its precomputed primitives and swaths.
 class StateLattice {

@@ -584,6 +584,25 @@ void VoxelSet::ClearIn(const Eigen::Vector3i& first, const Eigen::Vector3i& size
   }
 }
 
+Eigen::Vector3i ViewVoxel(const ViewSetup& setup, const Eigen::Vector3d& p_W) {
+  return (p_W / setup.resolution_m - setup.sub_voxel).array().round().cast<int>();
+}
+
+int UnobservedVoxels::Learn(const ViewTables& tables, const Map& map, const Pose& view_W, const Eigen::Vector3i& count_lo,
+                            const Eigen::Vector3i& count_hi, std::vector<VoxelState>& scratch) {
+  const ViewSetup& s = tables.setup();
+  const Eigen::Vector3i voxel = ViewVoxel(s, view_W.position_W);
+  const int h = NearestHeading(view_W.yaw_rad);
+  if (((voxel.cast<double>() + s.sub_voxel) * s.resolution_m - view_W.position_W).norm() > 1e-3 ||
+      YawDistance(view_W.yaw_rad, Headings()[h].yaw_rad) > 1e-3) {
+    return -1;
+  }
+  counted_.clear();
+  InformationGain(tables.table(h), map, voxel, count_lo, count_hi, scratch, &by_heading_[h], &counted_);
+  for (const Eigen::Vector3i& v : counted_) by_heading_[h].Insert(v);
+  return static_cast<int>(counted_.size());
+}
+
 int InformationGain(const ViewTable& t, const Map& map, const Eigen::Vector3i& voxel, const Eigen::Vector3i& count_lo,
                     const Eigen::Vector3i& count_hi, std::vector<VoxelState>& states, const VoxelSet* ignored,
                     std::vector<Eigen::Vector3i>* counted) {

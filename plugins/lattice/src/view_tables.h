@@ -115,6 +115,27 @@ class VoxelSet {
   std::size_t size_ = 0;
 };
 
+/// The voxel of the lattice-aligned point nearest to a position (the point at setup.sub_voxel
+/// inside its voxel): the voxel the tables are translated to for a view from there.
+Eigen::Vector3i ViewVoxel(const ViewSetup& setup, const Eigen::Vector3d& p_W);
+
+/// What lattice views counted and the sensor did not see once it observed from them, per heading:
+/// voxels behind a surface the map does not hold as occupied on the voxel's chain.
+class UnobservedVoxels {
+ public:
+  /// After the sensor observed from `view_W` (its frame integrated into `map`): when that is a
+  /// lattice view (within 1 mm of a lattice-aligned point, 1 mrad of a heading), the voxels its
+  /// table still counts are left out of later counts at its heading. Returns how many were added,
+  /// -1 for a pose that is no lattice view (nothing learnt: its camera saw another frustum).
+  int Learn(const ViewTables& tables, const Map& map, const Pose& view_W, const Eigen::Vector3i& count_lo,
+            const Eigen::Vector3i& count_hi, std::vector<VoxelState>& scratch);
+  const VoxelSet& at(int heading) const { return by_heading_[heading]; }
+
+ private:
+  std::array<VoxelSet, 16> by_heading_;
+  std::vector<Eigen::Vector3i> counted_;
+};
+
 /// Alg. 1: the unknown voxels of the heading's frustum, seen from the lattice point in `voxel`,
 /// that no occupied voxel occludes, counting only voxels inside [count_lo, count_hi] (the
 /// exploration bounds, in voxels) and not in `ignored` (may be null). `states` is scratch,

@@ -177,6 +177,41 @@ TEST_F(HandBuiltMaps, IgnoredVoxelsCountForNothing) {
   EXPECT_EQ(InformationGain(tables_->table(4), map, {10, -10, 10}, lo, hi, scratch, &ignored), side - first_view);
 }
 
+// An unknown box no frame can clear (as behind a wall the map lost): once the sensor has
+// observed from a lattice view, that view and others at its heading count it no more; another
+// heading and a pose off the lattice learn nothing.
+TEST_F(HandBuiltMaps, ViewsLearnWhatStaysUnobservedAtTheirHeading) {
+  testing::GridMap map(Box(-4, -4, -1, 4, 4, 3), 0.1);
+  map.Fill(Box(-4, -4, -1, 4, 4, 3), VoxelState::kFree);
+  map.Fill(Box(0.52, -0.48, 0.52, 1.48, 0.48, 1.48), VoxelState::kUnknown);
+  const Eigen::Vector3i lo = Eigen::Vector3i::Constant(-1000), hi = Eigen::Vector3i::Constant(1000);
+  const ViewSetup& s = tables_->setup();
+  const auto pose = [&](const Eigen::Vector3i& voxel, int heading) {
+    return Pose((voxel.cast<double>() + s.sub_voxel) * s.resolution_m, Headings()[heading].yaw_rad);
+  };
+  EXPECT_EQ(ViewVoxel(s, pose({3, -2, 9}, 0).position_W), Eigen::Vector3i(3, -2, 9));
+  std::vector<VoxelState> scratch;
+  UnobservedVoxels unobserved;
+  Pose off = pose({0, 0, 10}, 0);
+  off.position_W.x() += 0.02;
+  EXPECT_EQ(unobserved.Learn(*tables_, map, off, lo, hi, scratch), -1);
+  off = pose({0, 0, 10}, 0);
+  off.yaw_rad += 0.01;
+  EXPECT_EQ(unobserved.Learn(*tables_, map, off, lo, hi, scratch), -1);
+  const int before = InformationGain(tables_->table(0), map, {0, 0, 10}, lo, hi, scratch);
+  EXPECT_EQ(unobserved.Learn(*tables_, map, pose({0, 0, 10}, 0), lo, hi, scratch), before);
+  EXPECT_EQ(unobserved.Learn(*tables_, map, pose({0, 0, 10}, 0), lo, hi, scratch), 0);  // nothing left to learn
+  EXPECT_EQ(InformationGain(tables_->table(0), map, {0, 0, 10}, lo, hi, scratch, &unobserved.at(0)), 0);
+  // Farther back at the same heading: only what the first view's frustum left out still counts.
+  std::vector<Eigen::Vector3i> back;
+  const int back_all = InformationGain(tables_->table(0), map, {-2, 0, 10}, lo, hi, scratch);
+  const int back_left = InformationGain(tables_->table(0), map, {-2, 0, 10}, lo, hi, scratch, &unobserved.at(0), &back);
+  EXPECT_LT(back_left, back_all / 5);
+  for (const Eigen::Vector3i& v : back) EXPECT_FALSE(unobserved.at(0).Contains(v));
+  EXPECT_EQ(unobserved.at(1).size(), 0u);
+  EXPECT_GT(InformationGain(tables_->table(1), map, {0, 0, 10}, lo, hi, scratch, &unobserved.at(1)), 0);
+}
+
 TEST(ViewTables, FacesPassTheIncidenceAndAreaRulesInOrderOfDistance) {
   const ViewTables tables = ViewTables::Build(SmallCamera());
   const ViewTable& t = tables.table(0);

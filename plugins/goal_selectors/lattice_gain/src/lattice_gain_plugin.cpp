@@ -37,10 +37,7 @@ class LatticeGain final : public GoalSelector {
         planner_(context.path_planner()),
         utility_(GainUtility(context, config.utility.name)),
         bounds_W_(context.exploration_bounds_W),
-        lattice_(MakeSetup(config.lattice, context.block, context.map().specs().resolution_m, context.sensor().specs().hfov_rad,
-                           context.vehicle().specs().PlanningRadiusM(context.map().specs().resolution_m), context.exploration_bounds_W,
-                           context.sampling_min_z_m, context.sampling_max_z_m),
-                 context.vehicle()),
+        lattice_(MakeSetup(config.lattice, context), context.vehicle()),
         collision_(lattice_, map_) {}
 
  private:

@@ -36,10 +36,7 @@ class LatticeShortest final : public PathPlanner {
         config_(config),
         vehicle_(context.vehicle()),
         map_(context.map()),
-        lattice_(MakeSetup(config.lattice, context.block, context.map().specs().resolution_m, context.sensor().specs().hfov_rad,
-                           context.vehicle().specs().PlanningRadiusM(context.map().specs().resolution_m), context.exploration_bounds_W,
-                           context.sampling_min_z_m, context.sampling_max_z_m),
-                 context.vehicle()),
+        lattice_(MakeSetup(config.lattice, context), context.vehicle()),
         collision_(lattice_, map_) {}
 
  private:

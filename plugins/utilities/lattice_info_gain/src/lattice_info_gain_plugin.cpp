@@ -2,7 +2,6 @@
 // tables built from the Context's map resolution, sensor (intrinsics, mount, range) and lattice
 // height, cached on disk. A view is scored from the lattice-aligned position and the lattice
 // heading nearest to it (at most half a voxel and half a heading step away).
-#include <array>
 #include <cmath>
 #include <cstdlib>
 
@@ -33,7 +32,7 @@ struct LatticeInfoGainConfig {
     v("cache_dir", cache_dir, "folder of the table cache (null: $MAVEX_CACHE_DIR, else $XDG_CACHE_HOME/mavex, else ~/.cache/mavex; \"\": no cache)");
     v("method", method, "tables: Alg. 1; brute_force: the definition by ray marching (a reference, slow)").OneOf({"tables", "brute_force"});
     v("learn_unobserved", learn_unobserved, "voxels a lattice view counted that stayed unknown once the sensor observed from that view "
-      "(behind surfaces the map does not hold as occupied) count no more (tables only; false: Alg. 1 as published)");
+      "(behind surfaces the map does not hold as occupied) count no more in views of that heading (tables only; false: Alg. 1 as published)");
   }
 };
 
@@ -89,32 +88,14 @@ class LatticeInfoGain final : public Utility {
     count_hi_ = (b.max_W.array() / r - 0.5).floor().cast<int>();
   }
 
-  // The voxel of the lattice-aligned point nearest to a position: the point at sub_voxel inside.
-  Eigen::Vector3i VoxelOf(const Eigen::Vector3d& p_W) const {
-    const ViewSetup& s = tables_.setup();
-    return (p_W / s.resolution_m - s.sub_voxel).array().round().cast<int>();
-  }
-
-  // Only a view on a lattice point at a lattice heading is a table's view: what it counts and the
-  // frame from there left unknown is not counted again by views of that heading (from elsewhere
-  // the voxel may be in sight: ignored by every heading, whole rooms behind a leaky wall were, and
-  // the office run stopped at 84.8 % explored).
+  // Per heading: from elsewhere the voxel may be in sight (left out of every heading, whole rooms
+  // behind a leaky wall were, and the office run stopped at 84.8 % explored).
   void DoObserved(const Pose& view_W) override {
-    if (!learn_) return;
-    const ViewSetup& s = tables_.setup();
-    const Eigen::Vector3i voxel = VoxelOf(view_W.position_W);
-    const int h = NearestHeading(view_W.yaw_rad);
-    if (((voxel.cast<double>() + s.sub_voxel) * s.resolution_m - view_W.position_W).norm() > 1e-3 ||
-        YawDistance(view_W.yaw_rad, Headings()[h].yaw_rad) > 1e-3) {
-      return;
-    }
-    counted_.clear();
-    InformationGain(tables_.table(h), map_, voxel, count_lo_, count_hi_, scratch_, &unobserved_[h], &counted_);
-    for (const Eigen::Vector3i& v : counted_) unobserved_[h].Insert(v);
+    if (learn_) unobserved_.Learn(tables_, map_, view_W, count_lo_, count_hi_, scratch_);
   }
 
   UtilityResult DoEvaluate(const UtilityRequest& request) override {
-    const Eigen::Vector3i voxel = VoxelOf(request.view_W.position_W);
+    const Eigen::Vector3i voxel = ViewVoxel(tables_.setup(), request.view_W.position_W);
     const double yaw = request.view_W.yaw_rad;
     if (!request.optimise_yaw) {
       const int h = NearestHeading(yaw);
@@ -135,7 +116,7 @@ class LatticeInfoGain final : public Utility {
   }
 
   double Gain(const Eigen::Vector3i& voxel, int heading) {
-    if (!brute_force_) return InformationGain(tables_.table(heading), map_, voxel, count_lo_, count_hi_, scratch_, &unobserved_[heading]);
+    if (!brute_force_) return InformationGain(tables_.table(heading), map_, voxel, count_lo_, count_hi_, scratch_, &unobserved_.at(heading));
     const ViewSetup& s = tables_.setup();
     const Eigen::Vector3d p = (voxel.cast<double>() + s.sub_voxel) * s.resolution_m;
     const Eigen::Isometry3d X_WS = Pose(p, Headings()[heading].yaw_rad).ToIsometry() * s.X_BS;
@@ -145,8 +126,7 @@ class LatticeInfoGain final : public Utility {
   const Map& map_;
   bool brute_force_, learn_;
   ViewTables tables_;
-  std::array<VoxelSet, 16> unobserved_;  // per heading, learnt by DoObserved
-  std::vector<Eigen::Vector3i> counted_;
+  UnobservedVoxels unobserved_;
   Eigen::Vector3i count_lo_, count_hi_;
   std::vector<VoxelState> scratch_;
 };
