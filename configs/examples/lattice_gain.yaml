@@ -10,7 +10,7 @@ goal_selector:
   vertical_moves: true
   max_move_angle_deg: null
   utility: gain
-  lambda_per_s: 0.25
+  lambda_per_s: 0.1
   min_gain_fraction: 0.002
   min_frontier_voxels: null   # mission.min_frontier_voxels
   frontier_reach_m: null      # planning radius + 1 spacing

@@ -19,7 +19,7 @@ namespace mavex::lattice {
 struct LatticeGainConfig {
   LatticeConfig lattice;
   UtilityRef utility{"gain"};
-  double lambda_per_s = 0.25;
+  double lambda_per_s = 0.1;
   double min_gain_fraction = 0.002;
   std::optional<int> min_frontier_voxels;
   std::optional<double> frontier_reach_m;
