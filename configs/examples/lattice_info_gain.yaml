@@ -8,3 +8,4 @@ utilities:
     min_face_pixels: 25.0    # p
     cache_dir: null          # $MAVEX_CACHE_DIR, else $XDG_CACHE_HOME/mavex, else ~/.cache/mavex; "": no cache
     method: tables           # brute_force: the definition by ray marching (a reference)
+    learn_unobserved: true   # what a reached view still counts counts no more at its heading; false: Alg. 1 as published
