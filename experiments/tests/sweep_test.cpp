@@ -4,6 +4,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <chrono>
 #include <fstream>
 #include <thread>
@@ -18,8 +20,10 @@ using ::testing::ElementsAre;
 using ::testing::HasSubstr;
 namespace fs = std::filesystem;
 
+// Per process: ctest runs each test as its own process, two at a time, and two tests sharing a
+// folder removed each other's files.
 fs::path Fresh(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / "mavex_sweep_test" / name;
+  const fs::path dir = fs::temp_directory_path() / ("mavex_sweep_test_" + std::to_string(::getpid())) / name;
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;

@@ -9,8 +9,7 @@ namespace mavex::lattice {
 std::unordered_map<LatticeKey, OnFrontier> FrontierStates(const StateLattice& lattice, const Map& map, const Aabb& bounds_W,
                                                         const GoalRequest& request, int min_frontier_voxels, double reach_m) {
   const double h = lattice.setup().spacing_m;
-  const double reach = reach_m;
-  const int n = static_cast<int>(std::ceil(reach / h));
+  const int n = static_cast<int>(std::ceil(reach_m / h));
   std::unordered_map<LatticeKey, std::uint64_t> cells;  // lattice positions nearest to frontier voxels
   for (const FrontierBlock& block : map.FrontierBlocks()) {
     if (block.frontier_voxels < min_frontier_voxels) continue;
@@ -29,7 +28,7 @@ std::unordered_map<LatticeKey, OnFrontier> FrontierStates(const StateLattice& la
         for (int dx = -n; dx <= n; ++dx) {
           const double d = h * Eigen::Vector3d(dx, dy, dz).norm();
           const Eigen::Vector3i i = c + Eigen::Vector3i(dx, dy, dz);
-          if (d > reach || !lattice.InLattice(i)) continue;
+          if (d > reach_m || !lattice.InLattice(i)) continue;
           const auto [it, inserted] = states.try_emplace(PackKey(i), OnFrontier{d, morton});
           if (!inserted && (d < it->second.distance_m || (d == it->second.distance_m && morton < it->second.block))) it->second = OnFrontier{d, morton};
         }
@@ -61,7 +60,6 @@ GoalResult SelectByGain(const LatticeGainConfig& config, const GainTools& tools,
   const double max_gain = tools.utility.specs().max_value;
   const double min_gain = config.min_gain_fraction * max_gain;
   struct Scored {
-    double utility;
     GoalCandidate candidate;
     LatticeKey key;
   };
@@ -102,7 +100,7 @@ GoalResult SelectByGain(const LatticeGainConfig& config, const GainTools& tools,
     c.plan_status = PlanResult::Status::kFound;  // the lattice reaches it
     c.block = it->second.block;
     best = std::max(best, c.utility);
-    scored.push_back({c.utility, c, s->key});
+    scored.push_back({c, s->key});
   }
   const std::string summary = std::to_string(evaluated) + " frontier states evaluated of " + std::to_string(search.search().settled()) +
                               " settled" + (bounded ? " (stopped by the bound)" : "");
@@ -111,7 +109,7 @@ GoalResult SelectByGain(const LatticeGainConfig& config, const GainTools& tools,
     result.message = "no reachable lattice state near a frontier sees unknown space: " + summary;
     return result;
   }
-  std::stable_sort(scored.begin(), scored.end(), [](const Scored& a, const Scored& b) { return a.utility > b.utility; });
+  std::stable_sort(scored.begin(), scored.end(), [](const Scored& a, const Scored& b) { return a.candidate.utility > b.candidate.utility; });
   const Scored& chosen = scored.front();
   for (std::size_t i = 0; i < scored.size() && static_cast<int>(i) < config.recorded_candidates; ++i) result.candidates.push_back(scored[i].candidate);
 
@@ -127,7 +125,7 @@ GoalResult SelectByGain(const LatticeGainConfig& config, const GainTools& tools,
   result.status = GoalResult::Status::kFound;
   result.path_W = plan.path_W;
   result.goal_W = plan.path_W.waypoints_W.back();
-  result.utility = chosen.utility;
+  result.utility = chosen.candidate.utility;
   result.target_block = chosen.candidate.block;
   result.message = how + ": I " + std::to_string(static_cast<long long>(chosen.candidate.gain)) + " voxels at " +
                    FormatNumber(std::round(chosen.candidate.cost_s * 100.0) / 100.0) + " s; " + summary;

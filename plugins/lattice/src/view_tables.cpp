@@ -538,15 +538,14 @@ ViewTables ViewTables::LoadOrBuild(const ViewSetup& setup, const std::filesystem
 
 namespace {
 
-// The block of a voxel (8^3, as the maps' blocks) packed in a key, and the voxel's bit in it.
-std::uint64_t BlockKey(const Eigen::Vector3i& block) { return PackKey(block); }
+// The block of a voxel (8^3, as the maps' blocks; packed by PackKey) and the voxel's bit in it.
 int BitInBlock(const Eigen::Vector3i& voxel) { return (voxel.z() & 7) << 6 | (voxel.y() & 7) << 3 | (voxel.x() & 7); }
 Eigen::Vector3i BlockOf(const Eigen::Vector3i& voxel) { return Eigen::Vector3i(voxel.x() >> 3, voxel.y() >> 3, voxel.z() >> 3); }
 
 }  // namespace
 
 void VoxelSet::Insert(const Eigen::Vector3i& voxel) {
-  std::array<std::uint64_t, 8>& bits = blocks_.try_emplace(BlockKey(BlockOf(voxel))).first->second;
+  std::array<std::uint64_t, 8>& bits = blocks_.try_emplace(PackKey(BlockOf(voxel))).first->second;
   const int b = BitInBlock(voxel);
   const std::uint64_t mask = std::uint64_t{1} << (b & 63);
   if ((bits[b >> 6] & mask) == 0) ++size_;
@@ -554,7 +553,7 @@ void VoxelSet::Insert(const Eigen::Vector3i& voxel) {
 }
 
 bool VoxelSet::Contains(const Eigen::Vector3i& voxel) const {
-  const auto it = blocks_.find(BlockKey(BlockOf(voxel)));
+  const auto it = blocks_.find(PackKey(BlockOf(voxel)));
   const int b = BitInBlock(voxel);
   return it != blocks_.end() && (it->second[b >> 6] >> (b & 63) & 1) != 0;
 }
@@ -566,7 +565,7 @@ void VoxelSet::ClearIn(const Eigen::Vector3i& first, const Eigen::Vector3i& size
   for (int bz = b0.z(); bz <= b1.z(); ++bz) {
     for (int by = b0.y(); by <= b1.y(); ++by) {
       for (int bx = b0.x(); bx <= b1.x(); ++bx) {
-        const auto it = blocks_.find(BlockKey(Eigen::Vector3i(bx, by, bz)));
+        const auto it = blocks_.find(PackKey(Eigen::Vector3i(bx, by, bz)));
         if (it == blocks_.end()) continue;
         const Eigen::Vector3i lo = first.cwiseMax(Eigen::Vector3i(bx, by, bz) * 8), hi = last.cwiseMin(Eigen::Vector3i(bx, by, bz) * 8 + Eigen::Vector3i::Constant(7));
         for (int z = lo.z(); z <= hi.z(); ++z) {

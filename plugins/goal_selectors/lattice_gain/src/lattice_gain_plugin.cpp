@@ -2,9 +2,7 @@
 // §II-B) with the Context's map, vehicle, path planner, the named utility (lattice_info_gain) and
 // the exploration bounds; CurrentUtility re-evaluates the goal's gain, so the mission replans when
 // it drops.
-#include <algorithm>
 #include <cmath>
-#include <unordered_map>
 
 #include "mavex/core/context.h"
 #include "mavex/core/errors.h"
