@@ -9,6 +9,7 @@ goal_selector:
   fixed_height_m: null
   vertical_moves: true
   max_move_angle_deg: null
+  shift_voxels: null          # half the spacing in voxels
   utility: gain
   lambda_per_s: 0.1
   min_gain_fraction: 0.002

@@ -82,7 +82,7 @@ GoalResult SelectByGain(const LatticeGainConfig& config, const GainTools& tools,
     const auto it = frontier.find(PackKey(state.index));
     if (it == frontier.end()) continue;
     UtilityRequest view;
-    view.view_W = tools.lattice.StatePose(state);
+    view.view_W = tools.collision.StatePose(state);
     // The view the camera has now: what it counts, the camera cannot observe from here.
     if ((view.view_W.position_W - request.current_W.position_W).norm() < 1e-6 &&
         YawDistance(view.view_W.yaw_rad, request.current_W.yaw_rad) < 0.1) {

@@ -67,6 +67,7 @@ LatticeSetup MakeSetup(const LatticeConfig& config, const std::string& block, do
   }
   s.spacing_m = std::round(voxels) * resolution_m;
   s.max_move_angle_rad = config.max_move_angle_deg ? *config.max_move_angle_deg * M_PI / 180.0 : 0.5 * hfov_rad;
+  s.shift_voxels = config.shift_voxels.value_or(static_cast<int>(std::round(voxels)) / 2);
   const double z_lo = std::max(band_min_z_m, bounds_W.min_W.z()), z_hi = std::min(band_max_z_m, bounds_W.max_W.z());
   if (config.fixed_height_m) {
     const double z = *config.fixed_height_m;
@@ -112,37 +113,14 @@ StateLattice::StateLattice(const LatticeSetup& setup, const Vehicle& vehicle) : 
       }
     }
   }
-  const auto less = [](const Eigen::Vector3i& a, const Eigen::Vector3i& b) {
-    return std::lexicographical_compare(a.data(), a.data() + 3, b.data(), b.data() + 3);
-  };
-  std::sort(sphere_.begin(), sphere_.end(), less);
-  const auto in_sphere = [&](const Eigen::Vector3i& v, const Eigen::Vector3i& centre_voxel) {
-    return std::binary_search(sphere_.begin(), sphere_.end(), Eigen::Vector3i(v - centre_voxel), less);
-  };
-
-  // The swath of a move by `step`: voxels whose centres lie within R of the segment, or that hold
-  // one of its points (every quarter voxel), less both end spheres.
-  const auto swath = [&](const Eigen::Vector3i& step) {
-    const Eigen::Vector3d p1 = p0 + setup.spacing_m * step.cast<double>();
-    const Eigen::Vector3i end_voxel = voxels_per_step_ * step;
-    std::vector<Eigen::Vector3i> out;
-    const Eigen::Vector3i lo = (p0.cwiseMin(p1).array() / r - R / r - 1).floor().cast<int>();
-    const Eigen::Vector3i hi = (p0.cwiseMax(p1).array() / r + R / r + 1).floor().cast<int>();
-    std::vector<Eigen::Vector3i> held;
-    const int samples = std::max(1, static_cast<int>(std::ceil((p1 - p0).norm() / (0.25 * r))));
-    for (int i = 0; i <= samples; ++i) held.push_back(((p0 + (p1 - p0) * (static_cast<double>(i) / samples)) / r).array().floor().cast<int>());
-    for (int z = lo.z(); z <= hi.z(); ++z) {
-      for (int y = lo.y(); y <= hi.y(); ++y) {
-        for (int x = lo.x(); x <= hi.x(); ++x) {
-          const Eigen::Vector3i v(x, y, z);
-          const bool covered = SegmentDistance((v.cast<double>().array() + 0.5).matrix() * r, p0, p1) <= R ||
-                               std::find(held.begin(), held.end(), v) != held.end();
-          if (covered && !in_sphere(v, Eigen::Vector3i::Zero()) && !in_sphere(v, end_voxel)) out.push_back(v);
-        }
-      }
+  std::sort(sphere_.begin(), sphere_.end(), VoxelLess);
+  const int m = setup.shift_voxels;
+  for (int y = -m; y <= m; ++y) {
+    for (int x = -m; x <= m; ++x) {
+      if (x != 0 || y != 0) shifts_.emplace_back(x, y, 0);
     }
-    return out;
-  };
+  }
+  std::stable_sort(shifts_.begin(), shifts_.end(), [](const Eigen::Vector3i& a, const Eigen::Vector3i& b) { return a.squaredNorm() < b.squaredNorm(); });
 
   for (int h = 0; h < 16; ++h) {
     const double yaw = Headings()[h].yaw_rad;
@@ -171,9 +149,56 @@ StateLattice::StateLattice(const LatticeSetup& setup, const Vehicle& vehicle) : 
     for (Primitive& p : prims) {
       const Pose to(setup.spacing_m * p.step.cast<double>(), Headings()[p.to_heading].yaw_rad);
       p.cost_s = vehicle.SegmentTimeS(here, to);
-      if (p.step != Eigen::Vector3i::Zero()) p.swath = swath(p.step);
+      if (p.step == Eigen::Vector3i::Zero()) continue;
+      p.swath = Swath(voxels_per_step_ * p.step);
+      // Between shifted points: each end moved by up to shift_voxels in x and y.
+      for (int y = -2 * m; y <= 2 * m && m > 0; ++y) {
+        for (int x = -2 * m; x <= 2 * m; ++x) {
+          const Eigen::Vector3i end = voxels_per_step_ * p.step + Eigen::Vector3i(x, y, 0);
+          shifted_costs_[PackKey(end, h)] = vehicle.SegmentTimeS(here, Pose(r * end.cast<double>(), yaw));
+        }
+      }
     }
   }
+}
+
+bool StateLattice::VoxelLess(const Eigen::Vector3i& a, const Eigen::Vector3i& b) {
+  return std::lexicographical_compare(a.data(), a.data() + 3, b.data(), b.data() + 3);
+}
+
+// Voxels whose centres lie within R of the segment, or that hold one of its points (every
+// quarter voxel), less both end spheres.
+std::vector<Eigen::Vector3i> StateLattice::Swath(const Eigen::Vector3i& end) const {
+  const double r = setup_.resolution_m, R = setup_.safety_radius_m;
+  const Eigen::Vector3d p0 = sub_voxel_ * r, p1 = p0 + r * end.cast<double>();
+  const auto in_sphere = [&](const Eigen::Vector3i& v) { return std::binary_search(sphere_.begin(), sphere_.end(), v, VoxelLess); };
+  const Eigen::Vector3i lo = (p0.cwiseMin(p1).array() / r - R / r - 1).floor().cast<int>();
+  const Eigen::Vector3i hi = (p0.cwiseMax(p1).array() / r + R / r + 1).floor().cast<int>();
+  std::vector<Eigen::Vector3i> held;
+  const int samples = std::max(1, static_cast<int>(std::ceil((p1 - p0).norm() / (0.25 * r))));
+  for (int i = 0; i <= samples; ++i) held.push_back(((p0 + (p1 - p0) * (static_cast<double>(i) / samples)) / r).array().floor().cast<int>());
+  std::vector<Eigen::Vector3i> out;
+  for (int z = lo.z(); z <= hi.z(); ++z) {
+    for (int y = lo.y(); y <= hi.y(); ++y) {
+      for (int x = lo.x(); x <= hi.x(); ++x) {
+        const Eigen::Vector3i v(x, y, z);
+        const bool covered = SegmentDistance((v.cast<double>().array() + 0.5).matrix() * r, p0, p1) <= R ||
+                             std::find(held.begin(), held.end(), v) != held.end();
+        if (covered && !in_sphere(v) && !in_sphere(v - end)) out.push_back(v);
+      }
+    }
+  }
+  return out;
+}
+
+double StateLattice::ShiftedMoveCost(const Eigen::Vector3i& end, int heading) const {
+  const auto it = shifted_costs_.find(PackKey(end, heading));
+  if (it == shifted_costs_.end()) throw std::logic_error("StateLattice: no move by that many voxels");
+  return it->second;
+}
+
+Eigen::Vector3i StateLattice::VoxelAt(const Eigen::Vector3d& p_W) const {
+  return origin_voxel_ + ((p_W - origin_W_) / setup_.resolution_m).array().round().cast<int>().matrix();
 }
 
 Eigen::Vector3i StateLattice::Nearest(const Eigen::Vector3d& p_W) const {
@@ -211,14 +236,56 @@ bool LatticeCollision::AllFree(const Eigen::Vector3i& voxel, const std::vector<E
   return true;
 }
 
-bool LatticeCollision::IsStateFree(const Eigen::Vector3i& index) {
-  const auto [it, inserted] = states_.try_emplace(PackKey(index), false);
-  if (inserted) it->second = lattice_.InLattice(index) && AllFree(lattice_.VoxelOf(index), lattice_.SphereOffsets());
-  return it->second;
+std::optional<Eigen::Vector3i> LatticeCollision::StateVoxel(const Eigen::Vector3i& index) {
+  const Eigen::Vector3i voxel = lattice_.VoxelOf(index);
+  const std::vector<Eigen::Vector3i>& shifts = lattice_.Shifts();
+  const auto [it, inserted] = states_.try_emplace(PackKey(index), -1);
+  if (inserted && lattice_.InLattice(index)) {
+    for (int i = 0; i <= static_cast<int>(shifts.size()); ++i) {
+      const Eigen::Vector3i v = i == 0 ? voxel : Eigen::Vector3i(voxel + shifts[i - 1]);
+      if ((i == 0 || lattice_.setup().bounds_W.Contains(lattice_.VoxelPosition(v))) && AllFree(v, lattice_.SphereOffsets())) {
+        it->second = i;
+        break;
+      }
+    }
+  }
+  if (it->second < 0) return std::nullopt;
+  return it->second == 0 ? voxel : Eigen::Vector3i(voxel + shifts[it->second - 1]);
 }
 
-bool LatticeCollision::IsMoveFree(const Eigen::Vector3i& from, const Primitive& primitive) {
-  return IsStateFree(from + primitive.step) && AllFree(lattice_.VoxelOf(from), primitive.swath);
+Pose LatticeCollision::StatePose(const LatticeState& state) {
+  const std::optional<Eigen::Vector3i> voxel = StateVoxel(state.index);
+  return voxel ? Pose(lattice_.VoxelPosition(*voxel), Headings()[state.heading].yaw_rad) : lattice_.StatePose(state);
+}
+
+std::optional<Eigen::Vector3i> LatticeCollision::StateAt(const Eigen::Vector3d& p_W) {
+  const Eigen::Vector3i voxel = lattice_.VoxelAt(p_W);
+  if ((lattice_.VoxelPosition(voxel) - p_W).norm() > 1e-6) return std::nullopt;
+  const Eigen::Vector3i centre = lattice_.Nearest(p_W);
+  const int k = static_cast<int>(std::lround(lattice_.setup().spacing_m / lattice_.setup().resolution_m));
+  const int n = (lattice_.setup().shift_voxels + k - 1) / k;
+  for (int d = 0; d <= n; ++d) {  // rings outward: the own lattice point first
+    for (int dy = -d; dy <= d; ++dy) {
+      for (int dx = -d; dx <= d; ++dx) {
+        if (std::max(std::abs(dx), std::abs(dy)) != d) continue;
+        const Eigen::Vector3i i = centre + Eigen::Vector3i(dx, dy, 0);
+        if (StateVoxel(i) == voxel) return i;
+      }
+    }
+  }
+  return std::nullopt;
+}
+
+std::optional<double> LatticeCollision::MoveCost(const Eigen::Vector3i& from, const Primitive& primitive) {
+  const std::optional<Eigen::Vector3i> a = StateVoxel(from), b = StateVoxel(from + primitive.step);
+  if (!a || !b) return std::nullopt;
+  const Eigen::Vector3i end = *b - *a;
+  if (end == lattice_.VoxelOf(primitive.step) - lattice_.VoxelOf(Eigen::Vector3i::Zero())) {
+    return AllFree(*a, primitive.swath) ? std::optional<double>(primitive.cost_s) : std::nullopt;
+  }
+  auto it = shifted_swaths_.find(PackKey(end));
+  if (it == shifted_swaths_.end()) it = shifted_swaths_.emplace(PackKey(end), lattice_.Swath(end)).first;
+  return AllFree(*a, it->second) ? std::optional<double>(lattice_.ShiftedMoveCost(end, primitive.to_heading)) : std::nullopt;
 }
 
 LatticeSearch::LatticeSearch(const StateLattice& lattice, LatticeCollision& collision, const Vehicle& vehicle, const Pose& start_W,
@@ -245,7 +312,7 @@ LatticeSearch::LatticeSearch(const StateLattice& lattice, LatticeCollision& coll
     for (const auto& [d, i] : near) {
       if (!escape && d > s.spacing_m * 1.8) break;  // the states around the start's cell
       if (!collision.IsStateFree(i)) continue;
-      const Eigen::Vector3d p = lattice.Position(i);
+      const Eigen::Vector3d p = collision.StatePose({i, heading}).position_W;
       const bool free = escape ? map.IsSweptSphereFree(LeavingVoxel(start_W.position_W, p, s.resolution_m), p, 0.5 * s.resolution_m, UnknownSpace::kFree)
                                : map.IsSweptSphereFree(start_W.position_W, p, s.safety_radius_m, UnknownSpace::kBlocked);
       if (!free) continue;
@@ -264,8 +331,8 @@ std::optional<BestFirstSearch::Settled> LatticeSearch::Next() {
     for (const Primitive& p : lattice_.Primitives(s.heading)) {
       if (p.step == Eigen::Vector3i::Zero()) {
         emit(PackKey(s.index, p.to_heading), p.cost_s);
-      } else if (collision_.IsMoveFree(s.index, p)) {
-        emit(PackKey(s.index + p.step, p.to_heading), p.cost_s);
+      } else if (const std::optional<double> cost = collision_.MoveCost(s.index, p)) {
+        emit(PackKey(s.index + p.step, p.to_heading), *cost);
       }
     }
   });
@@ -275,15 +342,15 @@ Path LatticeSearch::PathTo(LatticeKey key) const {
   Path path;
   path.waypoints_W.push_back(start_W_);
   const std::vector<LatticeKey> keys = search_.PathTo(key);
-  std::vector<LatticeState> states;
-  for (LatticeKey k : keys) states.push_back(LatticeState::FromKey(k));
-  for (std::size_t i = 0; i < states.size(); ++i) {
-    // A state between two moves of the same step and heading is no turning point.
-    if (i >= 1 && i + 1 < states.size() && states[i - 1].heading == states[i].heading && states[i].heading == states[i + 1].heading &&
-        states[i].index - states[i - 1].index == states[i + 1].index - states[i].index && states[i].index != states[i - 1].index) {
-      continue;
+  std::vector<Pose> poses;
+  for (LatticeKey k : keys) poses.push_back(collision_.StatePose(LatticeState::FromKey(k)));
+  for (std::size_t i = 0; i < poses.size(); ++i) {
+    // A state between two moves of the same displacement and heading is no turning point.
+    if (i >= 1 && i + 1 < poses.size() && poses[i - 1].yaw_rad == poses[i].yaw_rad && poses[i].yaw_rad == poses[i + 1].yaw_rad) {
+      const Eigen::Vector3d in = poses[i].position_W - poses[i - 1].position_W, out = poses[i + 1].position_W - poses[i].position_W;
+      if (in.squaredNorm() > 0.0 && (in - out).norm() < 1e-9) continue;
     }
-    path.waypoints_W.push_back(lattice_.StatePose(states[i]));
+    path.waypoints_W.push_back(poses[i]);
   }
   return path;
 }

@@ -32,6 +32,7 @@ struct LatticeConfig {
   std::optional<double> fixed_height_m;  // null: levels through the sampling band
   bool vertical_moves = true;            // up and down one level (only without a fixed height)
   std::optional<double> max_move_angle_deg;  // null: half the camera's horizontal field of view
+  std::optional<int> shift_voxels;           // null: half the spacing in voxels
 
   template <class V>
   void Visit(V& v) {
@@ -39,6 +40,8 @@ struct LatticeConfig {
     v("fixed_height_m", fixed_height_m, "fly every state at this height, m (seed 000: 1 m); null: levels from the sampling band's floor up through it");
     v("vertical_moves", vertical_moves, "primitives up and down one level (ignored with a fixed height)");
     v("max_move_angle_deg", max_move_angle_deg, "moves deviate at most this much from the heading, deg (null: half the camera's horizontal FOV)").Within(0.0, 90.0);
+    v("shift_voxels", shift_voxels, "a lattice point whose safety sphere is not free sits instead at the nearest voxel up to this many voxels away in x and y "
+      "whose sphere is (narrow doors between lattice points); null: half the spacing in voxels, 0: off").Within(0, 4);
   }
 };
 
@@ -76,6 +79,7 @@ struct LatticeSetup {
   int levels = 1;                 // levels 0 .. levels - 1
   bool vertical_moves = false;
   double max_move_angle_rad = M_PI / 4.0;
+  int shift_voxels = 1;           // how far a blocked lattice point may move, voxels in x and y
   double safety_radius_m = 0.5;   // the planning radius
   Aabb bounds_W;                  // states lie inside (valid)
 };
@@ -99,11 +103,24 @@ class StateLattice {
   Pose StatePose(const LatticeState& s) const { return Pose(Position(s.index), Headings()[s.heading].yaw_rad); }
   /// The map voxel holding a lattice position (integer arithmetic from the origin's voxel).
   Eigen::Vector3i VoxelOf(const Eigen::Vector3i& index) const { return origin_voxel_ + voxels_per_step_ * index; }
+  /// Where a lattice point sits when moved to another voxel (the same place inside it).
+  Eigen::Vector3d VoxelPosition(const Eigen::Vector3i& voxel) const { return origin_W_ + setup_.resolution_m * (voxel - origin_voxel_).cast<double>(); }
   /// The lattice position nearest to a point (levels clamped to the lattice's).
   Eigen::Vector3i Nearest(const Eigen::Vector3d& p_W) const;
   /// Whether the position lies in the bounds and on a level.
   bool InLattice(const Eigen::Vector3i& index) const;
   const std::vector<Primitive>& Primitives(int heading) const { return primitives_[heading]; }
+  /// The voxel offsets (x, y) a blocked lattice point may move by, nearest first (ties in a
+  /// fixed order); empty when shift_voxels is 0.
+  const std::vector<Eigen::Vector3i>& Shifts() const { return shifts_; }
+  /// Voxels the safety sphere sweeps from a lattice point to the point `end` voxels away that
+  /// neither end's sphere covers, as offsets from the start's voxel (a primitive's swath).
+  std::vector<Eigen::Vector3i> Swath(const Eigen::Vector3i& end) const;
+  /// The flight time of a move by `end` voxels between shifted points at a heading (the vehicle
+  /// model's; `end` a primitive's move with each end shifted by at most shift_voxels).
+  double ShiftedMoveCost(const Eigen::Vector3i& end, int heading) const;
+  /// The voxel whose lattice-placed point lies nearest to p.
+  Eigen::Vector3i VoxelAt(const Eigen::Vector3d& p_W) const;
   /// Voxels a state's safety sphere covers (SphereCoversVoxel), as offsets from its voxel.
   const std::vector<Eigen::Vector3i>& SphereOffsets() const { return sphere_; }
   /// Where lattice points lie inside their voxel, in voxels ([0, 1) per axis).
@@ -111,6 +128,7 @@ class StateLattice {
   std::size_t SwathVoxels() const;  // over every primitive, for the tables' size report
 
  private:
+  static bool VoxelLess(const Eigen::Vector3i& a, const Eigen::Vector3i& b);
   LatticeSetup setup_;
   Eigen::Vector3d origin_W_;
   Eigen::Vector3i origin_voxel_;
@@ -118,18 +136,29 @@ class StateLattice {
   int voxels_per_step_;
   std::array<std::vector<Primitive>, 16> primitives_;
   std::vector<Eigen::Vector3i> sphere_;
+  std::vector<Eigen::Vector3i> shifts_;
+  std::unordered_map<LatticeKey, double> shifted_costs_;  // by end offset (PackKey)
 };
 
 /// Collision checks of states and primitives by look-ups in a StateCache over the bounds:
-/// occupied and unknown voxels are blocked (seed 000 plans in known free space). A state's
-/// answer is kept until Reset(), which must follow every map update.
+/// occupied and unknown voxels are blocked (seed 000 plans in known free space). A lattice point
+/// whose sphere is not free sits at the first of its Shifts() whose sphere is, if any: a door
+/// narrower than the spacing allows is passed through the voxels between lattice points. A
+/// state's answer is kept until Reset(), which must follow every map update.
 class LatticeCollision {
  public:
   LatticeCollision(const StateLattice& lattice, const Map& map);
   void Reset();
-  bool IsStateFree(const Eigen::Vector3i& index);
-  /// The end state free and the primitive's swath free (the start state is the caller's).
-  bool IsMoveFree(const Eigen::Vector3i& from, const Primitive& primitive);
+  /// The voxel a lattice position's state sits at (its own or a shifted one); none when blocked.
+  std::optional<Eigen::Vector3i> StateVoxel(const Eigen::Vector3i& index);
+  bool IsStateFree(const Eigen::Vector3i& index) { return StateVoxel(index).has_value(); }
+  /// Where a state sits (its lattice pose when it is blocked).
+  Pose StatePose(const LatticeState& state);
+  /// The lattice position whose state sits at this point, if one does.
+  std::optional<Eigen::Vector3i> StateAt(const Eigen::Vector3d& p_W);
+  /// The flight time of the move when its end state and its swath are free (the start state,
+  /// free, is the caller's); none when blocked.
+  std::optional<double> MoveCost(const Eigen::Vector3i& from, const Primitive& primitive);
   const Map& map() const { return map_; }
 
  private:
@@ -137,7 +166,8 @@ class LatticeCollision {
   const StateLattice& lattice_;
   const Map& map_;
   StateCache cache_;
-  std::unordered_map<LatticeKey, bool> states_;
+  std::unordered_map<LatticeKey, int> states_;  // -1 blocked, 0 its own voxel, i: Shifts()[i - 1]
+  std::unordered_map<LatticeKey, std::vector<Eigen::Vector3i>> shifted_swaths_;  // by end offset; kept across Reset()
 };
 
 /// One search over the lattice from a pose: Dijkstra (no heuristic) or A*. The start joins the

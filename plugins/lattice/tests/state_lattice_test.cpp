@@ -15,10 +15,11 @@ namespace {
 using testing::Box;
 using ::testing::HasSubstr;
 
-LatticeSetup TestSetup(double spacing = 0.2, std::optional<double> height = 1.0) {
+LatticeSetup TestSetup(double spacing = 0.2, std::optional<double> height = 1.0, std::optional<int> shift_voxels = std::nullopt) {
   LatticeConfig config;
   config.spacing_m = spacing;
   config.fixed_height_m = height;
+  config.shift_voxels = shift_voxels;
   return MakeSetup(config, "path_planner", 0.1, M_PI / 2.0, 0.3, Box(-3, -3, 0, 3, 3, 2), 0.6, 1.6);
 }
 
@@ -138,6 +139,69 @@ TEST(LatticeSearch, FindsThePathThroughADoorAndNoneThroughAWall) {
   EXPECT_TRUE(through_door);
 }
 
+// R 0.32 m: clear of the voxel centres that lattice points (at voxel centres) lie a whole number
+// of voxels from.
+LatticeSetup OffGridSetup(std::optional<int> shift_voxels = std::nullopt) {
+  LatticeConfig config;
+  config.fixed_height_m = 1.0;
+  config.shift_voxels = shift_voxels;
+  return MakeSetup(config, "path_planner", 0.1, M_PI / 2.0, 0.32, Box(-3, -3, 0, 3, 3, 2), 0.6, 1.6);
+}
+
+// A door in a 0.5 m thick wall whose free window for the sphere's centre (R 0.32 m: y in
+// (1.27, 1.43), one voxel column) lies between lattice points (y = 1.25, 1.45): passed through
+// shifted points, and not without them.
+TEST(LatticeSearch, PassesADoorBetweenLatticePointsThroughShiftedPoints) {
+  testing::PointVehicle vehicle;
+  testing::GridMap map(Box(-3, -3, 0, 3, 3, 2), 0.1);
+  map.Fill(Box(-3, -3, 0, 3, 3, 2), VoxelState::kFree);
+  map.Fill(Box(0.0, -3, 0, 0.5, 3, 2), VoxelState::kOccupied);
+  map.Fill(Box(0.0, 1.0, 0, 0.5, 1.7, 2), VoxelState::kFree);  // 0.7 m wide
+  const Pose start(Eigen::Vector3d(-1.45, 0.05, 1.0), 0.0);
+  const auto reach = [&](std::optional<int> shift) {
+    const StateLattice lattice(OffGridSetup(shift), vehicle);
+    LatticeCollision collision(lattice, map);
+    LatticeSearch search(lattice, collision, vehicle, start);
+    const Eigen::Vector3i goal = lattice.Nearest(Eigen::Vector3d(1.45, 0.05, 1.0));
+    while (const auto s = search.Next()) {
+      if (LatticeState::FromKey(s->key).index == goal) return search.PathTo(s->key);
+    }
+    return Path{};
+  };
+  EXPECT_TRUE(reach(0).empty());
+  const Path path = reach(std::nullopt);  // half the spacing: one voxel
+  ASSERT_FALSE(path.empty());
+  bool through_door = false;
+  for (std::size_t i = 0; i + 1 < path.waypoints_W.size(); ++i) {
+    const Eigen::Vector3d& a = path.waypoints_W[i].position_W;
+    const Eigen::Vector3d& b = path.waypoints_W[i + 1].position_W;
+    EXPECT_TRUE(map.IsSweptSphereFree(a, b, 0.32, UnknownSpace::kBlocked)) << a.transpose() << " -> " << b.transpose();
+    if (a.x() < 0.25 && b.x() >= 0.25) {  // crossing the wall's middle: in the window
+      through_door = true;
+      EXPECT_NEAR(a.y() + (b.y() - a.y()) * (0.25 - a.x()) / (b.x() - a.x()), 1.35, 0.08 + 1e-9);
+    }
+  }
+  EXPECT_TRUE(through_door);
+}
+
+TEST(LatticeCollision, AFreeStateKeepsItsPointAndABlockedOneMovesToTheNearestFreeVoxel) {
+  testing::PointVehicle vehicle;
+  testing::GridMap map(Box(-3, -3, 0, 3, 3, 2), 0.1);
+  map.Fill(Box(-3, -3, 0, 3, 3, 2), VoxelState::kFree);
+  map.Fill(Box(-3, 0.3, 0, 3, 0.4, 2), VoxelState::kOccupied);  // a wall at y = 0.3..0.4
+  const StateLattice lattice(OffGridSetup(), vehicle);
+  LatticeCollision collision(lattice, map);
+  const Eigen::Vector3i far = lattice.Nearest(Eigen::Vector3d(0.05, -1.0, 1.0));
+  EXPECT_EQ(collision.StateVoxel(far), lattice.VoxelOf(far));
+  const Eigen::Vector3i near = lattice.Nearest(Eigen::Vector3d(0.05, 0.05, 1.0));  // 0.3 m from the wall's voxel centres
+  ASSERT_TRUE(collision.StateVoxel(near));
+  EXPECT_EQ(*collision.StateVoxel(near) - lattice.VoxelOf(near), Eigen::Vector3i(0, -1, 0));
+  EXPECT_NEAR(collision.StatePose({near, 0}).position_W.y(), -0.05, 1e-9);
+  EXPECT_EQ(collision.StateAt(Eigen::Vector3d(0.05, -0.05, 1.0)), near);
+  EXPECT_FALSE(collision.StateAt(Eigen::Vector3d(0.05, 0.05, 1.0)));
+  EXPECT_FALSE(collision.StateVoxel(lattice.Nearest(Eigen::Vector3d(0.05, 0.45, 1.0))));  // in the wall's sphere and its shifts'
+}
+
 TEST(LatticeSearch, UnknownSpaceIsBlocked) {
   testing::PointVehicle vehicle;
   testing::GridMap map(Box(-3, -3, 0, 3, 3, 2), 0.1);
@@ -145,7 +209,8 @@ TEST(LatticeSearch, UnknownSpaceIsBlocked) {
   const StateLattice lattice(TestSetup(), vehicle);
   LatticeCollision collision(lattice, map);
   LatticeSearch search(lattice, collision, vehicle, Pose(Eigen::Vector3d(-1.45, 0.05, 1.0), 0.0));
-  while (const auto s = search.Next()) EXPECT_LE(lattice.Position(LatticeState::FromKey(s->key).index).x(), -0.3 + 1e-9);
+  // Sphere centres 0.3 m or more from the unknown voxels' (x >= 0.05).
+  while (const auto s = search.Next()) EXPECT_LE(collision.StatePose(LatticeState::FromKey(s->key)).position_W.x(), -0.25 + 1e-9);
   EXPECT_GT(search.search().settled(), 100u);
 }
 
