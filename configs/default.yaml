@@ -46,5 +46,7 @@ mission:
 metrics:
   max_incidence_deg: 60.0
   min_face_pixels: 25
+  observable_stride_m: 0.5
+  observable_yaws: 16
 output:
   dir: runs

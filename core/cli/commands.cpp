@@ -111,7 +111,8 @@ int Run(const RunArgs& args) {
             << Number(s["real_time_factor"], 1) << "x real time), " << s["frames"] << " frames\n"
             << "  explored          " << Number(s["explored_fraction"], 1, 100.0) << " % of " << Number(s["explorable_volume_m3"], 1)
             << " m^3 (90 % at " << Number(s["time_to_90_s"], 1) << " s, 95 % at " << Number(s["time_to_95_s"], 1) << " s)\n"
-            << "  surface coverage  " << Number(s["coverage_fraction"], 1, 100.0) << " % of " << s["surface_faces_total"] << " faces\n"
+            << "  surface coverage  " << Number(s["coverage_fraction"], 1, 100.0) << " % of " << s["surface_faces_total"] << " faces, "
+            << Number(s["coverage_observable_fraction"], 1, 100.0) << " % of the " << s["surface_faces_observable"] << " observable\n"
             << "  path length       " << Number(s["path_length_m"], 1) << " m\n"
             << "  planning          " << s["planning_iterations"] << " iterations, median " << Number(p["median"], 1) << " ms, p95 "
             << Number(p["p95"], 1) << " ms, max " << Number(p["max"], 1) << " ms\n"

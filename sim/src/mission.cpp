@@ -140,7 +140,7 @@ class RunFiles {
     fs::create_directories(dir, ec);
     if (ec || !fs::is_directory(dir)) throw RuntimeError(dir.string() + ": cannot create the run directory (" + ec.message() + ")");
     fs::remove(dir / "summary.json", ec);  // a stale summary never stands for this run
-    Open(timeseries_, "timeseries.csv") << "t_s,explored_volume_m3,explored_fraction,coverage_fraction,path_length_m\n";
+    Open(timeseries_, "timeseries.csv") << "t_s,explored_volume_m3,explored_fraction,coverage_fraction,path_length_m,coverage_observable_fraction\n";
     Open(iterations_, "iterations.csv") << "iteration,t_s,planning_ms,candidates,goal_x,goal_y,goal_z,goal_yaw,utility,"
                                            "path_length_m,status,plan_outcomes\n";
     Open(trajectory_, "trajectory.tum") << "# t x y z qx qy qz qw\n";
@@ -210,7 +210,17 @@ class Mission {
                CameraModel{sensor_.specs().intrinsics, sensor_.specs().min_range_m, sensor_.specs().max_range_m},
                FaceObservationOptions{experiment.metrics.max_incidence_deg, static_cast<double>(experiment.metrics.min_face_pixels)}),
         clearance_(*parts.world.world, vehicle_.specs().body_radius_m),
-        dt_s_(1.0 / sensor_.specs().rate_hz) {}
+        dt_s_(1.0 / sensor_.specs().rate_hz) {
+    ObservableOptions poses;
+    poses.min_z_m = parts.sampling_min_z;
+    poses.max_z_m = parts.sampling_max_z;
+    poses.planning_radius_m = vehicle_.specs().PlanningRadiusM(map_.specs().resolution_m);
+    poses.stride_m = experiment.metrics.observable_stride_m;
+    poses.yaws = experiment.metrics.observable_yaws;
+    poses.X_BS = sensor_.specs().X_BS;
+    observable_ = FindObservableFaces(truth, *parts.world.world, faces_.camera(), faces_.options(), poses);
+    faces_.SetObservable(observable_.observable);
+  }
 
   void Run(const Pose& start) {
     wall_start_ = Clock::now();
@@ -247,6 +257,16 @@ class Mission {
     s["surface_faces_total"] = faces_.total();
     s["surface_faces_observed"] = faces_.observed();
     s["coverage_fraction"] = faces_.coverage_fraction();
+    s["surface_faces_observable"] = faces_.all().observable;
+    s["coverage_observable_fraction"] = faces_.coverage_observable_fraction();
+    for (const auto& [name, c] : {std::pair{"wall", faces_.walls()}, std::pair{"floor_ceiling", faces_.floors_ceilings()}}) {
+      const std::string k = std::string("surface_faces_") + name;
+      s[k + "_total"] = c.total;
+      s[k + "_observed"] = c.observed;
+      s[k + "_observable"] = c.observable;
+      s[k + "_observed_observable"] = c.observed_observable;
+    }
+    s["observable_positions"] = observable_.positions;
     s["planning_iterations"] = planning_ms_.size();
     s["planning_ms"] = Stats(planning_ms_);
     s["collisions"] = clearance_.events().size();
@@ -263,7 +283,8 @@ class Mission {
     s["blacklisted_blocks"] = blacklist_.size();
     s["frontier_blocks_left"] = UsableFrontierBlocks(map_, config_.min_frontier_voxels, blacklist_);
     s["replans"] = Json{{"path_blocked", replans_blocked_}, {"utility_dropped", replans_utility_}};
-    s["wall_ms"] = Json{{"render", render_ms_}, {"integrate", integrate_ms_}, {"judge", judge_ms_}, {"planning", planning_s_ * 1e3}};
+    s["wall_ms"] = Json{{"render", render_ms_}, {"integrate", integrate_ms_}, {"judge", judge_ms_}, {"planning", planning_s_ * 1e3},
+                      {"observable_faces", observable_.ms}};
     return s;
   }
 
@@ -304,7 +325,7 @@ class Mission {
     if (!time_to_90_ && fraction >= 0.90) time_to_90_ = t;
     if (!time_to_95_ && fraction >= 0.95) time_to_95_ = t;
     files_.timeseries() << t << ',' << explored_.explored() * std::pow(truth_.resolution_m(), 3) << ',' << fraction << ','
-                        << faces_.coverage_fraction() << ',' << path_length_m_ << '\n';
+                        << faces_.coverage_fraction() << ',' << path_length_m_ << ',' << faces_.coverage_observable_fraction() << '\n';
     const Eigen::Quaterniond q(Eigen::AngleAxisd(pose.yaw_rad, Eigen::Vector3d::UnitZ()));
     files_.trajectory() << t << ' ' << pose.position_W.x() << ' ' << pose.position_W.y() << ' ' << pose.position_W.z() << ' ' << q.x()
                         << ' ' << q.y() << ' ' << q.z() << ' ' << q.w() << '\n';
@@ -479,6 +500,7 @@ class Mission {
   const MissionOptions& options_;
   ExploredCounter explored_;
   FaceObserver faces_;
+  ObservableFaces observable_;
   ClearanceJudge clearance_;
   double dt_s_;
 

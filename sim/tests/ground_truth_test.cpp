@@ -240,5 +240,60 @@ TEST(FaceObserverOcclusion, DoesNotCountAFaceBehindAnObstacle) {
   EXPECT_EQ(seen, clear);
 }
 
+// The room with a shelf, a plate at z 1.05-1.15 over x < 1.55 (voxels z 1.0-1.2): its underside
+// can be seen only from below it, its top only from above.
+TEST(ObservableFaces, AreThoseAPoseInTheBandObservesAndNoneOther) {
+  TriangleMesh mesh = Room();
+  AddBox(mesh, {0.45, 0.45, 1.05}, {1.55, 2.55, 1.15});
+  const MeshWorld world("room", mesh, Aabb{{0, 0, 0}, {3, 3, 3}});
+  GroundTruthOptions options = RoomOptions();
+  options.start_W = Eigen::Vector3d(2.0, 1.5, 1.5);
+  const GroundTruth truth(world, options);
+  Eigen::Isometry3d X_BS = Eigen::Isometry3d::Identity();
+  X_BS.linear() << 0, 0, 1, -1, 0, 0, 0, -1, 0;  // optical frame: z along body x
+  const CameraModel camera{CameraIntrinsics::FromHorizontalFov(640, 480, M_PI / 2), 0.1, 5.0};
+  const FaceObservationOptions rules{60.0, 25.0};
+  const auto observable = [&](double min_z, double max_z) {
+    ObservableOptions poses;
+    poses.min_z_m = min_z;
+    poses.max_z_m = max_z;
+    poses.planning_radius_m = 0.2;  // between the floor (voxels up to z 0.5) and the plate: z 0.7
+    poses.stride_m = 0.3;
+    poses.X_BS = X_BS;
+    return FindObservableFaces(truth, world, camera, rules, poses);
+  };
+  const auto count = [&](const ObservableFaces& o, double z, int sign) {
+    int n = 0, all = 0;
+    for (std::size_t f = 0; f < truth.faces().size(); ++f) {
+      const SurfaceFace& face = truth.faces()[f];
+      if (face.axis != 2 || face.sign != sign || std::abs(face.centre_W.z() - z) > 1e-4 || face.centre_W.x() > 1.6f) continue;
+      ++all;
+      n += o.observable[f];
+    }
+    EXPECT_EQ(all, 11 * 20);  // the plate's faces: centres x 0.55..1.55, y 0.55..2.45
+    return n;
+  };
+  const ObservableFaces high = observable(1.4, 1.6), low = observable(0.7, 0.7);
+  EXPECT_GT(high.positions, 20);
+  EXPECT_EQ(count(high, 1.0, -1), 0);  // the underside, from above the plate: never
+  EXPECT_GT(count(high, 1.2, 1), 0);
+  EXPECT_GT(count(low, 1.0, -1), 0);
+  EXPECT_EQ(count(low, 1.2, 1), 0);
+  std::int64_t flagged = 0;
+  for (const std::uint8_t o : high.observable) flagged += o;
+  EXPECT_EQ(flagged, high.count);
+
+  // A run's observer counts what it observes of them, and walls apart from floors and ceilings.
+  FaceObserver observer(truth, world, camera, rules);
+  observer.SetObservable(high.observable);
+  EXPECT_EQ(observer.all().observable, high.count);
+  EXPECT_EQ(observer.walls().observable + observer.floors_ceilings().observable, high.count);
+  EXPECT_EQ(observer.walls().total + observer.floors_ceilings().total, observer.total());
+  observer.Observe(Pose(Eigen::Vector3d(2.0, 1.5, 1.5), 0.0).ToIsometry() * X_BS);
+  EXPECT_GT(observer.walls().observed_observable, 0);
+  EXPECT_LE(observer.all().observed_observable, observer.observed());
+  EXPECT_NEAR(observer.coverage_observable_fraction(), static_cast<double>(observer.all().observed_observable) / high.count, 1e-12);
+}
+
 }  // namespace
 }  // namespace mavex::sim

@@ -109,11 +109,15 @@ struct MetricsConfig {
   std::optional<double> resolution_m;
   double max_incidence_deg = 60.0;
   int min_face_pixels = 25;
+  double observable_stride_m = 0.5;
+  int observable_yaws = 16;
   template <class V>
   void Visit(V& v) {
     v("resolution_m", resolution_m, "ground-truth voxel edge, m (null: map.resolution_m)").Positive();
     v("max_incidence_deg", max_incidence_deg, "largest view/normal angle at which a face counts as seen").Within(0.0, 90.0);
     v("min_face_pixels", min_face_pixels, "smallest projected area of a seen face, pixels").NonNegative();
+    v("observable_stride_m", observable_stride_m, "observable faces: camera positions every this much in x and y (and levels through the sampling band every 0.2 m), m").Within(0.05, 5.0);
+    v("observable_yaws", observable_yaws, "observable faces: yaws per camera position, evenly around").Within(1, 360);
   }
 };
 

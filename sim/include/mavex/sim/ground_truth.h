@@ -2,6 +2,7 @@
 // The judge's ground truth (DESIGN §6): GT-occupied voxels, the explorable set, surface faces,
 // and which faces the camera has observed.
 #include <Eigen/Geometry>
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -147,29 +148,80 @@ class FaceObserver {
 
   /// Observes from the camera pose X_WS (optical frame); returns how many faces became observed.
   std::int64_t Observe(const Eigen::Isometry3d& X_WS);
+  /// The same for several views from about one place (e.g. yaws around a point): the faces near
+  /// them gathered once, one batch of occlusion rays, each face from the first view that sees it.
+  std::int64_t Observe(const std::vector<Eigen::Isometry3d>& views_WS);
 
   /// The geometric tests alone (no occlusion), for one face: why it is not seen, or kVisible.
   enum class Test { kVisible, kBehind, kOutOfRange, kOutOfImage, kGrazing, kTooSmall };
   Test Check(const SurfaceFace& face, const Eigen::Isometry3d& X_WS) const;
 
+  const CameraModel& camera() const { return camera_; }
+  const FaceObservationOptions& options() const { return options_; }
   std::int64_t observed() const { return observed_count_; }
   std::int64_t total() const { return static_cast<std::int64_t>(truth_.faces().size()); }
   double coverage_fraction() const { return total() ? static_cast<double>(observed_count_) / total() : 0.0; }
   bool IsObserved(std::size_t face) const { return observed_[face] != 0; }
+
+  /// Counts by kind of face: every face, walls (normal horizontal), floors and ceilings
+  /// (normal vertical); each in all faces and in the observable ones (SetObservable).
+  struct Counts {
+    std::int64_t total = 0, observed = 0, observable = 0, observed_observable = 0;
+  };
+  /// Faces some allowed pose would observe (ObservableFaces), one flag per face; before any
+  /// Observe().
+  void SetObservable(const std::vector<std::uint8_t>& observable);
+  const Counts& all() const { return counts_[0]; }
+  const Counts& walls() const { return counts_[1]; }
+  const Counts& floors_ceilings() const { return counts_[2]; }
+  /// observed / observable of every face (0 when none is observable).
+  double coverage_observable_fraction() const;
 
  private:
   struct Chunk {
     Aabb box_W;
     std::vector<std::uint32_t> faces;
   };
+  Test Check(const SurfaceFace& face, const Eigen::Isometry3d& X_WS, const Eigen::Isometry3d& X_SW) const;
   const GroundTruth& truth_;
   const World& world_;
   CameraModel camera_;
+  FaceObservationOptions options_;
   double cos_max_incidence_;
   double min_face_pixels_;
   std::vector<Chunk> chunks_;
   std::vector<std::uint8_t> observed_;
+  std::vector<std::uint8_t> pending_;  // candidates of the current Observe
+  std::vector<std::uint8_t> observable_;
   std::int64_t observed_count_ = 0;
+  std::array<Counts, 3> counts_;  // all, walls, floors and ceilings
 };
+
+/// Where DESIGN §6's observable faces may be seen from: camera poses the mission allows.
+/// Positions on a grid inside the bounds (x and y every `stride_m` from half a stride in; z at
+/// `levels` heights evenly from `min_z_m` to `max_z_m`, both included), each in an explorable
+/// GT-free voxel with no GT-occupied voxel within `planning_radius_m` (SphereCoversVoxel, as the
+/// maps judge a free sphere); at `yaws` yaws evenly around; the camera at X_BS on the body.
+struct ObservableOptions {
+  double min_z_m = 0.0, max_z_m = 0.0;
+  double planning_radius_m = 0.5;
+  double stride_m = 0.5;
+  double level_stride_m = 0.2;  // levels through the band: ceil(height / this) + 1
+  int yaws = 16;
+  Eigen::Isometry3d X_BS = Eigen::Isometry3d::Identity();
+};
+
+struct ObservableFaces {
+  std::vector<std::uint8_t> observable;  // per face of GroundTruth::faces()
+  std::int64_t count = 0;
+  std::int64_t positions = 0;            // allowed positions found on the grid
+  double ms = 0.0;                       // wall time of the computation
+};
+
+/// The surface faces that some allowed pose observes under the rules of FaceObserver (frustum,
+/// range, incidence, projected area, occlusion): the poses are those of `poses`, sampled, so a
+/// face seen from no sampled pose (only from between two) is missed.
+ObservableFaces FindObservableFaces(const GroundTruth& truth, const World& world, const CameraModel& camera,
+                                    const FaceObservationOptions& options, const ObservableOptions& poses);
 
 }  // namespace mavex::sim
