@@ -118,6 +118,17 @@ void Map::DoStatesInBox(const Eigen::Vector3i& first_voxel, const Eigen::Vector3
   }
 }
 
+void Map::ObservedFacesInBox(const Eigen::Vector3i& first_voxel, const Eigen::Vector3i& size, std::uint8_t* masks) const {
+  if ((size.array() < 0).any()) throw UsageError("Map::ObservedFacesInBox: the box size must not be negative");
+  if (!specs_.observed_faces) throw UsageError("Map::ObservedFacesInBox: this map backend does not record observed faces (MapSpecs::observed_faces)");
+  if ((size.array() == 0).any()) return;
+  DoObservedFacesInBox(first_voxel, size, masks);
+}
+
+void Map::DoObservedFacesInBox(const Eigen::Vector3i&, const Eigen::Vector3i&, std::uint8_t*) const {
+  throw UsageError("Map::ObservedFacesInBox: not implemented by this backend");
+}
+
 RegionState Map::SphereState(const Eigen::Vector3d& centre_W, double radius_m) const {
   RequireFinite(centre_W, "Map::SphereState", "centre");
   RequireRadius(radius_m, "Map::SphereState");

@@ -140,7 +140,7 @@ class RunFiles {
     fs::create_directories(dir, ec);
     if (ec || !fs::is_directory(dir)) throw RuntimeError(dir.string() + ": cannot create the run directory (" + ec.message() + ")");
     fs::remove(dir / "summary.json", ec);  // a stale summary never stands for this run
-    Open(timeseries_, "timeseries.csv") << "t_s,explored_volume_m3,explored_fraction,coverage_fraction,path_length_m,coverage_observable_fraction\n";
+    Open(timeseries_, "timeseries.csv") << "t_s,explored_volume_m3,explored_fraction,coverage_fraction,path_length_m,coverage_observable_fraction,map_faces_observed\n";
     Open(iterations_, "iterations.csv") << "iteration,t_s,planning_ms,candidates,goal_x,goal_y,goal_z,goal_yaw,utility,"
                                            "path_length_m,status,plan_outcomes\n";
     Open(trajectory_, "trajectory.tum") << "# t x y z qx qy qz qw\n";
@@ -267,6 +267,7 @@ class Mission {
       s[k + "_observed_observable"] = c.observed_observable;
     }
     s["observable_positions"] = observable_.positions;
+    s["map_faces_observed"] = map_.specs().observed_faces ? Json(map_.ObservedFaceCount()) : Json(nullptr);
     s["planning_iterations"] = planning_ms_.size();
     s["planning_ms"] = Stats(planning_ms_);
     s["collisions"] = clearance_.events().size();
@@ -325,7 +326,8 @@ class Mission {
     if (!time_to_90_ && fraction >= 0.90) time_to_90_ = t;
     if (!time_to_95_ && fraction >= 0.95) time_to_95_ = t;
     files_.timeseries() << t << ',' << explored_.explored() * std::pow(truth_.resolution_m(), 3) << ',' << fraction << ','
-                        << faces_.coverage_fraction() << ',' << path_length_m_ << ',' << faces_.coverage_observable_fraction() << '\n';
+                        << faces_.coverage_fraction() << ',' << path_length_m_ << ',' << faces_.coverage_observable_fraction() << ','
+                        << (map_.specs().observed_faces ? std::to_string(map_.ObservedFaceCount()) : std::string("nan")) << '\n';
     const Eigen::Quaterniond q(Eigen::AngleAxisd(pose.yaw_rad, Eigen::Vector3d::UnitZ()));
     files_.trajectory() << t << ' ' << pose.position_W.x() << ' ' << pose.position_W.y() << ' ' << pose.position_W.z() << ' ' << q.x()
                         << ' ' << q.y() << ' ' << q.z() << ' ' << q.w() << '\n';

@@ -221,11 +221,14 @@ TEST(CliRun, FliesASmallWorldAndWritesTheRunDirectoryOfDesign5) {
   const auto series = Lines(dir / "timeseries.csv");
   ASSERT_FALSE(series.empty());
   // DESIGN §5's columns first; after them, the coverage of the observable faces (issue 19).
-  EXPECT_EQ(series[0], "t_s,explored_volume_m3,explored_fraction,coverage_fraction,path_length_m,coverage_observable_fraction");
+  EXPECT_EQ(series[0], "t_s,explored_volume_m3,explored_fraction,coverage_fraction,path_length_m,coverage_observable_fraction,map_faces_observed");
   EXPECT_GT(s["surface_faces_observable"].get<long>(), 0);
   EXPECT_LE(s["surface_faces_observable"].get<long>(), s["surface_faces_total"].get<long>());
   EXPECT_GE(s["coverage_observable_fraction"].get<double>(), s["coverage_fraction"].get<double>());
   EXPECT_LE(s["coverage_observable_fraction"].get<double>(), 1.0);
+  // The map's own count of observed faces (its voxels, not the judge's) is of the same order.
+  EXPECT_GT(s["map_faces_observed"].get<double>(), 0.5 * s["surface_faces_observed"].get<double>());
+  EXPECT_LT(s["map_faces_observed"].get<double>(), 2.0 * s["surface_faces_observed"].get<double>());
   EXPECT_EQ(static_cast<long>(series.size()) - 1, s["frames"].get<long>());
   EXPECT_EQ(static_cast<long>(Lines(dir / "trajectory.tum").size()) - 1, s["frames"].get<long>());
   const auto iterations = Lines(dir / "iterations.csv");

@@ -17,6 +17,7 @@ MapSpecs Specs(double resolution_m) {
   MapSpecs specs;
   specs.resolution_m = resolution_m;
   specs.block_size_voxels = 8;
+  specs.observed_faces = true;
   return specs;
 }
 
@@ -25,6 +26,31 @@ MapSpecs Specs(double resolution_m) {
 GridMap::GridMap(const Aabb& bounds_W, double resolution_m) : Map(Specs(resolution_m)), origin_W_(bounds_W.min_W) {
   size_ = ((bounds_W.max_W - bounds_W.min_W) / resolution_m).array().ceil().cast<int>().max(1);
   states_.assign(static_cast<std::size_t>(size_.prod()), VoxelState::kUnknown);
+  faces_.assign(states_.size(), 0);
+}
+
+void GridMap::MarkFaceObserved(const Eigen::Vector3d& p_W, int face) {
+  const Eigen::Vector3i i = IndexOf(p_W);
+  if (!Inside(i) || face < 0 || face >= kFaceBits) throw UsageError("GridMap::MarkFaceObserved: outside the grid or no face");
+  faces_[(static_cast<std::size_t>(i.z()) * size_.y() + i.y()) * size_.x() + i.x()] |= static_cast<std::uint8_t>(1u << face);
+}
+
+void GridMap::DoObservedFacesInBox(const Eigen::Vector3i& first, const Eigen::Vector3i& size, std::uint8_t* masks) const {
+  const double r = specs().resolution_m;
+  for (int z = 0; z < size.z(); ++z) {
+    for (int y = 0; y < size.y(); ++y) {
+      for (int x = 0; x < size.x(); ++x) {
+        const Eigen::Vector3i i = IndexOf(((first + Eigen::Vector3i(x, y, z)).cast<double>().array() + 0.5).matrix() * r);
+        *masks++ = Inside(i) ? faces_[(static_cast<std::size_t>(i.z()) * size_.y() + i.y()) * size_.x() + i.x()] : 0;
+      }
+    }
+  }
+}
+
+std::int64_t GridMap::DoObservedFaceCount() const {
+  std::int64_t n = 0;
+  for (const std::uint8_t m : faces_) n += __builtin_popcount(m);
+  return n;
 }
 
 Eigen::Vector3i GridMap::IndexOf(const Eigen::Vector3d& p_W) const {

@@ -24,6 +24,8 @@ class GridMap final : public Map {
   /// Sets the voxels whose centres lie in the box (closed).
   void Fill(const Aabb& box_W, VoxelState state);
   Eigen::Vector3d VoxelCentre(const Eigen::Vector3i& index) const;
+  /// Marks a face (0..5: -x, +x, -y, +y, -z, +z) of the voxel holding p as observed.
+  void MarkFaceObserved(const Eigen::Vector3d& p_W, int face);
 
  private:
   IntegrationStats DoIntegrate(const DepthFrame& frame) override;
@@ -39,6 +41,8 @@ class GridMap final : public Map {
   double DoKnownVolumeM3() const override;
   std::size_t DoMemoryBytes() const override;
   void DoSave(const std::filesystem::path& file) const override;
+  void DoObservedFacesInBox(const Eigen::Vector3i& first, const Eigen::Vector3i& size, std::uint8_t* masks) const override;
+  std::int64_t DoObservedFaceCount() const override;
 
   Eigen::Vector3i IndexOf(const Eigen::Vector3d& p_W) const;
   bool Inside(const Eigen::Vector3i& index) const;
@@ -50,6 +54,7 @@ class GridMap final : public Map {
   Eigen::Vector3d origin_W_;
   Eigen::Vector3i size_;
   std::vector<VoxelState> states_;
+  std::vector<std::uint8_t> faces_;  // observed-face masks
   mutable std::vector<FrontierBlock> frontier_blocks_;
   mutable bool frontiers_valid_ = false;
 };

@@ -221,7 +221,9 @@ IntegrationStats BlockGrid::Integrate(const DepthFrame& frame) {
 
   Pending pending;
   touched_.clear();
+  hits_.clear();
   std::array<std::int16_t, kBlockVoxels> updates;
+  std::array<std::size_t, kBlockVoxels> pixel_of;  // the pixel a hit voxel took its depth from
   for (int bz = b_lo.z(); bz <= b_hi.z(); ++bz) {
     for (int by = b_lo.y(); by <= b_hi.y(); ++by) {
       for (int bx = b_lo.x(); bx <= b_hi.x(); ++bx) {
@@ -268,6 +270,7 @@ IntegrationStats BlockGrid::Integrate(const DepthFrame& frame) {
                       delta = miss;
                     } else if (p.z() <= d + band[i]) {
                       delta = hit;
+                      pixel_of[Block::Local(x, y, z)] = i;
                     }
                   } else if (clear_invalid && p.z() <= max_range_f) {
                     delta = miss;
@@ -283,6 +286,7 @@ IntegrationStats BlockGrid::Integrate(const DepthFrame& frame) {
         Block& block = GetOrCreate(b);
         for (int i = 0; i < kBlockVoxels; ++i) {
           if (updates[i] != 0) UpdateVoxel(block, i, updates[i], pending);
+          if (updates[i] == hit) hits_.push_back(Hit{b, i, pixel_of[i]});
         }
         RefreshSummary(block);
         touched_.push_back(b);
@@ -291,11 +295,98 @@ IntegrationStats BlockGrid::Integrate(const DepthFrame& frame) {
       }
     }
   }
+  MarkObservedFaces(frame, hits_);
   stats.integration_ms = MsSince(start);
   const auto frontier_start = Clock::now();
   RetestFrontiers(pending);
   stats.frontier_ms = MsSince(frontier_start);
   return stats;
+}
+
+// A face of a hit voxel is observed when it faces the camera, the voxel across it is not occupied
+// (a face of the surface, as the judge's), its centre projects into the image
+// at the depth the voxel was measured at (within that pixel's band and half a voxel), the ray to
+// its centre meets it at <= theta_max and its projection covers >= p pixels (the judge's rules,
+// DESIGN §6, on the map's voxels).
+void BlockGrid::MarkObservedFaces(const DepthFrame& frame, const std::vector<Hit>& hits) {
+  if (hits.empty()) return;
+  const CameraIntrinsics& k = frame.intrinsics;
+  const Eigen::Isometry3d X_SW = frame.X_WS.inverse();
+  const Eigen::Vector3d o = frame.X_WS.translation();
+  const double h = 0.5 * resolution_m_;
+  const double cos_max = std::cos(config_.face_max_incidence_deg * M_PI / 180.0);
+  for (const Hit& hit : hits) {
+    Block& block = *Find(hit.block);
+    if (block.log_odds[hit.local] <= 0) continue;  // not occupied after this frame
+    const Eigen::Vector3i voxel = VoxelOfLocal(block, hit.local);
+    const Eigen::Vector3d c = VoxelCentre(voxel);
+    const double d = frame.depth_m[hit.pixel], band = band_[hit.pixel];
+    for (int axis = 0; axis < 3; ++axis) {
+      const double to_camera = o[axis] - c[axis];
+      if (std::abs(to_camera) <= h) continue;  // the camera is level with the face's plane
+      const int sign = to_camera > 0.0 ? 1 : -1;
+      const std::uint8_t bit = FaceBit(axis, sign);
+      if (block.faces && ((*block.faces)[hit.local] & bit)) continue;
+      Eigen::Vector3i across = voxel;
+      across[axis] += sign;
+      if (LogOdds(across) > 0.0f) continue;  // inside the surface: no face of it
+      Eigen::Vector3d f = c;
+      f[axis] += sign * h;
+      const Eigen::Vector3d view = f - o;
+      const double distance = view.norm();
+      if (-sign * view[axis] < cos_max * distance) continue;  // grazing
+      const Eigen::Vector3d f_S = X_SW * f;
+      if (f_S.z() <= 0.0 || std::abs(f_S.z() - d) > band + h) continue;
+      const double u = k.fx_px * f_S.x() / f_S.z() + k.cx_px, v = k.fy_px * f_S.y() / f_S.z() + k.cy_px;
+      if (u < 0.0 || v < 0.0 || u > k.width_px || v > k.height_px) continue;
+      // Projected area by the shoelace formula over the four corners.
+      const int a1 = (axis + 1) % 3, a2 = (axis + 2) % 3;
+      const double du[4] = {-h, h, h, -h}, dv[4] = {-h, -h, h, h};
+      double px[4], py[4];
+      bool behind = false;
+      for (int i = 0; i < 4; ++i) {
+        Eigen::Vector3d corner = f;
+        corner[a1] += du[i];
+        corner[a2] += dv[i];
+        const Eigen::Vector3d p = X_SW * corner;
+        behind = behind || p.z() <= 0.0;
+        px[i] = k.fx_px * p.x() / p.z();
+        py[i] = k.fy_px * p.y() / p.z();
+      }
+      double twice_area = 0.0;
+      for (int i = 0; i < 4; ++i) twice_area += px[i] * py[(i + 1) % 4] - px[(i + 1) % 4] * py[i];
+      if (behind || 0.5 * std::abs(twice_area) < config_.face_min_pixels) continue;
+      if (!block.faces) block.faces = std::make_unique<std::array<std::uint8_t, kBlockVoxels>>();
+      (*block.faces)[hit.local] |= bit;
+      ++observed_faces_;
+    }
+  }
+}
+
+void BlockGrid::ObservedFacesInBox(const Eigen::Vector3i& first, const Eigen::Vector3i& size, std::uint8_t* masks) const {
+  const Eigen::Vector3i last = first + size - Eigen::Vector3i::Ones();
+  const Eigen::Vector3i b0 = BlockOfVoxel(first), b1 = BlockOfVoxel(last);
+  for (int bz = b0.z(); bz <= b1.z(); ++bz) {
+    for (int by = b0.y(); by <= b1.y(); ++by) {
+      for (int bx = b0.x(); bx <= b1.x(); ++bx) {
+        const Eigen::Vector3i b(bx, by, bz);
+        const Block* block = FindBlock(b);
+        const Eigen::Vector3i lo = (b * kBlockEdge).cwiseMax(first), hi = (b * kBlockEdge + Eigen::Vector3i::Constant(kBlockEdge - 1)).cwiseMin(last);
+        for (int z = lo.z(); z <= hi.z(); ++z) {
+          for (int y = lo.y(); y <= hi.y(); ++y) {
+            std::uint8_t* row = masks + (static_cast<std::size_t>(z - first.z()) * size.y() + (y - first.y())) * size.x() + (lo.x() - first.x());
+            const int n = hi.x() - lo.x() + 1;
+            if (!block || !block->faces) {
+              std::fill(row, row + n, std::uint8_t{0});
+              continue;
+            }
+            const std::uint8_t* cells = &(*block->faces)[Block::Local(lo.x() - bx * kBlockEdge, y - by * kBlockEdge, z - bz * kBlockEdge)];
+            std::copy(cells, cells + n, row);
+          }
+        }
+      }
+    }
+  }
 }
 
 bool BlockGrid::IsFrontier(const Block& block, int local) const {

@@ -36,6 +36,8 @@ struct Block {
   std::bitset<kBlockVoxels> retest;  // scratch of RetestFrontiers(): voxels to re-test
   int frontier_count = 0;
   int known_count = 0;           // voxels with log-odds != 0
+  /// Observed faces (FaceBit masks), allocated at the block's first observed face.
+  std::unique_ptr<std::array<std::uint8_t, kBlockVoxels>> faces;
   float max_log_odds = 0.0f;     // over the known voxels (0 when none)
 
   static int Local(int x, int y, int z) { return (z * kBlockEdge + y) * kBlockEdge + x; }
@@ -64,6 +66,9 @@ class BlockGrid {
   /// Map::StatesInBox: the states of the voxels first .. first + size - 1, x fastest, one block
   /// look-up per block the box meets (unallocated blocks are unknown).
   void StatesInBox(const Eigen::Vector3i& first, const Eigen::Vector3i& size, VoxelState* states) const;
+  /// Map::ObservedFacesInBox, the same way.
+  void ObservedFacesInBox(const Eigen::Vector3i& first, const Eigen::Vector3i& size, std::uint8_t* masks) const;
+  std::int64_t observed_faces() const { return observed_faces_; }
 
   /// Worst state of the voxels the sphere covers (SphereCoversVoxel): block summaries first, voxels only
   /// in blocks that are neither all free nor unallocated (= all unknown). The search stops once
@@ -107,6 +112,13 @@ class BlockGrid {
   Block& GetOrCreate(const Eigen::Vector3i& block);
   Block* Find(const Eigen::Vector3i& block);
   void UpdateVoxel(Block& block, int local, int delta, Pending& pending);
+  struct Hit {  // a voxel a frame's measurement ended in
+    Eigen::Vector3i block;
+    int local;
+    std::size_t pixel;
+  };
+  /// Marks the faces of the hit voxels, occupied now, that the frame observed (Map::ObservedFacesInBox).
+  void MarkObservedFaces(const DepthFrame& frame, const std::vector<Hit>& hits);
   void RefreshSummary(Block& block) const;
   void RetestFrontiers(Pending& pending);
   bool IsFrontier(const Block& block, int local) const;
@@ -121,6 +133,8 @@ class BlockGrid {
   std::int64_t known_voxels_ = 0;
   std::vector<Eigen::Vector3i> touched_;
   std::vector<float> band_;  // scratch of Integrate(): the surface band of each pixel
+  std::vector<Hit> hits_;    // scratch of Integrate()
+  std::int64_t observed_faces_ = 0;
 };
 
 }  // namespace mavex::maps

@@ -13,6 +13,7 @@ inline MapSpecs BlockGridSpecs(const OccupancyConfig& config) {
   MapSpecs specs;
   specs.resolution_m = config.resolution_m;
   specs.block_size_voxels = kBlockEdge;
+  specs.observed_faces = true;
   return specs;
 }
 
@@ -27,6 +28,10 @@ class BlockGridMap : public Map {
   void DoStatesInBox(const Eigen::Vector3i& first, const Eigen::Vector3i& size, VoxelState* states) const override {
     grid_.StatesInBox(first, size, states);
   }
+  void DoObservedFacesInBox(const Eigen::Vector3i& first, const Eigen::Vector3i& size, std::uint8_t* masks) const override {
+    grid_.ObservedFacesInBox(first, size, masks);
+  }
+  std::int64_t DoObservedFaceCount() const override { return grid_.observed_faces(); }
   RegionState DoSphereState(const Eigen::Vector3d& c, double r) const override { return grid_.SphereState(c, r); }
   RegionState DoSweptSphereState(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double r) const override {
     return grid_.SweptSphereState(a, b, r);

@@ -56,7 +56,13 @@ struct MapSpecs {
   int block_size_voxels = 8;          // edge of a block (1 for maps without blocks)
   double occupied_probability = 0.5;  // P_o above which a voxel is occupied
   double free_probability = 0.5;      // P_o below which a voxel is free
+  /// Integrate() marks the faces of occupied voxels the sensor observed (ObservedFacesInBox).
+  bool observed_faces = false;
 };
+
+/// The six faces of a voxel, as bits of a mask, by their outward normal: -x, +x, -y, +y, -z, +z.
+constexpr int kFaceBits = 6;
+inline constexpr std::uint8_t FaceBit(int axis, int sign) { return static_cast<std::uint8_t>(1u << (2 * axis + (sign > 0))); }
 
 /// What one integration did, for benchmarks and logs (times are wall clock).
 struct IntegrationStats {
@@ -106,6 +112,15 @@ class MAVEX_API Map {
   /// `states` receives size.prod() values, x fastest, then y, then z. Block backends answer a
   /// block at a time (the lattice utilities' batched look-ups). Throws UsageError on a negative size.
   void StatesInBox(const Eigen::Vector3i& first_voxel, const Eigen::Vector3i& size, VoxelState* states) const;
+
+  /// Which faces of the voxels of an integer box (as StatesInBox) the sensor has observed: a
+  /// FaceBit mask per voxel, x fastest. A face counts once a frame measured its voxel occupied
+  /// and saw the face centre at the measured depth, at an incidence <= the backend's theta_max
+  /// and with a projected area >= its p pixels (seed 000's "previously observed"; a voxel freed
+  /// later keeps its marks). Throws UsageError when !specs().observed_faces.
+  void ObservedFacesInBox(const Eigen::Vector3i& first_voxel, const Eigen::Vector3i& size, std::uint8_t* masks) const;
+  /// How many faces are marked (0 when !specs().observed_faces).
+  std::int64_t ObservedFaceCount() const { return DoObservedFaceCount(); }
 
   /// Worst state of the voxels the sphere covers (SphereCoversVoxel), answered at the coarsest
   /// level that suffices.
@@ -158,6 +173,9 @@ class MAVEX_API Map {
   virtual void DoStates(const Eigen::Vector3d* points_W, std::size_t count, VoxelState* states) const;
   // Default: DoStates() at the voxel centres.
   virtual void DoStatesInBox(const Eigen::Vector3i& first_voxel, const Eigen::Vector3i& size, VoxelState* states) const;
+  // Defaults: UsageError (no observed faces), 0.
+  virtual void DoObservedFacesInBox(const Eigen::Vector3i& first_voxel, const Eigen::Vector3i& size, std::uint8_t* masks) const;
+  virtual std::int64_t DoObservedFaceCount() const { return 0; }
   virtual RegionState DoSphereState(const Eigen::Vector3d& centre_W, double radius_m) const = 0;
   virtual RegionState DoSweptSphereState(const Eigen::Vector3d& a_W, const Eigen::Vector3d& b_W,
                                          double radius_m) const = 0;
