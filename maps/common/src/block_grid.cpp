@@ -315,26 +315,40 @@ void BlockGrid::MarkObservedFaces(const DepthFrame& frame, const std::vector<Hit
   const Eigen::Vector3d o = frame.X_WS.translation();
   const double h = 0.5 * resolution_m_;
   const double cos_max = std::cos(config_.face_max_incidence_deg * M_PI / 180.0);
+  Block* block_ptr = nullptr;
+  std::array<std::uint8_t, kBlockVoxels>* masks = nullptr;
   for (const Hit& hit : hits) {
-    Block& block = *Find(hit.block);
+    if (block_ptr == nullptr || block_ptr->index != hit.block) {  // hits come a block at a time
+      block_ptr = Find(hit.block);
+      const auto it = faces_.find(MortonEncode(hit.block));
+      masks = it == faces_.end() ? nullptr : &it->second;
+    }
+    Block& block = *block_ptr;
     if (block.log_odds[hit.local] <= 0) continue;  // not occupied after this frame
     const Eigen::Vector3i voxel = VoxelOfLocal(block, hit.local);
     const Eigen::Vector3d c = VoxelCentre(voxel);
     const double d = frame.depth_m[hit.pixel], band = band_[hit.pixel];
+    const int coords[3] = {hit.local % kBlockEdge, (hit.local / kBlockEdge) % kBlockEdge, hit.local / (kBlockEdge * kBlockEdge)};
+    constexpr int kStrides[3] = {1, kBlockEdge, kBlockEdge * kBlockEdge};
     for (int axis = 0; axis < 3; ++axis) {
       const double to_camera = o[axis] - c[axis];
       if (std::abs(to_camera) <= h) continue;  // the camera is level with the face's plane
       const int sign = to_camera > 0.0 ? 1 : -1;
       const std::uint8_t bit = FaceBit(axis, sign);
-      if (block.faces && ((*block.faces)[hit.local] & bit)) continue;
-      Eigen::Vector3i across = voxel;
-      across[axis] += sign;
-      if (LogOdds(across) > 0.0f) continue;  // inside the surface: no face of it
+      if (masks && ((*masks)[hit.local] & bit)) continue;
       Eigen::Vector3d f = c;
       f[axis] += sign * h;
       const Eigen::Vector3d view = f - o;
       const double distance = view.norm();
       if (-sign * view[axis] < cos_max * distance) continue;  // grazing
+      const int next = coords[axis] + sign;
+      if (next >= 0 && next < kBlockEdge) {
+        if (block.log_odds[hit.local + sign * kStrides[axis]] > 0) continue;  // inside the surface: no face of it
+      } else {
+        Eigen::Vector3i across = voxel;
+        across[axis] += sign;
+        if (LogOdds(across) > 0.0f) continue;
+      }
       const Eigen::Vector3d f_S = X_SW * f;
       if (f_S.z() <= 0.0 || std::abs(f_S.z() - d) > band + h) continue;
       const double u = k.fx_px * f_S.x() / f_S.z() + k.cx_px, v = k.fy_px * f_S.y() / f_S.z() + k.cy_px;
@@ -356,8 +370,8 @@ void BlockGrid::MarkObservedFaces(const DepthFrame& frame, const std::vector<Hit
       double twice_area = 0.0;
       for (int i = 0; i < 4; ++i) twice_area += px[i] * py[(i + 1) % 4] - px[(i + 1) % 4] * py[i];
       if (behind || 0.5 * std::abs(twice_area) < config_.face_min_pixels) continue;
-      if (!block.faces) block.faces = std::make_unique<std::array<std::uint8_t, kBlockVoxels>>();
-      (*block.faces)[hit.local] |= bit;
+      if (!masks) masks = &faces_.try_emplace(MortonEncode(hit.block)).first->second;
+      (*masks)[hit.local] |= bit;
       ++observed_faces_;
     }
   }
@@ -370,17 +384,18 @@ void BlockGrid::ObservedFacesInBox(const Eigen::Vector3i& first, const Eigen::Ve
     for (int by = b0.y(); by <= b1.y(); ++by) {
       for (int bx = b0.x(); bx <= b1.x(); ++bx) {
         const Eigen::Vector3i b(bx, by, bz);
-        const Block* block = FindBlock(b);
+        const auto it = faces_.find(MortonEncode(b));
+        const std::array<std::uint8_t, kBlockVoxels>* block = it == faces_.end() ? nullptr : &it->second;
         const Eigen::Vector3i lo = (b * kBlockEdge).cwiseMax(first), hi = (b * kBlockEdge + Eigen::Vector3i::Constant(kBlockEdge - 1)).cwiseMin(last);
         for (int z = lo.z(); z <= hi.z(); ++z) {
           for (int y = lo.y(); y <= hi.y(); ++y) {
             std::uint8_t* row = masks + (static_cast<std::size_t>(z - first.z()) * size.y() + (y - first.y())) * size.x() + (lo.x() - first.x());
             const int n = hi.x() - lo.x() + 1;
-            if (!block || !block->faces) {
+            if (!block) {
               std::fill(row, row + n, std::uint8_t{0});
               continue;
             }
-            const std::uint8_t* cells = &(*block->faces)[Block::Local(lo.x() - bx * kBlockEdge, y - by * kBlockEdge, z - bz * kBlockEdge)];
+            const std::uint8_t* cells = &(*block)[Block::Local(lo.x() - bx * kBlockEdge, y - by * kBlockEdge, z - bz * kBlockEdge)];
             std::copy(cells, cells + n, row);
           }
         }
@@ -574,7 +589,8 @@ RaycastResult BlockGrid::Raycast(const Eigen::Vector3d& origin, const Eigen::Vec
 
 std::size_t BlockGrid::MemoryBytes() const {
   return blocks_.size() * (sizeof(Block) + sizeof(std::unique_ptr<Block>) + sizeof(std::uint64_t) + 2 * sizeof(void*)) +
-         blocks_.bucket_count() * sizeof(void*) + frontier_counts_.size() * 48;
+         blocks_.bucket_count() * sizeof(void*) + frontier_counts_.size() * 48 +
+         faces_.size() * (kBlockVoxels + sizeof(std::uint64_t) + 2 * sizeof(void*)) + faces_.bucket_count() * sizeof(void*);
 }
 
 void BlockGrid::SetLogOdds(const Eigen::Vector3i& voxel, float log_odds) {
@@ -658,6 +674,8 @@ void BlockGrid::Load(const std::filesystem::path& file) {
                        std::to_string(resolution_m_) + " m");
   }
   blocks_.clear();
+  faces_.clear();  // a loaded map has no observed faces
+  observed_faces_ = 0;
   frontier_counts_.clear();
   frontier_list_dirty_ = true;
   known_voxels_ = 0;

@@ -36,8 +36,6 @@ struct Block {
   std::bitset<kBlockVoxels> retest;  // scratch of RetestFrontiers(): voxels to re-test
   int frontier_count = 0;
   int known_count = 0;           // voxels with log-odds != 0
-  /// Observed faces (FaceBit masks), allocated at the block's first observed face.
-  std::unique_ptr<std::array<std::uint8_t, kBlockVoxels>> faces;
   float max_log_odds = 0.0f;     // over the known voxels (0 when none)
 
   static int Local(int x, int y, int z) { return (z * kBlockEdge + y) * kBlockEdge + x; }
@@ -134,6 +132,9 @@ class BlockGrid {
   std::vector<Eigen::Vector3i> touched_;
   std::vector<float> band_;  // scratch of Integrate(): the surface band of each pixel
   std::vector<Hit> hits_;    // scratch of Integrate()
+  // Observed faces (FaceBit masks) of the blocks with any, by Morton code; apart from the blocks
+  // so that the queries over log-odds keep their memory layout.
+  std::unordered_map<std::uint64_t, std::array<std::uint8_t, kBlockVoxels>> faces_;
   std::int64_t observed_faces_ = 0;
 };
 
