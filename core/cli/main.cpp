@@ -106,7 +106,7 @@ int main(int argc, char** argv) {
   bench_utility->add_option("--frames", bench_utility_args.frames, "frames integrated when no --map is given")->check(CLI::PositiveNumber);
   bench_utility->add_option("--views", bench_utility_args.views, "views scored by every utility")->check(CLI::PositiveNumber);
   bench_utility->add_option("--reference-views", bench_utility_args.reference_views, "of those, views scored by the brute-force reference too")->check(CLI::NonNegativeNumber);
-  bench_utility->add_option("--utilities", bench_utility_args.utilities, "utility plugins (default: lattice_info_gain, sparse_entropy)")->delimiter(',');
+  bench_utility->add_option("--utilities", bench_utility_args.utilities, "utility plugins (default: lattice_info_gain, zbuffer_coverage, sparse_entropy)")->delimiter(',');
   bench_utility->add_flag("--json", bench_utility_args.json, "machine-readable output");
 
   try {

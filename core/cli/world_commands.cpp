@@ -432,7 +432,7 @@ int BenchUtility(const BenchUtilityArgs& args) {
   registry.LoadFolders(Registry::SearchPath());
   std::vector<std::string> names = args.utilities;
   if (names.empty()) {
-    for (const char* name : {"lattice_info_gain", "sparse_entropy"}) {
+    for (const char* name : {"lattice_info_gain", "zbuffer_coverage", "sparse_entropy"}) {
       if (registry.Find(Role::kUtility, name)) names.emplace_back(name);
     }
   }
@@ -504,13 +504,14 @@ int BenchUtility(const BenchUtilityArgs& args) {
   out["views"] = args.views;
   out["utilities"] = Json::array();
   for (const std::string& name : names) {
-    const bool lattice = name == "lattice_info_gain";
+    const bool lattice = name == "lattice_info_gain" || name == "zbuffer_coverage";
     const Scores fast = score(name, "{type: " + name + (lattice ? ", " + height : "") + "}", views.size());
     Json u{{"name", name}, {"median_us", Median(fast.us)}, {"evaluations", fast.us.size()}, {"construct_ms", fast.construct_ms},
            {"mean_value", std::accumulate(fast.values.begin(), fast.values.end(), 0.0) / fast.values.size()}};
     if (lattice && args.reference_views > 0) {
-      // The paper's definition by ray marching on the same views (the tables' ray tree differs from
-      // it only where a ray passes a surface's rim): agreement = 1 - sum |I - I_ref| / sum I_ref.
+      // The paper's definitions on the same views (Alg. 1: ray marching, where the tables' ray tree
+      // differs only where a ray passes a surface's rim; Alg. 2: a z-buffer with true depths):
+      // agreement = 1 - sum |I - I_ref| / sum I_ref.
       const std::size_t n = std::min<std::size_t>(views.size(), static_cast<std::size_t>(args.reference_views));
       const Scores ref = score(name, "{type: " + name + ", " + height + ", method: brute_force}", n);
       double diff = 0.0, total = 0.0;

@@ -92,6 +92,41 @@ TEST_P(MapConformance, AWallAheadGivesFreeOccupiedAndUnknown) {
   EXPECT_GT(map->MemoryBytes(), 0u);
 }
 
+// A backend that records observed faces marks the faces of a wall ahead that face the camera,
+// none of their backs, and answers ObservedFacesInBox as its count; one that does not says so.
+TEST_P(MapConformance, ObservedFacesAreTheFacesOfAWallTowardsTheCamera) {
+  const Handle<Map> probe = Make();
+  std::vector<std::uint8_t> masks(40 * 60 * 60);
+  if (!probe->specs().observed_faces) {
+    EXPECT_THROW(probe->ObservedFacesInBox({0, -30, -30}, {40, 60, 60}, masks.data()), UsageError);
+    EXPECT_EQ(probe->ObservedFaceCount(), 0);
+    return;
+  }
+  const Handle<Map> map = Make(0.1, ", face_min_pixels: 1");  // 64 x 48 px: a face 2 m away covers 2.7 px
+  map->Integrate(Frame({0.05, 0.05, 0.05}, 0.0, 2.0f));  // the wall's voxels at x 2.0-2.1
+  map->ObservedFacesInBox({0, -30, -30}, {40, 60, 60}, masks.data());
+  std::int64_t bits = 0, towards = 0;
+  for (int z = 0; z < 60; ++z) {
+    for (int y = 0; y < 60; ++y) {
+      for (int x = 0; x < 40; ++x) {
+        const std::uint8_t m = masks[(static_cast<std::size_t>(z) * 60 + y) * 40 + x];
+        bits += __builtin_popcount(m);
+        if (m & FaceBit(0, -1)) {
+          ++towards;
+          EXPECT_EQ(x, 20);
+          EXPECT_EQ(map->State({2.05, (y - 30 + 0.5) * 0.1, (z - 30 + 0.5) * 0.1}), VoxelState::kOccupied);
+        }
+        EXPECT_FALSE(m & FaceBit(0, 1));  // the wall's back
+      }
+    }
+  }
+  EXPECT_GT(towards, 200);  // about 40 x 30 voxels in view, less those seen beyond 60 deg
+  EXPECT_EQ(bits, map->ObservedFaceCount());
+  const std::int64_t once = map->ObservedFaceCount();
+  map->Integrate(Frame({0.05, 0.05, 0.05}, 0.0, 2.0f));
+  EXPECT_EQ(map->ObservedFaceCount(), once);  // a face counts once
+}
+
 // StatesInBox answers as State() at every voxel centre of the box, x fastest, in boxes that cut
 // blocks anywhere (negative coordinates included).
 TEST_P(MapConformance, StatesInBoxMatchesStateAtEveryVoxel) {

@@ -62,7 +62,24 @@ TEST(Cli, BenchUtilityAgreesWithBruteForceOnARecordedApartmentMap) {
   EXPECT_GT(seen, 1000.0);  // the views see unknown space: the agreement is not of zeros
   const Outcome unknown = Mavex("bench utility --utilities no_such_utility");
   EXPECT_EQ(unknown.code, 2);  // a bad value, named with what is allowed
-  EXPECT_THAT(unknown.output, HasSubstr("no utility plugin 'no_such_utility'; registered: lattice_info_gain, sparse_entropy"));
+  EXPECT_THAT(unknown.output, HasSubstr("no utility plugin 'no_such_utility'; registered: lattice_info_gain, sparse_entropy, zbuffer_coverage"));
+}
+
+// Seed 000's Alg. 2 from the same tables against a z-buffer with true depths, on the same map
+// (its faces marked observed by the octree as the frames were integrated).
+TEST(Cli, BenchUtilityCoverageAgreesWithBruteForce) {
+  const fs::path cache = fs::temp_directory_path() / "mavex_cli_test" / "view_cache";
+  ::setenv("MAVEX_CACHE_DIR", cache.c_str(), 1);
+  const Outcome o = Mavex("bench utility --world apartment --views 12 --reference-views 12 --utilities zbuffer_coverage --json");
+  ::unsetenv("MAVEX_CACHE_DIR");
+  ASSERT_EQ(o.code, 0) << o.output;
+  const nlohmann::json out = nlohmann::json::parse(o.output.substr(o.output.find('{')));
+  const nlohmann::json& u = out["utilities"][0];
+  EXPECT_EQ(u["name"], "zbuffer_coverage");
+  EXPECT_GE(u["agreement"].get<double>(), 0.85) << u.dump();
+  double seen = 0.0;
+  for (const auto& v : u["reference_values"]) seen += v.get<double>();
+  EXPECT_GT(seen, 500.0);  // unobserved faces in view
 }
 
 TEST(Cli, HelpListsTheSubcommands) {

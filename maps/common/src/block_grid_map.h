@@ -13,13 +13,19 @@ inline MapSpecs BlockGridSpecs(const OccupancyConfig& config) {
   MapSpecs specs;
   specs.resolution_m = config.resolution_m;
   specs.block_size_voxels = kBlockEdge;
+  return specs;
+}
+
+/// The specs of a backend that records observed faces (the grid's Integrate marks them).
+inline MapSpecs FaceRecordingSpecs(const OccupancyConfig& config) {
+  MapSpecs specs = BlockGridSpecs(config);
   specs.observed_faces = true;
   return specs;
 }
 
 class BlockGridMap : public Map {
  public:
-  explicit BlockGridMap(const OccupancyConfig& config) : Map(BlockGridSpecs(config)), grid_(config) {}
+  explicit BlockGridMap(const OccupancyConfig& config) : Map(FaceRecordingSpecs(config)), grid_(config) {}
 
  protected:
   IntegrationStats DoIntegrate(const DepthFrame& frame) override { return grid_.Integrate(frame); }

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <sstream>
@@ -17,6 +18,7 @@
 #include "grid_search.h"
 #include "mavex/core/errors.h"
 #include "mavex/core/params.h"
+#include "mavex/core/sensor.h"
 #include "state_lattice.h"
 
 namespace mavex::lattice {
@@ -345,6 +347,37 @@ struct Reader {
 };
 
 }  // namespace
+
+ViewSetup MakeViewSetup(const ViewConfig& config, const Context& context) {
+  const SensorSpecs& sensor = context.sensor().specs();
+  ViewSetup s;
+  s.resolution_m = context.map().specs().resolution_m;
+  const Aabb& bounds = context.exploration_bounds_W;
+  if (!bounds.IsValid()) throw UsageError(context.block + ": the view tables count voxels inside the exploration bounds, which the host did not give");
+  const double z = config.fixed_height_m.value_or(std::max(context.sampling_min_z_m, bounds.min_W.z()));
+  if (config.fixed_height_m && !(z >= bounds.min_W.z() && z <= bounds.max_W.z())) {
+    throw ConfigError(context.block + ".fixed_height_m: " + FormatNumber(z) + " m is outside the exploration bounds (z from " +
+                      FormatNumber(bounds.min_W.z()) + " to " + FormatNumber(bounds.max_W.z()) + " m)");
+  }
+  const double zr = z / s.resolution_m;
+  s.sub_voxel = Eigen::Vector3d(0.5, 0.5, zr - std::floor(zr + 1e-9));  // as StateLattice places its points
+  s.sub_voxel.z() = std::max(0.0, s.sub_voxel.z());
+  s.intrinsics = sensor.intrinsics;
+  s.X_BS = sensor.X_BS;
+  s.min_range_m = sensor.min_range_m;
+  s.max_range_m = sensor.max_range_m;
+  s.max_incidence_rad = config.max_incidence_deg * M_PI / 180.0;
+  s.min_face_pixels = config.min_face_pixels;
+  return s;
+}
+
+std::filesystem::path CacheDir(const std::optional<std::string>& configured) {
+  if (configured) return *configured;
+  if (const char* d = std::getenv("MAVEX_CACHE_DIR"); d && *d) return d;
+  if (const char* d = std::getenv("XDG_CACHE_HOME"); d && *d) return std::filesystem::path(d) / "mavex";
+  if (const char* d = std::getenv("HOME"); d && *d) return std::filesystem::path(d) / ".cache" / "mavex";
+  return {};
+}
 
 std::string ViewSetup::Key() const {
   std::ostringstream k;

@@ -40,6 +40,29 @@ struct ViewSetup {
   std::string Key() const;
 };
 
+/// The view-table keys a table-reading utility declares (lattice_info_gain, zbuffer_coverage):
+/// the same keys, the same defaults, so utilities that keep them share one cache file.
+struct ViewConfig {
+  std::optional<double> fixed_height_m;
+  double max_incidence_deg = 60.0;
+  double min_face_pixels = 25.0;
+  std::optional<std::string> cache_dir;
+  template <class V>
+  void Visit(V& v) {
+    v("fixed_height_m", fixed_height_m, "the lattice's fixed flight height, m, as in the planner and selector (null: the sampling band's floor)");
+    v("max_incidence_deg", max_incidence_deg, "theta_max of the face tables (Alg. 2's), deg").Within(0.0, 90.0);
+    v("min_face_pixels", min_face_pixels, "p: least projected area of a tabled face, pixels").NonNegative();
+    v("cache_dir", cache_dir, "folder of the table cache (null: $MAVEX_CACHE_DIR, else $XDG_CACHE_HOME/mavex, else ~/.cache/mavex; \"\": no cache)");
+  }
+};
+
+/// The tables' setup from the config and a plugin's Context (its map's resolution, its sensor's
+/// intrinsics, mount and range, the exploration bounds and sampling band); ConfigError naming
+/// the block for a fixed height outside the bounds, UsageError without bounds.
+ViewSetup MakeViewSetup(const ViewConfig& config, const Context& context);
+/// The cache folder the config names (see ViewConfig::cache_dir); empty: no cache.
+std::filesystem::path CacheDir(const std::optional<std::string>& configured);
+
 /// One face of a frustum voxel that a camera at the heading observes: incidence of the ray to
 /// the face's centre at most theta_max, projection at least p pixels (DESIGN §6's rules, whose
 /// ray goes to the face centre), the face's centre in the image.

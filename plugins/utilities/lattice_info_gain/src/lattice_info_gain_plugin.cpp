@@ -3,7 +3,6 @@
 // height, cached on disk. A view is scored from the lattice-aligned position and the lattice
 // heading nearest to it (at most half a voxel and half a heading step away).
 #include <cmath>
-#include <cstdlib>
 
 #include "mavex/core/context.h"
 #include "mavex/core/errors.h"
@@ -18,60 +17,23 @@ namespace mavex::lattice {
 namespace {
 
 struct LatticeInfoGainConfig {
-  std::optional<double> fixed_height_m;
-  double max_incidence_deg = 60.0;
-  double min_face_pixels = 25.0;
-  std::optional<std::string> cache_dir;
+  ViewConfig view;
   std::string method = "tables";
   bool learn_unobserved = true;
   template <class V>
   void Visit(V& v) {
-    v("fixed_height_m", fixed_height_m, "the lattice's fixed flight height, m, as in the planner and selector (null: the sampling band's floor)");
-    v("max_incidence_deg", max_incidence_deg, "theta_max of the face tables (Alg. 2's), deg").Within(0.0, 90.0);
-    v("min_face_pixels", min_face_pixels, "p: least projected area of a tabled face, pixels").NonNegative();
-    v("cache_dir", cache_dir, "folder of the table cache (null: $MAVEX_CACHE_DIR, else $XDG_CACHE_HOME/mavex, else ~/.cache/mavex; \"\": no cache)");
+    view.Visit(v);
     v("method", method, "tables: Alg. 1; brute_force: the definition by ray marching (a reference, slow)").OneOf({"tables", "brute_force"});
     v("learn_unobserved", learn_unobserved, "voxels a lattice view counted that stayed unknown once the sensor observed from that view "
       "(behind surfaces the map does not hold as occupied) count no more in views of that heading (tables only; false: Alg. 1 as published)");
   }
 };
 
-std::filesystem::path CacheDir(const std::optional<std::string>& configured) {
-  if (configured) return *configured;
-  if (const char* d = std::getenv("MAVEX_CACHE_DIR"); d && *d) return d;
-  if (const char* d = std::getenv("XDG_CACHE_HOME"); d && *d) return std::filesystem::path(d) / "mavex";
-  if (const char* d = std::getenv("HOME"); d && *d) return std::filesystem::path(d) / ".cache" / "mavex";
-  return {};
-}
-
-ViewSetup MakeViewSetup(const LatticeInfoGainConfig& config, const Context& context) {
-  const SensorSpecs& sensor = context.sensor().specs();
-  ViewSetup s;
-  s.resolution_m = context.map().specs().resolution_m;
-  const Aabb& bounds = context.exploration_bounds_W;
-  if (!bounds.IsValid()) throw UsageError(context.block + ": lattice_info_gain counts voxels inside the exploration bounds, which the host did not give");
-  const double z = config.fixed_height_m.value_or(std::max(context.sampling_min_z_m, bounds.min_W.z()));
-  if (config.fixed_height_m && !(z >= bounds.min_W.z() && z <= bounds.max_W.z())) {
-    throw ConfigError(context.block + ".fixed_height_m: " + FormatNumber(z) + " m is outside the exploration bounds (z from " +
-                      FormatNumber(bounds.min_W.z()) + " to " + FormatNumber(bounds.max_W.z()) + " m)");
-  }
-  const double zr = z / s.resolution_m;
-  s.sub_voxel = Eigen::Vector3d(0.5, 0.5, zr - std::floor(zr + 1e-9));  // as StateLattice places its points
-  s.sub_voxel.z() = std::max(0.0, s.sub_voxel.z());
-  s.intrinsics = sensor.intrinsics;
-  s.X_BS = sensor.X_BS;
-  s.min_range_m = sensor.min_range_m;
-  s.max_range_m = sensor.max_range_m;
-  s.max_incidence_rad = config.max_incidence_deg * M_PI / 180.0;
-  s.min_face_pixels = config.min_face_pixels;
-  return s;
-}
-
 class LatticeInfoGain final : public Utility {
  public:
   LatticeInfoGain(const LatticeInfoGainConfig& config, const Context& context)
       : LatticeInfoGain(config, context,
-                        ViewTables::LoadOrBuild(MakeViewSetup(config, context), CacheDir(config.cache_dir),
+                        ViewTables::LoadOrBuild(MakeViewSetup(config.view, context), CacheDir(config.view.cache_dir),
                                                 [&](LogLevel level, const std::string& line) { context.log().Log(level, line); })) {}
 
  private:
