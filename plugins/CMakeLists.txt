@@ -1,6 +1,7 @@
 add_subdirectory(lattice)
 add_subdirectory(planners/rrt_star)
 add_subdirectory(planners/lattice_shortest)
+add_subdirectory(planners/lattice_coverage)
 add_subdirectory(goal_selectors/nearest_frontier)
 add_subdirectory(goal_selectors/nbvp)
 add_subdirectory(utilities/sparse_entropy)

@@ -208,6 +208,34 @@ TEST(Cli, RunSaysWhichBlocksARunNeeds) {
 
 const std::string kSmallRun = MAVEX_SOURCE_DIR "/tests/data/configs/two_rooms_run.yaml";
 
+// Seed 000's full planner (lattice_gain goals, lattice_coverage paths weighted by
+// zbuffer_coverage) flies the small world; its parameters and references are checked.
+TEST(CliRun, TheCoveragePlannerFliesTheSmallWorldAndRejectsBadParameters) {
+  const fs::path cache = fs::temp_directory_path() / "mavex_cli_test" / "view_cache";
+  ::setenv("MAVEX_CACHE_DIR", cache.c_str(), 1);
+  const std::string full = " --set 'utilities.gain={type: lattice_info_gain, min_face_pixels: 4}'"
+                           " --set 'utilities.coverage={type: zbuffer_coverage, min_face_pixels: 4}'"
+                           " --set 'goal_selector={type: lattice_gain, utility: gain}'";
+  const fs::path dir = FreshDir("run_coverage");
+  const Outcome o = Mavex("run " + kSmallRun + full + " --set 'path_planner={type: lattice_coverage, utility: coverage}' --out " + dir.string());
+  ASSERT_EQ(o.code, 0) << o.output;
+  const nlohmann::json s = ReadJson(dir / "summary.json");
+  EXPECT_EQ(s["collisions"], 0);
+  EXPECT_GT(s["explored_fraction"].get<double>(), 0.8);
+  EXPECT_GT(s["coverage_observable_fraction"].get<double>(), 0.5);
+  const auto fails = [&](const std::string& planner, const std::string& says, const std::string& more = "") {
+    const Outcome bad = Mavex("run " + kSmallRun + full + " --set 'path_planner=" + planner + "'" + more + " --out " + FreshDir("run_bad").string());
+    EXPECT_EQ(bad.code, 2) << planner;
+    EXPECT_THAT(bad.output, HasSubstr(says)) << planner;
+  };
+  fails("{type: lattice_coverage, utility: coverage, kappa: 0.5}", "path_planner.kappa");
+  fails("{type: lattice_coverage, utility: coverage, samples: 0}", "path_planner.samples");
+  fails("{type: lattice_coverage, utility: gain}", "the utility 'gain' is not marginal");
+  fails("{type: lattice_coverage, utility: coverage, solver: cbc}", "path_planner.solver");
+  fails("{type: lattice_coverage, utility: coverage}", "zbuffer_coverage needs a map that records observed faces", " --set map.type=octomap");
+  ::unsetenv("MAVEX_CACHE_DIR");
+}
+
 TEST(CliRun, FliesASmallWorldAndWritesTheRunDirectoryOfDesign5) {
   const fs::path dir = FreshDir("run_small");
   const Outcome o = Mavex("run " + kSmallRun + " --out " + dir.string());
