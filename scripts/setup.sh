@@ -20,6 +20,7 @@ packages=(
   libcli11-dev nlohmann-json3-dev
   libembree-dev libassimp-dev zlib1g-dev liboctomap-dev libfcl-dev  # zlib: named by Assimp's CMake package
   libompl-dev
+  pkg-config coinor-libcbc-dev  # the orienteering MIP of lattice_coverage (CBC, found through pkg-config)
   parallel python3-matplotlib  # sweeps under GNU parallel; `mavex report` plots (Debian's /usr/bin/python3)
   libgtest-dev libgmock-dev libbenchmark-dev
 )

@@ -15,5 +15,7 @@ path_planner:
   utility: coverage
   kappa: 1.5          # B = kappa l_min (seed 000)
   samples: 40         # N states drawn from the ellipse
-  solver: heuristic
+  solver: heuristic    # cbc: the MIP with COIN-OR CBC, warm-started by the heuristic
+  cbc_max_nodes: 2000
+  cbc_time_limit_s: 3.0
   max_states: 1000000

@@ -231,7 +231,7 @@ TEST(CliRun, TheCoveragePlannerFliesTheSmallWorldAndRejectsBadParameters) {
   fails("{type: lattice_coverage, utility: coverage, kappa: 0.5}", "path_planner.kappa");
   fails("{type: lattice_coverage, utility: coverage, samples: 0}", "path_planner.samples");
   fails("{type: lattice_coverage, utility: gain}", "the utility 'gain' is not marginal");
-  fails("{type: lattice_coverage, utility: coverage, solver: cbc}", "path_planner.solver");
+  fails("{type: lattice_coverage, utility: coverage, solver: gurobi}", "path_planner.solver");
   fails("{type: lattice_coverage, utility: coverage}", "zbuffer_coverage needs a map that records observed faces", " --set map.type=octomap");
   ::unsetenv("MAVEX_CACHE_DIR");
 }

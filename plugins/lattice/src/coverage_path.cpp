@@ -159,6 +159,12 @@ PlanResult CoveragePlanner::Plan(const PlanRequest& request, const StopCondition
     instance.budget = budget;
     if (const std::string why = instance.Check(); !why.empty()) throw std::logic_error("lattice_coverage: a malformed instance: " + why);
     OrienteeringSolution solution = SolveOrienteeringHeuristic(instance);
+    std::string solved = "heuristic";
+    if (config_.solver == "cbc") {
+      const MipSolution mip = SolveOrienteeringMip(instance, solution, MipOptions{config_.cbc_max_nodes, config_.cbc_time_limit_s});
+      solution = mip.solution;
+      solved = "cbc (bound " + FormatNumber(std::round(mip.bound)) + ", " + std::to_string(mip.nodes) + " nodes" + (mip.optimal ? ", optimal)" : ")");
+    }
 
     // Fly it: shortest lattice paths between the route's states; while that is over the budget
     // (the costs between drawn states were bounds), the visit adding least per weight goes.
@@ -175,7 +181,7 @@ PlanResult CoveragePlanner::Plan(const PlanRequest& request, const StopCondition
       }
       if (flown && vehicle_.PathTimeS(path) <= budget + 1e-9) {
         return Finish(path, solution.objective,
-                      "through " + std::to_string(solution.route.size() - 2) + " of " + std::to_string(ellipse.size()) + " drawn states", start_time);
+                      "through " + std::to_string(solution.route.size() - 2) + " of " + std::to_string(ellipse.size()) + " drawn states by " + solved, start_time);
       }
       std::size_t drop = 1;
       double least = std::numeric_limits<double>::infinity();
@@ -197,7 +203,7 @@ PlanResult CoveragePlanner::Finish(const Path& path, double objective, const std
     r.path_W = path;
     r.cost_s = vehicle_.PathTimeS(path);
     r.objective = objective;
-    r.message = "coverage path " + how + ": objective " + FormatNumber(std::round(objective)) + " faces, solver " + config_.solver + ", " +
+    r.message = "coverage path " + how + ": objective " + FormatNumber(std::round(objective)) + " faces, " +
                 FormatNumber(std::round(Seconds(start) * 1e4) / 10.0) + " ms";
     return r;
   }

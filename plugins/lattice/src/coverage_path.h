@@ -24,6 +24,8 @@ struct LatticeCoverageConfig {
   double kappa = 1.5;
   int samples = 40;
   std::string solver = "heuristic";
+  std::int64_t cbc_max_nodes = 2000;
+  double cbc_time_limit_s = 3.0;
   std::int64_t max_states = 1000000;
   template <class V>
   void Visit(V& v) {
@@ -31,7 +33,9 @@ struct LatticeCoverageConfig {
     v("utility", utility, "the entry of `utilities:` giving C(s | S), a marginal utility (type zbuffer_coverage)");
     v("kappa", kappa, "path budget B = kappa l_min(a, b), the least flight time to the goal (seed 000: 1.5); PlanRequest::length_budget_m, when set, is read as a flight time at full speed").AtLeast(1.0);
     v("samples", samples, "N: lattice states drawn from the budget's ellipse and weighted (the modular surrogate)").Within(1, 10000);
-    v("solver", solver, "orienteering solver: heuristic (insertion, 2-opt, swaps)").OneOf({"heuristic"});
+    v("solver", solver, "orienteering solver: heuristic (insertion, 2-opt, swaps); cbc (the MIP with COIN-OR CBC, warm-started by the heuristic)").OneOf({"heuristic", "cbc"});
+    v("cbc_max_nodes", cbc_max_nodes, "cbc: branch-and-bound nodes at most (deterministic)").AtLeast(0);
+    v("cbc_time_limit_s", cbc_time_limit_s, "cbc: wall-clock limit, s (seed 000: 3 s); where it binds, results depend on the machine").Positive();
     v("max_states", max_states, "lattice states settled per search at most").AtLeast(1);
   }
 };

@@ -37,3 +37,25 @@ OrienteeringSolution SolveOrienteeringHeuristic(const OrienteeringInstance& inst
 OrienteeringSolution SolveOrienteeringExactly(const OrienteeringInstance& instance);
 
 }  // namespace mavex::lattice
+
+namespace mavex::lattice {
+
+struct MipOptions {
+  std::int64_t max_nodes = 2000;  // branch-and-bound nodes (deterministic)
+  double time_limit_s = 3.0;      // wall clock (seed 000's planning budget); binding only on slow machines
+};
+
+struct MipSolution {
+  OrienteeringSolution solution;  // the best found, never worse than the warm start
+  double bound = 0.0;             // CBC's best possible objective
+  bool optimal = false;
+  std::int64_t nodes = 0;
+};
+
+/// The orienteering MIP (x_ij on arcs, y_i on visits, Miller-Tucker-Zemlin order variables) solved
+/// by COIN-OR CBC, warm-started by `start` (a feasible route, e.g. the heuristic's), under the node
+/// and time limits. Requires a well formed instance (Check()). In `orienteering_mip.cpp`, the
+/// `mavex_coverage_path` library (links CBC).
+MipSolution SolveOrienteeringMip(const OrienteeringInstance& instance, const OrienteeringSolution& start, const MipOptions& options);
+
+}  // namespace mavex::lattice

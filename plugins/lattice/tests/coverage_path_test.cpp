@@ -39,8 +39,9 @@ class CoveragePath : public ::testing::Test {
     map_.Fill(Box(-4, -4, 0, 4, 4, 2), VoxelState::kFree);
     map_.Fill(Box(-4, 2.5, 0, 4, 2.6, 2), VoxelState::kOccupied);  // a wall along y = 2.5
   }
-  CoveragePlanner Planner(double kappa = 1.5, std::uint64_t seed = 7) {
+  CoveragePlanner Planner(double kappa = 1.5, std::uint64_t seed = 7, const std::string& solver = "heuristic") {
     LatticeCoverageConfig config;
+    config.solver = solver;
     config.lattice.fixed_height_m = 1.0;
     config.kappa = kappa;
     config.samples = 30;
@@ -82,6 +83,17 @@ TEST_F(CoveragePath, SpendsTheBudgetOnWeightedStatesAndStaysWithinIt) {
   // The same seed, the same path.
   CoveragePlanner again = Planner();
   EXPECT_EQ(again.Plan(Request({2.05, 0.05, 1.0}), StopCondition::Never()).path_W.waypoints_W.size(), r.path_W.waypoints_W.size());
+}
+
+TEST_F(CoveragePath, TheMipSolverPlansFromTheSameDrawsNoWorse) {
+  CoveragePlanner heuristic = Planner(), mip = Planner(1.5, 7, "cbc");
+  const PlanResult h = heuristic.Plan(Request({2.05, 0.05, 1.0}), StopCondition::Never());
+  const PlanResult m = mip.Plan(Request({2.05, 0.05, 1.0}), StopCondition::Never());
+  ASSERT_EQ(m.status, PlanResult::Status::kFound) << m.message;
+  EXPECT_THAT(m.message, HasSubstr("by cbc (bound"));
+  EXPECT_LE(m.cost_s, 1.5 * 4.0 + 1e-6);
+  EXPECT_GE(m.objective, 0.9 * h.objective);  // the same weights; trimming to the flown budget may cost either
+  ExpectFree(m.path_W);
 }
 
 TEST_F(CoveragePath, ABudgetBelowTheShortestPathFliesTheShortestPath) {

@@ -57,5 +57,26 @@ TEST(Orienteering, ATightBudgetGoesStraightAndMalformedInstancesAreNamed) {
   EXPECT_EQ(lone.Check(), "an instance needs its two ends");
 }
 
+TEST(Orienteering, TheMipFindsTheOptimumAndNeverLosesItsWarmStart) {
+  for (unsigned seed = 1; seed <= 8; ++seed) {
+    const OrienteeringInstance in = RandomInstance(9, seed, 1.6);
+    const OrienteeringSolution h = SolveOrienteeringHeuristic(in), e = SolveOrienteeringExactly(in);
+    const MipSolution m = SolveOrienteeringMip(in, h, MipOptions{100000, 30.0});
+    EXPECT_TRUE(m.optimal) << seed;
+    EXPECT_NEAR(m.solution.objective, e.objective, 1e-6) << seed;
+    EXPECT_GE(m.solution.objective, h.objective - 1e-9);
+    EXPECT_LE(m.solution.cost, in.budget + 1e-6);
+    EXPECT_GE(m.bound, m.solution.objective - 1e-6);
+    EXPECT_EQ(m.solution.route.front(), 0);
+    EXPECT_EQ(m.solution.route.back(), 8);
+  }
+  // No node to branch on: the warm start comes back.
+  const OrienteeringInstance in = RandomInstance(12, 3, 1.4);
+  const OrienteeringSolution h = SolveOrienteeringHeuristic(in);
+  const MipSolution m = SolveOrienteeringMip(in, h, MipOptions{0, 30.0});
+  EXPECT_GE(m.solution.objective, h.objective - 1e-9);
+  EXPECT_LE(m.solution.cost, in.budget + 1e-6);
+}
+
 }  // namespace
 }  // namespace mavex::lattice
