@@ -276,6 +276,24 @@ std::optional<Eigen::Vector3i> LatticeCollision::StateAt(const Eigen::Vector3d& 
   return std::nullopt;
 }
 
+std::optional<Eigen::Vector3i> LatticeCollision::FreeStateAt(const Eigen::Vector3d& p_W) {
+  if (const std::optional<Eigen::Vector3i> at = StateAt(p_W)) return at;
+  const Eigen::Vector3i nearest = lattice_.Nearest(p_W);
+  return IsStateFree(nearest) ? std::optional<Eigen::Vector3i>(nearest) : std::nullopt;
+}
+
+BestFirstSearch::Heuristic TimeToHeuristic(const StateLattice& lattice, const Vehicle& vehicle, const LatticeState& goal) {
+  const Eigen::Vector3d g = lattice.Position(goal.index);
+  const double yaw_g = Headings()[goal.heading].yaw_rad;
+  const VehicleSpecs v = vehicle.specs();
+  const double slack = 2.0 * std::sqrt(2.0) * lattice.setup().shift_voxels * lattice.setup().resolution_m;
+  return [&lattice, g, yaw_g, v, slack](LatticeKey k) {
+    const LatticeState s = LatticeState::FromKey(k);
+    return std::max(0.0, (lattice.Position(s.index) - g).norm() - slack) / v.max_speed_mps +
+           YawDistance(Headings()[s.heading].yaw_rad, yaw_g) / v.max_yaw_rate_radps;
+  };
+}
+
 std::optional<double> LatticeCollision::MoveCost(const Eigen::Vector3i& from, const Primitive& primitive) {
   const std::optional<Eigen::Vector3i> a = StateVoxel(from), b = StateVoxel(from + primitive.step);
   if (!a || !b) return std::nullopt;

@@ -156,6 +156,9 @@ class LatticeCollision {
   Pose StatePose(const LatticeState& state);
   /// The lattice position whose state sits at this point, if one does.
   std::optional<Eigen::Vector3i> StateAt(const Eigen::Vector3d& p_W);
+  /// The free state a goal point asks for: the one sitting there, else the nearest lattice
+  /// position's when it is free; none otherwise.
+  std::optional<Eigen::Vector3i> FreeStateAt(const Eigen::Vector3d& p_W);
   /// The flight time of the move when its end state and its swath are free (the start state,
   /// free, is the caller's); none when blocked.
   std::optional<double> MoveCost(const Eigen::Vector3i& from, const Primitive& primitive);
@@ -169,6 +172,11 @@ class LatticeCollision {
   std::unordered_map<LatticeKey, int> states_;  // -1 blocked, 0 its own voxel, i: Shifts()[i - 1]
   std::unordered_map<LatticeKey, std::vector<Eigen::Vector3i>> shifted_swaths_;  // by end offset; kept across Reset()
 };
+
+/// A*'s heuristic towards a state: the straight flight at v_max between lattice positions, less
+/// what shifting both ends can save, plus the turn at w_max. Not a lower bound for a vehicle that
+/// turns while it flies (then the paths are near-shortest), kept as lattice_shortest had it.
+BestFirstSearch::Heuristic TimeToHeuristic(const StateLattice& lattice, const Vehicle& vehicle, const LatticeState& goal);
 
 /// One search over the lattice from a pose: Dijkstra (no heuristic) or A*. The start joins the
 /// lattice through the nearby free states a free straight segment reaches (or, when its own

@@ -47,9 +47,8 @@ class LatticeShortest final : public PathPlanner {
   std::optional<LatticeState> GoalState(const Pose& goal_W, bool allow_partial, bool* partial) {
     const int heading = NearestHeading(goal_W.yaw_rad);
     *partial = false;
-    if (const std::optional<Eigen::Vector3i> at = collision_.StateAt(goal_W.position_W)) return LatticeState{*at, heading};
+    if (const std::optional<Eigen::Vector3i> at = collision_.FreeStateAt(goal_W.position_W)) return LatticeState{*at, heading};
     const LatticeState exact{lattice_.Nearest(goal_W.position_W), heading};
-    if (collision_.IsStateFree(exact.index)) return exact;
     if (!allow_partial) return std::nullopt;
     const int n = static_cast<int>(std::ceil(config_.partial_max_gap_m / lattice_.setup().spacing_m));
     std::vector<std::pair<double, Eigen::Vector3i>> near;
@@ -99,16 +98,7 @@ class LatticeShortest final : public PathPlanner {
                                                                                          : "the goal is outside the lattice (bounds, levels)";
       return result;
     }
-    const Eigen::Vector3d g = lattice_.Position(goal->index);
-    const double yaw_g = Headings()[goal->heading].yaw_rad;
-    const VehicleSpecs& v = vehicle_.specs();
-    // Lattice positions, less what shifting both ends can save: admissible.
-    const double slack = 2.0 * std::sqrt(2.0) * lattice_.setup().shift_voxels * lattice_.setup().resolution_m;
-    LatticeSearch search(lattice_, collision_, vehicle_, request.start_W, [&](LatticeKey k) {
-      const LatticeState s = LatticeState::FromKey(k);
-      return std::max(0.0, (lattice_.Position(s.index) - g).norm() - slack) / v.max_speed_mps +
-             YawDistance(Headings()[s.heading].yaw_rad, yaw_g) / v.max_yaw_rate_radps;
-    });
+    LatticeSearch search(lattice_, collision_, vehicle_, request.start_W, TimeToHeuristic(lattice_, vehicle_, *goal));
     if (!search.started()) {
       result.status = Status::kStartBlocked;
       result.message = "no free lattice state joins the start";
