@@ -19,3 +19,4 @@ path_planner:
   cbc_max_nodes: 2000
   cbc_time_limit_s: 3.0
   max_states: 1000000
+  record_dir: null    # a folder: each instance solved as instance-<n>.json (mavex bench orienteering)

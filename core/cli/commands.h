@@ -78,6 +78,13 @@ struct BenchUtilityArgs {
 };
 int BenchUtility(const BenchUtilityArgs& args);
 
+struct BenchOrienteeringArgs {
+  std::filesystem::path instances = "tests/data/orienteering";  // recorded instances (*.json)
+  double cbc_seconds = 30.0;          // CBC's time limit per instance (from the straight route)
+  bool json = false;
+};
+int BenchOrienteering(const BenchOrienteeringArgs& args);
+
 struct SweepArgs {
   std::filesystem::path sweep;  // the sweep file
   std::string out_dir;          // --out; empty: runs/<sweep name>

@@ -109,6 +109,12 @@ int main(int argc, char** argv) {
   bench_utility->add_option("--utilities", bench_utility_args.utilities, "utility plugins (default: lattice_info_gain, zbuffer_coverage, sparse_entropy)")->delimiter(',');
   bench_utility->add_flag("--json", bench_utility_args.json, "machine-readable output");
 
+  mavex::cli::BenchOrienteeringArgs bench_orienteering_args;
+  CLI::App* bench_orienteering = bench->add_subcommand("orienteering", "orienteering instances recorded from lattice_coverage runs: the heuristic against CBC");
+  bench_orienteering->add_option("--instances", bench_orienteering_args.instances, "folder of recorded instances (*.json; lattice_coverage's record_dir)")->check(CLI::ExistingDirectory);
+  bench_orienteering->add_option("--cbc-seconds", bench_orienteering_args.cbc_seconds, "CBC's time limit per instance, s")->check(CLI::PositiveNumber);
+  bench_orienteering->add_flag("--json", bench_orienteering_args.json, "machine-readable output");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -129,6 +135,7 @@ int main(int argc, char** argv) {
     if (*bench_sensor) return mavex::cli::BenchSensor(bench_sensor_args);
     if (*bench_map) return mavex::cli::BenchMap(bench_map_args);
     if (*bench_utility) return mavex::cli::BenchUtility(bench_utility_args);
+    if (*bench_orienteering) return mavex::cli::BenchOrienteering(bench_orienteering_args);
   } catch (const mavex::ConfigError& e) {
     return Report("config error", e, kExitConfig);
   } catch (const mavex::PluginLoadError& e) {

@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <fstream>
 #include <iomanip>
 #include <limits>
 #include <numeric>
@@ -18,6 +19,7 @@
 #include "mavex/core/utility.h"
 #include "mavex/sim/ground_truth.h"
 #include "mavex/sim/loaded_world.h"
+#include "orienteering.h"  // plugins/lattice: the bench of lattice_coverage's solvers
 
 namespace mavex::cli {
 namespace fs = std::filesystem;
@@ -548,6 +550,69 @@ int BenchUtility(const BenchUtilityArgs& args) {
     }
     std::cout << "\n";
   }
+  return 0;
+}
+
+}  // namespace mavex::cli
+
+namespace mavex::cli {
+
+// Recorded orienteering instances: the heuristic (the planner's default, best of 3 timings)
+// against CBC from the straight route under a long time limit (its best and its bound).
+int BenchOrienteering(const BenchOrienteeringArgs& args) {
+  std::vector<std::filesystem::path> files;
+  for (const auto& entry : std::filesystem::directory_iterator(args.instances)) {
+    if (entry.path().extension() == ".json") files.push_back(entry.path());
+  }
+  std::sort(files.begin(), files.end());
+  if (files.empty()) throw ConfigError("bench orienteering: no instance (*.json) in " + args.instances.string());
+  Json out;
+  out["cbc_seconds"] = args.cbc_seconds;
+  out["instances"] = Json::array();
+  std::vector<double> ratios;
+  for (const std::filesystem::path& file : files) {
+    std::ifstream in(file);
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    lattice::OrienteeringInstance instance;
+    try {
+      instance = lattice::InstanceFromJson(text, file.string());
+    } catch (const std::runtime_error& e) {
+      throw ConfigError(e.what());
+    }
+    lattice::OrienteeringSolution heuristic;
+    double heuristic_ms = std::numeric_limits<double>::infinity();
+    for (int i = 0; i < 3; ++i) {
+      const auto t = std::chrono::steady_clock::now();
+      heuristic = lattice::SolveOrienteeringHeuristic(instance);
+      heuristic_ms = std::min(heuristic_ms, MsSince(t));
+    }
+    lattice::OrienteeringSolution straight;
+    straight.route = {0, instance.size() - 1};
+    straight.cost = lattice::RouteCost(instance, straight.route);
+    const auto t = std::chrono::steady_clock::now();
+    const lattice::MipSolution cbc = lattice::SolveOrienteeringMip(instance, straight, lattice::MipOptions{std::numeric_limits<int>::max(), args.cbc_seconds});
+    const double cbc_ms = MsSince(t);
+    const double ratio = cbc.solution.objective > 0.0 ? heuristic.objective / cbc.solution.objective : 1.0;
+    ratios.push_back(ratio);
+    out["instances"].push_back(Json{{"name", file.stem().string()}, {"states", instance.size() - 2}, {"budget_s", instance.budget},
+                                    {"heuristic_objective", heuristic.objective}, {"heuristic_ms", heuristic_ms},
+                                    {"cbc_objective", cbc.solution.objective}, {"cbc_bound", cbc.bound}, {"cbc_ms", cbc_ms},
+                                    {"cbc_optimal", cbc.optimal}, {"cbc_nodes", cbc.nodes}, {"heuristic_vs_cbc", ratio}});
+  }
+  out["median_heuristic_vs_cbc"] = Median(ratios);
+  if (args.json) {
+    std::cout << out.dump(2) << "\n";
+    return 0;
+  }
+  std::cout << "orienteering instances in " << args.instances.string() << ": the heuristic against CBC (" << FormatNumber(args.cbc_seconds)
+            << " s from the straight route)\n";
+  for (const Json& i : out["instances"]) {
+    std::cout << std::fixed << std::setprecision(1) << "  " << i["name"].get<std::string>() << " (" << i["states"] << " states): heuristic "
+              << i["heuristic_objective"].get<double>() << " in " << std::setprecision(3) << i["heuristic_ms"].get<double>() << " ms, CBC "
+              << std::setprecision(1) << i["cbc_objective"].get<double>() << " (bound " << i["cbc_bound"].get<double>() << (i["cbc_optimal"].get<bool>() ? ", optimal" : "")
+              << ") in " << std::setprecision(0) << i["cbc_ms"].get<double>() << " ms\n";
+  }
+  std::cout << std::setprecision(3) << "  median heuristic / CBC: " << out["median_heuristic_vs_cbc"].get<double>() << "\n";
   return 0;
 }
 

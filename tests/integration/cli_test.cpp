@@ -82,6 +82,28 @@ TEST(Cli, BenchUtilityCoverageAgreesWithBruteForce) {
   EXPECT_GT(seen, 500.0);  // unobserved faces in view
 }
 
+// The orienteering instances recorded from a lattice_coverage run: the bench's JSON contract,
+// and the heuristic never above CBC's bound.
+TEST(Cli, BenchOrienteeringComparesTheHeuristicWithCbcOnRecordedInstances) {
+  const Outcome o = Mavex("bench orienteering --instances " MAVEX_SOURCE_DIR "/tests/data/orienteering --cbc-seconds 1 --json");
+  ASSERT_EQ(o.code, 0) << o.output;
+  const nlohmann::json out = nlohmann::json::parse(o.output.substr(o.output.find('{')));
+  ASSERT_EQ(out["instances"].size(), 5u);
+  for (const auto& i : out["instances"]) {
+    for (const char* key : {"name", "states", "heuristic_objective", "heuristic_ms", "cbc_objective", "cbc_bound", "cbc_ms"}) EXPECT_TRUE(i.contains(key)) << key;
+    EXPECT_EQ(i["states"], 40);
+    EXPECT_LE(i["heuristic_objective"].get<double>(), i["cbc_bound"].get<double>() + 1e-6);
+    EXPECT_GT(i["heuristic_objective"].get<double>(), 0.0);
+  }
+  EXPECT_GE(out["median_heuristic_vs_cbc"].get<double>(), 0.9);
+  const fs::path bad = FreshDir("bad_instances");
+  fs::create_directories(bad);
+  std::ofstream(bad / "x.json") << "{\"weights\": [0, 1]}";
+  const Outcome broken = Mavex("bench orienteering --instances " + bad.string());
+  EXPECT_EQ(broken.code, 2);
+  EXPECT_THAT(broken.output, HasSubstr("x.json: not an orienteering instance"));
+}
+
 TEST(Cli, HelpListsTheSubcommands) {
   const Outcome o = Mavex("--help");
   EXPECT_EQ(o.code, 0);

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <limits>
 #include <stdexcept>
 
@@ -148,6 +150,11 @@ PlanResult CoveragePlanner::Plan(const PlanRequest& request, const StopCondition
   }
   instance.budget = budget;
   if (const std::string why = instance.Check(); !why.empty()) throw std::logic_error("lattice_coverage: a malformed instance: " + why);
+  if (config_.record_dir) {
+    const std::filesystem::path file = std::filesystem::path(*config_.record_dir) / ("instance-" + std::to_string(++recorded_) + ".json");
+    std::filesystem::create_directories(file.parent_path());
+    std::ofstream(file) << InstanceToJson(instance);
+  }
   OrienteeringSolution solution = SolveOrienteeringHeuristic(instance);
   std::string solved = "heuristic";
   if (config_.solver == "cbc") {

@@ -6,6 +6,7 @@
 // orienteering problem over them solved (orienteering.h), and the route flown along shortest
 // lattice paths between its states. The algorithm alone (the `lattice_coverage` plugin is glue).
 #include <chrono>
+#include <optional>
 #include <cstdint>
 #include <random>
 #include <string>
@@ -27,6 +28,7 @@ struct LatticeCoverageConfig {
   std::int64_t cbc_max_nodes = 2000;
   double cbc_time_limit_s = 3.0;
   std::int64_t max_states = 1000000;
+  std::optional<std::string> record_dir;
   template <class V>
   void Visit(V& v) {
     lattice.Visit(v);
@@ -37,6 +39,7 @@ struct LatticeCoverageConfig {
     v("cbc_max_nodes", cbc_max_nodes, "cbc: branch-and-bound nodes at most (deterministic)").AtLeast(0);
     v("cbc_time_limit_s", cbc_time_limit_s, "cbc: wall-clock limit, s (seed 000: 3 s); where it binds, results depend on the machine").Positive();
     v("max_states", max_states, "lattice states settled per search at most").AtLeast(1);
+    v("record_dir", record_dir, "write each orienteering instance solved here as instance-<n>.json (for mavex bench orienteering; null: none)");
   }
 };
 
@@ -63,6 +66,7 @@ class CoveragePlanner {
   StateLattice lattice_;
   LatticeCollision collision_;
   std::mt19937_64 rng_;
+  int recorded_ = 0;
 };
 
 }  // namespace mavex::lattice

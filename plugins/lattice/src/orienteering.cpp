@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <nlohmann/json.hpp>
 #include <stdexcept>
 
 namespace mavex::lattice {
@@ -26,6 +27,28 @@ double RouteCost(const OrienteeringInstance& instance, const std::vector<int>& r
   double c = 0.0;
   for (std::size_t i = 1; i < route.size(); ++i) c += instance.cost[route[i - 1]][route[i]];
   return c;
+}
+
+std::string InstanceToJson(const OrienteeringInstance& instance) {
+  nlohmann::json j;
+  j["weights"] = instance.weight;
+  j["costs"] = instance.cost;
+  j["budget"] = instance.budget;
+  return j.dump() + "\n";
+}
+
+OrienteeringInstance InstanceFromJson(const std::string& text, const std::string& source) {
+  OrienteeringInstance in;
+  try {
+    const nlohmann::json j = nlohmann::json::parse(text);
+    in.weight = j.at("weights").get<std::vector<double>>();
+    in.cost = j.at("costs").get<std::vector<std::vector<double>>>();
+    in.budget = j.at("budget").get<double>();
+  } catch (const nlohmann::json::exception& e) {
+    throw std::runtime_error(source + ": not an orienteering instance ({\"weights\", \"costs\", \"budget\"}): " + e.what());
+  }
+  if (const std::string why = in.Check(); !why.empty()) throw std::runtime_error(source + ": " + why);
+  return in;
 }
 
 namespace {

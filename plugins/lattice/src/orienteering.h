@@ -27,6 +27,13 @@ struct OrienteeringSolution {
 
 double RouteCost(const OrienteeringInstance& instance, const std::vector<int>& route);
 
+/// An instance as JSON ({"weights": [...], "costs": [[...], ...], "budget": B}), for recording
+/// instances from runs and for `mavex bench orienteering`.
+std::string InstanceToJson(const OrienteeringInstance& instance);
+/// Reads InstanceToJson()'s text; std::runtime_error naming `source` and what is wrong when the
+/// text is no such instance or the instance is malformed (Check()).
+OrienteeringInstance InstanceFromJson(const std::string& text, const std::string& source);
+
 /// A fast heuristic: cheapest insertion by weight per added cost while the budget holds, each
 /// insertion followed by 2-opt moves that shorten the route, then swaps of a visited node for an
 /// unvisited heavier one while any improves the objective. Deterministic; the route 0 -> n-1 when
