@@ -126,7 +126,8 @@ void Map::ObservedFacesInBox(const Eigen::Vector3i& first_voxel, const Eigen::Ve
 }
 
 void Map::DoObservedFacesInBox(const Eigen::Vector3i&, const Eigen::Vector3i&, std::uint8_t*) const {
-  throw UsageError("Map::ObservedFacesInBox: not implemented by this backend");
+  // Reached only by a backend that sets MapSpecs::observed_faces without overriding this.
+  throw UsageError("Map::ObservedFacesInBox: the backend sets MapSpecs::observed_faces but does not override DoObservedFacesInBox");
 }
 
 RegionState Map::SphereState(const Eigen::Vector3d& centre_W, double radius_m) const {

@@ -398,12 +398,11 @@ std::int64_t FaceObserver::Observe(const std::vector<Eigen::Isometry3d>& views_W
       c->observed_observable += observable;
     }
   }
-  observed_count_ += newly;
   return newly;
 }
 
 void FaceObserver::SetObservable(const std::vector<std::uint8_t>& observable) {
-  if (observable.size() != truth_.faces().size() || observed_count_ > 0) {
+  if (observable.size() != truth_.faces().size() || observed() > 0) {
     throw std::logic_error("FaceObserver::SetObservable: one flag per face, before any observation");
   }
   observable_ = observable;

@@ -78,7 +78,6 @@ PlanResult CoveragePlanner::Plan(const PlanRequest& request, const StopCondition
     result.message = "no free lattice state joins the start";
     return result;
   }
-  std::unordered_map<LatticeKey, double> from;
   double l_min = -1.0, budget = std::numeric_limits<double>::infinity();
   while (const auto s = forward.Next()) {
     if (s->cost > budget) break;
@@ -89,7 +88,6 @@ PlanResult CoveragePlanner::Plan(const PlanRequest& request, const StopCondition
       result.message = "stopped after " + std::to_string(settled) + " states";
       return result;
     }
-    from.emplace(s->key, s->cost);
     if (s->key == goal.key()) {
       l_min = s->cost;
       budget = std::isfinite(request.length_budget_m) ? request.length_budget_m / vehicle_.specs().max_speed_mps : config_.kappa * l_min;
@@ -105,10 +103,10 @@ PlanResult CoveragePlanner::Plan(const PlanRequest& request, const StopCondition
 
   // The ellipse l(a, s) + l(s, b) <= B, less the goal, drawn without replacement.
   const std::unordered_map<LatticeKey, double> to = CostsTo(goal, budget, stop);
+  const BestFirstSearch& from = forward.search();  // l(a, s): final for the settled states
   std::vector<LatticeKey> ellipse;
-  for (const auto& [key, g] : from) {
-    const auto it = to.find(key);
-    if (it != to.end() && key != goal.key() && g + it->second <= budget) ellipse.push_back(key);
+  for (const auto& [key, h] : to) {
+    if (key != goal.key() && from.IsSettled(key) && from.Cost(key) + h <= budget) ellipse.push_back(key);
   }
   std::sort(ellipse.begin(), ellipse.end());
   for (std::size_t i = 0; i < ellipse.size() && static_cast<int>(i) < config_.samples; ++i) {
@@ -138,14 +136,14 @@ PlanResult CoveragePlanner::Plan(const PlanRequest& request, const StopCondition
   instance.cost[0][n - 1] = l_min;
   for (int i = 1; i < n - 1; ++i) {
     const LatticeKey ki = ellipse[i - 1];
-    instance.cost[0][i] = from.at(ki);
+    instance.cost[0][i] = from.Cost(ki);
     instance.cost[i][n - 1] = to.at(ki);
     for (int j = 1; j < n - 1; ++j) {
       if (i == j) continue;
       const LatticeKey kj = ellipse[j - 1];
       const double straight = std::max((poses[j - 1].position_W - poses[i - 1].position_W).norm() / v.max_speed_mps,
                                        YawDistance(poses[i - 1].yaw_rad, poses[j - 1].yaw_rad) / v.max_yaw_rate_radps);
-      instance.cost[i][j] = std::max({straight, from.at(kj) - from.at(ki), to.at(ki) - to.at(kj), 0.0});
+      instance.cost[i][j] = std::max({straight, from.Cost(kj) - from.Cost(ki), to.at(ki) - to.at(kj), 0.0});
     }
   }
   instance.budget = budget;

@@ -74,18 +74,22 @@ class ZbufferCoverage final : public Utility {
     return BruteForceCoverage(map_, X_WS, s.intrinsics, s.min_range_m, s.max_range_m, s.max_incidence_rad, s.min_face_pixels, claimed, counted);
   }
 
+  // An empty S at the map as it is now; the last view's faces were counted given another S.
+  void Restart() {
+    claimed_.Clear();
+    given_.clear();
+    fingerprint_ = Fingerprint();
+    last_.reset();
+  }
+
   // The faces the views of S claim, kept while S only grows and the map does not change.
   const FaceSet& Claimed(const std::vector<Pose>& given_W) {
     std::vector<View> given;
     for (const Pose& p : given_W) given.push_back(ViewOf(p));
     const bool extends = Fingerprint() == fingerprint_ && given.size() >= given_.size() && std::equal(given_.begin(), given_.end(), given.begin());
-    if (!extends) {
-      claimed_.Clear();
-      given_.clear();
-      fingerprint_ = Fingerprint();
-    }
+    if (!extends) Restart();
     for (std::size_t i = given_.size(); i < given.size(); ++i) {
-      if (last_ && *last_ == given[i] && last_given_ == i && last_fingerprint_ == fingerprint_) {
+      if (last_ && *last_ == given[i] && last_given_ == i) {
         for (const VoxelFace& f : last_counted_) claimed_.Insert(f);  // C(s_i | S_<i)'s faces, just counted
       } else {
         std::vector<VoxelFace> counted;
@@ -102,14 +106,9 @@ class ZbufferCoverage final : public Utility {
     const FaceSet* claimed = request.given_W && !request.given_W->empty() ? &Claimed(*request.given_W) : nullptr;
     last_counted_.clear();
     const int value = Count(v, claimed, &last_counted_);
+    if (!claimed) Restart();  // alone: its faces extend an S that is empty
     last_ = v;
-    last_given_ = claimed ? given_.size() : 0;
-    last_fingerprint_ = claimed ? fingerprint_ : Fingerprint();
-    if (!claimed) {  // alone: its faces extend an S that is empty
-      claimed_.Clear();
-      given_.clear();
-      fingerprint_ = last_fingerprint_;
-    }
+    last_given_ = given_.size();
     return UtilityResult{static_cast<double>(value), Headings()[v.heading].yaw_rad, {}};
   }
 
@@ -124,7 +123,6 @@ class ZbufferCoverage final : public Utility {
   std::pair<std::int64_t, double> fingerprint_{-1, -1.0};
   std::optional<View> last_;
   std::size_t last_given_ = 0;
-  std::pair<std::int64_t, double> last_fingerprint_{-1, -1.0};
   std::vector<VoxelFace> last_counted_;
 };
 

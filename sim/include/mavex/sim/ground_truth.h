@@ -158,9 +158,9 @@ class FaceObserver {
 
   const CameraModel& camera() const { return camera_; }
   const FaceObservationOptions& options() const { return options_; }
-  std::int64_t observed() const { return observed_count_; }
+  std::int64_t observed() const { return counts_[0].observed; }
   std::int64_t total() const { return static_cast<std::int64_t>(truth_.faces().size()); }
-  double coverage_fraction() const { return total() ? static_cast<double>(observed_count_) / total() : 0.0; }
+  double coverage_fraction() const { return total() ? static_cast<double>(observed()) / total() : 0.0; }
   bool IsObserved(std::size_t face) const { return observed_[face] != 0; }
 
   /// Counts by kind of face: every face, walls (normal horizontal), floors and ceilings
@@ -193,7 +193,6 @@ class FaceObserver {
   std::vector<std::uint8_t> observed_;
   std::vector<std::uint8_t> pending_;  // candidates of the current Observe
   std::vector<std::uint8_t> observable_;
-  std::int64_t observed_count_ = 0;
   std::array<Counts, 3> counts_;  // all, walls, floors and ceilings
 };
 
