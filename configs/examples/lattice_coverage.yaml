@@ -14,7 +14,7 @@ path_planner:
   shift_voxels: null
   utility: coverage
   kappa: 1.5          # B = kappa l_min (seed 000)
-  samples: 40         # N states drawn from the ellipse
+  samples: 120        # N states drawn from the ellipse
   solver: heuristic    # cbc: the MIP with COIN-OR CBC, warm-started by the heuristic
   cbc_max_nodes: 2000
   cbc_time_limit_s: 3.0

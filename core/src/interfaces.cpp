@@ -238,6 +238,7 @@ void Vehicle::Reset(const Pose& start_W) {
 
 void Vehicle::Follow(const Path& path_W) {
   for (const Pose& waypoint : path_W.waypoints_W) RequireFinite(waypoint, "Vehicle::Follow", "waypoint");
+  RequireRadius(path_W.radius_m, "Vehicle::Follow (the path's radius_m)");
   DoFollow(path_W);
 }
 

@@ -365,9 +365,10 @@ class Mission {
     return !termination_.empty();
   }
 
-  // The remaining path (from the vehicle on) meets an occupied voxel, within sensor range of it.
+  // The remaining path (from the vehicle on) meets an occupied voxel, within sensor range of it,
+  // at the radius it was planned with.
   bool RemainingPathBlocked(const Path& path) const {
-    const double radius = vehicle_.specs().PlanningRadiusM(map_.specs().resolution_m);
+    const double radius = path.radius_m > 0.0 ? path.radius_m : vehicle_.specs().PlanningRadiusM(map_.specs().resolution_m);
     const double reach = sensor_.specs().max_range_m + radius;
     Eigen::Vector3d a = vehicle_.pose().position_W;
     for (std::size_t i = vehicle_.next_waypoint(); i < path.size(); ++i) {

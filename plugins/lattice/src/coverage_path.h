@@ -23,7 +23,7 @@ struct LatticeCoverageConfig {
   LatticeConfig lattice;
   UtilityRef utility{"coverage"};
   double kappa = 1.5;
-  int samples = 40;
+  int samples = 120;
   std::string solver = "heuristic";
   std::int64_t cbc_max_nodes = 2000;
   double cbc_time_limit_s = 3.0;

@@ -26,6 +26,7 @@ struct LatticeGainConfig {
   std::int64_t max_states = 1000000;
   int max_evaluations = 64;
   int recorded_candidates = 20;
+  std::optional<double> narrow_radius_m;
   template <class V>
   void Visit(V& v) {
     lattice.Visit(v);
@@ -37,6 +38,9 @@ struct LatticeGainConfig {
     v("max_states", max_states, "lattice states settled per selection at most").AtLeast(1);
     v("max_evaluations", max_evaluations, "frontier states evaluated per selection at most once one is a candidate, nearest first; then the best so far wins (bounds planning time; the paper has none)").AtLeast(1);
     v("recorded_candidates", recorded_candidates, "the best evaluated states kept in iterations.csv").Within(1, 10000);
+    v("narrow_radius_m", narrow_radius_m, "when no frontier state is reachable at the planning radius, the lattice is searched again at this smaller one, m, "
+      "for a way through a passage the map has narrowed (a door whose jambs were seen late); the goal still fits the planning radius "
+      "(null: the body's clearance, vehicle.body_radius_m + (sqrt 3 / 2) resolution; 0: off)").NonNegative();
   }
 };
 
@@ -59,13 +63,26 @@ struct GainTools {
   const Vehicle& vehicle;
   PathPlanner& planner;
   Utility& utility;  // with a finite specs().max_value
+  /// The same lattice at a smaller radius and its checks, searched when no frontier state is
+  /// reachable at the planning radius; none: no such search.
+  const StateLattice* narrow_lattice = nullptr;
+  LatticeCollision* narrow_collision = nullptr;
 };
+
+/// The radius of the narrow search a config asks for on a map of this resolution (0: none):
+/// narrow_radius_m, else the body's clearance sphere; ConfigError naming `block` when it is not
+/// below the planning radius.
+double NarrowRadiusM(const LatticeGainConfig& config, const std::string& block, const VehicleSpecs& vehicle, double resolution_m);
 
 /// One selection: kExhausted when no state near a frontier is reachable with a gain of at least
 /// min_gain_fraction max(I); the chosen state's path from the planner (the lattice's own path
 /// when the planner finds none). The utility is told first that the current pose has been
 /// observed from (Utility::Observed). The current view is no candidate. At most max_evaluations states
-/// are evaluated once one is a candidate (after which the best so far wins).
+/// are evaluated once one is a candidate (after which the best so far wins). When no candidate is
+/// reachable at the planning radius and the tools have a narrow lattice, it is searched the same
+/// way for candidates whose sphere of the planning radius is free: the chosen one is reached by
+/// the narrow lattice's path, whose Path::radius_m says so, and `chosen_gain` is 0 (no replanning
+/// on its gain half way through the passage).
 GoalResult SelectByGain(const LatticeGainConfig& config, const GainTools& tools, const Map& map, const Aabb& bounds_W,
                         const GoalRequest& request, const StopCondition& stop, double* chosen_gain);
 

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "grid_map.h"
+#include "mavex/core/errors.h"
 #include "test_doubles.h"
 
 namespace mavex::lattice {
@@ -101,6 +102,62 @@ TEST(SelectByGain, ExhaustedWithoutFrontiersOrGain) {
   const GoalResult empty = scene.Select(gain, LatticeGainConfig{});
   EXPECT_EQ(empty.status, GoalResult::Status::kExhausted);
   EXPECT_THAT(empty.message, HasSubstr("no lattice state lies near a usable frontier"));
+}
+
+// The room with a wall at x in [0, 0.2] whose door (free voxels at |y| < 0.2) is too narrow for the 0.3 m
+// sphere and wide enough for 0.15 m: the frontier beyond is reached by the narrow lattice only.
+TEST(SelectByGain, LeavesThroughADoorTooNarrowForThePlanningRadiusByTheNarrowLattice) {
+  Scene scene;
+  scene.map.Fill(Box(-0.02, -2.02, 0.02, 0.22, -0.17, 1.98), VoxelState::kOccupied);
+  scene.map.Fill(Box(-0.02, 0.17, 0.02, 0.22, 2.02, 1.98), VoxelState::kOccupied);
+  ScriptedGain gain(1000.0);
+  gain.gain = [](const Pose& p) { return p.position_W.x() > 0.2 ? 1000.0 : 0.0; };
+  LatticeGainConfig config;
+  EXPECT_EQ(scene.Select(gain, config).status, GoalResult::Status::kExhausted);
+
+  LatticeSetup narrow_setup = scene.setup;
+  narrow_setup.safety_radius_m = 0.15;
+  StateLattice narrow(narrow_setup, scene.vehicle);
+  LatticeCollision narrow_collision(narrow, scene.map);
+  GoalRequest request;
+  request.current_W = Pose(Eigen::Vector3d(-1.05, 0.05, 1.0), 0.0);
+  double chosen = -1.0;
+  const GoalResult r = SelectByGain(config, GainTools{*scene.lattice, *scene.collision, scene.vehicle, scene.planner, gain, &narrow, &narrow_collision},
+                                    scene.map, Box(-3, -3, 0, 3, 3, 2), request, StopCondition::Never(), &chosen);
+  ASSERT_EQ(r.status, GoalResult::Status::kFound) << r.message;
+  EXPECT_THAT(r.message, HasSubstr("narrow passage"));
+  EXPECT_DOUBLE_EQ(r.path_W.radius_m, 0.15);
+  EXPECT_DOUBLE_EQ(chosen, 0.0);  // no replanning on its gain
+  EXPECT_EQ(scene.planner.calls, 0);  // the planner keeps the 0.3 m the door does not fit
+  EXPECT_GT(r.goal_W.position_W.x(), 0.2);
+  EXPECT_TRUE(scene.map.IsSphereFree(r.goal_W.position_W, 0.3, UnknownSpace::kBlocked));  // the goal fits the planning radius
+  bool fits_planning_radius = true;
+  for (std::size_t i = 1; i < r.path_W.size(); ++i) {
+    const Eigen::Vector3d& a = r.path_W.waypoints_W[i - 1].position_W;
+    const Eigen::Vector3d& b = r.path_W.waypoints_W[i].position_W;
+    EXPECT_TRUE(scene.map.IsSweptSphereFree(a, b, 0.15, UnknownSpace::kBlocked));
+    fits_planning_radius = fits_planning_radius && scene.map.IsSweptSphereFree(a, b, 0.3, UnknownSpace::kBlocked);
+  }
+  EXPECT_FALSE(fits_planning_radius);  // through the door
+}
+
+TEST(NarrowRadiusM, TheBodysClearanceByDefaultZeroForOffAndAboveThePlanningRadiusAnError) {
+  const VehicleSpecs vehicle{1.5, 0.75, 0.5, 0.2};
+  LatticeGainConfig config;
+  EXPECT_NEAR(NarrowRadiusM(config, "goal_selector", vehicle, 0.1), 0.2 + std::sqrt(3.0) / 2.0 * 0.1, 1e-12);
+  EXPECT_EQ(NarrowRadiusM(config, "goal_selector", VehicleSpecs{1.5, 0.75, 0.2, 0.2}, 0.1), 0.0);  // nothing narrower than the planning radius
+  config.narrow_radius_m = 0.0;
+  EXPECT_EQ(NarrowRadiusM(config, "goal_selector", vehicle, 0.1), 0.0);
+  config.narrow_radius_m = 0.35;
+  EXPECT_EQ(NarrowRadiusM(config, "goal_selector", vehicle, 0.1), 0.35);
+  config.narrow_radius_m = 0.5;
+  try {
+    NarrowRadiusM(config, "goal_selector", vehicle, 0.1);
+    ADD_FAILURE() << "no error";
+  } catch (const ConfigError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("goal_selector.narrow_radius_m"));
+    EXPECT_THAT(e.what(), HasSubstr("planning radius 0.5"));
+  }
 }
 
 }  // namespace

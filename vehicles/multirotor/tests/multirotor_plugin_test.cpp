@@ -45,6 +45,10 @@ TEST(MultirotorPlugin, RejectsNonFinitePosesAndSteps) {
   Path bad;
   bad.waypoints_W = {Pose({1, 0, 1}, INFINITY)};
   EXPECT_THROW(vehicle->Follow(bad), UsageError);
+  Path bad_radius;
+  bad_radius.waypoints_W = {Pose({1, 0, 1}, 0)};
+  bad_radius.radius_m = NAN;
+  EXPECT_THAT([&] { vehicle->Follow(bad_radius); }, ::testing::ThrowsMessage<UsageError>(HasSubstr("the path's radius_m")));
   EXPECT_TRUE(vehicle->idle());
 }
 

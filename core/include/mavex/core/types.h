@@ -34,6 +34,10 @@ MAVEX_API double YawDistance(double from_rad, double to_rad);
 /// A polyline of poses, flown in order; the first waypoint is the start.
 struct Path {
   std::vector<Pose> waypoints_W;
+  /// The radius of the sphere the planner kept free along the path, m; 0: the vehicle's planning
+  /// radius (VehicleSpecs::PlanningRadiusM). A path through a passage too narrow for that radius
+  /// says so with a smaller one, and the mission checks the path against it while flying.
+  double radius_m = 0.0;
 
   bool empty() const { return waypoints_W.empty(); }
   std::size_t size() const { return waypoints_W.size(); }

@@ -1,8 +1,10 @@
 // Plugin glue: the `lattice_gain` GoalSelector over SelectByGain (lattice_gain.h, seed 000
 // §II-B) with the Context's map, vehicle, path planner, the named utility (lattice_info_gain) and
-// the exploration bounds; CurrentUtility re-evaluates the goal's gain, so the mission replans when
-// it drops.
+// the exploration bounds, and the lattice again at narrow_radius_m for the way out of a room whose
+// door the map has narrowed; CurrentUtility re-evaluates the goal's gain, so the mission replans
+// when it drops.
 #include <cmath>
+#include <optional>
 
 #include "mavex/core/context.h"
 #include "mavex/core/errors.h"
@@ -36,12 +38,20 @@ class LatticeGain final : public GoalSelector {
         utility_(GainUtility(context, config.utility.name)),
         bounds_W_(context.exploration_bounds_W),
         lattice_(MakeSetup(config.lattice, context), context.vehicle()),
-        collision_(lattice_, map_) {}
+        collision_(lattice_, map_) {
+    if (const double r = NarrowRadiusM(config, context.block, vehicle_.specs(), map_.specs().resolution_m); r > 0.0) {
+      LatticeSetup setup = lattice_.setup();
+      setup.safety_radius_m = r;
+      narrow_lattice_.emplace(setup, vehicle_);
+      narrow_collision_.emplace(*narrow_lattice_, map_);
+    }
+  }
 
  private:
   GoalResult DoSelect(const GoalRequest& request, const StopCondition& stop) override {
     double gain = 0.0;
-    GoalResult result = SelectByGain(config_, GainTools{lattice_, collision_, vehicle_, planner_, utility_}, map_, bounds_W_, request, stop, &gain);
+    GoalResult result = SelectByGain(config_, GainTools{lattice_, collision_, vehicle_, planner_, utility_, narrow_lattice_ ? &*narrow_lattice_ : nullptr,
+                                                         narrow_collision_ ? &*narrow_collision_ : nullptr}, map_, bounds_W_, request, stop, &gain);
     if (result.status == GoalResult::Status::kFound) {
       last_goal_ = result.goal_W;
       last_gain_ = gain;
@@ -66,6 +76,8 @@ class LatticeGain final : public GoalSelector {
   Aabb bounds_W_;
   StateLattice lattice_;
   LatticeCollision collision_;
+  std::optional<StateLattice> narrow_lattice_;  // at narrow_radius_m, when there is one
+  std::optional<LatticeCollision> narrow_collision_;
   Pose last_goal_;
   double last_gain_ = 0.0;
 };
