@@ -1,6 +1,7 @@
 // Out-of-line destructors (they pin each interface's vtable and typeinfo in libmavex_core, so
 // dynamic_cast and catch work across plugins) and the checks of the non-virtual public calls.
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -290,7 +291,9 @@ PlanResult PathPlanner::Plan(const PlanRequest& request, const StopCondition& st
   if (request.objective && !specs_.uses_objective) {
     throw UsageError("PathPlanner::Plan: this planner does not use an objective (specs().uses_objective is false)");
   }
+  const auto start = std::chrono::steady_clock::now();
   PlanResult result = DoPlan(request, stop);
+  busy_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   result.length_m = result.path_W.LengthM();
   return result;
 }
@@ -299,7 +302,9 @@ std::vector<PlanResult> PathPlanner::PlanMany(const Pose& start_W, const std::ve
                                               const StopCondition& stop) {
   RequireFinite(start_W, "PathPlanner::PlanMany", "start");
   for (const Pose& goal : goals_W) RequireFinite(goal, "PathPlanner::PlanMany", "goal");
+  const auto start = std::chrono::steady_clock::now();
   std::vector<PlanResult> results = DoPlanMany(start_W, goals_W, stop);
+  busy_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (results.size() != goals_W.size()) {
     throw RuntimeError("PathPlanner::PlanMany: the plugin returned " + std::to_string(results.size()) +
                        " results for " + std::to_string(goals_W.size()) + " goals");

@@ -3,7 +3,9 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
+#include <thread>
 
 #include "grid_map.h"
 #include "mavex/core/errors.h"
@@ -108,10 +110,12 @@ class LinePlanner final : public PathPlanner {
  public:
   LinePlanner() : PathPlanner(PlannerSpecs{}) {}
   int calls = 0;
+  std::chrono::milliseconds takes{0};
 
  private:
   PlanResult DoPlan(const PlanRequest& request, const StopCondition&) override {
     ++calls;
+    std::this_thread::sleep_for(takes);
     PlanResult result;
     result.status = PlanResult::Status::kFound;
     result.path_W.waypoints_W = {request.start_W, request.goal_W};
@@ -130,6 +134,17 @@ TEST(PathPlanner, PlanChecksTheRequestAndFillsTheLength) {
   request.length_budget_m = 0.0;
   EXPECT_THROW((void)planner.Plan(request, StopCondition::Never()), UsageError);
   EXPECT_EQ(planner.calls, 1);
+}
+
+TEST(PathPlanner, CountsTheWallTimeSpentPlanning) {
+  LinePlanner planner;
+  EXPECT_EQ(planner.busy_s(), 0.0);
+  planner.takes = std::chrono::milliseconds(20);
+  (void)planner.Plan(PlanRequest{}, StopCondition::Never());
+  const double one = planner.busy_s();
+  EXPECT_GE(one, 0.02);
+  (void)planner.PlanMany(Pose(), {Pose({1, 0, 0}, 0), Pose({0, 2, 0}, 0)}, StopCondition::Never());
+  EXPECT_GE(planner.busy_s(), one + 0.04);  // PlanMany's time counted once (its Plans are DoPlans)
 }
 
 TEST(PathPlanner, PlanManyDefaultsToOnePlanPerGoal) {

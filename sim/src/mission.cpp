@@ -142,7 +142,7 @@ class RunFiles {
     fs::remove(dir / "summary.json", ec);  // a stale summary never stands for this run
     Open(timeseries_, "timeseries.csv") << "t_s,explored_volume_m3,explored_fraction,coverage_fraction,path_length_m,coverage_observable_fraction,map_faces_observed\n";
     Open(iterations_, "iterations.csv") << "iteration,t_s,planning_ms,candidates,goal_x,goal_y,goal_z,goal_yaw,utility,"
-                                           "path_length_m,status,plan_outcomes\n";
+                                           "path_length_m,status,plan_outcomes,path_planning_ms\n";
     Open(trajectory_, "trajectory.tum") << "# t x y z qx qy qz qw\n";
   }
   void WriteText(const std::string& name, const std::string& text) const {
@@ -270,6 +270,7 @@ class Mission {
     s["map_faces_observed"] = map_.specs().observed_faces ? Json(map_.ObservedFaceCount()) : Json(nullptr);
     s["planning_iterations"] = planning_ms_.size();
     s["planning_ms"] = Stats(planning_ms_);
+    s["path_planning_ms"] = Stats(path_planning_ms_);  // the path planner's part of it
     s["collisions"] = clearance_.events().size();
     s["min_clearance_m"] = std::isfinite(clearance_.min_clearance_m()) ? Json(clearance_.min_clearance_m()) : Json(nullptr);
     s["frames"] = frames_;
@@ -423,8 +424,11 @@ class Mission {
     if (options_.interrupt) stop.WithCancelFlag(options_.interrupt);
     if (config_.planning_budget_s) stop.WithWallTime(*config_.planning_budget_s);
     const auto start = Clock::now();
+    const double planner_before_s = parts_.planner->busy_s();
     const GoalResult goal = selector_.Select(request, stop);
     const double ms = MsSince(start);
+    const double planner_ms = (parts_.planner->busy_s() - planner_before_s) * 1e3;
+    path_planning_ms_.push_back(planner_ms);
     const double t = Now();
     planning_ms_.push_back(ms);
     planning_s_ += ms / 1e3;
@@ -445,7 +449,7 @@ class Mission {
     } else {
       files_.iterations() << ",,,,,";
     }
-    files_.iterations() << ',' << ToString(goal.status) << ',' << outcomes << '\n';
+    files_.iterations() << ',' << ToString(goal.status) << ',' << outcomes << ',' << planner_ms << '\n';
     files_.iterations().flush();
 
     switch (goal.status) {
@@ -513,6 +517,7 @@ class Mission {
   std::int64_t frames_ = 0, steps_ = 0;
   std::optional<double> time_to_90_, time_to_95_;
   std::vector<double> planning_ms_;
+  std::vector<double> path_planning_ms_;  // per iteration, the path planner's part of planning_ms_
   std::map<std::uint64_t, int> failures_;
   std::vector<std::uint64_t> blacklist_;  // sorted
   int failed_streak_ = 0;

@@ -64,6 +64,9 @@ class MAVEX_API PathPlanner {
   void Reset() { DoReset(); }
 
   const PlannerSpecs& specs() const { return specs_; }
+  /// Wall time spent in Plan() and PlanMany() since construction, s: the part of a goal
+  /// selection that was path planning (iterations.csv's path_planning_ms).
+  double busy_s() const { return busy_s_; }
 
  protected:
   explicit PathPlanner(PlannerSpecs specs) : specs_(specs) {}
@@ -76,6 +79,7 @@ class MAVEX_API PathPlanner {
   virtual void DoReset() {}
 
   PlannerSpecs specs_;
+  double busy_s_ = 0.0;
 };
 
 }  // namespace mavex
