@@ -52,7 +52,7 @@ inline fs::path FreshDir(const std::string& name) {
 
 /// A summary without the fields that hold wall-clock times.
 inline nlohmann::json WithoutWallTimes(nlohmann::json summary) {
-  for (const char* wall : {"wall_time_s", "mission_time_with_planning_s", "planning_ms", "real_time_factor", "wall_ms"}) {
+  for (const char* wall : {"wall_time_s", "mission_time_with_planning_s", "planning_ms", "path_planning_ms", "real_time_factor", "wall_ms"}) {
     summary.erase(wall);
   }
   return summary;

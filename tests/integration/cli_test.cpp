@@ -300,6 +300,8 @@ TEST(CliRun, FliesASmallWorldAndWritesTheRunDirectoryOfDesign5) {
   EXPECT_EQ(static_cast<long>(Lines(dir / "trajectory.tum").size()) - 1, s["frames"].get<long>());
   const auto iterations = Lines(dir / "iterations.csv");
   EXPECT_EQ(iterations[0].rfind("iteration,t_s,planning_ms,candidates,goal_x,goal_y,goal_z,goal_yaw,utility,path_length_m", 0), 0u);
+  EXPECT_EQ(iterations[0].substr(iterations[0].rfind(',')), ",path_planning_ms");
+  EXPECT_LE(s["path_planning_ms"]["max"].get<double>(), s["planning_ms"]["max"].get<double>());  // a part of each selection
   EXPECT_EQ(static_cast<long>(iterations.size()) - 1, s["planning_iterations"].get<long>());
   // The effective config runs again as it is.
   EXPECT_EQ(Mavex("validate " + (dir / "config.yaml").string()).code, 0);
@@ -311,8 +313,9 @@ TEST(CliRun, TheSameSeedGivesTheSameRun) {
   ASSERT_EQ(Mavex("run " + kSmallRun + " --out " + b.string()).code, 0);
   EXPECT_EQ(WithoutWallTimes(ReadJson(a / "summary.json")), WithoutWallTimes(ReadJson(b / "summary.json")));
   for (const char* file : {"timeseries.csv", "trajectory.tum"}) EXPECT_EQ(Lines(a / file), Lines(b / file)) << file;
-  auto without_wall = [](std::vector<std::string> rows) {  // iterations.csv minus its planning_ms column
+  auto without_wall = [](std::vector<std::string> rows) {  // iterations.csv minus its wall times: planning_ms, path_planning_ms (last)
     for (std::string& row : rows) {
+      row.erase(row.rfind(','));
       const std::size_t first = row.find(','), second = row.find(',', first + 1), third = row.find(',', second + 1);
       row.erase(second, third - second);
     }

@@ -60,10 +60,7 @@ struct Scored {
   LatticeKey key;
 };
 
-// One lazy Dijkstra over a lattice from the current pose, evaluating the frontier states it
-// settles; `goal_radius_m` > 0: only states whose sphere of that radius is free are evaluated.
-// `gains` keeps I by view (voxel and heading) across the passes of one selection: the map is
-// the same, so a view the first pass evaluated is not evaluated again.
+// What one search over a lattice found (its search kept for the chosen state's path).
 struct Pass {
   std::unique_ptr<LatticeSearch> search;
   std::vector<Scored> scored;
@@ -71,6 +68,10 @@ struct Pass {
   bool stopped = false;
 };
 
+// One lazy Dijkstra over a lattice from the current pose, evaluating the frontier states it
+// settles; `goal_radius_m` > 0: only states whose sphere of that radius is free are evaluated.
+// `gains` keeps I by view (voxel and heading) across the passes of one selection: the map is
+// the same, so a view the first pass evaluated is not evaluated again.
 Pass Evaluate(const LatticeGainConfig& config, const StateLattice& lattice, LatticeCollision& collision, const GainTools& tools, const Map& map,
               const std::unordered_map<LatticeKey, OnFrontier>& frontier, const GoalRequest& request, const StopCondition& stop,
               double goal_radius_m, std::unordered_map<LatticeKey, double>& gains) {
