@@ -1,8 +1,9 @@
-# Seed 000's Table I: the "full" row (lattice_gain + lattice_coverage at a fixed 1 m) and the
-# "variant" row (lattice_gain + lattice_shortest) on the seed worlds and the office, 10 seeds,
-# beside nearest_frontier and frontier_entropy on the same worlds
-# (their own planner, rrt_star): in the apartment and the maze these are dai2020.yaml's runs of
-# seeds 1-5 (the same configs); the office clears free space on empty pixels (its open top, DESIGN §7).
+# Seed 000's Table I: frontier (nearest_frontier + rrt_star), the "variant" (lattice_gain +
+# lattice_shortest) and the "full" planner (lattice_gain + lattice_coverage), all at a fixed 1 m in
+# the lattice planners' case, in office_larics, plus the same three and seed 001's
+# frontier_entropy in the apartment and the maze, 10 seeds (120 runs; the variant has no random
+# part, so its seeds repeat one trajectory). Results: docs/results/heng2015.md.
+# The office clears free space on empty pixels (its open top, DESIGN §7).
 #   mavex sweep configs/sweeps/heng2015.yaml --jobs 2 && mavex report runs/heng2015
 name: heng2015
 set:
