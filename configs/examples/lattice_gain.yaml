@@ -18,3 +18,4 @@ goal_selector:
   max_states: 1000000
   max_evaluations: 64         # once one state is a candidate (a mavex bound on planning time)
   recorded_candidates: 20
+  narrow_radius_m: null       # the body's clearance; searched when no frontier state is reachable at the planning radius (0: off)
