@@ -91,6 +91,7 @@ std::string Number(const nlohmann::ordered_json& value, int precision, double sc
 int Run(const RunArgs& args) {
   std::signal(SIGINT, OnInterrupt);  // first: a Ctrl-C while loading still ends in a summary
   std::signal(SIGTERM, OnInterrupt);
+  std::signal(SIGHUP, OnInterrupt);  // a closed terminal or ssh session
   Registry registry;
   const Experiment experiment = LoadExperiment(args.config, registry);
   const std::vector<std::string> missing = experiment.MissingForRun();

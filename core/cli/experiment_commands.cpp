@@ -106,6 +106,7 @@ std::string Outcome(const ex::RunOutcome& outcome, bool stopping) {
 int Sweep(const SweepArgs& args) {
   std::signal(SIGINT, OnStop);
   std::signal(SIGTERM, OnStop);
+  std::signal(SIGHUP, OnStop);
   const ex::Sweep sweep = ex::LoadSweep(args.sweep);
   const fs::path out_dir = fs::absolute(args.out_dir.empty() ? fs::path("runs") / sweep.name : fs::path(args.out_dir)).lexically_normal();
   const std::vector<ex::RunSpec> runs = ex::Expand(sweep, out_dir);

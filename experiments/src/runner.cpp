@@ -51,6 +51,7 @@ pid_t Start(const RunSpec& run, const fs::path& mavex) {
     dup2(out, STDERR_FILENO);
     signal(SIGINT, SIG_DFL);
     signal(SIGTERM, SIG_DFL);
+    signal(SIGHUP, SIG_DFL);
     execv(argv[0], argv.data());
     _exit(127);
   }

@@ -392,20 +392,23 @@ TEST(CliRun, APluginErrorMidRunExitsThreeAndKeepsWhatWasWritten) {
   EXPECT_TRUE(fs::is_regular_file(dir / "map.bt"));
 }
 
+// Ctrl-C, and a closed terminal or ssh session.
 TEST(CliRun, AnInterruptedRunSaysSoInItsSummary) {
-  const fs::path dir = FreshDir("interrupted");
-  const std::string command = "sh -c 'MAVEX_PLUGIN_PATH= " MAVEX_EXE " run " MAVEX_SOURCE_DIR "/configs/default.yaml --out " +
-                              dir.string() + " > /dev/null 2>&1 & pid=$!; sleep 3; kill -INT $pid; wait $pid; echo \"exit $?\"'";
-  FILE* pipe = popen(command.c_str(), "r");
-  ASSERT_NE(pipe, nullptr);
-  char buffer[256] = {};
-  const std::size_t n = fread(buffer, 1, sizeof(buffer) - 1, pipe);
-  pclose(pipe);
-  EXPECT_THAT(std::string(buffer, n), HasSubstr("exit 130"));
-  const nlohmann::json s = ReadJson(dir / "summary.json");
-  EXPECT_EQ(s["termination"], "interrupted");
-  EXPECT_GT(s["frames"].get<long>(), 0);
-  EXPECT_EQ(static_cast<long>(Lines(dir / "timeseries.csv").size()) - 1, s["frames"].get<long>());
+  for (const std::string signal : {"INT", "HUP"}) {
+    const fs::path dir = FreshDir("interrupted");
+    const std::string command = "sh -c 'MAVEX_PLUGIN_PATH= " MAVEX_EXE " run " MAVEX_SOURCE_DIR "/configs/default.yaml --out " + dir.string() +
+                                " > /dev/null 2>&1 & pid=$!; sleep 3; kill -" + signal + " $pid; wait $pid; echo \"exit $?\"'";
+    FILE* pipe = popen(command.c_str(), "r");
+    ASSERT_NE(pipe, nullptr);
+    char buffer[256] = {};
+    const std::size_t n = fread(buffer, 1, sizeof(buffer) - 1, pipe);
+    pclose(pipe);
+    EXPECT_THAT(std::string(buffer, n), HasSubstr("exit 130")) << signal;
+    const nlohmann::json s = ReadJson(dir / "summary.json");
+    EXPECT_EQ(s["termination"], "interrupted") << signal;
+    EXPECT_GT(s["frames"].get<long>(), 0);
+    EXPECT_EQ(static_cast<long>(Lines(dir / "timeseries.csv").size()) - 1, s["frames"].get<long>());
+  }
 }
 
 }  // namespace

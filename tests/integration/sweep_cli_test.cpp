@@ -9,6 +9,7 @@
 
 #include <chrono>
 #include <map>
+#include <sstream>
 #include <thread>
 
 #include "cli_support.h"
@@ -57,6 +58,7 @@ pid_t StartSweep(const std::vector<std::string>& args) {
   argv.push_back(nullptr);
   const pid_t pid = fork();
   if (pid == 0) {
+    setpgid(0, 0);  // its own process group with its runs, so the test can freeze them all
     const int null = open("/dev/null", O_WRONLY);
     dup2(null, STDOUT_FILENO);
     dup2(null, STDERR_FILENO);
@@ -64,7 +66,34 @@ pid_t StartSweep(const std::vector<std::string>& args) {
     execv(argv[0], argv.data());
     _exit(127);
   }
+  if (pid > 0) setpgid(pid, pid);  // also here: the child may not have run yet
   return pid;
+}
+
+// The processes of process group `group` that are not stopped, from /proc/<pid>/stat
+// ("pid (comm) state ppid pgrp ...").
+int RunningInGroup(pid_t group) {
+  int running = 0;
+  for (const auto& item : fs::directory_iterator("/proc")) {
+    const std::string name = item.path().filename().string();
+    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+    std::ifstream in(item.path() / "stat");
+    const std::string stat((std::istreambuf_iterator<char>(in)), {});
+    const size_t paren = stat.rfind(')');
+    if (paren == std::string::npos) continue;
+    std::istringstream rest(stat.substr(paren + 1));
+    char state = 0;
+    pid_t ppid = 0, pgrp = 0;
+    rest >> state >> ppid >> pgrp;
+    running += pgrp == group && state != 'T' && state != 't' && state != 'Z';
+  }
+  return running;
+}
+
+// SIGSTOP to the whole group, returning once every member has stopped.
+void Freeze(pid_t group) {
+  killpg(group, SIGSTOP);
+  while (RunningInGroup(group) > 0) std::this_thread::sleep_for(std::chrono::milliseconds(5));
 }
 
 // Waits until `done(out)` holds, up to 120 s.
@@ -79,40 +108,56 @@ bool WaitFor(F done) {
 }
 
 TEST(CliSweep, AKilledSweepFinishesOnASecondCallWithoutRedoingFinishedRuns) {
-  const fs::path out = FreshDir("sweep_resume");
-  const pid_t sweep = StartSweep({kTwoWorlds, "--out", out.string(), "--jobs", "2"});
-  ASSERT_GT(sweep, 0);
-  // Killed while a run is under way (its folder exists, unfinished): between one run's end and the
-  // next one's folder there is a moment with none, and a kill there tests nothing.
-  ASSERT_TRUE(WaitFor([&] {
-    const int complete = CountComplete(out);
-    return complete >= 3 && complete < static_cast<int>(RunDirs(out).size());
-  }));
-  kill(sweep, SIGKILL);  // a crash: no chance to clean up
-  int status = 0;
-  waitpid(sweep, &status, 0);
-  ASSERT_TRUE(WIFSIGNALED(status));
-  // The runs it had started get SIGTERM when it dies and end as `interrupted`; they hold the
-  // folder's lock until then.
-  {
-    const int lock = open((out / ".sweep.lock").c_str(), O_RDWR);
-    ASSERT_GE(lock, 0);
-    ASSERT_EQ(flock(lock, LOCK_EX), 0);
-    close(lock);
-  }
+  // Killed while a run is in its mission loop (its folder exists, without a map, which is written
+  // after the loop). The sweep and its runs are frozen before the look, so that none moves on
+  // between the look and the kill. A run frozen just past its loop still finishes despite the
+  // SIGTERM, so the test tries again, in a fresh folder, when no run was caught in its loop.
+  fs::path out;
   std::map<fs::path, std::pair<std::string, fs::file_time_type>> finished;
   std::vector<fs::path> unfinished;
-  for (const fs::path& dir : RunDirs(out)) {
-    if (Complete(dir)) {
-      finished[dir] = {ReadText(dir / "summary.json"), fs::last_write_time(dir / "summary.json")};
-    } else {
-      unfinished.push_back(dir);
+  for (int attempt = 0; attempt < 3 && unfinished.empty(); ++attempt) {
+    out = FreshDir("sweep_resume");
+    const pid_t sweep = StartSweep({kTwoWorlds, "--out", out.string(), "--jobs", "2"});
+    ASSERT_GT(sweep, 0);
+    const auto under_way = [&] {
+      if (CountComplete(out) < 3) return false;
+      for (const fs::path& dir : RunDirs(out)) {
+        if (!Complete(dir) && !fs::exists(dir / "map.bt") && !fs::exists(dir / "map.ply")) return true;
+      }
+      return false;
+    };
+    ASSERT_TRUE(WaitFor([&] {
+      if (!under_way()) return false;
+      Freeze(sweep);
+      if (under_way()) return true;
+      killpg(sweep, SIGCONT);
+      return false;
+    }));
+    kill(sweep, SIGKILL);  // a crash: no chance to clean up
+    int status = 0;
+    waitpid(sweep, &status, 0);
+    ASSERT_TRUE(WIFSIGNALED(status));
+    killpg(sweep, SIGCONT);  // its runs go on, to the SIGTERM the kernel sent them when it died
+    // They end as `interrupted` and hold the folder's lock until then.
+    {
+      const int lock = open((out / ".sweep.lock").c_str(), O_RDWR);
+      ASSERT_GE(lock, 0);
+      ASSERT_EQ(flock(lock, LOCK_EX), 0);
+      close(lock);
+    }
+    finished.clear();
+    for (const fs::path& dir : RunDirs(out)) {
+      if (Complete(dir)) {
+        finished[dir] = {ReadText(dir / "summary.json"), fs::last_write_time(dir / "summary.json")};
+      } else {
+        unfinished.push_back(dir);
+      }
     }
   }
   const int before = static_cast<int>(finished.size());
   ASSERT_GE(before, 3);
   ASSERT_LT(before, 12) << "the sweep ended before it was killed";
-  EXPECT_FALSE(unfinished.empty()) << "no run was in progress when the sweep was killed";
+  ASSERT_FALSE(unfinished.empty()) << "in three tries, no run was in its loop when the sweep was killed";
   for (const fs::path& dir : unfinished) {
     if (fs::exists(dir / "summary.json")) {
       EXPECT_EQ(ReadJson(dir / "summary.json")["termination"], "interrupted") << dir;
