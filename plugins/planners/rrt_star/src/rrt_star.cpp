@@ -173,15 +173,17 @@ bool SphereCollision::IsSegmentFree(const Eigen::Vector3d& a_W, const Eigen::Vec
   return true;
 }
 
-RrtStar::RrtStar(const Map& map, const Aabb& bounds_W, double radius_m, const RrtStarConfig& config, std::uint64_t seed)
+RrtStar::RrtStar(const Map& map, const Aabb& bounds_W, double radius_m, const RrtStarConfig& config, std::uint64_t seed,
+                 std::optional<Aabb> goal_bounds_W)
     : bounds_W_(bounds_W),
+      goal_bounds_W_(goal_bounds_W.value_or(bounds_W)),
       config_(config),
       collision_(map, radius_m, config.unknown_space == "free" ? UnknownSpace::kFree : UnknownSpace::kBlocked),
       seed_(seed) {
   ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
 }
 
-std::optional<Eigen::Vector3d> SphereCollision::NearestFreePoint(const Eigen::Vector3d& p_W, double max_distance_m) const {
+std::optional<Eigen::Vector3d> SphereCollision::NearestFreePoint(const Eigen::Vector3d& p_W, double max_distance_m, const Aabb& within_W) const {
   const double step = std::max(0.5 * radius_m_, map_.specs().resolution_m);
   const int n = static_cast<int>(std::ceil(max_distance_m / step));
   std::vector<std::pair<double, Eigen::Vector3d>> lattice;
@@ -189,7 +191,7 @@ std::optional<Eigen::Vector3d> SphereCollision::NearestFreePoint(const Eigen::Ve
     for (int y = -n; y <= n; ++y) {
       for (int x = -n; x <= n; ++x) {
         const Eigen::Vector3d d = step * Eigen::Vector3d(x, y, z);
-        if (d.norm() <= max_distance_m) lattice.emplace_back(d.norm(), p_W + d);
+        if (d.norm() <= max_distance_m && within_W.Contains(p_W + d)) lattice.emplace_back(d.norm(), p_W + d);
       }
     }
   }
@@ -217,18 +219,14 @@ RrtStarOutcome RrtStar::Plan(const Eigen::Vector3d& start_W, const Eigen::Vector
                              const StopCondition& stop) {
   using Status = PlanResult::Status;
   RrtStarOutcome out;
-  if (!bounds_W_.Contains(start_W)) {
-    out.status = Status::kStartBlocked;
-    out.message = "the start is outside the planning bounds";
-    return out;
-  }
-  // A blocked start is left first along the shortest free segment.
+  // A blocked start, or one outside the bounds, is left first along the shortest free segment.
   Eigen::Vector3d from = start_W;
-  if (!collision_.IsPointFree(start_W)) {
-    const std::optional<Eigen::Vector3d> escape = collision_.NearestFreePoint(start_W, 2.0 * collision_.radius_m());
+  if (!bounds_W_.Contains(start_W) || !collision_.IsPointFree(start_W)) {
+    const std::optional<Eigen::Vector3d> escape = collision_.NearestFreePoint(start_W, 2.0 * collision_.radius_m(), bounds_W_);
     if (!escape) {
       out.status = Status::kStartBlocked;
-      out.message = "the start's safety sphere is not free and no free point is near";
+      out.message = bounds_W_.Contains(start_W) ? "the start's safety sphere is not free and no free point is near"
+                                                : "the start is outside the planning bounds and no free point inside them is near";
       return out;
     }
     from = *escape;
@@ -237,7 +235,8 @@ RrtStarOutcome RrtStar::Plan(const Eigen::Vector3d& start_W, const Eigen::Vector
   const bool goal_free = bounds_W_.Contains(goal_W) && collision_.IsPointFree(goal_W);
   if (!goal_free) {
     const char* why = bounds_W_.Contains(goal_W) ? "the goal's safety sphere is not free" : "the goal is outside the planning bounds";
-    const std::optional<Eigen::Vector3d> safe = allow_partial ? collision_.NearestFreePoint(goal_W, config_.partial_max_gap_m) : std::nullopt;
+    const std::optional<Eigen::Vector3d> safe =
+        allow_partial ? collision_.NearestFreePoint(goal_W, config_.partial_max_gap_m, goal_bounds_W_) : std::nullopt;
     if (!safe) {
       out.status = Status::kGoalBlocked;
       out.message = std::string(why) + (allow_partial ? " and no free point is near it" : "");

@@ -49,11 +49,11 @@ class SphereCollision {
   SphereCollision(const Map& map, double radius_m, UnknownSpace unknown);
   bool IsPointFree(const Eigen::Vector3d& p_W) const { return map_.IsSphereFree(p_W, radius_m_, unknown_); }
   bool IsSegmentFree(const Eigen::Vector3d& a_W, const Eigen::Vector3d& b_W) const;
-  /// The valid point nearest to `p_W` within `max_distance_m` (a lattice of half-radius steps,
-  /// searched by distance, ties in lattice order) whose segment from `p_W` passes no occupied
-  /// voxel but the one holding `p_W` (a vehicle whose own voxel turned occupied must get out);
-  /// none if there is none.
-  std::optional<Eigen::Vector3d> NearestFreePoint(const Eigen::Vector3d& p_W, double max_distance_m) const;
+  /// The valid point in `within_W` nearest to `p_W` within `max_distance_m` (a lattice of
+  /// half-radius steps, searched by distance, ties in lattice order) whose segment from `p_W`
+  /// passes no occupied voxel but the one holding `p_W` (a vehicle whose own voxel turned
+  /// occupied must get out); none if there is none.
+  std::optional<Eigen::Vector3d> NearestFreePoint(const Eigen::Vector3d& p_W, double max_distance_m, const Aabb& within_W) const;
   double radius_m() const { return radius_m_; }
   /// The step between the spheres of a segment check, m.
   double segment_step_m() const { return spacing_m_; }
@@ -78,15 +78,18 @@ struct RrtStarOutcome {
 };
 
 /// Plans in the box `bounds_W`. A start whose sphere is not free (the vehicle came too close to
-/// a newly seen surface) is left along the shortest free segment first; an unsafe goal, when
-/// partial paths are allowed, is replaced by the nearest valid point within partial_max_gap_m
-/// (seed 001 §IV-E: the path ends before the candidate). When the tree finds no path, a lattice
+/// a newly seen surface) or that lies outside the box is left along the shortest free segment
+/// into the box first; an unsafe goal, when partial paths are allowed, is replaced by the nearest
+/// valid point of `goal_bounds_W` (the box within the goals' height band) within
+/// partial_max_gap_m (seed 001 §IV-E: the path ends before the candidate). When the tree finds no path, a lattice
 /// search (LatticeSearch) looks for one through passages too narrow for uniform samples. Each
 /// Plan() seeds its generators from (seed, plan count), so a sequence of plans is the same for
 /// the same seed and map, whatever else runs in the process.
 class RrtStar {
  public:
-  RrtStar(const Map& map, const Aabb& bounds_W, double radius_m, const RrtStarConfig& config, std::uint64_t seed);
+  /// `goal_bounds_W` defaults to `bounds_W`.
+  RrtStar(const Map& map, const Aabb& bounds_W, double radius_m, const RrtStarConfig& config, std::uint64_t seed,
+          std::optional<Aabb> goal_bounds_W = std::nullopt);
 
   RrtStarOutcome Plan(const Eigen::Vector3d& start_W, const Eigen::Vector3d& goal_W, bool allow_partial,
                       const StopCondition& stop);
@@ -97,7 +100,7 @@ class RrtStar {
   // Informed RRT* between two valid points.
   RrtStarOutcome Search(const Eigen::Vector3d& start_W, const Eigen::Vector3d& goal_W, const StopCondition& stop);
 
-  Aabb bounds_W_;
+  Aabb bounds_W_, goal_bounds_W_;
   RrtStarConfig config_;
   SphereCollision collision_;
   std::uint64_t seed_;

@@ -15,12 +15,21 @@ Aabb PlanningBounds(const Context& context) {
   throw UsageError(context.block + ": rrt_star plans inside the exploration bounds, which the host did not give");
 }
 
+// The bounds within the height band in which goals are sampled: where a replaced goal may lie.
+Aabb GoalBounds(const Context& context) {
+  Aabb goals = PlanningBounds(context);
+  goals.min_W.z() = std::max(goals.min_W.z(), context.sampling_min_z_m);
+  goals.max_W.z() = std::min(goals.max_W.z(), context.sampling_max_z_m);
+  return goals.IsValid() ? goals : PlanningBounds(context);
+}
+
 class RrtStarPlanner final : public PathPlanner {
  public:
   RrtStarPlanner(const RrtStarConfig& config, const Context& context)
       : PathPlanner(PlannerSpecs{}),
         vehicle_(context.vehicle()),
-        planner_(context.map(), PlanningBounds(context), context.vehicle().specs().PlanningRadiusM(context.map().specs().resolution_m), config, context.PluginSeed()) {}
+        planner_(context.map(), PlanningBounds(context), context.vehicle().specs().PlanningRadiusM(context.map().specs().resolution_m), config,
+                 context.PluginSeed(), GoalBounds(context)) {}
 
  private:
   PlanResult DoPlan(const PlanRequest& request, const StopCondition& stop) override {

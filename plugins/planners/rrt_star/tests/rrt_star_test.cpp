@@ -103,6 +103,45 @@ TEST(RrtStar, PartialPathEndsSafelyBeforeAGoalNextToUnknownSpace) {
   ExpectCollisionFree(planner, out.points_W);
 }
 
+// Free space past the planning bounds (y > 6) and a shelf: a blocked goal's nearest free point
+// lies past the bounds or above the goals' band, and is not taken; a start just outside the
+// bounds is led back in (issue 20: a run that flew out of its bounds ended `stuck`).
+TEST(RrtStar, ReplacedGoalsAndEscapesStayInsideTheBoundsAndTheBand) {
+  const Aabb map_box{{0.0, 0.0, 0.0}, {10.0, 8.0, 4.0}};
+  GridMap map(map_box, 0.1);
+  map.Fill(map_box, VoxelState::kFree);
+  map.Fill(Aabb{{4.6, 5.3, 0.0}, {5.4, 5.7, 4.0}}, VoxelState::kOccupied);  // a pillar at the bounds' edge
+  map.Fill(Aabb{{0.0, 0.0, 1.6}, {2.0, 5.0, 2.0}}, VoxelState::kOccupied);  // a shelf
+  Aabb band = kBounds;
+  band.min_W.z() = 0.5;
+  band.max_W.z() = 2.2;
+  RrtStar planner(map, kBounds, 0.5, Small(), 3, band);
+  RrtStar unbanded(map, kBounds, 0.5, Small(), 3);
+
+  const Eigen::Vector3d behind_pillar(5.0, 5.9, 1.0);  // free 0.5 m past the bounds, 1.0 m inside them
+  const RrtStarOutcome a = planner.Plan({5.0, 2.0, 1.0}, behind_pillar, true, StopCondition::Never());
+  ASSERT_EQ(a.status, Status::kPartial) << a.message;
+  EXPECT_TRUE(kBounds.Contains(a.points_W.back()));
+  EXPECT_NEAR((a.points_W.back() - behind_pillar).norm(), 1.0, 1e-9);
+  ExpectCollisionFree(planner, a.points_W);
+
+  const Eigen::Vector3d on_shelf(1.5, 2.5, 2.1);  // free 0.5 m above, 1.0 m beside in the band
+  const RrtStarOutcome above = unbanded.Plan({5.0, 2.5, 2.1}, on_shelf, true, StopCondition::Never());
+  ASSERT_EQ(above.status, Status::kPartial) << above.message;
+  EXPECT_GT(above.points_W.back().z(), 2.5);  // without a band the nearest point is above
+  const RrtStarOutcome beside = planner.Plan({5.0, 2.5, 2.1}, on_shelf, true, StopCondition::Never());
+  ASSERT_EQ(beside.status, Status::kPartial) << beside.message;
+  EXPECT_TRUE(band.Contains(beside.points_W.back()));
+
+  const Eigen::Vector3d outside(5.0, 6.3, 1.0);  // past the bounds, behind the pillar: no way back in near
+  EXPECT_EQ(planner.Plan(outside, {5.0, 2.0, 1.0}, false, StopCondition::Never()).status, Status::kStartBlocked);
+  const Eigen::Vector3d beside_pillar(3.0, 6.3, 1.0);
+  const RrtStarOutcome back = planner.Plan(beside_pillar, {5.0, 2.0, 1.0}, false, StopCondition::Never());
+  ASSERT_EQ(back.status, Status::kFound) << back.message;
+  EXPECT_EQ(back.points_W.front(), beside_pillar);
+  for (std::size_t i = 1; i < back.points_W.size(); ++i) EXPECT_TRUE(kBounds.Contains(back.points_W[i])) << i;
+}
+
 TEST(RrtStar, ReportsBlockedStartsAndUnreachableGoals) {
   const auto map = RoomWithDoor();
   map->Fill(Aabb{{7.0, 0.0, 0.0}, {10.0, 6.0, 3.0}}, VoxelState::kOccupied);
