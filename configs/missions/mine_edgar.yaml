@@ -1,10 +1,15 @@
 # The Edgar mine (GBPlanner's world: tunnels over 287 x 507 m) at r = 0.5 m with a 10 m camera,
-# band 0.5-4 m, cap 1200 s. The start is inside a tunnel (the bounds' centre is rock).
+# band 0.5-4 m. The start is inside a tunnel (the bounds' centre is rock).
+# The mesh is open: no ceiling (98.8 % of the flood fill's free voxels see the sky) and open
+# entrances, so the plain flood fill is the whole bounding box. It is judged by the enclosed
+# set (metrics.explorable: enclosed; 60,890 m^3 at 0.5 m), and empty pixels clear free space to
+# the camera's range, as under any open top (DESIGN §7).
 seed: 1
 world: {name: mine_edgar}
-map: {type: block, resolution_m: 0.5}
+map: {type: block, resolution_m: 0.5, clear_invalid_to_max_range: true}
 sensor: {type: depth_camera, width_px: 320, height_px: 240, hfov_deg: 90.0, vfov_deg: 60.0, range_m: 10.0, rate_hz: 10.0, threads: 0}
 vehicle: {type: multirotor, max_speed_mps: 1.5, max_yaw_rate_radps: 0.75, safety_radius_m: 0.5, body_radius_m: 0.2}
 path_planner: {type: rrt_star}
 goal_selector: {type: nearest_frontier}
 mission: {start: [0.0, 0.0, 1.0, 0.0], max_time_s: 1200.0, sampling_z_m: [0.5, 4.0]}
+metrics: {explorable: enclosed}

@@ -40,6 +40,7 @@ struct WorldArgs {
   std::string world_or_config;          // shipped name, world file or experiment config
   std::optional<double> resolution_m;   // --resolution
   std::vector<double> start;            // --start x,y,z (empty: the config's, else the bounds' centre)
+  std::string explorable;               // --explorable flood_fill|enclosed (empty: the config's, else flood_fill)
   bool include_optional = false;
   bool json = false;
 };

@@ -59,6 +59,8 @@ int main(int argc, char** argv) {
   world->add_option("--start", world_args.start, "flood-fill start x,y,z, m (default: the config's mission.start, else the bounds' centre 1 m up)")
       ->delimiter(',')
       ->expected(3);
+  world->add_option("--explorable", world_args.explorable, "explorable set: flood_fill, or enclosed for open meshes (default: the config's metrics.explorable, else flood_fill)")
+      ->check(CLI::IsMember({"flood_fill", "enclosed"}));
   world->add_flag("--include-optional", world_args.include_optional, "also load the world's optional elements");
   world->add_flag("--json", world_args.json, "machine-readable output");
 

@@ -17,6 +17,7 @@
 #include "mavex/core/registry.h"
 #include "mavex/core/sensor.h"
 #include "mavex/core/utility.h"
+#include "mavex/core/vehicle.h"
 #include "mavex/sim/ground_truth.h"
 #include "mavex/sim/loaded_world.h"
 #include "orienteering.h"  // plugins/lattice: the bench of lattice_coverage's solvers
@@ -32,6 +33,12 @@ constexpr double kMaxGroundTruthVoxels = 60e6;
 
 Json Vec(const Eigen::Vector3d& v) { return Json::array({v.x(), v.y(), v.z()}); }
 Json Box(const Aabb& box) { return Json{{"min", Vec(box.min_W)}, {"max", Vec(box.max_W)}}; }
+
+std::string Percent(double fraction) {
+  std::ostringstream out;
+  out << std::fixed << std::setprecision(1) << 100.0 * fraction;
+  return out.str();
+}
 
 double MsSince(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
@@ -60,6 +67,10 @@ int World(const WorldArgs& args) {
   std::optional<ConfigDocument> document;
   std::optional<double> resolution = args.resolution_m;
   std::optional<Eigen::Vector3d> start;
+  std::string explorable = args.explorable;
+  bool clears_empty_pixels = false;  // the config's map.clear_invalid_to_max_range
+  VehicleSpecs defaults;  // the radii a start is checked with: the config's vehicle's, else these
+  double body_radius = defaults.body_radius_m, safety_radius = defaults.safety_radius_m;
   if (args.start.size() == 3) start = Eigen::Vector3d(args.start[0], args.start[1], args.start[2]);
   std::error_code ec;
   if (fs::is_regular_file(args.world_or_config, ec) && !IsWorldFile(args.world_or_config)) {
@@ -74,6 +85,15 @@ int World(const WorldArgs& args) {
     const YAML::Node map_resolution = Lookup(Lookup(document->root(), "map"), "resolution_m");
     double value = 0.0;
     if (!resolution && map_resolution.IsScalar() && YAML::convert<double>::decode(map_resolution, value)) resolution = value;
+    if (explorable.empty()) explorable = host.metrics.explorable;
+    const YAML::Node clears = Lookup(Lookup(document->root(), "map"), "clear_invalid_to_max_range");
+    clears_empty_pixels = clears.IsScalar() && clears.as<std::string>() == "true";
+    const YAML::Node vehicle = Lookup(document->root(), "vehicle");
+    for (auto [key, value] : {std::pair{"body_radius_m", &body_radius}, std::pair{"safety_radius_m", &safety_radius}}) {
+      double number = 0.0;
+      const YAML::Node node = Lookup(vehicle, key);
+      if (node.IsScalar() && YAML::convert<double>::decode(node, number)) *value = number;
+    }
     if (!start && Lookup(document->root(), "mission").IsDefined()) {
       start = Eigen::Vector3d(host.mission.start[0], host.mission.start[1], host.mission.start[2]);
     }
@@ -93,6 +113,11 @@ int World(const WorldArgs& args) {
   const Eigen::Vector3d start_W = start ? *start
                                         : sim::FindFreePoint(*loaded.world, loaded.bounds_W, clearance_m)
                                               .value_or(DefaultStart(loaded.bounds_W));
+
+  if (explicit_start) {
+    const std::string problem = sim::StartProblem(*loaded.world, loaded.bounds_W, start_W, body_radius);
+    if (!problem.empty()) throw ConfigError((args.start.empty() ? "mission.start: " : "--start: ") + problem);
+  }
 
   Json out;
   out["name"] = loaded.file.name;
@@ -115,8 +140,10 @@ int World(const WorldArgs& args) {
     out["ground_truth"] = nullptr;
   } else {
     try {
-      const sim::GroundTruth truth(*loaded.world, sim::GroundTruthOptions{r, loaded.bounds_W, start_W});
+      const bool enclosed = explorable == "enclosed";
+      const sim::GroundTruth truth(*loaded.world, sim::GroundTruthOptions{r, loaded.bounds_W, start_W, enclosed});
       out["ground_truth"] = Json{{"grid", Json::array({truth.dims().x(), truth.dims().y(), truth.dims().z()})},
+                                 {"explorable_set", enclosed ? "enclosed" : "flood_fill"},
                                  {"gt_occupied_voxels", truth.occupied_voxels()},
                                  {"explorable_voxels", truth.explorable_voxels()},
                                  {"explorable_volume_m3", truth.explorable_volume_m3()},
@@ -125,6 +152,34 @@ int World(const WorldArgs& args) {
       timings["explorable"] = truth.timings().explorable_ms;
       timings["faces"] = truth.timings().faces_ms;
       warnings.insert(warnings.end(), truth.warnings().begin(), truth.warnings().end());
+      if (!sim::ExplorableSpaceHolds(truth, *loaded.world, safety_radius)) {
+        const std::string problem = "the free space the start reaches has no room for a safety sphere of " + FormatNumber(safety_radius) +
+                                    " m (vehicle.safety_radius_m): the start is inside a solid or a small sealed pocket";
+        if (explicit_start) throw ConfigError((args.start.empty() ? "mission.start: " : "--start: ") + problem);
+        warnings.push_back(problem + " (the default start; give --start)");
+      }
+      const auto openness_start = std::chrono::steady_clock::now();
+      const sim::Openness open = sim::MeasureOpenness(truth, *loaded.world);
+      timings["openness"] = MsSince(openness_start);
+      const double sampled = std::max<std::int64_t>(1, open.sampled);
+      out["openness"] = Json{{"sampled_free_voxels", open.sampled},
+                             {"not_enclosed_fraction", open.not_enclosed / sampled},
+                             {"open_above_fraction", open.open_above / sampled},
+                             {"floor_m2", open.floor_m2},
+                             {"ceiling_m2", open.ceiling_m2},
+                             {"suggested_bounds", Box(open.explorable_box_W)}};
+      if (enclosed) out["openness"]["open_voxels"] = truth.open_voxels();
+      if (!enclosed && open.not_enclosed / sampled > 0.05) {
+        warnings.push_back("the flood fill leaks: " + Percent(open.not_enclosed / sampled) +
+                           " % of the explorable free voxels are not enclosed by the world (an open top, an entrance, walls "
+                           "only); judge with metrics.explorable: enclosed (--explorable enclosed), or bounds that cut the openings");
+      }
+      if (open.open_above / sampled > 0.05 && !clears_empty_pixels) {
+        warnings.push_back("open top: " + Percent(open.open_above / sampled) +
+                           " % of the explorable free voxels are under no surface; their voxels near the top never clear "
+                           "unless the map sets clear_invalid_to_max_range (DESIGN §7)");
+      }
+
     } catch (const ConfigError& e) {
       if (explicit_start) throw;
       warnings.push_back(std::string("ground truth skipped: ") + e.what() + " (the default start; give --start)");
@@ -155,6 +210,13 @@ int World(const WorldArgs& args) {
               << "explorable   " << t["explorable_voxels"] << " voxels, " << std::fixed << std::setprecision(2)
               << t["explorable_volume_m3"].get<double>() << " m^3\n"
               << "surface      " << t["surface_faces"] << " faces\n";
+    const Json& o = out["openness"];
+    std::cout << "openness     " << std::fixed << std::setprecision(1) << 100.0 * o["not_enclosed_fraction"].get<double>()
+              << " % of the explorable free voxels not enclosed, " << 100.0 * o["open_above_fraction"].get<double>()
+              << " % under an open top (" << o["sampled_free_voxels"] << " sampled)\n"
+              << "floor        " << o["floor_m2"].get<double>() << " m^2, ceiling " << o["ceiling_m2"].get<double>() << " m^2\n"
+              << "suggested    bounds " << vec(o["suggested_bounds"]["min"]) << " - " << vec(o["suggested_bounds"]["max"])
+              << " (the box of the explorable voxels)\n";
   }
   std::cout << "took         ";
   for (const auto& [step, ms] : timings.items()) std::cout << step << " " << std::fixed << std::setprecision(1) << ms.get<double>() << " ms  ";

@@ -49,6 +49,11 @@ bool TriangleBoxOverlap(const Eigen::Vector3d& centre, const Eigen::Vector3d& ha
   return true;
 }
 
+bool IsEnclosed(const MeshWorld& world, const Eigen::Vector3d& p_W) {
+  static const Eigen::Vector3d kDown = Eigen::Vector3d(-0.0071, 0.0123, -1.0).normalized();  // off vertical wall edges
+  return !world.RayEscapes(p_W, kDown) && world.HorizontalHits(p_W) >= kEnclosedHits;
+}
+
 GroundTruth::GroundTruth(const MeshWorld& world, const GroundTruthOptions& options)
     : resolution_m_(options.resolution_m), origin_W_(options.bounds_W.min_W) {
   const TriangleMesh& mesh = world.mesh();
@@ -93,7 +98,8 @@ GroundTruth::GroundTruth(const MeshWorld& world, const GroundTruthOptions& optio
   }
   timings_.occupied_ms = MsSince(start_time);
 
-  // Explorable: free voxels 6-connected to the start, plus the occupied voxels next to them.
+  // Explorable: free voxels 6-connected to the start (through enclosed ones with enclosed_only),
+  // plus the occupied voxels next to them.
   start_time = Clock::now();
   if (!options.start_W.allFinite()) throw ConfigError("ground truth: the start " + Text(options.start_W) + " is not finite");
   const Eigen::Vector3i start = IndexOf(options.start_W);
@@ -109,6 +115,12 @@ GroundTruth::GroundTruth(const MeshWorld& world, const GroundTruthOptions& optio
     warnings_.push_back("ground truth: the start " + Text(options.start_W) + " seems to be inside a solid (most rays "
                         "from it meet the back of a face first); the explorable set is then that solid's inside");
   }
+  const auto enclosed = [&](const Eigen::Vector3i& voxel) { return !options.enclosed_only || IsEnclosed(world, Centre(voxel)); };
+  if (!enclosed(start)) {
+    throw ConfigError("ground truth: the start " + Text(options.start_W) + " is not enclosed by the world (no floor under it, "
+                      "or fewer than " + std::to_string(kEnclosedHits) + " of " + std::to_string(MeshWorld::kHorizontalRays) +
+                      " horizontal rays from it meet a surface), which metrics.explorable: enclosed needs");
+  }
   std::vector<Eigen::Vector3i> queue{start};
   labels_[Linear(start)] = kReached;
   std::int64_t reached_free = 0;
@@ -120,8 +132,13 @@ GroundTruth::GroundTruth(const MeshWorld& world, const GroundTruthOptions& optio
       if (!Inside(next)) continue;
       std::uint8_t& label = labels_[Linear(next)];
       if (label == kFree) {
-        label = kReached;
-        queue.push_back(next);
+        if (enclosed(next)) {
+          label = kReached;
+          queue.push_back(next);
+        } else {
+          label = kOpen;
+          ++open_;
+        }
       } else if (label == kOccupied) {
         label = kOccupied | kReached;
       }
@@ -183,6 +200,55 @@ std::int64_t GroundTruth::CountExplored(const Map& map) const {
   }
   flush();
   return known;
+}
+
+bool ExplorableSpaceHolds(const GroundTruth& truth, const MeshWorld& world, double radius_m) {
+  const Eigen::Vector3i& dims = truth.dims();
+  for (int z = 0; z < dims.z(); ++z) {
+    for (int y = 0; y < dims.y(); ++y) {
+      for (int x = 0; x < dims.x(); ++x) {
+        const Eigen::Vector3i i(x, y, z);
+        if (truth.IsExplorable(i) && !truth.IsOccupied(i) && world.DistanceToSurface(truth.Centre(i), radius_m) >= radius_m) return true;
+      }
+    }
+  }
+  return false;
+}
+
+Openness MeasureOpenness(const GroundTruth& truth, const MeshWorld& world, std::int64_t max_samples) {
+  Openness out;
+  const Eigen::Vector3i& dims = truth.dims();
+  std::vector<Eigen::Vector3i> free;
+  Eigen::Vector3i lo = dims, hi = Eigen::Vector3i::Constant(-1);
+  for (int z = 0; z < dims.z(); ++z) {
+    for (int y = 0; y < dims.y(); ++y) {
+      for (int x = 0; x < dims.x(); ++x) {
+        const Eigen::Vector3i i(x, y, z);
+        if (!truth.IsExplorable(i)) continue;
+        lo = lo.cwiseMin(i);
+        hi = hi.cwiseMax(i);
+        if (!truth.IsOccupied(i)) free.push_back(i);
+      }
+    }
+  }
+  if ((hi.array() >= 0).all()) {
+    const Eigen::Vector3d r = Eigen::Vector3d::Constant(truth.resolution_m());
+    out.explorable_box_W = Aabb{truth.Centre(lo) - 0.5 * r, truth.Centre(hi) + 0.5 * r};
+  }
+  const Eigen::Vector3d up = Eigen::Vector3d(0.0123, -0.0071, 1.0).normalized();  // off the vertical edges of walls
+  const std::size_t stride = std::max<std::size_t>(1, (free.size() + max_samples - 1) / std::max<std::int64_t>(1, max_samples));
+  for (std::size_t k = 0; k < free.size(); k += stride) {
+    const Eigen::Vector3d p = truth.Centre(free[k]);
+    ++out.sampled;
+    out.not_enclosed += !IsEnclosed(world, p);
+    out.open_above += world.RayEscapes(p, up);
+  }
+  const double face_m2 = truth.resolution_m() * truth.resolution_m();
+  for (const SurfaceFace& f : truth.faces()) {
+    if (f.axis != 2) continue;
+    (f.sign > 0 ? out.floor_m2 : out.ceiling_m2) += face_m2;
+  }
+  return out;
 }
 
 // ---- FrustumCuller, ExploredCounter ---------------------------------------------------------

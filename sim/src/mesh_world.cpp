@@ -4,10 +4,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cmath>
 #include <limits>
 
 #include "mavex/core/errors.h"
+#include "mavex/core/params.h"
 
 namespace mavex::sim {
 
@@ -145,6 +145,74 @@ bool MeshWorld::IsInsideSolid(const Eigen::Vector3d& p_W) const {
     back_faces += d.dot((b - a).cross(c - a)) > 0.0f;
   }
   return back_faces >= 4;
+}
+
+int MeshWorld::HorizontalHits(const Eigen::Vector3d& p_W) const {
+  static_assert(kHorizontalRays == 16, "one packet of rtcOccluded16");
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  alignas(64) RTCRay16 packet;
+  alignas(64) int valid[16];
+  for (int i = 0; i < 16; ++i) {
+    const double angle = 2.0 * M_PI * (i + 0.5) / 16 + 0.0123;  // off the axes, along which walls run
+    valid[i] = -1;
+    packet.org_x[i] = static_cast<float>(p_W.x());
+    packet.org_y[i] = static_cast<float>(p_W.y());
+    packet.org_z[i] = static_cast<float>(p_W.z());
+    packet.dir_x[i] = static_cast<float>(std::cos(angle));
+    packet.dir_y[i] = static_cast<float>(std::sin(angle));
+    packet.dir_z[i] = 0.0f;
+    packet.tnear[i] = 0.0f;
+    packet.tfar[i] = std::numeric_limits<float>::infinity();
+    packet.time[i] = 0.0f;
+    packet.mask[i] = 0xffffffffu;
+    packet.id[i] = static_cast<unsigned>(i);
+    packet.flags[i] = 0;
+  }
+  rtcOccluded16(valid, embree_->scene, &context, &packet);
+  int hits = 0;
+  for (int i = 0; i < 16; ++i) hits += packet.tfar[i] < 0.0f;  // Embree sets tfar to -inf on a hit
+  return hits;
+}
+
+bool MeshWorld::RayEscapes(const Eigen::Vector3d& p_W, const Eigen::Vector3d& direction_W) const {
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  RTCRay ray;
+  ray.org_x = static_cast<float>(p_W.x());
+  ray.org_y = static_cast<float>(p_W.y());
+  ray.org_z = static_cast<float>(p_W.z());
+  ray.dir_x = static_cast<float>(direction_W.x());
+  ray.dir_y = static_cast<float>(direction_W.y());
+  ray.dir_z = static_cast<float>(direction_W.z());
+  ray.tnear = 0.0f;
+  ray.tfar = std::numeric_limits<float>::infinity();
+  ray.time = 0.0f;
+  ray.mask = 0xffffffffu;
+  ray.id = 0;
+  ray.flags = 0;
+  rtcOccluded1(embree_->scene, &context, &ray);
+  return ray.tfar >= 0.0f;
+}
+
+namespace {
+
+std::string Vec(const Eigen::Vector3d& v) {
+  return "[" + FormatNumber(v.x()) + ", " + FormatNumber(v.y()) + ", " + FormatNumber(v.z()) + "]";
+}
+
+}  // namespace
+
+std::string StartProblem(const MeshWorld& world, const Aabb& bounds_W, const Eigen::Vector3d& p_W, double body_radius_m) {
+  if (!p_W.allFinite()) return "the start " + Vec(p_W) + " is not finite";
+  if (!bounds_W.Contains(p_W)) return "the start " + Vec(p_W) + " is outside the exploration bounds " + Vec(bounds_W.min_W) + " - " + Vec(bounds_W.max_W);
+  const double clearance = world.DistanceToSurface(p_W, 1e3);
+  if (clearance < body_radius_m) {
+    return "the start " + Vec(p_W) + " is " + FormatNumber(clearance) + " m from the world's surface, closer than vehicle.body_radius_m (" +
+           FormatNumber(body_radius_m) + ")";
+  }
+  if (world.IsInsideSolid(p_W)) return "the start " + Vec(p_W) + " is inside a solid of the world";
+  return {};
 }
 
 std::optional<Eigen::Vector3d> FindFreePoint(const MeshWorld& world, const Aabb& bounds_W, double clearance_m) {

@@ -530,19 +530,8 @@ class Mission {
 Pose CheckedStart(const Experiment& experiment, const Parts& parts) {
   const std::vector<double>& s = experiment.mission.start;
   const Pose start(Eigen::Vector3d(s[0], s[1], s[2]), s[3]);
-  if (!parts.bounds_W.Contains(start.position_W)) {
-    throw StartError(experiment.document, "the start " + Vec(start.position_W) + " is outside the exploration bounds " +
-                                              Vec(parts.bounds_W.min_W) + " - " + Vec(parts.bounds_W.max_W));
-  }
-  const double body = parts.vehicle->specs().body_radius_m;
-  const double clearance = parts.world.world->DistanceToSurface(start.position_W, 1e3);
-  if (clearance < body) {
-    throw StartError(experiment.document, "the start " + Vec(start.position_W) + " is " + FormatNumber(clearance) +
-                                              " m from the world's surface, closer than vehicle.body_radius_m (" + FormatNumber(body) + ")");
-  }
-  if (parts.world.world->IsInsideSolid(start.position_W)) {
-    throw StartError(experiment.document, "the start " + Vec(start.position_W) + " is inside a solid of the world");
-  }
+  const std::string problem = StartProblem(*parts.world.world, parts.bounds_W, start.position_W, parts.vehicle->specs().body_radius_m);
+  if (!problem.empty()) throw StartError(experiment.document, problem);
   return start;
 }
 
@@ -556,8 +545,16 @@ Json RunMission(const Experiment& experiment, const Registry& registry, const Mi
   BuildParts(experiment, registry, logger, parts);
   const Pose start = CheckedStart(experiment, parts);
   const double metrics_resolution = experiment.metrics.resolution_m.value_or(parts.map->specs().resolution_m);
-  const GroundTruth truth(*parts.world.world, GroundTruthOptions{metrics_resolution, parts.bounds_W, start.position_W});
+  const GroundTruth truth(*parts.world.world, GroundTruthOptions{metrics_resolution, parts.bounds_W, start.position_W,
+                                                                        experiment.metrics.explorable == "enclosed"});
   for (const std::string& warning : truth.warnings()) logger.Log(LogLevel::kWarning, warning);
+  const double safety = parts.vehicle->specs().safety_radius_m;
+  if (!ExplorableSpaceHolds(truth, *parts.world.world, safety)) {
+    throw StartError(experiment.document, "the free space the start " + Vec(start.position_W) + " reaches (" +
+                                              FormatNumber(truth.explorable_volume_m3()) + " m^3) has no room for the vehicle's "
+                                              "safety sphere (vehicle.safety_radius_m " + FormatNumber(safety) +
+                                              "): the start is inside a solid (an open pillar, say) or a small sealed pocket");
+  }
 
   RunFiles files(options.run_dir);
   files.WriteText("config.yaml", experiment.EffectiveYaml(registry));

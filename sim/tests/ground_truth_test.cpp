@@ -102,6 +102,46 @@ TEST(GroundTruth, RejectsAStartOutsideOrInsideGeometry) {
   EXPECT_THROW(GroundTruth(room, options), ConfigError);
 }
 
+// A room with a floor and walls to z = 2.32 but no ceiling, in bounds up to z = 3: the flood fill
+// leaks over the walls and around them; the enclosed set stops at the walls' top (issue 20).
+TEST(GroundTruth, TheEnclosedSetOfAnOpenTopStopsAtTheWalls) {
+  TriangleMesh mesh;
+  AddBox(mesh, {0.25, 0.25, 0.25}, {2.75, 2.75, 0.45});  // floor
+  for (const double at : {0.25, 2.55}) {
+    AddBox(mesh, {at, 0.25, 0.25}, {at + 0.2, 2.75, 2.32});
+    AddBox(mesh, {0.25, at, 0.25}, {2.75, at + 0.2, 2.32});
+  }
+  const MeshWorld world = WorldOf(mesh);
+  GroundTruthOptions options = RoomOptions();
+  options.enclosed_only = true;
+  const GroundTruth enclosed(world, options);
+  // Free: 20 x 20 voxels on layers 5-22 (centres 0.55-2.25 m; at 2.35 m rays pass over the walls).
+  // Occupied: the floor's top layer and the walls' inner layer beside them.
+  EXPECT_EQ(enclosed.explorable_voxels(), 20 * 20 * 18 + 400 + 4 * 20 * 18);
+  EXPECT_TRUE(enclosed.IsExplorable(enclosed.IndexOf({1.5, 1.5, 2.25})));
+  EXPECT_FALSE(enclosed.IsExplorable(enclosed.IndexOf({1.5, 1.5, 2.35})));
+  EXPECT_EQ(enclosed.open_voxels(), 20 * 20);  // the layer above the walls' top, where it stopped
+  EXPECT_FALSE(IsEnclosed(world, {0.1, 1.5, 1.0}));  // beside the room: no floor under it
+
+  options.enclosed_only = false;
+  const GroundTruth leaking(world, options);
+  EXPECT_GT(leaking.explorable_voxels(), 2 * enclosed.explorable_voxels());
+  EXPECT_TRUE(leaking.IsExplorable(leaking.IndexOf({0.1, 0.1, 0.1})));
+  const Openness open = MeasureOpenness(leaking, world);
+  EXPECT_GT(open.not_enclosed, open.sampled / 2);
+  EXPECT_GT(open.open_above, open.sampled / 2);  // all but those under the floor
+  const Openness closed = MeasureOpenness(enclosed, world);
+  EXPECT_EQ(closed.not_enclosed, 0);
+  EXPECT_EQ(closed.open_above, closed.sampled);
+  EXPECT_NEAR(closed.floor_m2, 4.0, 1e-9);
+  EXPECT_EQ(closed.ceiling_m2, 0.0);
+  EXPECT_NEAR(closed.explorable_box_W.max_W.z(), 2.3, 1e-9);
+
+  options.start_W = Eigen::Vector3d(1.5, 1.5, 2.8);  // above the walls
+  options.enclosed_only = true;
+  EXPECT_THROW(GroundTruth(world, options), ConfigError);
+}
+
 TEST(GroundTruth, CountsExploredVoxelsOfAMap) {
   const MeshWorld world = WorldOf(Room());
   const GroundTruth truth(world, RoomOptions());

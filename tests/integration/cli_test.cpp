@@ -481,4 +481,41 @@ TEST(CliWorld, BadWorldsExitWithAMessageNamingTheFile) {
   EXPECT_THAT(o.output, HasSubstr("outside the exploration bounds"));
 }
 
+// A room with a pillar of four wall boxes and no top or bottom: its inside faces the walls' fronts,
+// so no winding test calls it a solid, but it has no room for the vehicle (issue 20 defect 4).
+const char kOpenPillarWorld[] =
+    "format: mav-worlds/v1\nname: open_pillar\nexploration_bounds_m: {min: [-2, -2, 0], max: [2, 2, 2.5]}\nelements:\n"
+    "  - {id: floor, type: box, pose: [0, 0, -0.05, 0, 0, 0], size: [4.4, 4.4, 0.1]}\n"
+    "  - {id: ceiling, type: box, pose: [0, 0, 2.55, 0, 0, 0], size: [4.4, 4.4, 0.1]}\n"
+    "  - {id: south, type: box, pose: [0, -2.1, 1.25, 0, 0, 0], size: [4.4, 0.2, 2.5]}\n"
+    "  - {id: north, type: box, pose: [0, 2.1, 1.25, 0, 0, 0], size: [4.4, 0.2, 2.5]}\n"
+    "  - {id: west, type: box, pose: [-2.1, 0, 1.25, 0, 0, 0], size: [0.2, 4.4, 2.5]}\n"
+    "  - {id: east, type: box, pose: [2.1, 0, 1.25, 0, 0, 0], size: [0.2, 4.4, 2.5]}\n"
+    "  - {id: pillar_w, type: box, pose: [-0.35, 0, 1.25, 0, 0, 0], size: [0.1, 0.8, 2.5]}\n"
+    "  - {id: pillar_e, type: box, pose: [0.35, 0, 1.25, 0, 0, 0], size: [0.1, 0.8, 2.5]}\n"
+    "  - {id: pillar_s, type: box, pose: [0, -0.35, 1.25, 0, 0, 0], size: [0.6, 0.1, 2.5]}\n"
+    "  - {id: pillar_n, type: box, pose: [0, 0.35, 1.25, 0, 0, 0], size: [0.6, 0.1, 2.5]}\n";
+
+TEST(CliWorld, ChecksTheStartAndRefusesOneInsideAnOpenPillar) {
+  const fs::path world = Write("open_pillar.yaml", kOpenPillarWorld);
+  Outcome o = Mavex("world " + world.string() + " --start 0,0,1.2");
+  EXPECT_EQ(o.code, 2) << o.output;
+  EXPECT_THAT(o.output, HasSubstr("--start: the free space the start reaches has no room for a safety sphere of 0.5 m"));
+  o = Mavex("world " + world.string() + " --start -1.85,0,1.2");
+  EXPECT_EQ(o.code, 2) << o.output;
+  EXPECT_THAT(o.output, HasSubstr("closer than vehicle.body_radius_m (0.2)"));
+  o = Mavex("world " + world.string() + " --start 1.2,1.2,1.2 --json");
+  ASSERT_EQ(o.code, 0) << o.output;
+  const nlohmann::json j = nlohmann::json::parse(o.output.substr(o.output.find('{')));
+  EXPECT_EQ(j["openness"]["not_enclosed_fraction"], 0.0);
+  EXPECT_EQ(j["openness"]["open_above_fraction"], 0.0);
+  EXPECT_GT(j["openness"]["ceiling_m2"].get<double>(), 14.0);  // 4 x 4 m less the pillar
+  // The run refuses it too, before writing anything.
+  const fs::path dir = FreshDir("open_pillar");
+  o = Mavex("run " + kSmallRun + " --out " + dir.string() + " --set world.file=" + world.string() + " --set 'mission.start=[0,0,1.2,0]'");
+  EXPECT_EQ(o.code, 2) << o.output;
+  EXPECT_THAT(o.output, HasSubstr("has no room for the vehicle's safety sphere (vehicle.safety_radius_m 0.35)"));
+  EXPECT_FALSE(fs::exists(dir));
+}
+
 }  // namespace

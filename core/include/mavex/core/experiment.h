@@ -111,6 +111,7 @@ struct MetricsConfig {
   int min_face_pixels = 25;
   double observable_stride_m = 0.5;
   int observable_yaws = 16;
+  std::string explorable = "flood_fill";
   template <class V>
   void Visit(V& v) {
     v("resolution_m", resolution_m, "ground-truth voxel edge, m (null: map.resolution_m)").Positive();
@@ -118,6 +119,8 @@ struct MetricsConfig {
     v("min_face_pixels", min_face_pixels, "smallest projected area of a seen face, pixels").NonNegative();
     v("observable_stride_m", observable_stride_m, "observable faces: camera positions every this much in x and y (and levels through the sampling band every 0.2 m), m").Within(0.05, 5.0);
     v("observable_yaws", observable_yaws, "observable faces: yaws per camera position, evenly around").Within(1, 360);
+    v("explorable", explorable, "explorable set: every free voxel the start's flood fill reaches in the bounds, or only those "
+      "the world encloses (12 of 16 horizontal rays meet a surface: for open meshes, walls only, mines)").OneOf({"flood_fill", "enclosed"});
   }
 };
 

@@ -24,7 +24,19 @@ struct GroundTruthOptions {
   double resolution_m = 0.1;  // metrics.resolution_m
   Aabb bounds_W;              // exploration bounds; the grid covers them from bounds.min
   Eigen::Vector3d start_W = Eigen::Vector3d::Zero();  // where the flood fill starts
+  /// Only through free voxels the world encloses (IsEnclosed): for open meshes (walls only, no
+  /// ceiling, a mine's entrance), whose flood fill leaks out over the bounds.
+  bool enclosed_only = false;
 };
+
+/// Horizontal rays of 16 that must meet a surface for a free voxel to count as enclosed: a
+/// voxel within about half a door's width of an opening to the outside is not.
+constexpr int kEnclosedHits = 12;
+
+/// True when the world encloses p: a surface below it (a floor: not the rock between a mine's
+/// ceiling-less tunnels) and at least kEnclosedHits of MeshWorld::kHorizontalRays horizontal rays
+/// meet a surface (not above the walls of an open top, nor outside an entrance).
+bool IsEnclosed(const MeshWorld& world, const Eigen::Vector3d& p_W);
 
 /// A face between a GT-occupied explorable voxel and a GT-free explorable voxel.
 struct SurfaceFace {
@@ -43,8 +55,8 @@ struct SurfaceFace {
 class GroundTruth {
  public:
   /// Voxelises the world's triangles (planes included). Throws ConfigError when the bounds are
-  /// empty, or the start is outside them or in a GT-occupied voxel; warns when the start seems
-  /// to be inside a solid (MeshWorld::IsInsideSolid).
+  /// empty, or the start is outside them, in a GT-occupied voxel or (enclosed_only) not
+  /// enclosed; warns when the start seems to be inside a solid (MeshWorld::IsInsideSolid).
   GroundTruth(const MeshWorld& world, const GroundTruthOptions& options);
 
   const Eigen::Vector3i& dims() const { return dims_; }
@@ -52,6 +64,9 @@ class GroundTruth {
   const Eigen::Vector3d& origin_W() const { return origin_W_; }
   std::int64_t occupied_voxels() const { return occupied_; }      // GT-occupied, whole grid
   std::int64_t explorable_voxels() const { return explorable_; }  // reached free + adjacent occupied
+  /// With enclosed_only: free voxels next to the explorable set that the world does not enclose
+  /// (where the plain flood fill would have leaked).
+  std::int64_t open_voxels() const { return open_; }
   double explorable_volume_m3() const;
   const std::vector<SurfaceFace>& faces() const { return faces_; }
   bool IsOccupied(const Eigen::Vector3i& index) const;
@@ -69,7 +84,8 @@ class GroundTruth {
   const std::vector<std::string>& warnings() const { return warnings_; }
 
  private:
-  enum Label : std::uint8_t { kFree = 0, kOccupied = 1, kReached = 2 };  // kReached | kOccupied: explorable occupied
+  // kReached | kOccupied: explorable occupied; kOpen: free, not enclosed (enclosed_only)
+  enum Label : std::uint8_t { kFree = 0, kOccupied = 1, kReached = 2, kOpen = 4 };
   std::size_t Linear(const Eigen::Vector3i& i) const {
     return (static_cast<std::size_t>(i.z()) * dims_.y() + i.y()) * dims_.x() + i.x();
   }
@@ -81,10 +97,28 @@ class GroundTruth {
   std::vector<std::uint8_t> labels_;
   std::int64_t occupied_ = 0;
   std::int64_t explorable_ = 0;
+  std::int64_t open_ = 0;
   std::vector<SurfaceFace> faces_;
   Timings timings_;
   std::vector<std::string> warnings_;
 };
+
+/// How open a world is around its explorable set, for `mavex world`: from up to `max_samples`
+/// explorable free voxels evenly through the set (in grid order), the share the world does not
+/// enclose (GroundTruthOptions::enclosed_only; where a flood fill leaks) and the share under an
+/// open top (the upward ray meets nothing); the areas of the floor and ceiling faces; the box of
+/// the explorable voxels.
+struct Openness {
+  std::int64_t sampled = 0, not_enclosed = 0, open_above = 0;
+  double floor_m2 = 0.0, ceiling_m2 = 0.0;
+  Aabb explorable_box_W;
+};
+Openness MeasureOpenness(const GroundTruth& truth, const MeshWorld& world, std::int64_t max_samples = 20000);
+
+/// True when some explorable free voxel's centre is `radius_m` from every surface: a vehicle of
+/// that safety radius has room to move. False inside an open solid (a pillar of four walls) or a
+/// small sealed pocket, which no winding-based test may catch. Stops at the first such voxel.
+bool ExplorableSpaceHolds(const GroundTruth& truth, const MeshWorld& world, double radius_m);
 
 /// The planes of a camera's view volume in the world, for culling boxes conservatively.
 class FrustumCuller {

@@ -32,6 +32,14 @@ class MeshWorld final : public World {
   /// into the tunnel is not a solid to this test.
   bool IsInsideSolid(const Eigen::Vector3d& p_W) const;
 
+  /// Of kHorizontalRays horizontal rays from p, evenly around, how many meet a triangle at any
+  /// distance: all of them inside a room of a walls-only or open-topped mesh and in a tunnel,
+  /// few above the walls, outside an entrance or in the open. Thread-safe.
+  static constexpr int kHorizontalRays = 16;
+  int HorizontalHits(const Eigen::Vector3d& p_W) const;
+  /// True when the ray from p along `direction_W` meets no triangle at any distance.
+  bool RayEscapes(const Eigen::Vector3d& p_W, const Eigen::Vector3d& direction_W) const;
+
   const TriangleMesh& mesh() const { return mesh_; }
 
  private:
@@ -41,6 +49,11 @@ class MeshWorld final : public World {
   Aabb bounding_box_W_;
   std::unique_ptr<Embree> embree_;
 };
+
+/// Why a vehicle of radius `body_radius_m` cannot start at p (outside `bounds_W`, closer than its
+/// body to a surface, inside a solid by MeshWorld::IsInsideSolid); empty when it can. The
+/// mission refuses such a start, `mavex world` reports it.
+std::string StartProblem(const MeshWorld& world, const Aabb& bounds_W, const Eigen::Vector3d& p_W, double body_radius_m);
 
 /// The first point of a spiral search from the bounds' centre, 1 m above their floor, that lies
 /// in the bounds, `clearance_m` from any surface and not inside a solid; none if there is none.
