@@ -10,6 +10,7 @@ import json
 import math
 import os
 import sys
+import textwrap
 
 try:
     import matplotlib
@@ -23,7 +24,6 @@ except ImportError as error:
     sys.exit(4)
 
 WIDTH_IN = 7.0
-LINE_STYLES = ["-", "--", ":", "-."]
 plt.rcParams.update({
     "font.size": 8, "axes.titlesize": 8, "axes.labelsize": 8, "legend.fontsize": 7,
     "xtick.labelsize": 7, "ytick.labelsize": 7, "lines.linewidth": 1.2, "svg.fonttype": "none",
@@ -56,11 +56,12 @@ def band_plot(data, out_dir, name, key, ylabel, scale, reference=None):
     fig, axes = grid_of(len(panels))
     for ax, panel in zip(axes, panels):
         t = panel["t_s"]
-        for k, group in enumerate(panel["groups"]):
+        for group in panel["groups"]:
             mean = [m * scale if m is not None else float("nan") for m in group[key + "_mean"]]
             std = [s * scale if s is not None else float("nan") for s in group[key + "_std"]]
-            # Line styles as well as colours: groups that coincide stay visible, and print in grey.
-            line, = ax.plot(t, mean, label=legend_text(group), linestyle=LINE_STYLES[k % len(LINE_STYLES)])
+            # Colours by planner and line styles by legend, from plots.json: the same in every report;
+            # groups that coincide stay visible, and print in grey.
+            line, = ax.plot(t, mean, label=legend_text(group), color=group["colour"], linestyle=group["line_style"])
             ax.fill_between(t, [m - s for m, s in zip(mean, std)], [m + s for m, s in zip(mean, std)],
                             color=line.get_color(), alpha=0.2, linewidth=0)
         if reference:
@@ -96,8 +97,12 @@ def planning_plot(data, out_dir):
         if not groups:
             ax.text(0.5, 0.5, "no planning iterations", ha="center", va="center", transform=ax.transAxes)
             continue
-        ax.boxplot([g["planning_ms"] for g in groups], labels=[legend_text(g) for g in groups], showmeans=True,
-                   meanprops={"marker": "^", "markersize": 4}, flierprops={"marker": ".", "markersize": 2, "alpha": 0.4})
+        boxes = ax.boxplot([g["planning_ms"] for g in groups], labels=[legend_text(g) for g in groups], showmeans=True,
+                           patch_artist=True, meanprops={"marker": "^", "markersize": 4},
+                           flierprops={"marker": ".", "markersize": 2, "alpha": 0.4})
+        for box, g in zip(boxes["boxes"], groups):
+            box.set_facecolor(g["colour"])
+            box.set_alpha(0.5)
         values = [v for g in groups for v in g["planning_ms"] if v > 0]
         if values and max(values) / max(min(values), 1e-3) > 100:
             ax.set_yscale("log")
@@ -110,6 +115,11 @@ def planning_plot(data, out_dir):
     save(fig, out_dir, "planning_time")
 
 
+def title_of(label, columns):
+    """A label wrapped to its panel's width, so that neighbouring titles do not overlap."""
+    return "\n".join(textwrap.wrap(label, width=max(20, 120 // columns)))
+
+
 def topdown_plot(data, out_dir):
     entries = data["topdown"]
     columns = max(1, min(3, len(entries)))
@@ -119,8 +129,10 @@ def topdown_plot(data, out_dir):
     heights = []
     for r in range(rows):
         row = [e for e in entries[r * columns:(r + 1) * columns] if "width" in e]
-        aspect = max([e["height"] / e["width"] for e in row] or [1.0])
-        heights.append(0.75 * panel_width * aspect + 0.7)
+        aspect = max([(e["world_extent"][3] - e["world_extent"][2]) / (e["world_extent"][1] - e["world_extent"][0])
+                      for e in row] or [1.0])
+        lines = max([title_of(e["label"], columns).count("\n") for e in entries[r * columns:(r + 1) * columns]] or [0])
+        heights.append(0.75 * panel_width * aspect + 0.7 + 0.12 * lines)
     fig, axes = plt.subplots(rows, columns, figsize=(WIDTH_IN, sum(heights)), squeeze=False,
                              gridspec_kw={"height_ratios": heights})
     flat = [a for row in axes for a in row]
@@ -130,12 +142,12 @@ def topdown_plot(data, out_dir):
     for ax, entry in zip(flat, entries):
         ax.grid(False)
         if "error" in entry:
-            ax.set_title(entry["label"])
+            ax.set_title(title_of(entry["label"], columns), fontsize=7)
             ax.text(0.5, 0.5, entry["error"], ha="center", va="center", wrap=True, fontsize=6, transform=ax.transAxes)
             ax.set_axis_off()
             continue
         z0, z1 = entry["z_band_m"]
-        ax.set_title(entry["label"])
+        ax.set_title(title_of(entry["label"], columns), fontsize=7)
         w, h, r = entry["width"], entry["height"], entry["resolution_m"]
         cells = entry["cells"]
         image = [[int(cells[j * w + i]) for i in range(w)] for j in range(h)]
@@ -147,6 +159,7 @@ def topdown_plot(data, out_dir):
             segments = [[points[k], points[k + 1]] for k in range(len(points) - 1)]
             line = LineCollection(segments, cmap="viridis", linewidth=1.0)
             line.set_array([p[0] for p in track[:-1]])
+            line.set_clim(0.0, max(entry["world_t_max_s"], 1e-9))  # one time scale per world
             ax.add_collection(line)
             ax.plot(*points[0], marker="o", color="tab:green", markersize=4, markeredgecolor="white", markeredgewidth=0.5)
             ax.plot(*points[-1], marker="s", color="tab:red", markersize=4, markeredgecolor="white", markeredgewidth=0.5)
@@ -155,6 +168,8 @@ def topdown_plot(data, out_dir):
             bar.ax.tick_params(labelsize=6)
         ax.set_xlabel("x (m); map slice z %.1f-%.1f m" % (z0, z1))
         ax.set_ylabel("y (m)")
+        ax.set_xlim(entry["world_extent"][0], entry["world_extent"][1])  # one extent per world
+        ax.set_ylim(entry["world_extent"][2], entry["world_extent"][3])
         ax.set_aspect("equal")
     fig.tight_layout()
     save(fig, out_dir, "topdown")

@@ -4,6 +4,7 @@
 #include <sys/wait.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <fstream>
 #include <iomanip>
@@ -327,7 +328,33 @@ std::string MarkdownReport(const std::vector<fs::path>& folders, const std::vect
   return md.str();
 }
 
-// Per world, a band of explored volume and coverage per group on a shared time grid.
+}  // namespace
+
+PlotStyle StyleOf(const std::string& goal_selector, const std::string& path_planner, const std::string& legend) {
+  // The shipped planners keep their colours; others take one of the rest by a hash of their name.
+  static const std::map<std::string, std::string> kShipped = {
+      {"nearest_frontier+rrt_star", "#1f77b4"}, {"frontier_entropy+rrt_star", "#ff7f0e"},
+      {"nbvp+rrt_star", "#2ca02c"},             {"lattice_gain+lattice_coverage", "#d62728"},
+      {"lattice_gain+lattice_shortest", "#9467bd"}, {"frontier_tour+rrt_star", "#8c564b"}};
+  static const char* const kOthers[] = {"#e377c2", "#7f7f7f", "#bcbd22", "#17becf"};
+  static const char* const kStyles[] = {"-", "--", ":", "-."};
+  const auto fnv1a = [](const std::string& text) {
+    std::uint64_t h = 1469598103934665603ull;
+    for (const unsigned char c : text) h = (h ^ c) * 1099511628211ull;
+    return h;
+  };
+  const std::string planner = goal_selector + "+" + path_planner;
+  const auto shipped = kShipped.find(planner);
+  PlotStyle style;
+  style.colour = shipped != kShipped.end() ? shipped->second : kOthers[fnv1a(planner) % 4];
+  style.line_style = kStyles[fnv1a(legend) % 4];
+  return style;
+}
+
+namespace {
+
+// Per world, a band of explored volume and coverage per group on a shared time grid; top-down
+// maps with one scale per world.
 Json PlotData(const std::vector<Group>& groups) {
   Json data;
   data["mavex_version"] = Version();
@@ -369,7 +396,10 @@ Json PlotData(const std::vector<Group>& groups) {
       if (legend.empty()) legend = in_world[i]->label;
       const Band v = MeanBand(volume[i], grid);
       const Band c = MeanBand(coverage[i], grid);
+      const nlohmann::json& summary = in_world[i]->runs[0]->summary;
+      const PlotStyle style = StyleOf(summary.value("goal_selector", ""), summary.value("path_planner", ""), legend);
       panel["groups"].push_back({{"label", in_world[i]->label}, {"legend", legend}, {"runs", in_world[i]->runs.size()},
+                                 {"colour", style.colour}, {"line_style", style.line_style},
                                  {"explored_mean", v.mean}, {"explored_std", v.std},
                                  {"coverage_mean", c.mean}, {"coverage_std", c.std},
                                  {"planning_ms", PooledPlanningMs(*in_world[i])}});
@@ -391,6 +421,24 @@ Json PlotData(const std::vector<Group>& groups) {
       entry["error"] = e.what();
     }
     data["topdown"].push_back(entry);
+  }
+  // One scale per world: every map of a world drawn over the same extent, its flights coloured
+  // over the same time range.
+  std::map<std::string, std::array<double, 5>> scale;  // x0, x1, y0, y1, t_max
+  for (const Json& e : data["topdown"]) {
+    if (!e.contains("width")) continue;
+    const double r = e["resolution_m"], x0 = e["x0"], y0 = e["y0"];
+    const double x1 = x0 + r * e["width"].get<double>(), y1 = y0 + r * e["height"].get<double>();
+    const double t = e["trajectory"].empty() ? 0.0 : e["trajectory"].back()[0].get<double>();
+    const auto [it, first] = scale.try_emplace(e["world"], std::array<double, 5>{x0, x1, y0, y1, t});
+    if (!first) it->second = {std::min(it->second[0], x0), std::max(it->second[1], x1), std::min(it->second[2], y0),
+                              std::max(it->second[3], y1), std::max(it->second[4], t)};
+  }
+  for (Json& e : data["topdown"]) {
+    if (!e.contains("width")) continue;
+    const std::array<double, 5>& w = scale.at(e["world"]);
+    e["world_extent"] = {w[0], w[1], w[2], w[3]};
+    e["world_t_max_s"] = w[4];
   }
   return data;
 }

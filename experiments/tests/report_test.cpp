@@ -164,6 +164,31 @@ TEST(WriteReport, TablesHoldMeanStdAndCountsPerGroup) {
   EXPECT_TRUE(fs::exists(out / "report" / "plots.json"));
 }
 
+// Colours by planner and line styles by legend: neither depends on which groups a report has,
+// nor their order (issue 20: a planner's colour changed between reports).
+TEST(StyleOf, APlannersColourIsTheSameInEveryReport) {
+  EXPECT_EQ(StyleOf("frontier_entropy", "rrt_star", "frontier_entropy").colour, "#ff7f0e");
+  EXPECT_EQ(StyleOf("frontier_entropy", "rrt_star", "frontier_entropy, 0.4").colour, "#ff7f0e");
+  EXPECT_NE(StyleOf("lattice_gain", "lattice_coverage", "x").colour, StyleOf("lattice_gain", "lattice_shortest", "x").colour);
+  const PlotStyle other = StyleOf("my_selector", "my_planner", "mine");
+  EXPECT_EQ(other.colour, StyleOf("my_selector", "my_planner", "theirs").colour);
+  EXPECT_THAT((std::vector<std::string>{"#e377c2", "#7f7f7f", "#bcbd22", "#17becf"}), ::testing::Contains(other.colour));
+  EXPECT_EQ(other.line_style, StyleOf("a", "b", "mine").line_style);
+
+  const fs::path out = FakeSweep();
+  ReportOptions options;
+  options.out_dir = out / "report";
+  options.plots = false;
+  WriteReport({out}, options);
+  std::ifstream in(out / "report" / "plots.json");
+  const nlohmann::json plots = nlohmann::json::parse(in);
+  ASSERT_EQ(plots["panels"][0]["groups"].size(), 2u);
+  for (const nlohmann::json& g : plots["panels"][0]["groups"]) {
+    EXPECT_EQ(g["colour"], "#1f77b4");  // both nearest_frontier + rrt_star
+    EXPECT_EQ(g["line_style"], StyleOf("nearest_frontier", "rrt_star", g["legend"]).line_style);
+  }
+}
+
 TEST(TopDown, SlicesTheMapThroughTheSamplingBand) {
   const fs::path run = Fresh("topdown");
   octomap::OcTree tree(0.5);

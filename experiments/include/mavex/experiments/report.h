@@ -64,6 +64,15 @@ Band MeanBand(const std::vector<Series>& series, const std::vector<double>& grid
 
 /// A top-down picture of a run: the final map sliced through a height band (every known voxel
 /// whose cube meets the band; occupied beats free), and the flown trajectory.
+/// How a group is drawn in every report: its colour by its planner (goal selector and path
+/// planner; the shipped ones fixed, others by a hash of the names), its line style by a hash of
+/// its legend, so neither depends on the order or number of groups.
+struct PlotStyle {
+  std::string colour;      // "#rrggbb"
+  std::string line_style;  // matplotlib's "-", "--", ":", "-."
+};
+PlotStyle StyleOf(const std::string& goal_selector, const std::string& path_planner, const std::string& legend);
+
 struct TopDown {
   double resolution_m = 0.0;
   double x0 = 0.0, y0 = 0.0;           // world position of cell (0, 0)'s lower corner
