@@ -1,5 +1,8 @@
 # The Edgar mine (GBPlanner's world: tunnels over 287 x 507 m) at r = 0.5 m with a 10 m camera,
-# band 0.5-4 m. The start is inside a tunnel (the bounds' centre is rock).
+# band 0.5-4 m. The start is inside a tunnel (the bounds' centre is rock). Cap 2800 s: twice the
+# tunnels' total length at 1.5 m/s, for the ways back out of dead ends; the length is about
+# 2,100 m (the enclosed set's floor, 8,458 m^2, over the tunnels' median width, 4.0 m: the
+# narrowest horizontal chord 1 m above each floor face).
 # The mesh is open: no ceiling (98.8 % of the flood fill's free voxels see the sky) and open
 # entrances, so the plain flood fill is the whole bounding box. It is judged by the enclosed
 # set (metrics.explorable: enclosed; 60,890 m^3 at 0.5 m), and empty pixels clear free space to
@@ -11,5 +14,5 @@ sensor: {type: depth_camera, width_px: 320, height_px: 240, hfov_deg: 90.0, vfov
 vehicle: {type: multirotor, max_speed_mps: 1.5, max_yaw_rate_radps: 0.75, safety_radius_m: 0.5, body_radius_m: 0.2}
 path_planner: {type: rrt_star}
 goal_selector: {type: nearest_frontier}
-mission: {start: [0.0, 0.0, 1.0, 0.0], max_time_s: 1200.0, sampling_z_m: [0.5, 4.0]}
+mission: {start: [0.0, 0.0, 1.0, 0.0], max_time_s: 2800.0, sampling_z_m: [0.5, 4.0]}
 metrics: {explorable: enclosed}
