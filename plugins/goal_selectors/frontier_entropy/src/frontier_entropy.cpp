@@ -73,6 +73,9 @@ std::vector<YawValue> Views(const UtilityResult& r, bool trade_yaw_for_time) {
   return {YawValue{r.yaw_rad, r.value}};
 }
 
+// A planned path shorter than this goes nowhere, m.
+constexpr double kStayM = 0.05;
+
 }  // namespace
 
 YawRate BestYawRate(const std::vector<YawValue>& views, double start_yaw_rad, double length_m, const VehicleSpecs& vehicle,
@@ -173,8 +176,16 @@ GoalResult SelectByEntropy(const std::vector<Candidate>& candidates, const GoalR
         s.views = Views(BestYaw(tools.utility, end, s.pose_W.yaw_rad), options.trade_yaw_for_time);
         s.pose_W.position_W = end;
       }
-      // T(W) = max(length / v_max, |yaw change| / w_max) (§IV-F.2), now over the path.
-      const YawRate rate = BestYawRate(s.views, start.yaw_rad, s.path.LengthM(), v);
+      // T(W) = max(length / v_max, |yaw change| / w_max) (§IV-F.2), now over the path. A path
+      // that ends where the vehicle is (an unsafe candidate whose safe end is the start) is a
+      // turn in place and must turn as far as one: else its T is near 0 and its H, which the
+      // vehicle's current view did not clear, would be worth ~1e9 and chosen again and again.
+      const bool stays = s.path.LengthM() < kStayM;
+      const YawRate rate = BestYawRate(s.views, start.yaw_rad, s.path.LengthM(), v, stays ? tools.min_turn_rad : 0.0);
+      if (rate.utility <= 0.0) {
+        s.report.plan_status = PlanResult::Status::kGoalBlocked;  // counts against its block
+        continue;
+      }
       s.entropy = rate.entropy;
       s.pose_W.yaw_rad = rate.yaw_rad;
       s.report.gain = s.entropy;

@@ -236,6 +236,29 @@ TEST(SelectByEntropy, TurnsInPlaceMovesUnsafeCandidatesAndSaysWhenNothingIsLeft)
   EXPECT_EQ(planner.calls, 0);
 }
 
+// An unsafe candidate whose safe end is where the vehicle is: a turn in place, held to the least
+// turn (issue 20: with T near 0, such goals were worth ~1e9 and chosen again and again, the
+// vehicle hovering in known space).
+TEST(SelectByEntropy, APathThatEndsWhereTheVehicleIsMustTurnAsFarAsATurnInPlace) {
+  PointVehicle vehicle;
+  FieldUtility utility;
+  utility.field = [](const Eigen::Vector3d&) { return 5.0; };
+  ScriptedPlanner planner;
+  planner.ends = [](const Eigen::Vector3d&) { return Eigen::Vector3d(0.0, 0.0, 1.5); };  // the start
+  planner.via = planner.ends;
+  const Tools tools{planner, vehicle, utility, 5.0 * M_PI / 180.0};
+  std::vector<Candidate> candidates = Line({2});
+  candidates.pop_back();  // no turn-in-place candidate of its own
+  utility.best_yaw = 0.0;  // where it looks already
+  GoalResult r = SelectByEntropy(candidates, At({0.0, 0.0, 1.5}), tools, {true, false}, StopCondition::Never());
+  EXPECT_EQ(r.status, GoalResult::Status::kNoReachable) << r.message;
+  EXPECT_EQ(r.candidates[0].plan_status, PlanResult::Status::kGoalBlocked);  // counts against its block
+  utility.best_yaw = M_PI / 2;
+  r = SelectByEntropy(candidates, At({0.0, 0.0, 1.5}), tools, {true, false}, StopCondition::Never());
+  ASSERT_EQ(r.status, GoalResult::Status::kFound) << r.message;
+  EXPECT_DOUBLE_EQ(r.utility, 5.0 / (M_PI / 2));  // a quarter turn at 1 rad/s
+}
+
 TEST(SelectByEntropy, AnEntropyFloorLeavesPoorCandidatesUnplannedAndCountedAgainstTheirBlocks) {
   PointVehicle vehicle;
   FieldUtility utility;
