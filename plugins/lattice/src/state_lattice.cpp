@@ -326,21 +326,31 @@ LatticeSearch::LatticeSearch(const StateLattice& lattice, LatticeCollision& coll
     }
   }
   std::stable_sort(near.begin(), near.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
-  const auto join = [&](bool escape) {
+  // The way out of a start whose sphere is not free: first along a segment that keeps the body's
+  // clearance, unknown space free (a segment checked at half a voxel passed 0.18 m from a wall's
+  // end with a 0.2 m body, the maze's one collision); else out of the start's own voxel at half a
+  // voxel (a vehicle whose own voxel turned occupied must get out).
+  const double clearance = SphereRadiusForClearance(vehicle.specs().body_radius_m, s.resolution_m);
+  enum class Join { kNear, kKeepingClearance, kLeavingTheVoxel };
+  const auto join = [&](Join how) {
     for (const auto& [d, i] : near) {
-      if (!escape && d > s.spacing_m * 1.8) break;  // the states around the start's cell
+      if (how == Join::kNear && d > s.spacing_m * 1.8) break;  // the states around the start's cell
       if (!collision.IsStateFree(i)) continue;
       const Eigen::Vector3d p = collision.StatePose({i, heading}).position_W;
-      const bool free = escape ? map.IsSweptSphereFree(LeavingVoxel(start_W.position_W, p, s.resolution_m), p, 0.5 * s.resolution_m, UnknownSpace::kFree)
-                               : map.IsSweptSphereFree(start_W.position_W, p, s.safety_radius_m, UnknownSpace::kBlocked);
+      const bool free =
+          how == Join::kNear ? map.IsSweptSphereFree(start_W.position_W, p, s.safety_radius_m, UnknownSpace::kBlocked)
+          : how == Join::kKeepingClearance
+              ? map.IsSweptSphereFree(start_W.position_W, p, clearance, UnknownSpace::kFree)
+              : map.IsSweptSphereFree(LeavingVoxel(start_W.position_W, p, s.resolution_m), p, 0.5 * s.resolution_m, UnknownSpace::kFree);
       if (!free) continue;
       search_.AddStart(PackKey(i, heading), vehicle.SegmentTimeS(start_W, Pose(p, Headings()[heading].yaw_rad)));
       started_ = true;
-      if (escape) return;  // the nearest way out only
+      if (how != Join::kNear) return;  // the nearest way out only
     }
   };
-  join(false);
-  if (!started_) join(true);
+  join(Join::kNear);
+  if (!started_) join(Join::kKeepingClearance);
+  if (!started_) join(Join::kLeavingTheVoxel);
 }
 
 std::optional<BestFirstSearch::Settled> LatticeSearch::Next() {
