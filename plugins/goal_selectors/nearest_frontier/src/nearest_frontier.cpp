@@ -37,17 +37,6 @@ std::vector<FrontierTarget> FrontierTargets(const Map& map, const GoalRequest& r
   return targets;
 }
 
-void AssignTravelYaws(Path& path_W, const Eigen::Vector3d& look_at_W) {
-  auto& w = path_W.waypoints_W;
-  for (std::size_t i = 1; i < w.size(); ++i) {
-    const Eigen::Vector3d d = w[i].position_W - w[i - 1].position_W;
-    w[i].yaw_rad = d.head<2>().norm() > 1e-6 ? std::atan2(d.y(), d.x()) : w[i - 1].yaw_rad;
-  }
-  if (w.empty()) return;
-  const Eigen::Vector3d d = look_at_W - w.back().position_W;
-  if (d.head<2>().norm() > 0.1) w.back().yaw_rad = std::atan2(d.y(), d.x());
-}
-
 using lattice::PackKey;
 
 Wavefront::Wavefront(const Map& map, const Eigen::Vector3d& origin_W, const std::vector<Eigen::Vector3d>& targets_W,
@@ -192,7 +181,7 @@ GoalResult SelectNearest(const std::vector<FrontierTarget>& targets, const Wavef
       result.candidates.push_back(candidate);
       continue;
     }
-    AssignTravelYaws(plan.path_W, target->voxel_W);
+    lattice::AssignTravelYaws(plan.path_W, target->voxel_W);
     plan.cost_s = vehicle.PathTimeS(plan.path_W);
     candidate.pose_W = plan.path_W.waypoints_W.back();
     candidate.cost_s = plan.cost_s;

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "grid_search.h"
+#include "travel_yaws.h"
 #include "mavex/core/goal_selector.h"
 #include "mavex/core/map.h"
 #include "mavex/core/params.h"
@@ -52,9 +53,6 @@ struct Area {
 /// that faces unknown space in the bounds.
 std::vector<FrontierTarget> FrontierTargets(const Map& map, const GoalRequest& request, const Area& area);
 
-/// Yaws along a path: every waypoint after the first faces along the segment that reaches it,
-/// the last faces `look_at_W` (horizontally) unless it is within 0.1 m.
-void AssignTravelYaws(Path& path_W, const Eigen::Vector3d& look_at_W);
 
 struct WavefrontOptions {
   double step_m = 0.25;      // lattice spacing

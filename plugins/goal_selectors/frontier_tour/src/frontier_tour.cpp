@@ -1,0 +1,297 @@
+#include "frontier_tour.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <string>
+
+#include "grid_search.h"
+#include "travel_yaws.h"
+
+namespace mavex::frontier_tour {
+
+std::vector<Viewpoint> FindViewpoints(const Map& map, const std::vector<Eigen::Vector3d>& voxels_W, const Eigen::Vector3d& centre_W,
+                                      const Area& area, const ViewOptions& o) {
+  std::vector<Eigen::Vector3d> checked;
+  const std::size_t stride = std::max<std::size_t>(1, (voxels_W.size() + o.max_voxels_checked - 1) / o.max_voxels_checked);
+  for (std::size_t k = 0; k < voxels_W.size(); k += stride) checked.push_back(voxels_W[k]);
+  std::vector<Viewpoint> found;
+  const int rings = static_cast<int>(std::floor(o.max_view_distance_m + 1e-9));
+  for (int ring = 1; ring <= rings; ++ring) {
+    for (int k = 0; k < o.ring_points; ++k) {
+      const double angle = 2.0 * M_PI * k / o.ring_points;
+      Eigen::Vector3d p = centre_W + ring * Eigen::Vector3d(std::cos(angle), std::sin(angle), 0.0);
+      p.z() = std::clamp(p.z(), area.min_z_m, area.max_z_m);
+      if (area.bounds_W.IsValid() && !area.bounds_W.Contains(p)) continue;
+      if (!map.IsSphereFree(p, o.radius_m, UnknownSpace::kBlocked)) continue;
+      const double yaw = std::atan2(centre_W.y() - p.y(), centre_W.x() - p.x());
+      int sees = 0;
+      for (const Eigen::Vector3d& v : checked) {
+        const Eigen::Vector3d d = v - p;
+        const double distance = d.norm(), horizontal = d.head<2>().norm();
+        if (distance > o.range_m || horizontal < 1e-6) continue;
+        if (std::abs(WrapAngle(std::atan2(d.y(), d.x()) - yaw)) > 0.5 * o.hfov_rad) continue;
+        if (std::abs(std::atan2(d.z(), horizontal)) > 0.5 * o.vfov_rad) continue;
+        if (map.Raycast(p, d / distance, distance).status == RaycastResult::Status::kHit) continue;
+        ++sees;
+      }
+      if (sees > 0) found.push_back(Viewpoint{Pose(p, yaw), sees});
+    }
+  }
+  std::stable_sort(found.begin(), found.end(), [](const Viewpoint& a, const Viewpoint& b) { return a.sees > b.sees; });
+  std::vector<Viewpoint> best;
+  for (const Viewpoint& v : found) {
+    if (static_cast<int>(best.size()) >= o.max_viewpoints || 2 * v.sees < found.front().sees) break;
+    best.push_back(v);
+  }
+  return best;
+}
+
+const std::vector<Cluster>& ClusterSet::Update(const Map& map, const GoalRequest& request, const Area& area, const ViewOptions& o) {
+  searched_ = 0;
+  clusters_.clear();
+  const int blocks_per_cube = std::max(1, static_cast<int>(std::lround(cluster_size_m_ / (8.0 * map.specs().resolution_m))));
+  std::map<lattice::LatticeKey, std::vector<const FrontierBlock*>> cubes;  // in key order: deterministic
+  for (const FrontierBlock& block : map.FrontierBlocks()) {
+    if (block.frontier_voxels < request.min_frontier_voxels) continue;
+    if (std::binary_search(request.blacklisted_blocks.begin(), request.blacklisted_blocks.end(), block.morton)) continue;
+    const Eigen::Vector3i cube = (block.block_index.cast<double>() / blocks_per_cube).array().floor().cast<int>();
+    cubes[lattice::PackKey(cube)].push_back(&block);
+  }
+  std::unordered_map<std::uint64_t, Cluster> kept;
+  for (const auto& [key, blocks] : cubes) {
+    std::vector<std::pair<std::uint64_t, int>> members;
+    for (const FrontierBlock* b : blocks) members.emplace_back(b->morton, b->frontier_voxels);
+    const auto cached = cache_.find(key);
+    if (cached != cache_.end() && cached->second.members == members) {
+      clusters_.push_back(cached->second);
+      kept.emplace(key, cached->second);
+      continue;
+    }
+    std::vector<Eigen::Vector3d> usable;
+    std::uint64_t representative = 0;
+    std::size_t most = 0;
+    for (const FrontierBlock* b : blocks) {
+      const std::size_t before = usable.size();
+      for (const Eigen::Vector3d& voxel : map.FrontierVoxels(*b)) {
+        if (area.bounds_W.IsValid() && !area.bounds_W.Contains(voxel)) continue;
+        if (FacesUnknownInBounds(map, voxel, area.bounds_W)) usable.push_back(voxel);
+      }
+      if (usable.size() - before > most) most = usable.size() - before, representative = b->morton;
+    }
+    if (usable.empty()) continue;
+    Cluster cluster;
+    cluster.block = representative;
+    cluster.members = std::move(members);
+    for (const Eigen::Vector3d& v : usable) cluster.centre_W += v / static_cast<double>(usable.size());
+    cluster.viewpoints = FindViewpoints(map, usable, cluster.centre_W, area, o);
+    ++searched_;
+    clusters_.push_back(cluster);
+    kept.emplace(key, std::move(cluster));
+  }
+  cache_ = std::move(kept);
+  return clusters_;
+}
+
+void ClusterSet::Forget(std::uint64_t block) {
+  for (auto it = cache_.begin(); it != cache_.end(); ++it) {
+    if (it->second.block == block) {
+      cache_.erase(it);
+      return;
+    }
+  }
+}
+
+double TourCost(const std::vector<int>& order, const std::vector<double>& from_start, const std::vector<std::vector<double>>& between) {
+  if (order.empty()) return 0.0;
+  double cost = from_start[order[0]];
+  for (std::size_t k = 1; k < order.size(); ++k) cost += between[order[k - 1]][order[k]];
+  return cost;
+}
+
+std::vector<int> SolveOpenTour(const std::vector<double>& from_start, const std::vector<std::vector<double>>& between, int max_passes) {
+  const int n = static_cast<int>(from_start.size());
+  std::vector<int> order;
+  std::vector<bool> visited(n, false);
+  for (int step = 0; step < n; ++step) {
+    int next = -1;
+    double best = std::numeric_limits<double>::infinity();
+    for (int j = 0; j < n; ++j) {
+      if (visited[j]) continue;
+      const double c = order.empty() ? from_start[j] : between[order.back()][j];
+      if (next < 0 || c < best) next = j, best = c;
+    }
+    visited[next] = true;
+    order.push_back(next);
+  }
+  // Improvements of the open path start, o_0, ..., o_{n-1}, with e(start, x) = from_start[x] and
+  // nothing after the last node: 2-opt (reverse o_i..o_j) and or-opt (move o_i..o_j, up to three
+  // nodes, either way round, into another gap), each applied when it shortens the tour.
+  const auto e = [&](int x, int y) { return y < 0 ? 0.0 : x < 0 ? from_start[y] : between[x][y]; };
+  const auto at = [&](int position) { return position < 0 || position >= n ? -1 : order[position]; };
+  for (int pass = 0; pass < max_passes; ++pass) {
+    bool improved = false;
+    for (int i = 0; i < n - 1; ++i) {
+      for (int j = i + 1; j < n; ++j) {
+        const double before = e(at(i - 1), order[i]) + e(order[j], at(j + 1));
+        const double after = e(at(i - 1), order[j]) + e(order[i], at(j + 1));
+        if (after < before - 1e-9) {
+          std::reverse(order.begin() + i, order.begin() + j + 1);
+          improved = true;
+        }
+      }
+    }
+    for (int length = 1; length <= 3 && !improved; ++length) {
+      for (int i = 0; i + length <= n && !improved; ++i) {
+        const int j = i + length - 1;
+        const double removed = e(at(i - 1), at(j + 1)) - e(at(i - 1), order[i]) - e(order[j], at(j + 1));
+        for (int g = 0; g <= n && !improved; ++g) {
+          if (g >= i && g <= j + 1) continue;  // the segment's own gaps
+          const int a = at(g - 1), b = at(g);
+          for (const bool reversed : {false, true}) {
+            const int first = reversed ? order[j] : order[i], last = reversed ? order[i] : order[j];
+            const double delta = removed + e(a, first) + e(last, b) - e(a, b);
+            if (delta >= -1e-9) continue;
+            std::vector<int> segment(order.begin() + i, order.begin() + j + 1);
+            if (reversed) std::reverse(segment.begin(), segment.end());
+            std::vector<int> rest;
+            for (int k = 0; k < n; ++k) {
+              if (k == g) rest.insert(rest.end(), segment.begin(), segment.end());
+              if (k < i || k > j) rest.push_back(order[k]);
+            }
+            if (g == n) rest.insert(rest.end(), segment.begin(), segment.end());
+            order = std::move(rest);
+            improved = true;
+            break;
+          }
+        }
+      }
+    }
+    if (!improved) break;
+  }
+  return order;
+}
+
+GoalResult SelectByTour(const std::vector<Cluster>& clusters, const GoalRequest& request, PathPlanner& planner,
+                        const Vehicle& vehicle, const TourOptions& options, const StopCondition& stop) {
+  GoalResult result;
+  if (clusters.empty()) {
+    result.status = GoalResult::Status::kExhausted;
+    result.message = "no usable frontier block";
+    return result;
+  }
+  const Pose& start = request.current_W;
+  std::vector<int> nodes;  // clusters with viewpoints
+  for (std::size_t i = 0; i < clusters.size(); ++i) {
+    if (!clusters[i].viewpoints.empty()) {
+      nodes.push_back(static_cast<int>(i));
+      continue;
+    }
+    GoalCandidate blind;
+    blind.pose_W = Pose(clusters[i].centre_W, start.yaw_rad);
+    blind.plan_status = PlanResult::Status::kGoalBlocked;  // counts against its block
+    blind.block = clusters[i].block;
+    result.candidates.push_back(blind);
+  }
+  if (nodes.empty()) {
+    result.status = GoalResult::Status::kNoReachable;
+    result.message = "no viewpoint sees any of the " + std::to_string(clusters.size()) + " frontier clusters";
+    return result;
+  }
+  const auto view = [&](int node, int choice) -> const Pose& { return clusters[nodes[node]].viewpoints[choice].pose_W; };
+  const int n = static_cast<int>(nodes.size());
+  std::vector<double> from_start(n);
+  std::vector<std::vector<double>> between(n, std::vector<double>(n, 0.0));
+  for (int a = 0; a < n; ++a) {
+    from_start[a] = vehicle.SegmentTimeS(start, view(a, 0));
+    for (int b = a + 1; b < n; ++b) between[a][b] = between[b][a] = vehicle.SegmentTimeS(view(a, 0), view(b, 0));
+  }
+  const std::vector<int> order = SolveOpenTour(from_start, between);
+
+  // The first clusters' viewpoints chosen together: the shortest way from the vehicle through one
+  // viewpoint of each to the next cluster's best (layers of a DAG, in tour order).
+  std::vector<int> choice(n, 0);
+  const int layers = std::min(options.refine_clusters, n);
+  if (layers > 0) {
+    std::vector<std::vector<double>> cost(layers);
+    std::vector<std::vector<int>> from(layers);
+    for (int l = 0; l < layers; ++l) {
+      const int options_here = static_cast<int>(clusters[nodes[order[l]]].viewpoints.size());
+      cost[l].assign(options_here, std::numeric_limits<double>::infinity());
+      from[l].assign(options_here, -1);
+      for (int o = 0; o < options_here; ++o) {
+        if (l == 0) {
+          cost[l][o] = vehicle.SegmentTimeS(start, view(order[l], o));
+          continue;
+        }
+        for (int p = 0; p < static_cast<int>(cost[l - 1].size()); ++p) {
+          const double c = cost[l - 1][p] + vehicle.SegmentTimeS(view(order[l - 1], p), view(order[l], o));
+          if (c < cost[l][o]) cost[l][o] = c, from[l][o] = p;
+        }
+      }
+    }
+    int best = 0;
+    double best_cost = std::numeric_limits<double>::infinity();
+    for (int o = 0; o < static_cast<int>(cost[layers - 1].size()); ++o) {
+      const double rest = layers < n ? vehicle.SegmentTimeS(view(order[layers - 1], o), view(order[layers], 0)) : 0.0;
+      if (cost[layers - 1][o] + rest < best_cost) best = o, best_cost = cost[layers - 1][o] + rest;
+    }
+    for (int l = layers - 1; l >= 0; --l) {
+      choice[order[l]] = best;
+      best = from[l][best];
+    }
+  }
+
+  int plans = 0;
+  std::size_t rank = 0;
+  for (; rank < order.size(); ++rank) {
+    if (plans >= options.max_plans || stop.ShouldStop(plans)) break;
+    const int node = order[rank];
+    const Cluster& cluster = clusters[nodes[node]];
+    const Viewpoint& viewpoint = cluster.viewpoints[choice[node]];
+    PlanRequest plan_request;
+    plan_request.start_W = start;
+    plan_request.goal_W = viewpoint.pose_W;
+    plan_request.allow_partial = true;
+    PlanResult plan = planner.Plan(plan_request, stop);
+    ++plans;
+    GoalCandidate candidate;
+    candidate.pose_W = viewpoint.pose_W;
+    candidate.plan_status = plan.status;
+    candidate.block = cluster.block;
+    candidate.gain = viewpoint.sees;
+    if (!plan.ok() || plan.path_W.empty()) {
+      result.candidates.push_back(candidate);
+      continue;
+    }
+    lattice::AssignTravelYaws(plan.path_W, cluster.centre_W);
+    candidate.pose_W = plan.path_W.waypoints_W.back();
+    candidate.cost_s = vehicle.PathTimeS(plan.path_W);
+    candidate.utility = 1.0 / (1.0 + candidate.cost_s);
+    result.candidates.push_back(candidate);
+    result.status = GoalResult::Status::kFound;
+    result.path_W = plan.path_W;
+    result.goal_W = plan.path_W.waypoints_W.back();
+    result.utility = candidate.utility;
+    result.target_block = cluster.block;
+    result.message = std::string(ToString(plan.status)) + " path to the tour's cluster " + std::to_string(rank + 1) + " of " +
+                     std::to_string(n) + " (tour " + std::to_string(TourCost(order, from_start, between)) + " s)";
+    ++rank;
+    break;
+  }
+  for (; rank < order.size(); ++rank) {  // not planned: never counted against their blocks
+    GoalCandidate skipped;
+    skipped.pose_W = view(order[rank], choice[order[rank]]);
+    skipped.plan_status = PlanResult::Status::kStopped;
+    skipped.block = clusters[nodes[order[rank]]].block;
+    result.candidates.push_back(skipped);
+  }
+  if (result.status != GoalResult::Status::kFound) {
+    result.status = stop.ShouldStop(plans) ? GoalResult::Status::kStopped : GoalResult::Status::kNoReachable;
+    result.message = "no path to the first " + std::to_string(plans) + " of the tour's " + std::to_string(n) + " clusters";
+  }
+  return result;
+}
+
+}  // namespace mavex::frontier_tour

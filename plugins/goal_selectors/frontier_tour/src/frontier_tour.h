@@ -1,0 +1,133 @@
+#pragma once
+// A global tour over the frontier, after FUEL (Zhou et al. 2021, "FUEL: Fast UAV Exploration
+// using Incremental Frontier Structure and Hierarchical Planning"): frontier clusters kept across
+// selections with a few viewpoints each, an open tour from the vehicle through one viewpoint of
+// every cluster (a TSP by nearest neighbour and 2-opt), the viewpoints of the first clusters
+// chosen again together near the vehicle, and the first one the path planner reaches flown to.
+// The algorithm alone, over the core interfaces.
+#include <Eigen/Core>
+#include <cstdint>
+#include <unordered_map>
+#include <utility>
+#include <vector>
+
+#include "mavex/core/goal_selector.h"
+#include "mavex/core/map.h"
+#include "mavex/core/params.h"
+#include "mavex/core/path_planner.h"
+#include "mavex/core/vehicle.h"
+
+namespace mavex::frontier_tour {
+
+struct FrontierTourConfig {
+  int max_plans = 4;
+  double max_view_distance_m = 3.0;
+  int ring_points = 16;
+  int viewpoints_per_cluster = 3;
+  int refine_clusters = 3;
+  int max_voxels_checked = 32;
+  double cluster_size_m = 2.0;
+  template <class V>
+  void Visit(V& v) {
+    v("max_plans", max_plans, "paths planned per selection at most, to the clusters in tour order").AtLeast(1);
+    v("max_view_distance_m", max_view_distance_m, "viewpoints lie on rings 1 m apart around a cluster's centre, out to this, m").Within(1.0, 20.0);
+    v("ring_points", ring_points, "viewpoint candidates per ring, evenly around").Within(4, 64);
+    v("viewpoints_per_cluster", viewpoints_per_cluster, "viewpoints kept per cluster, the best first").Within(1, 10);
+    v("refine_clusters", refine_clusters, "clusters at the tour's start whose viewpoints are chosen again together (0: none)").Within(0, 10);
+    v("max_voxels_checked", max_voxels_checked, "a cluster's frontier voxels checked for sight from a viewpoint, at most").Within(1, 512);
+    v("cluster_size_m", cluster_size_m, "frontier blocks are clustered in cubes of about this edge (a whole number of blocks, one at least), m").Within(0.1, 20.0);
+  }
+};
+
+/// Where viewpoints may lie.
+struct Area {
+  Aabb bounds_W;                         // exploration bounds (invalid: everywhere)
+  double min_z_m = -1e9, max_z_m = 1e9;  // sampling band
+};
+
+/// How viewpoints are found and judged.
+struct ViewOptions {
+  double radius_m = 0.5;            // the vehicle's planning radius: a viewpoint's sphere is free
+  double max_view_distance_m = 3.0;
+  int ring_points = 16;
+  int max_viewpoints = 3;
+  int max_voxels_checked = 32;
+  double hfov_rad = 1.57, vfov_rad = 1.05;  // the camera's, facing the cluster's centre level
+  double range_m = 5.0;
+};
+
+struct Viewpoint {
+  Pose pose_W;   // facing the cluster's centre
+  int sees = 0;  // of the cluster's checked frontier voxels, those in view and in sight
+};
+
+/// The frontier of the frontier blocks in one cube of the clustering grid, with its viewpoints.
+struct Cluster {
+  std::uint64_t block = 0;  // its block with the most usable frontier voxels: what the mission
+                            // counts failures against (ties: the lower Morton code)
+  std::vector<std::pair<std::uint64_t, int>> members;  // blocks and their frontier voxel counts
+  Eigen::Vector3d centre_W = Eigen::Vector3d::Zero();  // mean of its usable frontier voxels
+  std::vector<Viewpoint> viewpoints;                   // best first; empty: none sees it
+};
+
+/// Viewpoints of a cluster: on rings around its centre 1, 2, ... m out to max_view_distance_m,
+/// ring_points each, at the centre's height clamped into the band, inside the bounds, with a free
+/// sphere (unknown blocked). Each faces the centre and sees those of the voxels (at most
+/// max_voxels_checked, evenly through them) within range and both fields of view that
+/// Map::Raycast reaches without a hit. The best max_viewpoints seeing at least half as many as
+/// the best (and one at least), best first, ties in ring order.
+std::vector<Viewpoint> FindViewpoints(const Map& map, const std::vector<Eigen::Vector3d>& voxels_W, const Eigen::Vector3d& centre_W,
+                                      const Area& area, const ViewOptions& options);
+
+/// The clusters: the frontier blocks with at least `request.min_frontier_voxels` voxels, not
+/// blacklisted, holding frontier voxels inside the bounds that face unknown space inside them,
+/// grouped by cubes of a whole number of blocks about `cluster_size_m` on edge (at 0.1 m, 3 x 3 x
+/// 3 blocks of 0.8 m; lone 8^3-voxel blocks made the vehicle hop 0.05-0.5 m between them). Kept
+/// across selections: a cluster's viewpoints are searched again only when its blocks or their
+/// frontier voxel counts changed (FUEL's incremental frontier structure, at the granularity of
+/// the map's frontier blocks).
+class ClusterSet {
+ public:
+  explicit ClusterSet(double cluster_size_m = 2.0) : cluster_size_m_(cluster_size_m) {}
+  /// Brings the set up to date with the map; the clusters in Morton order.
+  const std::vector<Cluster>& Update(const Map& map, const GoalRequest& request, const Area& area, const ViewOptions& options);
+  /// Clusters whose viewpoints the last Update searched.
+  int searched() const { return searched_; }
+  /// Its viewpoints are searched again at the next Update (a plan to one failed: the map around
+  /// it may have changed while its frontier did not).
+  void Forget(std::uint64_t block);
+  void Clear() { cache_.clear(); }
+
+ private:
+  double cluster_size_m_;
+  std::unordered_map<std::uint64_t, Cluster> cache_;  // by clustering cube
+  std::vector<Cluster> clusters_;
+  int searched_ = 0;
+};
+
+/// An open tour: the order in which to visit nodes 0..n-1 from a start, minimising
+/// from_start[first] + sum of between[a][b] along it, for symmetric `between`. Nearest neighbour
+/// from the start (ties: lower index), then passes of 2-opt reversals and or-opt moves (a run of
+/// up to three nodes, either way round, into another gap: what mends a node left behind) while
+/// one shortens the tour, at most `max_passes`. A heuristic, deterministic.
+std::vector<int> SolveOpenTour(const std::vector<double>& from_start, const std::vector<std::vector<double>>& between,
+                               int max_passes = 100);
+double TourCost(const std::vector<int>& order, const std::vector<double>& from_start, const std::vector<std::vector<double>>& between);
+
+struct TourOptions {
+  int max_plans = 4;
+  int refine_clusters = 3;
+};
+
+/// Tours the clusters with viewpoints (costs: Vehicle::SegmentTimeS between best viewpoints),
+/// chooses the viewpoints of the first `refine_clusters` of the tour again, together, to shorten
+/// the way through them to the next cluster's (a shortest path through one viewpoint per cluster),
+/// then plans to the clusters in tour order (partial paths allowed), at most `max_plans`, and
+/// takes the first path. Yaws: along the path, the goal facing the cluster's centre. Utility
+/// 1 / (1 + flight time, s). Clusters no viewpoint sees report kGoalBlocked (the mission counts
+/// that against their block), clusters not planned kStopped. kExhausted without clusters,
+/// kNoReachable when no path was found.
+GoalResult SelectByTour(const std::vector<Cluster>& clusters, const GoalRequest& request, PathPlanner& planner,
+                        const Vehicle& vehicle, const TourOptions& options, const StopCondition& stop);
+
+}  // namespace mavex::frontier_tour

@@ -1,0 +1,197 @@
+#include "frontier_tour.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <random>
+
+#include "grid_map.h"
+#include "test_doubles.h"
+
+namespace mavex::frontier_tour {
+namespace {
+
+using testing::PointVehicle;
+using testing::ScriptedPlanner;
+
+// Costs between points on a line (start at 0): |a - b|.
+struct LineCosts {
+  std::vector<double> from_start;
+  std::vector<std::vector<double>> between;
+  explicit LineCosts(const std::vector<double>& xs) : between(xs.size(), std::vector<double>(xs.size())) {
+    for (std::size_t a = 0; a < xs.size(); ++a) {
+      from_start.push_back(std::abs(xs[a]));
+      for (std::size_t b = 0; b < xs.size(); ++b) between[a][b] = std::abs(xs[a] - xs[b]);
+    }
+  }
+};
+
+TEST(SolveOpenTour, TwoOptMendsTheNearestNeighboursTour) {
+  // Nearest neighbour: 1, 3, 5, then back to -1.5 (11.5); the best: -1.5 first (8).
+  const LineCosts c({1.0, -1.5, 3.0, 5.0});
+  const std::vector<int> order = SolveOpenTour(c.from_start, c.between);
+  EXPECT_EQ(order, (std::vector<int>{1, 0, 2, 3}));
+  EXPECT_DOUBLE_EQ(TourCost(order, c.from_start, c.between), 8.0);
+  EXPECT_DOUBLE_EQ(TourCost(SolveOpenTour(c.from_start, c.between, 0), c.from_start, c.between), 11.5);  // no pass
+  EXPECT_TRUE(SolveOpenTour({}, {}).empty());
+}
+
+TEST(SolveOpenTour, EndsWhereNoReversalShortensItAndNearTheOptimumOfSmallTours) {
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(-10.0, 10.0);
+  for (int trial = 0; trial < 30; ++trial) {
+    std::vector<Eigen::Vector2d> p(7);
+    for (auto& q : p) q = Eigen::Vector2d(u(rng), u(rng));
+    std::vector<double> from_start;
+    std::vector<std::vector<double>> between(p.size(), std::vector<double>(p.size()));
+    for (std::size_t a = 0; a < p.size(); ++a) {
+      from_start.push_back(p[a].norm());
+      for (std::size_t b = 0; b < p.size(); ++b) between[a][b] = (p[a] - p[b]).norm();
+    }
+    std::vector<int> order = SolveOpenTour(from_start, between);
+    const double cost = TourCost(order, from_start, between);
+    EXPECT_LE(cost, TourCost(SolveOpenTour(from_start, between, 0), from_start, between) + 1e-9);
+    for (std::size_t i = 0; i + 1 < order.size(); ++i) {
+      for (std::size_t j = i + 1; j < order.size(); ++j) {
+        std::vector<int> reversed = order;
+        std::reverse(reversed.begin() + i, reversed.begin() + j + 1);
+        EXPECT_GE(TourCost(reversed, from_start, between), cost - 1e-9) << trial;
+      }
+    }
+    std::vector<int> all(p.size());
+    std::iota(all.begin(), all.end(), 0);
+    double best = 1e18;
+    do best = std::min(best, TourCost(all, from_start, between));
+    while (std::next_permutation(all.begin(), all.end()));
+    EXPECT_LE(cost, 1.25 * best) << trial;  // 2-opt is no exact solver; near the optimum here
+  }
+}
+
+const Aabb kBounds{{0.0, 0.0, 0.0}, {12.8, 12.8, 3.2}};
+
+// A known slab x < 6.4 open to unknown beyond, with a wall across it at x = 4.0-4.2.
+std::unique_ptr<testing::GridMap> SlabWithWall() {
+  auto map = std::make_unique<testing::GridMap>(kBounds, 0.1);
+  map->Fill(Aabb{{0.0, 0.0, 0.0}, {6.4, 12.8, 3.2}}, VoxelState::kFree);
+  map->Fill(Aabb{{4.0, 0.0, 0.0}, {4.2, 12.8, 3.2}}, VoxelState::kOccupied);
+  return map;
+}
+
+ViewOptions Camera() {
+  ViewOptions o;
+  o.radius_m = 0.5;
+  o.max_view_distance_m = 3.0;
+  o.hfov_rad = M_PI / 2;
+  o.vfov_rad = M_PI / 3;
+  o.range_m = 5.0;
+  return o;
+}
+
+TEST(FindViewpoints, FaceTheClusterFromFreeSpaceInTheBandAndInSightOfIt) {
+  const auto map = SlabWithWall();
+  std::vector<Eigen::Vector3d> voxels;
+  for (double y = 6.05; y < 7.0; y += 0.1) {
+    for (double z = 1.05; z < 2.0; z += 0.1) voxels.emplace_back(6.35, y, z);
+  }
+  const Eigen::Vector3d centre(6.35, 6.5, 1.5);
+  const Area area{kBounds, 1.0, 2.0};
+  const std::vector<Viewpoint> views = FindViewpoints(*map, voxels, centre, area, Camera());
+  ASSERT_FALSE(views.empty());
+  EXPECT_LE(views.size(), 3u);
+  for (const Viewpoint& v : views) {
+    const Eigen::Vector3d& p = v.pose_W.position_W;
+    EXPECT_GT(p.x(), 4.2 + 0.5);  // between the wall and the frontier: the wall hides it from beyond
+    EXPECT_LT(p.x(), 6.4 - 0.5);
+    EXPECT_TRUE(map->IsSphereFree(p, 0.5, UnknownSpace::kBlocked));
+    EXPECT_NEAR(v.pose_W.yaw_rad, std::atan2(centre.y() - p.y(), centre.x() - p.x()), 1e-12);
+    EXPECT_GE(2 * v.sees, views.front().sees);
+  }
+  EXPECT_TRUE(std::is_sorted(views.begin(), views.end(), [](const Viewpoint& a, const Viewpoint& b) { return a.sees > b.sees; }));
+  // Out of the band: none.
+  EXPECT_TRUE(FindViewpoints(*map, voxels, centre, Area{kBounds, 5.0, 6.0}, Camera()).empty());
+}
+
+TEST(ClusterSet, SearchesViewpointsOnlyForBlocksWhoseFrontierChanged) {
+  const auto map = SlabWithWall();
+  ClusterSet set;
+  GoalRequest request;
+  request.current_W = Pose(Eigen::Vector3d(5.2, 6.4, 1.5), 0.0);
+  const Area area{kBounds, 1.0, 2.0};
+  const std::vector<Cluster> first = set.Update(*map, request, area, Camera());
+  ASSERT_FALSE(first.empty());
+  EXPECT_EQ(set.searched(), static_cast<int>(first.size()));
+  const std::vector<Cluster> second = set.Update(*map, request, area, Camera());
+  EXPECT_EQ(set.searched(), 0);
+  ASSERT_EQ(second.size(), first.size());
+  set.Forget(first[0].block);
+  set.Update(*map, request, area, Camera());
+  EXPECT_EQ(set.searched(), 1);
+  // Every cluster lies on the open face (blocks on the bounds' faces face unknown space outside them only).
+  for (const Cluster& c : first) EXPECT_NEAR(c.centre_W.x(), 6.35, 1e-9);
+  for (const auto& [block, count] : first[0].members) request.blacklisted_blocks.push_back(block);
+  std::sort(request.blacklisted_blocks.begin(), request.blacklisted_blocks.end());
+  EXPECT_EQ(set.Update(*map, request, area, Camera()).size(), first.size() - 1);
+  // Blocks are clustered: at 0.1 m, cubes of 3 x 3 x 3 blocks (2.4 m).
+  EXPECT_GT(first[0].members.size(), 1u);
+  for (const auto& [block, count] : first[0].members) EXPECT_GT(count, 0);
+}
+
+Cluster At(std::uint64_t block, const std::vector<Eigen::Vector3d>& views) {
+  Cluster c;
+  c.block = block;
+  c.centre_W = views.empty() ? Eigen::Vector3d::Zero() : Eigen::Vector3d(views[0].x(), views[0].y() + 1.0, views[0].z());
+  for (const Eigen::Vector3d& v : views) c.viewpoints.push_back(Viewpoint{Pose(v, 0.0), 10});
+  return c;
+}
+
+TEST(SelectByTour, FliesToTheTourFirstClusterAndFallsBackAlongTheTour) {
+  PointVehicle vehicle;
+  ScriptedPlanner planner;
+  GoalRequest request;
+  request.current_W = Pose(Eigen::Vector3d(0.0, 0.0, 1.0), 0.0);
+  // On a line: x = 1, -1.5, 3, 5. Nearest is x = 1, but the tour goes to -1.5 first.
+  const std::vector<Cluster> clusters = {At(1, {{1, 0, 1}}), At(2, {{-1.5, 0, 1}}), At(3, {{3, 0, 1}}), At(4, {{5, 0, 1}}), At(5, {})};
+  GoalResult r = SelectByTour(clusters, request, planner, vehicle, TourOptions{4, 0}, StopCondition::Never());
+  ASSERT_EQ(r.status, GoalResult::Status::kFound) << r.message;
+  EXPECT_EQ(r.target_block, 2u);
+  EXPECT_EQ(r.goal_W.position_W, Eigen::Vector3d(-1.5, 0, 1));
+  EXPECT_NEAR(r.goal_W.yaw_rad, M_PI / 2, 1e-12);  // facing the cluster's centre
+  EXPECT_EQ(planner.calls, 1);
+  ASSERT_EQ(r.candidates.size(), 5u);
+  EXPECT_EQ(r.candidates[0].block, 5u);  // no viewpoint: counted against its block
+  EXPECT_EQ(r.candidates[0].plan_status, PlanResult::Status::kGoalBlocked);
+  EXPECT_EQ(r.candidates[2].plan_status, PlanResult::Status::kStopped);
+
+  planner.blocked = [](const Eigen::Vector3d& g) { return g.x() < 0.0; };
+  r = SelectByTour(clusters, request, planner, vehicle, TourOptions{4, 0}, StopCondition::Never());
+  ASSERT_EQ(r.status, GoalResult::Status::kFound);
+  EXPECT_EQ(r.target_block, 1u);  // the tour's second
+  EXPECT_EQ(r.candidates[1].plan_status, PlanResult::Status::kNoPath);
+
+  planner.blocked = [](const Eigen::Vector3d&) { return true; };
+  r = SelectByTour(clusters, request, planner, vehicle, TourOptions{2, 0}, StopCondition::Never());
+  EXPECT_EQ(r.status, GoalResult::Status::kNoReachable);
+  EXPECT_EQ(SelectByTour({}, request, planner, vehicle, TourOptions{}, StopCondition::Never()).status, GoalResult::Status::kExhausted);
+}
+
+TEST(SelectByTour, ChoosesTheFirstClustersViewpointsTogether) {
+  PointVehicle vehicle;
+  ScriptedPlanner planner;
+  GoalRequest request;
+  request.current_W = Pose(Eigen::Vector3d(0.0, 0.0, 1.0), 0.0);
+  // The first cluster's best viewpoint lies off the way to the second; its other one on it.
+  Cluster first = At(1, {{1, 3, 1}, {1, 0.2, 1}});
+  first.viewpoints[1].sees = 6;
+  const std::vector<Cluster> clusters = {first, At(2, {{6, 0, 1}})};
+  GoalResult r = SelectByTour(clusters, request, planner, vehicle, TourOptions{4, 0}, StopCondition::Never());
+  EXPECT_EQ(r.goal_W.position_W, Eigen::Vector3d(1, 3, 1));  // not refined: the best view
+  r = SelectByTour(clusters, request, planner, vehicle, TourOptions{4, 2}, StopCondition::Never());
+  ASSERT_EQ(r.status, GoalResult::Status::kFound);
+  EXPECT_EQ(r.target_block, 1u);
+  EXPECT_EQ(r.goal_W.position_W, Eigen::Vector3d(1, 0.2, 1));
+}
+
+}  // namespace
+}  // namespace mavex::frontier_tour
