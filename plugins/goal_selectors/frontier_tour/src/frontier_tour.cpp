@@ -96,9 +96,11 @@ const std::vector<Cluster>& ClusterSet::Update(const Map& map, const GoalRequest
 
 void ClusterSet::Forget(std::uint64_t block) {
   for (auto it = cache_.begin(); it != cache_.end(); ++it) {
-    if (it->second.block == block) {
-      cache_.erase(it);
-      return;
+    for (const auto& [member, count] : it->second.members) {
+      if (member == block) {
+        cache_.erase(it);
+        return;
+      }
     }
   }
 }
@@ -190,9 +192,11 @@ GoalResult SelectByTour(const std::vector<Cluster>& clusters, const GoalRequest&
     }
     GoalCandidate blind;
     blind.pose_W = Pose(clusters[i].centre_W, start.yaw_rad);
-    blind.plan_status = PlanResult::Status::kGoalBlocked;  // counts against its block
-    blind.block = clusters[i].block;
-    result.candidates.push_back(blind);
+    blind.plan_status = PlanResult::Status::kGoalBlocked;  // counts against its blocks
+    for (const auto& [block, count] : clusters[i].members) {
+      blind.block = block;
+      result.candidates.push_back(blind);
+    }
   }
   if (nodes.empty()) {
     result.status = GoalResult::Status::kNoReachable;
@@ -262,7 +266,11 @@ GoalResult SelectByTour(const std::vector<Cluster>& clusters, const GoalRequest&
     candidate.block = cluster.block;
     candidate.gain = viewpoint.sees;
     if (!plan.ok() || plan.path_W.empty()) {
-      result.candidates.push_back(candidate);
+      // Against every block of the cluster, so the mission gives the cluster up as a whole.
+      for (const auto& [block, count] : cluster.members) {
+        candidate.block = block;
+        result.candidates.push_back(candidate);
+      }
       continue;
     }
     lattice::AssignTravelYaws(plan.path_W, cluster.centre_W);

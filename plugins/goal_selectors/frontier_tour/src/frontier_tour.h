@@ -93,8 +93,8 @@ class ClusterSet {
   const std::vector<Cluster>& Update(const Map& map, const GoalRequest& request, const Area& area, const ViewOptions& options);
   /// Clusters whose viewpoints the last Update searched.
   int searched() const { return searched_; }
-  /// Its viewpoints are searched again at the next Update (a plan to one failed: the map around
-  /// it may have changed while its frontier did not).
+  /// The viewpoints of the cluster holding this block are searched again at the next Update (a
+  /// plan to it failed: the map around it may have changed while its frontier did not).
   void Forget(std::uint64_t block);
   void Clear() { cache_.clear(); }
 
@@ -124,8 +124,9 @@ struct TourOptions {
 /// the way through them to the next cluster's (a shortest path through one viewpoint per cluster),
 /// then plans to the clusters in tour order (partial paths allowed), at most `max_plans`, and
 /// takes the first path. Yaws: along the path, the goal facing the cluster's centre. Utility
-/// 1 / (1 + flight time, s). Clusters no viewpoint sees report kGoalBlocked (the mission counts
-/// that against their block), clusters not planned kStopped. kExhausted without clusters,
+/// 1 / (1 + flight time, s). Clusters no viewpoint sees report kGoalBlocked, clusters without a
+/// path their planner status, once for each of their blocks (the mission counts that against
+/// every block, and gives the cluster up as a whole); clusters not planned report kStopped. kExhausted without clusters,
 /// kNoReachable when no path was found.
 GoalResult SelectByTour(const std::vector<Cluster>& clusters, const GoalRequest& request, PathPlanner& planner,
                         const Vehicle& vehicle, const TourOptions& options, const StopCondition& stop);

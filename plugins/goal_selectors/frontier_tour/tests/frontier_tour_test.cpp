@@ -141,6 +141,7 @@ TEST(ClusterSet, SearchesViewpointsOnlyForBlocksWhoseFrontierChanged) {
 Cluster At(std::uint64_t block, const std::vector<Eigen::Vector3d>& views) {
   Cluster c;
   c.block = block;
+  c.members = {{block, 10}};
   c.centre_W = views.empty() ? Eigen::Vector3d::Zero() : Eigen::Vector3d(views[0].x(), views[0].y() + 1.0, views[0].z());
   for (const Eigen::Vector3d& v : views) c.viewpoints.push_back(Viewpoint{Pose(v, 0.0), 10});
   return c;
@@ -169,6 +170,14 @@ TEST(SelectByTour, FliesToTheTourFirstClusterAndFallsBackAlongTheTour) {
   ASSERT_EQ(r.status, GoalResult::Status::kFound);
   EXPECT_EQ(r.target_block, 1u);  // the tour's second
   EXPECT_EQ(r.candidates[1].plan_status, PlanResult::Status::kNoPath);
+  // A cluster of several blocks without a path: reported against each.
+  std::vector<Cluster> two_blocks = clusters;
+  two_blocks[1].members = {{2, 10}, {7, 3}};
+  r = SelectByTour(two_blocks, request, planner, vehicle, TourOptions{4, 0}, StopCondition::Never());
+  ASSERT_EQ(r.status, GoalResult::Status::kFound);
+  EXPECT_EQ(r.candidates[1].block, 2u);
+  EXPECT_EQ(r.candidates[2].block, 7u);
+  EXPECT_EQ(r.candidates[2].plan_status, PlanResult::Status::kNoPath);
 
   planner.blocked = [](const Eigen::Vector3d&) { return true; };
   r = SelectByTour(clusters, request, planner, vehicle, TourOptions{2, 0}, StopCondition::Never());

@@ -145,6 +145,29 @@ PlanOutcome Nbvp::Plan(const Map& map, const Pose& current_W, const StopConditio
     if (Insert(map, out.tree, target, yaw, false, out.radius_m)) note_best();
   }
 
+  // A tree that is still its root after the cutoff (a tight spot: few directions are free, and
+  // uniform samples over the bounds rarely fall in them) tries the 26 grid directions at full,
+  // half and quarter extension, deterministically: at 0.4 m in the apartment, 200 samples from
+  // such a pose found no free edge and 7 of 10 runs ended `stuck`.
+  if (!stopped && out.tree.size() == 1) {
+    for (const double fraction : {1.0, 0.5, 0.25}) {
+      for (int dz = -1; dz <= 1; ++dz) {
+        for (int dy = -1; dy <= 1; ++dy) {
+          for (int dx = -1; dx <= 1; ++dx) {
+            if (!dx && !dy && !dz) continue;
+            const Eigen::Vector3d direction = Eigen::Vector3d(dx, dy, dz).normalized();
+            const Eigen::Vector3d target = current_W.position_W + fraction * config_.extension_range_m * direction;
+            if (!workspace_.bounds_W.Contains(target)) continue;
+            ++out.escapes;
+            const double yaw = dx || dy ? std::atan2(dy, dx) : current_W.yaw_rad;  // facing the way out
+            if (Insert(map, out.tree, target, yaw, false, out.radius_m)) note_best();
+          }
+        }
+      }
+      if (out.tree.size() > 1) break;
+    }
+  }
+
   memory_.clear();
   if (out.best < 0) {
     out.status = stopped ? PlanOutcome::Status::kStopped : out.tree.size() == 1 ? PlanOutcome::Status::kNoEdge : PlanOutcome::Status::kNoGain;

@@ -77,6 +77,7 @@ struct PlanOutcome {
   int first = -1;              // the first node of the best branch (the pose to fly to)
   int samples = 0;             // samples drawn
   int reused = 0;              // nodes re-inserted from the previous best branch
+  int escapes = 0;             // grid directions tried after the cutoff left the tree a root
   double radius_m = 0.0;       // the clearance the tree's edges keep
   std::string message;
 };
@@ -99,7 +100,8 @@ class Nbvp {
   /// `overshoot_m` beyond is free of occupied and unknown voxels. Where the root's own safety
   /// sphere is not free (a corridor narrower than the sphere plus a voxel on each side), the
   /// tree keeps the largest clearance in [min_radius_m, radius_m] that the root has.
-  /// kNoEdge: no edge from the root is free; kNoGain: nothing worth seeing after the cutoff.
+  /// A tree still a root after the cutoff tries the 26 grid directions at full, half and quarter
+  /// extension. kNoEdge: no edge from the root is free; kNoGain: nothing worth seeing after the cutoff.
   /// Polls `stop` once per sample.
   PlanOutcome Plan(const Map& map, const Pose& current_W, const StopCondition& stop);
 

@@ -201,6 +201,31 @@ TEST(Nbvp, WhereTheSafetySphereDoesNotFitTheTreeKeepsTheLargestClearanceTheRootH
   EXPECT_EQ(stuck.Plan(c.map, start, StopCondition::Never()).status, PlanOutcome::Status::kNoEdge);
 }
 
+// A pocket whose one way out is a duct along +z, 0.2 m wider than the sphere: uniform samples
+// over the bounds rarely point along it, the grid directions do (issue 20: nbvp ended `stuck`).
+TEST(Nbvp, ATreeStillARootAfterTheCutoffTriesTheGridDirections) {
+  Corridor c;
+  GridMap pocket(c.bounds, 0.2);
+  pocket.Fill(Box(0.0, -0.6, 0.6, 1.0, 0.6, 1.8), VoxelState::kFree);  // the pocket: 1.0 x 1.2 x 1.2 m
+  pocket.Fill(Box(0.2, -0.4, 1.8, 0.8, 0.4, 2.4), VoxelState::kFree);  // the duct up
+  pocket.Fill(Box(-1.0, -2.0, 2.2, 12.0, 2.0, 2.4), VoxelState::kFree);   // open space above it
+  NbvpConfig config = Config();
+  config.initial_iterations = 10;
+  config.cutoff_iterations = 10;
+  config.extension_range_m = 0.8;
+  config.overshoot_m = 0.0;
+  Nbvp nbvp(config, Camera(3.0), c.Space(), 3);
+  const Pose start(Eigen::Vector3d(0.5, 0.0, 1.3), 0.0);
+  const PlanOutcome out = nbvp.Plan(pocket, start, StopCondition::Never());
+  EXPECT_GT(out.escapes, 0);
+  ASSERT_GT(out.tree.size(), 1u) << out.message;
+  for (std::size_t n = 1; n < out.tree.size(); ++n) {
+    const Eigen::Vector3d& a = out.tree[out.tree[n].parent].pose_W.position_W;
+    EXPECT_TRUE(pocket.IsSweptSphereFree(a, out.tree[n].pose_W.position_W, out.radius_m, UnknownSpace::kBlocked));
+  }
+  EXPECT_GT(out.tree[1].pose_W.position_W.z(), start.position_W.z());  // up the duct
+}
+
 TEST(Nbvp, TheSameSeedGrowsTheSameTree) {
   Corridor c;
   Nbvp a(Config(), Camera(3.0), c.Space(), 5), b(Config(), Camera(3.0), c.Space(), 5), other(Config(), Camera(3.0), c.Space(), 6);
