@@ -10,18 +10,6 @@
 namespace mavex::lattice {
 namespace {
 
-// Where the segment p-q leaves the voxel holding p (q if it never does); voxels are [k r, (k + 1) r).
-Eigen::Vector3d LeavingVoxel(const Eigen::Vector3d& p_W, const Eigen::Vector3d& q_W, double r) {
-  const Eigen::Vector3d d = q_W - p_W;
-  const Eigen::Vector3d lo = (p_W / r).array().floor().matrix() * r;
-  double exit = 1.0;
-  for (int i = 0; i < 3; ++i) {
-    if (d[i] > 0.0) exit = std::min(exit, (lo[i] + r - p_W[i]) / d[i]);
-    if (d[i] < 0.0) exit = std::min(exit, (lo[i] - p_W[i]) / d[i]);
-  }
-  return p_W + std::min(1.0, exit + 1e-9) * d;
-}
-
 // Distance from a point to the segment a-b.
 double SegmentDistance(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
   const Eigen::Vector3d ab = b - a;

@@ -39,6 +39,21 @@ inline double SphereRadiusForClearance(double clearance_m, double resolution_m) 
   return clearance_m + kVoxelHalfDiagonal * resolution_m;
 }
 
+/// Where the segment p-q leaves the voxel holding p (q if it never does); voxels are the cubes
+/// [k r, (k + 1) r) of every backend. Planners leave a start whose own voxel turned occupied
+/// along a segment checked from there.
+inline Eigen::Vector3d LeavingVoxel(const Eigen::Vector3d& p_W, const Eigen::Vector3d& q_W, double resolution_m) {
+  const double r = resolution_m;
+  const Eigen::Vector3d d = q_W - p_W;
+  const Eigen::Vector3d lo = (p_W / r).array().floor().matrix() * r;
+  double exit = 1.0;  // fraction of the segment at which it leaves p's voxel
+  for (int i = 0; i < 3; ++i) {
+    if (d[i] > 0.0) exit = std::min(exit, (lo[i] + r - p_W[i]) / d[i]);
+    if (d[i] < 0.0) exit = std::min(exit, (lo[i] - p_W[i]) / d[i]);
+  }
+  return p_W + std::min(1.0, exit + 1e-9) * d;
+}
+
 /// Whether an axis-aligned box made of whole voxels, [lo, hi], may hold a voxel the sphere covers:
 /// false guarantees it holds none (the box of its voxel centres is out of reach), for pruning.
 inline bool SphereMayCoverBox(const Eigen::Vector3d& centre_W, double radius_m, const Eigen::Vector3d& lo_W,

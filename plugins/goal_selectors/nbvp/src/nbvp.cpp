@@ -75,7 +75,7 @@ double Nbvp::TreeRadius(const Map& map, const Eigen::Vector3d& root_W) const {
 }
 
 bool Nbvp::Insert(const Map& map, std::vector<TreeNode>& tree, Eigen::Vector3d target, double yaw, bool reused,
-                  double radius_m) const {
+                  double radius_m, bool escaping) const {
   int parent = 0;
   double nearest = std::numeric_limits<double>::infinity();
   for (std::size_t n = 0; n < tree.size(); ++n) {
@@ -91,8 +91,15 @@ bool Nbvp::Insert(const Map& map, std::vector<TreeNode>& tree, Eigen::Vector3d t
   if (length < 1e-6) return false;
   if (length > config_.extension_range_m) direction *= config_.extension_range_m / length;
   const Eigen::Vector3d to = from + direction;
-  const Eigen::Vector3d beyond = to + direction.normalized() * config_.overshoot_m;
-  if (!map.IsSweptSphereFree(from, beyond, radius_m, UnknownSpace::kBlocked)) return false;
+  const Eigen::Vector3d beyond = to + direction.normalized() * (escaping ? 0.0 : config_.overshoot_m);
+  const double r = map.specs().resolution_m;
+  // An escape from a root whose own sphere is not free (a surface seen late, or coarse voxels):
+  // to a free sphere along a segment that passes no occupied voxel but the root's own.
+  const bool free = escaping && !map.IsSphereFree(from, radius_m, UnknownSpace::kBlocked)
+                        ? map.IsSphereFree(to, radius_m, UnknownSpace::kBlocked) &&
+                              map.IsSweptSphereFree(LeavingVoxel(from, to, r), to, 0.5 * r, UnknownSpace::kFree)
+                        : map.IsSweptSphereFree(from, beyond, radius_m, UnknownSpace::kBlocked);
+  if (!free) return false;
   TreeNode node;
   node.pose_W = Pose(to, WrapAngle(yaw));
   node.parent = parent;
@@ -122,7 +129,7 @@ PlanOutcome Nbvp::Plan(const Map& map, const Pose& current_W, const StopConditio
   };
   if (config_.reuse_best_branch) {
     for (const Pose& pose : memory_) {
-      if (Insert(map, out.tree, pose.position_W, pose.yaw_rad, true, out.radius_m)) {
+      if (Insert(map, out.tree, pose.position_W, pose.yaw_rad, true, out.radius_m, false)) {
         ++out.reused;
         note_best();
       }
@@ -142,29 +149,41 @@ PlanOutcome Nbvp::Plan(const Map& map, const Pose& current_W, const StopConditio
     for (int a = 0; a < 3; ++a) target[a] = lo[a] + Uniform() * (hi[a] - lo[a]);
     const double yaw = -M_PI + 2.0 * M_PI * Uniform();
     ++out.samples;
-    if (Insert(map, out.tree, target, yaw, false, out.radius_m)) note_best();
+    if (Insert(map, out.tree, target, yaw, false, out.radius_m, false)) note_best();
   }
 
   // A tree that is still its root after the cutoff (a tight spot: few directions are free, and
-  // uniform samples over the bounds rarely fall in them) tries the 26 grid directions at full,
-  // half and quarter extension, deterministically: at 0.4 m in the apartment, 200 samples from
-  // such a pose found no free edge and 7 of 10 runs ended `stuck`.
-  if (!stopped && out.tree.size() == 1) {
-    for (const double fraction : {1.0, 0.5, 0.25}) {
+  // uniform samples over the bounds rarely fall in them) tries the 26 grid directions, moves of
+  // whole voxels (as many as the extension holds, then halving), deterministically and without
+  // the overshoot (free space 0.5 m beyond each edge is what the tight spot lacks), and from a
+  // root whose own sphere is not free, out of its voxel (Insert): at 0.4 m in the apartment, the
+  // root's sphere held an occupied voxel's centre (its clearance, 0.546 m, is the least), no
+  // sampled edge was free, and 7 of 10 runs ended `stuck`.
+  // Failing that, the same at clearances down to min_radius_m, in four steps: the tree then keeps
+  // the one that let an edge leave.
+  const double least = std::min(workspace_.min_radius_m, out.radius_m);
+  for (int step = 0; step <= 4 && !stopped && out.tree.size() == 1; ++step) {
+    const double radius = out.radius_m - step * 0.25 * (out.radius_m - least);
+    // Whole voxels: a move keeps the root's offset to the voxel centres, by which its sphere fits.
+    const double voxel_m = map.specs().resolution_m;
+    const int most = std::max(1, static_cast<int>(std::floor(config_.extension_range_m / voxel_m)));
+    for (int voxels = most; voxels >= 1; voxels = voxels > 1 ? voxels / 2 : 0) {
       for (int dz = -1; dz <= 1; ++dz) {
         for (int dy = -1; dy <= 1; ++dy) {
           for (int dx = -1; dx <= 1; ++dx) {
             if (!dx && !dy && !dz) continue;
-            const Eigen::Vector3d direction = Eigen::Vector3d(dx, dy, dz).normalized();
-            const Eigen::Vector3d target = current_W.position_W + fraction * config_.extension_range_m * direction;
+            const Eigen::Vector3d target = current_W.position_W + voxels * voxel_m * Eigen::Vector3d(dx, dy, dz);
             if (!workspace_.bounds_W.Contains(target)) continue;
             ++out.escapes;
             const double yaw = dx || dy ? std::atan2(dy, dx) : current_W.yaw_rad;  // facing the way out
-            if (Insert(map, out.tree, target, yaw, false, out.radius_m)) note_best();
+            if (Insert(map, out.tree, target, yaw, false, radius, true)) note_best();
           }
         }
       }
-      if (out.tree.size() > 1) break;
+      if (out.tree.size() > 1) {
+        out.radius_m = radius;
+        break;
+      }
     }
   }
 
@@ -173,7 +192,8 @@ PlanOutcome Nbvp::Plan(const Map& map, const Pose& current_W, const StopConditio
     out.status = stopped ? PlanOutcome::Status::kStopped : out.tree.size() == 1 ? PlanOutcome::Status::kNoEdge : PlanOutcome::Status::kNoGain;
     out.message = out.tree.size() == 1
                       ? "no free edge from the current pose in " + std::to_string(out.samples) + " samples" +
-                            (out.radius_m < workspace_.radius_m ? " at a clearance of " + std::to_string(out.radius_m) + " m" : "")
+                            (out.radius_m < workspace_.radius_m ? " at a clearance of " + std::to_string(out.radius_m) + " m" : "") +
+                            " and " + std::to_string(out.escapes) + " grid moves down to a clearance of " + std::to_string(least) + " m"
                       : "no branch sees more than " + std::to_string(config_.zero_gain_m3) + " m^3 of unknown space after " +
                             std::to_string(out.samples) + " samples (" + std::to_string(out.tree.size() - 1) + " nodes)";
     return out;

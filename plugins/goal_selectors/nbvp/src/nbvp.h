@@ -100,8 +100,10 @@ class Nbvp {
   /// `overshoot_m` beyond is free of occupied and unknown voxels. Where the root's own safety
   /// sphere is not free (a corridor narrower than the sphere plus a voxel on each side), the
   /// tree keeps the largest clearance in [min_radius_m, radius_m] that the root has.
-  /// A tree still a root after the cutoff tries the 26 grid directions at full, half and quarter
-  /// extension. kNoEdge: no edge from the root is free; kNoGain: nothing worth seeing after the cutoff.
+  /// A tree still a root after the cutoff tries moves of whole voxels along the 26 grid
+  /// directions, without the overshoot (from a root whose sphere is not free: to a free sphere
+  /// along a segment free of occupied voxels but the root's own), at the tree's clearance and
+  /// then at smaller ones down to min_radius_m (the tree keeps the first that lets an edge leave). kNoEdge: no edge from the root is free; kNoGain: nothing worth seeing after the cutoff.
   /// Polls `stop` once per sample.
   PlanOutcome Plan(const Map& map, const Pose& current_W, const StopCondition& stop);
 
@@ -110,7 +112,10 @@ class Nbvp {
   void Reset() { memory_.clear(); }
 
  private:
-  bool Insert(const Map& map, std::vector<TreeNode>& tree, Eigen::Vector3d target, double yaw, bool reused, double radius_m) const;
+  // A node towards `target` (at most the extension away from its nearest node) if the edge is
+  // free; `escaping`: without the overshoot, and out of the root's voxel if its sphere is not free.
+  bool Insert(const Map& map, std::vector<TreeNode>& tree, Eigen::Vector3d target, double yaw, bool reused, double radius_m,
+              bool escaping) const;
   double TreeRadius(const Map& map, const Eigen::Vector3d& root_W) const;
   double Uniform();
 

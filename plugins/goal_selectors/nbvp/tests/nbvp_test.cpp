@@ -167,10 +167,16 @@ TEST(Nbvp, EndsWhenNothingIsWorthSeeingOrNothingIsReachable) {
   EXPECT_EQ(none.samples, 120);  // grew to the cutoff looking for gain
   EXPECT_TRUE(nbvp.remembered_branch().empty());
 
-  GridMap boxed(c.bounds, 0.2);  // the start's sphere is free, everything around unknown
+  GridMap boxed(c.bounds, 0.2);  // a free box around the start, everything around unknown
   boxed.Fill(Box(0.0, -0.6, 0.6, 1.0, 0.6, 1.8), VoxelState::kFree);
-  const PlanOutcome stuck = nbvp.Plan(boxed, Pose(Eigen::Vector3d(0.5, 0.0, 1.2), 0.0), StopCondition::Never());
-  EXPECT_EQ(stuck.status, PlanOutcome::Status::kNoEdge) << stuck.message;
+  // No sample's edge (free 0.5 m beyond its end too) leaves the box; a short grid move does.
+  const PlanOutcome boxed_in = nbvp.Plan(boxed, Pose(Eigen::Vector3d(0.5, 0.0, 1.2), 0.0), StopCondition::Never());
+  EXPECT_EQ(boxed_in.status, PlanOutcome::Status::kFound) << boxed_in.message;
+  EXPECT_GT(boxed_in.escapes, 0);
+  for (std::size_t n = 1; n < boxed_in.tree.size(); ++n) {
+    EXPECT_TRUE(boxed.IsSweptSphereFree(boxed_in.tree[boxed_in.tree[n].parent].pose_W.position_W, boxed_in.tree[n].pose_W.position_W,
+                                        boxed_in.radius_m, UnknownSpace::kBlocked));
+  }
 
   const PlanOutcome stopped = nbvp.Plan(boxed, Pose(Eigen::Vector3d(0.5, 0.0, 1.2), 0.0), StopCondition::AfterIterations(5));
   EXPECT_EQ(stopped.status, PlanOutcome::Status::kStopped);
@@ -196,9 +202,12 @@ TEST(Nbvp, WhereTheSafetySphereDoesNotFitTheTreeKeepsTheLargestClearanceTheRootH
   // From the middle of the corridor the full clearance.
   EXPECT_DOUBLE_EQ(nbvp.Plan(c.map, Pose(Eigen::Vector3d(0.5, 0.0, 1.2), 0.0), StopCondition::Never()).radius_m, 0.3);
   Workspace tight = c.Space();
-  tight.min_radius_m = 0.3;  // no less than the safety radius: nothing leaves
-  Nbvp stuck(Config(), Camera(3.0), tight, 2);
-  EXPECT_EQ(stuck.Plan(c.map, start, StopCondition::Never()).status, PlanOutcome::Status::kNoEdge);
+  tight.min_radius_m = 0.3;  // no less than the safety radius: no sampled edge leaves; a grid move
+  Nbvp escaping(Config(), Camera(3.0), tight, 2);  // out of the start's voxel to a free sphere does
+  const PlanOutcome escaped = escaping.Plan(c.map, start, StopCondition::Never());
+  ASSERT_EQ(escaped.status, PlanOutcome::Status::kFound) << escaped.message;
+  EXPECT_GT(escaped.escapes, 0);
+  EXPECT_TRUE(c.map.IsSphereFree(escaped.tree[escaped.first].pose_W.position_W, 0.3, UnknownSpace::kBlocked));
 }
 
 // A pocket whose one way out is a duct along +z, 0.2 m wider than the sphere: uniform samples

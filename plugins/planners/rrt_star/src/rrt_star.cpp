@@ -197,23 +197,11 @@ std::optional<Eigen::Vector3d> SphereCollision::NearestFreePoint(const Eigen::Ve
   }
   std::stable_sort(lattice.begin(), lattice.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
   for (const auto& [distance, q] : lattice) {
-    if (IsPointFree(q) && map_.IsSweptSphereFree(LeavingVoxel(p_W, q), q, 0.5 * map_.specs().resolution_m, UnknownSpace::kFree)) return q;
+    if (IsPointFree(q) && map_.IsSweptSphereFree(LeavingVoxel(p_W, q, map_.specs().resolution_m), q, 0.5 * map_.specs().resolution_m, UnknownSpace::kFree)) return q;
   }
   return std::nullopt;
 }
 
-Eigen::Vector3d SphereCollision::LeavingVoxel(const Eigen::Vector3d& p_W, const Eigen::Vector3d& q_W) const {
-  // Voxels are the cubes [k r, (k + 1) r) of every backend.
-  const double r = map_.specs().resolution_m;
-  const Eigen::Vector3d d = q_W - p_W;
-  const Eigen::Vector3d lo = (p_W / r).array().floor().matrix() * r;
-  double exit = 1.0;  // fraction of the segment at which it leaves p's voxel
-  for (int i = 0; i < 3; ++i) {
-    if (d[i] > 0.0) exit = std::min(exit, (lo[i] + r - p_W[i]) / d[i]);
-    if (d[i] < 0.0) exit = std::min(exit, (lo[i] - p_W[i]) / d[i]);
-  }
-  return p_W + std::min(1.0, exit + 1e-9) * d;
-}
 
 RrtStarOutcome RrtStar::Plan(const Eigen::Vector3d& start_W, const Eigen::Vector3d& goal_W, bool allow_partial,
                              const StopCondition& stop) {

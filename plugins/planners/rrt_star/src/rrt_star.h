@@ -60,9 +60,6 @@ class SphereCollision {
   double resolution_m() const { return map_.specs().resolution_m; }
 
  private:
-  // Where the segment p-q leaves the voxel holding p (q if it never does).
-  Eigen::Vector3d LeavingVoxel(const Eigen::Vector3d& p_W, const Eigen::Vector3d& q_W) const;
-
   const Map& map_;
   double radius_m_;
   double spacing_m_;
