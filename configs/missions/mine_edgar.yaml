@@ -5,10 +5,12 @@
 # narrowest horizontal chord 1 m above each floor face).
 # The mesh is open: no ceiling (98.8 % of the flood fill's free voxels see the sky) and open
 # entrances, so the plain flood fill is the whole bounding box. It is judged by the enclosed
-# set (metrics.explorable: enclosed; 60,890 m^3 at 0.5 m), and empty pixels clear free space to
-# the camera's range, as under any open top (DESIGN §7).
+# set (metrics.explorable: enclosed; 46,497 m^3 at 0.5 m below 4.5 m), and empty pixels clear free space to
+# the camera's range, as under any open top (DESIGN §7). The bounds end at 4.5 m, below the
+# walls' tops (about 6 m): above them a planner flew over the walls, out of the mine, and
+# grazed their tops (frontier_entropy, seed 1: 5 collisions, min clearance 0.04 m, at z 5.8 m).
 seed: 1
-world: {name: mine_edgar}
+world: {name: mine_edgar, bounds_m: {min: [-23.07, -27.46, -1.0], max: [501.83, 236.07, 4.5]}}
 map: {type: block, resolution_m: 0.5, clear_invalid_to_max_range: true}
 sensor: {type: depth_camera, width_px: 320, height_px: 240, hfov_deg: 90.0, vfov_deg: 60.0, range_m: 10.0, rate_hz: 10.0, threads: 0}
 vehicle: {type: multirotor, max_speed_mps: 1.5, max_yaw_rate_radps: 0.75, safety_radius_m: 0.5, body_radius_m: 0.2}
