@@ -63,12 +63,6 @@ const std::vector<Cluster>& ClusterSet::Update(const Map& map, const GoalRequest
   for (const auto& [key, blocks] : cubes) {
     std::vector<std::pair<std::uint64_t, int>> members;
     for (const FrontierBlock* b : blocks) members.emplace_back(b->morton, b->frontier_voxels);
-    const auto unreachable = unreachable_.find(key);
-    if (unreachable != unreachable_.end()) {
-      if (unreachable->second == members) continue;  // as it was when no path reached it
-      unreachable_.erase(unreachable);
-      cache_.erase(key);
-    }
     const auto cached = cache_.find(key);
     if (cached != cache_.end() && cached->second.members == members) {
       clusters_.push_back(cached->second);
@@ -100,11 +94,11 @@ const std::vector<Cluster>& ClusterSet::Update(const Map& map, const GoalRequest
   return clusters_;
 }
 
-void ClusterSet::Unreachable(std::uint64_t block) {
-  for (const auto& [key, cluster] : cache_) {
-    for (const auto& [member, count] : cluster.members) {
+void ClusterSet::Forget(std::uint64_t block) {
+  for (auto it = cache_.begin(); it != cache_.end(); ++it) {
+    for (const auto& [member, count] : it->second.members) {
       if (member == block) {
-        unreachable_[key] = cluster.members;
+        cache_.erase(it);
         return;
       }
     }

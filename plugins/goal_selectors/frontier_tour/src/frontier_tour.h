@@ -93,21 +93,14 @@ class ClusterSet {
   const std::vector<Cluster>& Update(const Map& map, const GoalRequest& request, const Area& area, const ViewOptions& options);
   /// Clusters whose viewpoints the last Update searched.
   int searched() const { return searched_; }
-  /// A plan to the cluster holding this block failed: it is left out of the clusters until its
-  /// blocks or their frontier voxel counts change (then its viewpoints are searched again), so
-  /// the next selection tries the next clusters of the tour at once. (Left to the mission's
-  /// blacklist alone, the tour's first clusters, unreachable, failed again for 10 selections in
-  /// a row in the mine and the run ended `stuck` at 13.4 %.)
-  void Unreachable(std::uint64_t block);
-  void Clear() {
-    cache_.clear();
-    unreachable_.clear();
-  }
+  /// The viewpoints of the cluster holding this block are searched again at the next Update (a
+  /// plan to it failed: the map around it may have changed while its frontier did not).
+  void Forget(std::uint64_t block);
+  void Clear() { cache_.clear(); }
 
  private:
   double cluster_size_m_;
   std::unordered_map<std::uint64_t, Cluster> cache_;  // by clustering cube
-  std::unordered_map<std::uint64_t, std::vector<std::pair<std::uint64_t, int>>> unreachable_;  // cube: members then
   std::vector<Cluster> clusters_;
   int searched_ = 0;
 };

@@ -35,7 +35,7 @@ class FrontierTour final : public GoalSelector {
     GoalResult result = SelectByTour(clusters, request, planner_, vehicle_, TourOptions{config_.max_plans, config_.refine_clusters}, stop);
     result.message += " (" + std::to_string(clusters_.searched()) + " clusters' viewpoints searched anew)";
     for (const GoalCandidate& c : result.candidates) {
-      if (c.plan_status == PlanResult::Status::kNoPath || c.plan_status == PlanResult::Status::kGoalBlocked) clusters_.Unreachable(c.block);
+      if (c.plan_status == PlanResult::Status::kNoPath || c.plan_status == PlanResult::Status::kGoalBlocked) clusters_.Forget(c.block);
     }
     return result;
   }

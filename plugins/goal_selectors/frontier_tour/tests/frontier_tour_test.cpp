@@ -125,15 +125,9 @@ TEST(ClusterSet, SearchesViewpointsOnlyForBlocksWhoseFrontierChanged) {
   const std::vector<Cluster> second = set.Update(*map, request, area, Camera());
   EXPECT_EQ(set.searched(), 0);
   ASSERT_EQ(second.size(), first.size());
-  set.Unreachable(first[0].block);  // left out while its frontier stays as it is
-  EXPECT_EQ(set.Update(*map, request, area, Camera()).size(), first.size() - 1);
-  EXPECT_EQ(set.searched(), 0);
-  const Eigen::Vector3d c = first[0].centre_W;  // the map learns there: back, searched anew
-  map->Fill(Aabb{{6.4, c.y() - 0.2, c.z() - 0.2}, {6.6, c.y() + 0.2, c.z() + 0.2}}, VoxelState::kFree);
-  EXPECT_EQ(set.Update(*map, request, area, Camera()).size(), first.size());
-  EXPECT_GE(set.searched(), 1);
-  map->Fill(Aabb{{6.4, c.y() - 0.2, c.z() - 0.2}, {6.6, c.y() + 0.2, c.z() + 0.2}}, VoxelState::kUnknown);
+  set.Forget(first[0].block);
   set.Update(*map, request, area, Camera());
+  EXPECT_EQ(set.searched(), 1);
   // Every cluster lies on the open face (blocks on the bounds' faces face unknown space outside them only).
   for (const Cluster& c : first) EXPECT_NEAR(c.centre_W.x(), 6.35, 1e-9);
   for (const auto& [block, count] : first[0].members) request.blacklisted_blocks.push_back(block);
