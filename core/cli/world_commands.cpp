@@ -87,7 +87,7 @@ int World(const WorldArgs& args) {
     if (!resolution && map_resolution.IsScalar() && YAML::convert<double>::decode(map_resolution, value)) resolution = value;
     if (explorable.empty()) explorable = host.metrics.explorable;
     const YAML::Node clears = Lookup(Lookup(document->root(), "map"), "clear_invalid_to_max_range");
-    clears_empty_pixels = clears.IsScalar() && clears.as<std::string>() == "true";
+    clears_empty_pixels = clears.IsScalar() && YAML::convert<bool>::decode(clears, clears_empty_pixels) && clears_empty_pixels;
     const YAML::Node vehicle = Lookup(document->root(), "vehicle");
     for (auto [key, value] : {std::pair{"body_radius_m", &body_radius}, std::pair{"safety_radius_m", &safety_radius}}) {
       double number = 0.0;

@@ -218,31 +218,37 @@ bool ExplorableSpaceHolds(const GroundTruth& truth, const MeshWorld& world, doub
 Openness MeasureOpenness(const GroundTruth& truth, const MeshWorld& world, std::int64_t max_samples) {
   Openness out;
   const Eigen::Vector3i& dims = truth.dims();
-  std::vector<Eigen::Vector3i> free;
-  Eigen::Vector3i lo = dims, hi = Eigen::Vector3i::Constant(-1);
-  for (int z = 0; z < dims.z(); ++z) {
-    for (int y = 0; y < dims.y(); ++y) {
-      for (int x = 0; x < dims.x(); ++x) {
-        const Eigen::Vector3i i(x, y, z);
-        if (!truth.IsExplorable(i)) continue;
-        lo = lo.cwiseMin(i);
-        hi = hi.cwiseMax(i);
-        if (!truth.IsOccupied(i)) free.push_back(i);
+  const auto each_free = [&](const auto& visit) {  // explorable free voxels in grid order
+    for (int z = 0; z < dims.z(); ++z) {
+      for (int y = 0; y < dims.y(); ++y) {
+        for (int x = 0; x < dims.x(); ++x) {
+          const Eigen::Vector3i i(x, y, z);
+          if (truth.IsExplorable(i)) visit(i, !truth.IsOccupied(i));
+        }
       }
     }
-  }
+  };
+  std::int64_t free = 0;
+  Eigen::Vector3i lo = dims, hi = Eigen::Vector3i::Constant(-1);
+  each_free([&](const Eigen::Vector3i& i, bool is_free) {
+    lo = lo.cwiseMin(i);
+    hi = hi.cwiseMax(i);
+    free += is_free;
+  });
   if ((hi.array() >= 0).all()) {
     const Eigen::Vector3d r = Eigen::Vector3d::Constant(truth.resolution_m());
     out.explorable_box_W = Aabb{truth.Centre(lo) - 0.5 * r, truth.Centre(hi) + 0.5 * r};
   }
   const Eigen::Vector3d up = Eigen::Vector3d(0.0123, -0.0071, 1.0).normalized();  // off the vertical edges of walls
-  const std::size_t stride = std::max<std::size_t>(1, (free.size() + max_samples - 1) / std::max<std::int64_t>(1, max_samples));
-  for (std::size_t k = 0; k < free.size(); k += stride) {
-    const Eigen::Vector3d p = truth.Centre(free[k]);
+  const std::int64_t stride = std::max<std::int64_t>(1, (free + max_samples - 1) / std::max<std::int64_t>(1, max_samples));
+  std::int64_t k = 0;
+  each_free([&](const Eigen::Vector3i& i, bool is_free) {
+    if (!is_free || k++ % stride != 0) return;
+    const Eigen::Vector3d p = truth.Centre(i);
     ++out.sampled;
     out.not_enclosed += !IsEnclosed(world, p);
     out.open_above += world.RayEscapes(p, up);
-  }
+  });
   const double face_m2 = truth.resolution_m() * truth.resolution_m();
   for (const SurfaceFace& f : truth.faces()) {
     if (f.axis != 2) continue;
