@@ -172,7 +172,8 @@ int World(const WorldArgs& args) {
       if (!enclosed && open.not_enclosed / sampled > 0.05) {
         warnings.push_back("the flood fill leaks: " + Percent(open.not_enclosed / sampled) +
                            " % of the explorable free voxels are not enclosed by the world (an open top, an entrance, walls "
-                           "only); judge with metrics.explorable: enclosed (--explorable enclosed), or bounds that cut the openings");
+                           "only); judge with metrics.explorable: enclosed (--explorable enclosed), or bounds that cut the openings "
+                           "(outdoors, where the bounds are the limit, this is expected)");
       }
       if (open.open_above / sampled > 0.05 && !clears_empty_pixels) {
         warnings.push_back("open top: " + Percent(open.open_above / sampled) +
