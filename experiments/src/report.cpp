@@ -291,9 +291,9 @@ std::string MarkdownReport(const std::vector<fs::path>& folders, const std::vect
   const std::vector<std::string> axes = AxisNames(groups);
   md << "|";
   for (const std::string& a : axes) md << " " << a << " |";
-  md << " runs | termination | explored % | 90 % at (s) | 95 % at (s) | 95 % at, median of all runs (s) | coverage % | path (m) |"
-        " planning per iteration (ms) | collisions | wall (s) |\n|";
-  for (std::size_t i = 0; i < axes.size() + 11; ++i) md << (i < axes.size() + 2 ? "---|" : "---:|");
+  md << " runs | termination | explored % | 90 % at (s) | 95 % at (s) | 95 % at, median of all runs (s) | coverage % |"
+        " of the observable % | path (m) | planning per iteration (ms) | collisions | wall (s) |\n|";
+  for (std::size_t i = 0; i < axes.size() + 12; ++i) md << (i < axes.size() + 2 ? "---|" : "---:|");
   md << "\n";
   for (const Group& group : groups) {
     const int n = static_cast<int>(group.runs.size());
@@ -305,12 +305,14 @@ std::string MarkdownReport(const std::vector<fs::path>& folders, const std::vect
        << Cell(Describe(Values(group, "time_to_90_s")), n, 1.0, 1) << " | " << Cell(t95, n, 1.0, 1) << " | "
        << MedianOverRuns(Values(group, "time_to_95_s")) << " | "
        << Cell(Describe(Values(group, "coverage_fraction")), n, 100.0, 1) << " | "
+       << Cell(Describe(Values(group, "coverage_observable_fraction")), n, 100.0, 1) << " | "
        << Cell(Describe(Values(group, "path_length_m")), n, 1.0, 1) << " | "
        << Cell(planning, planning.n, 1.0, 1) << (planning.n > 0 ? " (median " + Fixed(planning.median, 1) + ")" : std::string())
        << " | " << Cell(Describe(Values(group, "collisions")), n, 1.0, 1) << " | "
        << Cell(Describe(Values(group, "wall_time_s")), n, 1.0, 1) << " |\n";
   }
   md << "\nMean ± sample standard deviation over the runs of a group (simulated seconds unless marked wall). "
+        "Coverage: the surface faces observed, of all and of the observable ones (DESIGN §6). "
         "Times to 90 / 95 % are over the runs that reached them, `(k/n)` when only k of n did; the median "
         "counts a run that never reached 95 % as never (— when the median run did not). Planning per "
         "iteration: mean ± std over every planning iteration of every run of the group, as seed 001's Table II. "

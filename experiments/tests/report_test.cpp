@@ -80,7 +80,7 @@ void FakeRun(const fs::path& dir, const std::string& world, int seed, double exp
                          {"path_planner", "rrt_star"}, {"termination", termination}, {"explored_fraction", explored},
                          {"time_to_90_s", 10.0 * seed}, {"coverage_fraction", 0.5}, {"path_length_m", 20.0 + seed},
                          {"collisions", 0}, {"wall_time_s", 1.0}, {"planning_ms", {{"mean", 5.0}, {"median", 4.0}}},
-                         {"explorable_volume_m3", 100.0}};
+                         {"explorable_volume_m3", 100.0}, {"coverage_observable_fraction", 0.8}};
   summary["time_to_95_s"] = t95 ? nlohmann::json(*t95) : nlohmann::json(nullptr);
   WriteFile(dir / "summary.json", summary.dump());
   WriteFile(dir / "timeseries.csv",
@@ -151,6 +151,8 @@ TEST(WriteReport, TablesHoldMeanStdAndCountsPerGroup) {
   EXPECT_THAT(md, HasSubstr("| map.type | runs | termination | explored % |"));
   EXPECT_THAT(md, HasSubstr("| octree | 2 | 2 no_frontiers | 93.0 ± 1.4 | 15.0 ± 7.1 | 150.0 ± 70.7 | 150.0 | 50.0 ± 0.0 |"));
   EXPECT_THAT(md, HasSubstr("| block | 2 | 2 no_frontiers | 80.0 ± 0.0 | 15.0 ± 7.1 | — | — |"));
+  EXPECT_THAT(md, HasSubstr("| coverage % | of the observable % | path (m) |"));
+  EXPECT_THAT(md, HasSubstr("| 50.0 ± 0.0 | 80.0 ± 0.0 | 21.5 ± 0.7 |"));  // coverage, of the observable, path
   EXPECT_THAT(md, HasSubstr("| 2.0 ± 0.9 (median 2.0) |"));  // planning: six iterations of 1, 2, 3 ms
   EXPECT_THAT(md, HasSubstr("octree-seed3: interrupted"));
   const std::string summary = ReadText(out / "report" / "summary.csv");
