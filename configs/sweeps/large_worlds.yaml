@@ -1,4 +1,5 @@
-# Exploration beyond the seed worlds (issue 20): the shipped large worlds, every planner, 3 seeds.
+# Exploration beyond the seed worlds (issue 20): the shipped large worlds, every frontier planner
+# (frontier_tour beside frontier_entropy, and the baselines), 3 seeds: 48 runs.
 # office_larics: 36 x 26 m walls only, open top, cap 1200 s; its map clears empty pixels (DESIGN §7).
 # powerplant: 33 x 31 x 26 m at 1.5 m/s, cap 1000 s. forest_tare: 145 x 150 m outdoors, cap 1800 s.
 # mine_edgar: ~2,100 m of ceiling-less tunnels judged by the enclosed set, cap 2800 s (its config).
@@ -12,5 +13,5 @@ axes:
     powerplant: {base: ../missions/powerplant.yaml, set: {vehicle.max_speed_mps: 1.5}}
     forest_tare: {base: ../missions/forest_tare.yaml, set: {mission.max_time_s: 1800.0}}
     mine_edgar: {base: ../missions/mine_edgar.yaml}
-  goal_selector.type: [frontier_entropy, nearest_frontier, nbvp]
+  goal_selector.type: [frontier_entropy, frontier_tour, nearest_frontier, nbvp]
   seed: [1..3]
