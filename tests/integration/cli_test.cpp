@@ -325,7 +325,7 @@ TEST(CliRun, TheSameSeedGivesTheSameRun) {
 }
 
 TEST(CliRun, EveryGoalSelectorExploresTheSmallWorldTheSameWayTwice) {
-  for (const std::string selector : {"nbvp", "frontier_entropy"}) {
+  for (const std::string selector : {"nbvp", "frontier_entropy", "frontier_tour"}) {
     const fs::path a = FreshDir(selector + "_a"), b = FreshDir(selector + "_b");
     const std::string args = "run " + kSmallRun + " --set utilities.entropy.type=sparse_entropy --set goal_selector.type=" + selector;
     const Outcome o = Mavex(args + " --out " + a.string());
