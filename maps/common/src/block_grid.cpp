@@ -171,6 +171,8 @@ IntegrationStats BlockGrid::Integrate(const DepthFrame& frame) {
   const Eigen::Vector3f step_f[3] = {step[0].cast<float>(), step[1].cast<float>(), step[2].cast<float>()};
   const std::int16_t hit = Encode(config_.log_odds_hit), miss = Encode(config_.log_odds_miss);
   const bool clear_invalid = config_.clear_invalid_to_max_range;
+  const bool conservative = config_.conservative_free_space;
+  if (conservative) near_.Build(frame.depth_m, band, w, h, clear_invalid);
 
   // Per 16 x 16 pixel tile: the farthest reach of a band (+inf where invalid pixels clear space)
   // and the nearest start of one (-inf where a pixel is invalid). A block behind every band of its
@@ -265,14 +267,19 @@ IntegrationStats BlockGrid::Integrate(const DepthFrame& frame) {
                   const int vi = static_cast<int>(std::clamp(v, 0.0f, static_cast<float>(h - 1)));
                   const std::size_t i = static_cast<std::size_t>(vi) * w + static_cast<std::size_t>(ui);
                   const float d = frame.depth_m[i];
+                  // Conservative: a miss also needs every pixel of the voxel's footprint to see past it.
+                  const auto footprint_clear = [&] {
+                    return !conservative || p.z() < near_.Min(static_cast<int>(std::floor(u - mu)), static_cast<int>(std::floor(v - mv)),
+                                                              static_cast<int>(std::floor(u + mu)), static_cast<int>(std::floor(v + mv)));
+                  };
                   if (std::isfinite(d) && d > 0.0f) {
                     if (p.z() < d - band[i]) {
-                      delta = miss;
+                      if (footprint_clear()) delta = miss;
                     } else if (p.z() <= d + band[i]) {
                       delta = hit;
                       pixel_of[Block::Local(x, y, z)] = i;
                     }
-                  } else if (clear_invalid && p.z() <= max_range_f) {
+                  } else if (clear_invalid && p.z() <= max_range_f && footprint_clear()) {
                     delta = miss;
                   }
                 }

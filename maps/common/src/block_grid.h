@@ -15,6 +15,7 @@
 
 #include "mavex/core/map.h"
 #include "mavex/core/types.h"
+#include "near_pyramid.h"
 #include "occupancy.h"
 
 namespace mavex::maps {
@@ -131,6 +132,7 @@ class BlockGrid {
   std::int64_t known_voxels_ = 0;
   std::vector<Eigen::Vector3i> touched_;
   std::vector<float> band_;  // scratch of Integrate(): the surface band of each pixel
+  NearPyramid near_;         // scratch of Integrate() with conservative_free_space
   std::vector<Hit> hits_;    // scratch of Integrate()
   // Observed faces (FaceBit masks) of the blocks with any, by Morton code; apart from the blocks
   // so that the queries over log-odds keep their memory layout.

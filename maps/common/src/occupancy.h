@@ -29,6 +29,7 @@ struct OccupancyConfig {
   std::optional<double> surface_thickness_m;
   std::optional<double> surface_normal_thickness_m;
   bool clear_invalid_to_max_range = false;
+  bool conservative_free_space = false;
   double face_max_incidence_deg = 60.0;
   double face_min_pixels = 25.0;
 
@@ -42,6 +43,9 @@ struct OccupancyConfig {
     v("surface_thickness_m", surface_thickness_m, "sigma of the sensor model, m (null: half a voxel)").Positive();
     v("surface_normal_thickness_m", surface_normal_thickness_m, "least half-width of the band along the surface normal, m (null: a quarter voxel; 0: none)").AtLeast(0.0);
     v("clear_invalid_to_max_range", clear_invalid_to_max_range, "invalid pixels mark free space up to the max range");
+    v("conservative_free_space", conservative_free_space,
+      "a voxel is marked free only when every pixel its cube covers sees past it, so a thin surface inside it (a branch, a "
+      "wall's end) keeps it from being cleared; off: the pixel of its centre decides");
     v("face_max_incidence_deg", face_max_incidence_deg, "observed faces: largest angle between the ray to a face's centre and its normal, deg (as metrics.max_incidence_deg)").Within(0.0, 90.0);
     v("face_min_pixels", face_min_pixels, "observed faces: least projected area, pixels (as metrics.min_face_pixels)").AtLeast(0.0);
   }

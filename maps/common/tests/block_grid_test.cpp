@@ -108,6 +108,34 @@ TEST(BlockGrid, AThinWallSeenObliquelyIsNotCarvedAway) {
   EXPECT_GT(before.at(VoxelState::kFree), 10);
 }
 
+// A wall at x = 1.1 whose end lies at y = -0.05, inside the 0.2 m voxel [1.0, 1.2] x [-0.2, 0]:
+// that voxel's centre sees past the end, to 4 m. The plain model clears it (the maze's, forest's
+// and mine's collisions: a surface inside a free voxel); conservative free space does not, and
+// still clears open space.
+TEST(BlockGrid, ConservativeFreeSpaceKeepsAVoxelHoldingAWallsEndFromBeingCleared) {
+  DepthFrame frame = FacingX({0.0, 0.0, 0.1}, 4.0f, 96, 72);
+  const CameraIntrinsics& k = frame.intrinsics;
+  for (int v = 0; v < k.height_px; ++v) {
+    for (int u = 0; u < k.width_px; ++u) {
+      const double y_at_wall = -(u + 0.5 - k.cx_px) / k.fx_px * 1.1;  // x_S is -y_W
+      if (y_at_wall >= -0.05) frame.depth_m[static_cast<std::size_t>(v) * k.width_px + u] = 1.1f;
+    }
+  }
+  const Eigen::Vector3d holding_the_end(1.1, -0.1, 0.1), open(0.5, -0.5, 0.1), behind_the_wall(1.5, 0.3, 0.1);
+  OccupancyConfig config = Config(0.2);
+  BlockGrid plain(config);
+  plain.Integrate(frame);
+  EXPECT_EQ(plain.State(plain.VoxelOf(holding_the_end)), VoxelState::kFree);
+  config.conservative_free_space = true;
+  BlockGrid conservative(config);
+  conservative.Integrate(frame);
+  EXPECT_NE(conservative.State(conservative.VoxelOf(holding_the_end)), VoxelState::kFree);
+  EXPECT_EQ(conservative.State(conservative.VoxelOf(open)), VoxelState::kFree);
+  EXPECT_EQ(conservative.State(conservative.VoxelOf({1.1, 0.1, 0.1})), VoxelState::kOccupied);  // the wall
+  EXPECT_EQ(conservative.State(conservative.VoxelOf(behind_the_wall)), VoxelState::kUnknown);
+  EXPECT_EQ(conservative.State(conservative.VoxelOf({3.0, -1.0, 0.1})), VoxelState::kFree);  // far past the end
+}
+
 TEST(BlockGrid, InvalidPixelsAreSkippedUnlessConfiguredToClear) {
   DepthFrame frame = FacingX({0.05, 0.05, 0.05}, NAN);
   BlockGrid keep(Config());
