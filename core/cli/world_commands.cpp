@@ -114,9 +114,10 @@ int World(const WorldArgs& args) {
                                         : sim::FindFreePoint(*loaded.world, loaded.bounds_W, clearance_m)
                                               .value_or(DefaultStart(loaded.bounds_W));
 
+  const std::string start_key = args.start.empty() ? "mission.start: " : "--start: ";  // where an explicit start came from
   if (explicit_start) {
     const std::string problem = sim::StartProblem(*loaded.world, loaded.bounds_W, start_W, body_radius);
-    if (!problem.empty()) throw ConfigError((args.start.empty() ? "mission.start: " : "--start: ") + problem);
+    if (!problem.empty()) throw ConfigError(start_key + problem);
   }
 
   Json out;
@@ -155,7 +156,7 @@ int World(const WorldArgs& args) {
       if (!sim::ExplorableSpaceHolds(truth, *loaded.world, safety_radius)) {
         const std::string problem = "the free space the start reaches has no room for a safety sphere of " + FormatNumber(safety_radius) +
                                     " m (vehicle.safety_radius_m): the start is inside a solid or a small sealed pocket";
-        if (explicit_start) throw ConfigError((args.start.empty() ? "mission.start: " : "--start: ") + problem);
+        if (explicit_start) throw ConfigError(start_key + problem);
         warnings.push_back(problem + " (the default start; give --start)");
       }
       const auto openness_start = std::chrono::steady_clock::now();

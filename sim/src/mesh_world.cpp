@@ -3,6 +3,7 @@
 #include <embree3/rtcore.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -149,18 +150,27 @@ bool MeshWorld::IsInsideSolid(const Eigen::Vector3d& p_W) const {
 
 int MeshWorld::HorizontalHits(const Eigen::Vector3d& p_W) const {
   static_assert(kHorizontalRays == 16, "one packet of rtcOccluded16");
+  // Evenly around, off the axes along which walls run; computed once (the enclosed flood fill
+  // asks for every voxel it reaches).
+  static const std::array<Eigen::Vector2f, 16> kDirections = [] {
+    std::array<Eigen::Vector2f, 16> d;
+    for (int i = 0; i < 16; ++i) {
+      const double angle = 2.0 * M_PI * (i + 0.5) / 16 + 0.0123;
+      d[i] = Eigen::Vector2f(static_cast<float>(std::cos(angle)), static_cast<float>(std::sin(angle)));
+    }
+    return d;
+  }();
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
   alignas(64) RTCRay16 packet;
   alignas(64) int valid[16];
   for (int i = 0; i < 16; ++i) {
-    const double angle = 2.0 * M_PI * (i + 0.5) / 16 + 0.0123;  // off the axes, along which walls run
     valid[i] = -1;
     packet.org_x[i] = static_cast<float>(p_W.x());
     packet.org_y[i] = static_cast<float>(p_W.y());
     packet.org_z[i] = static_cast<float>(p_W.z());
-    packet.dir_x[i] = static_cast<float>(std::cos(angle));
-    packet.dir_y[i] = static_cast<float>(std::sin(angle));
+    packet.dir_x[i] = kDirections[i].x();
+    packet.dir_y[i] = kDirections[i].y();
     packet.dir_z[i] = 0.0f;
     packet.tnear[i] = 0.0f;
     packet.tfar[i] = std::numeric_limits<float>::infinity();

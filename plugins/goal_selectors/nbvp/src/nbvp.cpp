@@ -162,11 +162,11 @@ PlanOutcome Nbvp::Plan(const Map& map, const Pose& current_W, const StopConditio
   // Failing that, the same at clearances down to min_radius_m, in four steps: the tree then keeps
   // the one that let an edge leave.
   const double least = std::min(workspace_.min_radius_m, out.radius_m);
+  // Whole voxels: a move keeps the root's offset to the voxel centres, by which its sphere fits.
+  const double voxel_m = map.specs().resolution_m;
+  const int most = std::max(1, static_cast<int>(std::floor(config_.extension_range_m / voxel_m)));
   for (int step = 0; step <= 4 && !stopped && out.tree.size() == 1; ++step) {
     const double radius = out.radius_m - step * 0.25 * (out.radius_m - least);
-    // Whole voxels: a move keeps the root's offset to the voxel centres, by which its sphere fits.
-    const double voxel_m = map.specs().resolution_m;
-    const int most = std::max(1, static_cast<int>(std::floor(config_.extension_range_m / voxel_m)));
     for (int voxels = most; voxels >= 1; voxels = voxels > 1 ? voxels / 2 : 0) {
       for (int dz = -1; dz <= 1; ++dz) {
         for (int dy = -1; dy <= 1; ++dy) {
