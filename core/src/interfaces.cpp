@@ -347,15 +347,19 @@ GoalResult GoalSelector::Select(const GoalRequest& request, const StopCondition&
 }
 
 bool FacesUnknownInBounds(const Map& map, const Eigen::Vector3d& voxel_W, const Aabb& bounds_W) {
+  return UnknownNeighbourInBounds(map, voxel_W, bounds_W).has_value();
+}
+
+std::optional<Eigen::Vector3d> UnknownNeighbourInBounds(const Map& map, const Eigen::Vector3d& voxel_W, const Aabb& bounds_W) {
   const double r = map.specs().resolution_m;
   for (int axis = 0; axis < 3; ++axis) {
-    for (const double d : {-r, r}) {
+    for (const double d : {r, -r}) {
       Eigen::Vector3d n = voxel_W;
       n[axis] += d;
-      if ((!bounds_W.IsValid() || bounds_W.Contains(n)) && map.State(n) == VoxelState::kUnknown) return true;
+      if ((!bounds_W.IsValid() || bounds_W.Contains(n)) && map.State(n) == VoxelState::kUnknown) return n;
     }
   }
-  return false;
+  return std::nullopt;
 }
 
 // ---- Utility ---------------------------------------------------------------------------------

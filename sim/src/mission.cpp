@@ -191,6 +191,31 @@ int UsableFrontierBlocks(const Map& map, int min_voxels, const std::vector<std::
   return n;
 }
 
+bool LexicographicLess(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  return std::lexicographical_compare(a.data(), a.data() + 3, b.data(), b.data() + 3);
+}
+
+// The frontier voxels of the block with this Morton code, sorted (none: not a frontier block).
+std::vector<Eigen::Vector3d> SortedFrontierVoxels(const Map& map, std::uint64_t morton) {
+  const auto& blocks = map.FrontierBlocks();
+  const auto it = std::lower_bound(blocks.begin(), blocks.end(), morton, [](const FrontierBlock& b, std::uint64_t key) { return b.morton < key; });
+  if (it == blocks.end() || it->morton != morton) return {};
+  std::vector<Eigen::Vector3d> voxels = map.FrontierVoxels(*it);
+  std::sort(voxels.begin(), voxels.end(), LexicographicLess);
+  return voxels;
+}
+
+// How many of `before` (sorted) are not in `after` (sorted): frontier voxels cleared.
+std::size_t Cleared(const std::vector<Eigen::Vector3d>& before, const std::vector<Eigen::Vector3d>& after) {
+  std::size_t n = 0;
+  auto it = after.begin();
+  for (const Eigen::Vector3d& v : before) {
+    it = std::lower_bound(it, after.end(), v, LexicographicLess);
+    n += it == after.end() || *it != v;
+  }
+  return n;
+}
+
 // The loop and its bookkeeping.
 class Mission {
  public:
@@ -225,7 +250,7 @@ class Mission {
   void Run(const Pose& start) {
     wall_start_ = Clock::now();
     vehicle_.Reset(start);
-    const double free_radius = config_.start_free_radius_m.value_or(2.0 * vehicle_.specs().safety_radius_m + 2.0 * map_.specs().resolution_m);
+    const double free_radius = config_.start_free_radius_m.value_or(vehicle_.specs().safety_radius_m + 2.0 * map_.specs().resolution_m);
     if (free_radius > 0.0) map_.MarkFree(start.position_W, free_radius);
     clearance_.Point(start.position_W, 0.0);
     Capture(vehicle_.pose());
@@ -466,16 +491,18 @@ class Mission {
       case GoalResult::Status::kFound: {
         failed_streak_ = 0;
         looked_around_ = false;
-        const int before = map_.FrontierVoxelsIn(goal.target_block);
+        const std::vector<Eigen::Vector3d> before = SortedFrontierVoxels(map_, goal.target_block);
         const double known_before_m3 = map_.KnownVolumeM3();
         const Pose from = vehicle_.pose();
         if (!Fly(goal.path_W, &goal)) return;
-        // A visit whose block is still there and that taught the map less than the block's
-        // frontier is worth counts against the block; a "visit" to where the vehicle already was,
-        // facing as it was, shows it cannot be cleared from there.
+        // A visit whose block is still there, that taught the map less than the block's frontier
+        // is worth and cleared none of the block's frontier voxels counts against the block; a
+        // "visit" to where the vehicle already was, facing as it was, shows it cannot be cleared
+        // from there.
         const double learned_m3 = map_.KnownVolumeM3() - known_before_m3;
-        const bool useless = learned_m3 < before * std::pow(map_.specs().resolution_m, 3);
-        if (goal.target_block != 0 && vehicle_.idle() && map_.FrontierVoxelsIn(goal.target_block) > 0 && useless) {
+        const std::vector<Eigen::Vector3d> after = SortedFrontierVoxels(map_, goal.target_block);
+        const bool useless = learned_m3 < before.size() * std::pow(map_.specs().resolution_m, 3) && Cleared(before, after) == 0;
+        if (goal.target_block != 0 && vehicle_.idle() && !after.empty() && useless) {
           const bool stayed = (vehicle_.pose().position_W - from.position_W).norm() < map_.specs().resolution_m &&
                               YawDistance(from.yaw_rad, vehicle_.pose().yaw_rad) < 0.2;
           Fail(goal.target_block, stayed ? config_.blacklist_after_failures : 1);

@@ -4,6 +4,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <vector>
 
 #include "mavex/core/export.h"
@@ -215,5 +216,10 @@ class MAVEX_API Map {
 /// frontier voxel whose unknown side lies only beyond the bounds (below the floor, past a wall
 /// on the bounds' face) can never be observed from inside them. Goal selectors filter with it.
 MAVEX_API bool FacesUnknownInBounds(const Map& map, const Eigen::Vector3d& voxel_W, const Aabb& bounds_W);
+/// The centre of the voxel's first unknown face neighbour inside the bounds (if valid), the
+/// horizontal ones (+x, -x, +y, -y) before those above and below: the point a camera must see to
+/// clear this frontier voxel. Empty when FacesUnknownInBounds is false.
+MAVEX_API std::optional<Eigen::Vector3d> UnknownNeighbourInBounds(const Map& map, const Eigen::Vector3d& voxel_W,
+                                                                  const Aabb& bounds_W);
 
 }  // namespace mavex

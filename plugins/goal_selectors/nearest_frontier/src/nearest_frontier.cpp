@@ -6,30 +6,45 @@
 
 namespace mavex::nearest_frontier {
 
-std::vector<FrontierTarget> FrontierTargets(const Map& map, const GoalRequest& request, const Area& area) {
+std::vector<FrontierTarget> FrontierTargets(const Map& map, const GoalRequest& request, const Area& area, int per_block,
+                                            const std::function<bool(const Eigen::Vector3d& voxel_W)>& skip) {
   const Eigen::Vector3d& p = request.current_W.position_W;
   std::vector<FrontierTarget> targets;
+  struct Voxel {
+    Eigen::Vector3d centre_W, look_W;
+    double spread = 0.0;  // squared distance to the nearest one taken so far
+  };
+  std::vector<Voxel> voxels;
   for (const FrontierBlock& block : map.FrontierBlocks()) {
     if (block.frontier_voxels < request.min_frontier_voxels) continue;
     if (std::binary_search(request.blacklisted_blocks.begin(), request.blacklisted_blocks.end(), block.morton)) continue;
-    FrontierTarget target;
-    double best = std::numeric_limits<double>::infinity();
+    voxels.clear();
     for (const Eigen::Vector3d& voxel : map.FrontierVoxels(block)) {
-      if (area.bounds_W.IsValid() && !area.bounds_W.Contains(voxel)) continue;
-      if (!FacesUnknownInBounds(map, voxel, area.bounds_W)) continue;
-      const double d = (voxel - p).squaredNorm();
-      if (d < best) {
-        best = d;
-        target.voxel_W = voxel;
+      if ((area.bounds_W.IsValid() && !area.bounds_W.Contains(voxel)) || (skip && skip(voxel))) continue;
+      const std::optional<Eigen::Vector3d> unknown = UnknownNeighbourInBounds(map, voxel, area.bounds_W);
+      if (unknown) voxels.push_back({voxel, 0.5 * (voxel + *unknown), (voxel - p).squaredNorm()});
+    }
+    // The voxel nearest to the vehicle first, then each one farthest from those taken (ties: the
+    // map's order), so a block's targets spread over its frontier. Taken ones have spread -1.
+    for (int taken = 0; taken < per_block && taken < static_cast<int>(voxels.size()); ++taken) {
+      const auto by_spread = [](const Voxel& a, const Voxel& b) { return a.spread < b.spread; };
+      Voxel& pick = *(taken == 0 ? std::min_element(voxels.begin(), voxels.end(), by_spread)
+                                 : std::max_element(voxels.begin(), voxels.end(), by_spread));
+      FrontierTarget target;
+      target.block = block.morton;
+      target.frontier_voxels = block.frontier_voxels;
+      target.voxel_W = pick.centre_W;
+      target.look_W = pick.look_W;
+      target.goal_W = target.voxel_W;
+      target.goal_W.z() = std::clamp(target.goal_W.z(), area.min_z_m, area.max_z_m);
+      target.distance_m = (target.goal_W - p).norm();
+      targets.push_back(target);
+      pick.spread = -1.0;
+      for (Voxel& v : voxels) {
+        const double d = (v.centre_W - target.voxel_W).squaredNorm();
+        if (v.spread >= 0.0) v.spread = taken == 0 ? d : std::min(v.spread, d);
       }
     }
-    if (!std::isfinite(best)) continue;
-    target.block = block.morton;
-    target.frontier_voxels = block.frontier_voxels;
-    target.goal_W = target.voxel_W;
-    target.goal_W.z() = std::clamp(target.goal_W.z(), area.min_z_m, area.max_z_m);
-    target.distance_m = (target.goal_W - p).norm();
-    targets.push_back(target);
   }
   std::stable_sort(targets.begin(), targets.end(), [](const FrontierTarget& a, const FrontierTarget& b) {
     return a.distance_m < b.distance_m || (a.distance_m == b.distance_m && a.block < b.block);
@@ -39,17 +54,48 @@ std::vector<FrontierTarget> FrontierTargets(const Map& map, const GoalRequest& r
 
 using lattice::PackKey;
 
+std::uint64_t TriedVoxels::Key(const Eigen::Vector3d& voxel_W) const {
+  return PackKey((voxel_W / resolution_m_).array().floor().cast<int>());
+}
+
+bool TriedVoxels::At(const Pose& current_W, const Pose& viewpoint_W) const {
+  return (current_W.position_W - viewpoint_W.position_W).norm() <= resolution_m_ &&
+         YawDistance(current_W.yaw_rad, viewpoint_W.yaw_rad) <= 0.2;
+}
+
+void TriedVoxels::Update(const Map& map, const Pose& current_W, const Aabb& bounds_W) {
+  if (!last_) return;
+  const Last last = *last_;
+  last_.reset();
+  if (At(current_W, last.goal_W) && map.State(last.voxel_W) == VoxelState::kFree && FacesUnknownInBounds(map, last.voxel_W, bounds_W)) {
+    Add(last.voxel_W);
+  }
+}
+
+void TriedVoxels::Add(const Eigen::Vector3d& voxel_W) {
+  const std::uint64_t key = Key(voxel_W);
+  const auto it = std::lower_bound(tried_.begin(), tried_.end(), key);
+  if (it == tried_.end() || *it != key) tried_.insert(it, key);
+}
+
+bool TriedVoxels::Contains(const Eigen::Vector3d& voxel_W) const { return std::binary_search(tried_.begin(), tried_.end(), Key(voxel_W)); }
+
 Wavefront::Wavefront(const Map& map, const Eigen::Vector3d& origin_W, const std::vector<Eigen::Vector3d>& targets_W,
                      const WavefrontOptions& o)
     : costs_(targets_W.size(), std::numeric_limits<double>::infinity()),
       viewpoint_cells_(targets_W.size(), Eigen::Vector3i::Zero()),
-      origin_W_(origin_W),
-      step_m_(o.step_m) {
-  const double step_m = o.step_m;
+      start_W_(origin_W),
+      // The lattice on the map's grid of voxel centres and faces (multiples of half a voxel):
+      // the point midway between two free voxels, the only one a sphere may pass through where
+      // an opening is barely wider than the vehicle, is then on it.
+      step_m_(std::max(1.0, std::round(o.step_m / (0.5 * map.specs().resolution_m))) * 0.5 * map.specs().resolution_m),
+      anchor_W_((origin_W / (0.5 * map.specs().resolution_m)).array().round().matrix() * (0.5 * map.specs().resolution_m)) {
+  const double step_m = step_m_;
+  const Eigen::Vector3d& anchor_W = anchor_W_;
   const Aabb& bounds_W = o.bounds_W;
   const std::size_t wanted = o.wanted;
   // Targets bucketed in cells of the reach, so a lattice point finds the ones it may view.
-  auto bucket_of = [&](const Eigen::Vector3d& p) { return PackKey(((p - origin_W) / o.reach_m).array().floor().cast<int>()); };
+  auto bucket_of = [&](const Eigen::Vector3d& p) { return PackKey(((p - anchor_W) / o.reach_m).array().floor().cast<int>()); };
   std::unordered_multimap<std::uint64_t, std::uint32_t> buckets;
   for (std::uint32_t t = 0; t < targets_W.size(); ++t) buckets.emplace(bucket_of(targets_W[t]), t);
   const double max_slope = std::tan(o.max_elevation_rad);
@@ -61,11 +107,16 @@ Wavefront::Wavefront(const Map& map, const Eigen::Vector3d& origin_W, const std:
     const double horizontal = d.head<2>().norm();
     return horizontal >= o.min_view_distance_m && std::abs(d.z()) <= max_slope * horizontal;
   };
-  // No occupied voxel of the map between a viewpoint and its target.
+  // Known free space all the way from a viewpoint to a quarter voxel short of its target: what
+  // lies behind unknown voxels may be a wall.
+  const double short_m = 0.25 * map.specs().resolution_m;
+  // Points every quarter voxel: each voxel's own state, so a point on a voxel face counts too.
   auto in_sight = [&](const Eigen::Vector3d& p, std::uint32_t t, double gap) {
-    if (gap < 1e-9) return true;
-    const RaycastResult ray = map.Raycast(p, (targets_W[t] - p) / gap, gap);
-    return ray.status != RaycastResult::Status::kHit;
+    const int n = static_cast<int>(std::ceil((gap - short_m) / short_m));
+    for (int k = 0; k <= n; ++k) {
+      if (map.State(p + (targets_W[t] - p) * (k * (gap - short_m) / (std::max(n, 1) * gap))) != VoxelState::kFree) return false;
+    }
+    return true;
   };
   // The origin is entered whatever its state (the vehicle is there); every other point must have
   // a free safety sphere, tested once.
@@ -73,7 +124,7 @@ Wavefront::Wavefront(const Map& map, const Eigen::Vector3d& origin_W, const std:
   auto is_valid = [&](const Eigen::Vector3i& i) {
     const auto [it, inserted] = valid.emplace(PackKey(i), false);
     if (inserted) {
-      const Eigen::Vector3d p = origin_W + step_m * i.cast<double>();
+      const Eigen::Vector3d p = anchor_W + step_m * i.cast<double>();
       it->second = (!bounds_W.IsValid() || bounds_W.Contains(p)) && map.IsSphereFree(p, o.radius_m, UnknownSpace::kBlocked);
     }
     return it->second;
@@ -90,7 +141,29 @@ Wavefront::Wavefront(const Map& map, const Eigen::Vector3d& origin_W, const std:
       }
     }
   };
-  search_.AddStart(PackKey(Eigen::Vector3i::Zero()), 0.0);
+  search_.AddStart(PackKey(Eigen::Vector3i::Zero()), (anchor_W - origin_W).norm());
+  // A vehicle whose own sphere is no longer free (the map grew around it) also starts from the
+  // nearest free points within two radii that it can leave its voxel to, as the path planners
+  // escape (the hop to them is flown unchecked: the shortest one).
+  if (!map.IsSphereFree(origin_W, o.radius_m, UnknownSpace::kBlocked)) {
+    const int n = static_cast<int>(std::ceil(2.0 * o.radius_m / step_m));
+    const double half_voxel = 0.5 * map.specs().resolution_m;
+    std::vector<std::pair<double, Eigen::Vector3i>> escapes;
+    for (int z = -n; z <= n; ++z) {
+      for (int y = -n; y <= n; ++y) {
+        for (int x = -n; x <= n; ++x) {
+          const Eigen::Vector3i i(x, y, z);
+          const Eigen::Vector3d p = anchor_W + step_m * i.cast<double>();
+          const double d = (p - origin_W).norm();
+          if (d > 2.0 * o.radius_m || i.isZero() || (!escapes.empty() && d > escapes.front().first + 1e-9) || !is_valid(i)) continue;
+          if (!map.IsSweptSphereFree(LeavingVoxel(origin_W, p, map.specs().resolution_m), p, half_voxel, UnknownSpace::kFree)) continue;
+          if (!escapes.empty() && d < escapes.front().first - 1e-9) escapes.clear();
+          escapes.emplace_back(d, i);
+        }
+      }
+    }
+    for (const auto& [d, i] : escapes) search_.AddStart(PackKey(i), d);
+  }
   std::vector<std::uint32_t> touched;  // targets with a cost
   while (const auto settled = search_.Pop()) {
     const double d = settled->cost;
@@ -100,9 +173,9 @@ Wavefront::Wavefront(const Map& map, const Eigen::Vector3d& origin_W, const std:
     for (const std::uint32_t t : touched) done += costs_[t] <= d;
     if (wanted > 0 && done >= wanted) break;
     ++expanded_;
-    const Eigen::Vector3d p = origin_W + step_m * i.cast<double>();
+    const Eigen::Vector3d p = anchor_W + step_m * i.cast<double>();
     if (p.z() >= o.min_z_m && p.z() <= o.max_z_m) {
-      const Eigen::Vector3i b = ((p - origin_W) / o.reach_m).array().floor().cast<int>();
+      const Eigen::Vector3i b = ((p - anchor_W) / o.reach_m).array().floor().cast<int>();
       for (int bz = -1; bz <= 1; ++bz) {
         for (int by = -1; by <= 1; ++by) {
           for (int bx = -1; bx <= 1; ++bx) {
@@ -124,31 +197,38 @@ Wavefront::Wavefront(const Map& map, const Eigen::Vector3d& origin_W, const std:
 }
 
 std::vector<Eigen::Vector3d> Wavefront::PathTo(std::size_t target) const {
-  std::vector<Eigen::Vector3d> path;
+  std::vector<Eigen::Vector3d> path{start_W_};
   for (const lattice::LatticeKey k : search_.PathTo(PackKey(viewpoint_cells_[target]))) {
-    path.push_back(origin_W_ + step_m_ * lattice::KeyIndex(k).cast<double>());
+    const Eigen::Vector3d p = anchor_W_ + step_m_ * lattice::KeyIndex(k).cast<double>();
+    if ((p - path.back()).norm() > 1e-9) path.push_back(p);
   }
   return path;
 }
 
 GoalResult SelectNearest(const std::vector<FrontierTarget>& targets, const Wavefront& wavefront, const GoalRequest& request,
                          PathPlanner& planner, const Vehicle& vehicle, int max_plans, const StopCondition& stop,
-                         const std::function<std::vector<Eigen::Vector3d>(std::size_t target)>& fallback) {
+                         const std::function<std::vector<Eigen::Vector3d>(std::size_t target)>& fallback,
+                         TriedVoxels* tried) {
   GoalResult result;
   std::vector<std::pair<double, std::size_t>> ranked;
   for (std::size_t t = 0; t < targets.size(); ++t) {
     if (!std::isfinite(wavefront.costs()[t])) continue;
     // Flight time as the vehicle model counts it, from the lattice path and the final turn to
     // face the voxel: max(length / v_max, |yaw change| / w_max).
-    const Eigen::Vector3d look = targets[t].voxel_W - wavefront.Viewpoint(t);
+    const Eigen::Vector3d look = targets[t].look_W - wavefront.Viewpoint(t);
     const double yaw = look.head<2>().norm() > 1e-6 ? std::atan2(look.y(), look.x()) : request.current_W.yaw_rad;
+    if (tried && tried->At(request.current_W, Pose(wavefront.Viewpoint(t), yaw))) {  // seen from here already
+      tried->Add(targets[t].voxel_W);
+      continue;
+    }
     const double time_s = std::max(wavefront.costs()[t] / vehicle.specs().max_speed_mps,
                                    YawDistance(request.current_W.yaw_rad, yaw) / vehicle.specs().max_yaw_rate_radps);
     ranked.emplace_back(time_s, t);
   }
-  if (ranked.empty()) {  // what is left cannot be reached through known free space
+  if (ranked.empty()) {  // what is left cannot be reached through known free space (or was seen)
     result.status = GoalResult::Status::kExhausted;
-    result.message = "none of the " + std::to_string(targets.size()) + " frontier targets is reachable through known free space";
+    result.message = "none of the " + std::to_string(targets.size()) + " frontier targets is reachable through known free space (" +
+                     std::to_string(wavefront.expanded()) + " lattice points searched)";
     return result;
   }
   std::stable_sort(ranked.begin(), ranked.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
@@ -181,7 +261,7 @@ GoalResult SelectNearest(const std::vector<FrontierTarget>& targets, const Wavef
       result.candidates.push_back(candidate);
       continue;
     }
-    lattice::AssignTravelYaws(plan.path_W, target->voxel_W);
+    lattice::AssignTravelYaws(plan.path_W, target->look_W);
     plan.cost_s = vehicle.PathTimeS(plan.path_W);
     candidate.pose_W = plan.path_W.waypoints_W.back();
     candidate.cost_s = plan.cost_s;
@@ -192,6 +272,7 @@ GoalResult SelectNearest(const std::vector<FrontierTarget>& targets, const Wavef
     result.goal_W = plan.path_W.waypoints_W.back();
     result.utility = candidate.utility;
     result.target_block = target->block;
+    if (tried) tried->Went(result.goal_W, target->voxel_W);
     result.message = (plan.message.rfind("wavefront", 0) == 0 ? plan.message : std::string(ToString(plan.status))) + " path to frontier block " + std::to_string(target->block) +
                      " (wavefront " + std::to_string(cost) + " s)";
     return result;

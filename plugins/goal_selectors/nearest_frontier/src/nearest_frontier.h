@@ -4,6 +4,7 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <unordered_map>
 #include <vector>
 
@@ -19,6 +20,7 @@ namespace mavex::nearest_frontier {
 
 struct NearestFrontierConfig {
   int max_plans = 4;
+  int targets_per_block = 8;
   double lattice_step_m = 0.25;
   double reach_m = 3.0;
   double max_elevation_deg = 22.0;
@@ -26,6 +28,7 @@ struct NearestFrontierConfig {
   template <class V>
   void Visit(V& v) {
     v("max_plans", max_plans, "paths planned per selection at most, to the targets of lowest wavefront cost first").AtLeast(1);
+    v("targets_per_block", targets_per_block, "frontier voxels of a block offered to the wavefront at most, spread over it").AtLeast(1);
     v("lattice_step_m", lattice_step_m, "spacing of the wavefront lattice over known free space, m").Within(0.02, 5.0);
     v("reach_m", reach_m, "farthest a viewpoint (a reached lattice point) may be from its frontier voxel, m").Positive();
     v("max_elevation_deg", max_elevation_deg, "steepest angle above or below the horizon from a viewpoint to its frontier voxel, deg").Within(1.0, 89.0);
@@ -33,12 +36,15 @@ struct NearestFrontierConfig {
   }
 };
 
-/// One frontier block's target: its frontier voxel nearest to the vehicle (inside the bounds).
-/// `goal_W` is that voxel lifted or lowered into the sampling band.
+/// A frontier voxel to clear, of one frontier block. `look_W` is the centre of the face it
+/// shares with its unknown neighbour (UnknownNeighbourInBounds): the point a viewpoint must see,
+/// for a ray through it enters the unknown. `goal_W` is the voxel lifted or lowered into the
+/// sampling band.
 struct FrontierTarget {
   std::uint64_t block = 0;
   int frontier_voxels = 0;
   Eigen::Vector3d voxel_W = Eigen::Vector3d::Zero();
+  Eigen::Vector3d look_W = Eigen::Vector3d::Zero();
   Eigen::Vector3d goal_W = Eigen::Vector3d::Zero();
   double distance_m = 0.0;  // straight line from the vehicle to the goal
 };
@@ -48,11 +54,44 @@ struct Area {
   double min_z_m = -1e9, max_z_m = 1e9;  // sampling band
 };
 
-/// Usable frontier targets, nearest first (ties by Morton code): blocks with at least
-/// `request.min_frontier_voxels` voxels, not blacklisted, with a frontier voxel in the bounds
-/// that faces unknown space in the bounds.
-std::vector<FrontierTarget> FrontierTargets(const Map& map, const GoalRequest& request, const Area& area);
+/// Usable frontier targets, nearest first (ties by Morton code): of each block with at least
+/// `request.min_frontier_voxels` voxels, not blacklisted, up to `per_block` of its frontier voxels
+/// in the bounds that face unknown space in the bounds — the one nearest to the vehicle, then
+/// each one farthest from those taken, so that a block whose nearest voxel cannot be seen from
+/// known free space still offers others.
+/// Voxels for which `skip` is true are left out.
+std::vector<FrontierTarget> FrontierTargets(const Map& map, const GoalRequest& request, const Area& area, int per_block = 1,
+                                            const std::function<bool(const Eigen::Vector3d& voxel_W)>& skip = {});
 
+/// Frontier voxels a selection has looked at without clearing them: the target of a goal the
+/// vehicle then stood at (facing as planned), or a target whose viewpoint is where the vehicle
+/// already stands and faces. Seen from there, the voxel stayed a frontier voxel (its unknown side
+/// lies inside a solid the coarse voxel hides, or out of the camera's view), so it is not
+/// offered again: a selector never repeats a goal that taught the map nothing.
+class TriedVoxels {
+ public:
+  /// Voxels `resolution_m` wide; a viewpoint is reached within that distance and 0.2 rad of yaw.
+  explicit TriedVoxels(double resolution_m) : resolution_m_(resolution_m) {}
+  /// The goal just selected and the frontier voxel it is to clear.
+  void Went(const Pose& goal_W, const Eigen::Vector3d& voxel_W) { last_ = Last{goal_W, voxel_W}; }
+  /// Called before each selection: the last goal's voxel is tried if the vehicle stands there
+  /// and the voxel is still free and faces unknown space in the bounds.
+  void Update(const Map& map, const Pose& current_W, const Aabb& bounds_W);
+  bool At(const Pose& current_W, const Pose& viewpoint_W) const;
+  void Add(const Eigen::Vector3d& voxel_W);
+  bool Contains(const Eigen::Vector3d& voxel_W) const;
+  std::size_t size() const { return tried_.size(); }
+
+ private:
+  std::uint64_t Key(const Eigen::Vector3d& voxel_W) const;
+  struct Last {
+    Pose goal_W;
+    Eigen::Vector3d voxel_W;
+  };
+  double resolution_m_;
+  std::optional<Last> last_;
+  std::vector<std::uint64_t> tried_;  // sorted voxel keys
+};
 
 struct WavefrontOptions {
   double step_m = 0.25;      // lattice spacing
@@ -69,7 +108,8 @@ struct WavefrontOptions {
 /// free (unknown space blocked) — the wavefront of the classic method. A target's cost is the
 /// lattice path to its best viewpoint plus the straight gap from there: a reached point in the
 /// band, within reach, from which the target is no steeper than `max_elevation_rad` and in sight
-/// (no occupied voxel on the way: `Map::Raycast`), so a camera facing it sees it. The search stops once `wanted` targets have a cost below every cost still
+/// (known free voxels up to a quarter voxel short of it: behind unknown ones may be a wall), so
+/// a camera facing it sees it. The search stops once `wanted` targets have a cost below every cost still
 /// to come (they are then the nearest `wanted`); the others keep what they had then (+infinity
 /// if none). The flown path comes from the path planner.
 class Wavefront {
@@ -78,8 +118,13 @@ class Wavefront {
             const WavefrontOptions& options);
   const std::vector<double>& costs() const { return costs_; }
   /// For each target with a cost, the reached lattice point that gives it: a valid viewpoint.
-  Eigen::Vector3d Viewpoint(std::size_t target) const { return origin_W_ + step_m_ * viewpoint_cells_[target].cast<double>(); }
-  /// The lattice path from the origin to a target's viewpoint (the origin first).
+  Eigen::Vector3d Viewpoint(std::size_t target) const { return anchor_W_ + step_m_ * viewpoint_cells_[target].cast<double>(); }
+  /// The lattice path from the origin to a target's viewpoint (the origin first). An origin
+  /// whose own sphere is not free also starts from the valid points within two radii that a
+  /// half-voxel sphere reaches from it once out of its voxel (unknown space free), as the path
+  /// planners leave a blocked start.
+  /// The lattice lies on the map's grid: its spacing `step_m` rounded to a multiple of half a
+  /// voxel, its points at multiples of half a voxel (the origin joins the nearest).
   std::vector<Eigen::Vector3d> PathTo(std::size_t target) const;
   std::size_t expanded() const { return expanded_; }
 
@@ -87,8 +132,9 @@ class Wavefront {
   std::vector<double> costs_;
   std::vector<Eigen::Vector3i> viewpoint_cells_;
   lattice::BestFirstSearch search_;
-  Eigen::Vector3d origin_W_;
+  Eigen::Vector3d start_W_;   // the origin
   double step_m_;
+  Eigen::Vector3d anchor_W_;  // lattice index 0: the grid point nearest to the origin
   std::size_t expanded_ = 0;
 };
 
@@ -98,10 +144,13 @@ class Wavefront {
 /// to their viewpoints in that order, at most `max_plans`, taking the first path found; where the
 /// planner finds none (a narrow passage its sampling missed), `fallback` (if given) turns the
 /// target's lattice path into one. Utility is
-/// 1 / (1 + flight time in s). kExhausted when the wavefront reaches no target: what frontier is
+/// 1 / (1 + flight time in s). With `tried`, a target whose viewpoint the vehicle already stands
+/// at (facing its look point) is added to it and passed over, and the chosen one is recorded
+/// (Went). kExhausted when the wavefront reaches no target: what frontier is
 /// left cannot be reached through known free space.
 GoalResult SelectNearest(const std::vector<FrontierTarget>& targets, const Wavefront& wavefront, const GoalRequest& request,
                          PathPlanner& planner, const Vehicle& vehicle, int max_plans, const StopCondition& stop,
-                         const std::function<std::vector<Eigen::Vector3d>(std::size_t target)>& fallback = {});
+                         const std::function<std::vector<Eigen::Vector3d>(std::size_t target)>& fallback = {},
+                         TriedVoxels* tried = nullptr);
 
 }  // namespace mavex::nearest_frontier

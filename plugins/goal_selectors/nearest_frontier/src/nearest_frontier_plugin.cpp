@@ -17,20 +17,23 @@ class NearestFrontier final : public GoalSelector {
         map_(context.map()),
         vehicle_(context.vehicle()),
         planner_(context.path_planner()),
-        area_{context.exploration_bounds_W, context.sampling_min_z_m, context.sampling_max_z_m} {}
+        area_{context.exploration_bounds_W, context.sampling_min_z_m, context.sampling_max_z_m},
+        tried_(map_.specs().resolution_m) {}
 
  private:
   GoalResult DoSelect(const GoalRequest& request, const StopCondition& stop) override {
     min_frontier_voxels_ = request.min_frontier_voxels;
-    const std::vector<FrontierTarget> targets = FrontierTargets(map_, request, area_);
+    tried_.Update(map_, request.current_W, area_.bounds_W);
+    const std::vector<FrontierTarget> targets = FrontierTargets(map_, request, area_, config_.targets_per_block,
+                                                                [&](const Eigen::Vector3d& v) { return tried_.Contains(v); });
     if (targets.empty()) {
       GoalResult exhausted;
       exhausted.status = GoalResult::Status::kExhausted;
       exhausted.message = "no usable frontier";
       return exhausted;
     }
-    std::vector<Eigen::Vector3d> voxels;
-    for (const FrontierTarget& t : targets) voxels.push_back(t.voxel_W);
+    std::vector<Eigen::Vector3d> looks;
+    for (const FrontierTarget& t : targets) looks.push_back(t.look_W);
     WavefrontOptions options;
     options.step_m = config_.lattice_step_m;
     const double radius = vehicle_.specs().PlanningRadiusM(map_.specs().resolution_m);
@@ -41,7 +44,7 @@ class NearestFrontier final : public GoalSelector {
     options.max_z_m = area_.max_z_m;
     options.max_elevation_rad = config_.max_elevation_deg * M_PI / 180.0;
     options.wanted = static_cast<std::size_t>(config_.max_plans);
-    const Wavefront wavefront(map_, request.current_W.position_W, voxels, options);
+    const Wavefront wavefront(map_, request.current_W.position_W, looks, options);
     // The first hop leaves the vehicle's own position, which need not be valid: kept as searched.
     auto fallback = [&](std::size_t t) {
       return lattice::ShortcutPath(
@@ -49,7 +52,8 @@ class NearestFrontier final : public GoalSelector {
           [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b) { return map_.IsSweptSphereFree(a, b, radius, UnknownSpace::kBlocked); }, 16, true);
     };
     return SelectNearest(targets, wavefront, request, planner_, vehicle_, config_.max_plans, stop,
-                         config_.wavefront_fallback ? std::function<std::vector<Eigen::Vector3d>(std::size_t)>(fallback) : nullptr);
+                         config_.wavefront_fallback ? std::function<std::vector<Eigen::Vector3d>(std::size_t)>(fallback) : nullptr,
+                         &tried_);
   }
   // Worth nothing once its frontier block is gone (or too small to count): the mission replans.
   double DoCurrentUtility(const GoalResult& goal) override {
@@ -61,6 +65,7 @@ class NearestFrontier final : public GoalSelector {
   const Vehicle& vehicle_;
   PathPlanner& planner_;
   Area area_;
+  TriedVoxels tried_;
   int min_frontier_voxels_ = 1;
 };
 
