@@ -250,7 +250,7 @@ class Mission {
   void Run(const Pose& start) {
     wall_start_ = Clock::now();
     vehicle_.Reset(start);
-    const double free_radius = config_.start_free_radius_m.value_or(vehicle_.specs().safety_radius_m + 2.0 * map_.specs().resolution_m);
+    const double free_radius = config_.start_free_radius_m.value_or(2.0 * vehicle_.specs().safety_radius_m + 2.0 * map_.specs().resolution_m);
     if (free_radius > 0.0) map_.MarkFree(start.position_W, free_radius);
     clearance_.Point(start.position_W, 0.0);
     Capture(vehicle_.pose());

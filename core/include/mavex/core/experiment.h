@@ -94,7 +94,7 @@ struct MissionConfig {
     v("max_time_s", max_time_s, "simulated time cap, s").Positive();
     v("sampling_z_m", sampling_z_m, "[min, max] height band for goal sampling, m (null: the bounds)").Size(2);
     v("charge_planning_time", charge_planning_time, "advance the mission clock by planning wall time");
-    v("start_free_radius_m", start_free_radius_m, "the map marks unknown space this close to the start free, m (null: the safety radius + 2 voxels, so the safety sphere fits with room to leave; 0: off)").NonNegative();
+    v("start_free_radius_m", start_free_radius_m, "the map marks unknown space this close to the start free, m (null: twice the safety radius + 2 voxels, so the safety sphere can leave the start; 0: off)").NonNegative();
     v("initial_turn", initial_turn, "turn a full circle in place before the first plan");
     v("min_frontier_voxels", min_frontier_voxels, "frontier blocks with fewer frontier voxels are ignored (and do not keep the mission going)").AtLeast(1);
     v("blacklist_after_failures", blacklist_after_failures, "a frontier block is given up after this many failed plans, or visits that left it and taught the map less than its frontier").AtLeast(1);
