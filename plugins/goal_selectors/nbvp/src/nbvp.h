@@ -29,6 +29,7 @@ struct NbvpConfig {
   std::optional<double> gain_range_m;   // nbvp/gain/range; null: the sensor's max range (d_max)
   double overshoot_m = 0.5;             // system/bbx/overshoot
   bool reuse_best_branch = true;        // the receding horizon: seed the next tree with the branch
+  bool global_fallback = true;          // a mavex addition, after AEP (Selin et al. 2019)
   template <class V>
   void Visit(V& v) {
     v("extension_range_m", extension_range_m, "longest edge of the tree, m (nbvp/tree/extension_range)").Positive();
@@ -40,6 +41,9 @@ struct NbvpConfig {
     v("gain_range_m", gain_range_m, "farthest voxel counted in a view's gain, m (nbvp/gain/range); null: the sensor's max range");
     v("overshoot_m", overshoot_m, "each edge must also be free this far beyond its end, m (system/bbx/overshoot)").NonNegative();
     v("reuse_best_branch", reuse_best_branch, "seed each tree with the rest of the previous best branch");
+    v("global_fallback", global_fallback,
+      "where the tree sees nothing (or leaves no edge) but frontier remains, fly the wavefront path to the nearest frontier "
+      "(AEP, Selin et al. 2019; a mavex addition) instead of ending");
   }
   template <class R>
   void Validate(R& rules) {

@@ -1,6 +1,7 @@
 // Plugin glue: the `nbvp` GoalSelector over Nbvp, with the Context's map, sensor (the view's
 // frustum and range), vehicle (safety radius) and exploration bounds. It needs no
-// path planner: the flown path is the first edge of the tree, checked as the tree grew.
+// path planner: the flown path is the first edge of the tree, checked as the tree grew, or
+// (global_fallback) the nearest frontier's wavefront path (nearest_frontier's algorithm).
 #include <algorithm>
 #include <cmath>
 
@@ -11,6 +12,7 @@
 #include "mavex/core/sensor.h"
 #include "mavex/core/vehicle.h"
 #include "nbvp.h"
+#include "nearest_frontier.h"
 
 namespace mavex::nbvp {
 namespace {
@@ -40,7 +42,11 @@ class NbvpSelector final : public GoalSelector {
   NbvpSelector(const NbvpConfig& config, const Context& context)
       : map_(context.map()),
         max_speed_mps_(context.vehicle().specs().max_speed_mps),
-        planner_(config, ViewOf(context.sensor(), config), WorkspaceOf(context), context.PluginSeed()) {}
+        global_fallback_(config.global_fallback),
+        planner_(config, ViewOf(context.sensor(), config), WorkspaceOf(context), context.PluginSeed()),
+        area_{context.exploration_bounds_W, context.sampling_min_z_m, context.sampling_max_z_m},
+        radius_m_(context.vehicle().specs().PlanningRadiusM(context.map().specs().resolution_m)),
+        tried_(context.map().specs().resolution_m) {}
 
  private:
   GoalResult DoSelect(const GoalRequest& request, const StopCondition& stop) override {
@@ -50,6 +56,7 @@ class NbvpSelector final : public GoalSelector {
       result.message = "no frontier left";
       return result;
     }
+    tried_.Update(map_, request.current_W, area_.bounds_W);
     const PlanOutcome plan = planner_.Plan(map_, request.current_W, stop);
     result.message = plan.message;
     for (std::size_t n = 1; n < plan.tree.size(); ++n) {
@@ -72,7 +79,33 @@ class NbvpSelector final : public GoalSelector {
       case PlanOutcome::Status::kNoEdge: result.status = GoalResult::Status::kNoReachable; break;
       case PlanOutcome::Status::kStopped: result.status = GoalResult::Status::kStopped; break;
     }
+    if (global_fallback_ && (plan.status == PlanOutcome::Status::kNoGain || plan.status == PlanOutcome::Status::kNoEdge)) {
+      Fallback(request, result);
+    }
     return result;
+  }
+
+  // The tree saw nothing worth flying to (coarse voxels shut its edges out of a room whose every
+  // view is known) though frontier remains: the nearest frontier's wavefront path, once a target.
+  void Fallback(const GoalRequest& request, GoalResult& result) {
+    nearest_frontier::WavefrontOptions options;
+    options.radius_m = radius_m_;
+    options.bounds_W = area_.bounds_W;
+    options.min_z_m = area_.min_z_m;
+    options.max_z_m = area_.max_z_m;
+    const nearest_frontier::FrontierPath path = nearest_frontier::PathToNearestFrontier(
+        map_, request, area_, options, 8, [&](const Eigen::Vector3d& v) { return tried_.Contains(v); });
+    if (path.block == 0) {
+      result.message += "; no frontier target of " + std::to_string(path.targets) + " is reachable through known free space";
+      return;
+    }
+    tried_.Went(path.path_W.waypoints_W.back(), path.voxel_W);
+    result.status = GoalResult::Status::kFound;
+    result.path_W = path.path_W;
+    result.goal_W = path.path_W.waypoints_W.back();
+    result.target_block = path.block;
+    result.utility = 0.0;
+    result.message += "; flying to the nearest frontier (block " + std::to_string(path.block) + ")";
   }
   void DoReset() override { planner_.Reset(); }
 
@@ -89,7 +122,11 @@ class NbvpSelector final : public GoalSelector {
 
   const Map& map_;
   double max_speed_mps_;
+  bool global_fallback_;
   Nbvp planner_;
+  nearest_frontier::Area area_;
+  double radius_m_;
+  nearest_frontier::TriedVoxels tried_;
 };
 
 void RegisterPlugins(Registrar& registrar) {

@@ -205,6 +205,35 @@ std::vector<Eigen::Vector3d> Wavefront::PathTo(std::size_t target) const {
   return path;
 }
 
+std::vector<Eigen::Vector3d> FlyablePath(const Map& map, const Wavefront& wavefront, std::size_t target, double radius_m) {
+  return lattice::ShortcutPath(
+      wavefront.PathTo(target),
+      [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b) { return map.IsSweptSphereFree(a, b, radius_m, UnknownSpace::kBlocked); }, 16,
+      true);
+}
+
+FrontierPath PathToNearestFrontier(const Map& map, const GoalRequest& request, const Area& area, WavefrontOptions options,
+                                   int per_block, const std::function<bool(const Eigen::Vector3d& voxel_W)>& skip) {
+  FrontierPath out;
+  const std::vector<FrontierTarget> targets = FrontierTargets(map, request, area, per_block, skip);
+  out.targets = targets.size();
+  std::vector<Eigen::Vector3d> looks;
+  for (const FrontierTarget& t : targets) looks.push_back(t.look_W);
+  options.wanted = 1;
+  const Wavefront wavefront(map, request.current_W.position_W, looks, options);
+  const auto& costs = wavefront.costs();
+  const auto best = std::min_element(costs.begin(), costs.end());
+  if (best == costs.end() || !std::isfinite(*best)) return out;
+  const std::size_t t = static_cast<std::size_t>(best - costs.begin());
+  const std::vector<Eigen::Vector3d> points = FlyablePath(map, wavefront, t, options.radius_m);
+  if (points.size() < 2) return out;
+  for (const Eigen::Vector3d& p : points) out.path_W.waypoints_W.emplace_back(p, request.current_W.yaw_rad);
+  lattice::AssignTravelYaws(out.path_W, targets[t].look_W);
+  out.block = targets[t].block;
+  out.voxel_W = targets[t].voxel_W;
+  return out;
+}
+
 GoalResult SelectNearest(const std::vector<FrontierTarget>& targets, const Wavefront& wavefront, const GoalRequest& request,
                          PathPlanner& planner, const Vehicle& vehicle, int max_plans, const StopCondition& stop,
                          const std::function<std::vector<Eigen::Vector3d>(std::size_t target)>& fallback,

@@ -29,7 +29,7 @@ struct NearestFrontierConfig {
   void Visit(V& v) {
     v("max_plans", max_plans, "paths planned per selection at most, to the targets of lowest wavefront cost first").AtLeast(1);
     v("targets_per_block", targets_per_block, "frontier voxels of a block offered to the wavefront at most, spread over it").AtLeast(1);
-    v("lattice_step_m", lattice_step_m, "spacing of the wavefront lattice over known free space, m").Within(0.02, 5.0);
+    v("lattice_step_m", lattice_step_m, "spacing of the wavefront lattice over known free space, m (rounded to a multiple of half a voxel)").Within(0.02, 5.0);
     v("reach_m", reach_m, "farthest a viewpoint (a reached lattice point) may be from its frontier voxel, m").Positive();
     v("max_elevation_deg", max_elevation_deg, "steepest angle above or below the horizon from a viewpoint to its frontier voxel, deg").Within(1.0, 89.0);
     v("wavefront_fallback", wavefront_fallback, "fly the shortcut wavefront path where the path planner finds none");
@@ -137,6 +137,24 @@ class Wavefront {
   Eigen::Vector3d anchor_W_;  // lattice index 0: the grid point nearest to the origin
   std::size_t expanded_ = 0;
 };
+
+/// The wavefront's path to a target's viewpoint made flyable: shortcut where the `radius_m`
+/// sphere swept between points is free (unknown space blocked), the first hop, which leaves the
+/// vehicle's own position, kept as searched.
+std::vector<Eigen::Vector3d> FlyablePath(const Map& map, const Wavefront& wavefront, std::size_t target, double radius_m);
+
+/// A path to the frontier target nearest along the wavefront (of those FrontierTargets offers,
+/// `per_block` a block, `skip` left out), with yaws facing its look point on arrival: what a
+/// selector without a path planner flies when its own search sees nothing (nbvp's global
+/// fallback). `block` 0 and an empty path when no target is reachable.
+struct FrontierPath {
+  Path path_W;
+  std::uint64_t block = 0;
+  Eigen::Vector3d voxel_W = Eigen::Vector3d::Zero();
+  std::size_t targets = 0;  // offered to the wavefront
+};
+FrontierPath PathToNearestFrontier(const Map& map, const GoalRequest& request, const Area& area, WavefrontOptions options,
+                                   int per_block, const std::function<bool(const Eigen::Vector3d& voxel_W)>& skip = {});
 
 /// Ranks the targets by flight time along the wavefront — max(lattice path / v_max, turn to face
 /// the voxel / w_max), the vehicle model's segment time — (ties: the straight-line order of

@@ -45,12 +45,7 @@ class NearestFrontier final : public GoalSelector {
     options.max_elevation_rad = config_.max_elevation_deg * M_PI / 180.0;
     options.wanted = static_cast<std::size_t>(config_.max_plans);
     const Wavefront wavefront(map_, request.current_W.position_W, looks, options);
-    // The first hop leaves the vehicle's own position, which need not be valid: kept as searched.
-    auto fallback = [&](std::size_t t) {
-      return lattice::ShortcutPath(
-          wavefront.PathTo(t),
-          [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b) { return map_.IsSweptSphereFree(a, b, radius, UnknownSpace::kBlocked); }, 16, true);
-    };
+    auto fallback = [&](std::size_t t) { return FlyablePath(map_, wavefront, t, radius); };
     return SelectNearest(targets, wavefront, request, planner_, vehicle_, config_.max_plans, stop,
                          config_.wavefront_fallback ? std::function<std::vector<Eigen::Vector3d>(std::size_t)>(fallback) : nullptr,
                          &tried_);

@@ -297,5 +297,28 @@ TEST(SelectNearest, PassesOverATargetAlreadySeenFromWhereTheVehicleStandsAndReme
   EXPECT_FALSE(tried.At(request.current_W, second.goal_W));
 }
 
+TEST(PathToNearestFrontier, FliesKnownFreeSpaceAroundTheWallToAViewpointFacingTheFrontier) {
+  const auto map = SplitKnown();
+  GoalRequest request = At({1.0, 5.0, 1.5});  // north of the wall
+  WavefrontOptions o = Options(0.3, 3.0, 0);
+  o.max_elevation_rad = 0.4;
+  const FrontierPath path = PathToNearestFrontier(*map, request, Area{kBounds, 1.2, 2.0}, o, 8);
+  ASSERT_NE(path.block, 0u);
+  EXPECT_GT(path.targets, 0u);
+  ASSERT_GE(path.path_W.size(), 2u);
+  EXPECT_EQ(path.path_W.waypoints_W.front().position_W, request.current_W.position_W);
+  for (std::size_t i = 1; i + 1 < path.path_W.size(); ++i) {
+    EXPECT_TRUE(map->IsSweptSphereFree(path.path_W.waypoints_W[i].position_W, path.path_W.waypoints_W[i + 1].position_W, 0.3,
+                                       UnknownSpace::kBlocked));
+  }
+  const Pose& end = path.path_W.waypoints_W.back();
+  EXPECT_GT(end.position_W.y(), 4.1);  // the nearest frontier is on the vehicle's side of the wall
+  EXPECT_LT(std::abs(WrapAngle(end.yaw_rad)), 1.2);  // facing the frontier (+x) at the end
+  // Skipping every voxel leaves nothing to fly to.
+  const FrontierPath none = PathToNearestFrontier(*map, request, Area{kBounds, 1.2, 2.0}, o, 8, [](const Eigen::Vector3d&) { return true; });
+  EXPECT_EQ(none.block, 0u);
+  EXPECT_TRUE(none.path_W.waypoints_W.empty());
+}
+
 }  // namespace
 }  // namespace mavex::nearest_frontier
