@@ -10,3 +10,4 @@ goal_selector:
   gain_range_m: null     # the sensor's range
   overshoot_m: 0.5
   reuse_best_branch: true
+  global_fallback: true  # a mavex addition (AEP): fly to the nearest frontier where the tree sees nothing
