@@ -94,7 +94,8 @@ class NbvpSelector final : public GoalSelector {
     options.min_z_m = area_.min_z_m;
     options.max_z_m = area_.max_z_m;
     const nearest_frontier::FrontierPath path = nearest_frontier::PathToNearestFrontier(
-        map_, request, area_, options, 8, [&](const Eigen::Vector3d& v) { return tried_.Contains(v); });
+        map_, request, area_, options, nearest_frontier::NearestFrontierConfig{}.targets_per_block,
+        [&](const Eigen::Vector3d& v) { return tried_.Contains(v); });
     if (path.block == 0) {
       result.message += "; no frontier target of " + std::to_string(path.targets) + " is reachable through known free space";
       return;
@@ -107,7 +108,10 @@ class NbvpSelector final : public GoalSelector {
     result.utility = 0.0;
     result.message += "; flying to the nearest frontier (block " + std::to_string(path.block) + ")";
   }
-  void DoReset() override { planner_.Reset(); }
+  void DoReset() override {
+    planner_.Reset();
+    tried_.Clear();
+  }
 
   // The usual end of exploration: no frontier block worth the name (and not given up on).
   bool AnyFrontier(const GoalRequest& request) const {

@@ -81,6 +81,10 @@ class TriedVoxels {
   void Add(const Eigen::Vector3d& voxel_W);
   bool Contains(const Eigen::Vector3d& voxel_W) const;
   std::size_t size() const { return tried_.size(); }
+  void Clear() {
+    last_.reset();
+    tried_.clear();
+  }
 
  private:
   std::uint64_t Key(const Eigen::Vector3d& voxel_W) const;

@@ -50,6 +50,7 @@ class NearestFrontier final : public GoalSelector {
                          config_.wavefront_fallback ? std::function<std::vector<Eigen::Vector3d>(std::size_t)>(fallback) : nullptr,
                          &tried_);
   }
+  void DoReset() override { tried_.Clear(); }
   // Worth nothing once its frontier block is gone (or too small to count): the mission replans.
   double DoCurrentUtility(const GoalResult& goal) override {
     return map_.FrontierVoxelsIn(goal.target_block) >= min_frontier_voxels_ ? goal.utility : 0.0;

@@ -273,6 +273,8 @@ TEST(TriedVoxels, RemembersATargetThatStayedAFrontierOnceTheVehicleStoodAtItsGoa
   EXPECT_TRUE(tried.Contains(frontier));
   EXPECT_TRUE(tried.Contains(frontier + Eigen::Vector3d(0.04, -0.04, 0.04)));  // the same voxel
   EXPECT_EQ(tried.size(), 1u);
+  tried.Clear();
+  EXPECT_FALSE(tried.Contains(frontier));
 }
 
 TEST(SelectNearest, PassesOverATargetAlreadySeenFromWhereTheVehicleStandsAndRemembersIt) {
