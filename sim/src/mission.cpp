@@ -205,17 +205,6 @@ std::vector<Eigen::Vector3d> SortedFrontierVoxels(const Map& map, std::uint64_t 
   return voxels;
 }
 
-// How many of `before` (sorted) are not in `after` (sorted): frontier voxels cleared.
-std::size_t Cleared(const std::vector<Eigen::Vector3d>& before, const std::vector<Eigen::Vector3d>& after) {
-  std::size_t n = 0;
-  auto it = after.begin();
-  for (const Eigen::Vector3d& v : before) {
-    it = std::lower_bound(it, after.end(), v, LexicographicLess);
-    n += it == after.end() || *it != v;
-  }
-  return n;
-}
-
 // The loop and its bookkeeping.
 class Mission {
  public:
@@ -501,7 +490,8 @@ class Mission {
         // from there.
         const double learned_m3 = map_.KnownVolumeM3() - known_before_m3;
         const std::vector<Eigen::Vector3d> after = SortedFrontierVoxels(map_, goal.target_block);
-        const bool useless = learned_m3 < before.size() * std::pow(map_.specs().resolution_m, 3) && Cleared(before, after) == 0;
+        const bool useless = learned_m3 < before.size() * std::pow(map_.specs().resolution_m, 3) &&
+                             std::includes(after.begin(), after.end(), before.begin(), before.end(), LexicographicLess);  // none cleared
         if (goal.target_block != 0 && vehicle_.idle() && !after.empty() && useless) {
           const bool stayed = (vehicle_.pose().position_W - from.position_W).norm() < map_.specs().resolution_m &&
                               YawDistance(from.yaw_rad, vehicle_.pose().yaw_rad) < 0.2;
