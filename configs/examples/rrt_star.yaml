@@ -10,3 +10,4 @@ path_planner:
   partial_max_gap_m: 1.5
   simplify: true
   lattice_max_nodes: 100000
+  pocket_max_nodes: 20000

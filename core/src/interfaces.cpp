@@ -65,6 +65,7 @@ IntegrationStats Map::Integrate(const DepthFrame& frame) {
   if (!std::isfinite(frame.max_range_m) || !(frame.max_range_m > frame.min_range_m) || frame.min_range_m < 0.0) {
     throw UsageError("Map::Integrate: frame range must satisfy 0 <= min < max, finite");
   }
+  Changed();
   return DoIntegrate(frame);
 }
 
@@ -180,6 +181,7 @@ RaycastResult Map::Raycast(const Eigen::Vector3d& origin_W, const Eigen::Vector3
 void Map::MarkFree(const Eigen::Vector3d& centre_W, double radius_m) {
   RequireFinite(centre_W, "Map::MarkFree", "centre");
   RequireRadius(radius_m, "Map::MarkFree");
+  Changed();
   DoMarkFree(centre_W, radius_m);
 }
 
@@ -202,6 +204,7 @@ void Map::Save(const std::filesystem::path& file) const {
 void Map::Load(const std::filesystem::path& file) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(file, ec)) throw RuntimeError("Map::Load: " + file.string() + ": no such file");
+  Changed();
   DoLoad(file);
 }
 

@@ -19,6 +19,7 @@
 #include "mavex/core/version.h"
 #include "mavex/sim/ground_truth.h"
 #include "mavex/sim/loaded_world.h"
+#include "mavex/sim/path_check.h"
 
 namespace mavex::sim {
 namespace fs = std::filesystem;
@@ -384,15 +385,7 @@ class Mission {
   // at the radius it was planned with.
   bool RemainingPathBlocked(const Path& path) const {
     const double radius = path.radius_m > 0.0 ? path.radius_m : vehicle_.specs().PlanningRadiusM(map_.specs().resolution_m);
-    const double reach = sensor_.specs().max_range_m + radius;
-    Eigen::Vector3d a = vehicle_.pose().position_W;
-    for (std::size_t i = vehicle_.next_waypoint(); i < path.size(); ++i) {
-      const Eigen::Vector3d& b = path.waypoints_W[i].position_W;
-      if (!map_.IsSweptSphereFree(a, b, radius, UnknownSpace::kFree)) return true;
-      if ((b - vehicle_.pose().position_W).norm() > reach) break;
-      a = b;
-    }
-    return false;
+    return PathAheadBlocked(map_, path, vehicle_.next_waypoint(), vehicle_.pose().position_W, radius, sensor_.specs().max_range_m + radius);
   }
 
   // Flies a path at the sensor rate; false when the mission must end (time cap, interrupt).

@@ -71,6 +71,7 @@ VoxelState GridMap::At(const Eigen::Vector3i& i) const {
 }
 
 void GridMap::Fill(const Aabb& box_W, VoxelState state) {
+  Changed();
   for (int z = 0; z < size_.z(); ++z) {
     for (int y = 0; y < size_.y(); ++y) {
       for (int x = 0; x < size_.x(); ++x) {

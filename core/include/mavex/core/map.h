@@ -178,9 +178,14 @@ class MAVEX_API Map {
   void Load(const std::filesystem::path& file);
 
   const MapSpecs& specs() const { return specs_; }
+  /// Grows whenever the map's contents may have changed (Integrate, MarkFree, Load, Changed):
+  /// what a planner caches about the map holds while it stays the same.
+  std::uint64_t revision() const { return revision_; }
 
  protected:
   explicit Map(MapSpecs specs) : specs_(specs) {}
+  /// For a backend (or test double) that changes voxels by other means than the calls above.
+  void Changed() { ++revision_; }
 
  private:
   virtual IntegrationStats DoIntegrate(const DepthFrame& frame) = 0;
@@ -210,6 +215,7 @@ class MAVEX_API Map {
   virtual void DoLoad(const std::filesystem::path& file);  // default: UsageError, not supported
 
   MapSpecs specs_;
+  std::uint64_t revision_ = 0;
 };
 
 /// True when a face neighbour of the voxel is unknown and inside the bounds (if valid): a

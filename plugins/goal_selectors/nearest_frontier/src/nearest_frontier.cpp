@@ -311,4 +311,30 @@ GoalResult SelectNearest(const std::vector<FrontierTarget>& targets, const Wavef
   return result;
 }
 
+GoalResult SelectNearestFrontier(const Map& map, const GoalRequest& request, const Area& area, const NearestFrontierConfig& config,
+                                 const WavefrontOptions& options, PathPlanner& planner, const Vehicle& vehicle,
+                                 const StopCondition& stop, TriedVoxels& tried) {
+  WavefrontOptions o = options;
+  o.wanted = static_cast<std::size_t>(config.max_plans);
+  while (true) {
+    const std::vector<FrontierTarget> targets =
+        FrontierTargets(map, request, area, config.targets_per_block, [&](const Eigen::Vector3d& v) { return tried.Contains(v); });
+    if (targets.empty()) {
+      GoalResult exhausted;
+      exhausted.status = GoalResult::Status::kExhausted;
+      exhausted.message = "no usable frontier";
+      return exhausted;
+    }
+    std::vector<Eigen::Vector3d> looks;
+    for (const FrontierTarget& t : targets) looks.push_back(t.look_W);
+    const Wavefront wavefront(map, request.current_W.position_W, looks, o);
+    auto fallback = [&](std::size_t t) { return FlyablePath(map, wavefront, t, o.radius_m); };
+    const std::size_t tried_before = tried.size();
+    GoalResult result = SelectNearest(targets, wavefront, request, planner, vehicle, config.max_plans, stop,
+                                      config.wavefront_fallback ? std::function<std::vector<Eigen::Vector3d>(std::size_t)>(fallback) : nullptr,
+                                      &tried);
+    if (result.status != GoalResult::Status::kExhausted || tried.size() == tried_before) return result;
+  }
+}
+
 }  // namespace mavex::nearest_frontier

@@ -175,4 +175,13 @@ GoalResult SelectNearest(const std::vector<FrontierTarget>& targets, const Wavef
                          const std::function<std::vector<Eigen::Vector3d>(std::size_t target)>& fallback = {},
                          TriedVoxels* tried = nullptr);
 
+/// One selection of the `nearest_frontier` selector: FrontierTargets without the tried voxels, the
+/// Wavefront to them (`options.wanted` = `config.max_plans`), SelectNearest. Where every target
+/// the wavefront settled was seen from where the vehicle stands (added to `tried`), the search
+/// runs again without them: what is left farther away still counts. kExhausted only when no
+/// target is left or none is reachable.
+GoalResult SelectNearestFrontier(const Map& map, const GoalRequest& request, const Area& area, const NearestFrontierConfig& config,
+                                 const WavefrontOptions& options, PathPlanner& planner, const Vehicle& vehicle,
+                                 const StopCondition& stop, TriedVoxels& tried);
+
 }  // namespace mavex::nearest_frontier

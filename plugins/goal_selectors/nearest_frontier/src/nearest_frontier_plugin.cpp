@@ -24,31 +24,15 @@ class NearestFrontier final : public GoalSelector {
   GoalResult DoSelect(const GoalRequest& request, const StopCondition& stop) override {
     min_frontier_voxels_ = request.min_frontier_voxels;
     tried_.Update(map_, request.current_W, area_.bounds_W);
-    const std::vector<FrontierTarget> targets = FrontierTargets(map_, request, area_, config_.targets_per_block,
-                                                                [&](const Eigen::Vector3d& v) { return tried_.Contains(v); });
-    if (targets.empty()) {
-      GoalResult exhausted;
-      exhausted.status = GoalResult::Status::kExhausted;
-      exhausted.message = "no usable frontier";
-      return exhausted;
-    }
-    std::vector<Eigen::Vector3d> looks;
-    for (const FrontierTarget& t : targets) looks.push_back(t.look_W);
     WavefrontOptions options;
     options.step_m = config_.lattice_step_m;
-    const double radius = vehicle_.specs().PlanningRadiusM(map_.specs().resolution_m);
-    options.radius_m = radius;
+    options.radius_m = vehicle_.specs().PlanningRadiusM(map_.specs().resolution_m);
     options.bounds_W = area_.bounds_W;
     options.reach_m = config_.reach_m;
     options.min_z_m = area_.min_z_m;
     options.max_z_m = area_.max_z_m;
     options.max_elevation_rad = config_.max_elevation_deg * M_PI / 180.0;
-    options.wanted = static_cast<std::size_t>(config_.max_plans);
-    const Wavefront wavefront(map_, request.current_W.position_W, looks, options);
-    auto fallback = [&](std::size_t t) { return FlyablePath(map_, wavefront, t, radius); };
-    return SelectNearest(targets, wavefront, request, planner_, vehicle_, config_.max_plans, stop,
-                         config_.wavefront_fallback ? std::function<std::vector<Eigen::Vector3d>(std::size_t)>(fallback) : nullptr,
-                         &tried_);
+    return SelectNearestFrontier(map_, request, area_, config_, options, planner_, vehicle_, stop, tried_);
   }
   void DoReset() override { tried_.Clear(); }
   // Worth nothing once its frontier block is gone (or too small to count): the mission replans.

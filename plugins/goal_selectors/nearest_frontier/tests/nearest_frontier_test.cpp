@@ -232,7 +232,9 @@ TEST(Wavefront, PassesAnOpeningThatOnlyTheMidpointBetweenTwoFreeVoxelsFits) {
   const std::vector<Eigen::Vector3d> path = wavefront.PathTo(0);
   EXPECT_EQ(path.front(), origin);
   for (const Eigen::Vector3d& p : path) {
-    if (p.y() > 3.0 && p.y() < 3.8) EXPECT_NEAR(p.x(), 2.8, 1e-9);  // through the slot's middle
+    if (p.y() > 3.0 && p.y() < 3.8) {
+      EXPECT_NEAR(p.x(), 2.8, 1e-9);  // through the slot's middle
+    }
   }
 }
 
@@ -297,6 +299,49 @@ TEST(SelectNearest, PassesOverATargetAlreadySeenFromWhereTheVehicleStandsAndReme
   const GoalResult second = SelectNearest(left, Costs(*map, request, left, 0.3), request, planner, vehicle, 4, StopCondition::Never(), {}, &tried);
   ASSERT_EQ(second.status, GoalResult::Status::kFound);
   EXPECT_FALSE(tried.At(request.current_W, second.goal_W));
+}
+
+TEST(SelectNearestFrontier, LooksFartherWhenEveryNearTargetWasSeenFromWhereTheVehicleStands) {
+  // A known room with two small unknown pockets in its end walls: one straight ahead of the
+  // vehicle, 1 m away, one behind it beyond the viewpoints' reach. Office, 0.1 m: the wavefront
+  // settled only the pockets ahead, each already seen from here, and the run ended no_frontiers
+  // at 13.8 % explored.
+  auto map = std::make_unique<testing::GridMap>(kBounds, 0.1);
+  map->Fill(kBounds, VoxelState::kOccupied);
+  map->Fill(Aabb{{0.3, 0.3, 0.3}, {6.0, 7.7, 2.9}}, VoxelState::kFree);
+  map->Fill(Aabb{{6.0, 3.9, 1.4}, {6.2, 4.1, 1.6}}, VoxelState::kUnknown);
+  map->Fill(Aabb{{0.1, 3.9, 1.4}, {0.3, 4.1, 1.6}}, VoxelState::kUnknown);
+  const GoalRequest request = At({5.0, 4.0, 1.5});
+  const Area area{kBounds, 1.2, 2.0};
+  NearestFrontierConfig config;
+  WavefrontOptions options = Options(0.3, 3.0, 0);
+  options.min_view_distance_m = 0.3;
+  ScriptedPlanner planner;
+  PointVehicle vehicle;
+  // One search for the nearest max_plans targets finds only those seen from here.
+  TriedVoxels once(0.1);
+  const std::vector<FrontierTarget> targets = FrontierTargets(*map, request, area, config.targets_per_block);
+  std::vector<Eigen::Vector3d> looks;
+  for (const FrontierTarget& t : targets) looks.push_back(t.look_W);
+  WavefrontOptions wanted = options;
+  wanted.wanted = static_cast<std::size_t>(config.max_plans);
+  const GoalResult one = SelectNearest(targets, Wavefront(*map, request.current_W.position_W, looks, wanted), request, planner,
+                                       vehicle, config.max_plans, StopCondition::Never(), {}, &once);
+  EXPECT_EQ(one.status, GoalResult::Status::kExhausted);
+  EXPECT_EQ(once.size(), 4u);
+  // The selection searches again without them and flies to the pocket behind.
+  TriedVoxels tried(0.1);
+  const GoalResult result = SelectNearestFrontier(*map, request, area, config, options, planner, vehicle, StopCondition::Never(), tried);
+  ASSERT_EQ(result.status, GoalResult::Status::kFound);
+  EXPECT_LT(result.goal_W.position_W.x(), 3.5);
+  EXPECT_EQ(tried.size(), 4u);
+  // With every pocket tried, nothing is left.
+  tried.Add({0.35, 3.95, 1.45});
+  tried.Add({0.35, 4.05, 1.45});
+  tried.Add({0.35, 3.95, 1.55});
+  tried.Add({0.35, 4.05, 1.55});
+  EXPECT_EQ(SelectNearestFrontier(*map, request, area, config, options, planner, vehicle, StopCondition::Never(), tried).status,
+            GoalResult::Status::kExhausted);
 }
 
 TEST(PathToNearestFrontier, FliesKnownFreeSpaceAroundTheWallToAViewpointFacingTheFrontier) {

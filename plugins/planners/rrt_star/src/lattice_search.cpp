@@ -19,76 +19,148 @@ constexpr double kHeuristicWeight = 2.0;
 
 }  // namespace
 
+namespace {
+
+// The lattice of sphere centres both searches walk: its points, the cells holding a point, and
+// whether a point's sphere is free, checked the first time it is asked, at most `max_nodes`.
+class SphereLattice {
+ public:
+  SphereLattice(const SphereCollision& collision, const Aabb& bounds_W, std::int64_t max_nodes)
+      : collision_(collision),
+        bounds_W_(bounds_W),
+        h_(collision.resolution_m() / std::ceil(collision.resolution_m() / collision.segment_step_m() - 1e-9)),
+        origin_W_(Eigen::Vector3d::Constant(0.5 * collision.resolution_m())),  // a voxel centre
+        max_nodes_(max_nodes) {
+    free_.reserve(static_cast<std::size_t>(std::min<std::int64_t>(max_nodes, 1 << 16)));
+  }
+  double spacing_m() const { return h_; }
+  Eigen::Vector3d Point(const Eigen::Vector3i& i) const { return origin_W_ + h_ * i.cast<double>(); }
+  Eigen::Vector3d Point(lattice::LatticeKey k) const { return Point(lattice::KeyIndex(k)); }
+  /// The corners of the lattice cell holding p: how a point off the lattice joins it.
+  std::vector<Eigen::Vector3i> Corners(const Eigen::Vector3d& p) const {
+    const Eigen::Vector3i base = ((p - origin_W_) / h_).array().floor().cast<int>();
+    std::vector<Eigen::Vector3i> c;
+    for (int k = 0; k < 8; ++k) c.push_back(base + Eigen::Vector3i(k & 1, (k >> 1) & 1, (k >> 2) & 1));
+    return c;
+  }
+  bool IsFree(const Eigen::Vector3i& i) {
+    const auto [it, inserted] = free_.try_emplace(lattice::PackKey(i), false);
+    if (inserted) {
+      if (nodes_ >= max_nodes_) {
+        out_of_nodes_ = true;
+        return false;
+      }
+      ++nodes_;
+      const Eigen::Vector3d p = Point(i);
+      it->second = bounds_W_.Contains(p) && collision_.IsPointFree(p);
+    }
+    return it->second;
+  }
+  /// The free 6-neighbours of a point, each at the spacing.
+  template <class Emit>
+  void Neighbours(lattice::LatticeKey key, const Emit& emit) {
+    static const Eigen::Vector3i kSteps[6] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+    const Eigen::Vector3i i = lattice::KeyIndex(key);
+    for (const Eigen::Vector3i& step : kSteps) {
+      if (IsFree(i + step)) emit(lattice::PackKey(i + step), h_);
+    }
+  }
+  std::int64_t nodes() const { return nodes_; }
+  bool out_of_nodes() const { return out_of_nodes_; }
+
+ private:
+  const SphereCollision& collision_;
+  Aabb bounds_W_;
+  double h_;
+  Eigen::Vector3d origin_W_;
+  std::int64_t max_nodes_;
+  std::unordered_map<lattice::LatticeKey, bool> free_;
+  std::int64_t nodes_ = 0;
+  bool out_of_nodes_ = false;
+};
+
+}  // namespace
+
 LatticeOutcome LatticeSearch(const SphereCollision& collision, const Aabb& bounds_W, const Eigen::Vector3d& start_W,
                              const Eigen::Vector3d& goal_W, std::int64_t max_nodes, const StopCondition& stop) {
-  using lattice::KeyIndex;
   using lattice::LatticeKey;
   using lattice::PackKey;
   LatticeOutcome out;
-  const double r = collision.resolution_m();
-  const double h = r / std::ceil(r / collision.segment_step_m() - 1e-9);
-  const Eigen::Vector3d origin_W = Eigen::Vector3d::Constant(0.5 * r);  // a voxel centre
-  const auto point = [&](const Eigen::Vector3i& i) -> Eigen::Vector3d { return origin_W + h * i.cast<double>(); };
-  const auto cell = [&](const Eigen::Vector3d& p) -> Eigen::Vector3i {
-    return ((p - origin_W) / h).array().floor().cast<int>();
-  };
-
-  // Whether a lattice point's sphere is free, checked the first time it is met, at most max_nodes.
-  std::unordered_map<LatticeKey, bool> free;
-  free.reserve(static_cast<std::size_t>(std::min<std::int64_t>(max_nodes, 1 << 16)));
-  bool out_of_nodes = false;
-  const auto is_free = [&](const Eigen::Vector3i& i) {
-    const auto [it, inserted] = free.try_emplace(PackKey(i), false);
-    if (inserted) {
-      if (out.nodes >= max_nodes) {
-        out_of_nodes = true;
-        return false;
-      }
-      ++out.nodes;
-      const Eigen::Vector3d p = point(i);
-      it->second = bounds_W.Contains(p) && collision.IsPointFree(p);
-    }
-    return it->second;
-  };
-  lattice::BestFirstSearch search([&](LatticeKey k) { return kHeuristicWeight * (point(KeyIndex(k)) - goal_W).norm(); });
+  SphereLattice grid(collision, bounds_W, max_nodes);
+  lattice::BestFirstSearch search([&](LatticeKey k) { return kHeuristicWeight * (grid.Point(k) - goal_W).norm(); });
   // The start and goal join the lattice through the corners of the cell holding them.
-  const auto corners = [&](const Eigen::Vector3d& p) {
-    std::vector<Eigen::Vector3i> c;
-    const Eigen::Vector3i base = cell(p);
-    for (int k = 0; k < 8; ++k) c.push_back(base + Eigen::Vector3i(k & 1, (k >> 1) & 1, (k >> 2) & 1));
-    return c;
-  };
-  for (const Eigen::Vector3i& i : corners(start_W)) {
-    if (!is_free(i) || !collision.IsSegmentFree(start_W, point(i))) continue;
-    search.AddStart(PackKey(i), (point(i) - start_W).norm());
+  for (const Eigen::Vector3i& i : grid.Corners(start_W)) {
+    if (!grid.IsFree(i) || !collision.IsSegmentFree(start_W, grid.Point(i))) continue;
+    search.AddStart(PackKey(i), (grid.Point(i) - start_W).norm());
   }
   std::unordered_set<LatticeKey> goal_corners;
-  for (const Eigen::Vector3i& i : corners(goal_W)) goal_corners.insert(PackKey(i));
-
-  static const Eigen::Vector3i kSteps[6] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
-  const auto neighbours = [&](LatticeKey key, const auto& emit) {
-    const Eigen::Vector3i i = KeyIndex(key);
-    for (const Eigen::Vector3i& step : kSteps) {
-      if (is_free(i + step)) emit(PackKey(i + step), h);
-    }
-  };
+  for (const Eigen::Vector3i& i : grid.Corners(goal_W)) goal_corners.insert(PackKey(i));
+  const auto neighbours = [&](LatticeKey key, const auto& emit) { grid.Neighbours(key, emit); };
   std::optional<LatticeKey> reached;
-  while (!out_of_nodes) {
+  while (!grid.out_of_nodes()) {
     const std::optional<lattice::BestFirstSearch::Settled> s = search.Pop();
     if (!s) break;
-    if (goal_corners.count(s->key) && collision.IsSegmentFree(point(KeyIndex(s->key)), goal_W)) {
+    if (goal_corners.count(s->key) && collision.IsSegmentFree(grid.Point(s->key), goal_W)) {
       reached = s->key;
       break;
     }
-    if ((out.nodes & 255) == 0 && stop.ShouldStop(0)) break;
+    if ((grid.nodes() & 255) == 0 && stop.ShouldStop(0)) break;
     search.Expand(*s, neighbours);
   }
+  out.nodes = grid.nodes();
   if (!reached) return out;
   std::vector<Eigen::Vector3d> path{start_W};
-  for (const LatticeKey k : search.PathTo(*reached)) path.push_back(point(KeyIndex(k)));
+  for (const LatticeKey k : search.PathTo(*reached)) path.push_back(grid.Point(k));
   path.push_back(goal_W);
   out.points_W = lattice::ShortcutPath(path, [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b) { return collision.IsSegmentFree(a, b); });
   return out;
+}
+
+namespace {
+
+// The lattice points a path to the goal may end at: the free corners of its cell in free sight.
+std::vector<lattice::LatticeKey> EndPoints(SphereLattice& grid, const SphereCollision& collision, const Eigen::Vector3d& goal_W) {
+  std::vector<lattice::LatticeKey> ends;
+  for (const Eigen::Vector3i& i : grid.Corners(goal_W)) {
+    if (grid.IsFree(i) && collision.IsSegmentFree(grid.Point(i), goal_W)) ends.push_back(lattice::PackKey(i));
+  }
+  return ends;
+}
+
+}  // namespace
+
+void SealedPockets::Keep(std::uint64_t map_revision, const Eigen::Vector3d& start_W) {
+  if (revision_ == map_revision && start_W_ == start_W) return;
+  revision_ = map_revision;
+  start_W_ = start_W;
+  sealed_.clear();
+}
+
+bool SealedPockets::Holds(const SphereCollision& collision, const Aabb& bounds_W, const Eigen::Vector3d& goal_W) const {
+  if (sealed_.empty()) return false;
+  SphereLattice grid(collision, bounds_W, 8);
+  const std::vector<lattice::LatticeKey> ends = EndPoints(grid, collision, goal_W);
+  return !ends.empty() && std::all_of(ends.begin(), ends.end(), [&](lattice::LatticeKey k) { return sealed_.count(k) > 0; });
+}
+
+bool SealedPockets::Seal(const SphereCollision& collision, const Aabb& bounds_W, const Eigen::Vector3d& goal_W, std::int64_t max_nodes) {
+  using lattice::LatticeKey;
+  SphereLattice grid(collision, bounds_W, max_nodes);
+  std::unordered_set<LatticeKey> start_corners;
+  for (const Eigen::Vector3i& i : grid.Corners(start_W_)) start_corners.insert(lattice::PackKey(i));
+  std::vector<LatticeKey> open = EndPoints(grid, collision, goal_W);
+  std::unordered_set<LatticeKey> pocket(open.begin(), open.end());
+  while (!open.empty()) {
+    const LatticeKey key = open.back();
+    open.pop_back();
+    if (start_corners.count(key)) return false;
+    grid.Neighbours(key, [&](LatticeKey next, double) {
+      if (pocket.insert(next).second) open.push_back(next);
+    });
+    if (grid.out_of_nodes()) return false;
+  }
+  sealed_.insert(pocket.begin(), pocket.end());
+  return true;
 }
 
 }  // namespace mavex::rrt_star

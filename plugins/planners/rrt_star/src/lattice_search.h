@@ -4,6 +4,8 @@
 // points, it is found (or the search runs out of nodes).
 #include <Eigen/Core>
 #include <cstdint>
+#include <optional>
+#include <unordered_set>
 #include <vector>
 
 #include "mavex/core/stop_condition.h"
@@ -31,5 +33,30 @@ struct LatticeOutcome {
 /// for its deadline and cancel flag only.
 LatticeOutcome LatticeSearch(const SphereCollision& collision, const Aabb& bounds_W, const Eigen::Vector3d& start_W,
                              const Eigen::Vector3d& goal_W, std::int64_t max_nodes, const StopCondition& stop);
+
+/// Lattice points proven sealed off from one start on one revision of the map: where a goal
+/// lies among them, no lattice path reaches it, nor any path but through an opening narrower
+/// than the lattice resolves. Seal() floods from a goal (one sphere check a point): a far goal
+/// sealed off from the vehicle (free space seen through a window, beyond a wall top the bounds
+/// cut) then costs the pocket's size, not a lattice search to its node limit, and later goals in
+/// the same pocket cost nothing.
+class SealedPockets {
+ public:
+  /// Forgets every pocket unless they were found for this map revision and start.
+  void Keep(std::uint64_t map_revision, const Eigen::Vector3d& start_W);
+  /// Whether every lattice point a path to `goal_W` could end at (the free corners of its cell in
+  /// free sight of it) lies in a known pocket.
+  bool Holds(const SphereCollision& collision, const Aabb& bounds_W, const Eigen::Vector3d& goal_W) const;
+  /// Floods the lattice from the goal's end points: when fewer than `max_nodes` points connect to
+  /// them and none is a corner of the start's cell, they are remembered as a pocket and the
+  /// result is true; false when the start was met or the budget ran out (a path may exist).
+  bool Seal(const SphereCollision& collision, const Aabb& bounds_W, const Eigen::Vector3d& goal_W, std::int64_t max_nodes);
+  std::size_t points() const { return sealed_.size(); }
+
+ private:
+  std::optional<std::uint64_t> revision_;
+  Eigen::Vector3d start_W_ = Eigen::Vector3d::Zero();
+  std::unordered_set<std::uint64_t> sealed_;  // lattice keys
+};
 
 }  // namespace mavex::rrt_star

@@ -179,6 +179,7 @@ RrtStar::RrtStar(const Map& map, const Aabb& bounds_W, double radius_m, const Rr
       goal_bounds_W_(goal_bounds_W.value_or(bounds_W)),
       config_(config),
       collision_(map, radius_m, config.unknown_space == "free" ? UnknownSpace::kFree : UnknownSpace::kBlocked),
+      map_(map),
       seed_(seed) {
   ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
 }
@@ -232,8 +233,17 @@ RrtStarOutcome RrtStar::Plan(const Eigen::Vector3d& start_W, const Eigen::Vector
     }
     to = *safe;
   }
-  RrtStarOutcome found = Search(from, to, stop);
-  if (found.status == Status::kNoPath && config_.lattice_max_nodes > 0) {
+  // A goal in a pocket already sealed off from this start on this map has no tree search: the
+  // tree would fail too (but through an opening narrower than the lattice resolves).
+  pockets_.Keep(map_.revision(), from);
+  bool sealed = config_.pocket_max_nodes > 0 && pockets_.Holds(collision_, bounds_W_, to);
+  RrtStarOutcome found = Search(from, to, !sealed, stop);
+  if (found.status == Status::kNoPath && !sealed && config_.pocket_max_nodes > 0) {
+    const std::size_t before = pockets_.points();
+    sealed = pockets_.Seal(collision_, bounds_W_, to, config_.pocket_max_nodes);
+    if (sealed) found.message += "; the goal lies in a pocket of " + std::to_string(pockets_.points() - before) + " lattice points sealed off from the start";
+  }
+  if (found.status == Status::kNoPath && !sealed && config_.lattice_max_nodes > 0) {
     const LatticeOutcome lattice = LatticeSearch(collision_, bounds_W_, from, to, config_.lattice_max_nodes, stop);
     found.message += "; lattice search: " + std::to_string(lattice.nodes) + " points checked";
     if (!lattice.points_W.empty()) {
@@ -252,7 +262,7 @@ RrtStarOutcome RrtStar::Plan(const Eigen::Vector3d& start_W, const Eigen::Vector
   return found;
 }
 
-RrtStarOutcome RrtStar::Search(const Eigen::Vector3d& start_W, const Eigen::Vector3d& goal_W, const StopCondition& stop) {
+RrtStarOutcome RrtStar::Search(const Eigen::Vector3d& start_W, const Eigen::Vector3d& goal_W, bool tree, const StopCondition& stop) {
   using Status = PlanResult::Status;
   RrtStarOutcome out;
   const std::uint32_t seed = MixSeed(seed_, plans_++);
@@ -260,6 +270,10 @@ RrtStarOutcome RrtStar::Search(const Eigen::Vector3d& start_W, const Eigen::Vect
     out.status = Status::kFound;
     out.points_W = {start_W, goal_W};
     out.message = "straight line";
+    return out;
+  }
+  if (!tree) {
+    out.message = "the goal lies in a pocket sealed off from the start";
     return out;
   }
 

@@ -12,6 +12,7 @@
 #include "mavex/core/params.h"
 #include "mavex/core/path_planner.h"
 #include "mavex/core/stop_condition.h"
+#include "lattice_search.h"
 
 namespace mavex::rrt_star {
 
@@ -25,6 +26,7 @@ struct RrtStarConfig {
   double partial_max_gap_m = 1.5;
   bool simplify = true;
   std::int64_t lattice_max_nodes = 100000;
+  std::int64_t pocket_max_nodes = 20000;
 
   template <class V>
   void Visit(V& v) {
@@ -37,6 +39,7 @@ struct RrtStarConfig {
     v("partial_max_gap_m", partial_max_gap_m, "with allow_partial, an unsafe goal is replaced by the nearest valid point this close to it, m").Positive();
     v("simplify", simplify, "shortcut the path greedily (deterministic) after solving");
     v("lattice_max_nodes", lattice_max_nodes, "when the tree finds no path, an A* lattice search checks this many points at most (0: none)").NonNegative();
+    v("pocket_max_nodes", pocket_max_nodes, "before that search, a flood from the goal checks this many points at most for a pocket sealed off from the start (0: none)").NonNegative();
   }
 };
 
@@ -94,12 +97,15 @@ class RrtStar {
   void Reset() { plans_ = 0; }
 
  private:
-  // Informed RRT* between two valid points.
-  RrtStarOutcome Search(const Eigen::Vector3d& start_W, const Eigen::Vector3d& goal_W, const StopCondition& stop);
+  // Informed RRT* between two valid points: a straight line if it is free, else the tree (if
+  // `tree`; else no path). Each call spends one plan's seed.
+  RrtStarOutcome Search(const Eigen::Vector3d& start_W, const Eigen::Vector3d& goal_W, bool tree, const StopCondition& stop);
 
   Aabb bounds_W_, goal_bounds_W_;
   RrtStarConfig config_;
   SphereCollision collision_;
+  const Map& map_;
+  SealedPockets pockets_;
   std::uint64_t seed_;
   std::uint64_t plans_ = 0;
 };

@@ -154,8 +154,21 @@ TEST(RrtStar, ReportsBlockedStartsAndUnreachableGoals) {
   const RrtStarOutcome out = planner.Plan({2, 3, 1.5}, {8.75, 3, 1.75}, false, StopCondition::Never());
   EXPECT_EQ(out.status, Status::kNoPath) << out.message;
   EXPECT_EQ(out.iterations, 300);
+  EXPECT_NE(out.message.find("sealed off from the start"), std::string::npos) << out.message;
+  // Another goal in the same pocket, on the same map and from the same start: known at once.
+  const RrtStarOutcome again = planner.Plan({2, 3, 1.5}, {8.8, 3.05, 1.75}, false, StopCondition::Never());
+  EXPECT_EQ(again.status, Status::kNoPath);
+  EXPECT_EQ(again.iterations, 0);
+  // The map changed: searched again, and the stop condition stops the tree.
+  map->Fill(Aabb{{0.5, 0.5, 0.5}, {0.6, 0.6, 0.6}}, VoxelState::kFree);
   const RrtStarOutcome stopped = planner.Plan({2, 3, 1.5}, {8.75, 3, 1.75}, false, StopCondition::AfterIterations(10));
   EXPECT_EQ(stopped.status, Status::kStopped);
+  // A pocket larger than the flood's budget is left to the lattice search.
+  config.pocket_max_nodes = 10;
+  RrtStar small_flood(*map, kBounds, 0.5, config, 5);
+  const RrtStarOutcome searched = small_flood.Plan({2, 3, 1.5}, {8.75, 3, 1.75}, false, StopCondition::Never());
+  EXPECT_EQ(searched.status, Status::kNoPath);
+  EXPECT_NE(searched.message.find("lattice search"), std::string::npos) << searched.message;
 }
 
 TEST(RrtStar, AStartWhoseOwnVoxelTurnedOccupiedLeavesIt) {

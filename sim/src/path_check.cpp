@@ -1,0 +1,33 @@
+#include "mavex/sim/path_check.h"
+
+#include <algorithm>
+
+namespace mavex::sim {
+
+double FreeRadiusM(const Map& map, const Eigen::Vector3d& p_W, double radius_m) {
+  if (map.IsSphereFree(p_W, radius_m, UnknownSpace::kFree)) return radius_m;
+  double lo = 0.0, hi = radius_m;
+  for (int i = 0; i < 6; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (map.IsSphereFree(p_W, mid, UnknownSpace::kFree) ? lo : hi) = mid;
+  }
+  return lo;
+}
+
+bool PathAheadBlocked(const Map& map, const Path& path, std::size_t next, const Eigen::Vector3d& position_W, double radius_m,
+                      double reach_m) {
+  Eigen::Vector3d a = position_W;
+  for (std::size_t i = next; i < path.size(); ++i) {
+    const Eigen::Vector3d& b = path.waypoints_W[i].position_W;
+    double r = radius_m;
+    if (i == next && !map.IsSphereFree(a, r, UnknownSpace::kFree)) {
+      r = std::max(0.0, FreeRadiusM(map, a, radius_m) - 0.25 * map.specs().resolution_m);
+    }
+    if (!map.IsSweptSphereFree(a, b, r, UnknownSpace::kFree)) return true;
+    if ((b - position_W).norm() > reach_m) break;
+    a = b;
+  }
+  return false;
+}
+
+}  // namespace mavex::sim

@@ -1,0 +1,59 @@
+#include "mavex/sim/path_check.h"
+
+#include <gtest/gtest.h>
+
+#include "grid_map.h"
+
+namespace mavex::sim {
+namespace {
+
+const Aabb kBounds{{0.0, 0.0, 0.0}, {8.0, 4.0, 3.0}};
+
+// A known room, free but for a wall at x in [4.0, 4.2) that ends at y = 2.0.
+std::unique_ptr<testing::GridMap> Room() {
+  auto map = std::make_unique<testing::GridMap>(kBounds, 0.1);
+  map->Fill(kBounds, VoxelState::kFree);
+  map->Fill(Aabb{{4.0, 0.0, 0.0}, {4.2, 2.0, 3.0}}, VoxelState::kOccupied);
+  return map;
+}
+
+Path Through(std::initializer_list<Eigen::Vector3d> points) {
+  Path path;
+  for (const Eigen::Vector3d& p : points) path.waypoints_W.emplace_back(p, 0.0);
+  return path;
+}
+
+TEST(PathAheadBlocked, ChecksTheSegmentsAheadWithinReach) {
+  const auto map = Room();
+  const Path around = Through({{1.0, 3.0, 1.5}, {7.0, 3.0, 1.5}});
+  EXPECT_FALSE(PathAheadBlocked(*map, around, 1, {1.0, 3.0, 1.5}, 0.5, 10.0));
+  const Path through = Through({{1.0, 1.0, 1.5}, {2.0, 1.0, 1.5}, {7.0, 1.0, 1.5}});
+  EXPECT_TRUE(PathAheadBlocked(*map, through, 1, {1.5, 1.0, 1.5}, 0.5, 10.0));
+  // The wall lies on the segment after the first waypoint beyond reach: not checked yet.
+  EXPECT_FALSE(PathAheadBlocked(*map, through, 1, {1.5, 1.0, 1.5}, 0.5, 0.2));
+  // Unknown space is no obstacle to a path already being flown.
+  map->Fill(Aabb{{1.0, 2.5, 1.0}, {2.0, 3.5, 2.0}}, VoxelState::kUnknown);
+  EXPECT_FALSE(PathAheadBlocked(*map, around, 1, {0.5, 3.0, 1.5}, 0.5, 10.0));
+}
+
+TEST(PathAheadBlocked, AVehicleTooCloseToAWallMayLeaveItButNotCloseIn) {
+  const auto map = Room();
+  // 0.3 m from the wall's face, 0.35 m from its voxels' centres: its 0.5 m sphere is not free.
+  const Eigen::Vector3d p(3.7, 1.0, 1.5);
+  EXPECT_FALSE(map->IsSphereFree(p, 0.5, UnknownSpace::kFree));
+  EXPECT_NEAR(FreeRadiusM(*map, p, 0.5), 0.35, 0.5 / 64 + 1e-9);
+  const Path away = Through({p, {2.5, 1.0, 1.5}, {1.0, 3.0, 1.5}});
+  EXPECT_FALSE(PathAheadBlocked(*map, away, 1, p, 0.5, 10.0));
+  const Path along = Through({p, {3.7, 1.9, 1.5}});  // parallel to the wall: clearance kept
+  EXPECT_FALSE(PathAheadBlocked(*map, along, 1, p, 0.5, 10.0));
+  const Path closer = Through({p, {3.85, 3.0, 1.5}});
+  EXPECT_TRUE(PathAheadBlocked(*map, closer, 1, p, 0.5, 10.0));
+  // The later segments need the whole sphere again.
+  const Path back = Through({p, {2.5, 1.0, 1.5}, {3.6, 1.5, 1.5}});
+  EXPECT_TRUE(PathAheadBlocked(*map, back, 1, p, 0.5, 10.0));
+  // Inside an occupied voxel there is no clearance to keep.
+  EXPECT_EQ(FreeRadiusM(*map, {4.1, 1.0, 1.5}, 0.5), 0.0);
+}
+
+}  // namespace
+}  // namespace mavex::sim
