@@ -9,3 +9,6 @@ goal_selector:
   refine_clusters: 3
   max_voxels_checked: 32
   cluster_size_m: 2.0
+  max_tour_clusters: 100
+  wavefront_max_nodes: 20000
+  lattice_step_m: 0.25

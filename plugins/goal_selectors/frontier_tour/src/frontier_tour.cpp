@@ -4,9 +4,11 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <numeric>
 #include <string>
 
 #include "grid_search.h"
+#include "nearest_frontier.h"
 #include "travel_yaws.h"
 
 namespace mavex::frontier_tour {
@@ -175,8 +177,44 @@ std::vector<int> SolveOpenTour(const std::vector<double>& from_start, const std:
   return order;
 }
 
+std::vector<std::vector<double>> StartTimes(const Map& map, const Pose& start, const std::vector<Cluster>& clusters, const Vehicle& vehicle,
+                                            const Area& area, const StartTimeOptions& o) {
+  std::vector<Eigen::Vector3d> goals;
+  for (const Cluster& c : clusters) {
+    for (const Viewpoint& v : c.viewpoints) goals.push_back(v.pose_W.position_W);
+  }
+  nearest_frontier::WavefrontOptions w;
+  w.step_m = o.step_m;
+  w.radius_m = o.radius_m;
+  w.bounds_W = area.bounds_W;
+  w.reach_m = 1.5 * o.step_m;
+  w.min_z_m = area.min_z_m;
+  w.max_z_m = area.max_z_m;
+  w.max_elevation_rad = 89.0 * M_PI / 180.0;
+  w.min_view_distance_m = 0.0;
+  w.max_expanded = o.max_expanded;
+  w.lattice_in_band = true;
+  const nearest_frontier::Wavefront wavefront(map, start.position_W, goals, w);
+  const double v_max = vehicle.specs().max_speed_mps;
+  std::vector<std::vector<double>> times(clusters.size());
+  std::size_t k = 0;
+  for (std::size_t c = 0; c < clusters.size(); ++c) {
+    for (const Viewpoint& v : clusters[c].viewpoints) {
+      const double straight = vehicle.SegmentTimeS(start, v.pose_W);
+      const double cost = wavefront.costs()[k++];
+      if (std::isfinite(cost)) {
+        times[c].push_back(std::max(cost / v_max, straight));
+      } else {
+        times[c].push_back(wavefront.exhausted() ? std::numeric_limits<double>::infinity() : std::max(straight, wavefront.searched_m() / v_max));
+      }
+    }
+  }
+  return times;
+}
+
 GoalResult SelectByTour(const std::vector<Cluster>& clusters, const GoalRequest& request, PathPlanner& planner,
-                        const Vehicle& vehicle, const TourOptions& options, const StopCondition& stop) {
+                        const Vehicle& vehicle, const TourOptions& options, const StopCondition& stop,
+                        const std::vector<std::vector<double>>* start_times) {
   GoalResult result;
   if (clusters.empty()) {
     result.status = GoalResult::Status::kExhausted;
@@ -184,38 +222,73 @@ GoalResult SelectByTour(const std::vector<Cluster>& clusters, const GoalRequest&
     return result;
   }
   const Pose& start = request.current_W;
-  std::vector<int> nodes;  // clusters with viewpoints
+  // The time from the vehicle to a cluster's viewpoint.
+  const auto time_to = [&](std::size_t cluster, std::size_t viewpoint) {
+    return start_times ? (*start_times)[cluster][viewpoint] : vehicle.SegmentTimeS(start, clusters[cluster].viewpoints[viewpoint].pose_W);
+  };
+  std::vector<int> nodes;    // clusters with viewpoints the vehicle can reach
+  std::vector<int> primary;  // each one's best such viewpoint: how the tour enters it
+  const auto report = [&](std::size_t cluster, const Pose& pose_W, PlanResult::Status status) {
+    GoalCandidate c;
+    c.pose_W = pose_W;
+    c.plan_status = status;  // counts against its blocks
+    for (const auto& [block, count] : clusters[cluster].members) {
+      c.block = block;
+      result.candidates.push_back(c);
+    }
+  };
+  int unreachable = 0;
   for (std::size_t i = 0; i < clusters.size(); ++i) {
-    if (!clusters[i].viewpoints.empty()) {
-      nodes.push_back(static_cast<int>(i));
+    if (clusters[i].viewpoints.empty()) {
+      report(i, Pose(clusters[i].centre_W, start.yaw_rad), PlanResult::Status::kGoalBlocked);
       continue;
     }
-    GoalCandidate blind;
-    blind.pose_W = Pose(clusters[i].centre_W, start.yaw_rad);
-    blind.plan_status = PlanResult::Status::kGoalBlocked;  // counts against its blocks
-    for (const auto& [block, count] : clusters[i].members) {
-      blind.block = block;
-      result.candidates.push_back(blind);
+    std::size_t first = 0;
+    while (first < clusters[i].viewpoints.size() && !std::isfinite(time_to(i, first))) ++first;
+    if (first == clusters[i].viewpoints.size()) {
+      report(i, clusters[i].viewpoints.front().pose_W, PlanResult::Status::kNoPath);
+      ++unreachable;
+      continue;
     }
+    nodes.push_back(static_cast<int>(i));
+    primary.push_back(static_cast<int>(first));
   }
   if (nodes.empty()) {
     result.status = GoalResult::Status::kNoReachable;
-    result.message = "no viewpoint sees any of the " + std::to_string(clusters.size()) + " frontier clusters";
+    result.message = unreachable > 0 ? "no way through known free space to a viewpoint of the " + std::to_string(unreachable) + " frontier clusters seen"
+                                     : "no viewpoint sees any of the " + std::to_string(clusters.size()) + " frontier clusters";
     return result;
+  }
+  // The tour's heuristics cost O(n^2) a pass, or-opt O(n^3) at worst: far clusters wait (the mine
+  // at 700 s: 800 clusters, 83 % of the wall time in SolveOpenTour, 0.6-1.1 s a selection).
+  std::vector<int> waiting;
+  if (static_cast<int>(nodes.size()) > options.max_clusters) {
+    std::vector<int> by_time(nodes.size());
+    std::iota(by_time.begin(), by_time.end(), 0);
+    std::stable_sort(by_time.begin(), by_time.end(),
+                     [&](int a, int b) { return time_to(nodes[a], primary[a]) < time_to(nodes[b], primary[b]); });
+    std::vector<int> kept_nodes, kept_primary;
+    std::sort(by_time.begin(), by_time.begin() + options.max_clusters);
+    for (int k = 0; k < options.max_clusters; ++k) kept_nodes.push_back(nodes[by_time[k]]), kept_primary.push_back(primary[by_time[k]]);
+    for (std::size_t k = options.max_clusters; k < by_time.size(); ++k) waiting.push_back(by_time[k]);
+    std::sort(waiting.begin(), waiting.end());
+    for (int& w : waiting) w = nodes[w];
+    nodes = std::move(kept_nodes);
+    primary = std::move(kept_primary);
   }
   const auto view = [&](int node, int choice) -> const Pose& { return clusters[nodes[node]].viewpoints[choice].pose_W; };
   const int n = static_cast<int>(nodes.size());
   std::vector<double> from_start(n);
   std::vector<std::vector<double>> between(n, std::vector<double>(n, 0.0));
   for (int a = 0; a < n; ++a) {
-    from_start[a] = vehicle.SegmentTimeS(start, view(a, 0));
-    for (int b = a + 1; b < n; ++b) between[a][b] = between[b][a] = vehicle.SegmentTimeS(view(a, 0), view(b, 0));
+    from_start[a] = time_to(nodes[a], primary[a]);
+    for (int b = a + 1; b < n; ++b) between[a][b] = between[b][a] = vehicle.SegmentTimeS(view(a, primary[a]), view(b, primary[b]));
   }
   const std::vector<int> order = SolveOpenTour(from_start, between);
 
   // The first clusters' viewpoints chosen together: the shortest way from the vehicle through one
   // viewpoint of each to the next cluster's best (layers of a DAG, in tour order).
-  std::vector<int> choice(n, 0);
+  std::vector<int> choice = primary;
   const int layers = std::min(options.refine_clusters, n);
   if (layers > 0) {
     std::vector<std::vector<double>> cost(layers);
@@ -226,7 +299,7 @@ GoalResult SelectByTour(const std::vector<Cluster>& clusters, const GoalRequest&
       from[l].assign(options_here, -1);
       for (int o = 0; o < options_here; ++o) {
         if (l == 0) {
-          cost[l][o] = vehicle.SegmentTimeS(start, view(order[l], o));
+          cost[l][o] = time_to(nodes[order[l]], o);
           continue;
         }
         for (int p = 0; p < static_cast<int>(cost[l - 1].size()); ++p) {
@@ -238,7 +311,7 @@ GoalResult SelectByTour(const std::vector<Cluster>& clusters, const GoalRequest&
     int best = 0;
     double best_cost = std::numeric_limits<double>::infinity();
     for (int o = 0; o < static_cast<int>(cost[layers - 1].size()); ++o) {
-      const double rest = layers < n ? vehicle.SegmentTimeS(view(order[layers - 1], o), view(order[layers], 0)) : 0.0;
+      const double rest = layers < n ? vehicle.SegmentTimeS(view(order[layers - 1], o), view(order[layers], primary[order[layers]])) : 0.0;
       if (cost[layers - 1][o] + rest < best_cost) best = o, best_cost = cost[layers - 1][o] + rest;
     }
     for (int l = layers - 1; l >= 0; --l) {
@@ -294,6 +367,13 @@ GoalResult SelectByTour(const std::vector<Cluster>& clusters, const GoalRequest&
     skipped.plan_status = PlanResult::Status::kStopped;
     skipped.block = clusters[nodes[order[rank]]].block;
     result.candidates.push_back(skipped);
+  }
+  for (const int cluster : waiting) {
+    GoalCandidate later;
+    later.pose_W = clusters[cluster].viewpoints.front().pose_W;
+    later.plan_status = PlanResult::Status::kStopped;
+    later.block = clusters[cluster].block;
+    result.candidates.push_back(later);
   }
   if (result.status != GoalResult::Status::kFound) {
     result.status = stop.ShouldStop(plans) ? GoalResult::Status::kStopped : GoalResult::Status::kNoReachable;

@@ -27,6 +27,9 @@ struct FrontierTourConfig {
   int refine_clusters = 3;
   int max_voxels_checked = 32;
   double cluster_size_m = 2.0;
+  int max_tour_clusters = 100;
+  std::int64_t wavefront_max_nodes = 20000;
+  double lattice_step_m = 0.25;
   template <class V>
   void Visit(V& v) {
     v("max_plans", max_plans, "paths planned per selection at most, to the clusters in tour order").AtLeast(1);
@@ -36,6 +39,9 @@ struct FrontierTourConfig {
     v("refine_clusters", refine_clusters, "clusters at the tour's start whose viewpoints are chosen again together (0: none)").Within(0, 10);
     v("max_voxels_checked", max_voxels_checked, "a cluster's frontier voxels checked for sight from a viewpoint, at most").Within(1, 512);
     v("cluster_size_m", cluster_size_m, "frontier blocks are clustered in cubes of about this edge (a whole number of blocks, one at least), m").Within(0.1, 20.0);
+    v("max_tour_clusters", max_tour_clusters, "the tour runs through this many clusters at most, those nearest in time from the vehicle").Within(2, 10000);
+    v("wavefront_max_nodes", wavefront_max_nodes, "the tour's times from the vehicle come from a wavefront through known free space of at most this many points (0: straight lines)").NonNegative();
+    v("lattice_step_m", lattice_step_m, "spacing of that wavefront's lattice, m (rounded to a multiple of half a voxel)").Within(0.02, 5.0);
   }
 };
 
@@ -114,9 +120,29 @@ std::vector<int> SolveOpenTour(const std::vector<double>& from_start, const std:
                                int max_passes = 100);
 double TourCost(const std::vector<int>& order, const std::vector<double>& from_start, const std::vector<std::vector<double>>& between);
 
+/// How the tour's times from the vehicle are found.
+struct StartTimeOptions {
+  double step_m = 0.25;            // lattice spacing
+  std::size_t max_expanded = 20000;  // lattice points expanded at most
+  double radius_m = 0.5;           // the vehicle's planning radius
+};
+
+/// Flight times from the vehicle to every viewpoint of every cluster, s ([cluster][viewpoint]),
+/// through known free space: a nearest_frontier::Wavefront over the map's grid (the lattice kept
+/// within a step of the sampling band, at most `max_expanded` points) to a lattice point within
+/// 1.5 steps of the viewpoint and in sight of it; the time is max(path / v_max,
+/// Vehicle::SegmentTimeS of the straight segment). A viewpoint the search did not reach gets
+/// +infinity when it reached everything it could (no way there through known free space at the
+/// lattice's spacing), else a lower bound: max(the straight time, the searched radius / v_max).
+/// FUEL's costs are A* paths; straight lines led tours through walls (a cluster behind one looks
+/// near) and into clusters with no path at all (the mine's tour stuck on them).
+std::vector<std::vector<double>> StartTimes(const Map& map, const Pose& start, const std::vector<Cluster>& clusters, const Vehicle& vehicle,
+                                            const Area& area, const StartTimeOptions& options);
+
 struct TourOptions {
   int max_plans = 4;
   int refine_clusters = 3;
+  int max_clusters = 100;  // toured, the nearest in time from the vehicle (ties: cluster order)
 };
 
 /// Tours the clusters with viewpoints (costs: Vehicle::SegmentTimeS between best viewpoints),
@@ -128,7 +154,11 @@ struct TourOptions {
 /// path their planner status, once for each of their blocks (the mission counts that against
 /// every block, and gives the cluster up as a whole); clusters not planned report kStopped. kExhausted without clusters,
 /// kNoReachable when no path was found.
+/// With `start_times` (StartTimes), the times from the vehicle are those, each cluster enters the
+/// tour through its best viewpoint the vehicle can reach, and a cluster none of whose viewpoints
+/// it can reach reports kNoPath without a plan.
 GoalResult SelectByTour(const std::vector<Cluster>& clusters, const GoalRequest& request, PathPlanner& planner,
-                        const Vehicle& vehicle, const TourOptions& options, const StopCondition& stop);
+                        const Vehicle& vehicle, const TourOptions& options, const StopCondition& stop,
+                        const std::vector<std::vector<double>>* start_times = nullptr);
 
 }  // namespace mavex::frontier_tour

@@ -32,7 +32,13 @@ class FrontierTour final : public GoalSelector {
   GoalResult DoSelect(const GoalRequest& request, const StopCondition& stop) override {
     min_frontier_voxels_ = request.min_frontier_voxels;
     const std::vector<Cluster>& clusters = clusters_.Update(map_, request, area_, view_);
-    GoalResult result = SelectByTour(clusters, request, planner_, vehicle_, TourOptions{config_.max_plans, config_.refine_clusters}, stop);
+    std::vector<std::vector<double>> times;
+    if (config_.wavefront_max_nodes > 0) {
+      times = StartTimes(map_, request.current_W, clusters, vehicle_, area_,
+                         StartTimeOptions{config_.lattice_step_m, static_cast<std::size_t>(config_.wavefront_max_nodes), view_.radius_m});
+    }
+    GoalResult result = SelectByTour(clusters, request, planner_, vehicle_, TourOptions{config_.max_plans, config_.refine_clusters, config_.max_tour_clusters}, stop,
+                                     config_.wavefront_max_nodes > 0 ? &times : nullptr);
     result.message += " (" + std::to_string(clusters_.searched()) + " clusters' viewpoints searched anew)";
     for (const GoalCandidate& c : result.candidates) {
       if (c.plan_status == PlanResult::Status::kNoPath || c.plan_status == PlanResult::Status::kGoalBlocked) clusters_.Forget(c.block);

@@ -4,7 +4,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <memory>
+#include <numeric>
 #include <random>
 
 #include "grid_map.h"
@@ -165,6 +167,14 @@ TEST(SelectByTour, FliesToTheTourFirstClusterAndFallsBackAlongTheTour) {
   EXPECT_EQ(r.candidates[0].plan_status, PlanResult::Status::kGoalBlocked);
   EXPECT_EQ(r.candidates[2].plan_status, PlanResult::Status::kStopped);
 
+  // Touring only the two nearest: x = 1 first (1 + 2.5 against 1.5 + 2.5), the others wait.
+  r = SelectByTour(clusters, request, planner, vehicle, TourOptions{4, 0, 2}, StopCondition::Never());
+  ASSERT_EQ(r.status, GoalResult::Status::kFound);
+  EXPECT_EQ(r.target_block, 1u);
+  ASSERT_EQ(r.candidates.size(), 5u);
+  EXPECT_EQ(r.candidates[3].block, 3u);
+  EXPECT_EQ(r.candidates[3].plan_status, PlanResult::Status::kStopped);
+
   planner.blocked = [](const Eigen::Vector3d& g) { return g.x() < 0.0; };
   r = SelectByTour(clusters, request, planner, vehicle, TourOptions{4, 0}, StopCondition::Never());
   ASSERT_EQ(r.status, GoalResult::Status::kFound);
@@ -200,6 +210,62 @@ TEST(SelectByTour, ChoosesTheFirstClustersViewpointsTogether) {
   ASSERT_EQ(r.status, GoalResult::Status::kFound);
   EXPECT_EQ(r.target_block, 1u);
   EXPECT_EQ(r.goal_W.position_W, Eigen::Vector3d(1, 0.2, 1));
+}
+
+TEST(StartTimes, FollowKnownFreeSpaceAroundWallsAndTellWhatCannotBeReached) {
+  auto map = SlabWithWall();  // the wall spans the slab: nothing beyond it is reachable
+  PointVehicle vehicle;       // 1 m/s, 1 rad/s
+  const Area area{kBounds, 1.0, 2.0};
+  const Pose start(Eigen::Vector3d(2.0, 2.0, 1.5), 0.0);
+  const std::vector<Cluster> clusters = {At(1, {{3.0, 2.0, 1.5}}), At(2, {{5.2, 2.0, 1.5}, {3.0, 3.0, 1.5}})};
+  StartTimeOptions o{0.25, 0, 0.5};
+  std::vector<std::vector<double>> t = StartTimes(*map, start, clusters, vehicle, area, o);
+  ASSERT_EQ(t.size(), 2u);
+  ASSERT_EQ(t[1].size(), 2u);
+  EXPECT_NEAR(t[0][0], 1.0, 0.4);  // in the open: about the straight line
+  EXPECT_GE(t[0][0], 1.0);
+  EXPECT_TRUE(std::isinf(t[1][0]));  // behind the wall
+  EXPECT_TRUE(std::isfinite(t[1][1]));
+  // A door at y = 10-12: around through it, over 3 times the straight 3.2 m.
+  map->Fill(Aabb{{4.0, 10.0, 0.0}, {4.2, 12.0, 3.2}}, VoxelState::kFree);
+  t = StartTimes(*map, start, clusters, vehicle, area, o);
+  EXPECT_GT(t[1][0], 3.0 * 3.2);
+  EXPECT_LT(t[1][0], 2.0 * std::hypot(2.1, 9.0) * 1.2);
+  // A search cut short gives what lies beyond it a lower bound, not infinity.
+  o.max_expanded = 50;
+  t = StartTimes(*map, start, clusters, vehicle, area, o);
+  EXPECT_TRUE(std::isfinite(t[1][0]));
+  EXPECT_GE(t[1][0], 3.2);
+}
+
+TEST(SelectByTour, ToursByTheTimesFromTheVehicleAndPassesOverClustersItCannotReach) {
+  PointVehicle vehicle;
+  ScriptedPlanner planner;
+  GoalRequest request;
+  request.current_W = Pose(Eigen::Vector3d(0.0, 0.0, 1.0), 0.0);
+  // x = 1 is nearest in a straight line but 9 s away around a wall; x = 3 is 3 s away; the third
+  // cluster's first viewpoint cannot be reached, its second can.
+  const std::vector<Cluster> clusters = {At(1, {{1, 0, 1}}), At(2, {{3, 0, 1}}), At(3, {{-1, 0, 1}}),
+                                         At(4, {{-8, 0, 1}, {-6, 0, 1}})};
+  const double inf = std::numeric_limits<double>::infinity();
+  const std::vector<std::vector<double>> times = {{9.0}, {3.0}, {inf}, {inf, 6.0}};
+  const GoalResult r = SelectByTour(clusters, request, planner, vehicle, TourOptions{4, 0}, StopCondition::Never(), &times);
+  ASSERT_EQ(r.status, GoalResult::Status::kFound) << r.message;
+  EXPECT_EQ(r.target_block, 2u);
+  EXPECT_EQ(planner.calls, 1);
+  const auto unreachable = std::find_if(r.candidates.begin(), r.candidates.end(), [](const GoalCandidate& c) { return c.block == 3u; });
+  ASSERT_NE(unreachable, r.candidates.end());
+  EXPECT_EQ(unreachable->plan_status, PlanResult::Status::kNoPath);  // without a plan
+  // Cluster 4 enters the tour through its reachable viewpoint.
+  const auto skipped = std::find_if(r.candidates.begin(), r.candidates.end(), [](const GoalCandidate& c) { return c.block == 4u; });
+  ASSERT_NE(skipped, r.candidates.end());
+  EXPECT_EQ(skipped->pose_W.position_W, Eigen::Vector3d(-6, 0, 1));
+  // Nothing reachable: no plan at all.
+  const std::vector<std::vector<double>> none = {{inf}, {inf}, {inf}, {inf, inf}};
+  ScriptedPlanner unused;
+  const GoalResult n = SelectByTour(clusters, request, unused, vehicle, TourOptions{4, 0}, StopCondition::Never(), &none);
+  EXPECT_EQ(n.status, GoalResult::Status::kNoReachable);
+  EXPECT_EQ(unused.calls, 0);
 }
 
 }  // namespace

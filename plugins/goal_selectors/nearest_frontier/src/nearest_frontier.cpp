@@ -125,7 +125,9 @@ Wavefront::Wavefront(const Map& map, const Eigen::Vector3d& origin_W, const std:
     const auto [it, inserted] = valid.emplace(PackKey(i), false);
     if (inserted) {
       const Eigen::Vector3d p = anchor_W + step_m * i.cast<double>();
-      it->second = (!bounds_W.IsValid() || bounds_W.Contains(p)) && map.IsSphereFree(p, o.radius_m, UnknownSpace::kBlocked);
+      it->second = (!bounds_W.IsValid() || bounds_W.Contains(p)) &&
+                   (!o.lattice_in_band || (p.z() >= o.min_z_m - step_m && p.z() <= o.max_z_m + step_m)) &&
+                   map.IsSphereFree(p, o.radius_m, UnknownSpace::kBlocked);
     }
     return it->second;
   };
@@ -165,7 +167,13 @@ Wavefront::Wavefront(const Map& map, const Eigen::Vector3d& origin_W, const std:
     for (const auto& [d, i] : escapes) search_.AddStart(PackKey(i), d);
   }
   std::vector<std::uint32_t> touched;  // targets with a cost
-  while (const auto settled = search_.Pop()) {
+  while (true) {
+    if (o.max_expanded > 0 && expanded_ >= o.max_expanded) break;
+    const auto settled = search_.Pop();
+    if (!settled) {
+      exhausted_ = true;
+      break;
+    }
     const double d = settled->cost;
     const Eigen::Vector3i i = lattice::KeyIndex(settled->key);
     // Done when `wanted` targets cost no more than anything still to come (>= d).
@@ -173,6 +181,7 @@ Wavefront::Wavefront(const Map& map, const Eigen::Vector3d& origin_W, const std:
     for (const std::uint32_t t : touched) done += costs_[t] <= d;
     if (wanted > 0 && done >= wanted) break;
     ++expanded_;
+    searched_m_ = d;
     const Eigen::Vector3d p = anchor_W + step_m * i.cast<double>();
     if (p.z() >= o.min_z_m && p.z() <= o.max_z_m) {
       const Eigen::Vector3i b = ((p - anchor_W) / o.reach_m).array().floor().cast<int>();

@@ -106,6 +106,8 @@ struct WavefrontOptions {
   double max_elevation_rad = 0.4;        // the target at most this far above or below the horizon
   double min_view_distance_m = 0.3;      // horizontally, from a viewpoint to its target
   std::size_t wanted = 0;    // stop once this many targets are settled (0: search everything)
+  std::size_t max_expanded = 0;  // stop after expanding this many points (0: no limit)
+  bool lattice_in_band = false;  // the lattice itself kept within a step of the band
 };
 
 /// Dijkstra (lattice::BestFirstSearch) over a 26-connected lattice from the vehicle through points whose safety sphere is
@@ -131,6 +133,11 @@ class Wavefront {
   /// voxel, its points at multiples of half a voxel (the origin joins the nearest).
   std::vector<Eigen::Vector3d> PathTo(std::size_t target) const;
   std::size_t expanded() const { return expanded_; }
+  /// Whether every point reachable from the origin was expanded: a target without a cost is then
+  /// unreachable through known free space (at the lattice's spacing).
+  bool exhausted() const { return exhausted_; }
+  /// The lattice cost of the last point expanded, m: a target without a cost lies farther.
+  double searched_m() const { return searched_m_; }
 
  private:
   std::vector<double> costs_;
@@ -140,6 +147,8 @@ class Wavefront {
   double step_m_;
   Eigen::Vector3d anchor_W_;  // lattice index 0: the grid point nearest to the origin
   std::size_t expanded_ = 0;
+  bool exhausted_ = false;
+  double searched_m_ = 0.0;
 };
 
 /// The wavefront's path to a target's viewpoint made flyable: shortcut where the `radius_m`
