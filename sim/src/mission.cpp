@@ -383,13 +383,19 @@ class Mission {
 
   // The remaining path (from the vehicle on) meets an occupied voxel, within sensor range of it,
   // at the radius it was planned with.
-  bool RemainingPathBlocked(const Path& path) const {
-    const double radius = path.radius_m > 0.0 ? path.radius_m : vehicle_.specs().PlanningRadiusM(map_.specs().resolution_m);
-    return PathAheadBlocked(map_, path, vehicle_.next_waypoint(), vehicle_.pose().position_W, radius, sensor_.specs().max_range_m + radius);
+  double PathRadiusM(const Path& path) const {
+    return path.radius_m > 0.0 ? path.radius_m : vehicle_.specs().PlanningRadiusM(map_.specs().resolution_m);
+  }
+  bool RemainingPathBlocked(const Path& path, bool leaving) const {
+    const double radius = PathRadiusM(path);
+    return PathAheadBlocked(map_, path, vehicle_.next_waypoint(), vehicle_.pose().position_W, radius, sensor_.specs().max_range_m + radius,
+                            leaving);
   }
 
   // Flies a path at the sensor rate; false when the mission must end (time cap, interrupt).
   bool Fly(const Path& path, const GoalResult* goal) {
+    // A path that starts where the vehicle's own sphere is not free leaves it (PathAheadBlocked).
+    const bool leaving = !map_.IsSphereFree(vehicle_.pose().position_W, PathRadiusM(path), UnknownSpace::kFree);
     vehicle_.Follow(path);
     while (true) {
       if (MustEnd()) return false;
@@ -400,7 +406,7 @@ class Mission {
       flight_s_ = static_cast<double>(++steps_) * dt_s_;  // the sensor's clock; an idle vehicle hovers
       Capture(step.pose_W);
       if (step.path_done) return true;
-      if (RemainingPathBlocked(path)) {
+      if (RemainingPathBlocked(path, leaving)) {
         ++replans_blocked_;
         return true;
       }

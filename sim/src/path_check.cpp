@@ -15,12 +15,12 @@ double FreeRadiusM(const Map& map, const Eigen::Vector3d& p_W, double radius_m) 
 }
 
 bool PathAheadBlocked(const Map& map, const Path& path, std::size_t next, const Eigen::Vector3d& position_W, double radius_m,
-                      double reach_m) {
+                      double reach_m, bool leaving) {
   Eigen::Vector3d a = position_W;
   for (std::size_t i = next; i < path.size(); ++i) {
     const Eigen::Vector3d& b = path.waypoints_W[i].position_W;
     double r = radius_m;
-    if (i == next && !map.IsSphereFree(a, r, UnknownSpace::kFree)) {
+    if (leaving && i == 1 && i == next && !map.IsSphereFree(a, r, UnknownSpace::kFree)) {
       r = std::max(0.0, FreeRadiusM(map, a, radius_m) - 0.25 * map.specs().resolution_m);
     }
     if (!map.IsSweptSphereFree(a, b, r, UnknownSpace::kFree)) return true;

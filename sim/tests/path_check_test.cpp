@@ -36,21 +36,26 @@ TEST(PathAheadBlocked, ChecksTheSegmentsAheadWithinReach) {
   EXPECT_FALSE(PathAheadBlocked(*map, around, 1, {0.5, 3.0, 1.5}, 0.5, 10.0));
 }
 
-TEST(PathAheadBlocked, AVehicleTooCloseToAWallMayLeaveItButNotCloseIn) {
+TEST(PathAheadBlocked, APathThatStartsTooCloseToAWallMayLeaveItButNotCloseIn) {
   const auto map = Room();
   // 0.3 m from the wall's face, 0.35 m from its voxels' centres: its 0.5 m sphere is not free.
   const Eigen::Vector3d p(3.7, 1.0, 1.5);
   EXPECT_FALSE(map->IsSphereFree(p, 0.5, UnknownSpace::kFree));
   EXPECT_NEAR(FreeRadiusM(*map, p, 0.5), 0.35, 0.5 / 64 + 1e-9);
   const Path away = Through({p, {2.5, 1.0, 1.5}, {1.0, 3.0, 1.5}});
-  EXPECT_FALSE(PathAheadBlocked(*map, away, 1, p, 0.5, 10.0));
+  EXPECT_FALSE(PathAheadBlocked(*map, away, 1, p, 0.5, 10.0, true));
+  // A path that began with a free sphere replans when the sphere closes in on the vehicle.
+  EXPECT_TRUE(PathAheadBlocked(*map, away, 1, p, 0.5, 10.0, false));
+  // Only the first segment is a way out.
+  const Path later = Through({{3.7, 3.0, 1.5}, p, {2.5, 1.0, 1.5}});
+  EXPECT_TRUE(PathAheadBlocked(*map, later, 2, p, 0.5, 10.0, true));
   const Path along = Through({p, {3.7, 1.9, 1.5}});  // parallel to the wall: clearance kept
-  EXPECT_FALSE(PathAheadBlocked(*map, along, 1, p, 0.5, 10.0));
+  EXPECT_FALSE(PathAheadBlocked(*map, along, 1, p, 0.5, 10.0, true));
   const Path closer = Through({p, {3.85, 3.0, 1.5}});
-  EXPECT_TRUE(PathAheadBlocked(*map, closer, 1, p, 0.5, 10.0));
+  EXPECT_TRUE(PathAheadBlocked(*map, closer, 1, p, 0.5, 10.0, true));
   // The later segments need the whole sphere again.
   const Path back = Through({p, {2.5, 1.0, 1.5}, {3.6, 1.5, 1.5}});
-  EXPECT_TRUE(PathAheadBlocked(*map, back, 1, p, 0.5, 10.0));
+  EXPECT_TRUE(PathAheadBlocked(*map, back, 1, p, 0.5, 10.0, true));
   // Inside an occupied voxel there is no clearance to keep.
   EXPECT_EQ(FreeRadiusM(*map, {4.1, 1.0, 1.5}, 0.5), 0.0);
 }

@@ -5,6 +5,7 @@
 #include <limits>
 #include <map>
 #include <numeric>
+#include <optional>
 #include <string>
 
 #include "grid_search.h"
@@ -194,18 +195,27 @@ std::vector<std::vector<double>> StartTimes(const Map& map, const Pose& start, c
   w.min_view_distance_m = 0.0;
   w.max_expanded = o.max_expanded;
   w.lattice_in_band = true;
-  const nearest_frontier::Wavefront wavefront(map, start.position_W, goals, w);
+  std::optional<nearest_frontier::Wavefront> wavefront;
+  wavefront.emplace(map, start.position_W, goals, w);
+  // A lattice coarser than the voxels can miss a passage the sphere only just fits: once more at
+  // a voxel's spacing when it ran out of space with viewpoints unreached.
+  const auto unreached = [&] { return std::any_of(wavefront->costs().begin(), wavefront->costs().end(), [](double c) { return !std::isfinite(c); }); };
+  if (wavefront->exhausted() && unreached() && w.step_m > map.specs().resolution_m) {
+    w.step_m = map.specs().resolution_m;
+    wavefront.emplace(map, start.position_W, goals, w);
+  }
   const double v_max = vehicle.specs().max_speed_mps;
   std::vector<std::vector<double>> times(clusters.size());
   std::size_t k = 0;
   for (std::size_t c = 0; c < clusters.size(); ++c) {
     for (const Viewpoint& v : clusters[c].viewpoints) {
       const double straight = vehicle.SegmentTimeS(start, v.pose_W);
-      const double cost = wavefront.costs()[k++];
+      const double cost = wavefront->costs()[k++];
+      const double beyond = std::max(straight, wavefront->searched_m() / v_max);
       if (std::isfinite(cost)) {
         times[c].push_back(std::max(cost / v_max, straight));
       } else {
-        times[c].push_back(wavefront.exhausted() ? std::numeric_limits<double>::infinity() : std::max(straight, wavefront.searched_m() / v_max));
+        times[c].push_back(wavefront->exhausted() ? kUnreachedS + beyond : beyond);
       }
     }
   }

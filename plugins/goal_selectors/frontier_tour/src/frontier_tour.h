@@ -127,15 +127,21 @@ struct StartTimeOptions {
   double radius_m = 0.5;           // the vehicle's planning radius
 };
 
+/// Added to the time of a viewpoint the wavefront could not reach although it searched all it
+/// could, s: the tour visits it last, and the path planner (whose lattice is finer) may still
+/// find a way there.
+inline constexpr double kUnreachedS = 1e5;
+
 /// Flight times from the vehicle to every viewpoint of every cluster, s ([cluster][viewpoint]),
 /// through known free space: a nearest_frontier::Wavefront over the map's grid (the lattice kept
 /// within a step of the sampling band, at most `max_expanded` points) to a lattice point within
 /// 1.5 steps of the viewpoint and in sight of it; the time is max(path / v_max,
-/// Vehicle::SegmentTimeS of the straight segment). A viewpoint the search did not reach gets
-/// +infinity when it reached everything it could (no way there through known free space at the
-/// lattice's spacing), else a lower bound: max(the straight time, the searched radius / v_max).
-/// FUEL's costs are A* paths; straight lines led tours through walls (a cluster behind one looks
-/// near) and into clusters with no path at all (the mine's tour stuck on them).
+/// Vehicle::SegmentTimeS of the straight segment). A viewpoint the search did not reach gets a
+/// lower bound, max(the straight time, the searched radius / v_max), plus kUnreachedS when the
+/// search ran out of space (then once more at the map's voxel spacing: a coarser lattice misses
+/// passages a sphere only just fits). FUEL's costs are A* paths; straight lines led tours through
+/// walls (a cluster behind one looks near) and into clusters with no path at all (the mine's tour
+/// stuck on them).
 std::vector<std::vector<double>> StartTimes(const Map& map, const Pose& start, const std::vector<Cluster>& clusters, const Vehicle& vehicle,
                                             const Area& area, const StartTimeOptions& options);
 
@@ -155,8 +161,8 @@ struct TourOptions {
 /// every block, and gives the cluster up as a whole); clusters not planned report kStopped. kExhausted without clusters,
 /// kNoReachable when no path was found.
 /// With `start_times` (StartTimes), the times from the vehicle are those, each cluster enters the
-/// tour through its best viewpoint the vehicle can reach, and a cluster none of whose viewpoints
-/// it can reach reports kNoPath without a plan.
+/// tour through its best viewpoint with a finite time, and a cluster without one (a caller that
+/// knows none can be reached) reports kNoPath without a plan.
 GoalResult SelectByTour(const std::vector<Cluster>& clusters, const GoalRequest& request, PathPlanner& planner,
                         const Vehicle& vehicle, const TourOptions& options, const StopCondition& stop,
                         const std::vector<std::vector<double>>* start_times = nullptr);

@@ -224,7 +224,7 @@ TEST(StartTimes, FollowKnownFreeSpaceAroundWallsAndTellWhatCannotBeReached) {
   ASSERT_EQ(t[1].size(), 2u);
   EXPECT_NEAR(t[0][0], 1.0, 0.4);  // in the open: about the straight line
   EXPECT_GE(t[0][0], 1.0);
-  EXPECT_TRUE(std::isinf(t[1][0]));  // behind the wall
+  EXPECT_GE(t[1][0], kUnreachedS);  // behind the wall: last
   EXPECT_TRUE(std::isfinite(t[1][1]));
   // A door at y = 10-12: around through it, over 3 times the straight 3.2 m.
   map->Fill(Aabb{{4.0, 10.0, 0.0}, {4.2, 12.0, 3.2}}, VoxelState::kFree);
@@ -234,8 +234,25 @@ TEST(StartTimes, FollowKnownFreeSpaceAroundWallsAndTellWhatCannotBeReached) {
   // A search cut short gives what lies beyond it a lower bound, not infinity.
   o.max_expanded = 50;
   t = StartTimes(*map, start, clusters, vehicle, area, o);
-  EXPECT_TRUE(std::isfinite(t[1][0]));
+  EXPECT_LT(t[1][0], kUnreachedS);
   EXPECT_GE(t[1][0], 3.2);
+}
+
+TEST(StartTimes, SearchAgainAtTheVoxelSpacingWhereTheLatticeMissesAPassage) {
+  // Two rooms joined by a corridor 6 voxels wide: a 0.3 m sphere passes only within 0.05 m of
+  // its axis (x = 1.1), where no point of a 0.25 m lattice from x = 1.0 lies.
+  auto map = std::make_unique<testing::GridMap>(kBounds, 0.1);
+  map->Fill(kBounds, VoxelState::kOccupied);
+  map->Fill(Aabb{{0.3, 0.3, 0.3}, {3.0, 3.0, 2.9}}, VoxelState::kFree);
+  map->Fill(Aabb{{0.8, 3.0, 0.3}, {1.4, 5.0, 2.9}}, VoxelState::kFree);
+  map->Fill(Aabb{{0.3, 5.0, 0.3}, {3.0, 7.0, 2.9}}, VoxelState::kFree);
+  PointVehicle vehicle;
+  const std::vector<std::vector<double>> t =
+      StartTimes(*map, Pose(Eigen::Vector3d(1.0, 1.5, 1.5), 0.0), {At(1, {{1.5, 6.0, 1.5}})}, vehicle, Area{kBounds, 1.0, 2.0},
+                 StartTimeOptions{0.25, 0, 0.3});
+  ASSERT_EQ(t.size(), 1u);
+  EXPECT_LT(t[0][0], kUnreachedS);
+  EXPECT_GT(t[0][0], 4.5);  // through the corridor
 }
 
 TEST(SelectByTour, ToursByTheTimesFromTheVehicleAndPassesOverClustersItCannotReach) {

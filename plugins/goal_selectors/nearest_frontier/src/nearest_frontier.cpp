@@ -342,7 +342,12 @@ GoalResult SelectNearestFrontier(const Map& map, const GoalRequest& request, con
     GoalResult result = SelectNearest(targets, wavefront, request, planner, vehicle, config.max_plans, stop,
                                       config.wavefront_fallback ? std::function<std::vector<Eigen::Vector3d>(std::size_t)>(fallback) : nullptr,
                                       &tried);
-    if (result.status != GoalResult::Status::kExhausted || tried.size() == tried_before) return result;
+    if (result.status != GoalResult::Status::kExhausted) return result;
+    if (tried.size() > tried_before) continue;
+    // A lattice coarser than the map's voxels can miss a passage a sphere only just fits (a 1.2 m
+    // corridor at 0.1 m: centres within 0.05 m of its axis): once more at a voxel's spacing.
+    if (!wavefront.exhausted() || o.step_m <= map.specs().resolution_m) return result;
+    o.step_m = map.specs().resolution_m;
   }
 }
 

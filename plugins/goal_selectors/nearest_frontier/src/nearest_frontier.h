@@ -187,8 +187,10 @@ GoalResult SelectNearest(const std::vector<FrontierTarget>& targets, const Wavef
 /// One selection of the `nearest_frontier` selector: FrontierTargets without the tried voxels, the
 /// Wavefront to them (`options.wanted` = `config.max_plans`), SelectNearest. Where every target
 /// the wavefront settled was seen from where the vehicle stands (added to `tried`), the search
-/// runs again without them: what is left farther away still counts. kExhausted only when no
-/// target is left or none is reachable.
+/// runs again without them: what is left farther away still counts. A wavefront that reached no
+/// target and ran out of space runs again at the map's voxel spacing (a coarser lattice misses
+/// passages a sphere only just fits: office, 0.1 m, "none of the 755 frontier targets is
+/// reachable" at 95.0 % explored). kExhausted only when no target is left or none is reachable.
 GoalResult SelectNearestFrontier(const Map& map, const GoalRequest& request, const Area& area, const NearestFrontierConfig& config,
                                  const WavefrontOptions& options, PathPlanner& planner, const Vehicle& vehicle,
                                  const StopCondition& stop, TriedVoxels& tried);

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <memory>
@@ -342,6 +343,33 @@ TEST(SelectNearestFrontier, LooksFartherWhenEveryNearTargetWasSeenFromWhereTheVe
   tried.Add({0.35, 4.05, 1.55});
   EXPECT_EQ(SelectNearestFrontier(*map, request, area, config, options, planner, vehicle, StopCondition::Never(), tried).status,
             GoalResult::Status::kExhausted);
+}
+
+TEST(SelectNearestFrontier, SearchesAgainAtTheVoxelSpacingWhereTheLatticeMissesAPassage) {
+  // Two rooms joined by a corridor 6 voxels wide: a 0.3 m sphere passes only within 0.05 m of
+  // its axis (x = 1.1), where no point of a 0.25 m lattice from x = 1.0 lies.
+  auto map = std::make_unique<testing::GridMap>(kBounds, 0.1);
+  map->Fill(kBounds, VoxelState::kOccupied);
+  map->Fill(Aabb{{0.3, 0.3, 0.3}, {3.0, 3.0, 2.9}}, VoxelState::kFree);
+  map->Fill(Aabb{{0.8, 3.0, 0.3}, {1.4, 5.0, 2.9}}, VoxelState::kFree);
+  map->Fill(Aabb{{0.3, 5.0, 0.3}, {3.0, 7.0, 2.9}}, VoxelState::kFree);
+  map->Fill(Aabb{{1.0, 7.0, 1.4}, {1.2, 7.2, 1.6}}, VoxelState::kUnknown);  // the frontier, beyond
+  const GoalRequest request = At({1.0, 1.5, 1.5});
+  const Area area{kBounds, 1.2, 2.0};
+  WavefrontOptions options = Options(0.3, 3.0, 0);
+  std::vector<Eigen::Vector3d> looks;
+  for (const FrontierTarget& t : FrontierTargets(*map, request, area, 8)) looks.push_back(t.look_W);
+  ASSERT_FALSE(looks.empty());
+  const Wavefront coarse(*map, request.current_W.position_W, looks, options);
+  EXPECT_TRUE(coarse.exhausted());
+  EXPECT_TRUE(std::all_of(coarse.costs().begin(), coarse.costs().end(), [](double c) { return std::isinf(c); }));
+  ScriptedPlanner planner;
+  PointVehicle vehicle;
+  TriedVoxels tried(0.1);
+  const GoalResult result = SelectNearestFrontier(*map, request, area, NearestFrontierConfig{}, options, planner, vehicle,
+                                                  StopCondition::Never(), tried);
+  ASSERT_EQ(result.status, GoalResult::Status::kFound) << result.message;
+  EXPECT_GT(result.goal_W.position_W.y(), 3.0);  // in the corridor, or beyond it
 }
 
 TEST(PathToNearestFrontier, FliesKnownFreeSpaceAroundTheWallToAViewpointFacingTheFrontier) {

@@ -33,7 +33,6 @@ class SphereLattice {
         max_nodes_(max_nodes) {
     free_.reserve(static_cast<std::size_t>(std::min<std::int64_t>(max_nodes, 1 << 16)));
   }
-  double spacing_m() const { return h_; }
   Eigen::Vector3d Point(const Eigen::Vector3i& i) const { return origin_W_ + h_ * i.cast<double>(); }
   Eigen::Vector3d Point(lattice::LatticeKey k) const { return Point(lattice::KeyIndex(k)); }
   /// The corners of the lattice cell holding p: how a point off the lattice joins it.

@@ -13,14 +13,15 @@ namespace mavex::sim {
 /// kept out of it, and a frontier seen on the way is no obstacle), as far as the first waypoint
 /// beyond `reach_m` of the position (what the sensor can have changed), in metres, world frame.
 ///
-/// A vehicle whose own sphere is no longer free (a surface seen late, or a coarse voxel turned
-/// occupied beside it) is leaving it: the planners' escapes start there. Its current segment is
-/// then blocked only where it comes closer to the map's obstacles than the vehicle already is
-/// (the sphere of its present clearance, less a quarter voxel, swept along it); before, such a
-/// path was blocked at once, and the replanned one the same, every frame (a livelock: office,
-/// nearest_frontier, at a 1.2 m door).
+/// `leaving`: the path began where the vehicle's own sphere was not free (a surface seen late,
+/// or a coarse voxel turned occupied beside it), as the planners' escapes do. Its first segment
+/// is then blocked only where it comes closer to the map's obstacles than the vehicle is (the
+/// sphere of its present clearance, less a quarter voxel, swept along it). Before, such a path
+/// was blocked at once, and the replanned one the same, every frame (a livelock: office,
+/// nearest_frontier, at a 1.2 m door). A sphere that closes in on the vehicle during a path
+/// still blocks it: the vehicle replans, and the new path may leave.
 bool PathAheadBlocked(const Map& map, const Path& path, std::size_t next, const Eigen::Vector3d& position_W, double radius_m,
-                      double reach_m);
+                      double reach_m, bool leaving = false);
 
 /// The radius, up to `radius_m`, of the largest sphere around `p_W` free of occupied voxels
 /// (unknown space free), to 1/64 of `radius_m`; 0 when p's own voxel is occupied.
