@@ -277,12 +277,17 @@ GoalResult SelectByTour(const std::vector<Cluster>& clusters, const GoalRequest&
     std::iota(by_time.begin(), by_time.end(), 0);
     std::stable_sort(by_time.begin(), by_time.end(),
                      [&](int a, int b) { return time_to(nodes[a], primary[a]) < time_to(nodes[b], primary[b]); });
+    std::vector<bool> keep(nodes.size(), false);
+    for (int k = 0; k < options.max_clusters; ++k) keep[by_time[k]] = true;
     std::vector<int> kept_nodes, kept_primary;
-    std::sort(by_time.begin(), by_time.begin() + options.max_clusters);
-    for (int k = 0; k < options.max_clusters; ++k) kept_nodes.push_back(nodes[by_time[k]]), kept_primary.push_back(primary[by_time[k]]);
-    for (std::size_t k = options.max_clusters; k < by_time.size(); ++k) waiting.push_back(by_time[k]);
-    std::sort(waiting.begin(), waiting.end());
-    for (int& w : waiting) w = nodes[w];
+    for (std::size_t i = 0; i < nodes.size(); ++i) {
+      if (!keep[i]) {
+        waiting.push_back(nodes[i]);
+        continue;
+      }
+      kept_nodes.push_back(nodes[i]);
+      kept_primary.push_back(primary[i]);
+    }
     nodes = std::move(kept_nodes);
     primary = std::move(kept_primary);
   }
