@@ -9,9 +9,14 @@
 # the camera's range, as under any open top (DESIGN §7). The bounds end at 4.5 m, below the
 # walls' tops (about 6 m): above them a planner flew over the walls, out of the mine, and
 # grazed their tops (frontier_entropy, seed 1: 5 collisions, min clearance 0.04 m, at z 5.8 m).
+# The walls have zero thickness and cracks: at 0.5 m a voxel whose centre's ray passed through a
+# crack turned free, and planners flew through the wall into the void between the tunnels, out of
+# the explorable set (frontier_entropy, seed 1: 1 collision at 312.9 s, 0.076 m, then 89 % of the
+# frames outside; frontier_tour 49 %, 9 collisions). conservative_free_space frees a voxel only
+# where its whole footprint sees past it (maps/README.md): no frame outside, no collision.
 seed: 1
 world: {name: mine_edgar, bounds_m: {min: [-23.07, -27.46, -1.0], max: [501.83, 236.07, 4.5]}}
-map: {type: block, resolution_m: 0.5, clear_invalid_to_max_range: true}
+map: {type: block, resolution_m: 0.5, clear_invalid_to_max_range: true, conservative_free_space: true}
 sensor: {type: depth_camera, width_px: 320, height_px: 240, hfov_deg: 90.0, vfov_deg: 60.0, range_m: 10.0, rate_hz: 10.0, threads: 0}
 vehicle: {type: multirotor, max_speed_mps: 1.5, max_yaw_rate_radps: 0.75, safety_radius_m: 0.5, body_radius_m: 0.2}
 path_planner: {type: rrt_star}

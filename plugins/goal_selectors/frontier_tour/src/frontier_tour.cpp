@@ -185,7 +185,9 @@ std::vector<std::vector<double>> StartTimes(const Map& map, const Pose& start, c
     for (const Viewpoint& v : c.viewpoints) goals.push_back(v.pose_W.position_W);
   }
   nearest_frontier::WavefrontOptions w;
-  w.step_m = o.step_m;
+  // No finer than the voxels: at 0.5 m a 0.25 m lattice held 8 times the points for the same space,
+  // and its 20,000 reached about 20 m along the mine's tunnels.
+  w.step_m = std::max(o.step_m, map.specs().resolution_m);
   w.radius_m = o.radius_m;
   w.bounds_W = area.bounds_W;
   w.reach_m = 1.5 * o.step_m;

@@ -255,6 +255,27 @@ TEST(StartTimes, SearchAgainAtTheVoxelSpacingWhereTheLatticeMissesAPassage) {
   EXPECT_GT(t[0][0], 4.5);  // through the corridor
 }
 
+TEST(StartTimes, UseALatticeNoFinerThanTheVoxels) {
+  // A U of 3 m wide tunnels in 0.5 m voxels: 40 m along, across, 40 m back. The viewpoint at
+  // the end of the way back lies 9 m from the start through the rock, 89 m along the tunnels.
+  // 6,000 lattice points reach past it at the voxels' 0.5 m; at 0.25 m they held 8 times the
+  // points for the same space, ran out 20 m along, and the time was that lower bound (19.6 s)
+  // (the mine's tour went for clusters behind walls, failed to plan to them and ended `stuck`).
+  const Aabb bounds{{0.0, 0.0, 0.0}, {48.0, 16.0, 4.0}};
+  auto map = std::make_unique<testing::GridMap>(bounds, 0.5);
+  map->Fill(bounds, VoxelState::kOccupied);
+  map->Fill(Aabb{{1.0, 1.0, 0.5}, {44.0, 4.0, 3.5}}, VoxelState::kFree);
+  map->Fill(Aabb{{41.0, 1.0, 0.5}, {44.0, 13.0, 3.5}}, VoxelState::kFree);
+  map->Fill(Aabb{{1.0, 10.0, 0.5}, {44.0, 13.0, 3.5}}, VoxelState::kFree);
+  PointVehicle vehicle;  // 1 m/s
+  const std::vector<std::vector<double>> t =
+      StartTimes(*map, Pose(Eigen::Vector3d(2.5, 2.5, 2.0), 0.0), {At(1, {{2.5, 11.5, 2.0}})}, vehicle, Area{bounds, 1.5, 2.5},
+                 StartTimeOptions{0.25, 6000, 0.5});
+  ASSERT_EQ(t.size(), 1u);
+  EXPECT_GT(t[0][0], 80.0);
+  EXPECT_LT(t[0][0], 100.0);
+}
+
 TEST(SelectByTour, ToursByTheTimesFromTheVehicleAndPassesOverClustersItCannotReach) {
   PointVehicle vehicle;
   ScriptedPlanner planner;
