@@ -299,7 +299,7 @@ class Mission {
     s["collision_events"] = clearance_.events();
     s["blacklisted_blocks"] = blacklist_.size();
     s["frontier_blocks_left"] = UsableFrontierBlocks(map_, config_.min_frontier_voxels, blacklist_);
-    s["replans"] = Json{{"path_blocked", replans_blocked_}, {"utility_dropped", replans_utility_}};
+    s["replans"] = Json{{"path_blocked", replans_blocked_}, {"blocked_as_given", replans_blocked_as_given_}, {"utility_dropped", replans_utility_}};
     s["wall_ms"] = Json{{"render", render_ms_}, {"integrate", integrate_ms_}, {"judge", judge_ms_}, {"planning", planning_s_ * 1e3},
                       {"observable_faces", observable_.ms}};
     return s;
@@ -397,7 +397,13 @@ class Mission {
     // A path that starts where the vehicle's own sphere is not free leaves it (PathAheadBlocked).
     const bool leaving = !map_.IsSphereFree(vehicle_.pose().position_W, PathRadiusM(path), UnknownSpace::kFree);
     vehicle_.Follow(path);
-    while (true) {
+    // A path that fails this check as the selector gives it (its planner tested it otherwise: a
+    // lattice step it did not sweep, a start a step off its lattice point) is dropped after one
+    // step, and if the vehicle did not get anywhere it is given again the next frame: it counts
+    // against its block, so that a selector giving it again and again gives the block up (nbvp at
+    // 0.4 m, seed 8: a turn in place and a replan every frame for 435 s, 3243 times).
+    const bool blocked_as_given = goal && RemainingPathBlocked(path, leaving);
+    for (int steps = 1;; ++steps) {
       if (MustEnd()) return false;
       const Pose before = vehicle_.pose();
       const VehicleStep step = vehicle_.Advance(dt_s_);
@@ -408,6 +414,10 @@ class Mission {
       if (step.path_done) return true;
       if (RemainingPathBlocked(path, leaving)) {
         ++replans_blocked_;
+        if (blocked_as_given && steps == 1) {
+          ++replans_blocked_as_given_;
+          Fail(goal->target_block);
+        }
         return true;
       }
       if (goal && config_.replan_utility_fraction > 0.0 &&
@@ -538,7 +548,7 @@ class Mission {
   std::vector<std::uint64_t> blacklist_;  // sorted
   int failed_streak_ = 0;
   bool looked_around_ = false;  // since the last flight to a goal
-  int replans_blocked_ = 0, replans_utility_ = 0;
+  int replans_blocked_ = 0, replans_blocked_as_given_ = 0, replans_utility_ = 0;
   Clock::time_point wall_start_ = Clock::now(), last_progress_{};
 };
 

@@ -392,6 +392,23 @@ TEST(CliRun, APluginErrorMidRunExitsThreeAndKeepsWhatWasWritten) {
   EXPECT_TRUE(fs::is_regular_file(dir / "map.bt"));
 }
 
+// A path the mission drops after one step every time it is given (it runs through the divider of
+// the two rooms) counts against its block: the block is given up, and the run ends rather than
+// turning in place and replanning every frame until the cap (nbvp at 0.4 m, seed 8: 3243 times).
+TEST(CliRun, APathBlockedAsGivenCountsAgainstItsBlock) {
+  const fs::path dir = FreshDir("blocked_as_given");
+  const std::string probes = std::string(MAVEX_PROBE_DIR) + "/probe_failing_selector";
+  const Outcome o = Mavex("run " + kSmallRun + " --out " + dir.string() + " --set plugin_paths=[" + probes +
+                          "] --set 'goal_selector={type: probe_blocked_path_selector, heading_deg: -45.0}'");
+  ASSERT_EQ(o.code, 0) << o.output;
+  const nlohmann::json s = ReadJson(dir / "summary.json");
+  EXPECT_EQ(s["termination"], "no_frontiers") << s.dump();
+  EXPECT_LT(s["sim_time_s"].get<double>(), 60.0);
+  EXPECT_GE(s["replans"]["blocked_as_given"].get<int>(), 3);
+  EXPECT_EQ(s["replans"]["blocked_as_given"], s["replans"]["path_blocked"]);
+  EXPECT_EQ(s["collisions"], 0);
+}
+
 // Ctrl-C, and a closed terminal or ssh session.
 TEST(CliRun, AnInterruptedRunSaysSoInItsSummary) {
   for (const std::string signal : {"INT", "HUP"}) {

@@ -1,9 +1,15 @@
 // A goal selector that fails mid-run: it sends the vehicle on short hops, then throws a mavex
 // RuntimeError at its `fail_at`-th selection — to check a run that ends in a plugin error keeps
-// its rows and says so in summary.json.
+// its rows and says so in summary.json. And one whose paths are blocked as it gives them: a turn
+// in place, then `length_m` along the world heading `heading_deg`, through whatever the map holds
+// occupied there — to check the mission gives up a block whose path it must drop every time.
+#include <algorithm>
+#include <cmath>
+
 #include "mavex/core/context.h"
 #include "mavex/core/errors.h"
 #include "mavex/core/goal_selector.h"
+#include "mavex/core/map.h"
 #include "mavex/core/plugin.h"
 
 namespace probe {
@@ -35,8 +41,50 @@ class FailingSelector final : public mavex::GoalSelector {
   int selections_ = 0;
 };
 
+struct BlockedConfig {
+  double length_m = 3.0;
+  double heading_deg = -45.0;
+  template <class V>
+  void Visit(V& v) {
+    v("length_m", length_m, "length of the path's last leg, m").Positive();
+    v("heading_deg", heading_deg, "its heading in the world frame, degrees");
+  }
+};
+
+class BlockedPathSelector final : public mavex::GoalSelector {
+ public:
+  BlockedPathSelector(const BlockedConfig& config, const mavex::Context& context)
+      : leg_W_(config.length_m * Eigen::Vector3d(std::cos(config.heading_deg * M_PI / 180.0), std::sin(config.heading_deg * M_PI / 180.0), 0.0)),
+        map_(context.map()) {}
+
+ private:
+  mavex::GoalResult DoSelect(const mavex::GoalRequest& request, const mavex::StopCondition&) override {
+    mavex::GoalResult result;
+    for (const mavex::FrontierBlock& block : map_.FrontierBlocks()) {
+      if (std::binary_search(request.blacklisted_blocks.begin(), request.blacklisted_blocks.end(), block.morton)) continue;
+      const mavex::Pose& at = request.current_W;
+      mavex::Pose turned = at;
+      turned.yaw_rad += 0.3;
+      mavex::Pose end = at;
+      end.position_W += leg_W_;
+      result.status = mavex::GoalResult::Status::kFound;
+      result.path_W.waypoints_W = {at, turned, end};
+      result.goal_W = end;
+      result.target_block = block.morton;
+      result.utility = 1.0;
+      return result;
+    }
+    result.status = mavex::GoalResult::Status::kExhausted;
+    result.message = "every frontier block given up";
+    return result;
+  }
+  Eigen::Vector3d leg_W_;
+  const mavex::Map& map_;
+};
+
 void Register(mavex::Registrar& registrar) {
   registrar.AddGoalSelector<FailingSelector, FailingConfig>("probe_failing_selector", "throws at a given selection");
+  registrar.AddGoalSelector<BlockedPathSelector, BlockedConfig>("probe_blocked_path_selector", "paths blocked as given");
 }
 
 }  // namespace probe
