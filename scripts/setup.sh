@@ -24,6 +24,8 @@ packages=(
   parallel python3-matplotlib  # sweeps under GNU parallel; `mavex report` plots (Debian's /usr/bin/python3)
   libgtest-dev libgmock-dev libbenchmark-dev
 )
+# And for `test` only: a one-node Slurm cluster that tests/slurm/ starts and stops itself.
+test_packages=(slurmctld slurmd slurm-client munge)
 
 install_missing() {
   local missing=()
@@ -41,7 +43,18 @@ install_missing() {
   fi
   echo "setup: installing ${missing[*]}"
   "${sudo[@]}" apt-get update -qq
-  DEBIAN_FRONTEND=noninteractive "${sudo[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"
+  # Installed daemons (munge, slurmctld, slurmd) are not started: the tests start their own.
+  local no_start=""
+  if [ ! -e /usr/sbin/policy-rc.d ]; then
+    no_start=/usr/sbin/policy-rc.d
+    printf '#!/bin/sh\nexit 101\n' | "${sudo[@]}" tee "$no_start" > /dev/null
+    "${sudo[@]}" chmod +x "$no_start"
+  fi
+  DEBIAN_FRONTEND=noninteractive "${sudo[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}" || {
+    [ -z "$no_start" ] || "${sudo[@]}" rm -f "$no_start"
+    exit 1
+  }
+  [ -z "$no_start" ] || "${sudo[@]}" rm -f "$no_start"
 }
 
 build() {
@@ -55,6 +68,7 @@ case "$mode" in
     build
     ;;
   test)
+    packages+=("${test_packages[@]}")
     install_missing
     build
     cd "$build_dir"
