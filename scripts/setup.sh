@@ -25,7 +25,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
 )
 # And for `test` only: a one-node Slurm cluster that tests/slurm/ starts and stops itself.
-test_packages=(slurmctld slurmd slurm-client munge)
+test_packages=(slurmctld slurmd slurm-client munge procps)  # procps: ps, pkill for its teardown
 
 install_missing() {
   local missing=()

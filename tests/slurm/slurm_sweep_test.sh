@@ -5,15 +5,15 @@
 # the summaries compared with those of `mavex sweep --jobs 2`, and `mavex report` of the folder.
 # Every daemon it started is stopped when it ends, whatever happens; the test fails if any is left.
 #   slurm_sweep_test.sh MAVEX SOURCE_DIR
-# Exit 0: passed; 77: skipped (not root, or Slurm not installed: scripts/setup.sh test installs it).
+# Exit 0: passed; 77: skipped (not root). Slurm missing fails it: scripts/setup.sh test installs it.
 set -uo pipefail
 
 mavex="$1"
 source_dir="$2"
 skip() { echo "SKIP: $*"; exit 77; }
 [ "$(id -u)" -eq 0 ] || skip "starting slurmctld, slurmd and munged needs root"
-for tool in munged mungekey slurmctld slurmd sbatch squeue sinfo scontrol scancel python3; do
-  command -v "$tool" > /dev/null || skip "$tool is not installed (scripts/setup.sh test installs slurmctld, slurmd, slurm-client, munge)"
+for tool in munged mungekey slurmctld slurmd sbatch squeue sinfo scontrol scancel python3 ps pkill setsid; do
+  command -v "$tool" > /dev/null || { echo "FAILED: $tool is not installed (scripts/setup.sh test installs slurmctld, slurmd, slurm-client, munge, procps)"; exit 1; }
 done
 
 work="$(mktemp -d /tmp/mavex_slurm.XXXXXX)"
