@@ -190,7 +190,7 @@ std::vector<std::vector<double>> StartTimes(const Map& map, const Pose& start, c
   w.step_m = std::max(o.step_m, map.specs().resolution_m);
   w.radius_m = o.radius_m;
   w.bounds_W = area.bounds_W;
-  w.reach_m = 1.5 * o.step_m;
+  w.reach_m = 1.5 * w.step_m;
   w.min_z_m = area.min_z_m;
   w.max_z_m = area.max_z_m;
   w.max_elevation_rad = 89.0 * M_PI / 180.0;
