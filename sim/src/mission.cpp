@@ -399,9 +399,11 @@ class Mission {
     vehicle_.Follow(path);
     // A path that fails this check as the selector gives it (its planner tested it otherwise: a
     // lattice step it did not sweep, a start a step off its lattice point) is dropped after one
-    // step, and if the vehicle did not get anywhere it is given again the next frame: it counts
-    // against its block, so that a selector giving it again and again gives the block up (nbvp at
-    // 0.4 m, seed 8: a turn in place and a replan every frame for 435 s, 3243 times).
+    // step. When that step got the vehicle nowhere (a turn in place), the same path comes back the
+    // next frame: it then counts against its block, so that a selector giving it again and again
+    // gives the block up (nbvp at 0.4 m, seed 8: a replan every frame for 435 s, 3243 times).
+    // Dropped paths that moved the vehicle are no livelock, and counted none (3-13 a run in the
+    // seed-001 sweep: counting them moved most of its runs).
     const bool blocked_as_given = goal && RemainingPathBlocked(path, leaving);
     for (int steps = 1;; ++steps) {
       if (MustEnd()) return false;
@@ -414,7 +416,7 @@ class Mission {
       if (step.path_done) return true;
       if (RemainingPathBlocked(path, leaving)) {
         ++replans_blocked_;
-        if (blocked_as_given && steps == 1) {
+        if (blocked_as_given && steps == 1 && step.distance_m < 0.25 * map_.specs().resolution_m) {
           ++replans_blocked_as_given_;
           Fail(goal->target_block);
         }
