@@ -399,11 +399,12 @@ class Mission {
     vehicle_.Follow(path);
     // A path that fails this check as the selector gives it (its planner tested it otherwise: a
     // lattice step it did not sweep, a start a step off its lattice point) is dropped after one
-    // step. When that step got the vehicle nowhere (a turn in place), the same path comes back the
-    // next frame: it then counts against its block, so that a selector giving it again and again
-    // gives the block up (nbvp at 0.4 m, seed 8: a replan every frame for 435 s, 3243 times).
-    // Dropped paths that moved the vehicle are no livelock, and counted none (3-13 a run in the
-    // seed-001 sweep: counting them moved most of its runs).
+    // step. When that step got the vehicle nowhere (a turn in place), the same path may come back
+    // the next frame, and so on (nbvp at 0.4 m, seed 8: a replan every frame for 435 s, 3243
+    // times): each such drop to the same block as the one before counts against the block, which
+    // is given up after blacklist_after_failures. A single one is no livelock and counts nothing
+    // (counting every drop, even those that moved the vehicle, fired 3-13 times a run in the
+    // seed-001 sweep and moved most of its runs).
     const bool blocked_as_given = goal && RemainingPathBlocked(path, leaving);
     for (int steps = 1;; ++steps) {
       if (MustEnd()) return false;
@@ -413,18 +414,24 @@ class Mission {
       path_length_m_ += step.distance_m;
       flight_s_ = static_cast<double>(++steps_) * dt_s_;  // the sensor's clock; an idle vehicle hovers
       Capture(step.pose_W);
-      if (step.path_done) return true;
+      if (step.path_done) {
+        if (goal) stalled_block_ = 0;
+        return true;
+      }
       if (RemainingPathBlocked(path, leaving)) {
         ++replans_blocked_;
-        if (blocked_as_given && steps == 1 && step.distance_m < 0.25 * map_.specs().resolution_m) {
+        const bool stalled = blocked_as_given && steps == 1 && step.distance_m < 0.25 * map_.specs().resolution_m;
+        if (stalled) {
           ++replans_blocked_as_given_;
-          Fail(goal->target_block);
+          if (stalled_block_ == goal->target_block) Fail(goal->target_block);
         }
+        if (goal) stalled_block_ = stalled ? goal->target_block : 0;
         return true;
       }
       if (goal && config_.replan_utility_fraction > 0.0 &&
           selector_.CurrentUtility(*goal) < config_.replan_utility_fraction * goal->utility) {
         ++replans_utility_;
+        stalled_block_ = 0;
         return true;
       }
     }
@@ -551,6 +558,7 @@ class Mission {
   int failed_streak_ = 0;
   bool looked_around_ = false;  // since the last flight to a goal
   int replans_blocked_ = 0, replans_blocked_as_given_ = 0, replans_utility_ = 0;
+  std::uint64_t stalled_block_ = 0;  // the block of the last goal path dropped as given without moving (0: none)
   Clock::time_point wall_start_ = Clock::now(), last_progress_{};
 };
 

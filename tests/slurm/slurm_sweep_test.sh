@@ -46,6 +46,10 @@ teardown() {
   kill "$watchdog" 2> /dev/null
   scancel --quiet --user=root > /dev/null 2>&1 || true
   wait_for 20 no_live_steps || true  # the job steps end before slurmd, which reaps them
+  # By the pids they wrote, too (should setsid have forked, $! would be setsid's).
+  for file in "$work/slurmd.pid" "$work/slurmctld.pid" "$work/munge/munged.pid"; do
+    [ -s "$file" ] && pids+=("$(cat "$file")")
+  done
   for pid in "${pids[@]}"; do kill "$pid" 2> /dev/null; done
   for _ in $(seq 50); do
     alive=0
@@ -67,7 +71,7 @@ teardown() {
     echo "ok: no slurmctld, slurmd, slurmstepd or munged of this test is left"
   fi
   if [ "$status" -ne 0 ]; then
-    for log in "$work"/log/*.log "$work"/munge/munged.log; do [ -f "$log" ] && { echo "--- $log"; tail -20 "$log"; }; done
+    for log in "$work"/log/* "$work"/munge/munged.log; do [ -f "$log" ] && { echo "--- $log"; tail -20 "$log"; }; done
   fi
   rm -rf "$work"
   exit "$status"
@@ -96,7 +100,7 @@ mkdir -p "$work/munge" "$work/state" "$work/spool" "$work/log"
 mungekey --create --keyfile="$work/munge/munge.key" --bits=1024 || exit 1
 chmod 600 "$work/munge/munge.key"
 setsid munged --foreground --socket="$work/munge/socket" --key-file="$work/munge/munge.key" --pid-file="$work/munge/munged.pid" \
-  --log-file="$work/munge/munged.log" --seed-file="$work/munge/munged.seed" &
+  --log-file="$work/munge/munged.log" --seed-file="$work/munge/munged.seed" > "$work/log/munged.out" 2>&1 < /dev/null &
 pids+=($!)
 wait_for 10 test -S "$work/munge/socket" || { echo "FAILED: munged did not start"; exit 1; }
 
@@ -132,9 +136,10 @@ MinJobAge=3600
 NodeName=$host NodeAddr=127.0.0.1 CPUs=2 State=UNKNOWN
 PartitionName=test Nodes=$host Default=YES MaxTime=INFINITE State=UP
 EOF
-setsid slurmctld -D -i -f "$SLURM_CONF" &
+# Their output goes to files: a daemon holding the test's stdout would keep ctest waiting.
+setsid slurmctld -D -i -f "$SLURM_CONF" > "$work/log/slurmctld.out" 2>&1 < /dev/null &
 pids+=($!)
-setsid slurmd -D -f "$SLURM_CONF" &
+setsid slurmd -D -f "$SLURM_CONF" > "$work/log/slurmd.out" 2>&1 < /dev/null &
 pids+=($!)
 node_idle() { [ "$(sinfo --noheader --format=%T 2> /dev/null)" = "idle" ]; }
 wait_for 60 node_idle || { echo "FAILED: the node did not become idle"; sinfo; exit 1; }

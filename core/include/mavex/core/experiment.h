@@ -97,7 +97,7 @@ struct MissionConfig {
     v("start_free_radius_m", start_free_radius_m, "the map marks unknown space this close to the start free, m (null: twice the safety radius + 2 voxels, so the safety sphere can leave the start; 0: off)").NonNegative();
     v("initial_turn", initial_turn, "turn a full circle in place before the first plan");
     v("min_frontier_voxels", min_frontier_voxels, "frontier blocks with fewer frontier voxels are ignored (and do not keep the mission going)").AtLeast(1);
-    v("blacklist_after_failures", blacklist_after_failures, "a frontier block is given up after this many failed plans, visits that left it, taught the map less than its frontier and cleared none of its frontier voxels, or paths to it that the mission's path check blocked as they were given and that got the vehicle nowhere").AtLeast(1);
+    v("blacklist_after_failures", blacklist_after_failures, "a frontier block is given up after this many failed plans, visits that left it, taught the map less than its frontier and cleared none of its frontier voxels, or paths to it that the mission's path check blocked as they were given and that got the vehicle nowhere, twice in a row").AtLeast(1);
     v("stuck_after_failures", stuck_after_failures, "consecutive planning iterations without a path before termination `stuck`").AtLeast(1);
     v("replan_utility_fraction", replan_utility_fraction, "replan when the goal's utility falls below this fraction of its value at selection (0: never)").Within(0.0, 1.0);
     v("planning_budget_s", planning_budget_s, "wall-clock budget per planning iteration, s (null: none; when hit, results depend on the machine)").Positive();
