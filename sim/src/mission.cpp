@@ -8,6 +8,7 @@
 #include <iomanip>
 #include <map>
 #include <sstream>
+#include <utility>
 
 #include "mavex/core/errors.h"
 #include "mavex/core/goal_selector.h"
@@ -406,6 +407,7 @@ class Mission {
     // (counting every drop, even those that moved the vehicle, fired 3-13 times a run in the
     // seed-001 sweep and moved most of its runs).
     const bool blocked_as_given = goal && RemainingPathBlocked(path, leaving);
+    const std::uint64_t stalled_before = goal ? std::exchange(stalled_block_, 0) : 0;
     for (int steps = 1;; ++steps) {
       if (MustEnd()) return false;
       const Pose before = vehicle_.pose();
@@ -414,24 +416,19 @@ class Mission {
       path_length_m_ += step.distance_m;
       flight_s_ = static_cast<double>(++steps_) * dt_s_;  // the sensor's clock; an idle vehicle hovers
       Capture(step.pose_W);
-      if (step.path_done) {
-        if (goal) stalled_block_ = 0;
-        return true;
-      }
+      if (step.path_done) return true;
       if (RemainingPathBlocked(path, leaving)) {
         ++replans_blocked_;
-        const bool stalled = blocked_as_given && steps == 1 && step.distance_m < 0.25 * map_.specs().resolution_m;
-        if (stalled) {
+        if (blocked_as_given && steps == 1 && step.distance_m < 0.25 * map_.specs().resolution_m) {
           ++replans_blocked_as_given_;
-          if (stalled_block_ == goal->target_block) Fail(goal->target_block);
+          if (stalled_before == goal->target_block) Fail(goal->target_block);
+          stalled_block_ = goal->target_block;
         }
-        if (goal) stalled_block_ = stalled ? goal->target_block : 0;
         return true;
       }
       if (goal && config_.replan_utility_fraction > 0.0 &&
           selector_.CurrentUtility(*goal) < config_.replan_utility_fraction * goal->utility) {
         ++replans_utility_;
-        stalled_block_ = 0;
         return true;
       }
     }
@@ -558,7 +555,7 @@ class Mission {
   int failed_streak_ = 0;
   bool looked_around_ = false;  // since the last flight to a goal
   int replans_blocked_ = 0, replans_blocked_as_given_ = 0, replans_utility_ = 0;
-  std::uint64_t stalled_block_ = 0;  // the block of the last goal path dropped as given without moving (0: none)
+  std::uint64_t stalled_block_ = 0;  // the block of the last goal path, if it was dropped as given without moving (0: none)
   Clock::time_point wall_start_ = Clock::now(), last_progress_{};
 };
 
