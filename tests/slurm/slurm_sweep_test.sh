@@ -41,8 +41,11 @@ ours() { ps -eo pid=,stat=,args= | awk -v work="$work" '$2 !~ /^Z/ && !/awk/ && 
 no_live_steps() { ! ps -eo stat=,args= | awk '$1 !~ /^Z/ && /slurmstepd/ && !/awk/' | grep -q .; }
 teardown() {
   local status=$?
-  trap - EXIT INT TERM
-  pkill -P "$watchdog" 2> /dev/null
+  # A teardown runs to its end: a signal now (the watchdog's, a second Ctrl-C) would leave the
+  # daemons running.
+  trap '' INT TERM
+  trap - EXIT
+  pkill -P "$watchdog" 2> /dev/null  # its sleep; the watchdog then ends without signalling
   kill "$watchdog" 2> /dev/null
   scancel --quiet --user=root > /dev/null 2>&1 || true
   wait_for 20 no_live_steps || true  # the job steps end before slurmd, which reaps them
@@ -82,8 +85,8 @@ trap 'echo "FAILED: interrupted, or out of time ($limit_s s)"; exit 1' INT TERM
 # The daemons run in sessions of their own (setsid), so a signal to this test's process group
 # (timeout(1), a terminal's Ctrl-C) reaches only the test, whose teardown then stops them in
 # order: jobs, then daemons. A watchdog ends the test well before ctest's TIMEOUT (300 s) would
-# kill it without a teardown.
-(sleep "$limit_s"; kill -TERM $$) > /dev/null 2>&1 < /dev/null &  # holds no pipe ctest waits on
+# kill it without a teardown. `&&`: the sleep killed at teardown must not signal the test.
+(sleep "$limit_s" && kill -TERM $$) > /dev/null 2>&1 < /dev/null &  # holds no pipe ctest waits on
 watchdog=$!
 
 # A free TCP port (none listening on it), from a range no daemon here uses by default.
