@@ -38,8 +38,8 @@ target_compile_definitions(mavex_core PRIVATE
   MAVEX_BUILD_LIB_DIR="${PROJECT_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}"
   MAVEX_INSTALL_PLUGIN_DIR="${MAVEX_INSTALL_PLUGIN_DIR}")
 
-add_executable(mavex cli/main.cpp cli/commands.cpp cli/world_commands.cpp cli/experiment_commands.cpp)
-target_link_libraries(mavex PRIVATE mavex_core mavex_sim mavex_experiments mavex_coverage_path CLI11::CLI11 nlohmann_json::nlohmann_json)
+add_executable(mavex cli/main.cpp cli/commands.cpp cli/world_commands.cpp cli/experiment_commands.cpp cli/view_command.cpp)
+target_link_libraries(mavex PRIVATE mavex_core mavex_sim mavex_experiments mavex_viewer mavex_coverage_path CLI11::CLI11 nlohmann_json::nlohmann_json)
 
 install(TARGETS mavex_core EXPORT mavexTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}

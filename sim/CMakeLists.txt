@@ -6,6 +6,7 @@ add_library(mavex_sim STATIC
   src/mesh_world.cpp
   src/mission.cpp
   src/path_check.cpp
+  src/replay.cpp
   src/world_file.cpp)
 target_include_directories(mavex_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(mavex_sim PUBLIC mavex_core nlohmann_json::nlohmann_json PRIVATE embree assimp::assimp Boost::filesystem)

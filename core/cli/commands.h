@@ -102,4 +102,13 @@ struct ReportArgs {
 };
 int MakeReport(const ReportArgs& args);
 
+struct ViewArgs {
+  std::vector<std::filesystem::path> run_dirs;  // one, or several side by side
+  std::string out_file;  // --out; empty: RUN_DIR/replay.html for one run, else ./view.html
+  bool open = false;     // --open: hand the page to xdg-open (or chromium)
+  int free_stride = 0;   // --free-stride; 0: chosen
+  bool world = true;     // !--no-world
+};
+int View(const ViewArgs& args);
+
 }  // namespace mavex::cli

@@ -79,6 +79,15 @@ int main(int argc, char** argv) {
   report->add_option("--out", report_args.out_dir, "report folder (default: FOLDER/report for one folder, else ./report)");
   report->add_flag("!--no-plots", report_args.plots, "tables only (no matplotlib needed)");
 
+  mavex::cli::ViewArgs view_args;
+  CLI::App* view = app.add_subcommand("view", "replay runs in a browser: one self-contained HTML file (map, path, candidates, frustum, curves)");
+  view->add_option("runs", view_args.run_dirs, "run directories (several: side by side on one clock)")->required()->check(CLI::ExistingDirectory);
+  view->add_option("--out", view_args.out_file, "the HTML file (default: RUN_DIR/replay.html, or ./view.html for several runs)");
+  view->add_flag("--open", view_args.open, "open the page (xdg-open, else chromium)");
+  view->add_option("--free-stride", view_args.free_stride, "free space: every n-th voxel along each axis (default: at most 400,000 points)")
+      ->check(CLI::PositiveNumber);
+  view->add_flag("!--no-world", view_args.world, "leave out the world's wireframe (the world is not loaded)");
+
   CLI::App* bench = app.add_subcommand("bench", "benchmarks, side by side with their anchors");
   bench->require_subcommand(1);
   mavex::cli::BenchSensorArgs bench_sensor_args;
@@ -132,6 +141,7 @@ int main(int argc, char** argv) {
     if (*validate) return mavex::cli::Validate(validate_args);
     if (*sweep) return mavex::cli::Sweep(sweep_args);
     if (*report) return mavex::cli::MakeReport(report_args);
+    if (*view) return mavex::cli::View(view_args);
     if (*plugins) return mavex::cli::Plugins(plugins_args);
     if (*world) return mavex::cli::World(world_args);
     if (*bench_sensor) return mavex::cli::BenchSensor(bench_sensor_args);

@@ -21,6 +21,7 @@
 #include "mavex/sim/ground_truth.h"
 #include "mavex/sim/loaded_world.h"
 #include "mavex/sim/path_check.h"
+#include "mavex/sim/replay.h"
 
 namespace mavex::sim {
 namespace fs = std::filesystem;
@@ -227,6 +228,9 @@ class Mission {
                FaceObservationOptions{experiment.metrics.max_incidence_deg, static_cast<double>(experiment.metrics.min_face_pixels)}),
         clearance_(*parts.world.world, vehicle_.specs().body_radius_m),
         dt_s_(1.0 / sensor_.specs().rate_hz) {
+    if (experiment.output.recording) {
+      replay_.emplace(files.dir(), map_, sensor_.specs(), parts.bounds_W, ReplayOptions{experiment.output.replay_map_period_s});
+    }
     ObservableOptions poses;
     poses.min_z_m = parts.sampling_min_z;
     poses.max_z_m = parts.sampling_max_z;
@@ -242,7 +246,10 @@ class Mission {
     wall_start_ = Clock::now();
     vehicle_.Reset(start);
     const double free_radius = config_.start_free_radius_m.value_or(2.0 * vehicle_.specs().safety_radius_m + 2.0 * map_.specs().resolution_m);
-    if (free_radius > 0.0) map_.MarkFree(start.position_W, free_radius);
+    if (free_radius > 0.0) {
+      map_.MarkFree(start.position_W, free_radius);
+      if (replay_) replay_->Touch(Aabb{start.position_W.array() - free_radius, start.position_W.array() + free_radius});
+    }
     clearance_.Point(start.position_W, 0.0);
     Capture(vehicle_.pose());
     if (config_.initial_turn && !Fly(TurnInPlace(), nullptr)) return;
@@ -302,13 +309,17 @@ class Mission {
     s["frontier_blocks_left"] = UsableFrontierBlocks(map_, config_.min_frontier_voxels, blacklist_);
     s["replans"] = Json{{"path_blocked", replans_blocked_}, {"blocked_as_given", replans_blocked_as_given_}, {"utility_dropped", replans_utility_}};
     s["wall_ms"] = Json{{"render", render_ms_}, {"integrate", integrate_ms_}, {"judge", judge_ms_}, {"planning", planning_s_ * 1e3},
-                      {"observable_faces", observable_.ms}};
+                      {"observable_faces", observable_.ms}, {"replay", replay_ ? replay_->scan_ms() : 0.0}};
     return s;
   }
 
   void SetError(const std::string& message) {
     termination_ = "error";
     detail_ = message;
+  }
+  // The map's last changes into the replay (an error run's replay stops where the error struck).
+  void FinishReplay() {
+    if (replay_) replay_->Finish(map_);
   }
   void Finish() { Progress(true); }
 
@@ -334,6 +345,7 @@ class Mission {
     start = Clock::now();
     map_.Integrate(frame);
     integrate_ms_ += MsSince(start);
+    if (replay_) replay_->Frame(map_, frame, static_cast<std::uint32_t>(frames_));
     start = Clock::now();
     explored_.Update(map_, frame);
     faces_.Observe(frame.X_WS);
@@ -480,6 +492,7 @@ class Mission {
     }
     files_.iterations() << ',' << ToString(goal.status) << ',' << outcomes << ',' << planner_ms << '\n';
     files_.iterations().flush();
+    if (replay_) replay_->Iteration(planning_ms_.size(), t, static_cast<std::uint32_t>(frames_ - 1), goal, map_);
 
     switch (goal.status) {
       case GoalResult::Status::kExhausted:
@@ -542,6 +555,7 @@ class Mission {
   ObservableFaces observable_;
   ClearanceJudge clearance_;
   double dt_s_;
+  std::optional<ReplayRecorder> replay_;
 
   std::string termination_, detail_;
   double flight_s_ = 0.0, planning_s_ = 0.0, path_length_m_ = 0.0;
@@ -595,6 +609,7 @@ Json RunMission(const Experiment& experiment, const Registry& registry, const Mi
   std::exception_ptr failure;
   try {
     mission.Run(start);
+    mission.FinishReplay();
   } catch (const std::exception& e) {
     mission.SetError(e.what());
     failure = std::current_exception();

@@ -126,9 +126,13 @@ struct MetricsConfig {
 
 struct OutputConfig {
   std::string dir = "runs";
+  bool recording = true;
+  double replay_map_period_s = 0.5;
   template <class V>
   void Visit(V& v) {
     v("dir", dir, "folder under which run directories are made (relative to the working directory)");
+    v("recording", recording, "write the run's replay (replay/ in the run directory: map changes, candidates, paths) for `mavex view`");
+    v("replay_map_period_s", replay_map_period_s, "the replay records the map's changes at most this often, simulated s (0: every frame)").Within(0.0, 60.0);
   }
 };
 

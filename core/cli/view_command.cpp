@@ -1,0 +1,48 @@
+// `mavex view`: a run's replay as one HTML file (viewer/, docs/viewer.md).
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <iostream>
+
+#include "commands.h"
+#include "mavex/core/errors.h"
+#include "mavex/viewer/replay_page.h"
+
+namespace mavex::cli {
+namespace fs = std::filesystem;
+
+int View(const ViewArgs& args) {
+  viewer::PageOptions options;
+  options.free_stride = args.free_stride;
+  options.world_mesh = args.world;
+  std::vector<viewer::PageStats> stats;
+  const std::string page = viewer::ReplayPage(args.run_dirs, options, &stats);
+  const fs::path out = !args.out_file.empty() ? fs::path(args.out_file)
+                       : args.run_dirs.size() == 1 ? args.run_dirs[0] / "replay.html" : fs::path("view.html");
+  const fs::path tmp = out.string() + ".tmp";
+  {
+    std::ofstream file(tmp, std::ios::binary);
+    if (!(file << page) || !file.flush()) throw RuntimeError(out.string() + ": cannot write");
+  }
+  std::error_code ec;
+  fs::rename(tmp, out, ec);
+  if (ec) throw RuntimeError(out.string() + ": cannot write (" + ec.message() + ")");
+  for (std::size_t i = 0; i < stats.size(); ++i) {
+    const viewer::PageStats& s = stats[i];
+    std::cout << args.run_dirs[i].string() << ": " << s.frames << " frames, " << s.iterations << " iterations, " << s.occupied_final
+              << " occupied voxels at the end (" << s.occupied_ever << " ever), " << s.free_points << " free points (stride "
+              << s.free_stride << ")" << (s.mesh_note.empty() ? ", world " + std::to_string(s.mesh_edges) + " edges" : ", world " + s.mesh_note)
+              << "\n";
+  }
+  std::cout << "  page  " << out.string() << " (" << (page.size() + 512 * 1024) / (1024 * 1024) << " MB)\n";
+  if (args.open) {
+    const std::string file = fs::absolute(out).string();
+    const std::string command = "(xdg-open '" + file + "' || chromium '" + file + "') > /dev/null 2>&1 &";
+    if (file.find('\'') != std::string::npos || std::system(command.c_str()) != 0) {
+      std::cerr << "mavex view: could not open " << file << "; open it in a browser\n";
+    }
+  }
+  return 0;
+}
+
+}  // namespace mavex::cli
