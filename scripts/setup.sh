@@ -22,10 +22,12 @@ packages=(
   libompl-dev
   pkg-config coinor-libcbc-dev  # the orienteering MIP of lattice_coverage (CBC, found through pkg-config)
   parallel python3-matplotlib  # sweeps under GNU parallel; `mavex report` plots (Debian's /usr/bin/python3)
+  libjs-three  # three.js r111, compiled into `mavex view`'s pages
   libgtest-dev libgmock-dev libbenchmark-dev
 )
-# And for `test` only: a one-node Slurm cluster that tests/slurm/ starts and stops itself.
-test_packages=(slurmctld slurmd slurm-client munge procps)  # procps: ps, pkill for its teardown
+# And for `test` only: a one-node Slurm cluster that tests/slurm/ starts and stops itself, and
+# the headless browser the viewer's test opens its page in (scripts/view_in_chromium.sh).
+test_packages=(slurmctld slurmd slurm-client munge procps chromium)  # procps: ps, pkill for its teardown
 
 install_missing() {
   local missing=()

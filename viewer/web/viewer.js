@@ -82,6 +82,16 @@
       this.scene.add(this.boundsHelper);
       this.plan = new THREE.Group();  // candidates, goal, planned path, frontier blocks of the iteration shown
       this.scene.add(this.plan);
+      // Kept for the whole run: a disposed material frees its shader program, and compiling one
+      // again (SwiftShader: 50-90 ms) at every iteration made playback stutter.
+      this.planMaterials = {
+        candidates: new THREE.PointsMaterial({ size: 7, sizeAttenuation: false, vertexColors: THREE.VertexColors }),
+        yaws: new THREE.LineBasicMaterial({ color: 0xc8ccd6 }),
+        goal: new THREE.MeshBasicMaterial({ color: 0xff4fd8 }),
+        planned: new THREE.LineBasicMaterial({ color: 0xff4fd8 }),
+        frontier: new THREE.LineBasicMaterial({ color: 0xffd23f, transparent: true, opacity: 0.55 }),
+      };
+      this.goalGeometry = new THREE.TorusBufferGeometry(0.25, 0.04, 6, 24);
     }
 
     makeLayer(layer) {
@@ -276,9 +286,9 @@
       this.iteration = index;
       for (const child of this.plan.children.slice()) {
         this.plan.remove(child);
-        child.geometry.dispose();
-        child.material.dispose();
+        if (child.geometry !== this.goalGeometry) child.geometry.dispose();
       }
+      const m = this.planMaterials;
       this.candidatesShown = 0;
       if (index < 0) return;
       const it = this.iterations[index];
@@ -296,26 +306,26 @@
         const geometry = new THREE.BufferGeometry();
         geometry.setAttribute('position', new THREE.Float32BufferAttribute(positions, 3));
         geometry.setAttribute('color', new THREE.Float32BufferAttribute(colours, 3));
-        const points = new THREE.Points(geometry, new THREE.PointsMaterial({ size: 7, sizeAttenuation: false, vertexColors: THREE.VertexColors }));
+        const points = new THREE.Points(geometry, m.candidates);
         points.name = 'candidates';
         this.plan.add(points);
         const yawGeometry = new THREE.BufferGeometry();
         yawGeometry.setAttribute('position', new THREE.Float32BufferAttribute(yaws, 3));
-        const yawLines = new THREE.LineSegments(yawGeometry, new THREE.LineBasicMaterial({ color: 0xc8ccd6 }));
+        const yawLines = new THREE.LineSegments(yawGeometry, m.yaws);
         yawLines.name = 'candidates';
         this.plan.add(yawLines);
         this.candidatesShown = cands.length;
       }
       if (it.goal) {
         const g = it.goal;
-        const ring = new THREE.Mesh(new THREE.TorusBufferGeometry(0.25, 0.04, 6, 24), new THREE.MeshBasicMaterial({ color: 0xff4fd8 }));
+        const ring = new THREE.Mesh(this.goalGeometry, m.goal);
         ring.position.set(g[0], g[1], g[2]);
         ring.name = 'goal';
         this.plan.add(ring);
       }
       if (it.path && it.path.length > 1) {
         const geometry = new THREE.BufferGeometry().setFromPoints(it.path.map((p) => new THREE.Vector3(p[0], p[1], p[2])));
-        const line = new THREE.Line(geometry, new THREE.LineBasicMaterial({ color: 0xff4fd8 }));
+        const line = new THREE.Line(geometry, m.planned);
         line.name = 'planned';
         this.plan.add(line);
       }
@@ -336,7 +346,7 @@
         }
         const geometry = new THREE.BufferGeometry();
         geometry.setAttribute('position', new THREE.BufferAttribute(positions, 3));
-        const lines = new THREE.LineSegments(geometry, new THREE.LineBasicMaterial({ color: 0xffd23f, transparent: true, opacity: 0.55 }));
+        const lines = new THREE.LineSegments(geometry, m.frontier);
         lines.name = 'frontier';
         this.plan.add(lines);
       }
@@ -674,7 +684,8 @@
   resetView();
   seek(0);
   render();
-  viewer.loadMs = performance.now() - started;
+  viewer.loadMs = performance.now();              // since the navigation began: parsing included
+  viewer.setupMs = performance.now() - started;  // this script's part
   viewer.ready = true;
 
   // ---- self-check (docs/viewer.md): `#selftest` in the URL -------------------------------------
@@ -685,7 +696,7 @@
       iteration: r.iteration >= 0 ? r.iterations[r.iteration].iteration : null, candidates: r.candidatesShown || 0 }));
   }
   function selfTest() {
-    const out = { ready: true, loadMs: viewer.loadMs, frames: viewer.runs.map((r) => r.frames),
+    const out = { ready: true, loadMs: viewer.loadMs, setupMs: viewer.setupMs, frames: viewer.runs.map((r) => r.frames),
       iterations: viewer.runs.map((r) => r.iterations.length), endTime: viewer.endTime };
     viewer.seekFrame(lead.frames - 1);
     render();
