@@ -35,11 +35,19 @@ int View(const ViewArgs& args) {
               << "\n";
   }
   std::cout << "  page  " << out.string() << " (" << (page.size() + 512 * 1024) / (1024 * 1024) << " MB)\n";
-  if (args.open) {
+  if (args.open) {  // the desktop's handler, else a browser on PATH; in the background
     const std::string file = fs::absolute(out).string();
-    const std::string command = "(xdg-open '" + file + "' || chromium '" + file + "') > /dev/null 2>&1 &";
-    if (file.find('\'') != std::string::npos || std::system(command.c_str()) != 0) {
-      std::cerr << "mavex view: could not open " << file << "; open it in a browser\n";
+    std::string opener;
+    for (const char* candidate : {"xdg-open", "chromium", "firefox"}) {
+      if (std::system(("command -v " + std::string(candidate) + " > /dev/null 2>&1").c_str()) == 0) {
+        opener = candidate;
+        break;
+      }
+    }
+    if (opener.empty() || file.find('\'') != std::string::npos) {
+      std::cerr << "mavex view: no xdg-open, chromium or firefox to open " << file << " with; open it in a browser\n";
+    } else {
+      std::system((opener + " '" + file + "' > /dev/null 2>&1 &").c_str());
     }
   }
   return 0;

@@ -309,7 +309,7 @@ class Mission {
     s["frontier_blocks_left"] = UsableFrontierBlocks(map_, config_.min_frontier_voxels, blacklist_);
     s["replans"] = Json{{"path_blocked", replans_blocked_}, {"blocked_as_given", replans_blocked_as_given_}, {"utility_dropped", replans_utility_}};
     s["wall_ms"] = Json{{"render", render_ms_}, {"integrate", integrate_ms_}, {"judge", judge_ms_}, {"planning", planning_s_ * 1e3},
-                      {"observable_faces", observable_.ms}, {"replay", replay_ ? replay_->scan_ms() : 0.0}};
+                      {"observable_faces", observable_.ms}, {"replay", replay_ ? replay_->wall_ms() : 0.0}};
     return s;
   }
 

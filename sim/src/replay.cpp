@@ -186,10 +186,11 @@ void ReplayRecorder::Scan(const Map& map, std::uint32_t frame) {
     changes_.write(record.data(), static_cast<std::streamsize>(record.size()));
     if (!changes_.flush()) throw RuntimeError((dir_ / "map_changes.bin").string() + ": cannot write");
   }
-  scan_ms_ += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  wall_ms_ += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 }
 
 void ReplayRecorder::Iteration(std::size_t iteration, double t_s, std::uint32_t frame, const GoalResult& goal, const Map& map) {
+  const auto start = std::chrono::steady_clock::now();
   Json line;
   line["iteration"] = iteration;
   line["t_s"] = t_s;
@@ -215,6 +216,7 @@ void ReplayRecorder::Iteration(std::size_t iteration, double t_s, std::uint32_t 
   line["frontier_blocks"] = std::move(blocks);
   iterations_ << line.dump() << '\n';
   if (!iterations_.flush()) throw RuntimeError((dir_ / "iterations.jsonl").string() + ": cannot write");
+  wall_ms_ += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 }
 
 void ReplayRecorder::Finish(const Map& map) { Scan(map, last_frame_); }

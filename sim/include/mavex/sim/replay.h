@@ -62,7 +62,7 @@ class ReplayRecorder {
   void Finish(const Map& map);
 
   const ReplayGrid& grid() const { return grid_; }
-  double scan_ms() const { return scan_ms_; }  // wall time spent scanning the map
+  double wall_ms() const { return wall_ms_; }  // wall time spent recording (scans and selections)
 
  private:
   void Scan(const Map& map, std::uint32_t frame);
@@ -76,7 +76,7 @@ class ReplayRecorder {
   double last_scan_s_ = -1e300;
   std::uint32_t last_frame_ = 0;
   std::ofstream changes_, iterations_;
-  double scan_ms_ = 0.0;
+  double wall_ms_ = 0.0;
 };
 
 /// Reads map_changes.bin of a replay: its grid and its changes in frame order. Throws
