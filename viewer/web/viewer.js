@@ -398,7 +398,10 @@
   const centre = new THREE.Vector3((b.min[0] + b.max[0]) / 2, (b.min[1] + b.max[1]) / 2, (b.min[2] + b.max[2]) / 2);
   const extent = Math.max(b.max[0] - b.min[0], b.max[1] - b.min[1], b.max[2] - b.min[2]);
   function resetView() {
-    camera.position.set(centre.x - 0.55 * extent, centre.y - 0.85 * extent, centre.z + 0.75 * extent);
+    // Farther back when a view is narrow (runs side by side): the bounds stay in sight.
+    const aspect = views.clientWidth / viewer.runs.length / Math.max(views.clientHeight, 1);
+    const d = extent * Math.max(1, 1.5 / Math.max(aspect, 0.1));
+    camera.position.set(centre.x - 0.55 * d, centre.y - 0.85 * d, centre.z + 0.75 * d);
     controls.target.copy(centre);
     controls.update();
     requestRender();
