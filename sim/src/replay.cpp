@@ -78,13 +78,14 @@ ReplayRecorder::ReplayRecorder(const fs::path& run_dir, const Map& map, const Se
   const double r = map.specs().resolution_m;
   // A pyramid's far corners lie beyond max range along their rays; two voxels for the band
   // behind a return and a footprint's neighbours.
-  const double corner = std::hypot(1.0, std::hypot(std::tan(0.5 * sensor.hfov_rad), std::tan(0.5 * sensor.vfov_rad)));
+  const CameraIntrinsics& k = sensor.intrinsics;
+  const double tan_x = std::max(k.cx_px, k.width_px - k.cx_px) / k.fx_px, tan_y = std::max(k.cy_px, k.height_px - k.cy_px) / k.fy_px;
+  const double corner = std::hypot(1.0, std::hypot(tan_x, tan_y));
   grid_ = ReplayGrid::Around(bounds_W, sensor.max_range_m * corner + 2.0 * r, r);
   states_.assign(static_cast<std::size_t>(grid_.size()), VoxelState::kUnknown);
   dirty_lo_ = Eigen::Vector3i::Constant(1);
   dirty_hi_ = Eigen::Vector3i::Zero();
 
-  const CameraIntrinsics& k = sensor.intrinsics;
   Json meta;
   meta["format"] = "mavex-replay 1";
   meta["map"] = {{"resolution_m", r}, {"block_size_voxels", block_size_voxels_}};

@@ -18,9 +18,9 @@ struct Outcome {
   std::string output;  // stdout and stderr
 };
 
-/// `mavex ARGS` through the shell, with no extra plugin folders.
-inline Outcome Mavex(const std::string& args) {
-  const std::string command = "MAVEX_PLUGIN_PATH= " MAVEX_EXE " " + args + " 2>&1";
+/// A shell command, its stdout and stderr together.
+inline Outcome Shell(const std::string& command_line) {
+  const std::string command = command_line + " 2>&1";
   Outcome outcome;
   FILE* pipe = popen(command.c_str(), "r");
   if (!pipe) return outcome;
@@ -30,6 +30,9 @@ inline Outcome Mavex(const std::string& args) {
   outcome.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
   return outcome;
 }
+
+/// `mavex ARGS` through the shell, with no extra plugin folders.
+inline Outcome Mavex(const std::string& args) { return Shell("MAVEX_PLUGIN_PATH= " MAVEX_EXE " " + args); }
 
 inline nlohmann::json ReadJson(const fs::path& file) {
   std::ifstream in(file);

@@ -27,17 +27,6 @@ std::int64_t OccupiedVoxels(const fs::path& file) {
   return count;
 }
 
-Outcome Shell(const std::string& command) {
-  Outcome outcome;
-  FILE* pipe = popen((command + " 2>&1").c_str(), "r");
-  if (!pipe) return outcome;
-  char buffer[4096];
-  while (const std::size_t n = fread(buffer, 1, sizeof(buffer), pipe)) outcome.output.append(buffer, n);
-  const int status = pclose(pipe);
-  outcome.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  return outcome;
-}
-
 TEST(CliView, ARunsPageOpensInChromiumAndShowsWhatTheRunRecorded) {
   const fs::path dir = FreshDir("view_run");
   ASSERT_EQ(Mavex("run " + kSmallRun + " --out " + dir.string()).code, 0);
@@ -69,7 +58,9 @@ TEST(CliView, ARunsPageOpensInChromiumAndShowsWhatTheRunRecorded) {
   EXPECT_EQ(shown["iteration"], it["iteration"]);
   EXPECT_EQ(shown["candidates"].get<std::size_t>(), it["candidates"].size());
   EXPECT_EQ(shown["frame"], it["frame"]);
-  if (k + 1 < iterations.size()) EXPECT_EQ(self["next"][0]["iteration"], nlohmann::json::parse(iterations[k + 1])["iteration"]);
+  if (k + 1 < iterations.size()) {
+    EXPECT_EQ(self["next"][0]["iteration"], nlohmann::json::parse(iterations[k + 1])["iteration"]);
+  }
   // The canvas is drawn on: more than 2 % of its pixels differ from the background.
   EXPECT_GT(self["litPixels"].get<double>(), 0.02 * self["pixels"].get<double>());
 
