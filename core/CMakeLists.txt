@@ -1,4 +1,4 @@
-# libmavex_core: interfaces, value types, strict config reader, plugin loader. The mavex CLI.
+# libmavex_core, the plugin SDK: interfaces, value types, strict config reader, plugin loader.
 configure_file(include/mavex/core/version.h.in ${CMAKE_CURRENT_BINARY_DIR}/include/mavex/core/version.h @ONLY)
 # The source id (cmake/SourceId.cmake), recomputed at every build; only version.cpp includes it.
 set(MAVEX_SOURCE_ID_HEADER ${CMAKE_CURRENT_BINARY_DIR}/generated/mavex_source_id.h)
@@ -12,7 +12,6 @@ add_library(mavex_core SHARED
   src/config.cpp
   src/context.cpp
   src/errors.cpp
-  src/experiment.cpp
   src/interfaces.cpp
   src/registry.cpp
   src/stop_condition.cpp
@@ -38,13 +37,9 @@ target_compile_definitions(mavex_core PRIVATE
   MAVEX_BUILD_LIB_DIR="${PROJECT_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}"
   MAVEX_INSTALL_PLUGIN_DIR="${MAVEX_INSTALL_PLUGIN_DIR}")
 
-add_executable(mavex cli/main.cpp cli/commands.cpp cli/world_commands.cpp cli/experiment_commands.cpp cli/view_command.cpp)
-target_link_libraries(mavex PRIVATE mavex_core mavex_sim mavex_experiments mavex_viewer mavex_coverage_path CLI11::CLI11 nlohmann_json::nlohmann_json)
-
 install(TARGETS mavex_core EXPORT mavexTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(TARGETS mavex RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY include/ ${CMAKE_CURRENT_BINARY_DIR}/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
   FILES_MATCHING PATTERN "*.h")
 

@@ -7,3 +7,7 @@ add_subdirectory(conformance)
 add_subdirectory(plugins)
 add_subdirectory(integration)
 add_subdirectory(slurm)
+
+# The layers: every include runs downward (scripts/check_layers.sh, docs/architecture.md).
+add_test(NAME include_layers COMMAND ${PROJECT_SOURCE_DIR}/scripts/check_layers.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(include_layers PROPERTIES LABELS unit)

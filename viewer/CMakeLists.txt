@@ -10,6 +10,8 @@ endforeach()
 set(assets
   kViewerHtml=${CMAKE_CURRENT_SOURCE_DIR}/web/viewer.html
   kViewerCss=${CMAKE_CURRENT_SOURCE_DIR}/web/viewer.css
+  kViewerUtilJs=${CMAKE_CURRENT_SOURCE_DIR}/web/viewer_util.js
+  kRunViewJs=${CMAKE_CURRENT_SOURCE_DIR}/web/run_view.js
   kViewerJs=${CMAKE_CURRENT_SOURCE_DIR}/web/viewer.js
   kThreeJs=${MAVEX_THREE_DIR}/three.min.js
   kOrbitControlsJs=${MAVEX_THREE_DIR}/examples/js/controls/OrbitControls.js)

@@ -1,6 +1,5 @@
 add_executable(core_tests
   config_test.cpp
-  experiment_test.cpp
   interfaces_test.cpp
   morton_test.cpp
   types_test.cpp)

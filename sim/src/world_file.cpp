@@ -8,7 +8,7 @@
 
 #include "mavex/core/config.h"
 #include "mavex/core/errors.h"
-#include "mavex/core/experiment.h"
+#include "mavex/sim/experiment.h"
 
 namespace mavex::sim {
 namespace fs = std::filesystem;

@@ -19,7 +19,7 @@ add_test(NAME out_of_tree_example_builds
 set_tests_properties(out_of_tree_example_builds PROPERTIES LABELS integration FIXTURES_SETUP out_of_tree TIMEOUT 600)
 
 add_executable(out_of_tree_tests out_of_tree_test.cpp)
-target_link_libraries(out_of_tree_tests PRIVATE mavex_core mavex_test_support GTest::gtest_main GTest::gmock)
+target_link_libraries(out_of_tree_tests PRIVATE mavex_core mavex_sim mavex_test_support GTest::gtest_main GTest::gmock)
 target_compile_definitions(out_of_tree_tests PRIVATE
   MAVEX_OOT_PLUGIN_DIR="${oot_dir}/prefix/${CMAKE_INSTALL_LIBDIR}/mavex/plugins"
   MAVEX_EXAMPLE_CONFIG="${PROJECT_SOURCE_DIR}/docs/examples/acme_planner/example.yaml")

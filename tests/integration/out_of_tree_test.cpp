@@ -4,10 +4,10 @@
 #include <gtest/gtest.h>
 
 #include "grid_map.h"
-#include "mavex/core/experiment.h"
 #include "mavex/core/path_planner.h"
 #include "mavex/core/registry.h"
 #include "mavex/core/vehicle.h"
+#include "mavex/sim/experiment.h"
 
 namespace mavex {
 namespace {

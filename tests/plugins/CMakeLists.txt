@@ -14,7 +14,7 @@ foreach(probe IN LISTS probes)
 endforeach()
 
 add_executable(registry_tests registry_test.cpp)
-target_link_libraries(registry_tests PRIVATE mavex_core GTest::gtest_main GTest::gmock ${CMAKE_DL_LIBS})
+target_link_libraries(registry_tests PRIVATE mavex_core mavex_sim GTest::gtest_main GTest::gmock ${CMAKE_DL_LIBS})
 add_dependencies(registry_tests ${probes})
 target_compile_definitions(registry_tests PRIVATE MAVEX_PROBE_DIR="${CMAKE_CURRENT_BINARY_DIR}")
 gtest_discover_tests(registry_tests PROPERTIES LABELS plugin)

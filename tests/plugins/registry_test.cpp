@@ -8,9 +8,9 @@
 
 #include <cstdlib>
 
-#include "mavex/core/experiment.h"
 #include "mavex/core/utility.h"
 #include "mavex/core/version.h"
+#include "mavex/sim/experiment.h"
 
 namespace mavex {
 namespace {

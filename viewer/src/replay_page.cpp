@@ -11,7 +11,7 @@
 
 #include "mavex/core/config.h"
 #include "mavex/core/errors.h"
-#include "mavex/core/experiment.h"
+#include "mavex/sim/experiment.h"
 #include "mavex/sim/loaded_world.h"
 #include "mavex/sim/replay.h"
 #include "viewer_assets.h"
@@ -269,6 +269,8 @@ std::string ReplayPage(const std::vector<fs::path>& run_dirs, const PageOptions&
   ReplaceAll(page, "/*MAVEX_CSS*/", kViewerCss);
   ReplaceAll(page, "/*MAVEX_THREE*/", kThreeJs);
   ReplaceAll(page, "/*MAVEX_ORBIT_CONTROLS*/", kOrbitControlsJs);
+  ReplaceAll(page, "/*MAVEX_VIEWER_UTIL*/", kViewerUtilJs);
+  ReplaceAll(page, "/*MAVEX_RUN_VIEW*/", kRunViewJs);
   ReplaceAll(page, "/*MAVEX_VIEWER*/", kViewerJs);
   ReplaceAll(page, "/*MAVEX_DATA*/", json);
   for (PageStats& s : all) s.bytes = page.size();

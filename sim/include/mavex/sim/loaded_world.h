@@ -4,7 +4,7 @@
 #include <optional>
 #include <string>
 
-#include "mavex/core/experiment.h"
+#include "mavex/sim/experiment.h"
 #include "mavex/sim/mesh_world.h"
 #include "mavex/sim/world_file.h"
 

@@ -5,8 +5,8 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
-#include "mavex/core/experiment.h"
 #include "mavex/core/registry.h"
+#include "mavex/sim/experiment.h"
 
 namespace mavex::sim {
 

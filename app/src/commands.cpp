@@ -12,10 +12,10 @@
 #include <nlohmann/json.hpp>
 
 #include "mavex/core/errors.h"
-#include "mavex/core/experiment.h"
 #include "mavex/core/registry.h"
 #include "mavex/core/version.h"
 #include "mavex/sim/catalog.h"
+#include "mavex/sim/experiment.h"
 #include "mavex/sim/mission.h"
 
 namespace mavex::cli {

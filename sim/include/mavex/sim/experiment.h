@@ -20,7 +20,7 @@ namespace mavex {
 class Registry;
 
 /// A config file as loaded: parsed, checked for duplicate keys, with --set overrides applied.
-class MAVEX_API ConfigDocument {
+class ConfigDocument {
  public:
   /// Throws ConfigError naming the file when it cannot be read, is not YAML or not a map.
   /// Duplicate keys (yaml-cpp keeps the first silently) and malformed overrides are kept in
@@ -58,7 +58,7 @@ struct BoundsConfig {
     v("min", min, "lower corner [x, y, z], m").Required();
     v("max", max, "upper corner [x, y, z], m").Required();
   }
-  MAVEX_API void Validate(Rules& rules) const;
+  void Validate(Rules& rules) const;
 };
 
 struct WorldConfig {
@@ -73,7 +73,7 @@ struct WorldConfig {
     v("bounds_m", bounds_m, "exploration bounds {min, max} where the world file has none");
     v("include_optional", include_optional, "also load the world's optional elements (enclosures, floor/ceiling slabs)");
   }
-  MAVEX_API void Validate(Rules& rules) const;
+  void Validate(Rules& rules) const;
 };
 
 struct MissionConfig {
@@ -102,7 +102,7 @@ struct MissionConfig {
     v("replan_utility_fraction", replan_utility_fraction, "replan when the goal's utility falls below this fraction of its value at selection (0: never)").Within(0.0, 1.0);
     v("planning_budget_s", planning_budget_s, "wall-clock budget per planning iteration, s (null: none; when hit, results depend on the machine)").Positive();
   }
-  MAVEX_API void Validate(Rules& rules) const;
+  void Validate(Rules& rules) const;
 };
 
 struct MetricsConfig {
@@ -145,7 +145,7 @@ struct PluginBlock {
 };
 
 /// A checked experiment config: every block read, every plugin found, every reference resolved.
-struct MAVEX_API Experiment {
+struct Experiment {
   explicit Experiment(ConfigDocument checked) : document(std::move(checked)) {}
 
   ConfigDocument document;
@@ -173,15 +173,15 @@ struct HostBlocks {
 };
 /// Reads world, mission, metrics and output strictly into `diagnostics` (checking that a
 /// world.file exists); plugin blocks are not looked at.
-MAVEX_API HostBlocks ReadHostBlocks(const ConfigDocument& document, Diagnostics& diagnostics);
+HostBlocks ReadHostBlocks(const ConfigDocument& document, Diagnostics& diagnostics);
 
 /// Top-level keys of an experiment config (DESIGN §3), in the order they are written out.
-MAVEX_API const std::vector<std::string>& ExperimentKeys();
+const std::vector<std::string>& ExperimentKeys();
 
 /// Reads and checks a whole config. Loads the plugin libraries of the search path (the config's
 /// plugin_paths first) into `registry` unless `load_plugins` is false. Throws ConfigError with
 /// every problem of the file at once, PluginLoadError for a library that cannot be used.
-MAVEX_API Experiment CheckExperiment(ConfigDocument document, Registry& registry,
+Experiment CheckExperiment(ConfigDocument document, Registry& registry,
                                      bool load_plugins = true);
 
 }  // namespace mavex

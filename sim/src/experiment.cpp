@@ -1,4 +1,4 @@
-#include "mavex/core/experiment.h"
+#include "mavex/sim/experiment.h"
 
 #include <algorithm>
 #include <fstream>

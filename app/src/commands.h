@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "mavex/core/experiment.h"
 #include "mavex/core/registry.h"
+#include "mavex/sim/experiment.h"
 
 namespace mavex::cli {
 
