@@ -1,7 +1,7 @@
 # mavex_add_plugin(NAME SOURCES src...  [LINK targets...])
 #
 # Builds one plugin library: a MODULE loaded at run time by mavex's Registry, with hidden symbols
-# (only the two aliases of MAVEX_PLUGIN_LIBRARY are exported), linked to the shared mavex::core
+# (only the three aliases of MAVEX_PLUGIN_LIBRARY are exported: API version, build id, register), linked to the shared mavex::core
 # (never static: the interfaces' vtables and typeinfo must come from the one libmavex_core), and
 # installed into lib/mavex/plugins, where the loader looks without any variable.
 # In the mavex tree it also lands in the build tree's lib/mavex/plugins.

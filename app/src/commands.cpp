@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <csignal>
 #include <ctime>
@@ -22,7 +23,9 @@ namespace mavex::cli {
 namespace fs = std::filesystem;
 
 Experiment LoadExperiment(const ConfigArgs& args, Registry& registry) {
-  Experiment experiment = CheckExperiment(ConfigDocument::Load(args.config, args.overrides), registry);
+  ConfigDocument document = ConfigDocument::Load(args.config, args.overrides);
+  for (const std::string& note : document.notes()) std::cerr << "note: " << note << "\n";
+  Experiment experiment = CheckExperiment(std::move(document), registry);
   if (experiment.world && !experiment.world->name.empty()) {
     try {
       sim::ShippedWorldFile(experiment.world->name);
@@ -67,13 +70,16 @@ namespace {
 std::atomic<bool> g_interrupt{false};
 extern "C" void OnInterrupt(int) { g_interrupt.store(true); }
 
-// output.dir/<world>-<goal selector>-seed<N>-<UTC time>, made unique with a counter.
+// output.dir/<world>-<goal selector>-seed<N>-<UTC time>, made unique with a counter; the '/' of a
+// vendor/name plugin becomes '+', so the run directory is one folder.
 fs::path NewRunDir(const Experiment& experiment) {
   const std::time_t now = std::time(nullptr);
   char stamp[32];
   std::strftime(stamp, sizeof stamp, "%Y%m%d-%H%M%S", std::gmtime(&now));
   const std::string world = experiment.world->name.empty() ? fs::path(experiment.world->file).stem().string() : experiment.world->name;
-  const std::string base = world + "-" + experiment.plugins.at(Role::kGoalSelector).type + "-seed" + std::to_string(experiment.seed) + "-" + stamp;
+  std::string selector = experiment.plugins.at(Role::kGoalSelector).type;
+  std::replace(selector.begin(), selector.end(), '/', '+');
+  const std::string base = world + "-" + selector + "-seed" + std::to_string(experiment.seed) + "-" + stamp;
   fs::path dir = fs::path(experiment.output.dir) / base;
   for (int i = 2; fs::exists(dir); ++i) dir = fs::path(experiment.output.dir) / (base + "-" + std::to_string(i));
   return dir;

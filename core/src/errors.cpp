@@ -35,4 +35,46 @@ PluginLoadError::~PluginLoadError() = default;
 RuntimeError::RuntimeError(const std::string& message) : Error(message) {}
 RuntimeError::~RuntimeError() = default;
 
+void RethrowFrom(const std::string& origin) {
+  const auto named = [&origin](const std::string& message) { return origin + ": " + message; };
+  try {
+    throw;
+  } catch (const Error& e) {
+    if (origin.empty() || !e.origin().empty()) throw;
+    try {
+      throw;
+    } catch (const ConfigError& c) {
+      std::vector<Diagnostic> diagnostics = c.diagnostics();
+      for (Diagnostic& d : diagnostics) d.where = d.where.empty() ? origin : named(d.where);
+      ConfigError error(std::move(diagnostics));
+      error.origin_ = origin;
+      throw error;
+    } catch (const UsageError& u) {
+      UsageError error(named(u.what()));
+      error.origin_ = origin;
+      throw error;
+    } catch (const PluginLoadError& p) {
+      PluginLoadError error(named(p.what()));
+      error.origin_ = origin;
+      throw error;
+    } catch (const Error& other) {  // RuntimeError, and any other mavex error
+      RuntimeError error(named(other.what()));
+      error.origin_ = origin;
+      throw error;
+    }
+  } catch (const std::exception& e) {
+    if (origin.empty()) throw;
+    RuntimeError error(named(std::string("failed: ") + e.what()));
+    error.origin_ = origin;
+    throw error;
+  } catch (...) {
+    if (origin.empty()) throw;
+    RuntimeError error(named("threw an exception that is not a std::exception"));
+    error.origin_ = origin;
+    throw error;
+  }
+}
+
+PluginObject::~PluginObject() = default;
+
 }  // namespace mavex

@@ -66,17 +66,17 @@ IntegrationStats Map::Integrate(const DepthFrame& frame) {
     throw UsageError("Map::Integrate: frame range must satisfy 0 <= min < max, finite");
   }
   Changed();
-  return DoIntegrate(frame);
+  return Guarded([&] { return DoIntegrate(frame); });
 }
 
 VoxelState Map::State(const Eigen::Vector3d& p_W) const {
   RequireFinite(p_W, "Map::State", "point");
-  return DoState(p_W);
+  return Guarded([&] { return DoState(p_W); });
 }
 
 double Map::OccupancyProbability(const Eigen::Vector3d& p_W) const {
   RequireFinite(p_W, "Map::OccupancyProbability", "point");
-  return DoOccupancyProbability(p_W);
+  return Guarded([&] { return DoOccupancyProbability(p_W); });
 }
 
 double Map::EntropyBits(const Eigen::Vector3d& p_W) const {
@@ -87,7 +87,7 @@ double Map::EntropyBits(const Eigen::Vector3d& p_W) const {
 
 void Map::States(const Eigen::Vector3d* points_W, std::size_t count, VoxelState* states) const {
   for (std::size_t i = 0; i < count; ++i) RequireFinite(points_W[i], "Map::States", "point");
-  DoStates(points_W, count, states);
+  Guarded([&] { DoStates(points_W, count, states); });
 }
 
 VoxelState Map::DoState(const Eigen::Vector3d& p_W) const {
@@ -104,7 +104,7 @@ void Map::DoStates(const Eigen::Vector3d* points_W, std::size_t count, VoxelStat
 void Map::StatesInBox(const Eigen::Vector3i& first_voxel, const Eigen::Vector3i& size, VoxelState* states) const {
   if ((size.array() < 0).any()) throw UsageError("Map::StatesInBox: the box size must not be negative");
   if ((size.array() == 0).any()) return;
-  DoStatesInBox(first_voxel, size, states);
+  Guarded([&] { DoStatesInBox(first_voxel, size, states); });
 }
 
 void Map::DoStatesInBox(const Eigen::Vector3i& first_voxel, const Eigen::Vector3i& size, VoxelState* states) const {
@@ -124,7 +124,7 @@ void Map::ObservedFacesInBox(const Eigen::Vector3i& first_voxel, const Eigen::Ve
   if ((size.array() < 0).any()) throw UsageError("Map::ObservedFacesInBox: the box size must not be negative");
   if (!specs_.observed_faces) throw UsageError("Map::ObservedFacesInBox: this map backend does not record observed faces (MapSpecs::observed_faces)");
   if ((size.array() == 0).any()) return;
-  DoObservedFacesInBox(first_voxel, size, masks);
+  Guarded([&] { DoObservedFacesInBox(first_voxel, size, masks); });
 }
 
 void Map::DoObservedFacesInBox(const Eigen::Vector3i&, const Eigen::Vector3i&, std::uint8_t*) const {
@@ -135,7 +135,7 @@ void Map::DoObservedFacesInBox(const Eigen::Vector3i&, const Eigen::Vector3i&, s
 RegionState Map::SphereState(const Eigen::Vector3d& centre_W, double radius_m) const {
   RequireFinite(centre_W, "Map::SphereState", "centre");
   RequireRadius(radius_m, "Map::SphereState");
-  return DoSphereState(centre_W, radius_m);
+  return Guarded([&] { return DoSphereState(centre_W, radius_m); });
 }
 
 RegionState Map::SweptSphereState(const Eigen::Vector3d& a_W, const Eigen::Vector3d& b_W,
@@ -143,13 +143,13 @@ RegionState Map::SweptSphereState(const Eigen::Vector3d& a_W, const Eigen::Vecto
   RequireFinite(a_W, "Map::SweptSphereState", "start");
   RequireFinite(b_W, "Map::SweptSphereState", "end");
   RequireRadius(radius_m, "Map::SweptSphereState");
-  return DoSweptSphereState(a_W, b_W, radius_m);
+  return Guarded([&] { return DoSweptSphereState(a_W, b_W, radius_m); });
 }
 
 bool Map::IsSphereFree(const Eigen::Vector3d& centre_W, double radius_m, UnknownSpace unknown) const {
   RequireFinite(centre_W, "Map::IsSphereFree", "centre");
   RequireRadius(radius_m, "Map::IsSphereFree");
-  return DoIsSphereFree(centre_W, radius_m, unknown);
+  return Guarded([&] { return DoIsSphereFree(centre_W, radius_m, unknown); });
 }
 
 bool Map::IsSweptSphereFree(const Eigen::Vector3d& a_W, const Eigen::Vector3d& b_W, double radius_m,
@@ -157,7 +157,7 @@ bool Map::IsSweptSphereFree(const Eigen::Vector3d& a_W, const Eigen::Vector3d& b
   RequireFinite(a_W, "Map::IsSweptSphereFree", "start");
   RequireFinite(b_W, "Map::IsSweptSphereFree", "end");
   RequireRadius(radius_m, "Map::IsSweptSphereFree");
-  return DoIsSweptSphereFree(a_W, b_W, radius_m, unknown);
+  return Guarded([&] { return DoIsSweptSphereFree(a_W, b_W, radius_m, unknown); });
 }
 
 bool Map::DoIsSphereFree(const Eigen::Vector3d& centre_W, double radius_m, UnknownSpace unknown) const {
@@ -175,14 +175,14 @@ RaycastResult Map::Raycast(const Eigen::Vector3d& origin_W, const Eigen::Vector3
   RequireFinite(direction_W, "Map::Raycast", "direction");
   if (std::abs(direction_W.norm() - 1.0) > 1e-6) throw UsageError("Map::Raycast: direction must be a unit vector");
   if (!std::isfinite(max_range_m) || max_range_m < 0.0) throw UsageError("Map::Raycast: max range must be finite and >= 0");
-  return DoRaycast(origin_W, direction_W, max_range_m);
+  return Guarded([&] { return DoRaycast(origin_W, direction_W, max_range_m); });
 }
 
 void Map::MarkFree(const Eigen::Vector3d& centre_W, double radius_m) {
   RequireFinite(centre_W, "Map::MarkFree", "centre");
   RequireRadius(radius_m, "Map::MarkFree");
   Changed();
-  DoMarkFree(centre_W, radius_m);
+  Guarded([&] { DoMarkFree(centre_W, radius_m); });
 }
 
 int Map::FrontierVoxelsIn(std::uint64_t morton) const {
@@ -193,19 +193,19 @@ int Map::FrontierVoxelsIn(std::uint64_t morton) const {
 }
 
 std::vector<Eigen::Vector3d> Map::FrontierVoxels(const FrontierBlock& block) const {
-  return DoFrontierVoxels(block);
+  return Guarded([&] { return DoFrontierVoxels(block); });
 }
 
 void Map::Save(const std::filesystem::path& file) const {
   if (file.empty()) throw UsageError("Map::Save: empty file name");
-  DoSave(file);
+  Guarded([&] { DoSave(file); });
 }
 
 void Map::Load(const std::filesystem::path& file) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(file, ec)) throw RuntimeError("Map::Load: " + file.string() + ": no such file");
   Changed();
-  DoLoad(file);
+  Guarded([&] { DoLoad(file); });
 }
 
 void Map::DoLoad(const std::filesystem::path& file) {
@@ -227,7 +227,7 @@ DepthFrame Sensor::Render(const Pose& X_WB, double time_s) {
   frame.max_range_m = specs_.max_range_m;
   frame.depth_m.assign(static_cast<std::size_t>(specs_.intrinsics.width_px) * specs_.intrinsics.height_px,
                        std::numeric_limits<float>::quiet_NaN());
-  DoRender(frame);
+  Guarded([&] { DoRender(frame); });
   return frame;
 }
 
@@ -237,18 +237,18 @@ Vehicle::~Vehicle() = default;
 
 void Vehicle::Reset(const Pose& start_W) {
   RequireFinite(start_W, "Vehicle::Reset", "start pose");
-  DoReset(start_W);
+  Guarded([&] { DoReset(start_W); });
 }
 
 void Vehicle::Follow(const Path& path_W) {
   for (const Pose& waypoint : path_W.waypoints_W) RequireFinite(waypoint, "Vehicle::Follow", "waypoint");
   RequireRadius(path_W.radius_m, "Vehicle::Follow (the path's radius_m)");
-  DoFollow(path_W);
+  Guarded([&] { DoFollow(path_W); });
 }
 
 VehicleStep Vehicle::Advance(double dt_s) {
   if (!std::isfinite(dt_s) || dt_s <= 0.0) throw UsageError("Vehicle::Advance: dt must be finite and > 0, got " + std::to_string(dt_s));
-  return DoAdvance(dt_s);
+  return Guarded([&] { return DoAdvance(dt_s); });
 }
 
 double VehicleSpecs::PlanningRadiusM(double resolution_m) const {
@@ -258,7 +258,7 @@ double VehicleSpecs::PlanningRadiusM(double resolution_m) const {
 double Vehicle::SegmentTimeS(const Pose& a_W, const Pose& b_W) const {
   RequireFinite(a_W, "Vehicle::SegmentTimeS", "start");
   RequireFinite(b_W, "Vehicle::SegmentTimeS", "end");
-  return DoSegmentTimeS(a_W, b_W);
+  return Guarded([&] { return DoSegmentTimeS(a_W, b_W); });
 }
 
 double Vehicle::PathTimeS(const Path& path_W) const {
@@ -295,7 +295,7 @@ PlanResult PathPlanner::Plan(const PlanRequest& request, const StopCondition& st
     throw UsageError("PathPlanner::Plan: this planner does not use an objective (specs().uses_objective is false)");
   }
   const auto start = std::chrono::steady_clock::now();
-  PlanResult result = DoPlan(request, stop);
+  PlanResult result = Guarded([&] { return DoPlan(request, stop); });
   busy_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   result.length_m = result.path_W.LengthM();
   return result;
@@ -306,10 +306,10 @@ std::vector<PlanResult> PathPlanner::PlanMany(const Pose& start_W, const std::ve
   RequireFinite(start_W, "PathPlanner::PlanMany", "start");
   for (const Pose& goal : goals_W) RequireFinite(goal, "PathPlanner::PlanMany", "goal");
   const auto start = std::chrono::steady_clock::now();
-  std::vector<PlanResult> results = DoPlanMany(start_W, goals_W, stop);
+  std::vector<PlanResult> results = Guarded([&] { return DoPlanMany(start_W, goals_W, stop); });
   busy_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (results.size() != goals_W.size()) {
-    throw RuntimeError("PathPlanner::PlanMany: the plugin returned " + std::to_string(results.size()) +
+    throw RuntimeError((origin().empty() ? "" : origin() + ": ") + "PathPlanner::PlanMany: the plugin returned " + std::to_string(results.size()) +
                        " results for " + std::to_string(goals_W.size()) + " goals");
   }
   for (PlanResult& result : results) result.length_m = result.path_W.LengthM();
@@ -346,7 +346,7 @@ const char* ToString(GoalResult::Status status) {
 GoalResult GoalSelector::Select(const GoalRequest& request, const StopCondition& stop) {
   RequireFinite(request.current_W, "GoalSelector::Select", "current pose");
   if (!std::isfinite(request.time_s)) throw UsageError("GoalSelector::Select: time is not finite");
-  return DoSelect(request, stop);
+  return Guarded([&] { return DoSelect(request, stop); });
 }
 
 bool FacesUnknownInBounds(const Map& map, const Eigen::Vector3d& voxel_W, const Aabb& bounds_W) {
@@ -380,12 +380,12 @@ UtilityResult Utility::Evaluate(const UtilityRequest& request) {
   if (request.given_W && !specs_.marginal) {
     throw UsageError("Utility::Evaluate: given views passed to a utility that is not marginal");
   }
-  return DoEvaluate(request);
+  return Guarded([&] { return DoEvaluate(request); });
 }
 
 void Utility::Observed(const Pose& view_W) {
   RequireFinite(view_W, "Utility::Observed", "view");
-  DoObserved(view_W);
+  Guarded([&] { DoObserved(view_W); });
 }
 
 }  // namespace mavex

@@ -1,5 +1,7 @@
 #include "mavex/core/registry.h"
 
+#include <dlfcn.h>
+
 #include <algorithm>
 #include <boost/dll/runtime_symbol_info.hpp>
 #include <boost/dll/shared_library.hpp>
@@ -59,8 +61,16 @@ void Registry::LoadLibrary(const fs::path& file) {
   boost::dll::fs::error_code error;
   library->load(boost::dll::fs::path(name), boost::dll::load_mode::rtld_now | boost::dll::load_mode::rtld_local, error);
   if (error) {
-    throw PluginLoadError(name + ": cannot be loaded as a shared library (" + error.message() +
-                          "); a missing dependency or undefined symbol is the usual cause, `ldd -r " + name + "` tells");
+    // Boost's error code says little ("Bad file descriptor"); the dynamic loader's own words name
+    // the undefined symbol or missing dependency. A second dlopen gives them: it fails the same
+    // way, before any of the library's code runs.
+    std::string why = error.message();
+    if (void* handle = ::dlopen(name.c_str(), RTLD_NOW | RTLD_LOCAL)) {
+      ::dlclose(handle);
+    } else if (const char* text = ::dlerror()) {
+      why = text;
+    }
+    throw PluginLoadError(name + ": cannot be loaded as a shared library (" + why + "); `ldd -r " + name + "` lists what it lacks");
   }
   if (!library->has("mavex_plugin_api")) {
     throw PluginLoadError(name + ": not a mavex plugin library: it exports no 'mavex_plugin_api' "
@@ -181,7 +191,7 @@ std::vector<Role> Registry::RolesOf(const std::string& name) const {
 }
 
 void* Registry::CreateRaw(Role role, const std::string& name, const ConfigBlock& block, const Context& context,
-                          std::shared_ptr<const void>& library) const {
+                          std::shared_ptr<const void>& library, std::string& origin) const {
   const Entry* found = nullptr;
   for (const Entry& entry : entries_) {
     if (entry.plugin.info.role == role && entry.plugin.info.name == name) found = &entry;
@@ -190,12 +200,11 @@ void* Registry::CreateRaw(Role role, const std::string& name, const ConfigBlock&
     throw ConfigError(block.path + ": no " + ToString(role) + " plugin '" + name + "'; registered: " + JoinNames(Names(role)));
   }
   library = found->library;
+  origin = block.path + " (" + name + ", " + found->plugin.info.library + ")";
   try {
     return found->plugin.create(block, context);
-  } catch (const Error&) {
-    throw;
-  } catch (const std::exception& e) {
-    throw RuntimeError(block.path + ": plugin '" + name + "' (" + found->plugin.info.library + ") failed: " + e.what());
+  } catch (...) {
+    RethrowFrom(origin);
   }
 }
 

@@ -1,6 +1,7 @@
 #include "mavex/sim/experiment.h"
 
 #include <algorithm>
+#include <cstring>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -153,6 +154,29 @@ void ConfigDocument::ApplyOverrides(const std::vector<std::string>& overrides) {
       node.reset(next);
     }
     if (!ok) continue;
+    // A plugin block switched to another type: the file's keys of the old plugin go with it.
+    const auto is_role_block = [](const std::string& key) {
+      const auto& roles = BlockRoles();
+      return std::any_of(roles.begin(), roles.end(), [&](Role role) { return key == ToString(role); });
+    };
+    const bool plugin_type = keys.back() == kTypeKey && node.IsMap() &&
+                             ((keys.size() == 2 && is_role_block(keys[0])) || (keys.size() == 3 && keys[0] == "utilities"));
+    const YAML::Node old_type = plugin_type ? YAML::Node(static_cast<const YAML::Node&>(node)[kTypeKey]) : YAML::Node();
+    if (plugin_type && old_type.IsDefined() && old_type.IsScalar() && value.IsScalar() && old_type.Scalar() != value.Scalar()) {
+      const std::string block = key_path.substr(0, key_path.size() - std::strlen(kTypeKey) - 1);
+      std::vector<std::string> dropped;
+      for (const auto& item : node) {
+        const std::string key = item.first.Scalar();
+        const std::string path = block + "." + key;
+        const bool overridden = std::any_of(source_.overrides.begin(), source_.overrides.end(),
+                                            [&](const ConfigSource::Override& o) { return o.key_path == path; });
+        if (key != kTypeKey && !overridden) dropped.push_back(key);
+      }
+      for (const std::string& key : dropped) node.remove(key);
+      if (!dropped.empty()) {
+        notes_.push_back(where + ": dropped " + block + "'s keys of '" + old_type.Scalar() + "' (" + JoinNames(dropped) + ")");
+      }
+    }
     node[keys.back()] = value;
     source_.overrides.push_back(ConfigSource::Override{key_path, where});
   }

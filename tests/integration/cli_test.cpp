@@ -184,6 +184,26 @@ TEST(Cli, SetOverridesAnyKeyAndIsNamedInErrors) {
   EXPECT_THAT(o.output, HasSubstr("--set vehicle.max_speed_mps=-1: vehicle.max_speed_mps: expected a number > 0"));
 }
 
+// Switching a plugin block's type on the command line drops the old plugin's keys from the file
+// (default.yaml's frontier_entropy has `utility` and `candidates`, unknown to nearest_frontier).
+TEST(Cli, SetSwitchesAPluginTypeAndDropsTheOldPluginsKeys) {
+  const std::string config = MAVEX_SOURCE_DIR "/configs/default.yaml";
+  const Outcome o = Mavex("validate " + config + " --set goal_selector.type=nearest_frontier --effective -");
+  ASSERT_EQ(o.code, 0) << o.output;
+  EXPECT_THAT(o.output, HasSubstr("note: --set goal_selector.type=nearest_frontier: dropped goal_selector's keys of "
+                                  "'frontier_entropy' (utility, candidates)"));
+  EXPECT_THAT(o.output, HasSubstr("type: nearest_frontier"));
+  // A key set on the command line stays, before or after the switch; one the new type lacks is an error.
+  EXPECT_EQ(Mavex("validate " + config + " --set goal_selector.type=nearest_frontier --set goal_selector.max_plans=2").code, 0);
+  const Outcome bad = Mavex("validate " + config + " --set goal_selector.candidates=5 --set goal_selector.type=nearest_frontier");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_THAT(bad.output, HasSubstr("goal_selector.candidates: unknown key 'candidates'"));
+  // The same type again changes nothing.
+  const Outcome same = Mavex("validate " + config + " --set goal_selector.type=frontier_entropy");
+  EXPECT_EQ(same.code, 0) << same.output;
+  EXPECT_THAT(same.output, Not(HasSubstr("dropped")));
+}
+
 TEST(Cli, EffectiveConfigIsItselfValid) {
   const fs::path effective = fs::temp_directory_path() / "mavex_cli_test" / "effective.yaml";
   Outcome o = Mavex("validate " + Write("valid.yaml", kValid).string() + " --effective " + effective.string());
@@ -382,10 +402,12 @@ TEST(CliRun, APluginErrorMidRunExitsThreeAndKeepsWhatWasWritten) {
   const Outcome o = Mavex("run " + kSmallRun + " --out " + dir.string() + " --set plugin_paths=[" + probes +
                           "] --set 'goal_selector={type: probe_failing_selector, fail_at: 3}'");
   EXPECT_EQ(o.code, 3) << o.output;
-  EXPECT_THAT(o.output, HasSubstr("probe selector failed at selection 3"));
+  // The error names its block, plugin and library.
+  const std::string named = "goal_selector (probe_failing_selector, " + probes + "/libprobe_failing_selector.so): probe selector failed at selection 3";
+  EXPECT_THAT(o.output, HasSubstr(named));
   const nlohmann::json s = ReadJson(dir / "summary.json");
   EXPECT_EQ(s["termination"], "error");
-  EXPECT_THAT(s["termination_detail"].get<std::string>(), HasSubstr("probe selector failed at selection 3"));
+  EXPECT_THAT(s["termination_detail"].get<std::string>(), HasSubstr(named));
   EXPECT_EQ(s["planning_iterations"], 2);  // the two that worked
   EXPECT_GT(s["frames"].get<long>(), 1);
   EXPECT_EQ(static_cast<long>(Lines(dir / "timeseries.csv").size()) - 1, s["frames"].get<long>());

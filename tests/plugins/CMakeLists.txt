@@ -8,7 +8,7 @@ function(mavex_add_probe name)
 endfunction()
 
 set(probes probe_good probe_duplicate probe_wrong_api probe_wrong_build probe_no_register
-  probe_not_plugin probe_register_throws probe_failing_selector)
+  probe_not_plugin probe_register_throws probe_failing_selector probe_undefined_symbol)
 foreach(probe IN LISTS probes)
   mavex_add_probe(${probe})
 endforeach()

@@ -1,5 +1,8 @@
-// A well-formed plugin library: a utility with parameters and references, and plugins whose
-// factories throw (a std::exception, a mavex error, and an error type of its own).
+// A well-formed plugin library: a utility with parameters and references, plugins whose
+// factories throw (a std::exception, a mavex error, an error type of its own, an int), and one
+// whose work call throws.
+#include <stdexcept>
+
 #include "mavex/core/errors.h"
 #include "mavex/core/plugin.h"
 #include "mavex/core/utility.h"
@@ -47,10 +50,14 @@ class Throwing final : public mavex::Utility {
     if constexpr (kind == 0) throw std::runtime_error("factory failed");
     if constexpr (kind == 1) throw mavex::ConfigError("probe/throws_config: bad setting");
     if constexpr (kind == 2) throw ProbeError();
+    if constexpr (kind == 3) throw 42;
   }
 
  private:
-  mavex::UtilityResult DoEvaluate(const mavex::UtilityRequest&) override { return {}; }
+  mavex::UtilityResult DoEvaluate(const mavex::UtilityRequest&) override {
+    if constexpr (kind == 4) throw std::out_of_range("evaluation failed");
+    return {};
+  }
 };
 
 void Register(mavex::Registrar& registrar) {
@@ -58,6 +65,8 @@ void Register(mavex::Registrar& registrar) {
   registrar.AddUtility<Throwing<0>, mavex::NoParams>("probe/throws_std", "factory throws std::runtime_error");
   registrar.AddUtility<Throwing<1>, mavex::NoParams>("probe/throws_config", "factory throws mavex::ConfigError");
   registrar.AddUtility<Throwing<2>, mavex::NoParams>("probe/throws_derived", "factory throws a plugin-defined error");
+  registrar.AddUtility<Throwing<3>, mavex::NoParams>("probe/throws_int", "factory throws an int");
+  registrar.AddUtility<Throwing<4>, mavex::NoParams>("probe/throws_in_evaluate", "Evaluate throws std::out_of_range");
 }
 
 }  // namespace probe

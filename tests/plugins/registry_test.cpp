@@ -40,7 +40,7 @@ TEST(Registry, LoadsAPluginLibraryAndListsItsPlugins) {
   Registry registry;
   registry.LoadLibrary(Probe("probe_good"));
   const auto list = registry.List();
-  ASSERT_EQ(list.size(), 4u);
+  ASSERT_EQ(list.size(), 6u);
   EXPECT_EQ(list[0]->name, "probe/gain");
   EXPECT_EQ(list[0]->role, Role::kUtility);
   EXPECT_EQ(list[0]->library, Probe("probe_good").string());
@@ -48,7 +48,7 @@ TEST(Registry, LoadsAPluginLibraryAndListsItsPlugins) {
   EXPECT_EQ(list[0]->parameters[0].name, "gain");
   EXPECT_EQ(list[0]->parameters[0].default_value, "2.0");
   EXPECT_EQ(list[0]->parameters[0].range, "> 0");
-  EXPECT_EQ(registry.Names(Role::kUtility).size(), 4u);
+  EXPECT_EQ(registry.Names(Role::kUtility).size(), 6u);
   EXPECT_TRUE(registry.Names(Role::kMap).empty());
 }
 
@@ -69,6 +69,13 @@ TEST(Registry, RejectsAWrongApiVersionBeforeCallingAnything) {
   EXPECT_THAT(error, HasSubstr("plugin API version 999"));
   EXPECT_THAT(error, HasSubstr("has plugin API version " + std::to_string(MAVEX_PLUGIN_API_VERSION)));
   EXPECT_TRUE(registry.List().empty());
+}
+
+TEST(Registry, ReportsAnUndefinedSymbolInTheDynamicLoadersWords) {
+  Registry registry;
+  const std::string error = LoadError(registry, Probe("probe_undefined_symbol"));
+  EXPECT_THAT(error, HasSubstr("undefined symbol: mavex_probe_function_defined_nowhere")) << error;
+  EXPECT_THAT(error, ::testing::Not(HasSubstr("Bad file descriptor")));
 }
 
 TEST(Registry, RejectsAnotherBuild) {
@@ -100,17 +107,32 @@ TEST(Registry, RejectsANameRegisteredTwiceNamingBothLibraries) {
   const std::string error = LoadError(registry, Probe("probe_duplicate"));
   EXPECT_THAT(error, HasSubstr("plugin 'probe/gain' is registered by both " + Probe("probe_good").string()));
   EXPECT_THAT(error, HasSubstr(Probe("probe_duplicate").string()));
-  EXPECT_EQ(registry.List().size(), 4u);
+  EXPECT_EQ(registry.List().size(), 6u);
 }
 
-TEST(Registry, WrapsForeignFactoryErrorsAndPassesMavexErrorsThrough) {
+// What a plugin throws, from its constructor or from a work call, names the block, the plugin and
+// its library, and keeps its mavex type (a ConfigError stays exit code 2).
+TEST(Registry, ErrorsOutOfAPluginNameItsBlockPluginAndLibrary) {
   Registry registry;
   registry.LoadLibrary(Probe("probe_good"));
   Context context;
+  const std::string library = Probe("probe_good").string();
+  auto origin = [&](const std::string& plugin) { return "utilities.probe (" + plugin + ", " + library + "): "; };
   EXPECT_THAT([&] { registry.Create<Utility>("probe/throws_std", Block("{type: probe/throws_std}"), context); },
-              ::testing::ThrowsMessage<RuntimeError>(HasSubstr("utilities.probe: plugin 'probe/throws_std' (" +
-                                                               Probe("probe_good").string() + ") failed: factory failed")));
-  EXPECT_THROW(registry.Create<Utility>("probe/throws_config", Block("{type: probe/throws_config}"), context), ConfigError);
+              ::testing::ThrowsMessage<RuntimeError>(::testing::StrEq(origin("probe/throws_std") + "failed: factory failed")));
+  EXPECT_THAT([&] { registry.Create<Utility>("probe/throws_config", Block("{type: probe/throws_config}"), context); },
+              ::testing::ThrowsMessage<ConfigError>(::testing::StrEq(origin("probe/throws_config") + "probe/throws_config: bad setting")));
+  EXPECT_THAT([&] { registry.Create<Utility>("probe/throws_int", Block("{type: probe/throws_int}"), context); },
+              ::testing::ThrowsMessage<RuntimeError>(
+                  ::testing::StrEq(origin("probe/throws_int") + "threw an exception that is not a std::exception")));
+  Handle<Utility> utility = registry.Create<Utility>("probe/throws_in_evaluate", Block("{type: probe/throws_in_evaluate}"), context);
+  EXPECT_EQ(utility->origin(), "utilities.probe (probe/throws_in_evaluate, " + library + ")");
+  UtilityRequest request;
+  EXPECT_THAT([&] { utility->Evaluate(request); },
+              ::testing::ThrowsMessage<RuntimeError>(::testing::StrEq(origin("probe/throws_in_evaluate") + "failed: evaluation failed")));
+  // The interface's own check of its inputs is the caller's fault: not put on the plugin.
+  request.view_W.position_W.x() = std::nan("");
+  EXPECT_THAT([&] { utility->Evaluate(request); }, ::testing::ThrowsMessage<UsageError>(::testing::StartsWith("Utility::Evaluate")));
 }
 
 TEST(Registry, PluginDefinedErrorsAreCaughtByTheirMavexBase) {
@@ -121,8 +143,36 @@ TEST(Registry, PluginDefinedErrorsAreCaughtByTheirMavexBase) {
     registry.Create<Utility>("probe/throws_derived", Block("{type: probe/throws_derived}"), context);
     FAIL() << "expected an exception";
   } catch (const RuntimeError& e) {  // typeinfo of RuntimeError lives in libmavex_core
-    EXPECT_STREQ(e.what(), "probe error from the plugin");
+    EXPECT_THAT(e.what(), ::testing::EndsWith("): probe error from the plugin"));
+    EXPECT_THAT(e.origin(), HasSubstr("probe/throws_derived"));
   }
+}
+
+// A plugin calling another (a selector its planner): the error names the inner one, once.
+TEST(Registry, AnErrorNamesTheInnermostPluginOnce) {
+  try {
+    try {
+      throw std::runtime_error("deep");
+    } catch (...) {
+      RethrowFrom("path_planner (rrt_star, lib.so)");
+    }
+  } catch (...) {
+    try {
+      RethrowFrom("goal_selector (frontier_entropy, lib.so)");
+    } catch (const RuntimeError& e) {
+      EXPECT_STREQ(e.what(), "path_planner (rrt_star, lib.so): failed: deep");
+      EXPECT_EQ(e.origin(), "path_planner (rrt_star, lib.so)");
+    }
+  }
+  EXPECT_THROW(
+      {
+        try {
+          throw UsageError("unnamed");
+        } catch (...) {
+          RethrowFrom("");  // no origin: unchanged
+        }
+      },
+      UsageError);
 }
 
 TEST(Registry, FactoryRejectsABadBlock) {

@@ -9,11 +9,25 @@
 
 namespace mavex {
 
+/// Called in a catch block: rethrows the exception in flight with its source named in front of
+/// its message, "origin: message" (origin: "goal_selector (frontier_entropy, /path/lib.so)"), as
+/// the same mavex type (a ConfigError stays a ConfigError: exit code 2); any other exception
+/// becomes a RuntimeError saying what it was. An exception that already names a source (from a
+/// plugin called by another) goes on unchanged, and so does everything when `origin` is empty.
+[[noreturn]] MAVEX_API void RethrowFrom(const std::string& origin);
+
 /// Base of every mavex exception.
 class MAVEX_API Error : public std::runtime_error {
  public:
   explicit Error(const std::string& message);
   ~Error() override;
+  /// The plugin it came out of, as "block (plugin, library)", once the host named it (RethrowFrom);
+  /// empty before.
+  const std::string& origin() const { return origin_; }
+
+ private:
+  friend void RethrowFrom(const std::string& origin);
+  std::string origin_;
 };
 
 /// One problem found in a configuration, with where it was found.
@@ -59,6 +73,34 @@ class MAVEX_API RuntimeError : public Error {
  public:
   explicit RuntimeError(const std::string& message);
   ~RuntimeError() override;
+};
+
+
+/// The base of every role (Map, Sensor, Vehicle, PathPlanner, GoalSelector, Utility): the name
+/// the host gave the object, which its interface's calls put on what they throw.
+class MAVEX_API PluginObject {
+ public:
+  virtual ~PluginObject();
+  /// "block (plugin, library)", set by Registry::Create; empty for an object made otherwise.
+  const std::string& origin() const { return origin_; }
+
+ protected:
+  PluginObject() = default;
+  PluginObject(const PluginObject&) = delete;
+  PluginObject& operator=(const PluginObject&) = delete;
+  /// Runs a plugin's hook; what it throws is rethrown naming this object (RethrowFrom).
+  template <class F>
+  decltype(auto) Guarded(F&& hook) const {
+    try {
+      return hook();
+    } catch (...) {
+      RethrowFrom(origin_);
+    }
+  }
+
+ private:
+  friend class Registry;
+  std::string origin_;
 };
 
 }  // namespace mavex

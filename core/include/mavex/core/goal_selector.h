@@ -3,6 +3,7 @@
 #include <string>
 #include <vector>
 
+#include "mavex/core/errors.h"
 #include "mavex/core/export.h"
 #include "mavex/core/path_planner.h"
 #include "mavex/core/stop_condition.h"
@@ -47,7 +48,7 @@ MAVEX_API const char* ToString(GoalResult::Status status);
 /// Chooses where to go next. Uses the map, the vehicle, the path planner (for costs and paths)
 /// and the named utilities of its Context. One caller at a time; deterministic for a fixed seed
 /// and an iteration-capped StopCondition.
-class MAVEX_API GoalSelector {
+class MAVEX_API GoalSelector : public PluginObject {
  public:
   virtual ~GoalSelector();
   GoalSelector(const GoalSelector&) = delete;

@@ -7,6 +7,7 @@
 #include <optional>
 #include <vector>
 
+#include "mavex/core/errors.h"
 #include "mavex/core/export.h"
 #include "mavex/core/types.h"
 
@@ -104,7 +105,7 @@ struct RaycastResult {
 ///
 /// Thread-safety: const queries may run concurrently with each other, never with Integrate().
 /// Errors: UsageError on non-finite arguments; RuntimeError on I/O in Save().
-class MAVEX_API Map {
+class MAVEX_API Map : public PluginObject {
  public:
   virtual ~Map();
   Map(const Map&) = delete;

@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "mavex/core/errors.h"
 #include "mavex/core/export.h"
 #include "mavex/core/stop_condition.h"
 #include "mavex/core/types.h"
@@ -47,7 +48,7 @@ struct PlannerSpecs {
 
 /// Finds collision-free paths for one vehicle in one map (both from its Context).
 /// One caller at a time. Deterministic for a fixed seed and an iteration-capped StopCondition.
-class MAVEX_API PathPlanner {
+class MAVEX_API PathPlanner : public PluginObject {
  public:
   virtual ~PathPlanner();
   PathPlanner(const PathPlanner&) = delete;

@@ -100,7 +100,8 @@ class MAVEX_API Registrar {
 
 }  // namespace mavex
 
-/// Exports a plugin library's two entry points. Use exactly once per library, at global scope:
+/// Exports a plugin library's three entry points (its plugin API version, its build id, its
+/// register function). Use exactly once per library, at global scope:
 ///   MAVEX_PLUGIN_LIBRARY(acme::RegisterPlugins)   // void RegisterPlugins(mavex::Registrar&)
 #define MAVEX_PLUGIN_LIBRARY(register_function)                              \
   namespace mavex_plugin_library {                                           \

@@ -67,13 +67,17 @@ class MAVEX_API Registry {
   const std::vector<std::filesystem::path>& libraries() const { return library_files_; }
 
   /// Makes a `name` object of Base's role from `block`. Throws ConfigError for an unknown name
-  /// or a bad block, and passes on what the plugin's constructor throws (other exceptions than
-  /// mavex's are rethrown as RuntimeError naming the plugin).
+  /// or a bad block; what the plugin's constructor throws comes out naming the block, the plugin
+  /// and its library ("goal_selector (frontier_entropy, /path/lib.so): ..."), as the same mavex
+  /// type (RethrowFrom), and so does what its work calls throw later (PluginObject::origin()).
   template <class Base>
   Handle<Base> Create(const std::string& name, const ConfigBlock& block, const Context& context) const {
     std::shared_ptr<const void> library;
-    void* object = CreateRaw(RoleOf<Base>::value, name, block, context, library);
-    return Handle<Base>(static_cast<Base*>(object), PluginDeleter{std::move(library)});
+    std::string origin;
+    void* object = CreateRaw(RoleOf<Base>::value, name, block, context, library, origin);
+    Handle<Base> handle(static_cast<Base*>(object), PluginDeleter{std::move(library)});
+    static_cast<PluginObject&>(*handle).origin_ = std::move(origin);
+    return handle;
   }
 
  private:
@@ -82,7 +86,7 @@ class MAVEX_API Registry {
     std::shared_ptr<const void> library;
   };
   void* CreateRaw(Role role, const std::string& name, const ConfigBlock& block,
-                  const Context& context, std::shared_ptr<const void>& library) const;
+                  const Context& context, std::shared_ptr<const void>& library, std::string& origin) const;
 
   // Declared before the entries: members are destroyed in reverse, so the factories (code of
   // the libraries) go first and the libraries after.

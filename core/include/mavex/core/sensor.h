@@ -1,6 +1,7 @@
 #pragma once
 #include <Eigen/Geometry>
 
+#include "mavex/core/errors.h"
 #include "mavex/core/export.h"
 #include "mavex/core/types.h"
 
@@ -19,7 +20,7 @@ struct SensorSpecs {
 
 /// A simulated depth sensor: renders the ground-truth World seen from a vehicle pose.
 /// Not thread-safe (noise draws from the sensor's own seeded generator).
-class MAVEX_API Sensor {
+class MAVEX_API Sensor : public PluginObject {
  public:
   virtual ~Sensor();
   Sensor(const Sensor&) = delete;

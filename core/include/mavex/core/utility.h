@@ -3,6 +3,7 @@
 #include <string>
 #include <vector>
 
+#include "mavex/core/errors.h"
 #include "mavex/core/export.h"
 #include "mavex/core/types.h"
 
@@ -47,7 +48,7 @@ struct UtilityResult {
 /// Scores a view against the current map: information gain, entropy, coverage.
 /// Evaluate() reads the map from the Context it was built with. Not thread-safe (utilities may
 /// cache tables); one caller at a time.
-class MAVEX_API Utility {
+class MAVEX_API Utility : public PluginObject {
  public:
   virtual ~Utility();
   Utility(const Utility&) = delete;

@@ -1,6 +1,7 @@
 #pragma once
 #include <cstddef>
 
+#include "mavex/core/errors.h"
 #include "mavex/core/export.h"
 #include "mavex/core/types.h"
 
@@ -31,7 +32,7 @@ struct VehicleStep {
 
 /// A kinematic vehicle model advanced by the simulated clock.
 /// Not thread-safe. Throws UsageError on non-finite poses or a non-positive dt.
-class MAVEX_API Vehicle {
+class MAVEX_API Vehicle : public PluginObject {
  public:
   virtual ~Vehicle();
   Vehicle(const Vehicle&) = delete;

@@ -26,6 +26,9 @@ class ConfigDocument {
   /// Duplicate keys (yaml-cpp keeps the first silently) and malformed overrides are kept in
   /// problems(), which CheckExperiment() reports with everything else.
   /// `overrides` are "a.b.c=value" with the value parsed as YAML; intermediate maps are created.
+  /// An override that changes a plugin block's type (`goal_selector.type=nearest_frontier`,
+  /// `utilities.entropy.type=...`) drops the block's other keys from the file, which were the
+  /// old plugin's (keys set by earlier overrides stay); notes() says which.
   static ConfigDocument Load(const std::filesystem::path& file,
                              const std::vector<std::string>& overrides = {});
   /// The same from text; `name` stands in for the file name in messages, relative paths in the
@@ -36,6 +39,8 @@ class ConfigDocument {
   const YAML::Node& root() const { return root_; }
   const ConfigSource& source() const { return source_; }
   const Diagnostics& problems() const { return problems_; }
+  /// What the overrides did beyond setting keys, one sentence each (the keys a type switch dropped).
+  const std::vector<std::string>& notes() const { return notes_; }
   /// A path written in the config: absolute as is, relative to the config file's folder.
   std::filesystem::path Resolve(const std::string& path) const;
 
@@ -45,6 +50,7 @@ class ConfigDocument {
 
   YAML::Node root_;
   Diagnostics problems_;
+  std::vector<std::string> notes_;
   ConfigSource source_;
   std::filesystem::path base_dir_;
 };
