@@ -414,6 +414,20 @@ TEST(CliRun, APluginErrorMidRunExitsThreeAndKeepsWhatWasWritten) {
   EXPECT_TRUE(fs::is_regular_file(dir / "map.bt"));
 }
 
+// A vendor/name plugin (the documented naming) names a run directory of one folder.
+TEST(CliRun, AVendorSlashNamePluginMakesOneRunDirectory) {
+  const fs::path out = FreshDir("vendor_name");
+  const std::string probes = std::string(MAVEX_PROBE_DIR) + "/probe_failing_selector";
+  const Outcome o = Mavex("run " + kSmallRun + " --set output.dir=" + out.string() + " --set plugin_paths=[" + probes +
+                          "] --set 'goal_selector={type: probe/failing, fail_at: 1}'");
+  EXPECT_EQ(o.code, 3) << o.output;  // it fails at its first selection, after the run directory is made
+  std::vector<fs::path> entries(fs::directory_iterator(out), fs::directory_iterator{});
+  ASSERT_EQ(entries.size(), 1u);
+  EXPECT_TRUE(fs::is_directory(entries[0]));
+  EXPECT_EQ(entries[0].filename().string().rfind("two_rooms-probe+failing-seed5-", 0), 0u) << entries[0];
+  EXPECT_TRUE(fs::is_regular_file(entries[0] / "summary.json"));
+}
+
 // A path the mission drops after one step every time it is given (it runs through the divider of
 // the two rooms) counts against its block: the block is given up, and the run ends rather than
 // turning in place and replanning every frame until the cap (nbvp at 0.4 m, seed 8: 3243 times).

@@ -84,6 +84,7 @@ class BlockedPathSelector final : public mavex::GoalSelector {
 
 void Register(mavex::Registrar& registrar) {
   registrar.AddGoalSelector<FailingSelector, FailingConfig>("probe_failing_selector", "throws at a given selection");
+  registrar.AddGoalSelector<FailingSelector, FailingConfig>("probe/failing", "the same under a vendor/name");
   registrar.AddGoalSelector<BlockedPathSelector, BlockedConfig>("probe_blocked_path_selector", "paths blocked as given");
 }
 
