@@ -349,6 +349,16 @@ GoalResult GoalSelector::Select(const GoalRequest& request, const StopCondition&
   return Guarded([&] { return DoSelect(request, stop); });
 }
 
+std::vector<const FrontierBlock*> UsableFrontierBlocks(const Map& map, int min_voxels, const std::vector<std::uint64_t>& blacklisted) {
+  std::vector<const FrontierBlock*> usable;
+  for (const FrontierBlock& block : map.FrontierBlocks()) {
+    if (block.frontier_voxels >= min_voxels && !std::binary_search(blacklisted.begin(), blacklisted.end(), block.morton)) {
+      usable.push_back(&block);
+    }
+  }
+  return usable;
+}
+
 bool FacesUnknownInBounds(const Map& map, const Eigen::Vector3d& voxel_W, const Aabb& bounds_W) {
   return UnknownNeighbourInBounds(map, voxel_W, bounds_W).has_value();
 }

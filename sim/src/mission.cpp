@@ -185,15 +185,6 @@ Json Stats(std::vector<double> values) {
   return Json{{"mean", sum / n}, {"median", median}, {"p95", quantile(0.95)}, {"max", values.back()}};
 }
 
-// Frontier blocks that would keep a mission going.
-int UsableFrontierBlocks(const Map& map, int min_voxels, const std::vector<std::uint64_t>& blacklist) {
-  int n = 0;
-  for (const FrontierBlock& b : map.FrontierBlocks()) {
-    if (b.frontier_voxels >= min_voxels && !std::binary_search(blacklist.begin(), blacklist.end(), b.morton)) ++n;
-  }
-  return n;
-}
-
 bool LexicographicLess(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
   return std::lexicographical_compare(a.data(), a.data() + 3, b.data(), b.data() + 3);
 }
@@ -306,7 +297,7 @@ class Mission {
     s["explored_voxels_recount"] = explored_.Recount(map_);
     s["collision_events"] = clearance_.events();
     s["blacklisted_blocks"] = blacklist_.size();
-    s["frontier_blocks_left"] = UsableFrontierBlocks(map_, config_.min_frontier_voxels, blacklist_);
+    s["frontier_blocks_left"] = UsableFrontierBlocks(map_, config_.min_frontier_voxels, blacklist_).size();
     s["replans"] = Json{{"path_blocked", replans_blocked_}, {"blocked_as_given", replans_blocked_as_given_}, {"utility_dropped", replans_utility_}};
     s["wall_ms"] = Json{{"render", render_ms_}, {"integrate", integrate_ms_}, {"judge", judge_ms_}, {"planning", planning_s_ * 1e3},
                       {"observable_faces", observable_.ms}, {"replay", replay_ ? replay_->wall_ms() : 0.0}};

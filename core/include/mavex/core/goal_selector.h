@@ -5,6 +5,7 @@
 
 #include "mavex/core/errors.h"
 #include "mavex/core/export.h"
+#include "mavex/core/map.h"
 #include "mavex/core/path_planner.h"
 #include "mavex/core/stop_condition.h"
 #include "mavex/core/types.h"
@@ -69,5 +70,15 @@ class MAVEX_API GoalSelector : public PluginObject {
   virtual double DoCurrentUtility(const GoalResult& goal) { return goal.utility; }
   virtual void DoReset() {}
 };
+
+/// The frontier blocks a selection may use, in the map's (Morton) order: at least `min_voxels`
+/// frontier voxels and not given up on (`blacklisted`, sorted). The mission ends `no_frontiers`
+/// when none is left, so a selector should report kExhausted exactly then.
+MAVEX_API std::vector<const FrontierBlock*> UsableFrontierBlocks(const Map& map, int min_voxels,
+                                                                 const std::vector<std::uint64_t>& blacklisted);
+/// The same with the request's threshold and blacklist.
+inline std::vector<const FrontierBlock*> UsableFrontierBlocks(const Map& map, const GoalRequest& request) {
+  return UsableFrontierBlocks(map, request.min_frontier_voxels, request.blacklisted_blocks);
+}
 
 }  // namespace mavex

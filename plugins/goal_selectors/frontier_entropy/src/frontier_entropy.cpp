@@ -15,11 +15,9 @@ std::vector<Candidate> SampleCandidates(const Map& map, const GoalRequest& reque
     std::vector<Eigen::Vector3d> voxels;
   };
   std::vector<Usable> filtered;
-  for (const FrontierBlock& block : map.FrontierBlocks()) {
-    if (block.frontier_voxels < min_frontier_voxels) continue;
-    if (std::binary_search(request.blacklisted_blocks.begin(), request.blacklisted_blocks.end(), block.morton)) continue;
-    Usable usable{block.morton, {}};
-    for (const Eigen::Vector3d& voxel : map.FrontierVoxels(block)) {
+  for (const FrontierBlock* block : UsableFrontierBlocks(map, min_frontier_voxels, request.blacklisted_blocks)) {
+    Usable usable{block->morton, {}};
+    for (const Eigen::Vector3d& voxel : map.FrontierVoxels(*block)) {
       if (area.bounds_W.IsValid() && !area.bounds_W.Contains(voxel)) continue;
       if (FacesUnknownInBounds(map, voxel, area.bounds_W)) usable.voxels.push_back(voxel);
     }

@@ -56,11 +56,9 @@ const std::vector<Cluster>& ClusterSet::Update(const Map& map, const GoalRequest
   clusters_.clear();
   const int blocks_per_cube = std::max(1, static_cast<int>(std::lround(cluster_size_m_ / (8.0 * map.specs().resolution_m))));
   std::map<lattice::LatticeKey, std::vector<const FrontierBlock*>> cubes;  // in key order: deterministic
-  for (const FrontierBlock& block : map.FrontierBlocks()) {
-    if (block.frontier_voxels < request.min_frontier_voxels) continue;
-    if (std::binary_search(request.blacklisted_blocks.begin(), request.blacklisted_blocks.end(), block.morton)) continue;
-    const Eigen::Vector3i cube = (block.block_index.cast<double>() / blocks_per_cube).array().floor().cast<int>();
-    cubes[lattice::PackKey(cube)].push_back(&block);
+  for (const FrontierBlock* block : UsableFrontierBlocks(map, request)) {
+    const Eigen::Vector3i cube = (block->block_index.cast<double>() / blocks_per_cube).array().floor().cast<int>();
+    cubes[lattice::PackKey(cube)].push_back(block);
   }
   std::unordered_map<std::uint64_t, Cluster> kept;
   for (const auto& [key, blocks] : cubes) {

@@ -114,15 +114,7 @@ class NbvpSelector final : public GoalSelector {
   }
 
   // The usual end of exploration: no frontier block worth the name (and not given up on).
-  bool AnyFrontier(const GoalRequest& request) const {
-    for (const FrontierBlock& block : map_.FrontierBlocks()) {
-      if (block.frontier_voxels >= request.min_frontier_voxels &&
-          !std::binary_search(request.blacklisted_blocks.begin(), request.blacklisted_blocks.end(), block.morton)) {
-        return true;
-      }
-    }
-    return false;
-  }
+  bool AnyFrontier(const GoalRequest& request) const { return !UsableFrontierBlocks(map_, request).empty(); }
 
   const Map& map_;
   double max_speed_mps_;

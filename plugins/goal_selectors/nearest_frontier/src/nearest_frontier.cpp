@@ -15,11 +15,9 @@ std::vector<FrontierTarget> FrontierTargets(const Map& map, const GoalRequest& r
     double spread = 0.0;  // squared distance to the nearest one taken so far
   };
   std::vector<Voxel> voxels;
-  for (const FrontierBlock& block : map.FrontierBlocks()) {
-    if (block.frontier_voxels < request.min_frontier_voxels) continue;
-    if (std::binary_search(request.blacklisted_blocks.begin(), request.blacklisted_blocks.end(), block.morton)) continue;
+  for (const FrontierBlock* block : UsableFrontierBlocks(map, request)) {
     voxels.clear();
-    for (const Eigen::Vector3d& voxel : map.FrontierVoxels(block)) {
+    for (const Eigen::Vector3d& voxel : map.FrontierVoxels(*block)) {
       if ((area.bounds_W.IsValid() && !area.bounds_W.Contains(voxel)) || (skip && skip(voxel))) continue;
       const std::optional<Eigen::Vector3d> unknown = UnknownNeighbourInBounds(map, voxel, area.bounds_W);
       if (unknown) voxels.push_back({voxel, 0.5 * (voxel + *unknown), (voxel - p).squaredNorm()});
@@ -31,8 +29,8 @@ std::vector<FrontierTarget> FrontierTargets(const Map& map, const GoalRequest& r
       Voxel& pick = *(taken == 0 ? std::min_element(voxels.begin(), voxels.end(), by_spread)
                                  : std::max_element(voxels.begin(), voxels.end(), by_spread));
       FrontierTarget target;
-      target.block = block.morton;
-      target.frontier_voxels = block.frontier_voxels;
+      target.block = block->morton;
+      target.frontier_voxels = block->frontier_voxels;
       target.voxel_W = pick.centre_W;
       target.look_W = pick.look_W;
       target.goal_W = target.voxel_W;
