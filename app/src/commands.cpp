@@ -169,6 +169,7 @@ int Plugins(const PluginsArgs& args) {
         plugin["parameters"].push_back({{"name", param.name}, {"type", param.type}, {"default", DefaultJson(param)},
                                         {"range", param.range}, {"required", param.required}, {"doc", param.doc}});
       }
+      if (info->role == Role::kGoalSelector) plugin["uses_path_planner"] = info->goal_selector.uses_path_planner;
       out["plugins"].push_back(plugin);
     }
     std::cout << out.dump(2) << "\n";
@@ -182,6 +183,7 @@ int Plugins(const PluginsArgs& args) {
   for (const PluginInfo* info : list) {
     std::cout << info->name << "  (" << ToString(info->role) << ")  " << info->doc << "\n"
               << "  library: " << info->library << "\n";
+    if (info->role == Role::kGoalSelector && !info->goal_selector.uses_path_planner) std::cout << "  uses no path_planner\n";
     for (const ParamInfo& param : info->parameters) {
       std::cout << "  " << param.name << ": " << param.type << " = " << param.default_value;
       if (!param.range.empty()) std::cout << "  [" << param.range << "]";

@@ -9,6 +9,5 @@ world: {name: maze, include_optional: true, bounds_m: {min: [-10.1, -15.8, 0.0],
 map: {type: octree, resolution_m: 0.2}
 sensor: {type: depth_camera, width_px: 640, height_px: 480, hfov_deg: 115.0, vfov_deg: 60.0, range_m: 5.0, rate_hz: 10.0, threads: 0}
 vehicle: {type: multirotor, max_speed_mps: 1.5, max_yaw_rate_radps: 0.75, safety_radius_m: 0.5, body_radius_m: 0.2}
-path_planner: {type: rrt_star}   # not used by nbvp (its tree is the planner)
 goal_selector: {type: nbvp}   # the original's parameters: plugins/goal_selectors/nbvp/README.md
 mission: {start: [0.0, -5.7, 1.0, 0.0], max_time_s: 600.0, sampling_z_m: [1.2, 1.8]}

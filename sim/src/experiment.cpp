@@ -215,7 +215,7 @@ std::vector<std::string> Experiment::MissingForRun() const {
   std::vector<std::string> missing;
   if (!world) missing.push_back("world");
   for (const Role role : BlockRoles()) {
-    if (!plugins.count(role)) missing.push_back(ToString(role));
+    if (!plugins.count(role) && (role != Role::kPathPlanner || selector_uses_path_planner)) missing.push_back(ToString(role));
   }
   return missing;
 }
@@ -330,6 +330,11 @@ Experiment CheckExperiment(ConfigDocument document, Registry& registry, bool loa
     const YAML::Node node = Lookup(root, ToString(role));
     if (!node) continue;
     if (auto block = CheckPluginBlock(role, ToString(role), node, source, registry, diagnostics, refs)) {
+      if (role == Role::kGoalSelector) {
+        if (const PluginEntry* entry = registry.Find(role, block->type)) {
+          experiment.selector_uses_path_planner = entry->info.goal_selector.uses_path_planner;
+        }
+      }
       experiment.plugins.emplace(role, std::move(*block));
     }
   }

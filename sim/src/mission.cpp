@@ -96,8 +96,9 @@ void BuildParts(const Experiment& experiment, const Registry& registry, StderrLo
     parts.utility_handles.push_back(registry.Create<Utility>(utility.type, block_of(utility), context_for(utility)));
     parts.utilities[utility.key_path.substr(utility.key_path.find('.') + 1)] = parts.utility_handles.back().get();
   }
-  const PluginBlock& planner = experiment.plugins.at(Role::kPathPlanner);
-  parts.planner = registry.Create<PathPlanner>(planner.type, block_of(planner), context_for(planner));
+  if (const auto planner = experiment.plugins.find(Role::kPathPlanner); planner != experiment.plugins.end()) {
+    parts.planner = registry.Create<PathPlanner>(planner->second.type, block_of(planner->second), context_for(planner->second));
+  }
   const PluginBlock& selector = experiment.plugins.at(Role::kGoalSelector);
   parts.selector = registry.Create<GoalSelector>(selector.type, block_of(selector), context_for(selector));
 }
@@ -257,7 +258,7 @@ class Mission {
     s["world"] = parts_.world.file.name;
     s["map"] = experiment_.plugins.at(Role::kMap).type;
     s["goal_selector"] = experiment_.plugins.at(Role::kGoalSelector).type;
-    s["path_planner"] = experiment_.plugins.at(Role::kPathPlanner).type;
+    s["path_planner"] = experiment_.plugins.count(Role::kPathPlanner) ? experiment_.plugins.at(Role::kPathPlanner).type : "none";  // nbvp needs none
     s["termination"] = termination_.empty() ? "error" : termination_;
     s["sim_time_s"] = flight_s_;
     s["mission_time_with_planning_s"] = flight_s_ + planning_s_;
@@ -456,10 +457,10 @@ class Mission {
     if (options_.interrupt) stop.WithCancelFlag(options_.interrupt);
     if (config_.planning_budget_s) stop.WithWallTime(*config_.planning_budget_s);
     const auto start = Clock::now();
-    const double planner_before_s = parts_.planner->busy_s();
+    const double planner_before_s = parts_.planner ? parts_.planner->busy_s() : 0.0;
     const GoalResult goal = selector_.Select(request, stop);
     const double ms = MsSince(start);
-    const double planner_ms = (parts_.planner->busy_s() - planner_before_s) * 1e3;
+    const double planner_ms = parts_.planner ? (parts_.planner->busy_s() - planner_before_s) * 1e3 : 0.0;
     path_planning_ms_.push_back(planner_ms);
     const double t = Now();
     planning_ms_.push_back(ms);

@@ -250,6 +250,26 @@ TEST(Cli, RunSaysWhichBlocksARunNeeds) {
 
 const std::string kSmallRun = MAVEX_SOURCE_DIR "/tests/data/configs/two_rooms_run.yaml";
 
+// nbvp's tree is its planner (GoalSelectorSpecs::uses_path_planner false): its configs may leave
+// out path_planner; a selector that plans paths may not.
+TEST(CliRun, ASelectorThatPlansNoPathsNeedsNoPathPlannerBlock) {
+  const fs::path config = Write("no_planner.yaml", "world: {file: " MAVEX_SOURCE_DIR "/tests/data/worlds/two_rooms.yaml}\n"
+                                "map: {type: octree, resolution_m: 0.2}\n"
+                                "sensor: {type: depth_camera, width_px: 64, height_px: 48, range_m: 5.0, rate_hz: 5.0}\n"
+                                "vehicle: {type: multirotor, max_speed_mps: 1.0, safety_radius_m: 0.35, body_radius_m: 0.2}\n"
+                                "goal_selector: {type: nbvp}\n"
+                                "mission: {start: [-1.5, 0.0, 1.2, 0.0], max_time_s: 20.0, sampling_z_m: [0.8, 1.6]}\n");
+  const fs::path dir = FreshDir("no_planner");
+  const Outcome o = Mavex("run " + config.string() + " --out " + dir.string());
+  ASSERT_EQ(o.code, 0) << o.output;
+  EXPECT_THAT(o.output, HasSubstr("two_rooms with nbvp + none on octree"));
+  EXPECT_EQ(ReadJson(dir / "summary.json")["path_planner"], "none");
+  EXPECT_GT(ReadJson(dir / "summary.json")["planning_iterations"].get<int>(), 0);
+  const Outcome nf = Mavex("run " + config.string() + " --out " + dir.string() + " --set goal_selector.type=nearest_frontier");
+  EXPECT_EQ(nf.code, 2);
+  EXPECT_THAT(nf.output, HasSubstr("a run needs the blocks path_planner"));
+}
+
 // Seed 000's full planner (lattice_gain goals, lattice_coverage paths weighted by
 // zbuffer_coverage) flies the small world; its parameters and references are checked.
 TEST(CliRun, TheCoveragePlannerFliesTheSmallWorldAndRejectsBadParameters) {

@@ -40,12 +40,20 @@ struct NoParams {
 };
 
 /// A registered plugin as the host sees it.
+/// What a goal selector needs of the host, declared when it is registered.
+struct GoalSelectorSpecs {
+  /// It calls Context::path_planner(). When false (a selector whose own search is the planner,
+  /// as nbvp's tree), a config may leave out the path_planner block.
+  bool uses_path_planner = true;
+};
+
 struct PluginInfo {
   std::string name;     // registered name, used as `type:` in configs
   Role role = Role::kMap;
   std::string doc;      // one line
   std::vector<ParamInfo> parameters;
   std::string library;  // file it was loaded from (set by the Registry)
+  GoalSelectorSpecs goal_selector;  // goal selectors only
 };
 
 /// One plugin's factory. The functions are instantiated in the plugin library (so the config
@@ -70,7 +78,11 @@ class MAVEX_API Registrar {
   template <class T, class C> void AddMap(const std::string& name, const std::string& doc) { Add<Map, T, C>(name, doc); }
   template <class T, class C> void AddSensor(const std::string& name, const std::string& doc) { Add<Sensor, T, C>(name, doc); }
   template <class T, class C> void AddVehicle(const std::string& name, const std::string& doc) { Add<Vehicle, T, C>(name, doc); }
-  template <class T, class C> void AddGoalSelector(const std::string& name, const std::string& doc) { Add<GoalSelector, T, C>(name, doc); }
+  template <class T, class C>
+  void AddGoalSelector(const std::string& name, const std::string& doc, GoalSelectorSpecs specs = {}) {
+    Add<GoalSelector, T, C>(name, doc);
+    entries_.back().info.goal_selector = specs;
+  }
   template <class T, class C> void AddPathPlanner(const std::string& name, const std::string& doc) { Add<PathPlanner, T, C>(name, doc); }
   template <class T, class C> void AddUtility(const std::string& name, const std::string& doc) { Add<Utility, T, C>(name, doc); }
 
@@ -81,7 +93,7 @@ class MAVEX_API Registrar {
   void Add(const std::string& name, const std::string& doc) {
     static_assert(std::is_base_of_v<Base, T>, "the plugin class must implement the role's interface");
     PluginEntry entry;
-    entry.info = PluginInfo{name, RoleOf<Base>::value, doc, DescribeConfig<C>(), ""};
+    entry.info = PluginInfo{name, RoleOf<Base>::value, doc, DescribeConfig<C>(), "", {}};
     entry.check = [](const ConfigBlock& block, Diagnostics& diagnostics,
                      std::vector<ReadVisitor::Reference>* refs, YAML::Emitter* effective) {
       const C config = ReadConfig<C>(block, diagnostics, refs);

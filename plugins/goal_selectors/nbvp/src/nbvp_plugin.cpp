@@ -127,7 +127,8 @@ class NbvpSelector final : public GoalSelector {
 
 void RegisterPlugins(Registrar& registrar) {
   registrar.AddGoalSelector<NbvpSelector, NbvpConfig>(
-      "nbvp", "receding-horizon next-best-view (Bircher et al. 2016): RRT of viewpoints, unknown volume seen, first edge flown");
+      "nbvp", "receding-horizon next-best-view (Bircher et al. 2016): RRT of viewpoints, unknown volume seen, first edge flown",
+      GoalSelectorSpecs{false});  // its tree is the planner: a config may leave out path_planner
 }
 
 }  // namespace

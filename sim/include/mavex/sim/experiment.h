@@ -163,8 +163,11 @@ struct Experiment {
   OutputConfig output;
   std::map<Role, PluginBlock> plugins;          // the role blocks present
   std::vector<PluginBlock> utilities;           // in file order
+  /// The goal selector calls the path planner (GoalSelectorSpecs): then a run needs path_planner.
+  bool selector_uses_path_planner = true;
 
-  /// Blocks of the roles the mission loop needs that the config does not give.
+  /// Blocks of the roles the mission loop needs that the config does not give (path_planner not
+  /// when the goal selector does without one).
   std::vector<std::string> MissingForRun() const;
   /// The effective config: every block with its defaults filled in and marked `# default`.
   std::string EffectiveYaml(const Registry& registry) const;
