@@ -470,8 +470,7 @@ class Mission {
     for (const GoalCandidate& c : goal.candidates) {
       if (!outcomes.empty()) outcomes += ' ';
       outcomes += ToString(c.plan_status);
-      // Only the target's fault counts against its block: not a blocked start or a stopped plan.
-      if (c.plan_status == PlanResult::Status::kNoPath || c.plan_status == PlanResult::Status::kGoalBlocked) Fail(c.block);
+      if (c.CountsAgainstBlock()) Fail(c.block);  // the selector's verdict (GoalCandidate)
     }
     const bool found = goal.status == GoalResult::Status::kFound;
     const Pose& g = goal.goal_W;

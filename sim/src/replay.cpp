@@ -204,7 +204,7 @@ void ReplayRecorder::Iteration(std::size_t iteration, double t_s, std::uint32_t 
   Json candidates = Json::array();
   for (const GoalCandidate& c : goal.candidates) {
     candidates.push_back({{"pose", PoseJson(c.pose_W)}, {"gain", c.gain}, {"utility", c.utility}, {"cost_s", c.cost_s},
-                          {"status", ToString(c.plan_status)}, {"block", c.block}});
+                          {"status", ToString(c.plan_status)}, {"block", c.block}, {"counts_against_block", c.CountsAgainstBlock()}});
   }
   line["candidates"] = std::move(candidates);
   Json path = Json::array();

@@ -1,5 +1,6 @@
 #pragma once
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -22,14 +23,24 @@ struct GoalRequest {
   int min_frontier_voxels = 1;
 };
 
-/// One candidate the selector scored (kept for iterations.csv and debugging).
+/// One candidate the selector scored (kept for iterations.csv, the replay and debugging).
 struct GoalCandidate {
   Pose pose_W;
   double utility = 0.0;      // the selector's score (e.g. entropy / travel time)
   double gain = 0.0;         // the view's raw value in its utility's unit
   double cost_s = 0.0;       // travel time from the current pose
+  /// The path planner's answer for it; kStopped for a candidate not planned.
   PlanResult::Status plan_status = PlanResult::Status::kNoPath;
   std::uint64_t block = 0;   // the frontier block it came from (0 if none)
+  /// The selector's verdict for `block`: true when this candidate shows the block cannot be
+  /// cleared from here (a goal the planner cannot reach, or one that sees too little to be worth
+  /// a flight). Unset: the plan's answer decides (kNoPath and kGoalBlocked count; a blocked start,
+  /// a stopped or partial plan do not). See GoalSelector for what the mission does with it.
+  std::optional<bool> counts_against_block;
+
+  bool CountsAgainstBlock() const {
+    return counts_against_block.value_or(plan_status == PlanResult::Status::kNoPath || plan_status == PlanResult::Status::kGoalBlocked);
+  }
 };
 
 struct GoalResult {
@@ -49,6 +60,21 @@ MAVEX_API const char* ToString(GoalResult::Status status);
 /// Chooses where to go next. Uses the map, the vehicle, the path planner (for costs and paths)
 /// and the named utilities of its Context. One caller at a time; deterministic for a fixed seed
 /// and an iteration-capped StopCondition.
+///
+/// The contract with the mission (sim/src/mission.cpp; docs/writing-a-plugin.md):
+/// - Candidates come from UsableFrontierBlocks(map, request): frontier blocks with at least
+///   request.min_frontier_voxels frontier voxels that the mission has not given up on
+///   (request.blacklisted_blocks). Return kExhausted exactly when none is left: the mission then
+///   turns once in place and, if still none, ends the run `no_frontiers`. A selector that never
+///   says kExhausted runs to the time cap.
+/// - Each candidate with CountsAgainstBlock() counts once against its block; so do a flight to
+///   `target_block` that taught the map less than the block's frontier and cleared none of its
+///   frontier voxels, and a path the mission's check blocks as given twice in a row. After
+///   mission.blacklist_after_failures of these the block is blacklisted: the selector must then
+///   leave it out (UsableFrontierBlocks does). Set `target_block` to the block the goal is meant
+///   to clear (0: none), or failures to clear it are never counted.
+/// - kNoReachable when candidates exist but no path was found: after one turn in place the
+///   mission asks again, and after mission.stuck_after_failures in a row ends the run `stuck`.
 class MAVEX_API GoalSelector : public PluginObject {
  public:
   virtual ~GoalSelector();

@@ -137,11 +137,12 @@ GoalResult SelectByEntropy(const std::vector<Candidate>& candidates, const GoalR
     s.report.block = c.block;
     // "Not planned" until it is. A frontier candidate that sees nothing (its rays start inside an
     // occupied voxel), or less than the floor, is unusable as a goal: it counts against its block
-    // like a blocked goal.
+    // like a blocked goal (it is never planned: its bound is 0).
     const bool blind = std::all_of(s.views.begin(), s.views.end(), [](const YawValue& y) { return y.value <= 0.0; });
     const bool poor = !c.current && rate.entropy < options.min_entropy_bits;
     if (poor) s.bound = 0.0;
-    s.report.plan_status = !c.current && (blind || poor) ? PlanResult::Status::kGoalBlocked : PlanResult::Status::kStopped;
+    s.report.plan_status = PlanResult::Status::kStopped;
+    if (!c.current && (blind || poor)) s.report.counts_against_block = true;
     scored.push_back(s);
   }
   std::vector<std::size_t> order(scored.size());
@@ -180,8 +181,8 @@ GoalResult SelectByEntropy(const std::vector<Candidate>& candidates, const GoalR
       // vehicle's current view did not clear, would be worth ~1e9 and chosen again and again.
       const bool stays = s.path.LengthM() < kStayM;
       const YawRate rate = BestYawRate(s.views, start.yaw_rad, s.path.LengthM(), v, stays ? tools.min_turn_rad : 0.0);
-      if (rate.utility <= 0.0) {
-        s.report.plan_status = PlanResult::Status::kGoalBlocked;  // counts against its block
+      if (rate.utility <= 0.0) {  // reachable, but nothing to see at the path's end
+        s.report.counts_against_block = true;
         continue;
       }
       s.entropy = rate.entropy;

@@ -232,7 +232,8 @@ TEST(SelectByEntropy, TurnsInPlaceMovesUnsafeCandidatesAndSaysWhenNothingIsLeft)
   planner.calls = 0;
   r = SelectByEntropy(Line({4}), At({0.0, 0.0, 1.5}), tools, {true, false}, StopCondition::Never());
   EXPECT_EQ(r.status, GoalResult::Status::kNoReachable);
-  EXPECT_EQ(r.candidates[0].plan_status, PlanResult::Status::kGoalBlocked);
+  EXPECT_EQ(r.candidates[0].plan_status, PlanResult::Status::kStopped);  // not planned
+  EXPECT_TRUE(r.candidates[0].CountsAgainstBlock());
   EXPECT_EQ(planner.calls, 0);
 }
 
@@ -252,7 +253,8 @@ TEST(SelectByEntropy, APathThatEndsWhereTheVehicleIsMustTurnAsFarAsATurnInPlace)
   utility.best_yaw = 0.0;  // where it looks already
   GoalResult r = SelectByEntropy(candidates, At({0.0, 0.0, 1.5}), tools, {true, false}, StopCondition::Never());
   EXPECT_EQ(r.status, GoalResult::Status::kNoReachable) << r.message;
-  EXPECT_EQ(r.candidates[0].plan_status, PlanResult::Status::kGoalBlocked);  // counts against its block
+  EXPECT_TRUE(r.candidates[0].CountsAgainstBlock());  // planned, but nothing to see at its end
+  EXPECT_NE(r.candidates[0].plan_status, PlanResult::Status::kGoalBlocked);  // the planner's answer stays
   utility.best_yaw = M_PI / 2;
   r = SelectByEntropy(candidates, At({0.0, 0.0, 1.5}), tools, {true, false}, StopCondition::Never());
   ASSERT_EQ(r.status, GoalResult::Status::kFound) << r.message;
@@ -276,14 +278,15 @@ TEST(SelectByEntropy, AnEntropyFloorLeavesPoorCandidatesUnplannedAndCountedAgain
   r = SelectByEntropy(Line({2, 6}), At({0.0, 0.0, 1.5}), tools, options, StopCondition::Never());
   ASSERT_EQ(r.status, GoalResult::Status::kFound);
   EXPECT_EQ(r.goal_W.position_W.x(), 6.0);
-  EXPECT_EQ(r.candidates[0].plan_status, PlanResult::Status::kGoalBlocked);
+  EXPECT_EQ(r.candidates[0].plan_status, PlanResult::Status::kStopped);
+  EXPECT_TRUE(r.candidates[0].CountsAgainstBlock());
   EXPECT_EQ(planner.calls, 1);
   // Above every candidate's entropy nothing is planned.
   options.min_entropy_bits = 7.0;
   planner.calls = 0;
   r = SelectByEntropy(Line({2, 6}), At({0.0, 0.0, 1.5}), tools, options, StopCondition::Never());
   EXPECT_EQ(r.status, GoalResult::Status::kNoReachable);
-  EXPECT_EQ(r.candidates[1].plan_status, PlanResult::Status::kGoalBlocked);
+  EXPECT_TRUE(r.candidates[1].CountsAgainstBlock());
   EXPECT_EQ(planner.calls, 0);
 }
 

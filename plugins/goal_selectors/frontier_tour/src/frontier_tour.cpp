@@ -241,7 +241,8 @@ GoalResult SelectByTour(const std::vector<Cluster>& clusters, const GoalRequest&
   const auto report = [&](std::size_t cluster, const Pose& pose_W, PlanResult::Status status) {
     GoalCandidate c;
     c.pose_W = pose_W;
-    c.plan_status = status;  // counts against its blocks
+    c.plan_status = status;
+    c.counts_against_block = true;  // no viewpoint sees it: against each of its blocks
     for (const auto& [block, count] : clusters[cluster].members) {
       c.block = block;
       result.candidates.push_back(c);
@@ -250,7 +251,7 @@ GoalResult SelectByTour(const std::vector<Cluster>& clusters, const GoalRequest&
   int unreachable = 0;
   for (std::size_t i = 0; i < clusters.size(); ++i) {
     if (clusters[i].viewpoints.empty()) {
-      report(i, Pose(clusters[i].centre_W, start.yaw_rad), PlanResult::Status::kGoalBlocked);
+      report(i, Pose(clusters[i].centre_W, start.yaw_rad), PlanResult::Status::kStopped);  // not planned
       continue;
     }
     std::size_t first = 0;

@@ -41,7 +41,7 @@ class FrontierTour final : public GoalSelector {
                                      config_.wavefront_max_nodes > 0 ? &times : nullptr);
     result.message += " (" + std::to_string(clusters_.searched()) + " clusters' viewpoints searched anew)";
     for (const GoalCandidate& c : result.candidates) {
-      if (c.plan_status == PlanResult::Status::kNoPath || c.plan_status == PlanResult::Status::kGoalBlocked) clusters_.Forget(c.block);
+      if (c.CountsAgainstBlock()) clusters_.Forget(c.block);
     }
     return result;
   }

@@ -164,8 +164,10 @@ TEST(SelectByTour, FliesToTheTourFirstClusterAndFallsBackAlongTheTour) {
   EXPECT_EQ(planner.calls, 1);
   ASSERT_EQ(r.candidates.size(), 5u);
   EXPECT_EQ(r.candidates[0].block, 5u);  // no viewpoint: counted against its block
-  EXPECT_EQ(r.candidates[0].plan_status, PlanResult::Status::kGoalBlocked);
+  EXPECT_TRUE(r.candidates[0].CountsAgainstBlock());
+  EXPECT_EQ(r.candidates[0].plan_status, PlanResult::Status::kStopped);  // not planned
   EXPECT_EQ(r.candidates[2].plan_status, PlanResult::Status::kStopped);
+  EXPECT_FALSE(r.candidates[2].CountsAgainstBlock());
 
   // Touring only the two nearest: x = 1 first (1 + 2.5 against 1.5 + 2.5), the others wait.
   r = SelectByTour(clusters, request, planner, vehicle, TourOptions{4, 0, 2}, StopCondition::Never());
