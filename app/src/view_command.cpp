@@ -1,5 +1,4 @@
 // `mavex view`: a run's replay as one HTML file (viewer/, docs/viewer.md).
-#include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <iostream>

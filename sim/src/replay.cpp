@@ -6,7 +6,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
-#include <iomanip>
 
 #include "mavex/core/errors.h"
 
