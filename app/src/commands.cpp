@@ -125,6 +125,7 @@ int Run(const RunArgs& args) {
             << Number(p["p95"], 1) << " ms, max " << Number(p["max"], 1) << " ms\n"
             << "  collisions        " << s["collisions"] << " (min clearance " << Number(s["min_clearance_m"], 3) << " m)\n"
             << "  run directory     " << options.run_dir.string() << "\n";
+  if (experiment.output.recording) std::cout << "  replay            mavex view " << options.run_dir.string() << "\n";
   return s["termination"] == "interrupted" ? 130 : 0;
 }
 

@@ -29,7 +29,9 @@ std::int64_t OccupiedVoxels(const fs::path& file) {
 
 TEST(CliView, ARunsPageOpensInChromiumAndShowsWhatTheRunRecorded) {
   const fs::path dir = FreshDir("view_run");
-  ASSERT_EQ(Mavex("run " + kSmallRun + " --out " + dir.string()).code, 0);
+  const Outcome run = Mavex("run " + kSmallRun + " --out " + dir.string());
+  ASSERT_EQ(run.code, 0) << run.output;
+  EXPECT_THAT(run.output, HasSubstr("replay            mavex view " + dir.string()));  // the run says how to see it
   for (const char* file : {"meta.json", "map_changes.bin", "iterations.jsonl"}) EXPECT_TRUE(fs::is_regular_file(dir / "replay" / file)) << file;
   const Outcome view = Mavex("view " + dir.string());
   ASSERT_EQ(view.code, 0) << view.output;
