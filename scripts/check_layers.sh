@@ -4,7 +4,7 @@
 #   core         the plugin SDK: mavex/core only
 #   sim          + mavex/sim
 #   experiments  + mavex/experiments (sweeps, reports)
-#   viewer       + mavex/viewer (sim, not experiments)
+#   viewer       + mavex/viewer (it reads run directories, as reports do)
 #   app          the mavex program: everything
 #   maps sensors vehicles plugins: plugins, which see the SDK only (their own headers are local)
 #   scripts/check_layers.sh [SOURCE_DIR]   exit 1 and the offending lines when one runs upward
@@ -14,7 +14,7 @@ declare -A allowed=(
   [core]="core"
   [sim]="core sim"
   [experiments]="core sim experiments"
-  [viewer]="core sim viewer"
+  [viewer]="core sim experiments viewer"
   [app]="core sim experiments viewer"
   [maps]="core" [sensors]="core" [vehicles]="core" [plugins]="core"
 )

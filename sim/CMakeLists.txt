@@ -3,6 +3,7 @@
 add_library(mavex_sim STATIC
   src/catalog.cpp
   src/experiment.cpp
+  src/files.cpp
   src/ground_truth.cpp
   src/loaded_world.cpp
   src/mesh_world.cpp

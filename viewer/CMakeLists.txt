@@ -30,7 +30,7 @@ add_custom_command(
 
 add_library(mavex_viewer STATIC src/replay_page.cpp ${CMAKE_CURRENT_BINARY_DIR}/viewer_assets.cpp)
 target_include_directories(mavex_viewer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(mavex_viewer PUBLIC mavex_core PRIVATE mavex_sim nlohmann_json::nlohmann_json)
+target_link_libraries(mavex_viewer PUBLIC mavex_core PRIVATE mavex_sim mavex_experiments nlohmann_json::nlohmann_json)
 
 if(MAVEX_BUILD_TESTS)
   add_executable(viewer_tests tests/replay_page_test.cpp)

@@ -1,10 +1,10 @@
 // `mavex view`: a run's replay as one HTML file (viewer/, docs/viewer.md).
 #include <cstdlib>
-#include <fstream>
 #include <iostream>
 
 #include "commands.h"
 #include "mavex/core/errors.h"
+#include "mavex/sim/files.h"
 #include "mavex/viewer/replay_page.h"
 
 namespace mavex::cli {
@@ -18,14 +18,7 @@ int View(const ViewArgs& args) {
   const std::string page = viewer::ReplayPage(args.run_dirs, options, &stats);
   const fs::path out = !args.out_file.empty() ? fs::path(args.out_file)
                        : args.run_dirs.size() == 1 ? args.run_dirs[0] / "replay.html" : fs::path("view.html");
-  const fs::path tmp = out.string() + ".tmp";
-  {
-    std::ofstream file(tmp, std::ios::binary);
-    if (!(file << page) || !file.flush()) throw RuntimeError(out.string() + ": cannot write");
-  }
-  std::error_code ec;
-  fs::rename(tmp, out, ec);
-  if (ec) throw RuntimeError(out.string() + ": cannot write (" + ec.message() + ")");
+  sim::WriteFileAtomically(out, page);
   for (std::size_t i = 0; i < stats.size(); ++i) {
     const viewer::PageStats& s = stats[i];
     std::cout << args.run_dirs[i].string() << ": " << s.frames << " frames, " << s.iterations << " iterations, " << s.occupied_final

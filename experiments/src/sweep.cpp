@@ -9,6 +9,7 @@
 #include "mavex/core/config.h"
 #include "mavex/core/errors.h"
 #include "mavex/sim/experiment.h"
+#include "mavex/sim/files.h"
 
 namespace mavex::experiments {
 namespace fs = std::filesystem;
@@ -226,17 +227,6 @@ std::string ShellQuote(const std::string& text) {
   return out + "'";
 }
 
-void WriteText(const fs::path& file, const std::string& text) {
-  const fs::path temporary = file.string() + ".tmp";
-  {
-    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-    if (!(out << text) || !out.flush()) throw RuntimeError(temporary.string() + ": cannot write");
-  }
-  std::error_code ec;
-  fs::rename(temporary, file, ec);
-  if (ec) throw RuntimeError(file.string() + ": cannot write (" + ec.message() + ")");
-}
-
 std::string JobLines(const std::vector<RunSpec>& runs, const fs::path& mavex) {
   std::string text;
   for (const RunSpec& run : runs) text += RunShellCommand(run, mavex) + "\n";
@@ -311,7 +301,7 @@ fs::path ManifestPath(const fs::path& out_dir) { return out_dir / "manifest.json
 void WriteManifest(const fs::path& out_dir, const std::vector<RunSpec>& runs) {
   std::string text;
   for (const RunSpec& run : runs) text += run.ToJson(out_dir).dump() + "\n";
-  WriteText(ManifestPath(out_dir), text);
+  sim::WriteFileAtomically(ManifestPath(out_dir), text);
 }
 
 std::vector<RunSpec> ReadManifest(const fs::path& manifest) {
@@ -393,7 +383,7 @@ std::string RunShellCommand(const RunSpec& run, const fs::path& mavex) {
 
 fs::path EmitGnuParallel(const std::vector<RunSpec>& runs, const fs::path& out_dir, const fs::path& mavex) {
   const fs::path jobs = out_dir / "jobs.txt";
-  WriteText(jobs, JobLines(runs, mavex));
+  sim::WriteFileAtomically(jobs, JobLines(runs, mavex));
   return jobs;
 }
 
@@ -417,7 +407,7 @@ fs::path EmitSlurm(const std::vector<RunSpec>& runs, const fs::path& out_dir, co
          << "if [ -z \"$line\" ]; then echo \"no line $SLURM_ARRAY_TASK_ID in " << jobs.string() << "\" >&2; exit 2; fi\n"
          << "exec bash -c \"$line\"\n";
   const fs::path file = root / "slurm.sbatch";
-  WriteText(file, script.str());
+  sim::WriteFileAtomically(file, script.str());
   fs::permissions(file, fs::perms::owner_exec | fs::perms::group_exec | fs::perms::others_exec, fs::perm_options::add);
   return file;
 }

@@ -1,7 +1,6 @@
 #include "mavex/sim/experiment.h"
 
 #include <algorithm>
-#include <cstring>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -30,6 +29,30 @@ const std::vector<Role>& BlockRoles() {  // the role blocks other than utilities
   static const std::vector<Role> roles{Role::kMap, Role::kSensor, Role::kVehicle, Role::kPathPlanner,
                                        Role::kGoalSelector};
   return roles;
+}
+
+bool IsRoleBlock(const std::string& key) {
+  const auto& roles = BlockRoles();
+  return std::any_of(roles.begin(), roles.end(), [&](Role role) { return key == ToString(role); });
+}
+
+// When `new_type` differs from the plugin block's type, removes the block's keys (other than
+// its type) that no earlier override set: they were the old plugin's. Says which, or "".
+std::string DropOldPluginKeys(YAML::Node& block, const std::string& block_path, const YAML::Node& new_type,
+                              const std::vector<ConfigSource::Override>& overrides) {
+  if (!block.IsMap()) return "";
+  const YAML::Node old_type = static_cast<const YAML::Node&>(block)[kTypeKey];
+  if (!old_type.IsDefined() || !old_type.IsScalar() || !new_type.IsScalar() || old_type.Scalar() == new_type.Scalar()) return "";
+  std::vector<std::string> dropped;
+  for (const auto& item : block) {
+    const std::string key = item.first.Scalar();
+    const bool overridden = std::any_of(overrides.begin(), overrides.end(),
+                                        [&](const ConfigSource::Override& o) { return o.key_path == block_path + "." + key; });
+    if (key != kTypeKey && !overridden) dropped.push_back(key);
+  }
+  for (const std::string& key : dropped) block.remove(key);
+  if (dropped.empty()) return "";
+  return "dropped " + block_path + "'s keys of '" + old_type.Scalar() + "' (" + JoinNames(dropped) + ")";
 }
 
 bool IsSnakeName(const std::string& name) {
@@ -155,27 +178,11 @@ void ConfigDocument::ApplyOverrides(const std::vector<std::string>& overrides) {
     }
     if (!ok) continue;
     // A plugin block switched to another type: the file's keys of the old plugin go with it.
-    const auto is_role_block = [](const std::string& key) {
-      const auto& roles = BlockRoles();
-      return std::any_of(roles.begin(), roles.end(), [&](Role role) { return key == ToString(role); });
-    };
-    const bool plugin_type = keys.back() == kTypeKey && node.IsMap() &&
-                             ((keys.size() == 2 && is_role_block(keys[0])) || (keys.size() == 3 && keys[0] == "utilities"));
-    const YAML::Node old_type = plugin_type ? YAML::Node(static_cast<const YAML::Node&>(node)[kTypeKey]) : YAML::Node();
-    if (plugin_type && old_type.IsDefined() && old_type.IsScalar() && value.IsScalar() && old_type.Scalar() != value.Scalar()) {
-      const std::string block = key_path.substr(0, key_path.size() - std::strlen(kTypeKey) - 1);
-      std::vector<std::string> dropped;
-      for (const auto& item : node) {
-        const std::string key = item.first.Scalar();
-        const std::string path = block + "." + key;
-        const bool overridden = std::any_of(source_.overrides.begin(), source_.overrides.end(),
-                                            [&](const ConfigSource::Override& o) { return o.key_path == path; });
-        if (key != kTypeKey && !overridden) dropped.push_back(key);
-      }
-      for (const std::string& key : dropped) node.remove(key);
-      if (!dropped.empty()) {
-        notes_.push_back(where + ": dropped " + block + "'s keys of '" + old_type.Scalar() + "' (" + JoinNames(dropped) + ")");
-      }
+    const bool plugin_type = keys.back() == kTypeKey &&
+                             ((keys.size() == 2 && IsRoleBlock(keys[0])) || (keys.size() == 3 && keys[0] == "utilities"));
+    if (plugin_type) {
+      const std::string note = DropOldPluginKeys(node, walked, value, source_.overrides);
+      if (!note.empty()) notes_.push_back(where + ": " + note);
     }
     node[keys.back()] = value;
     source_.overrides.push_back(ConfigSource::Override{key_path, where});

@@ -18,6 +18,7 @@
 #include "mavex/core/utility.h"
 #include "mavex/core/vehicle.h"
 #include "mavex/core/version.h"
+#include "mavex/sim/files.h"
 #include "mavex/sim/ground_truth.h"
 #include "mavex/sim/loaded_world.h"
 #include "mavex/sim/path_check.h"
@@ -149,16 +150,7 @@ class RunFiles {
                                            "path_length_m,status,plan_outcomes,path_planning_ms\n";
     Open(trajectory_, "trajectory.tum") << "# t x y z qx qy qz qw\n";
   }
-  void WriteText(const std::string& name, const std::string& text) const {
-    const fs::path tmp = dir_ / (name + ".tmp");
-    {
-      std::ofstream out(tmp);
-      if (!(out << text) || !out.flush()) throw RuntimeError((dir_ / name).string() + ": cannot write");
-    }
-    std::error_code ec;
-    fs::rename(tmp, dir_ / name, ec);
-    if (ec) throw RuntimeError((dir_ / name).string() + ": cannot write (" + ec.message() + ")");
-  }
+  void WriteText(const std::string& name, const std::string& text) const { WriteFileAtomically(dir_ / name, text); }
   std::ofstream& timeseries() { return timeseries_; }
   std::ofstream& iterations() { return iterations_; }
   std::ofstream& trajectory() { return trajectory_; }

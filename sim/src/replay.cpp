@@ -82,8 +82,6 @@ ReplayRecorder::ReplayRecorder(const fs::path& run_dir, const Map& map, const Se
   const double corner = std::hypot(1.0, std::hypot(tan_x, tan_y));
   grid_ = ReplayGrid::Around(bounds_W, sensor.max_range_m * corner + 2.0 * r, r);
   states_.assign(static_cast<std::size_t>(grid_.size()), VoxelState::kUnknown);
-  dirty_lo_ = Eigen::Vector3i::Constant(1);
-  dirty_hi_ = Eigen::Vector3i::Zero();
 
   Json meta;
   meta["format"] = "mavex-replay 1";
@@ -113,15 +111,14 @@ ReplayRecorder::ReplayRecorder(const fs::path& run_dir, const Map& map, const Se
 
 void ReplayRecorder::Touch(const Aabb& box_W) {
   const double r = grid_.resolution_m;
-  Eigen::Vector3i lo, hi;
+  Eigen::AlignedBox3i box;
   for (int a = 0; a < 3; ++a) {
-    lo[a] = std::max(grid_.first_voxel[a], static_cast<int>(std::floor(box_W.min_W[a] / r)) - 1);
-    hi[a] = std::min(grid_.first_voxel[a] + grid_.dims[a] - 1, static_cast<int>(std::floor(box_W.max_W[a] / r)) + 1);
-    if (lo[a] > hi[a]) return;  // outside the grid
+    box.min()[a] = static_cast<int>(std::floor(box_W.min_W[a] / r)) - 1;
+    box.max()[a] = static_cast<int>(std::floor(box_W.max_W[a] / r)) + 1;
   }
-  const bool empty = (dirty_lo_.array() > dirty_hi_.array()).any();
-  dirty_lo_ = empty ? lo : dirty_lo_.cwiseMin(lo);
-  dirty_hi_ = empty ? hi : dirty_hi_.cwiseMax(hi);
+  const Eigen::AlignedBox3i grid(grid_.first_voxel, grid_.first_voxel + grid_.dims - Eigen::Vector3i::Ones());
+  const Eigen::AlignedBox3i in_grid = box.intersection(grid);
+  if (!in_grid.isEmpty()) dirty_.extend(in_grid);
 }
 
 void ReplayRecorder::Frame(const Map& map, const DepthFrame& frame, std::uint32_t index) {
@@ -149,7 +146,7 @@ void ReplayRecorder::Frame(const Map& map, const DepthFrame& frame, std::uint32_
 }
 
 void ReplayRecorder::Scan(const Map& map, std::uint32_t frame) {
-  if ((dirty_lo_.array() > dirty_hi_.array()).any()) return;
+  if (dirty_.isEmpty()) return;
   const auto start = std::chrono::steady_clock::now();
   std::string record;
   Put(record, frame);
@@ -157,11 +154,11 @@ void ReplayRecorder::Scan(const Map& map, std::uint32_t frame) {
   std::uint32_t count = 0;
   std::int64_t previous = -1;
   // Slabs of whole z layers keep the buffer small; changes come out in linear order.
-  const Eigen::Vector3i size = dirty_hi_ - dirty_lo_ + Eigen::Vector3i::Ones();
+  const Eigen::Vector3i size = dirty_.sizes() + Eigen::Vector3i::Ones();
   const int layers = std::max(1, static_cast<int>(4'000'000 / (static_cast<std::int64_t>(size.x()) * size.y())));
-  for (int z0 = dirty_lo_.z(); z0 <= dirty_hi_.z(); z0 += layers) {
-    const Eigen::Vector3i first(dirty_lo_.x(), dirty_lo_.y(), z0);
-    const Eigen::Vector3i slab(size.x(), size.y(), std::min(layers, dirty_hi_.z() - z0 + 1));
+  for (int z0 = dirty_.min().z(); z0 <= dirty_.max().z(); z0 += layers) {
+    const Eigen::Vector3i first(dirty_.min().x(), dirty_.min().y(), z0);
+    const Eigen::Vector3i slab(size.x(), size.y(), std::min(layers, dirty_.max().z() - z0 + 1));
     buffer_.resize(static_cast<std::size_t>(slab.prod()));
     map.StatesInBox(first, slab, buffer_.data());
     std::size_t i = 0;
@@ -179,8 +176,7 @@ void ReplayRecorder::Scan(const Map& map, std::uint32_t frame) {
       }
     }
   }
-  dirty_lo_ = Eigen::Vector3i::Constant(1);
-  dirty_hi_ = Eigen::Vector3i::Zero();
+  dirty_.setEmpty();
   if (count > 0) {
     std::memcpy(record.data() + sizeof(std::uint32_t), &count, sizeof(count));
     changes_.write(record.data(), static_cast<std::streamsize>(record.size()));

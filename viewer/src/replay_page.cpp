@@ -7,9 +7,11 @@
 #include <fstream>
 #include <sstream>
 #include <unordered_map>
+#include <unordered_set>
 
 #include "mavex/core/config.h"
 #include "mavex/core/errors.h"
+#include "mavex/experiments/report.h"
 #include "mavex/sim/experiment.h"
 #include "mavex/sim/loaded_world.h"
 #include "mavex/sim/replay.h"
@@ -46,31 +48,6 @@ std::string Base64(const void* data, std::size_t size) {
 template <class T>
 std::string Base64(const std::vector<T>& values) {
   return Base64(values.data(), values.size() * sizeof(T));
-}
-
-// Rows of a CSV file with a header, the named columns as numbers (empty cells NaN).
-std::vector<std::vector<double>> CsvColumns(const fs::path& file, const std::vector<std::string>& names) {
-  std::istringstream in(ReadText(file));
-  std::string line;
-  if (!std::getline(in, line)) throw RuntimeError(file.string() + ": empty (no header)");
-  std::vector<std::string> header;
-  for (std::istringstream cells(line); std::getline(cells, header.emplace_back(), ',');) {}
-  std::vector<int> index;
-  for (const std::string& name : names) {
-    const auto it = std::find(header.begin(), header.end(), name);
-    if (it == header.end()) throw RuntimeError(file.string() + ": no column '" + name + "'");
-    index.push_back(static_cast<int>(it - header.begin()));
-  }
-  std::vector<std::vector<double>> columns(names.size());
-  while (std::getline(in, line)) {
-    std::vector<std::string> cells;
-    for (std::istringstream row(line); std::getline(row, cells.emplace_back(), ',');) {}
-    for (std::size_t c = 0; c < names.size(); ++c) {
-      const std::string& cell = static_cast<std::size_t>(index[c]) < cells.size() ? cells[index[c]] : std::string();
-      columns[c].push_back(cell.empty() ? NAN : std::strtod(cell.c_str(), nullptr));
-    }
-  }
-  return columns;
 }
 
 // t x y z yaw per frame, from trajectory.tum.
@@ -173,10 +150,11 @@ Json RunData(const fs::path& dir, const PageOptions& options, PageStats& stats) 
   stats.frames = static_cast<std::int64_t>(trajectory.size() / 5);
   if (stats.frames == 0) throw RuntimeError((dir / "trajectory.tum").string() + ": no frames");
   run["trajectory"] = Base64(trajectory);
-  const auto series = CsvColumns(dir / "timeseries.csv", {"t_s", "explored_fraction", "coverage_fraction"});
-  std::vector<float> curves;
-  for (std::size_t i = 0; i < series[0].size(); ++i) {
-    for (const auto& column : series) curves.push_back(static_cast<float>(column[i]));
+  const experiments::Series explored = experiments::ReadSeries(dir / "timeseries.csv", "t_s", "explored_fraction");
+  const std::vector<double> coverage = experiments::ReadColumn(dir / "timeseries.csv", "coverage_fraction");
+  std::vector<float> curves;  // t, explored, coverage per row
+  for (std::size_t i = 0; i < std::min(explored.t.size(), coverage.size()); ++i) {
+    for (const double v : {explored.t[i], explored.value[i], coverage[i]}) curves.push_back(static_cast<float>(v));
   }
   run["curves"] = Base64(curves);
 
@@ -185,11 +163,11 @@ Json RunData(const fs::path& dir, const PageOptions& options, PageStats& stats) 
   run["grid"] = {{"resolution_m", grid.resolution_m},
                  {"first_voxel", {grid.first_voxel.x(), grid.first_voxel.y(), grid.first_voxel.z()}},
                  {"dims", {grid.dims.x(), grid.dims.y(), grid.dims.z()}}};
-  std::int64_t free_ever = 0;
-  {
-    std::unordered_map<std::int64_t, VoxelState> seen;
-    for (const sim::VoxelChange& c : changes) free_ever += c.state == VoxelState::kFree && seen.emplace(c.voxel, c.state).second;
+  std::unordered_set<std::int64_t> ever_free;
+  for (const sim::VoxelChange& c : changes) {
+    if (c.state == VoxelState::kFree) ever_free.insert(c.voxel);
   }
+  const auto free_ever = static_cast<std::int64_t>(ever_free.size());
   int stride = options.free_stride;
   if (stride <= 0) {
     stride = 1;

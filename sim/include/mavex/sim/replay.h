@@ -6,6 +6,7 @@
 //   iterations.jsonl   per planning iteration: candidates, goal, path, frontier blocks
 // Frames are counted from 0, one per row of trajectory.tum.
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
@@ -72,7 +73,7 @@ class ReplayRecorder {
   int block_size_voxels_;
   std::vector<VoxelState> states_;         // as last recorded, over the grid
   std::vector<VoxelState> buffer_;         // StatesInBox's answer
-  Eigen::Vector3i dirty_lo_, dirty_hi_;    // voxel box to scan (empty when lo > hi)
+  Eigen::AlignedBox3i dirty_;              // voxels to scan at the next scan (inclusive corners)
   double last_scan_s_ = -1e300;
   std::uint32_t last_frame_ = 0;
   std::ofstream changes_, iterations_;
