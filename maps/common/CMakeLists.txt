@@ -1,5 +1,5 @@
 # Occupancy semantics and the 8^3 block storage shared by the map backends (no plugin glue).
-mavex_algorithm(mavex_map_common SOURCES src/block_grid.cpp src/surface_band.cpp)
+mavex_algorithm(mavex_map_common SOURCES src/block_grid.cpp src/block_grid_integrate.cpp src/block_grid_queries.cpp src/surface_band.cpp)
 # The band loop vectorises only when a select may evaluate both sides: these flags change no
 # result (no reassociation, IEEE arithmetic), they let the compiler compute masked-off lanes.
 set_source_files_properties(src/surface_band.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math")

@@ -1,7 +1,7 @@
 # The lattice library every lattice planner shares (no plugin glue): lattice keys, best-first
 # search and shortcutting; seed 000's 4D state lattice with its swaths, the view-frustum tables
 # and Alg. 1, Alg. 2 and the orienteering heuristic.
-mavex_algorithm(mavex_lattice SOURCES src/state_cache.cpp src/state_lattice.cpp src/view_tables.cpp src/lattice_gain.cpp src/coverage.cpp src/orienteering.cpp LINK nlohmann_json::nlohmann_json)
+mavex_algorithm(mavex_lattice SOURCES src/state_cache.cpp src/state_lattice.cpp src/view_tables.cpp src/view_tables_io.cpp src/view_gain.cpp src/lattice_gain.cpp src/coverage.cpp src/orienteering.cpp LINK nlohmann_json::nlohmann_json)
 # Seed 000's coverage path and its orienteering MIP with COIN-OR CBC (Debian coinor-libcbc-dev),
 # apart: only lattice_coverage links CBC.
 find_package(PkgConfig REQUIRED)

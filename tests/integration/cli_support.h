@@ -13,6 +13,9 @@ namespace mavex_test {
 
 namespace fs = std::filesystem;
 
+/// The closed-loop config small enough for tests (two rooms at 0.2 m).
+inline const std::string kSmallRun = MAVEX_SOURCE_DIR "/tests/data/configs/two_rooms_run.yaml";
+
 struct Outcome {
   int code = -1;
   std::string output;  // stdout and stderr
@@ -51,6 +54,14 @@ inline fs::path FreshDir(const std::string& name) {
   const fs::path dir = fs::temp_directory_path() / "mavex_cli_test" / name;
   fs::remove_all(dir);
   return dir;
+}
+
+/// `yaml` written to a file of the tests' scratch folder.
+inline fs::path Write(const std::string& name, const std::string& yaml) {
+  const fs::path dir = fs::temp_directory_path() / "mavex_cli_test";
+  fs::create_directories(dir);
+  std::ofstream(dir / name) << yaml;
+  return dir / name;
 }
 
 /// A summary without the fields that hold wall-clock times.

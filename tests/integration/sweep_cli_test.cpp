@@ -20,7 +20,6 @@ using ::testing::HasSubstr;
 using namespace mavex_test;
 
 const std::string kTwoWorlds = MAVEX_SOURCE_DIR "/tests/data/sweeps/two_worlds.yaml";
-const std::string kSmallRun = MAVEX_SOURCE_DIR "/tests/data/configs/two_rooms_run.yaml";
 
 std::string ReadText(const fs::path& file) {
   std::ifstream in(file, std::ios::binary);

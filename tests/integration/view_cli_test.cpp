@@ -14,7 +14,6 @@ namespace {
 using namespace mavex_test;
 using ::testing::HasSubstr;
 
-const std::string kSmallRun = MAVEX_SOURCE_DIR "/tests/data/configs/two_rooms_run.yaml";
 
 // Occupied voxels of a saved map.bt, pruned leaves counted by the voxels they stand for.
 std::int64_t OccupiedVoxels(const fs::path& file) {

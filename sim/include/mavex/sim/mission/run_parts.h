@@ -1,0 +1,47 @@
+#pragma once
+// Assembling a run: the world and the plugins of an experiment, each handed its Context, in
+// the order of docs/architecture.md (world, map, sensor, vehicle, utilities, path planner, goal
+// selector), destroyed in reverse; and the start pose checked against them.
+#include <map>
+#include <string>
+#include <vector>
+
+#include "mavex/core/context.h"
+#include "mavex/core/goal_selector.h"
+#include "mavex/core/map.h"
+#include "mavex/core/path_planner.h"
+#include "mavex/core/registry.h"
+#include "mavex/core/sensor.h"
+#include "mavex/core/utility.h"
+#include "mavex/core/vehicle.h"
+#include "mavex/sim/experiment.h"
+#include "mavex/sim/loaded_world.h"
+
+namespace mavex::sim {
+
+struct RunParts {
+  LoadedWorld world;
+  Aabb bounds_W;                                    // the exploration bounds
+  double sampling_min_z_m = 0.0, sampling_max_z_m = 0.0;  // mission.sampling_z_m, else the bounds' z
+  Handle<Map> map;
+  Handle<Sensor> sensor;
+  Handle<Vehicle> vehicle;
+  std::vector<Handle<Utility>> utility_handles;
+  std::map<std::string, Utility*> utilities;        // by name (the key under `utilities`)
+  Handle<PathPlanner> planner;                      // null when the goal selector needs none
+  Handle<GoalSelector> selector;
+};
+
+/// Loads the world and creates every plugin of the experiment into `parts` (each sees in its
+/// Context what was built before it; only the sensor sees the world). Errors are those of
+/// LoadWorld and Registry::Create (a plugin's, naming its block).
+void BuildRunParts(const Experiment& experiment, const Registry& registry, Logger& logger, RunParts& parts);
+
+/// mission.start as a pose; throws ConfigError (at mission.start) for a start outside the
+/// bounds, in a solid or nearer a surface than the vehicle's body radius.
+Pose CheckedStart(const Experiment& experiment, const RunParts& parts);
+
+/// A ConfigError at mission.start of the experiment's file.
+ConfigError StartError(const ConfigDocument& document, const std::string& message);
+
+}  // namespace mavex::sim
