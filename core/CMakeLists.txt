@@ -13,6 +13,7 @@ add_library(mavex_core SHARED
   src/context.cpp
   src/errors.cpp
   src/interfaces.cpp
+  src/postconditions.cpp
   src/registry.cpp
   src/stop_condition.cpp
   src/types.cpp

@@ -14,6 +14,7 @@
 #include "mavex/core/utility.h"
 #include "mavex/core/vehicle.h"
 #include "mavex/core/world.h"
+#include "postconditions.h"
 
 namespace mavex {
 namespace {
@@ -228,6 +229,7 @@ DepthFrame Sensor::Render(const Pose& X_WB, double time_s) {
   frame.depth_m.assign(static_cast<std::size_t>(specs_.intrinsics.width_px) * specs_.intrinsics.height_px,
                        std::numeric_limits<float>::quiet_NaN());
   Guarded([&] { DoRender(frame); });
+  postconditions::CheckFrame(*this, frame);
   return frame;
 }
 
@@ -248,7 +250,9 @@ void Vehicle::Follow(const Path& path_W) {
 
 VehicleStep Vehicle::Advance(double dt_s) {
   if (!std::isfinite(dt_s) || dt_s <= 0.0) throw UsageError("Vehicle::Advance: dt must be finite and > 0, got " + std::to_string(dt_s));
-  return Guarded([&] { return DoAdvance(dt_s); });
+  const VehicleStep step = Guarded([&] { return DoAdvance(dt_s); });
+  postconditions::CheckStep(*this, step, dt_s);
+  return step;
 }
 
 double VehicleSpecs::PlanningRadiusM(double resolution_m) const {
@@ -258,7 +262,9 @@ double VehicleSpecs::PlanningRadiusM(double resolution_m) const {
 double Vehicle::SegmentTimeS(const Pose& a_W, const Pose& b_W) const {
   RequireFinite(a_W, "Vehicle::SegmentTimeS", "start");
   RequireFinite(b_W, "Vehicle::SegmentTimeS", "end");
-  return Guarded([&] { return DoSegmentTimeS(a_W, b_W); });
+  const double time_s = Guarded([&] { return DoSegmentTimeS(a_W, b_W); });
+  postconditions::CheckSegmentTime(*this, time_s);
+  return time_s;
 }
 
 double Vehicle::PathTimeS(const Path& path_W) const {
@@ -297,6 +303,7 @@ PlanResult PathPlanner::Plan(const PlanRequest& request, const StopCondition& st
   const auto start = std::chrono::steady_clock::now();
   PlanResult result = Guarded([&] { return DoPlan(request, stop); });
   busy_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  postconditions::CheckPlan(*this, "PathPlanner::Plan", result, request.start_W, request.objective ? nullptr : &request.goal_W);
   result.length_m = result.path_W.LengthM();
   return result;
 }
@@ -312,7 +319,10 @@ std::vector<PlanResult> PathPlanner::PlanMany(const Pose& start_W, const std::ve
     throw RuntimeError((origin().empty() ? "" : origin() + ": ") + "PathPlanner::PlanMany: the plugin returned " + std::to_string(results.size()) +
                        " results for " + std::to_string(goals_W.size()) + " goals");
   }
-  for (PlanResult& result : results) result.length_m = result.path_W.LengthM();
+  for (std::size_t i = 0; i < results.size(); ++i) {
+    postconditions::CheckPlan(*this, "PathPlanner::PlanMany", results[i], start_W, &goals_W[i]);
+    results[i].length_m = results[i].path_W.LengthM();
+  }
   return results;
 }
 
@@ -346,7 +356,9 @@ const char* ToString(GoalResult::Status status) {
 GoalResult GoalSelector::Select(const GoalRequest& request, const StopCondition& stop) {
   RequireFinite(request.current_W, "GoalSelector::Select", "current pose");
   if (!std::isfinite(request.time_s)) throw UsageError("GoalSelector::Select: time is not finite");
-  return Guarded([&] { return DoSelect(request, stop); });
+  GoalResult result = Guarded([&] { return DoSelect(request, stop); });
+  postconditions::CheckSelection(*this, result, request.current_W);
+  return result;
 }
 
 std::vector<const FrontierBlock*> UsableFrontierBlocks(const Map& map, int min_voxels, const std::vector<std::uint64_t>& blacklisted) {
@@ -390,7 +402,9 @@ UtilityResult Utility::Evaluate(const UtilityRequest& request) {
   if (request.given_W && !specs_.marginal) {
     throw UsageError("Utility::Evaluate: given views passed to a utility that is not marginal");
   }
-  return Guarded([&] { return DoEvaluate(request); });
+  UtilityResult result = Guarded([&] { return DoEvaluate(request); });
+  postconditions::CheckUtility(*this, result);
+  return result;
 }
 
 void Utility::Observed(const Pose& view_W) {
