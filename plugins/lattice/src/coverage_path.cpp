@@ -99,7 +99,7 @@ PlanResult CoveragePlanner::Plan(const PlanRequest& request, const StopCondition
     return result;
   }
   const Path shortest = forward.PathTo(goal.key());
-  if (budget < l_min) return Finish(shortest, 0.0, "the budget " + FormatNumber(budget) + " s is below l_min " + FormatNumber(l_min) + " s: the shortest path", start_time);
+  if (budget < l_min) return Finish(shortest, request.goal_W, 0.0, "the budget " + FormatNumber(budget) + " s is below l_min " + FormatNumber(l_min) + " s: the shortest path", start_time);
 
   // The ellipse l(a, s) + l(s, b) <= B, less the goal, drawn without replacement.
   const std::unordered_map<LatticeKey, double> to = CostsTo(goal, budget, stop);
@@ -113,7 +113,7 @@ PlanResult CoveragePlanner::Plan(const PlanRequest& request, const StopCondition
     std::swap(ellipse[i], ellipse[i + std::uniform_int_distribution<std::size_t>(0, ellipse.size() - 1 - i)(rng_)]);
   }
   ellipse.resize(std::min<std::size_t>(ellipse.size(), static_cast<std::size_t>(config_.samples)));
-  if (ellipse.empty()) return Finish(shortest, 0.0, "no lattice state within the budget's ellipse: the shortest path", start_time);
+  if (ellipse.empty()) return Finish(shortest, request.goal_W, 0.0, "no lattice state within the budget's ellipse: the shortest path", start_time);
 
   // Weights: C(s_i | s_1 .. s_{i-1}), the modular surrogate.
   Utility& objective = request.objective && request.objective->specs().marginal ? *request.objective : utility_;
@@ -175,7 +175,7 @@ PlanResult CoveragePlanner::Plan(const PlanRequest& request, const StopCondition
       if (flown) path.waypoints_W.insert(path.waypoints_W.end(), leg->waypoints_W.begin() + 1, leg->waypoints_W.end());
     }
     if (flown && vehicle_.PathTimeS(path) <= budget + 1e-9) {
-      return Finish(path, solution.objective,
+      return Finish(path, request.goal_W, solution.objective,
                     "through " + std::to_string(solution.route.size() - 2) + " of " + std::to_string(ellipse.size()) + " drawn states by " + solved, start_time);
     }
     std::size_t drop = 1;
@@ -189,14 +189,15 @@ PlanResult CoveragePlanner::Plan(const PlanRequest& request, const StopCondition
     solution.objective -= instance.weight[solution.route[drop]];
     solution.route.erase(solution.route.begin() + static_cast<std::ptrdiff_t>(drop));
   }
-  return Finish(shortest, 0.0, "no drawn state fits the budget when flown: the shortest path", start_time);
+  return Finish(shortest, request.goal_W, 0.0, "no drawn state fits the budget when flown: the shortest path", start_time);
 }
 
-PlanResult CoveragePlanner::Finish(const Path& path, double objective, const std::string& how, std::chrono::steady_clock::time_point start) const {
+PlanResult CoveragePlanner::Finish(const Path& path, const Pose& goal_W, double objective, const std::string& how,
+                                   std::chrono::steady_clock::time_point start) const {
   PlanResult r;
-  r.status = Status::kFound;
   r.path_W = path;
-  r.cost_s = vehicle_.PathTimeS(path);
+  r.status = JoinGoal(r.path_W, goal_W, collision_.map(), lattice_.setup().safety_radius_m) ? Status::kFound : Status::kPartial;
+  r.cost_s = vehicle_.PathTimeS(r.path_W);
   r.objective = objective;
   r.message = "coverage path " + how + ": objective " + FormatNumber(std::round(objective)) + " faces, " +
               FormatNumber(std::round(Seconds(start) * 1e4) / 10.0) + " ms";

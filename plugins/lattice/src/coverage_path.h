@@ -58,7 +58,9 @@ class CoveragePlanner {
  private:
   std::unordered_map<LatticeKey, double> CostsTo(const LatticeState& goal, double bound, const StopCondition& stop);
   std::optional<Path> Segment(const Pose& from_W, const LatticeState& to, const StopCondition& stop);
-  PlanResult Finish(const Path& path, double objective, const std::string& how, std::chrono::steady_clock::time_point start) const;
+  // The flown path as a plan, joined to the goal (JoinGoal: else partial).
+  PlanResult Finish(const Path& path, const Pose& goal_W, double objective, const std::string& how,
+                    std::chrono::steady_clock::time_point start) const;
 
   LatticeCoverageConfig config_;
   const Vehicle& vehicle_;

@@ -371,4 +371,12 @@ Path LatticeSearch::PathTo(LatticeKey key) const {
   return path;
 }
 
+bool JoinGoal(Path& path_W, const Pose& goal_W, const Map& map, double safety_radius_m) {
+  const Pose& last = path_W.waypoints_W.back();
+  if ((last.position_W - goal_W.position_W).norm() <= 1e-9) return true;
+  if (!map.IsSweptSphereFree(last.position_W, goal_W.position_W, safety_radius_m, UnknownSpace::kBlocked)) return false;
+  path_W.waypoints_W.emplace_back(goal_W.position_W, last.yaw_rad);
+  return true;
+}
+
 }  // namespace mavex::lattice

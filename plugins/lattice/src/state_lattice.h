@@ -178,6 +178,12 @@ class LatticeCollision {
 /// turns while it flies (then the paths are near-shortest), kept as lattice_shortest had it.
 BestFirstSearch::Heuristic TimeToHeuristic(const StateLattice& lattice, const Vehicle& vehicle, const LatticeState& goal);
 
+/// A lattice path to the goal's state ends where that state sits, which need not be the goal: it
+/// is joined to the goal by a straight segment when its swept sphere is free of occupied and
+/// unknown space. True when the path then ends at the goal (a plan is kFound), false when it
+/// stops short (kPartial).
+bool JoinGoal(Path& path_W, const Pose& goal_W, const Map& map, double safety_radius_m);
+
 /// One search over the lattice from a pose: Dijkstra (no heuristic) or A*. The start joins the
 /// lattice through the nearby free states a free straight segment reaches (or, when its own
 /// sphere is not free, through the segment that leaves its voxel, as a vehicle that came too close

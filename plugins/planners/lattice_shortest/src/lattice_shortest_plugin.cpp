@@ -75,12 +75,8 @@ class LatticeShortest final : public PathPlanner {
     PlanResult result;
     result.path_W = search.PathTo(key);
     // A goal off the lattice is joined by a free straight segment when there is one.
-    const Pose& last = result.path_W.waypoints_W.back();
-    if (!partial && (last.position_W - goal_W.position_W).norm() > 1e-9 &&
-        map_.IsSweptSphereFree(last.position_W, goal_W.position_W, lattice_.setup().safety_radius_m, UnknownSpace::kBlocked)) {
-      result.path_W.waypoints_W.emplace_back(goal_W.position_W, last.yaw_rad);
-    }
-    result.status = partial ? Status::kPartial : Status::kFound;
+    const bool reached = !partial && JoinGoal(result.path_W, goal_W, map_, lattice_.setup().safety_radius_m);
+    result.status = reached ? Status::kFound : Status::kPartial;
     result.cost_s = vehicle_.PathTimeS(result.path_W);
     result.iterations = static_cast<std::int64_t>(search.search().settled());
     result.message = "lattice path through " + std::to_string(search.search().settled()) + " settled states";

@@ -1,6 +1,7 @@
-#include "map_conformance.h"
+#include "mavex/conformance/map_conformance.h"
 
 #include <gmock/gmock.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <fstream>
@@ -10,6 +11,9 @@
 #include "mavex/core/errors.h"
 
 namespace mavex::conformance {
+
+// A program that links every suite and instantiates only its own role's is no failure.
+GTEST_ALLOW_UNINSTANTIATED_PARAMETERIZED_TEST(MapConformance);
 namespace {
 
 // A pinhole camera at `eye` with yaw `yaw` (optical axis horizontal), 64 x 48, 90 deg.
@@ -70,11 +74,13 @@ void IntegrateRandomFrames(Map& map, int frames, unsigned seed) {
 void MapConformance::SetUp() { registry_.LoadFolders(Registry::SearchPath()); }
 
 Handle<Map> MapConformance::Make(double resolution_m, const std::string& extra) {
-  static ConfigSource source{"conformance", {}};
-  const std::string yaml = "{type: " + GetParam() + ", resolution_m: " + std::to_string(resolution_m) + extra + "}";
+  static ConfigSource source{"conformance:map", {}};
+  YAML::Node node = YAML::Load(GetParam().params);
+  node["resolution_m"] = resolution_m;
+  for (const auto& item : YAML::Load(extra)) node[item.first.as<std::string>()] = item.second;
   Context context;
   context.block = "map";
-  return registry_.Create<Map>(GetParam(), ConfigBlock{YAML::Load(yaml), "map", &source, {"type"}}, context);
+  return registry_.Create<Map>(GetParam().type, ConfigBlock{node, "map", &source, {"type"}}, context);
 }
 
 TEST_P(MapConformance, AWallAheadGivesFreeOccupiedAndUnknown) {
@@ -102,7 +108,7 @@ TEST_P(MapConformance, ObservedFacesAreTheFacesOfAWallTowardsTheCamera) {
     EXPECT_EQ(probe->ObservedFaceCount(), 0);
     return;
   }
-  const Handle<Map> map = Make(0.1, ", face_min_pixels: 1");  // 64 x 48 px: a face 2 m away covers 2.7 px
+  const Handle<Map> map = Make(0.1, "{face_min_pixels: 1}");  // 64 x 48 px: a face 2 m away covers 2.7 px
   map->Integrate(Frame({0.05, 0.05, 0.05}, 0.0, 2.0f));  // the wall's voxels at x 2.0-2.1
   map->ObservedFacesInBox({0, -30, -30}, {40, 60, 60}, masks.data());
   std::int64_t bits = 0, towards = 0;
@@ -262,7 +268,7 @@ TEST_P(MapConformance, RaycastStopsAtTheFirstOccupiedVoxel) {
 TEST_P(MapConformance, SavesAndLoadsBtAndWritesPly) {
   const Handle<Map> map = Make();
   IntegrateRandomFrames(*map, 3, 7);
-  const auto dir = std::filesystem::temp_directory_path() / ("mavex_conformance_" + GetParam());
+  const auto dir = std::filesystem::temp_directory_path() / ("mavex_conformance_" + FileSafe(GetParam().type) + "_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   map->Save(dir / "map.bt");
   map->Save(dir / "map.ply");
