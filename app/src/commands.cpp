@@ -23,7 +23,7 @@ namespace mavex::cli {
 namespace fs = std::filesystem;
 
 Experiment LoadExperiment(const ConfigArgs& args, Registry& registry) {
-  ConfigDocument document = ConfigDocument::Load(args.config, args.overrides);
+  ConfigDocument document = ConfigDocument::Load(args.config, args.overrides, args.unsets);
   for (const std::string& note : document.notes()) std::cerr << "note: " << note << "\n";
   Experiment experiment = CheckExperiment(std::move(document), registry);
   if (experiment.world && !experiment.world->name.empty()) {

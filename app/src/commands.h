@@ -14,6 +14,7 @@ namespace mavex::cli {
 struct ConfigArgs {
   std::filesystem::path config;
   std::vector<std::string> overrides;  // --set KEY.PATH=VALUE, in order
+  std::vector<std::string> unsets;     // --unset KEY.PATH, applied before every --set
 };
 /// Checks the config, then that a named world is shipped (the core does not know the catalog).
 Experiment LoadExperiment(const ConfigArgs& args, Registry& registry);

@@ -38,7 +38,7 @@ std::vector<std::string> ValidateRuns(const ex::Sweep& sweep, const std::vector<
   std::vector<std::string> effective;
   for (const ex::RunSpec& run : runs) {
     try {
-      const Experiment experiment = LoadExperiment(ConfigArgs{run.config, run.overrides}, registry);
+      const Experiment experiment = LoadExperiment(ConfigArgs{run.config, run.overrides, {}}, registry);
       const std::vector<std::string> missing = experiment.MissingForRun();
       if (!missing.empty()) throw ConfigError("a run needs the blocks " + JoinNames(missing) + ", which the config does not give");
       effective.push_back(experiment.EffectiveYaml(registry));

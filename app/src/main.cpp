@@ -18,6 +18,9 @@ void AddConfigOptions(CLI::App& command, mavex::cli::ConfigArgs& args, bool conf
   command.add_option("--set", args.overrides, "override a config key: KEY.PATH=VALUE (VALUE is YAML)")
       ->allow_extra_args(false)
       ->take_all();
+  command.add_option("--unset", args.unsets, "remove a key of the config file: KEY.PATH (before every --set)")
+      ->allow_extra_args(false)
+      ->take_all();
 }
 
 int Report(const char* kind, const std::exception& error, int code) {

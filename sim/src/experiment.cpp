@@ -103,14 +103,15 @@ std::string ReadFile(const fs::path& file) {
 
 // ---- ConfigDocument --------------------------------------------------------------------------
 
-ConfigDocument ConfigDocument::Load(const fs::path& file, const std::vector<std::string>& overrides) {
-  ConfigDocument document = Parse(ReadFile(file), file.string(), overrides);
+ConfigDocument ConfigDocument::Load(const fs::path& file, const std::vector<std::string>& overrides,
+                                    const std::vector<std::string>& unsets) {
+  ConfigDocument document = Parse(ReadFile(file), file.string(), overrides, unsets);
   document.base_dir_ = fs::absolute(file).parent_path();
   return document;
 }
 
 ConfigDocument ConfigDocument::Parse(const std::string& yaml, const std::string& name,
-                                     const std::vector<std::string>& overrides) {
+                                     const std::vector<std::string>& overrides, const std::vector<std::string>& unsets) {
   ConfigDocument document;
   document.source_.file = name;
   document.base_dir_ = fs::current_path();
@@ -129,8 +130,40 @@ ConfigDocument ConfigDocument::Parse(const std::string& yaml, const std::string&
     diagnostics.ThrowIfAny();
   }
   CheckDuplicateKeys(document.root_, "", document.source_, document.problems_);
+  document.ApplyUnsets(unsets);
   document.ApplyOverrides(overrides);
   return document;
+}
+
+void ConfigDocument::ApplyUnsets(const std::vector<std::string>& unsets) {
+  for (const std::string& key_path : unsets) {
+    const std::string where = "--unset " + key_path;
+    YAML::Node node;
+    node.reset(root_);
+    std::size_t begin = 0;
+    std::string walked;
+    while (true) {
+      const std::size_t dot = std::min(key_path.find('.', begin), key_path.size());
+      const std::string key = key_path.substr(begin, dot - begin);
+      const YAML::Node next = Lookup(node, key);
+      if (key.empty() || !next.IsDefined()) {
+        std::vector<std::string> known;
+        if (node.IsMap()) {
+          for (const auto& item : node) known.push_back(item.first.as<std::string>());
+        }
+        problems_.Add(where, key_path, "the file has no key '" + key_path + "'" +
+                                           (known.empty() ? std::string() : "; under '" + (walked.empty() ? std::string("the root") : walked) + "' it has " + JoinNames(known)));
+        break;
+      }
+      if (dot == key_path.size()) {
+        node.remove(key);
+        break;
+      }
+      walked += (walked.empty() ? "" : ".") + key;
+      node.reset(next);
+      begin = dot + 1;
+    }
+  }
 }
 
 void ConfigDocument::ApplyOverrides(const std::vector<std::string>& overrides) {

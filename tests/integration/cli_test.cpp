@@ -197,6 +197,21 @@ TEST(Cli, SetSwitchesAPluginTypeAndDropsTheOldPluginsKeys) {
   EXPECT_THAT(same.output, Not(HasSubstr("dropped")));
 }
 
+TEST(Cli, UnsetRemovesAKeyOfTheFileBeforeEverySet) {
+  const std::string config = MAVEX_SOURCE_DIR "/tests/data/configs/two_rooms_run.yaml";
+  const Outcome o = Mavex("validate " + config + " --unset metrics.min_face_pixels --effective -");
+  ASSERT_EQ(o.code, 0) << o.output;
+  EXPECT_THAT(o.output, HasSubstr("min_face_pixels: 25  # default"));
+  // A whole block goes, and a --set builds it anew whatever its order on the command line.
+  const Outcome block = Mavex("validate " + config + " --set goal_selector.type=nbvp --unset goal_selector --effective -");
+  ASSERT_EQ(block.code, 0) << block.output;
+  EXPECT_THAT(block.output, HasSubstr("type: nbvp"));
+  const Outcome missing = Mavex("validate " + config + " --unset goal_selector.max_plan");
+  EXPECT_EQ(missing.code, 2);
+  EXPECT_THAT(missing.output, HasSubstr("--unset goal_selector.max_plan: goal_selector.max_plan: the file has no key "
+                                        "'goal_selector.max_plan'; under 'goal_selector' it has type"));
+}
+
 TEST(Cli, EffectiveConfigIsItselfValid) {
   const fs::path effective = fs::temp_directory_path() / "mavex_cli_test" / "effective.yaml";
   Outcome o = Mavex("validate " + Write("valid.yaml", kValid).string() + " --effective " + effective.string());

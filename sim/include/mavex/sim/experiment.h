@@ -29,12 +29,16 @@ class ConfigDocument {
   /// An override that changes a plugin block's type (`goal_selector.type=nearest_frontier`,
   /// `utilities.entropy.type=...`) drops the block's other keys from the file, which were the
   /// old plugin's (keys set by earlier overrides stay); notes() says which.
+  /// `unsets` ("a.b.c", --unset) remove keys of the file before any override is applied; a key
+  /// the file does not hold is a problem.
   static ConfigDocument Load(const std::filesystem::path& file,
-                             const std::vector<std::string>& overrides = {});
+                             const std::vector<std::string>& overrides = {},
+                             const std::vector<std::string>& unsets = {});
   /// The same from text; `name` stands in for the file name in messages, relative paths in the
   /// config resolve against the current directory.
   static ConfigDocument Parse(const std::string& yaml, const std::string& name,
-                              const std::vector<std::string>& overrides = {});
+                              const std::vector<std::string>& overrides = {},
+                              const std::vector<std::string>& unsets = {});
 
   const YAML::Node& root() const { return root_; }
   const ConfigSource& source() const { return source_; }
@@ -46,6 +50,7 @@ class ConfigDocument {
 
  private:
   ConfigDocument() = default;
+  void ApplyUnsets(const std::vector<std::string>& unsets);
   void ApplyOverrides(const std::vector<std::string>& overrides);
 
   YAML::Node root_;
