@@ -12,7 +12,7 @@ add_library(mavex_sim STATIC
   src/mission/frontier_ledger.cpp
   src/mission/judge.cpp
   src/mission/run_files.cpp
-  src/mission/run_parts.cpp
+  src/mission/assembly.cpp
   src/path_check.cpp
   src/replay.cpp
   src/world_file.cpp)
@@ -37,7 +37,7 @@ endif()
 
 # Assembling a run from the shipped plugins (label plugin: loaded from the build tree).
 if(MAVEX_BUILD_TESTS)
-  add_executable(sim_plugin_tests tests/run_parts_test.cpp)
+  add_executable(sim_plugin_tests tests/assembly_test.cpp)
   target_link_libraries(sim_plugin_tests PRIVATE mavex_sim GTest::gtest_main GTest::gmock)
   target_compile_definitions(sim_plugin_tests PRIVATE MAVEX_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
   add_dependencies(sim_plugin_tests mavex_octree_map mavex_depth_camera mavex_multirotor mavex_rrt_star_planner

@@ -12,7 +12,7 @@
 #include "mavex/sim/mission/frontier_ledger.h"
 #include "mavex/sim/mission/judge.h"
 #include "mavex/sim/mission/run_files.h"
-#include "mavex/sim/mission/run_parts.h"
+#include "mavex/sim/mission/assembly.h"
 #include "mavex/sim/path_check.h"
 #include "mavex/sim/replay.h"
 
@@ -31,12 +31,12 @@ std::string Vec(const Eigen::Vector3d& v) {
 
 // The loop of seed 001 §IV: select a goal among the frontier's candidates, fly the path to it
 // at the sensor rate (each frame rendered, integrated into the map and judged), until no
-// frontier is left, the time cap, `stuck`, or an interrupt. The parts it drives: RunParts (the
+// frontier is left, the time cap, `stuck`, or an interrupt. The parts it drives: AssembledRun (the
 // plugins), Judge (the ground truth's view), FrontierLedger (blocks given up on), RunFiles and
 // ReplayRecorder (the run directory).
 class Mission {
  public:
-  Mission(const Experiment& experiment, RunParts& parts, const GroundTruth& truth, RunFiles& files, const MissionOptions& options)
+  Mission(const Experiment& experiment, AssembledRun& parts, const GroundTruth& truth, RunFiles& files, const MissionOptions& options)
       : experiment_(experiment),
         config_(experiment.mission),
         parts_(parts),
@@ -238,7 +238,7 @@ class Mission {
 
   const Experiment& experiment_;
   const MissionConfig& config_;
-  RunParts& parts_;
+  AssembledRun& parts_;
   Map& map_;
   Sensor& sensor_;
   Vehicle& vehicle_;
@@ -323,7 +323,7 @@ Json Mission::Summary() const {
 
 // The ground truth of the run: the explorable set the start's flood fill reaches, which must
 // leave the vehicle room to move.
-GroundTruth JudgedTruth(const Experiment& experiment, const RunParts& parts, const Pose& start, Logger& logger) {
+GroundTruth JudgedTruth(const Experiment& experiment, const AssembledRun& parts, const Pose& start, Logger& logger) {
   const double resolution = experiment.metrics.resolution_m.value_or(parts.map->specs().resolution_m);
   GroundTruth truth(*parts.world.world, GroundTruthOptions{resolution, parts.bounds_W, start.position_W, experiment.metrics.explorable == "enclosed"});
   for (const std::string& warning : truth.warnings()) logger.Log(LogLevel::kWarning, warning);
@@ -359,8 +359,8 @@ Json RunMission(const Experiment& experiment, const Registry& registry, const Mi
   const std::vector<std::string> missing = experiment.MissingForRun();
   if (!missing.empty()) throw ConfigError(experiment.document.source().file.string() + ": a run needs the blocks " + JoinNames(missing));
   StderrLogger logger(LogLevel::kWarning);
-  RunParts parts;
-  BuildRunParts(experiment, registry, logger, parts);
+  AssembledRun parts;
+  AssembleRun(experiment, registry, logger, parts);
   const Pose start = CheckedStart(experiment, parts);
   const GroundTruth truth = JudgedTruth(experiment, parts, start, logger);
 

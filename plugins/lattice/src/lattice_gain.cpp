@@ -55,7 +55,7 @@ double NarrowRadiusM(const LatticeGainConfig& config, const std::string& block, 
 
 namespace {
 
-struct Scored {
+struct ScoredState {
   GoalCandidate candidate;
   LatticeKey key;
 };
@@ -63,7 +63,7 @@ struct Scored {
 // What one search over a lattice found (its search kept for the chosen state's path).
 struct Pass {
   std::unique_ptr<LatticeSearch> search;
-  std::vector<Scored> scored;
+  std::vector<ScoredState> scored;
   std::string summary;
   bool stopped = false;
 };
@@ -159,14 +159,14 @@ GoalResult SelectByGain(const LatticeGainConfig& config, const GainTools& tools,
     result.message = "no free lattice state joins the current pose";
     return result;
   }
-  std::vector<Scored>& scored = pass.scored;
+  std::vector<ScoredState>& scored = pass.scored;
   if (scored.empty()) {
     result.status = pass.stopped ? GoalResult::Status::kStopped : GoalResult::Status::kExhausted;
     result.message = "no reachable lattice state near a frontier sees unknown space: " + summary;
     return result;
   }
-  std::stable_sort(scored.begin(), scored.end(), [](const Scored& a, const Scored& b) { return a.candidate.utility > b.candidate.utility; });
-  const Scored& chosen = scored.front();
+  std::stable_sort(scored.begin(), scored.end(), [](const ScoredState& a, const ScoredState& b) { return a.candidate.utility > b.candidate.utility; });
+  const ScoredState& chosen = scored.front();
   for (std::size_t i = 0; i < scored.size() && static_cast<int>(i) < config.recorded_candidates; ++i) result.candidates.push_back(scored[i].candidate);
 
   PlanResult plan;

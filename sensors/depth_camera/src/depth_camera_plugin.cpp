@@ -76,9 +76,9 @@ SensorSpecs MakeSpecs(const DepthCameraConfig& c) {
   return specs;
 }
 
-class DepthCamera final : public Sensor {
+class DepthCameraSensor final : public Sensor {
  public:
-  DepthCamera(const DepthCameraConfig& config, const Context& context)
+  DepthCameraSensor(const DepthCameraConfig& config, const Context& context)
       : Sensor(MakeSpecs(config)),
         world_(context.world()),
         renderer_(specs().intrinsics, config.min_range_m, config.range_m),
@@ -116,7 +116,7 @@ class DepthCamera final : public Sensor {
 };
 
 void RegisterPlugins(Registrar& registrar) {
-  registrar.AddSensor<DepthCamera, DepthCameraConfig>(
+  registrar.AddSensor<DepthCameraSensor, DepthCameraConfig>(
       "depth_camera", "pinhole depth camera ray cast against the world (Embree), with optional noise");
 }
 

@@ -57,11 +57,15 @@ TEST_P(GoalSelectorConformance, FindsAGoalWithAClearPathAfterALookAround) {
   EXPECT_TRUE(scene_->bounds().Contains(goal.goal_W.position_W)) << "a goal outside the exploration bounds";
   EXPECT_TRUE(std::isfinite(selector_->CurrentUtility(goal)));
   const std::vector<std::uint64_t> usable = UsableMortons(map, request);
-  if (goal.target_block != 0) EXPECT_TRUE(std::binary_search(usable.begin(), usable.end(), goal.target_block)) << "the target is no usable block";
+  if (goal.target_block != 0) {
+    EXPECT_TRUE(std::binary_search(usable.begin(), usable.end(), goal.target_block)) << "the target is no usable block";
+  }
   for (const GoalCandidate& c : goal.candidates) {
     EXPECT_TRUE(c.pose_W.IsFinite());
     EXPECT_TRUE(std::isfinite(c.utility));
-    if (c.block != 0) EXPECT_TRUE(std::binary_search(usable.begin(), usable.end(), c.block)) << "a candidate of no usable block";
+    if (c.block != 0) {
+      EXPECT_TRUE(std::binary_search(usable.begin(), usable.end(), c.block)) << "a candidate of no usable block";
+    }
   }
 }
 

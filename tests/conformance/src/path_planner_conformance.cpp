@@ -76,7 +76,9 @@ TEST_P(PathPlannerConformance, ThePartialPathToAnUnsafeGoalIsClear) {
   request.allow_partial = true;
   const PlanResult result = Plan(*planner, request, StopCondition::AfterWallTime(2.0));
   EXPECT_NE(result.status, PlanResult::Status::kFound) << "a goal inside a wall cannot be reached";
-  if (result.ok()) EXPECT_TRUE(Clear(result.path_W));
+  if (result.ok()) {
+    EXPECT_TRUE(Clear(result.path_W));
+  }
 }
 
 TEST_P(PathPlannerConformance, TheSameSeedGivesTheSamePath) {
@@ -116,7 +118,9 @@ TEST_P(PathPlannerConformance, PlanManyAnswersEveryGoalAsItsOwnPlan) {
   EXPECT_EQ(results[0].status, PlanResult::Status::kFound) << results[0].message;
   EXPECT_FALSE(results[1].ok());
   for (const PlanResult& result : results) {
-    if (result.ok()) EXPECT_TRUE(Clear(result.path_W));
+    if (result.ok()) {
+      EXPECT_TRUE(Clear(result.path_W));
+    }
   }
 }
 

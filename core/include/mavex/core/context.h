@@ -53,6 +53,7 @@ struct MAVEX_API Context {
   Aabb exploration_bounds_W;                  // where the mission explores (invalid: not set)
   double sampling_min_z_m = -1e9;             // band in which goals are sampled
   double sampling_max_z_m = 1e9;
+  SamplingRegion sampling_region() const { return {exploration_bounds_W, sampling_min_z_m, sampling_max_z_m}; }
 
   const World& world() const;
   const Map& map() const;

@@ -56,6 +56,13 @@ struct Aabb {
   MAVEX_API double VolumeM3() const;
 };
 
+/// Where a plugin may put goals, viewpoints or candidates: the exploration bounds (invalid:
+/// everywhere) and the band of heights goals are sampled in, m (Context::sampling_region()).
+struct SamplingRegion {
+  Aabb bounds_W;
+  double min_z_m = -1e9, max_z_m = 1e9;
+};
+
 /// Occupancy state of a voxel or region. Thresholds on the occupancy probability are the map's.
 enum class VoxelState : std::uint8_t { kUnknown, kFree, kOccupied };
 MAVEX_API const char* ToString(VoxelState state);

@@ -7,16 +7,16 @@
 
 namespace mavex::frontier_entropy {
 
-std::vector<Candidate> SampleCandidates(const Map& map, const GoalRequest& request, const Area& area, int n_c,
+std::vector<Candidate> SampleCandidates(const Map& map, const GoalRequest& request, const SamplingRegion& area, int n_c,
                                         int min_frontier_voxels, std::mt19937_64& rng) {
   // F~ with each block's usable voxels; FrontierBlocks() is sorted by Morton code.
-  struct Usable {
+  struct BlockVoxels {
     std::uint64_t block;
     std::vector<Eigen::Vector3d> voxels;
   };
-  std::vector<Usable> filtered;
+  std::vector<BlockVoxels> filtered;
   for (const FrontierBlock* block : UsableFrontierBlocks(map, min_frontier_voxels, request.blacklisted_blocks)) {
-    Usable usable{block->morton, {}};
+    BlockVoxels usable{block->morton, {}};
     for (const Eigen::Vector3d& voxel : map.FrontierVoxels(*block)) {
       if (area.bounds_W.IsValid() && !area.bounds_W.Contains(voxel)) continue;
       if (FacesUnknownInBounds(map, voxel, area.bounds_W)) usable.voxels.push_back(voxel);
@@ -45,7 +45,7 @@ std::vector<Candidate> SampleCandidates(const Map& map, const GoalRequest& reque
 
 namespace {
 
-struct Scored {
+struct ScoredCandidate {
   Candidate candidate;
   Pose pose_W;                  // position with its chosen yaw
   double entropy = 0.0;         // H(x) at that yaw, in the utility's unit
@@ -106,27 +106,27 @@ YawArc IntersectYawArcs(const YawArc& a, const YawArc& b) {
   return {WrapAngle(a.centre_rad + 0.5 * (lo + hi)), 0.5 * (hi - lo)};
 }
 
-GoalResult SelectByEntropy(const std::vector<Candidate>& candidates, const GoalRequest& request, const Tools& tools,
+GoalResult SelectByEntropy(const std::vector<Candidate>& candidates, const GoalRequest& request, const SelectionInputs& inputs,
                            const SelectOptions& options, const StopCondition& stop) {
   GoalResult result;
   const Pose& start = request.current_W;
-  const VehicleSpecs& v = tools.vehicle.specs();
+  const VehicleSpecs& v = inputs.vehicle.specs();
   const bool any_frontier = std::any_of(candidates.begin(), candidates.end(), [](const Candidate& c) { return !c.current; });
   if (!any_frontier) {
     result.status = GoalResult::Status::kExhausted;
     result.message = "no usable frontier block";
     return result;
   }
-  std::vector<Scored> scored;
+  std::vector<ScoredCandidate> scored;
   for (const Candidate& c : candidates) {
-    Scored s;
+    ScoredCandidate s;
     s.candidate = c;
     // A turn in place keeps the best yaw: one to a lesser yaw would find that yaw's entropy (say
     // beyond the sensor's range) still there when it arrives, and turn back and forth for ever.
-    s.views = Views(BestYaw(tools.utility, c.position_W, start.yaw_rad), options.trade_yaw_for_time && !c.current);
+    s.views = Views(BestYaw(inputs.utility, c.position_W, start.yaw_rad), options.trade_yaw_for_time && !c.current);
     // A turn in place (length 0) must turn far enough to be one.
     const double straight_m = (c.position_W - start.position_W).norm();
-    const YawRate rate = BestYawRate(s.views, start.yaw_rad, straight_m, v, c.current ? tools.min_turn_rad : 0.0);
+    const YawRate rate = BestYawRate(s.views, start.yaw_rad, straight_m, v, c.current ? inputs.min_turn_rad : 0.0);
     s.entropy = rate.entropy;
     s.pose_W = Pose(c.position_W, rate.yaw_rad);
     s.bound = rate.utility;
@@ -153,7 +153,7 @@ GoalResult SelectByEntropy(const std::vector<Candidate>& candidates, const GoalR
   double best_utility = 0.0;
   std::int64_t evaluated = 0;
   for (const std::size_t k : order) {
-    Scored& s = scored[k];
+    ScoredCandidate& s = scored[k];
     if (s.bound <= 0.0) break;  // nothing to see there, or a turn to where it already looks
     if (options.plan_only_possible_winners && best >= 0 && s.bound <= best_utility) break;
     if (stop.ShouldStop(evaluated++)) break;
@@ -165,14 +165,14 @@ GoalResult SelectByEntropy(const std::vector<Candidate>& candidates, const GoalR
       plan.start_W = start;
       plan.goal_W = s.pose_W;
       plan.allow_partial = true;
-      const PlanResult r = tools.planner.Plan(plan, stop);
+      const PlanResult r = inputs.planner.Plan(plan, stop);
       s.report.plan_status = r.status;
       if (!r.ok() || r.path_W.empty()) continue;
       s.path = r.path_W;
       // An unsafe candidate moves to the safe end of its path (§IV-E); its view is scored there.
       const Eigen::Vector3d& end = s.path.waypoints_W.back().position_W;
       if ((end - s.pose_W.position_W).norm() > 1e-6) {
-        s.views = Views(BestYaw(tools.utility, end, s.pose_W.yaw_rad), options.trade_yaw_for_time);
+        s.views = Views(BestYaw(inputs.utility, end, s.pose_W.yaw_rad), options.trade_yaw_for_time);
         s.pose_W.position_W = end;
       }
       // T(W) = max(length / v_max, |yaw change| / w_max) (§IV-F.2), now over the path. A path
@@ -180,7 +180,7 @@ GoalResult SelectByEntropy(const std::vector<Candidate>& candidates, const GoalR
       // turn in place and must turn as far as one: else its T is near 0 and its H, which the
       // vehicle's current view did not clear, would be worth ~1e9 and chosen again and again.
       const bool stays = s.path.LengthM() < kStayM;
-      const YawRate rate = BestYawRate(s.views, start.yaw_rad, s.path.LengthM(), v, stays ? tools.min_turn_rad : 0.0);
+      const YawRate rate = BestYawRate(s.views, start.yaw_rad, s.path.LengthM(), v, stays ? inputs.min_turn_rad : 0.0);
       if (rate.utility <= 0.0) {  // reachable, but nothing to see at the path's end
         s.report.counts_against_block = true;
         continue;
@@ -201,13 +201,13 @@ GoalResult SelectByEntropy(const std::vector<Candidate>& candidates, const GoalR
       best_utility = s.report.utility;
     }
   }
-  for (const Scored& s : scored) result.candidates.push_back(s.report);
+  for (const ScoredCandidate& s : scored) result.candidates.push_back(s.report);
   if (best < 0) {
     result.status = GoalResult::Status::kNoReachable;
     result.message = "no path to any of the " + std::to_string(scored.size() - 1) + " frontier candidates";
     return result;
   }
-  Scored& chosen = scored[best];
+  ScoredCandidate& chosen = scored[best];
   if (options.optimise_path_yaws) {
     // Each waypoint's best yaw among those that slow no segment: within w_max x length / v_max of
     // the previous waypoint's yaw, and with the goal's yaw as reachable over the rest of the path.
@@ -218,7 +218,7 @@ GoalResult SelectByEntropy(const std::vector<Candidate>& candidates, const GoalR
       const double step_m = (w[i].position_W - w[i - 1].position_W).norm();
       remaining_m -= step_m;
       const YawArc arc = IntersectYawArcs({w[i - 1].yaw_rad, rad_per_m * step_m}, {w.back().yaw_rad, rad_per_m * remaining_m});
-      w[i].yaw_rad = BestYaw(tools.utility, w[i].position_W, arc.centre_rad, arc.half_width_rad).yaw_rad;
+      w[i].yaw_rad = BestYaw(inputs.utility, w[i].position_W, arc.centre_rad, arc.half_width_rad).yaw_rad;
     }
   }
   result.status = GoalResult::Status::kFound;
@@ -227,7 +227,7 @@ GoalResult SelectByEntropy(const std::vector<Candidate>& candidates, const GoalR
   result.utility = best_utility;
   result.target_block = chosen.candidate.block;
   int planned = 0;
-  for (const Scored& s : scored) planned += s.planned;
+  for (const ScoredCandidate& s : scored) planned += s.planned;
   result.message = "utility " + std::to_string(best_utility) + " (H " + std::to_string(chosen.entropy) + " over " +
                    std::to_string(chosen.report.cost_s) + " s); " + std::to_string(planned) + " of " +
                    std::to_string(scored.size()) + " candidates planned";

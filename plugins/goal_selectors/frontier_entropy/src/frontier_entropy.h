@@ -51,11 +51,6 @@ struct FrontierEntropyConfig {
   }
 };
 
-/// Where candidates may lie.
-struct Area {
-  Aabb bounds_W;                          // exploration bounds (invalid: everywhere)
-  double min_z_m = -1e9, max_z_m = 1e9;   // sampling band
-};
 
 struct Candidate {
   Eigen::Vector3d position_W = Eigen::Vector3d::Zero();
@@ -67,7 +62,7 @@ struct Candidate {
 /// a frontier voxel inside the bounds that faces unknown space inside them (F~, in Morton order);
 /// every ceil(N_rem / N_c)-th of them from the first; in each, one of those voxels drawn uniformly
 /// from `rng`, its height clamped into the sampling band. Then the current position.
-std::vector<Candidate> SampleCandidates(const Map& map, const GoalRequest& request, const Area& area, int n_c,
+std::vector<Candidate> SampleCandidates(const Map& map, const GoalRequest& request, const SamplingRegion& area, int n_c,
                                         int min_frontier_voxels, std::mt19937_64& rng);
 
 /// The yaws within half_width_rad of centre_rad (half_width >= pi: every yaw).
@@ -81,7 +76,7 @@ struct YawArc {
 YawArc IntersectYawArcs(const YawArc& a, const YawArc& b);
 
 /// What the selection needs besides the map.
-struct Tools {
+struct SelectionInputs {
   PathPlanner& planner;
   const Vehicle& vehicle;
   Utility& utility;         // optimises yaw
@@ -121,7 +116,7 @@ YawRate BestYawRate(const std::vector<YawValue>& views, double start_yaw_rad, do
 /// from the previous waypoint's yaw within the segment's flight time at v_max, and leaving the
 /// goal's yaw reachable the same way over the rest of the path. kExhausted without candidates; kNoReachable when no
 /// candidate has a path.
-GoalResult SelectByEntropy(const std::vector<Candidate>& candidates, const GoalRequest& request, const Tools& tools,
+GoalResult SelectByEntropy(const std::vector<Candidate>& candidates, const GoalRequest& request, const SelectionInputs& inputs,
                            const SelectOptions& options, const StopCondition& stop);
 
 }  // namespace mavex::frontier_entropy

@@ -21,14 +21,14 @@ Utility& YawUtility(const Context& context, const std::string& name) {
   return utility;
 }
 
-class FrontierEntropy final : public GoalSelector {
+class FrontierEntropySelector final : public GoalSelector {
  public:
-  FrontierEntropy(const FrontierEntropyConfig& config, const Context& context)
+  FrontierEntropySelector(const FrontierEntropyConfig& config, const Context& context)
       : config_(config),
         map_(context.map()),
-        tools_{context.path_planner(), context.vehicle(), YawUtility(context, config.utility.name),
+        inputs_{context.path_planner(), context.vehicle(), YawUtility(context, config.utility.name),
                config.min_turn_deg ? *config.min_turn_deg * M_PI / 180.0 : 0.5 * context.sensor().specs().hfov_rad},
-        area_{context.exploration_bounds_W, context.sampling_min_z_m, context.sampling_max_z_m},
+        area_(context.sampling_region()),
         rng_(context.PluginSeed()) {}
 
  private:
@@ -36,18 +36,18 @@ class FrontierEntropy final : public GoalSelector {
     const int threshold = config_.min_frontier_voxels.value_or(request.min_frontier_voxels);
     const std::vector<Candidate> candidates = SampleCandidates(map_, request, area_, config_.candidates, threshold, rng_);
     const SelectOptions options{config_.plan_only_possible_winners, config_.optimise_path_yaws, config_.trade_yaw_for_time, config_.min_entropy_bits};
-    return SelectByEntropy(candidates, request, tools_, options, stop);
+    return SelectByEntropy(candidates, request, inputs_, options, stop);
   }
 
   FrontierEntropyConfig config_;
   const Map& map_;
-  Tools tools_;
-  Area area_;
+  SelectionInputs inputs_;
+  SamplingRegion area_;
   std::mt19937_64 rng_;
 };
 
 void RegisterPlugins(Registrar& registrar) {
-  registrar.AddGoalSelector<FrontierEntropy, FrontierEntropyConfig>(
+  registrar.AddGoalSelector<FrontierEntropySelector, FrontierEntropyConfig>(
       "frontier_entropy", "Dai et al. 2020: candidates from frontier blocks, utility = entropy of the best yaw / travel time");
 }
 

@@ -52,7 +52,7 @@ TEST(SampleCandidates, TakesEveryCeilNremOverNcThBlockInMortonOrderAndOneSeededV
   const GridMap& map = *slab;
   const std::vector<FrontierBlock> blocks = OpenFaceBlocks(map);
   ASSERT_EQ(blocks.size(), 64u);  // 16 blocks along y x 4 along z, in Morton order
-  const Area area{kBounds, 1.0, 2.0};
+  const SamplingRegion area{kBounds, 1.0, 2.0};
   std::mt19937_64 rng(42);
   const std::vector<Candidate> c = SampleCandidates(map, At({3.0, 6.0, 1.5}), area, 20, 1, rng);
   // ceil(64 / 20) = 4: blocks 0, 4, ..., 60 -> 16, then the current position.
@@ -93,7 +93,7 @@ TEST(SampleCandidates, DrawsEveryFrontierVoxelOfABlockAlikeAndSkipsSmallBlacklis
   }
   std::mt19937_64 rng(7);
   std::map<double, int> by_y;
-  const Area everywhere{kBounds, -1e9, 1e9};
+  const SamplingRegion everywhere{kBounds, -1e9, 1e9};
   for (int n = 0; n < 1000; ++n) {
     const std::vector<Candidate> c = SampleCandidates(map, only_first, everywhere, 20, 1, rng);
     ASSERT_EQ(c.size(), 2u);
@@ -104,7 +104,7 @@ TEST(SampleCandidates, DrawsEveryFrontierVoxelOfABlockAlikeAndSkipsSmallBlacklis
   // Blacklisted blocks and blocks outside the bounds are not sampled; nor blocks below the threshold.
   GoalRequest request = At({3.0, 6.0, 1.5});
   request.blacklisted_blocks = {blocks[0].morton};
-  const Area low{Aabb{{0.0, 0.0, 0.0}, {12.8, 12.8, 1.6}}, -1e9, 1e9};
+  const SamplingRegion low{Aabb{{0.0, 0.0, 0.0}, {12.8, 12.8, 1.6}}, -1e9, 1e9};
   const std::vector<Candidate> c = SampleCandidates(map, request, low, 100, 1, rng);
   std::set<std::uint64_t> sampled;
   for (const Candidate& k : c) sampled.insert(k.block);
@@ -142,8 +142,8 @@ TEST(SelectByEntropy, PicksTheBestEntropyOverTimeAndPlansOnlyWhatCanStillWin) {
   for (const bool prune : {false, true}) {
     ScriptedPlanner planner;
     planner.via = [](const Eigen::Vector3d& g) { return Eigen::Vector3d(g.x() / 2, 1.0, g.z()); };  // a 1 m detour sideways
-    const Tools tools{planner, vehicle, utility, 5.0 * M_PI / 180.0};
-    const GoalResult r = SelectByEntropy(Line({1, 2, 3, 8, 16}), At({0.0, 0.0, 1.5}), tools, {prune, false}, StopCondition::Never());
+    const SelectionInputs inputs{planner, vehicle, utility, 5.0 * M_PI / 180.0};
+    const GoalResult r = SelectByEntropy(Line({1, 2, 3, 8, 16}), At({0.0, 0.0, 1.5}), inputs, {prune, false}, StopCondition::Never());
     ASSERT_EQ(r.status, GoalResult::Status::kFound) << r.message;
     // u = 10 sqrt(x) / path length, the path 2 sqrt((x/2)^2 + 1) long: x = 1: 4.47, 2: 5.00, 3: 4.80, 8: 3.43.
     EXPECT_EQ(r.goal_W.position_W.x(), 2.0) << prune;
@@ -185,8 +185,8 @@ TEST(SelectByEntropy, PruningNeverChangesTheChoice) {
       ScriptedPlanner planner;
       planner.via = [&](const Eigen::Vector3d& g) { return Eigen::Vector3d(g.x() / 2, 0.2 * g.x(), g.z()); };
       planner.blocked = [&](const Eigen::Vector3d& g) { return std::fmod(g.x() * 7.0, 1.0) < 0.2; };
-      const Tools tools{planner, vehicle, utility, 0.1};
-      const GoalResult r = SelectByEntropy(Line(xs), At({0.0, 0.0, 1.5}), tools, {prune, false}, StopCondition::Never());
+      const SelectionInputs inputs{planner, vehicle, utility, 0.1};
+      const GoalResult r = SelectByEntropy(Line(xs), At({0.0, 0.0, 1.5}), inputs, {prune, false}, StopCondition::Never());
       chosen.push_back(r.status == GoalResult::Status::kFound ? r.goal_W.position_W : Eigen::Vector3d::Constant(-1));
     }
     EXPECT_EQ(chosen[0], chosen[1]) << trial;
@@ -199,8 +199,8 @@ TEST(SelectByEntropy, TurnsInPlaceMovesUnsafeCandidatesAndSaysWhenNothingIsLeft)
   utility.field = [](const Eigen::Vector3d& p) { return p.x() < 0.5 ? 50.0 : 1.0; };  // behind the vehicle: a turn is best
   utility.best_yaw = M_PI;
   ScriptedPlanner planner;
-  const Tools tools{planner, vehicle, utility, 5.0 * M_PI / 180.0};
-  GoalResult r = SelectByEntropy(Line({3}), At({0.0, 0.0, 1.5}), tools, {true, false}, StopCondition::Never());
+  const SelectionInputs inputs{planner, vehicle, utility, 5.0 * M_PI / 180.0};
+  GoalResult r = SelectByEntropy(Line({3}), At({0.0, 0.0, 1.5}), inputs, {true, false}, StopCondition::Never());
   ASSERT_EQ(r.status, GoalResult::Status::kFound);
   EXPECT_EQ(r.target_block, 0u);  // the current position
   ASSERT_EQ(r.path_W.size(), 2u);
@@ -212,7 +212,7 @@ TEST(SelectByEntropy, TurnsInPlaceMovesUnsafeCandidatesAndSaysWhenNothingIsLeft)
   utility.field = [](const Eigen::Vector3d& p) { return p.x() > 0.5 ? p.x() : 0.0; };
   utility.best_yaw = 0.3;
   planner.ends = [](const Eigen::Vector3d& g) { return Eigen::Vector3d(g.x() - 1.0, g.y(), g.z()); };
-  r = SelectByEntropy(Line({4}), At({0.0, 0.0, 1.5}), tools, {true, true}, StopCondition::Never());
+  r = SelectByEntropy(Line({4}), At({0.0, 0.0, 1.5}), inputs, {true, true}, StopCondition::Never());
   ASSERT_EQ(r.status, GoalResult::Status::kFound);
   EXPECT_EQ(r.goal_W.position_W.x(), 3.0);
   EXPECT_EQ(r.candidates[0].plan_status, PlanResult::Status::kPartial);
@@ -222,15 +222,15 @@ TEST(SelectByEntropy, TurnsInPlaceMovesUnsafeCandidatesAndSaysWhenNothingIsLeft)
   EXPECT_EQ(r.path_W.waypoints_W[1].yaw_rad, 0.3);
 
   planner.blocked = [](const Eigen::Vector3d&) { return true; };
-  r = SelectByEntropy(Line({4}), At({0.0, 0.0, 1.5}), tools, {true, false}, StopCondition::Never());
+  r = SelectByEntropy(Line({4}), At({0.0, 0.0, 1.5}), inputs, {true, false}, StopCondition::Never());
   EXPECT_EQ(r.status, GoalResult::Status::kNoReachable);
   EXPECT_EQ(r.candidates[0].plan_status, PlanResult::Status::kNoPath);  // counts against its block
-  r = SelectByEntropy(Line({}), At({0.0, 0.0, 1.5}), tools, {true, false}, StopCondition::Never());
+  r = SelectByEntropy(Line({}), At({0.0, 0.0, 1.5}), inputs, {true, false}, StopCondition::Never());
   EXPECT_EQ(r.status, GoalResult::Status::kExhausted);
   // A candidate that sees nothing is not planned, and counts against its block.
   utility.field = [](const Eigen::Vector3d&) { return 0.0; };
   planner.calls = 0;
-  r = SelectByEntropy(Line({4}), At({0.0, 0.0, 1.5}), tools, {true, false}, StopCondition::Never());
+  r = SelectByEntropy(Line({4}), At({0.0, 0.0, 1.5}), inputs, {true, false}, StopCondition::Never());
   EXPECT_EQ(r.status, GoalResult::Status::kNoReachable);
   EXPECT_EQ(r.candidates[0].plan_status, PlanResult::Status::kStopped);  // not planned
   EXPECT_TRUE(r.candidates[0].CountsAgainstBlock());
@@ -247,16 +247,16 @@ TEST(SelectByEntropy, APathThatEndsWhereTheVehicleIsMustTurnAsFarAsATurnInPlace)
   ScriptedPlanner planner;
   planner.ends = [](const Eigen::Vector3d&) { return Eigen::Vector3d(0.0, 0.0, 1.5); };  // the start
   planner.via = planner.ends;
-  const Tools tools{planner, vehicle, utility, 5.0 * M_PI / 180.0};
+  const SelectionInputs inputs{planner, vehicle, utility, 5.0 * M_PI / 180.0};
   std::vector<Candidate> candidates = Line({2});
   candidates.pop_back();  // no turn-in-place candidate of its own
   utility.best_yaw = 0.0;  // where it looks already
-  GoalResult r = SelectByEntropy(candidates, At({0.0, 0.0, 1.5}), tools, {true, false}, StopCondition::Never());
+  GoalResult r = SelectByEntropy(candidates, At({0.0, 0.0, 1.5}), inputs, {true, false}, StopCondition::Never());
   EXPECT_EQ(r.status, GoalResult::Status::kNoReachable) << r.message;
   EXPECT_TRUE(r.candidates[0].CountsAgainstBlock());  // planned, but nothing to see at its end
   EXPECT_NE(r.candidates[0].plan_status, PlanResult::Status::kGoalBlocked);  // the planner's answer stays
   utility.best_yaw = M_PI / 2;
-  r = SelectByEntropy(candidates, At({0.0, 0.0, 1.5}), tools, {true, false}, StopCondition::Never());
+  r = SelectByEntropy(candidates, At({0.0, 0.0, 1.5}), inputs, {true, false}, StopCondition::Never());
   ASSERT_EQ(r.status, GoalResult::Status::kFound) << r.message;
   EXPECT_DOUBLE_EQ(r.utility, 5.0 / (M_PI / 2));  // a quarter turn at 1 rad/s
 }
@@ -266,16 +266,16 @@ TEST(SelectByEntropy, AnEntropyFloorLeavesPoorCandidatesUnplannedAndCountedAgain
   FieldUtility utility;
   utility.field = [](const Eigen::Vector3d& p) { return p.x() < 0.5 ? 0.0 : p.x() < 3.0 ? 3.0 : 6.0; };
   ScriptedPlanner planner;
-  const Tools tools{planner, vehicle, utility, 5.0 * M_PI / 180.0};
+  const SelectionInputs inputs{planner, vehicle, utility, 5.0 * M_PI / 180.0};
   SelectOptions options;
   // Without a floor the near candidate wins (3 bits over 2 s against 6 over 6 s).
-  GoalResult r = SelectByEntropy(Line({2, 6}), At({0.0, 0.0, 1.5}), tools, options, StopCondition::Never());
+  GoalResult r = SelectByEntropy(Line({2, 6}), At({0.0, 0.0, 1.5}), inputs, options, StopCondition::Never());
   ASSERT_EQ(r.status, GoalResult::Status::kFound);
   EXPECT_EQ(r.goal_W.position_W.x(), 2.0);
   // With 4 bits it is not planned and counts against its block; the far one wins.
   options.min_entropy_bits = 4.0;
   planner.calls = 0;
-  r = SelectByEntropy(Line({2, 6}), At({0.0, 0.0, 1.5}), tools, options, StopCondition::Never());
+  r = SelectByEntropy(Line({2, 6}), At({0.0, 0.0, 1.5}), inputs, options, StopCondition::Never());
   ASSERT_EQ(r.status, GoalResult::Status::kFound);
   EXPECT_EQ(r.goal_W.position_W.x(), 6.0);
   EXPECT_EQ(r.candidates[0].plan_status, PlanResult::Status::kStopped);
@@ -284,7 +284,7 @@ TEST(SelectByEntropy, AnEntropyFloorLeavesPoorCandidatesUnplannedAndCountedAgain
   // Above every candidate's entropy nothing is planned.
   options.min_entropy_bits = 7.0;
   planner.calls = 0;
-  r = SelectByEntropy(Line({2, 6}), At({0.0, 0.0, 1.5}), tools, options, StopCondition::Never());
+  r = SelectByEntropy(Line({2, 6}), At({0.0, 0.0, 1.5}), inputs, options, StopCondition::Never());
   EXPECT_EQ(r.status, GoalResult::Status::kNoReachable);
   EXPECT_TRUE(r.candidates[1].CountsAgainstBlock());
   EXPECT_EQ(planner.calls, 0);
@@ -322,22 +322,22 @@ TEST(SelectByEntropy, TradesTheGoalsYawForTimeOrKeepsThePapersBestYaw) {
   PointVehicle vehicle;  // 1 m/s, 1 rad/s
   BehindUtility utility;
   ScriptedPlanner planner;
-  const Tools tools{planner, vehicle, utility, 5.0 * M_PI / 180.0};
+  const SelectionInputs inputs{planner, vehicle, utility, 5.0 * M_PI / 180.0};
   // A candidate 1 m ahead: facing on, 5 / 1 s; turning round, 12 / pi s (also the turn in place).
-  GoalResult r = SelectByEntropy(Line({1}), At({0.0, 0.0, 1.5}), tools, {true, false, true}, StopCondition::Never());
+  GoalResult r = SelectByEntropy(Line({1}), At({0.0, 0.0, 1.5}), inputs, {true, false, true}, StopCondition::Never());
   ASSERT_EQ(r.status, GoalResult::Status::kFound);
   EXPECT_EQ(r.target_block, 101u);
   EXPECT_EQ(r.goal_W.yaw_rad, 0.0);
   EXPECT_DOUBLE_EQ(r.utility, 5.0);
   // The paper's: the best yaw, whatever the turn costs; the turn in place then ties and loses to the first.
-  r = SelectByEntropy(Line({1}), At({0.0, 0.0, 1.5}), tools, {true, false, false}, StopCondition::Never());
+  r = SelectByEntropy(Line({1}), At({0.0, 0.0, 1.5}), inputs, {true, false, false}, StopCondition::Never());
   ASSERT_EQ(r.status, GoalResult::Status::kFound);
   EXPECT_EQ(r.target_block, 101u);
   EXPECT_EQ(r.goal_W.yaw_rad, M_PI);
   EXPECT_DOUBLE_EQ(r.utility, 12.0 / M_PI);
   // Far away (8 m) the turn costs nothing: both face behind (and turn in place instead).
   for (const bool trade : {false, true}) {
-    r = SelectByEntropy(Line({8}), At({0.0, 0.0, 1.5}), tools, {false, false, trade}, StopCondition::Never());
+    r = SelectByEntropy(Line({8}), At({0.0, 0.0, 1.5}), inputs, {false, false, trade}, StopCondition::Never());
     EXPECT_EQ(r.candidates[0].pose_W.yaw_rad, M_PI) << trade;
     EXPECT_DOUBLE_EQ(r.candidates[0].utility, 12.0 / 8.0) << trade;
     EXPECT_EQ(r.target_block, 0u) << trade;
@@ -378,8 +378,8 @@ TEST(SelectByEntropy, PathYawsNeverSlowASegment) {
   utility.best_yaw = [](const Eigen::Vector3d& p) { return p.x() < 1.5 ? -1.0 : 1.8; };
   ScriptedPlanner planner;
   planner.via = [](const Eigen::Vector3d& g) { return Eigen::Vector3d(g.x() / 2, 0.0, g.z()); };
-  const Tools tools{planner, vehicle, utility, 5.0 * M_PI / 180.0};
-  const GoalResult r = SelectByEntropy(Line({2}), At({0.0, 0.0, 1.5}), tools, {true, true}, StopCondition::Never());
+  const SelectionInputs inputs{planner, vehicle, utility, 5.0 * M_PI / 180.0};
+  const GoalResult r = SelectByEntropy(Line({2}), At({0.0, 0.0, 1.5}), inputs, {true, true}, StopCondition::Never());
   ASSERT_EQ(r.status, GoalResult::Status::kFound);
   const std::vector<Pose>& w = r.path_W.waypoints_W;
   ASSERT_EQ(w.size(), 3u);

@@ -15,7 +15,7 @@
 namespace mavex::frontier_tour {
 
 std::vector<Viewpoint> FindViewpoints(const Map& map, const std::vector<Eigen::Vector3d>& voxels_W, const Eigen::Vector3d& centre_W,
-                                      const Area& area, const ViewOptions& o) {
+                                      const SamplingRegion& area, const ViewOptions& o) {
   std::vector<Eigen::Vector3d> checked;
   const std::size_t stride = std::max<std::size_t>(1, (voxels_W.size() + o.max_voxels_checked - 1) / o.max_voxels_checked);
   for (std::size_t k = 0; k < voxels_W.size(); k += stride) checked.push_back(voxels_W[k]);
@@ -51,7 +51,7 @@ std::vector<Viewpoint> FindViewpoints(const Map& map, const std::vector<Eigen::V
   return best;
 }
 
-const std::vector<Cluster>& ClusterSet::Update(const Map& map, const GoalRequest& request, const Area& area, const ViewOptions& o) {
+const std::vector<Cluster>& ClusterSet::Update(const Map& map, const GoalRequest& request, const SamplingRegion& area, const ViewOptions& o) {
   searched_ = 0;
   clusters_.clear();
   const int blocks_per_cube = std::max(1, static_cast<int>(std::lround(cluster_size_m_ / (8.0 * map.specs().resolution_m))));
@@ -177,7 +177,7 @@ std::vector<int> SolveOpenTour(const std::vector<double>& from_start, const std:
 }
 
 std::vector<std::vector<double>> StartTimes(const Map& map, const Pose& start, const std::vector<Cluster>& clusters, const Vehicle& vehicle,
-                                            const Area& area, const StartTimeOptions& o) {
+                                            const SamplingRegion& area, const StartTimeOptions& o) {
   std::vector<Eigen::Vector3d> goals;
   for (const Cluster& c : clusters) {
     for (const Viewpoint& v : c.viewpoints) goals.push_back(v.pose_W.position_W);

@@ -45,11 +45,6 @@ struct FrontierTourConfig {
   }
 };
 
-/// Where viewpoints may lie.
-struct Area {
-  Aabb bounds_W;                         // exploration bounds (invalid: everywhere)
-  double min_z_m = -1e9, max_z_m = 1e9;  // sampling band
-};
 
 /// How viewpoints are found and judged.
 struct ViewOptions {
@@ -83,7 +78,7 @@ struct Cluster {
 /// Map::Raycast reaches without a hit. The best max_viewpoints seeing at least half as many as
 /// the best (and one at least), best first, ties in ring order.
 std::vector<Viewpoint> FindViewpoints(const Map& map, const std::vector<Eigen::Vector3d>& voxels_W, const Eigen::Vector3d& centre_W,
-                                      const Area& area, const ViewOptions& options);
+                                      const SamplingRegion& area, const ViewOptions& options);
 
 /// The clusters: the frontier blocks with at least `request.min_frontier_voxels` voxels, not
 /// blacklisted, holding frontier voxels inside the bounds that face unknown space inside them,
@@ -96,7 +91,7 @@ class ClusterSet {
  public:
   explicit ClusterSet(double cluster_size_m = 2.0) : cluster_size_m_(cluster_size_m) {}
   /// Brings the set up to date with the map; the clusters in Morton order.
-  const std::vector<Cluster>& Update(const Map& map, const GoalRequest& request, const Area& area, const ViewOptions& options);
+  const std::vector<Cluster>& Update(const Map& map, const GoalRequest& request, const SamplingRegion& area, const ViewOptions& options);
   /// Clusters whose viewpoints the last Update searched.
   int searched() const { return searched_; }
   /// The viewpoints of the cluster holding this block are searched again at the next Update (a
@@ -143,7 +138,7 @@ inline constexpr double kUnreachedS = 1e5;
 /// walls (a cluster behind one looks near) and into clusters with no path at all (the mine's tour
 /// stuck on them).
 std::vector<std::vector<double>> StartTimes(const Map& map, const Pose& start, const std::vector<Cluster>& clusters, const Vehicle& vehicle,
-                                            const Area& area, const StartTimeOptions& options);
+                                            const SamplingRegion& area, const StartTimeOptions& options);
 
 struct TourOptions {
   int max_plans = 4;

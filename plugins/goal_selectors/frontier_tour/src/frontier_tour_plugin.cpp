@@ -8,14 +8,14 @@
 namespace mavex::frontier_tour {
 namespace {
 
-class FrontierTour final : public GoalSelector {
+class FrontierTourSelector final : public GoalSelector {
  public:
-  FrontierTour(const FrontierTourConfig& config, const Context& context)
+  FrontierTourSelector(const FrontierTourConfig& config, const Context& context)
       : config_(config),
         map_(context.map()),
         vehicle_(context.vehicle()),
         planner_(context.path_planner()),
-        area_{context.exploration_bounds_W, context.sampling_min_z_m, context.sampling_max_z_m},
+        area_(context.sampling_region()),
         clusters_(config.cluster_size_m) {
     const SensorSpecs& camera = context.sensor().specs();
     view_.radius_m = vehicle_.specs().PlanningRadiusM(map_.specs().resolution_m);
@@ -55,14 +55,14 @@ class FrontierTour final : public GoalSelector {
   const Map& map_;
   const Vehicle& vehicle_;
   PathPlanner& planner_;
-  Area area_;
+  SamplingRegion area_;
   ViewOptions view_;
   ClusterSet clusters_;
   int min_frontier_voxels_ = 1;
 };
 
 void RegisterPlugins(Registrar& registrar) {
-  registrar.AddGoalSelector<FrontierTour, FrontierTourConfig>(
+  registrar.AddGoalSelector<FrontierTourSelector, FrontierTourConfig>(
       "frontier_tour", "global tour over frontier clusters with viewpoints (after FUEL): nearest neighbour + 2-opt, refined near the vehicle");
 }
 

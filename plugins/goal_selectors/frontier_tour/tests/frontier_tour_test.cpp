@@ -98,7 +98,7 @@ TEST(FindViewpoints, FaceTheClusterFromFreeSpaceInTheBandAndInSightOfIt) {
     for (double z = 1.05; z < 2.0; z += 0.1) voxels.emplace_back(6.35, y, z);
   }
   const Eigen::Vector3d centre(6.35, 6.5, 1.5);
-  const Area area{kBounds, 1.0, 2.0};
+  const SamplingRegion area{kBounds, 1.0, 2.0};
   const std::vector<Viewpoint> views = FindViewpoints(*map, voxels, centre, area, Camera());
   ASSERT_FALSE(views.empty());
   EXPECT_LE(views.size(), 3u);
@@ -112,7 +112,7 @@ TEST(FindViewpoints, FaceTheClusterFromFreeSpaceInTheBandAndInSightOfIt) {
   }
   EXPECT_TRUE(std::is_sorted(views.begin(), views.end(), [](const Viewpoint& a, const Viewpoint& b) { return a.sees > b.sees; }));
   // Out of the band: none.
-  EXPECT_TRUE(FindViewpoints(*map, voxels, centre, Area{kBounds, 5.0, 6.0}, Camera()).empty());
+  EXPECT_TRUE(FindViewpoints(*map, voxels, centre, SamplingRegion{kBounds, 5.0, 6.0}, Camera()).empty());
 }
 
 TEST(ClusterSet, SearchesViewpointsOnlyForBlocksWhoseFrontierChanged) {
@@ -120,7 +120,7 @@ TEST(ClusterSet, SearchesViewpointsOnlyForBlocksWhoseFrontierChanged) {
   ClusterSet set;
   GoalRequest request;
   request.current_W = Pose(Eigen::Vector3d(5.2, 6.4, 1.5), 0.0);
-  const Area area{kBounds, 1.0, 2.0};
+  const SamplingRegion area{kBounds, 1.0, 2.0};
   const std::vector<Cluster> first = set.Update(*map, request, area, Camera());
   ASSERT_FALSE(first.empty());
   EXPECT_EQ(set.searched(), static_cast<int>(first.size()));
@@ -217,7 +217,7 @@ TEST(SelectByTour, ChoosesTheFirstClustersViewpointsTogether) {
 TEST(StartTimes, FollowKnownFreeSpaceAroundWallsAndTellWhatCannotBeReached) {
   auto map = SlabWithWall();  // the wall spans the slab: nothing beyond it is reachable
   PointVehicle vehicle;       // 1 m/s, 1 rad/s
-  const Area area{kBounds, 1.0, 2.0};
+  const SamplingRegion area{kBounds, 1.0, 2.0};
   const Pose start(Eigen::Vector3d(2.0, 2.0, 1.5), 0.0);
   const std::vector<Cluster> clusters = {At(1, {{3.0, 2.0, 1.5}}), At(2, {{5.2, 2.0, 1.5}, {3.0, 3.0, 1.5}})};
   StartTimeOptions o{0.25, 0, 0.5};
@@ -250,7 +250,7 @@ TEST(StartTimes, SearchAgainAtTheVoxelSpacingWhereTheLatticeMissesAPassage) {
   map->Fill(Aabb{{0.3, 5.0, 0.3}, {3.0, 7.0, 2.9}}, VoxelState::kFree);
   PointVehicle vehicle;
   const std::vector<std::vector<double>> t =
-      StartTimes(*map, Pose(Eigen::Vector3d(1.0, 1.5, 1.5), 0.0), {At(1, {{1.5, 6.0, 1.5}})}, vehicle, Area{kBounds, 1.0, 2.0},
+      StartTimes(*map, Pose(Eigen::Vector3d(1.0, 1.5, 1.5), 0.0), {At(1, {{1.5, 6.0, 1.5}})}, vehicle, SamplingRegion{kBounds, 1.0, 2.0},
                  StartTimeOptions{0.25, 0, 0.3});
   ASSERT_EQ(t.size(), 1u);
   EXPECT_LT(t[0][0], kUnreachedS);
@@ -271,7 +271,7 @@ TEST(StartTimes, UseALatticeNoFinerThanTheVoxels) {
   map->Fill(Aabb{{1.0, 10.0, 0.5}, {44.0, 13.0, 3.5}}, VoxelState::kFree);
   PointVehicle vehicle;  // 1 m/s
   const std::vector<std::vector<double>> t =
-      StartTimes(*map, Pose(Eigen::Vector3d(2.5, 2.5, 2.0), 0.0), {At(1, {{2.5, 11.5, 2.0}})}, vehicle, Area{bounds, 1.5, 2.5},
+      StartTimes(*map, Pose(Eigen::Vector3d(2.5, 2.5, 2.0), 0.0), {At(1, {{2.5, 11.5, 2.0}})}, vehicle, SamplingRegion{bounds, 1.5, 2.5},
                  StartTimeOptions{0.25, 6000, 0.5});
   ASSERT_EQ(t.size(), 1u);
   EXPECT_GT(t[0][0], 80.0);

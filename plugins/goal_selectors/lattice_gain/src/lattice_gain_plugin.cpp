@@ -28,9 +28,9 @@ Utility& GainUtility(const Context& context, const std::string& name) {
   return utility;
 }
 
-class LatticeGain final : public GoalSelector {
+class LatticeGainSelector final : public GoalSelector {
  public:
-  LatticeGain(const LatticeGainConfig& config, const Context& context)
+  LatticeGainSelector(const LatticeGainConfig& config, const Context& context)
       : config_(config),
         map_(context.map()),
         vehicle_(context.vehicle()),
@@ -83,7 +83,7 @@ class LatticeGain final : public GoalSelector {
 };
 
 void RegisterPlugins(Registrar& registrar) {
-  registrar.AddGoalSelector<LatticeGain, LatticeGainConfig>(
+  registrar.AddGoalSelector<LatticeGainSelector, LatticeGainConfig>(
       "lattice_gain", "Heng et al. 2015: lattice states on frontiers, U1 = I exp(-lambda l), lazily in Dijkstra order");
 }
 

@@ -44,7 +44,7 @@ class NbvpSelector final : public GoalSelector {
         max_speed_mps_(context.vehicle().specs().max_speed_mps),
         global_fallback_(config.global_fallback),
         planner_(config, ViewOf(context.sensor(), config), WorkspaceOf(context), context.PluginSeed()),
-        area_{context.exploration_bounds_W, context.sampling_min_z_m, context.sampling_max_z_m},
+        area_(context.sampling_region()),
         radius_m_(context.vehicle().specs().PlanningRadiusM(context.map().specs().resolution_m)),
         tried_(context.map().specs().resolution_m) {}
 
@@ -120,7 +120,7 @@ class NbvpSelector final : public GoalSelector {
   double max_speed_mps_;
   bool global_fallback_;
   Nbvp planner_;
-  nearest_frontier::Area area_;
+  SamplingRegion area_;
   double radius_m_;
   nearest_frontier::TriedVoxels tried_;
 };

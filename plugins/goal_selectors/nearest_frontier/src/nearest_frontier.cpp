@@ -6,7 +6,7 @@
 
 namespace mavex::nearest_frontier {
 
-std::vector<FrontierTarget> FrontierTargets(const Map& map, const GoalRequest& request, const Area& area, int per_block,
+std::vector<FrontierTarget> FrontierTargets(const Map& map, const GoalRequest& request, const SamplingRegion& area, int per_block,
                                             const std::function<bool(const Eigen::Vector3d& voxel_W)>& skip) {
   const Eigen::Vector3d& p = request.current_W.position_W;
   std::vector<FrontierTarget> targets;
@@ -219,7 +219,7 @@ std::vector<Eigen::Vector3d> FlyablePath(const Map& map, const Wavefront& wavefr
       true);
 }
 
-FrontierPath PathToNearestFrontier(const Map& map, const GoalRequest& request, const Area& area, WavefrontOptions options,
+FrontierPath PathToNearestFrontier(const Map& map, const GoalRequest& request, const SamplingRegion& area, WavefrontOptions options,
                                    int per_block, const std::function<bool(const Eigen::Vector3d& voxel_W)>& skip) {
   FrontierPath out;
   const std::vector<FrontierTarget> targets = FrontierTargets(map, request, area, per_block, skip);
@@ -318,7 +318,7 @@ GoalResult SelectNearest(const std::vector<FrontierTarget>& targets, const Wavef
   return result;
 }
 
-GoalResult SelectNearestFrontier(const Map& map, const GoalRequest& request, const Area& area, const NearestFrontierConfig& config,
+GoalResult SelectNearestFrontier(const Map& map, const GoalRequest& request, const SamplingRegion& area, const NearestFrontierConfig& config,
                                  const WavefrontOptions& options, PathPlanner& planner, const Vehicle& vehicle,
                                  const StopCondition& stop, TriedVoxels& tried) {
   WavefrontOptions o = options;

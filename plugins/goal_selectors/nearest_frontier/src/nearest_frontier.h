@@ -49,10 +49,6 @@ struct FrontierTarget {
   double distance_m = 0.0;  // straight line from the vehicle to the goal
 };
 
-struct Area {
-  Aabb bounds_W;                  // exploration bounds (invalid: everywhere)
-  double min_z_m = -1e9, max_z_m = 1e9;  // sampling band
-};
 
 /// Usable frontier targets, nearest first (ties by Morton code): of each block with at least
 /// `request.min_frontier_voxels` voxels, not blacklisted, up to `per_block` of its frontier voxels
@@ -60,7 +56,7 @@ struct Area {
 /// each one farthest from those taken, so that a block whose nearest voxel cannot be seen from
 /// known free space still offers others.
 /// Voxels for which `skip` is true are left out.
-std::vector<FrontierTarget> FrontierTargets(const Map& map, const GoalRequest& request, const Area& area, int per_block = 1,
+std::vector<FrontierTarget> FrontierTargets(const Map& map, const GoalRequest& request, const SamplingRegion& area, int per_block = 1,
                                             const std::function<bool(const Eigen::Vector3d& voxel_W)>& skip = {});
 
 /// Frontier voxels a selection has looked at without clearing them: the target of a goal the
@@ -166,7 +162,7 @@ struct FrontierPath {
   Eigen::Vector3d voxel_W = Eigen::Vector3d::Zero();
   std::size_t targets = 0;  // offered to the wavefront
 };
-FrontierPath PathToNearestFrontier(const Map& map, const GoalRequest& request, const Area& area, WavefrontOptions options,
+FrontierPath PathToNearestFrontier(const Map& map, const GoalRequest& request, const SamplingRegion& area, WavefrontOptions options,
                                    int per_block, const std::function<bool(const Eigen::Vector3d& voxel_W)>& skip = {});
 
 /// Ranks the targets by flight time along the wavefront — max(lattice path / v_max, turn to face
@@ -191,7 +187,7 @@ GoalResult SelectNearest(const std::vector<FrontierTarget>& targets, const Wavef
 /// target and ran out of space runs again at the map's voxel spacing (a coarser lattice misses
 /// passages a sphere only just fits: office, 0.1 m, "none of the 755 frontier targets is
 /// reachable" at 95.0 % explored). kExhausted only when no target is left or none is reachable.
-GoalResult SelectNearestFrontier(const Map& map, const GoalRequest& request, const Area& area, const NearestFrontierConfig& config,
+GoalResult SelectNearestFrontier(const Map& map, const GoalRequest& request, const SamplingRegion& area, const NearestFrontierConfig& config,
                                  const WavefrontOptions& options, PathPlanner& planner, const Vehicle& vehicle,
                                  const StopCondition& stop, TriedVoxels& tried);
 

@@ -10,14 +10,14 @@
 namespace mavex::nearest_frontier {
 namespace {
 
-class NearestFrontier final : public GoalSelector {
+class NearestFrontierSelector final : public GoalSelector {
  public:
-  NearestFrontier(const NearestFrontierConfig& config, const Context& context)
+  NearestFrontierSelector(const NearestFrontierConfig& config, const Context& context)
       : config_(config),
         map_(context.map()),
         vehicle_(context.vehicle()),
         planner_(context.path_planner()),
-        area_{context.exploration_bounds_W, context.sampling_min_z_m, context.sampling_max_z_m},
+        area_(context.sampling_region()),
         tried_(map_.specs().resolution_m) {}
 
  private:
@@ -44,13 +44,13 @@ class NearestFrontier final : public GoalSelector {
   const Map& map_;
   const Vehicle& vehicle_;
   PathPlanner& planner_;
-  Area area_;
+  SamplingRegion area_;
   TriedVoxels tried_;
   int min_frontier_voxels_ = 1;
 };
 
 void RegisterPlugins(Registrar& registrar) {
-  registrar.AddGoalSelector<NearestFrontier, NearestFrontierConfig>(
+  registrar.AddGoalSelector<NearestFrontierSelector, NearestFrontierConfig>(
       "nearest_frontier", "classic frontier baseline: the reachable frontier with the shortest flight time");
 }
 

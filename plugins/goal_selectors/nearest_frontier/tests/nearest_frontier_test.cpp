@@ -35,7 +35,7 @@ GoalRequest At(const Eigen::Vector3d& p) {
 TEST(FrontierTargets, NearestFirstInsideTheBoundsAndBandWithoutBlacklistedOrSmallBlocks) {
   const auto map = HalfKnown();
   GoalRequest request = At({2.0, 2.0, 1.5});
-  const Area area{Aabb{{0.0, 0.0, 0.0}, {8.0, 6.0, 3.2}}, 1.2, 2.0};
+  const SamplingRegion area{Aabb{{0.0, 0.0, 0.0}, {8.0, 6.0, 3.2}}, 1.2, 2.0};
   const std::vector<FrontierTarget> targets = FrontierTargets(*map, request, area);
   ASSERT_FALSE(targets.empty());
   for (std::size_t i = 0; i < targets.size(); ++i) {
@@ -55,7 +55,7 @@ TEST(FrontierTargets, NearestFirstInsideTheBoundsAndBandWithoutBlacklistedOrSmal
   EXPECT_EQ(without.size(), targets.size() - 1);
   for (const FrontierTarget& t : without) EXPECT_NE(t.block, targets.front().block);
   // Unknown space only beyond the bounds is never a target: bounds that end at x = 4 leave none.
-  EXPECT_TRUE(FrontierTargets(*map, request, Area{Aabb{{0.0, 0.0, 0.0}, {4.0, 8.0, 3.2}}, 1.2, 2.0}).empty());
+  EXPECT_TRUE(FrontierTargets(*map, request, SamplingRegion{Aabb{{0.0, 0.0, 0.0}, {4.0, 8.0, 3.2}}, 1.2, 2.0}).empty());
   request.min_frontier_voxels = 1000;  // more than a block holds
   EXPECT_TRUE(FrontierTargets(*map, request, area).empty());
 }
@@ -128,7 +128,7 @@ TEST(Wavefront, ViewpointsLieInTheBandAndSeeTheirTargetWithinTheElevationLimit) 
 TEST(SelectNearest, TakesTheTargetOfShortestFlightNotTheNearestStraightLine) {
   const auto map = SplitKnown();
   GoalRequest request = At({3.0, 3.5, 1.5});
-  const std::vector<FrontierTarget> targets = FrontierTargets(*map, request, Area{kBounds, 1.2, 2.0});
+  const std::vector<FrontierTarget> targets = FrontierTargets(*map, request, SamplingRegion{kBounds, 1.2, 2.0});
   ScriptedPlanner planner;
   PointVehicle vehicle;
   const GoalResult result = SelectNearest(targets, Costs(*map, request, targets, 0.3), request, planner, vehicle, 4, StopCondition::Never());
@@ -143,7 +143,7 @@ TEST(SelectNearest, TakesTheTargetOfShortestFlightNotTheNearestStraightLine) {
 TEST(SelectNearest, FallsBackToTheNextTargetAndReportsFailures) {
   const auto map = HalfKnown();
   const GoalRequest request = At({2.0, 2.0, 1.5});
-  const std::vector<FrontierTarget> targets = FrontierTargets(*map, request, Area{kBounds, 1.2, 2.0});
+  const std::vector<FrontierTarget> targets = FrontierTargets(*map, request, SamplingRegion{kBounds, 1.2, 2.0});
   const Wavefront costs = Costs(*map, request, targets, 0.3);
   PointVehicle vehicle;
   ScriptedPlanner picky;
@@ -175,7 +175,7 @@ TEST(SelectNearest, FallsBackToTheNextTargetAndReportsFailures) {
 TEST(FrontierTargets, SpreadSeveralOverABlockEachLookingThroughTheFaceIntoTheUnknown) {
   const auto map = HalfKnown();
   const GoalRequest request = At({2.0, 2.0, 1.5});
-  const Area area{kBounds, 1.2, 2.0};
+  const SamplingRegion area{kBounds, 1.2, 2.0};
   const std::vector<FrontierTarget> one = FrontierTargets(*map, request, area, 1);
   const std::vector<FrontierTarget> four = FrontierTargets(*map, request, area, 4);
   ASSERT_FALSE(one.empty());
@@ -283,7 +283,7 @@ TEST(TriedVoxels, RemembersATargetThatStayedAFrontierOnceTheVehicleStoodAtItsGoa
 TEST(SelectNearest, PassesOverATargetAlreadySeenFromWhereTheVehicleStandsAndRemembersIt) {
   const auto map = HalfKnown();
   GoalRequest request = At({2.0, 2.0, 1.5});
-  const std::vector<FrontierTarget> targets = FrontierTargets(*map, request, Area{kBounds, 1.2, 2.0});
+  const std::vector<FrontierTarget> targets = FrontierTargets(*map, request, SamplingRegion{kBounds, 1.2, 2.0});
   const Wavefront first_costs = Costs(*map, request, targets, 0.3);
   ScriptedPlanner planner;
   PointVehicle vehicle;
@@ -295,7 +295,7 @@ TEST(SelectNearest, PassesOverATargetAlreadySeenFromWhereTheVehicleStandsAndReme
   request.current_W = first.goal_W;
   tried.Update(*map, request.current_W, kBounds);  // the voxel stayed a frontier voxel
   EXPECT_EQ(tried.size(), 1u);
-  const std::vector<FrontierTarget> left = FrontierTargets(*map, request, Area{kBounds, 1.2, 2.0}, 1,
+  const std::vector<FrontierTarget> left = FrontierTargets(*map, request, SamplingRegion{kBounds, 1.2, 2.0}, 1,
                                                            [&](const Eigen::Vector3d& v) { return tried.Contains(v); });
   const GoalResult second = SelectNearest(left, Costs(*map, request, left, 0.3), request, planner, vehicle, 4, StopCondition::Never(), {}, &tried);
   ASSERT_EQ(second.status, GoalResult::Status::kFound);
@@ -313,7 +313,7 @@ TEST(SelectNearestFrontier, LooksFartherWhenEveryNearTargetWasSeenFromWhereTheVe
   map->Fill(Aabb{{6.0, 3.9, 1.4}, {6.2, 4.1, 1.6}}, VoxelState::kUnknown);
   map->Fill(Aabb{{0.1, 3.9, 1.4}, {0.3, 4.1, 1.6}}, VoxelState::kUnknown);
   const GoalRequest request = At({5.0, 4.0, 1.5});
-  const Area area{kBounds, 1.2, 2.0};
+  const SamplingRegion area{kBounds, 1.2, 2.0};
   NearestFrontierConfig config;
   WavefrontOptions options = Options(0.3, 3.0, 0);
   options.min_view_distance_m = 0.3;
@@ -355,7 +355,7 @@ TEST(SelectNearestFrontier, SearchesAgainAtTheVoxelSpacingWhereTheLatticeMissesA
   map->Fill(Aabb{{0.3, 5.0, 0.3}, {3.0, 7.0, 2.9}}, VoxelState::kFree);
   map->Fill(Aabb{{1.0, 7.0, 1.4}, {1.2, 7.2, 1.6}}, VoxelState::kUnknown);  // the frontier, beyond
   const GoalRequest request = At({1.0, 1.5, 1.5});
-  const Area area{kBounds, 1.2, 2.0};
+  const SamplingRegion area{kBounds, 1.2, 2.0};
   WavefrontOptions options = Options(0.3, 3.0, 0);
   std::vector<Eigen::Vector3d> looks;
   for (const FrontierTarget& t : FrontierTargets(*map, request, area, 8)) looks.push_back(t.look_W);
@@ -377,7 +377,7 @@ TEST(PathToNearestFrontier, FliesKnownFreeSpaceAroundTheWallToAViewpointFacingTh
   GoalRequest request = At({1.0, 5.0, 1.5});  // north of the wall
   WavefrontOptions o = Options(0.3, 3.0, 0);
   o.max_elevation_rad = 0.4;
-  const FrontierPath path = PathToNearestFrontier(*map, request, Area{kBounds, 1.2, 2.0}, o, 8);
+  const FrontierPath path = PathToNearestFrontier(*map, request, SamplingRegion{kBounds, 1.2, 2.0}, o, 8);
   ASSERT_NE(path.block, 0u);
   EXPECT_GT(path.targets, 0u);
   ASSERT_GE(path.path_W.size(), 2u);
@@ -390,7 +390,7 @@ TEST(PathToNearestFrontier, FliesKnownFreeSpaceAroundTheWallToAViewpointFacingTh
   EXPECT_GT(end.position_W.y(), 4.1);  // the nearest frontier is on the vehicle's side of the wall
   EXPECT_LT(std::abs(WrapAngle(end.yaw_rad)), 1.2);  // facing the frontier (+x) at the end
   // Skipping every voxel leaves nothing to fly to.
-  const FrontierPath none = PathToNearestFrontier(*map, request, Area{kBounds, 1.2, 2.0}, o, 8, [](const Eigen::Vector3d&) { return true; });
+  const FrontierPath none = PathToNearestFrontier(*map, request, SamplingRegion{kBounds, 1.2, 2.0}, o, 8, [](const Eigen::Vector3d&) { return true; });
   EXPECT_EQ(none.block, 0u);
   EXPECT_TRUE(none.path_W.waypoints_W.empty());
 }

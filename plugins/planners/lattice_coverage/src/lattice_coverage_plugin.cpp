@@ -17,9 +17,9 @@ Utility& MarginalUtility(const Context& context, const std::string& name) {
   return u;
 }
 
-class LatticeCoverage final : public PathPlanner {
+class LatticeCoveragePlanner final : public PathPlanner {
  public:
-  LatticeCoverage(const LatticeCoverageConfig& config, const Context& context)
+  LatticeCoveragePlanner(const LatticeCoverageConfig& config, const Context& context)
       : PathPlanner(PlannerSpecs{true, true, false}),
         planner_(config, MakeSetup(config.lattice, context), context.vehicle(), context.map(), MarginalUtility(context, config.utility.name),
                  context.PluginSeed()) {}
@@ -30,7 +30,7 @@ class LatticeCoverage final : public PathPlanner {
 };
 
 void RegisterPlugins(Registrar& registrar) {
-  registrar.AddPathPlanner<LatticeCoverage, LatticeCoverageConfig>(
+  registrar.AddPathPlanner<LatticeCoveragePlanner, LatticeCoverageConfig>(
       "lattice_coverage", "seed 000: coverage paths through the state lattice, orienteering over sampled states weighted by Alg. 2 within kappa l_min");
 }
 

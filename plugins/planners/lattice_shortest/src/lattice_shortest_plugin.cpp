@@ -29,9 +29,9 @@ struct LatticeShortestConfig {
   }
 };
 
-class LatticeShortest final : public PathPlanner {
+class LatticeShortestPlanner final : public PathPlanner {
  public:
-  LatticeShortest(const LatticeShortestConfig& config, const Context& context)
+  LatticeShortestPlanner(const LatticeShortestConfig& config, const Context& context)
       : PathPlanner(PlannerSpecs{true, false, true}),
         config_(config),
         vehicle_(context.vehicle()),
@@ -156,7 +156,7 @@ class LatticeShortest final : public PathPlanner {
 };
 
 void RegisterPlugins(Registrar& registrar) {
-  registrar.AddPathPlanner<LatticeShortest, LatticeShortestConfig>(
+  registrar.AddPathPlanner<LatticeShortestPlanner, LatticeShortestConfig>(
       "lattice_shortest", "seed 000: least-time paths through the 4D state lattice, precomputed swaths, unknown space blocked");
 }
 

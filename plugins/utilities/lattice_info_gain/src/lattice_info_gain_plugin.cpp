@@ -29,15 +29,15 @@ struct LatticeInfoGainConfig {
   }
 };
 
-class LatticeInfoGain final : public Utility {
+class LatticeInfoGainUtility final : public Utility {
  public:
-  LatticeInfoGain(const LatticeInfoGainConfig& config, const Context& context)
-      : LatticeInfoGain(config, context,
+  LatticeInfoGainUtility(const LatticeInfoGainConfig& config, const Context& context)
+      : LatticeInfoGainUtility(config, context,
                         ViewTables::LoadOrBuild(MakeViewSetup(config.view, context), CacheDir(config.view.cache_dir),
                                                 [&](LogLevel level, const std::string& line) { context.log().Log(level, line); })) {}
 
  private:
-  LatticeInfoGain(const LatticeInfoGainConfig& config, const Context& context, ViewTables&& tables)
+  LatticeInfoGainUtility(const LatticeInfoGainConfig& config, const Context& context, ViewTables&& tables)
       : Utility(UtilitySpecs{"voxels", true, false, static_cast<double>(tables.max_frustum_voxels())}),
         map_(context.map()),
         brute_force_(config.method == "brute_force"),
@@ -94,7 +94,7 @@ class LatticeInfoGain final : public Utility {
 };
 
 void RegisterPlugins(Registrar& registrar) {
-  registrar.AddUtility<LatticeInfoGain, LatticeInfoGainConfig>(
+  registrar.AddUtility<LatticeInfoGainUtility, LatticeInfoGainConfig>(
       "lattice_info_gain", "seed 000 Alg. 1: unknown, unoccluded voxels of a lattice state's frustum from precomputed tables (no raycasting)");
 }
 

@@ -11,9 +11,9 @@
 namespace mavex::sparse_entropy {
 namespace {
 
-class SparseEntropy final : public Utility {
+class SparseEntropyUtility final : public Utility {
  public:
-  SparseEntropy(const SparseEntropyConfig& config, const Context& context)
+  SparseEntropyUtility(const SparseEntropyConfig& config, const Context& context)
       : Utility(UtilitySpecs{"bits", true, false}), map_(context.map()), X_BS_(context.sensor().specs().X_BS) {
     const SensorSpecs& sensor = context.sensor().specs();
     fan_.width = config.horizontal_rays;
@@ -47,7 +47,7 @@ class SparseEntropy final : public Utility {
 };
 
 void RegisterPlugins(Registrar& registrar) {
-  registrar.AddUtility<SparseEntropy, SparseEntropyConfig>(
+  registrar.AddUtility<SparseEntropyUtility, SparseEntropyConfig>(
       "sparse_entropy", "seed 001: 360-degree sparse raycast of map entropy, best yaw by a sliding window of the camera's width");
 }
 

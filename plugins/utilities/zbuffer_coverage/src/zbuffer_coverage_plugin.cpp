@@ -34,10 +34,10 @@ std::int32_t MaxFaces(const ViewTables& tables) {
   return static_cast<std::int32_t>(most);
 }
 
-class ZbufferCoverage final : public Utility {
+class ZbufferCoverageUtility final : public Utility {
  public:
-  ZbufferCoverage(const ZbufferCoverageConfig& config, const Context& context)
-      : ZbufferCoverage(config, context, Tables(config, context)) {}
+  ZbufferCoverageUtility(const ZbufferCoverageConfig& config, const Context& context)
+      : ZbufferCoverageUtility(config, context, Tables(config, context)) {}
 
  private:
   static ViewTables Tables(const ZbufferCoverageConfig& config, const Context& context) {
@@ -48,7 +48,7 @@ class ZbufferCoverage final : public Utility {
     return ViewTables::LoadOrBuild(MakeViewSetup(config.view, context), CacheDir(config.view.cache_dir),
                                    [&](LogLevel level, const std::string& line) { context.log().Log(level, line); });
   }
-  ZbufferCoverage(const ZbufferCoverageConfig& config, const Context& context, ViewTables&& tables)
+  ZbufferCoverageUtility(const ZbufferCoverageConfig& config, const Context& context, ViewTables&& tables)
       : Utility(UtilitySpecs{"faces", false, true, static_cast<double>(MaxFaces(tables))}),
         map_(context.map()),
         brute_force_(config.method == "brute_force"),
@@ -127,7 +127,7 @@ class ZbufferCoverage final : public Utility {
 };
 
 void RegisterPlugins(Registrar& registrar) {
-  registrar.AddUtility<ZbufferCoverage, ZbufferCoverageConfig>(
+  registrar.AddUtility<ZbufferCoverageUtility, ZbufferCoverageConfig>(
       "zbuffer_coverage", "seed 000 Alg. 2: new voxel faces a lattice view observes, C(s | S), by a z-buffer of precomputed face projections");
 }
 

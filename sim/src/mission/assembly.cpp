@@ -1,10 +1,10 @@
-#include "mavex/sim/mission/run_parts.h"
+#include "mavex/sim/mission/assembly.h"
 
 #include "mavex/core/errors.h"
 
 namespace mavex::sim {
 
-void BuildRunParts(const Experiment& experiment, const Registry& registry, Logger& logger, RunParts& parts) {
+void AssembleRun(const Experiment& experiment, const Registry& registry, Logger& logger, AssembledRun& parts) {
   parts.world = LoadWorld(*experiment.world, &experiment.document);
   parts.bounds_W = parts.world.bounds_W;
   parts.sampling_min_z_m = parts.bounds_W.min_W.z();
@@ -55,7 +55,7 @@ ConfigError StartError(const ConfigDocument& document, const std::string& messag
   return ConfigError({Diagnostic{where, "mission.start", message}});
 }
 
-Pose CheckedStart(const Experiment& experiment, const RunParts& parts) {
+Pose CheckedStart(const Experiment& experiment, const AssembledRun& parts) {
   const std::vector<double>& s = experiment.mission.start;
   const Pose start(Eigen::Vector3d(s[0], s[1], s[2]), s[3]);
   const std::string problem = StartProblem(*parts.world.world, parts.bounds_W, start.position_W, parts.vehicle->specs().body_radius_m);

@@ -1,5 +1,5 @@
 // Assembling a run from the shipped plugins (label plugin: they are loaded from the build tree).
-#include "mavex/sim/mission/run_parts.h"
+#include "mavex/sim/mission/assembly.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -15,12 +15,12 @@ Experiment Check(Registry& registry, const std::vector<std::string>& overrides =
   return CheckExperiment(ConfigDocument::Load(kConfig, overrides), registry);
 }
 
-TEST(BuildRunParts, CreatesEveryRoleNamedByItsBlockWithTheMissionsBand) {
+TEST(AssembleRun, CreatesEveryRoleNamedByItsBlockWithTheMissionsBand) {
   Registry registry;
   const Experiment experiment = Check(registry);
   StderrLogger logger(LogLevel::kError);
-  RunParts parts;
-  BuildRunParts(experiment, registry, logger, parts);
+  AssembledRun parts;
+  AssembleRun(experiment, registry, logger, parts);
   EXPECT_THAT(parts.map->origin(), ::testing::StartsWith("map (octree, "));
   EXPECT_THAT(parts.sensor->origin(), ::testing::StartsWith("sensor (depth_camera, "));
   EXPECT_THAT(parts.vehicle->origin(), ::testing::StartsWith("vehicle (multirotor, "));
@@ -34,13 +34,13 @@ TEST(BuildRunParts, CreatesEveryRoleNamedByItsBlockWithTheMissionsBand) {
   EXPECT_EQ(CheckedStart(experiment, parts).position_W, Eigen::Vector3d(-1.5, 0.0, 1.2));
 }
 
-TEST(BuildRunParts, LeavesThePlannerOutForASelectorThatNeedsNone) {
+TEST(AssembleRun, LeavesThePlannerOutForASelectorThatNeedsNone) {
   Registry registry;
   Experiment experiment = Check(registry, {"goal_selector.type=nbvp", "map.resolution_m=0.4"});
   experiment.plugins.erase(Role::kPathPlanner);
   StderrLogger logger(LogLevel::kError);
-  RunParts parts;
-  BuildRunParts(experiment, registry, logger, parts);
+  AssembledRun parts;
+  AssembleRun(experiment, registry, logger, parts);
   EXPECT_FALSE(parts.planner);
   EXPECT_THAT(parts.selector->origin(), ::testing::StartsWith("goal_selector (nbvp, "));
 }
@@ -49,8 +49,8 @@ TEST(CheckedStart, RefusesAStartInAWallAtMissionStart) {
   Registry registry;
   const Experiment experiment = Check(registry, {"mission.start=[0.0, 2.1, 1.2, 0.0]"});
   StderrLogger logger(LogLevel::kError);
-  RunParts parts;
-  BuildRunParts(experiment, registry, logger, parts);
+  AssembledRun parts;
+  AssembleRun(experiment, registry, logger, parts);
   try {
     CheckedStart(experiment, parts);
     FAIL() << "a start inside the north wall was accepted";

@@ -19,7 +19,7 @@
 
 namespace mavex::sim {
 
-struct RunParts {
+struct AssembledRun {
   LoadedWorld world;
   Aabb bounds_W;                                    // the exploration bounds
   double sampling_min_z_m = 0.0, sampling_max_z_m = 0.0;  // mission.sampling_z_m, else the bounds' z
@@ -35,11 +35,11 @@ struct RunParts {
 /// Loads the world and creates every plugin of the experiment into `parts` (each sees in its
 /// Context what was built before it; only the sensor sees the world). Errors are those of
 /// LoadWorld and Registry::Create (a plugin's, naming its block).
-void BuildRunParts(const Experiment& experiment, const Registry& registry, Logger& logger, RunParts& parts);
+void AssembleRun(const Experiment& experiment, const Registry& registry, Logger& logger, AssembledRun& parts);
 
 /// mission.start as a pose; throws ConfigError (at mission.start) for a start outside the
 /// bounds, in a solid or nearer a surface than the vehicle's body radius.
-Pose CheckedStart(const Experiment& experiment, const RunParts& parts);
+Pose CheckedStart(const Experiment& experiment, const AssembledRun& parts);
 
 /// A ConfigError at mission.start of the experiment's file.
 ConfigError StartError(const ConfigDocument& document, const std::string& message);
