@@ -25,9 +25,10 @@ packages=(
   libjs-three  # three.js r111, compiled into `mavex view`'s pages
   libgtest-dev libgmock-dev libbenchmark-dev
 )
-# And for `test` only: a one-node Slurm cluster that tests/slurm/ starts and stops itself, and
-# the headless browser the viewer's test opens its page in (scripts/view_in_chromium.sh).
-test_packages=(slurmctld slurmd slurm-client munge procps chromium)  # procps: ps, pkill for its teardown
+# And for `test` only: a one-node Slurm cluster that tests/slurm/ starts and stops itself, the
+# headless browser the viewer's test opens its page in (scripts/view_in_chromium.sh), and
+# clang-format for the style check (scripts/check_style.sh).
+test_packages=(slurmctld slurmd slurm-client munge procps chromium clang-format)  # procps: ps, pkill for its teardown
 
 install_missing() {
   local missing=()

@@ -2,6 +2,7 @@
 # files, the Embree scene, ground-truth metrics), the mission loop and its run directory.
 add_library(mavex_sim STATIC
   src/catalog.cpp
+  src/config_document.cpp
   src/experiment.cpp
   src/files.cpp
   src/ground_truth.cpp

@@ -11,3 +11,6 @@ add_subdirectory(slurm)
 # The layers: every include runs downward (scripts/check_layers.sh, docs/architecture.md).
 add_test(NAME include_layers COMMAND ${PROJECT_SOURCE_DIR}/scripts/check_layers.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(include_layers PROPERTIES LABELS unit)
+# The style: .clang-format's formatting, no source over 450 lines (scripts/check_style.sh).
+add_test(NAME source_style COMMAND ${PROJECT_SOURCE_DIR}/scripts/check_style.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(source_style PROPERTIES LABELS unit)

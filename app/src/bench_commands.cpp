@@ -5,11 +5,11 @@
 #include <cmath>
 #include <fstream>
 #include <iomanip>
+#include <iostream>
 #include <limits>
+#include <nlohmann/json.hpp>
 #include <numeric>
 #include <random>
-#include <iostream>
-#include <nlohmann/json.hpp>
 #include <thread>
 
 #include "bench_support.h"
@@ -45,7 +45,8 @@ BenchTrajectory MakeBenchTrajectory(const sim::LoadedWorld& loaded, int frames, 
 
 Handle<Sensor> BenchCamera(const Registry& registry, const mavex::World& world, int width, int height, int threads) {
   static ConfigSource source{"bench", {}};
-  const std::string yaml = "{type: depth_camera, width_px: " + std::to_string(width) + ", height_px: " + std::to_string(height) +
+  const std::string yaml = "{type: depth_camera, width_px: " + std::to_string(width) +
+                           ", height_px: " + std::to_string(height) +
                            ", hfov_deg: 90, vfov_deg: 60, range_m: 5, threads: " + std::to_string(threads) + "}";
   Context context;
   context.block = "sensor";
@@ -68,7 +69,8 @@ struct SphereTimes {
   double free_us = 0.0, state_us = 0.0;
   long long free = 0, occupied = 0;
 };
-SphereTimes TimeSphereQueries(const Map& map, const std::vector<Eigen::Vector3d>& centres, double radius_m, int passes) {
+SphereTimes TimeSphereQueries(const Map& map, const std::vector<Eigen::Vector3d>& centres, double radius_m,
+                              int passes) {
   SphereTimes times;
   times.free_us = times.state_us = std::numeric_limits<double>::infinity();
   const double per_query_us = 1000.0 / static_cast<double>(centres.size());
@@ -89,11 +91,13 @@ SphereTimes TimeSphereQueries(const Map& map, const std::vector<Eigen::Vector3d>
 }  // namespace
 
 int BenchSensor(const BenchSensorArgs& args) {
-  if (args.frames < 1 || args.width_px < 1 || args.height_px < 1) throw ConfigError("bench sensor: frames and image size must be >= 1");
+  if (args.frames < 1 || args.width_px < 1 || args.height_px < 1)
+    throw ConfigError("bench sensor: frames and image size must be >= 1");
   sim::LoadedWorld loaded = sim::LoadWorld(sim::WorldConfigFor(args.world));
   Registry registry;
   registry.LoadFolders(Registry::SearchPath());
-  if (!registry.Find(Role::kSensor, "depth_camera")) throw PluginLoadError("bench sensor: the depth_camera plugin was not found");
+  if (!registry.Find(Role::kSensor, "depth_camera"))
+    throw PluginLoadError("bench sensor: the depth_camera plugin was not found");
 
   const BenchTrajectory trajectory = MakeBenchTrajectory(loaded, args.frames, args.world);
   const std::vector<Pose>& poses = trajectory.poses;
@@ -156,9 +160,11 @@ int BenchSensor(const BenchSensorArgs& args) {
   if (args.json) {
     std::cout << out.dump(2) << "\n";
   } else {
-    std::cout << std::fixed << std::setprecision(2) << "depth_camera " << args.width_px << "x" << args.height_px << " on "
-              << loaded.file.name << " (" << loaded.geometry.mesh.size() << " triangles), " << args.frames << " frames\n"
-              << "  1 thread:   " << single_ms << " ms per frame (median), " << out["mrays_per_s"].get<double>() << " Mrays/s\n"
+    std::cout << std::fixed << std::setprecision(2) << "depth_camera " << args.width_px << "x" << args.height_px
+              << " on " << loaded.file.name << " (" << loaded.geometry.mesh.size() << " triangles), " << args.frames
+              << " frames\n"
+              << "  1 thread:   " << single_ms << " ms per frame (median), " << out["mrays_per_s"].get<double>()
+              << " Mrays/s\n"
               << "  " << cores << " threads:  " << all_ms << " ms per frame (median)\n"
               << "  valid pixels: " << 100.0 * valid_fraction << " %\n"
               << "  face observation (judge, 0.1 m): " << judge_ms << " ms per frame (median), " << faces_seen << " of "
@@ -168,7 +174,8 @@ int BenchSensor(const BenchSensorArgs& args) {
 }
 
 int BenchMap(const BenchMapArgs& args) {
-  if (args.frames < 1 || args.repeat < 1 || args.queries < 1 || !(args.resolution_m > 0.0) || !(args.query_radius_m > 0.0)) {
+  if (args.frames < 1 || args.repeat < 1 || args.queries < 1 || !(args.resolution_m > 0.0) ||
+      !(args.query_radius_m > 0.0)) {
     throw ConfigError("bench map: --frames, --repeat, --queries, --resolution and --query-radius must be > 0");
   }
   sim::LoadedWorld loaded = sim::LoadWorld(sim::WorldConfigFor(args.world));
@@ -211,7 +218,8 @@ int BenchMap(const BenchMapArgs& args) {
   std::vector<Eigen::Vector3d> centres;
   std::mt19937_64 rng(1);
   std::uniform_real_distribution<double> offset(-3.0, 3.0);
-  for (int i = 0; i < args.queries; ++i) centres.push_back(trajectory.centre_W + Eigen::Vector3d(offset(rng), offset(rng), 0.2 * offset(rng)));
+  for (int i = 0; i < args.queries; ++i)
+    centres.push_back(trajectory.centre_W + Eigen::Vector3d(offset(rng), offset(rng), 0.2 * offset(rng)));
   out["queries"] = args.queries;
   out["query_radius_m"] = args.query_radius_m;
   std::vector<Run> runs;
@@ -262,21 +270,24 @@ int BenchMap(const BenchMapArgs& args) {
     std::cout << out.dump(2) << "\n";
     return 0;
   }
-  std::cout << "map integration on " << loaded.file.name << " at " << FormatNumber(args.resolution_m) << " m, " << args.frames
-            << " frames of 640x480 (the same for every backend), best of " << args.repeat << " per frame, median over frames\n";
+  std::cout << "map integration on " << loaded.file.name << " at " << FormatNumber(args.resolution_m) << " m, "
+            << args.frames << " frames of 640x480 (the same for every backend), best of " << args.repeat
+            << " per frame, median over frames\n";
   for (const Json& b : out["backends"]) {
     std::cout << std::fixed << std::setprecision(2) << "  " << std::setw(8) << b["name"].get<std::string>() << ": "
               << b["median_ms"].get<double>() << " ms/frame (integration " << b["integration_median_ms"].get<double>()
-              << ", frontiers " << b["frontier_median_ms"].get<double>() << "), " << b["known_voxels"] << " known voxels ("
-              << 100.0 * b["known_voxels_vs_first"].get<double>() << " % of the first), " << b["frontier_blocks"]
-              << " frontier blocks, " << b["memory_bytes"].get<std::size_t>() / 1024 << " KiB\n";
+              << ", frontiers " << b["frontier_median_ms"].get<double>() << "), " << b["known_voxels"]
+              << " known voxels (" << 100.0 * b["known_voxels_vs_first"].get<double>() << " % of the first), "
+              << b["frontier_blocks"] << " frontier blocks, " << b["memory_bytes"].get<std::size_t>() / 1024
+              << " KiB\n";
   }
   std::cout << "sphere queries, r " << FormatNumber(args.query_radius_m) << " m at " << args.queries
             << " random centres within 3 m (unknown blocked), best of " << args.repeat << " passes\n";
   for (const Json& b : out["backends"]) {
     std::cout << std::fixed << std::setprecision(2) << "  " << std::setw(8) << b["name"].get<std::string>()
-              << ": IsSphereFree " << b["sphere_free_us"].get<double>() << " us, SphereState " << b["sphere_state_us"].get<double>()
-              << " us per query; " << b["spheres_free"] << " free, " << b["spheres_occupied"] << " occupied\n";
+              << ": IsSphereFree " << b["sphere_free_us"].get<double>() << " us, SphereState "
+              << b["sphere_state_us"].get<double>() << " us per query; " << b["spheres_free"] << " free, "
+              << b["spheres_occupied"] << " occupied\n";
   }
   return 0;
 }

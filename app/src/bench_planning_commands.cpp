@@ -6,11 +6,11 @@
 #include <cmath>
 #include <fstream>
 #include <iomanip>
+#include <iostream>
 #include <limits>
+#include <nlohmann/json.hpp>
 #include <numeric>
 #include <random>
-#include <iostream>
-#include <nlohmann/json.hpp>
 #include <thread>
 
 #include "bench_support.h"
@@ -44,14 +44,17 @@ int BenchUtility(const BenchUtilityArgs& args) {
   }
   if (names.empty()) throw PluginLoadError("bench utility: no utility plugin found");
   static ConfigSource source{"bench", {}};
-  const auto block = [&](const std::string& yaml, const std::string& key) { return ConfigBlock{YAML::Load(yaml), key, &source, {"type"}}; };
+  const auto block = [&](const std::string& yaml, const std::string& key) {
+    return ConfigBlock{YAML::Load(yaml), key, &source, {"type"}};
+  };
 
   // The map: a recorded one, or the bench trajectory's frames integrated into an octree.
   const BenchTrajectory trajectory = MakeBenchTrajectory(loaded, args.frames, args.world);
   const Handle<Sensor> camera = BenchCamera(registry, *loaded.world, 640, 480, 0);
   Context map_context;
   map_context.block = "map";
-  Handle<Map> map = registry.Create<Map>("octree", block("{type: octree, resolution_m: " + FormatNumber(args.resolution_m) + "}", "map"), map_context);
+  Handle<Map> map = registry.Create<Map>(
+      "octree", block("{type: octree, resolution_m: " + FormatNumber(args.resolution_m) + "}", "map"), map_context);
   if (!args.map_file.empty()) {
     map->Load(args.map_file);
   } else {
@@ -106,13 +109,17 @@ int BenchUtility(const BenchUtilityArgs& args) {
   Json out;
   out["world"] = loaded.file.name;
   out["resolution_m"] = r;
-  out["map"] = args.map_file.empty() ? "bench trajectory, " + std::to_string(args.frames) + " frames" : args.map_file.string();
+  out["map"] =
+      args.map_file.empty() ? "bench trajectory, " + std::to_string(args.frames) + " frames" : args.map_file.string();
   out["views"] = args.views;
   out["utilities"] = Json::array();
   for (const std::string& name : names) {
     const bool lattice = name == "lattice_info_gain" || name == "zbuffer_coverage";
     const Scores fast = score(name, "{type: " + name + (lattice ? ", " + height : "") + "}", views.size());
-    Json u{{"name", name}, {"median_us", Median(fast.us)}, {"evaluations", fast.us.size()}, {"construct_ms", fast.construct_ms},
+    Json u{{"name", name},
+           {"median_us", Median(fast.us)},
+           {"evaluations", fast.us.size()},
+           {"construct_ms", fast.construct_ms},
            {"mean_value", std::accumulate(fast.values.begin(), fast.values.end(), 0.0) / fast.values.size()}};
     if (lattice && args.reference_views > 0) {
       // The paper's definitions on the same views (Alg. 1: ray marching, where the tables' ray tree
@@ -142,11 +149,12 @@ int BenchUtility(const BenchUtilityArgs& args) {
     std::cout << out.dump(2) << "\n";
     return 0;
   }
-  std::cout << "utilities on " << loaded.file.name << " at " << FormatNumber(r) << " m (" << out["map"].get<std::string>() << "), "
-            << args.views << " views, 640x480 camera, 90 x 60 deg, 5 m\n";
+  std::cout << "utilities on " << loaded.file.name << " at " << FormatNumber(r) << " m ("
+            << out["map"].get<std::string>() << "), " << args.views << " views, 640x480 camera, 90 x 60 deg, 5 m\n";
   for (const Json& u : out["utilities"]) {
     std::cout << std::fixed << std::setprecision(1) << "  " << std::setw(18) << u["name"].get<std::string>() << ": "
-              << u["median_us"].get<double>() << " us per evaluation (median), built or loaded in " << u["construct_ms"].get<double>() << " ms";
+              << u["median_us"].get<double>() << " us per evaluation (median), built or loaded in "
+              << u["construct_ms"].get<double>() << " ms";
     if (!u["agreement"].is_null()) {
       std::cout << std::setprecision(4) << "; agreement with brute force " << u["agreement"].get<double>() << " over "
                 << u["reference_views"] << " views (" << u["reference_equal_views"] << " equal; brute force "
@@ -156,7 +164,6 @@ int BenchUtility(const BenchUtilityArgs& args) {
   }
   return 0;
 }
-
 
 // Recorded orienteering instances: the heuristic (the planner's default, best of 3 timings)
 // against CBC from the straight route under a long time limit (its best and its bound).
@@ -191,29 +198,40 @@ int BenchOrienteering(const BenchOrienteeringArgs& args) {
     straight.route = {0, instance.size() - 1};
     straight.cost = lattice::RouteCost(instance, straight.route);
     const auto t = std::chrono::steady_clock::now();
-    const lattice::MipSolution cbc = lattice::SolveOrienteeringMip(instance, straight, lattice::MipOptions{std::numeric_limits<int>::max(), args.cbc_seconds});
+    const lattice::MipSolution cbc = lattice::SolveOrienteeringMip(
+        instance, straight, lattice::MipOptions{std::numeric_limits<int>::max(), args.cbc_seconds});
     const double cbc_ms = MsSince(t);
     const double ratio = cbc.solution.objective > 0.0 ? heuristic.objective / cbc.solution.objective : 1.0;
     ratios.push_back(ratio);
-    out["instances"].push_back(Json{{"name", file.stem().string()}, {"states", instance.size() - 2}, {"budget_s", instance.budget},
-                                    {"heuristic_objective", heuristic.objective}, {"heuristic_ms", heuristic_ms},
-                                    {"cbc_objective", cbc.solution.objective}, {"cbc_bound", cbc.bound}, {"cbc_ms", cbc_ms},
-                                    {"cbc_optimal", cbc.optimal}, {"cbc_nodes", cbc.nodes}, {"heuristic_vs_cbc", ratio}});
+    out["instances"].push_back(Json{{"name", file.stem().string()},
+                                    {"states", instance.size() - 2},
+                                    {"budget_s", instance.budget},
+                                    {"heuristic_objective", heuristic.objective},
+                                    {"heuristic_ms", heuristic_ms},
+                                    {"cbc_objective", cbc.solution.objective},
+                                    {"cbc_bound", cbc.bound},
+                                    {"cbc_ms", cbc_ms},
+                                    {"cbc_optimal", cbc.optimal},
+                                    {"cbc_nodes", cbc.nodes},
+                                    {"heuristic_vs_cbc", ratio}});
   }
   out["median_heuristic_vs_cbc"] = Median(ratios);
   if (args.json) {
     std::cout << out.dump(2) << "\n";
     return 0;
   }
-  std::cout << "orienteering instances in " << args.instances.string() << ": the heuristic against CBC (" << FormatNumber(args.cbc_seconds)
-            << " s from the straight route)\n";
+  std::cout << "orienteering instances in " << args.instances.string() << ": the heuristic against CBC ("
+            << FormatNumber(args.cbc_seconds) << " s from the straight route)\n";
   for (const Json& i : out["instances"]) {
-    std::cout << std::fixed << std::setprecision(1) << "  " << i["name"].get<std::string>() << " (" << i["states"] << " states): heuristic "
-              << i["heuristic_objective"].get<double>() << " in " << std::setprecision(3) << i["heuristic_ms"].get<double>() << " ms, CBC "
-              << std::setprecision(1) << i["cbc_objective"].get<double>() << " (bound " << i["cbc_bound"].get<double>() << (i["cbc_optimal"].get<bool>() ? ", optimal" : "")
-              << ") in " << std::setprecision(0) << i["cbc_ms"].get<double>() << " ms\n";
+    std::cout << std::fixed << std::setprecision(1) << "  " << i["name"].get<std::string>() << " (" << i["states"]
+              << " states): heuristic " << i["heuristic_objective"].get<double>() << " in " << std::setprecision(3)
+              << i["heuristic_ms"].get<double>() << " ms, CBC " << std::setprecision(1)
+              << i["cbc_objective"].get<double>() << " (bound " << i["cbc_bound"].get<double>()
+              << (i["cbc_optimal"].get<bool>() ? ", optimal" : "") << ") in " << std::setprecision(0)
+              << i["cbc_ms"].get<double>() << " ms\n";
   }
-  std::cout << std::setprecision(3) << "  median heuristic / CBC: " << out["median_heuristic_vs_cbc"].get<double>() << "\n";
+  std::cout << std::setprecision(3) << "  median heuristic / CBC: " << out["median_heuristic_vs_cbc"].get<double>()
+            << "\n";
   return 0;
 }
 

@@ -8,9 +8,9 @@
 #include <ctime>
 #include <fstream>
 #include <iomanip>
-#include <sstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "mavex/core/errors.h"
 #include "mavex/core/registry.h"
@@ -31,7 +31,8 @@ Experiment LoadExperiment(const ConfigArgs& args, Registry& registry) {
       sim::ShippedWorldFile(experiment.world->name);
     } catch (const ConfigError& e) {
       const YAML::Node name = Lookup(Lookup(experiment.document.root(), "world"), "name");
-      throw ConfigError({Diagnostic{experiment.document.source().Where("world.name", name.Mark()), "world.name", e.what()}});
+      throw ConfigError(
+          {Diagnostic{experiment.document.source().Where("world.name", name.Mark()), "world.name", e.what()}});
     }
   }
   return experiment;
@@ -45,7 +46,8 @@ nlohmann::ordered_json DefaultJson(const ParamInfo& param) {
     const YAML::Node node = YAML::Load(param.default_value);
     return node.IsScalar() ? nlohmann::ordered_json(node.Scalar()) : nlohmann::ordered_json(nullptr);
   }
-  std::function<nlohmann::ordered_json(const YAML::Node&)> convert = [&](const YAML::Node& node) -> nlohmann::ordered_json {
+  std::function<nlohmann::ordered_json(const YAML::Node&)> convert =
+      [&](const YAML::Node& node) -> nlohmann::ordered_json {
     if (node.IsSequence()) {
       nlohmann::ordered_json list = nlohmann::ordered_json::array();
       for (const auto& item : node) list.push_back(convert(item));
@@ -76,7 +78,8 @@ fs::path NewRunDir(const Experiment& experiment) {
   const std::time_t now = std::time(nullptr);
   char stamp[32];
   std::strftime(stamp, sizeof stamp, "%Y%m%d-%H%M%S", std::gmtime(&now));
-  const std::string world = experiment.world->name.empty() ? fs::path(experiment.world->file).stem().string() : experiment.world->name;
+  const std::string world =
+      experiment.world->name.empty() ? fs::path(experiment.world->file).stem().string() : experiment.world->name;
   std::string selector = experiment.plugins.at(Role::kGoalSelector).type;
   std::replace(selector.begin(), selector.end(), '/', '+');
   const std::string base = world + "-" + selector + "-seed" + std::to_string(experiment.seed) + "-" + stamp;
@@ -111,19 +114,24 @@ int Run(const RunArgs& args) {
   options.progress = isatty(STDERR_FILENO) != 0;
   const nlohmann::ordered_json s = sim::RunMission(experiment, registry, options);
   const auto& p = s["planning_ms"];
-  std::cout << "mavex run: " << s["world"].get<std::string>() << " with " << s["goal_selector"].get<std::string>() << " + "
-            << s["path_planner"].get<std::string>() << " on " << s["map"].get<std::string>() << ", seed " << s["seed"] << "\n"
-            << "  termination       " << s["termination"].get<std::string>() << " (" << s["termination_detail"].get<std::string>() << ")\n"
-            << "  simulated time    " << Number(s["sim_time_s"], 1) << " s in " << Number(s["wall_time_s"], 1) << " s wall ("
-            << Number(s["real_time_factor"], 1) << "x real time), " << s["frames"] << " frames\n"
-            << "  explored          " << Number(s["explored_fraction"], 1, 100.0) << " % of " << Number(s["explorable_volume_m3"], 1)
-            << " m^3 (90 % at " << Number(s["time_to_90_s"], 1) << " s, 95 % at " << Number(s["time_to_95_s"], 1) << " s)\n"
-            << "  surface coverage  " << Number(s["coverage_fraction"], 1, 100.0) << " % of " << s["surface_faces_total"] << " faces, "
-            << Number(s["coverage_observable_fraction"], 1, 100.0) << " % of the " << s["surface_faces_observable"] << " observable\n"
+  std::cout << "mavex run: " << s["world"].get<std::string>() << " with " << s["goal_selector"].get<std::string>()
+            << " + " << s["path_planner"].get<std::string>() << " on " << s["map"].get<std::string>() << ", seed "
+            << s["seed"] << "\n"
+            << "  termination       " << s["termination"].get<std::string>() << " ("
+            << s["termination_detail"].get<std::string>() << ")\n"
+            << "  simulated time    " << Number(s["sim_time_s"], 1) << " s in " << Number(s["wall_time_s"], 1)
+            << " s wall (" << Number(s["real_time_factor"], 1) << "x real time), " << s["frames"] << " frames\n"
+            << "  explored          " << Number(s["explored_fraction"], 1, 100.0) << " % of "
+            << Number(s["explorable_volume_m3"], 1) << " m^3 (90 % at " << Number(s["time_to_90_s"], 1)
+            << " s, 95 % at " << Number(s["time_to_95_s"], 1) << " s)\n"
+            << "  surface coverage  " << Number(s["coverage_fraction"], 1, 100.0) << " % of "
+            << s["surface_faces_total"] << " faces, " << Number(s["coverage_observable_fraction"], 1, 100.0)
+            << " % of the " << s["surface_faces_observable"] << " observable\n"
             << "  path length       " << Number(s["path_length_m"], 1) << " m\n"
-            << "  planning          " << s["planning_iterations"] << " iterations, median " << Number(p["median"], 1) << " ms, p95 "
-            << Number(p["p95"], 1) << " ms, max " << Number(p["max"], 1) << " ms\n"
-            << "  collisions        " << s["collisions"] << " (min clearance " << Number(s["min_clearance_m"], 3) << " m)\n"
+            << "  planning          " << s["planning_iterations"] << " iterations, median " << Number(p["median"], 1)
+            << " ms, p95 " << Number(p["p95"], 1) << " ms, max " << Number(p["max"], 1) << " ms\n"
+            << "  collisions        " << s["collisions"] << " (min clearance " << Number(s["min_clearance_m"], 3)
+            << " m)\n"
             << "  run directory     " << options.run_dir.string() << "\n";
   if (experiment.output.recording) std::cout << "  replay            mavex view " << options.run_dir.string() << "\n";
   return s["termination"] == "interrupted" ? 130 : 0;
@@ -164,11 +172,18 @@ int Plugins(const PluginsArgs& args) {
     for (const fs::path& folder : search) out["search_path"].push_back(folder.string());
     out["plugins"] = nlohmann::ordered_json::array();
     for (const PluginInfo* info : list) {
-      nlohmann::ordered_json plugin{{"name", info->name}, {"role", ToString(info->role)}, {"library", info->library},
-                            {"doc", info->doc}, {"parameters", nlohmann::ordered_json::array()}};
+      nlohmann::ordered_json plugin{{"name", info->name},
+                                    {"role", ToString(info->role)},
+                                    {"library", info->library},
+                                    {"doc", info->doc},
+                                    {"parameters", nlohmann::ordered_json::array()}};
       for (const ParamInfo& param : info->parameters) {
-        plugin["parameters"].push_back({{"name", param.name}, {"type", param.type}, {"default", DefaultJson(param)},
-                                        {"range", param.range}, {"required", param.required}, {"doc", param.doc}});
+        plugin["parameters"].push_back({{"name", param.name},
+                                        {"type", param.type},
+                                        {"default", DefaultJson(param)},
+                                        {"range", param.range},
+                                        {"required", param.required},
+                                        {"doc", param.doc}});
       }
       if (info->role == Role::kGoalSelector) plugin["uses_path_planner"] = info->goal_selector.uses_path_planner;
       out["plugins"].push_back(plugin);
@@ -184,7 +199,8 @@ int Plugins(const PluginsArgs& args) {
   for (const PluginInfo* info : list) {
     std::cout << info->name << "  (" << ToString(info->role) << ")  " << info->doc << "\n"
               << "  library: " << info->library << "\n";
-    if (info->role == Role::kGoalSelector && !info->goal_selector.uses_path_planner) std::cout << "  uses no path_planner\n";
+    if (info->role == Role::kGoalSelector && !info->goal_selector.uses_path_planner)
+      std::cout << "  uses no path_planner\n";
     for (const ParamInfo& param : info->parameters) {
       std::cout << "  " << param.name << ": " << param.type << " = " << param.default_value;
       if (!param.range.empty()) std::cout << "  [" << param.range << "]";

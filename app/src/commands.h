@@ -38,10 +38,10 @@ struct PluginsArgs {
 int Plugins(const PluginsArgs& args);
 
 struct WorldArgs {
-  std::string world_or_config;          // shipped name, world file or experiment config
-  std::optional<double> resolution_m;   // --resolution
-  std::vector<double> start;            // --start x,y,z (empty: the config's, else the bounds' centre)
-  std::string explorable;               // --explorable flood_fill|enclosed (empty: the config's, else flood_fill)
+  std::string world_or_config;         // shipped name, world file or experiment config
+  std::optional<double> resolution_m;  // --resolution
+  std::vector<double> start;           // --start x,y,z (empty: the config's, else the bounds' centre)
+  std::string explorable;              // --explorable flood_fill|enclosed (empty: the config's, else flood_fill)
   bool include_optional = false;
   bool json = false;
 };
@@ -71,18 +71,18 @@ int BenchMap(const BenchMapArgs& args);
 struct BenchUtilityArgs {
   std::string world = "apartment";
   double resolution_m = 0.1;
-  std::filesystem::path map_file;     // a recorded map (a run's map.bt); empty: the bench trajectory's frames
-  int frames = 30;                    // frames integrated when no map file is given
-  int views = 200;                    // views scored by every utility
-  int reference_views = 20;           // of those, views also scored by the brute-force reference
-  std::vector<std::string> utilities; // empty: lattice_info_gain and sparse_entropy
+  std::filesystem::path map_file;      // a recorded map (a run's map.bt); empty: the bench trajectory's frames
+  int frames = 30;                     // frames integrated when no map file is given
+  int views = 200;                     // views scored by every utility
+  int reference_views = 20;            // of those, views also scored by the brute-force reference
+  std::vector<std::string> utilities;  // empty: lattice_info_gain and sparse_entropy
   bool json = false;
 };
 int BenchUtility(const BenchUtilityArgs& args);
 
 struct BenchOrienteeringArgs {
   std::filesystem::path instances = "tests/data/orienteering";  // recorded instances (*.json)
-  double cbc_seconds = 30.0;          // CBC's time limit per instance (from the straight route)
+  double cbc_seconds = 30.0;  // CBC's time limit per instance (from the straight route)
   bool json = false;
 };
 int BenchOrienteering(const BenchOrienteeringArgs& args);
@@ -91,7 +91,7 @@ struct SweepArgs {
   std::filesystem::path sweep;  // the sweep file
   std::string out_dir;          // --out; empty: runs/<sweep name>
   int jobs = 1;
-  std::string emit;             // "", "gnu-parallel" or "slurm"
+  std::string emit;  // "", "gnu-parallel" or "slurm"
   bool dry_run = false;
 };
 int Sweep(const SweepArgs& args);
@@ -105,10 +105,10 @@ int MakeReport(const ReportArgs& args);
 
 struct ViewArgs {
   std::vector<std::filesystem::path> run_dirs;  // one, or several side by side
-  std::string out_file;  // --out; empty: RUN_DIR/replay.html for one run, else ./view.html
-  bool open = false;     // --open: hand the page to xdg-open (or chromium)
-  int free_stride = 0;   // --free-stride; 0: chosen
-  bool world = true;     // !--no-world
+  std::string out_file;                         // --out; empty: RUN_DIR/replay.html for one run, else ./view.html
+  bool open = false;                            // --open: hand the page to xdg-open (or chromium)
+  int free_stride = 0;                          // --free-stride; 0: chosen
+  bool world = true;                            // !--no-world
 };
 int View(const ViewArgs& args);
 

@@ -40,10 +40,12 @@ std::vector<std::string> ValidateRuns(const ex::Sweep& sweep, const std::vector<
     try {
       const Experiment experiment = LoadExperiment(ConfigArgs{run.config, run.overrides, {}}, registry);
       const std::vector<std::string> missing = experiment.MissingForRun();
-      if (!missing.empty()) throw ConfigError("a run needs the blocks " + JoinNames(missing) + ", which the config does not give");
+      if (!missing.empty())
+        throw ConfigError("a run needs the blocks " + JoinNames(missing) + ", which the config does not give");
       effective.push_back(experiment.EffectiveYaml(registry));
     } catch (const ConfigError& e) {
-      throw ConfigError(sweep.file.string() + ": run '" + run.id + "' (" + Describe(run) + ") has a bad config:\n" + e.what());
+      throw ConfigError(sweep.file.string() + ": run '" + run.id + "' (" + Describe(run) + ") has a bad config:\n" +
+                        e.what());
     }
   }
   return effective;
@@ -64,9 +66,11 @@ int LockFolder(const fs::path& out_dir) {
   const int fd = open(lock.c_str(), O_RDWR | O_CREAT, 0644);
   if (fd < 0) throw RuntimeError(lock.string() + ": cannot open the sweep's lock file");
   if (flock(fd, LOCK_EX | LOCK_NB) != 0) {
-    std::cerr << "mavex sweep: " << out_dir.string() << " is in use by another sweep (or by runs of a killed one); waiting\n";
+    std::cerr << "mavex sweep: " << out_dir.string()
+              << " is in use by another sweep (or by runs of a killed one); waiting\n";
     while (flock(fd, LOCK_EX) != 0) {
-      if (errno != EINTR || g_stop.load()) throw RuntimeError(out_dir.string() + ": gave up waiting for the folder's lock");
+      if (errno != EINTR || g_stop.load())
+        throw RuntimeError(out_dir.string() + ": gave up waiting for the folder's lock");
     }
   }
   return fd;
@@ -108,7 +112,8 @@ int Sweep(const SweepArgs& args) {
   std::signal(SIGTERM, OnStop);
   std::signal(SIGHUP, OnStop);
   const ex::Sweep sweep = ex::LoadSweep(args.sweep);
-  const fs::path out_dir = fs::absolute(args.out_dir.empty() ? fs::path("runs") / sweep.name : fs::path(args.out_dir)).lexically_normal();
+  const fs::path out_dir =
+      fs::absolute(args.out_dir.empty() ? fs::path("runs") / sweep.name : fs::path(args.out_dir)).lexically_normal();
   const std::vector<ex::RunSpec> runs = ex::Expand(sweep, out_dir);
   const std::vector<std::string> effective = ValidateRuns(sweep, runs);
 
@@ -131,21 +136,27 @@ int Sweep(const SweepArgs& args) {
     if (state != ex::RunState::kComplete || old) pending.push_back(runs[i]);
   }
   const std::size_t complete = runs.size() - pending.size();
-  std::cout << "mavex sweep " << sweep.name << ": " << runs.size() << " runs (" << complete << " complete, " << pending.size()
-            << " to run" << (stale ? ", of which " + std::to_string(stale) + " stale: their config.yaml is not today's effective config (or source id)" : "")
+  std::cout << "mavex sweep " << sweep.name << ": " << runs.size() << " runs (" << complete << " complete, "
+            << pending.size() << " to run"
+            << (stale ? ", of which " + std::to_string(stale) +
+                            " stale: their config.yaml is not today's effective config (or source id)"
+                      : "")
             << "); manifest " << manifest.string() << std::endl;
   const fs::path mavex = ex::SelfExecutable();
   if (args.emit == "gnu-parallel") {
     const fs::path jobs = ex::EmitGnuParallel(pending, out_dir, mavex);
     std::cout << "wrote " << jobs.string() << " (" << pending.size() << " jobs). Run them with\n"
-              << "  parallel --jobs " << std::max(1, args.jobs) << " --joblog " << (out_dir / "parallel.joblog").string() << " < "
-              << jobs.string() << "\nthen `mavex report " << out_dir.string() << "`.\n";
+              << "  parallel --jobs " << std::max(1, args.jobs) << " --joblog "
+              << (out_dir / "parallel.joblog").string() << " < " << jobs.string() << "\nthen `mavex report "
+              << out_dir.string() << "`.\n";
     return 0;
   }
   if (args.emit == "slurm") {
-    const fs::path script = ex::EmitSlurm(pending, out_dir, mavex, "mavex-" + sweep.name, args.jobs > 1 ? args.jobs : 0);
-    std::cout << "wrote " << script.string() << " (an array of " << pending.size() << " tasks over " << (out_dir / "jobs.txt").string()
-              << "). Submit it with\n  sbatch " << script.string() << "\nthen `mavex report " << out_dir.string() << "`.\n";
+    const fs::path script =
+        ex::EmitSlurm(pending, out_dir, mavex, "mavex-" + sweep.name, args.jobs > 1 ? args.jobs : 0);
+    std::cout << "wrote " << script.string() << " (an array of " << pending.size() << " tasks over "
+              << (out_dir / "jobs.txt").string() << "). Submit it with\n  sbatch " << script.string()
+              << "\nthen `mavex report " << out_dir.string() << "`.\n";
     return 0;
   }
   if (args.dry_run) {
@@ -188,14 +199,15 @@ int Sweep(const SweepArgs& args) {
     return 130;
   }
   std::cout << "mavex sweep " << sweep.name << ": " << done << " of " << runs.size() << " runs complete"
-            << (failed ? ", " + std::to_string(failed) + " failed (the same command retries them)" : std::string()) << "\n"
+            << (failed ? ", " + std::to_string(failed) + " failed (the same command retries them)" : std::string())
+            << "\n"
             << "  report: mavex report " << out_dir.string() << "\n";
   return failed ? 3 : 0;
 }
 
 int MakeReport(const ReportArgs& args) {
   ex::ReportOptions options;
-  options.out_dir = !args.out_dir.empty() ? fs::path(args.out_dir)
+  options.out_dir = !args.out_dir.empty()      ? fs::path(args.out_dir)
                     : args.folders.size() == 1 ? args.folders.front() / "report"
                                                : fs::path("report");
   options.plots = args.plots;

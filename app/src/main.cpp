@@ -56,45 +56,65 @@ int main(int argc, char** argv) {
   plugins->add_option("--plugin-path", plugins_args.plugin_paths, "extra folder searched first (repeatable)");
 
   mavex::cli::WorldArgs world_args;
-  CLI::App* world = app.add_subcommand("world", "world statistics: bounding box, triangles, explorable volume, surface faces");
-  world->add_option("world", world_args.world_or_config, "shipped world name, world file, or experiment config")->required();
-  world->add_option("--resolution", world_args.resolution_m, "ground-truth voxel edge, m (default: the config's, else 0.1)");
-  world->add_option("--start", world_args.start, "flood-fill start x,y,z, m (default: the config's mission.start, else the bounds' centre 1 m up)")
+  CLI::App* world =
+      app.add_subcommand("world", "world statistics: bounding box, triangles, explorable volume, surface faces");
+  world->add_option("world", world_args.world_or_config, "shipped world name, world file, or experiment config")
+      ->required();
+  world->add_option("--resolution", world_args.resolution_m,
+                    "ground-truth voxel edge, m (default: the config's, else 0.1)");
+  world
+      ->add_option("--start", world_args.start,
+                   "flood-fill start x,y,z, m (default: the config's mission.start, else the bounds' centre 1 m up)")
       ->delimiter(',')
       ->expected(3);
-  world->add_option("--explorable", world_args.explorable, "explorable set: flood_fill, or enclosed for open meshes (default: the config's metrics.explorable, else flood_fill)")
+  world
+      ->add_option("--explorable", world_args.explorable,
+                   "explorable set: flood_fill, or enclosed for open meshes (default: the config's metrics.explorable, "
+                   "else flood_fill)")
       ->check(CLI::IsMember({"flood_fill", "enclosed"}));
   world->add_flag("--include-optional", world_args.include_optional, "also load the world's optional elements");
   world->add_flag("--json", world_args.json, "machine-readable output");
 
   mavex::cli::SweepArgs sweep_args;
-  CLI::App* sweep = app.add_subcommand("sweep", "run the runs of a sweep file (a base config and axes), resumably, N at a time");
+  CLI::App* sweep =
+      app.add_subcommand("sweep", "run the runs of a sweep file (a base config and axes), resumably, N at a time");
   sweep->add_option("sweep", sweep_args.sweep, "sweep file (YAML; configs/sweeps/)")->required();
-  sweep->add_option("--out", sweep_args.out_dir, "the sweep folder: manifest.jsonl and runs/<id>/ (default: runs/<sweep name>)");
-  sweep->add_option("--jobs,-j", sweep_args.jobs, "runs at once (with --emit slurm: the array's limit)")->check(CLI::PositiveNumber);
+  sweep->add_option("--out", sweep_args.out_dir,
+                    "the sweep folder: manifest.jsonl and runs/<id>/ (default: runs/<sweep name>)");
+  sweep->add_option("--jobs,-j", sweep_args.jobs, "runs at once (with --emit slurm: the array's limit)")
+      ->check(CLI::PositiveNumber);
   sweep->add_option("--emit", sweep_args.emit, "write job files for another engine and run nothing")
       ->check(CLI::IsMember({"gnu-parallel", "slurm"}));
   sweep->add_flag("--dry-run", sweep_args.dry_run, "write the manifest and list every run with its state; run nothing");
 
   mavex::cli::ReportArgs report_args;
-  CLI::App* report = app.add_subcommand("report", "tables and plots from sweep folders and run directories, grouped by the sweeps' axes");
-  report->add_option("folders", report_args.folders, "sweep folders, run directories, or folders holding them")->required();
-  report->add_option("--out", report_args.out_dir, "report folder (default: FOLDER/report for one folder, else ./report)");
+  CLI::App* report = app.add_subcommand(
+      "report", "tables and plots from sweep folders and run directories, grouped by the sweeps' axes");
+  report->add_option("folders", report_args.folders, "sweep folders, run directories, or folders holding them")
+      ->required();
+  report->add_option("--out", report_args.out_dir,
+                     "report folder (default: FOLDER/report for one folder, else ./report)");
   report->add_flag("!--no-plots", report_args.plots, "tables only (no matplotlib needed)");
 
   mavex::cli::ViewArgs view_args;
-  CLI::App* view = app.add_subcommand("view", "replay runs in a browser: one self-contained HTML file (map, path, candidates, frustum, curves)");
-  view->add_option("runs", view_args.run_dirs, "run directories (several: side by side on one clock)")->required()->check(CLI::ExistingDirectory);
-  view->add_option("--out", view_args.out_file, "the HTML file (default: RUN_DIR/replay.html, or ./view.html for several runs)");
+  CLI::App* view = app.add_subcommand(
+      "view", "replay runs in a browser: one self-contained HTML file (map, path, candidates, frustum, curves)");
+  view->add_option("runs", view_args.run_dirs, "run directories (several: side by side on one clock)")
+      ->required()
+      ->check(CLI::ExistingDirectory);
+  view->add_option("--out", view_args.out_file,
+                   "the HTML file (default: RUN_DIR/replay.html, or ./view.html for several runs)");
   view->add_flag("--open", view_args.open, "open the page (xdg-open, else chromium)");
-  view->add_option("--free-stride", view_args.free_stride, "free space: every n-th voxel along each axis (default: at most 400,000 points)")
+  view->add_option("--free-stride", view_args.free_stride,
+                   "free space: every n-th voxel along each axis (default: at most 400,000 points)")
       ->check(CLI::PositiveNumber);
   view->add_flag("!--no-world", view_args.world, "leave out the world's wireframe (the world is not loaded)");
 
   CLI::App* bench = app.add_subcommand("bench", "benchmarks, side by side with their anchors");
   bench->require_subcommand(1);
   mavex::cli::BenchSensorArgs bench_sensor_args;
-  CLI::App* bench_sensor = bench->add_subcommand("sensor", "depth camera: median ms per frame along a fixed trajectory, Mrays/s");
+  CLI::App* bench_sensor =
+      bench->add_subcommand("sensor", "depth camera: median ms per frame along a fixed trajectory, Mrays/s");
   bench_sensor->add_option("--world", bench_sensor_args.world, "shipped world name or world file");
   bench_sensor->add_option("--frames", bench_sensor_args.frames, "frames per measurement")->check(CLI::PositiveNumber);
   bench_sensor->add_option("--width", bench_sensor_args.width_px, "image width, pixels")->check(CLI::PositiveNumber);
@@ -102,31 +122,59 @@ int main(int argc, char** argv) {
   bench_sensor->add_flag("--json", bench_sensor_args.json, "machine-readable output");
 
   mavex::cli::BenchMapArgs bench_map_args;
-  CLI::App* bench_map = bench->add_subcommand("map", "map backends on the same rendered frames: ms per frame, memory, known voxels");
+  CLI::App* bench_map =
+      bench->add_subcommand("map", "map backends on the same rendered frames: ms per frame, memory, known voxels");
   bench_map->add_option("--world", bench_map_args.world, "shipped world name or world file");
   bench_map->add_option("--resolution", bench_map_args.resolution_m, "voxel edge, m")->check(CLI::PositiveNumber);
   bench_map->add_option("--frames", bench_map_args.frames, "frames integrated")->check(CLI::PositiveNumber);
-  bench_map->add_option("--repeat", bench_map_args.repeat, "passes over the frames per backend; a frame counts its best")->check(CLI::PositiveNumber);
-  bench_map->add_option("--backends", bench_map_args.backends, "map plugins to compare (default: octree, block, octomap)")->delimiter(',');
-  bench_map->add_option("--queries", bench_map_args.queries, "sphere queries on the integrated map, at random centres within 3 m (0.6 m vertically)")->check(CLI::PositiveNumber);
-  bench_map->add_option("--query-radius", bench_map_args.query_radius_m, "radius of the sphere queries, m")->check(CLI::PositiveNumber);
+  bench_map
+      ->add_option("--repeat", bench_map_args.repeat, "passes over the frames per backend; a frame counts its best")
+      ->check(CLI::PositiveNumber);
+  bench_map
+      ->add_option("--backends", bench_map_args.backends, "map plugins to compare (default: octree, block, octomap)")
+      ->delimiter(',');
+  bench_map
+      ->add_option("--queries", bench_map_args.queries,
+                   "sphere queries on the integrated map, at random centres within 3 m (0.6 m vertically)")
+      ->check(CLI::PositiveNumber);
+  bench_map->add_option("--query-radius", bench_map_args.query_radius_m, "radius of the sphere queries, m")
+      ->check(CLI::PositiveNumber);
   bench_map->add_flag("--json", bench_map_args.json, "machine-readable output");
 
   mavex::cli::BenchUtilityArgs bench_utility_args;
-  CLI::App* bench_utility = bench->add_subcommand("utility", "utilities on the same views of one map: us per evaluation, agreement with brute force");
+  CLI::App* bench_utility = bench->add_subcommand(
+      "utility", "utilities on the same views of one map: us per evaluation, agreement with brute force");
   bench_utility->add_option("--world", bench_utility_args.world, "shipped world name or world file");
-  bench_utility->add_option("--resolution", bench_utility_args.resolution_m, "voxel edge, m")->check(CLI::PositiveNumber);
-  bench_utility->add_option("--map", bench_utility_args.map_file, "a recorded map to score views in (a run's map.bt; default: the bench trajectory's frames)")->check(CLI::ExistingFile);
-  bench_utility->add_option("--frames", bench_utility_args.frames, "frames integrated when no --map is given")->check(CLI::PositiveNumber);
-  bench_utility->add_option("--views", bench_utility_args.views, "views scored by every utility")->check(CLI::PositiveNumber);
-  bench_utility->add_option("--reference-views", bench_utility_args.reference_views, "of those, views scored by the brute-force reference too")->check(CLI::NonNegativeNumber);
-  bench_utility->add_option("--utilities", bench_utility_args.utilities, "utility plugins (default: lattice_info_gain, zbuffer_coverage, sparse_entropy)")->delimiter(',');
+  bench_utility->add_option("--resolution", bench_utility_args.resolution_m, "voxel edge, m")
+      ->check(CLI::PositiveNumber);
+  bench_utility
+      ->add_option("--map", bench_utility_args.map_file,
+                   "a recorded map to score views in (a run's map.bt; default: the bench trajectory's frames)")
+      ->check(CLI::ExistingFile);
+  bench_utility->add_option("--frames", bench_utility_args.frames, "frames integrated when no --map is given")
+      ->check(CLI::PositiveNumber);
+  bench_utility->add_option("--views", bench_utility_args.views, "views scored by every utility")
+      ->check(CLI::PositiveNumber);
+  bench_utility
+      ->add_option("--reference-views", bench_utility_args.reference_views,
+                   "of those, views scored by the brute-force reference too")
+      ->check(CLI::NonNegativeNumber);
+  bench_utility
+      ->add_option("--utilities", bench_utility_args.utilities,
+                   "utility plugins (default: lattice_info_gain, zbuffer_coverage, sparse_entropy)")
+      ->delimiter(',');
   bench_utility->add_flag("--json", bench_utility_args.json, "machine-readable output");
 
   mavex::cli::BenchOrienteeringArgs bench_orienteering_args;
-  CLI::App* bench_orienteering = bench->add_subcommand("orienteering", "orienteering instances recorded from lattice_coverage runs: the heuristic against CBC");
-  bench_orienteering->add_option("--instances", bench_orienteering_args.instances, "folder of recorded instances (*.json; lattice_coverage's record_dir)")->check(CLI::ExistingDirectory);
-  bench_orienteering->add_option("--cbc-seconds", bench_orienteering_args.cbc_seconds, "CBC's time limit per instance, s")->check(CLI::PositiveNumber);
+  CLI::App* bench_orienteering = bench->add_subcommand(
+      "orienteering", "orienteering instances recorded from lattice_coverage runs: the heuristic against CBC");
+  bench_orienteering
+      ->add_option("--instances", bench_orienteering_args.instances,
+                   "folder of recorded instances (*.json; lattice_coverage's record_dir)")
+      ->check(CLI::ExistingDirectory);
+  bench_orienteering
+      ->add_option("--cbc-seconds", bench_orienteering_args.cbc_seconds, "CBC's time limit per instance, s")
+      ->check(CLI::PositiveNumber);
   bench_orienteering->add_flag("--json", bench_orienteering_args.json, "machine-readable output");
 
   try {

@@ -16,14 +16,16 @@ int View(const ViewArgs& args) {
   options.world_mesh = args.world;
   std::vector<viewer::PageStats> stats;
   const std::string page = viewer::ReplayPage(args.run_dirs, options, &stats);
-  const fs::path out = !args.out_file.empty() ? fs::path(args.out_file)
-                       : args.run_dirs.size() == 1 ? args.run_dirs[0] / "replay.html" : fs::path("view.html");
+  const fs::path out = !args.out_file.empty()      ? fs::path(args.out_file)
+                       : args.run_dirs.size() == 1 ? args.run_dirs[0] / "replay.html"
+                                                   : fs::path("view.html");
   sim::WriteFileAtomically(out, page);
   for (std::size_t i = 0; i < stats.size(); ++i) {
     const viewer::PageStats& s = stats[i];
-    std::cout << args.run_dirs[i].string() << ": " << s.frames << " frames, " << s.iterations << " iterations, " << s.occupied_final
-              << " occupied voxels at the end (" << s.occupied_ever << " ever), " << s.free_points << " free points (stride "
-              << s.free_stride << ")" << (s.mesh_note.empty() ? ", world " + std::to_string(s.mesh_edges) + " edges" : ", world " + s.mesh_note)
+    std::cout << args.run_dirs[i].string() << ": " << s.frames << " frames, " << s.iterations << " iterations, "
+              << s.occupied_final << " occupied voxels at the end (" << s.occupied_ever << " ever), " << s.free_points
+              << " free points (stride " << s.free_stride << ")"
+              << (s.mesh_note.empty() ? ", world " + std::to_string(s.mesh_edges) + " edges" : ", world " + s.mesh_note)
               << "\n";
   }
   std::cout << "  page  " << out.string() << " (" << (page.size() + 512 * 1024) / (1024 * 1024) << " MB)\n";

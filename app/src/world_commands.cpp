@@ -4,11 +4,11 @@
 #include <cmath>
 #include <fstream>
 #include <iomanip>
+#include <iostream>
 #include <limits>
+#include <nlohmann/json.hpp>
 #include <numeric>
 #include <random>
-#include <iostream>
-#include <nlohmann/json.hpp>
 #include <thread>
 
 #include "commands.h"
@@ -68,7 +68,7 @@ int World(const WorldArgs& args) {
   std::optional<Eigen::Vector3d> start;
   std::string explorable = args.explorable;
   bool clears_empty_pixels = false;  // the config's map.clear_invalid_to_max_range
-  VehicleSpecs defaults;  // the radii a start is checked with: the config's vehicle's, else these
+  VehicleSpecs defaults;             // the radii a start is checked with: the config's vehicle's, else these
   double body_radius = defaults.body_radius_m, safety_radius = defaults.safety_radius_m;
   if (args.start.size() == 3) start = Eigen::Vector3d(args.start[0], args.start[1], args.start[2]);
   std::error_code ec;
@@ -83,10 +83,12 @@ int World(const WorldArgs& args) {
     if (!resolution) resolution = host.metrics.resolution_m;
     const YAML::Node map_resolution = Lookup(Lookup(document->root(), "map"), "resolution_m");
     double value = 0.0;
-    if (!resolution && map_resolution.IsScalar() && YAML::convert<double>::decode(map_resolution, value)) resolution = value;
+    if (!resolution && map_resolution.IsScalar() && YAML::convert<double>::decode(map_resolution, value))
+      resolution = value;
     if (explorable.empty()) explorable = host.metrics.explorable;
     const YAML::Node clears = Lookup(Lookup(document->root(), "map"), "clear_invalid_to_max_range");
-    clears_empty_pixels = clears.IsScalar() && YAML::convert<bool>::decode(clears, clears_empty_pixels) && clears_empty_pixels;
+    clears_empty_pixels =
+        clears.IsScalar() && YAML::convert<bool>::decode(clears, clears_empty_pixels) && clears_empty_pixels;
     const YAML::Node vehicle = Lookup(document->root(), "vehicle");
     for (auto [key, value] : {std::pair{"body_radius_m", &body_radius}, std::pair{"safety_radius_m", &safety_radius}}) {
       double number = 0.0;
@@ -101,7 +103,8 @@ int World(const WorldArgs& args) {
   }
   world_config.include_optional = world_config.include_optional || args.include_optional;
   const double r = resolution.value_or(0.1);
-  if (!(r > 0.0) || !std::isfinite(r)) throw ConfigError("--resolution: expected a number > 0, got " + std::to_string(r));
+  if (!(r > 0.0) || !std::isfinite(r))
+    throw ConfigError("--resolution: expected a number > 0, got " + std::to_string(r));
 
   sim::LoadedWorld loaded = sim::LoadWorld(world_config, document ? &*document : nullptr);
   const sim::WorldGeometry& g = loaded.geometry;
@@ -109,11 +112,12 @@ int World(const WorldArgs& args) {
   // Default start: a free point near the bounds' centre, far enough from every surface that its
   // voxel (half-diagonal sqrt(3) r / 2) meets none, and at least 0.3 m clear.
   const double clearance_m = std::max(0.3, std::sqrt(3.0) * r);
-  const Eigen::Vector3d start_W = start ? *start
-                                        : sim::FindFreePoint(*loaded.world, loaded.bounds_W, clearance_m)
-                                              .value_or(DefaultStart(loaded.bounds_W));
+  const Eigen::Vector3d start_W =
+      start ? *start
+            : sim::FindFreePoint(*loaded.world, loaded.bounds_W, clearance_m).value_or(DefaultStart(loaded.bounds_W));
 
-  const std::string start_key = args.start.empty() ? "mission.start: " : "--start: ";  // where an explicit start came from
+  const std::string start_key =
+      args.start.empty() ? "mission.start: " : "--start: ";  // where an explicit start came from
   if (explicit_start) {
     const std::string problem = sim::StartProblem(*loaded.world, loaded.bounds_W, start_W, body_radius);
     if (!problem.empty()) throw ConfigError(start_key + problem);
@@ -135,8 +139,8 @@ int World(const WorldArgs& args) {
 
   const Eigen::Vector3d cells = (loaded.bounds_W.Size() / r).array().ceil();
   if (cells.prod() > kMaxGroundTruthVoxels) {
-    warnings.push_back("ground truth skipped: " + std::to_string(static_cast<long long>(cells.prod())) +
-                       " voxels at " + FormatNumber(r) + " m; use a coarser --resolution");
+    warnings.push_back("ground truth skipped: " + std::to_string(static_cast<long long>(cells.prod())) + " voxels at " +
+                       FormatNumber(r) + " m; use a coarser --resolution");
     out["ground_truth"] = nullptr;
   } else {
     try {
@@ -153,8 +157,9 @@ int World(const WorldArgs& args) {
       timings["faces"] = truth.timings().faces_ms;
       warnings.insert(warnings.end(), truth.warnings().begin(), truth.warnings().end());
       if (!sim::ExplorableSpaceHolds(truth, *loaded.world, safety_radius)) {
-        const std::string problem = "the free space the start reaches has no room for a safety sphere of " + FormatNumber(safety_radius) +
-                                    " m (vehicle.safety_radius_m): the start is inside a solid or a small sealed pocket";
+        const std::string problem =
+            "the free space the start reaches has no room for a safety sphere of " + FormatNumber(safety_radius) +
+            " m (vehicle.safety_radius_m): the start is inside a solid or a small sealed pocket";
         if (explicit_start) throw ConfigError(start_key + problem);
         warnings.push_back(problem + " (the default start; give --start)");
       }
@@ -170,15 +175,17 @@ int World(const WorldArgs& args) {
                              {"suggested_bounds", Box(open.explorable_box_W)}};
       if (enclosed) out["openness"]["open_voxels"] = truth.open_voxels();
       if (!enclosed && open.not_enclosed / sampled > 0.05) {
-        warnings.push_back("the flood fill leaks: " + Percent(open.not_enclosed / sampled) +
-                           " % of the explorable free voxels are not enclosed by the world (an open top, an entrance, walls "
-                           "only); judge with metrics.explorable: enclosed (--explorable enclosed), or bounds that cut the openings "
-                           "(outdoors, where the bounds are the limit, this is expected)");
+        warnings.push_back(
+            "the flood fill leaks: " + Percent(open.not_enclosed / sampled) +
+            " % of the explorable free voxels are not enclosed by the world (an open top, an entrance, walls "
+            "only); judge with metrics.explorable: enclosed (--explorable enclosed), or bounds that cut the openings "
+            "(outdoors, where the bounds are the limit, this is expected)");
       }
       if (open.open_above / sampled > 0.05 && !clears_empty_pixels) {
-        warnings.push_back("open top: " + Percent(open.open_above / sampled) +
-                           " % of the explorable free voxels are under no surface; their voxels near the top never clear "
-                           "unless the map sets clear_invalid_to_max_range (DESIGN §7)");
+        warnings.push_back(
+            "open top: " + Percent(open.open_above / sampled) +
+            " % of the explorable free voxels are under no surface; their voxels near the top never clear "
+            "unless the map sets clear_invalid_to_max_range (DESIGN §7)");
       }
 
     } catch (const ConfigError& e) {
@@ -196,13 +203,15 @@ int World(const WorldArgs& args) {
   }
   auto vec = [](const Json& v) {
     std::ostringstream s;
-    s << std::fixed << std::setprecision(2) << "(" << v[0].get<double>() << ", " << v[1].get<double>() << ", " << v[2].get<double>() << ")";
+    s << std::fixed << std::setprecision(2) << "(" << v[0].get<double>() << ", " << v[1].get<double>() << ", "
+      << v[2].get<double>() << ")";
     return s.str();
   };
   std::cout << "world        " << loaded.file.name << "  (" << loaded.file.file.string() << ")\n"
             << "bounding box " << vec(out["bounding_box"]["min"]) << " - " << vec(out["bounding_box"]["max"]) << "\n"
             << "triangles    " << g.solid_triangles << " (+" << g.plane_triangles << " of ground planes)\n"
-            << "bounds       " << vec(out["bounds"]["min"]) << " - " << vec(out["bounds"]["max"]) << "  (" << loaded.bounds_source << ")\n"
+            << "bounds       " << vec(out["bounds"]["min"]) << " - " << vec(out["bounds"]["max"]) << "  ("
+            << loaded.bounds_source << ")\n"
             << "start        " << vec(out["start"]) << ", resolution " << FormatNumber(r) << " m\n";
   if (!out["ground_truth"].is_null()) {
     const Json& t = out["ground_truth"];
@@ -212,15 +221,18 @@ int World(const WorldArgs& args) {
               << t["explorable_volume_m3"].get<double>() << " m^3\n"
               << "surface      " << t["surface_faces"] << " faces\n";
     const Json& o = out["openness"];
-    std::cout << "openness     " << std::fixed << std::setprecision(1) << 100.0 * o["not_enclosed_fraction"].get<double>()
-              << " % of the explorable free voxels not enclosed, " << 100.0 * o["open_above_fraction"].get<double>()
-              << " % under an open top (" << o["sampled_free_voxels"] << " sampled)\n"
-              << "floor        " << o["floor_m2"].get<double>() << " m^2, ceiling " << o["ceiling_m2"].get<double>() << " m^2\n"
-              << "suggested    bounds " << vec(o["suggested_bounds"]["min"]) << " - " << vec(o["suggested_bounds"]["max"])
-              << " (the box of the explorable voxels)\n";
+    std::cout << "openness     " << std::fixed << std::setprecision(1)
+              << 100.0 * o["not_enclosed_fraction"].get<double>() << " % of the explorable free voxels not enclosed, "
+              << 100.0 * o["open_above_fraction"].get<double>() << " % under an open top (" << o["sampled_free_voxels"]
+              << " sampled)\n"
+              << "floor        " << o["floor_m2"].get<double>() << " m^2, ceiling " << o["ceiling_m2"].get<double>()
+              << " m^2\n"
+              << "suggested    bounds " << vec(o["suggested_bounds"]["min"]) << " - "
+              << vec(o["suggested_bounds"]["max"]) << " (the box of the explorable voxels)\n";
   }
   std::cout << "took         ";
-  for (const auto& [step, ms] : timings.items()) std::cout << step << " " << std::fixed << std::setprecision(1) << ms.get<double>() << " ms  ";
+  for (const auto& [step, ms] : timings.items())
+    std::cout << step << " " << std::fixed << std::setprecision(1) << ms.get<double>() << " ms  ";
   std::cout << "\n";
   for (const std::string& w : warnings) std::cerr << "warning: " << w << "\n";
   return 0;

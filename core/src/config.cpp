@@ -27,8 +27,8 @@ std::string FormatLimit(double value) {
 std::string ConfigSource::Where(const std::string& key_path, const YAML::Mark& mark) const {
   for (auto it = overrides.rbegin(); it != overrides.rend(); ++it) {
     const std::string& o = it->key_path;
-    if (key_path == o || (key_path.size() > o.size() && key_path.compare(0, o.size(), o) == 0 &&
-                          key_path[o.size()] == '.')) {
+    if (key_path == o ||
+        (key_path.size() > o.size() && key_path.compare(0, o.size(), o) == 0 && key_path[o.size()] == '.')) {
       return it->text;
     }
   }
@@ -60,9 +60,8 @@ std::pair<long, long> Position(const std::string& where) {
 void Diagnostics::ThrowIfAny() const {
   if (items_.empty()) return;
   std::vector<Diagnostic> sorted = items_;
-  std::stable_sort(sorted.begin(), sorted.end(), [](const Diagnostic& a, const Diagnostic& b) {
-    return Position(a.where) < Position(b.where);
-  });
+  std::stable_sort(sorted.begin(), sorted.end(),
+                   [](const Diagnostic& a, const Diagnostic& b) { return Position(a.where) < Position(b.where); });
   throw ConfigError(sorted);
 }
 
@@ -147,7 +146,8 @@ void ReadVisitor::TypeError(const char* key, const YAML::Node& child, const std:
 
 void ReadVisitor::NoteUtilityRef(const char* key, const YAML::Node& child) {
   if (!child.IsScalar()) return;
-  refs_.push_back(Reference{child.Scalar(), block_.KeyPath(key), block_.source->Where(block_.KeyPath(key), child.Mark())});
+  refs_.push_back(
+      Reference{child.Scalar(), block_.KeyPath(key), block_.source->Where(block_.KeyPath(key), child.Mark())});
 }
 
 void ReadVisitor::Finish() {

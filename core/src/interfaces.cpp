@@ -31,8 +31,8 @@ void RequireFinite(const Eigen::Vector3d& p, const char* call, const char* what)
 
 void RequireFinite(const Pose& pose, const char* call, const char* what) {
   if (!pose.IsFinite()) {
-    throw UsageError(std::string(call) + ": " + what + " is not finite: " + Text(pose.position_W) +
-                     ", yaw " + std::to_string(pose.yaw_rad));
+    throw UsageError(std::string(call) + ": " + what + " is not finite: " + Text(pose.position_W) + ", yaw " +
+                     std::to_string(pose.yaw_rad));
   }
 }
 
@@ -121,16 +121,20 @@ void Map::DoStatesInBox(const Eigen::Vector3i& first_voxel, const Eigen::Vector3
   }
 }
 
-void Map::ObservedFacesInBox(const Eigen::Vector3i& first_voxel, const Eigen::Vector3i& size, std::uint8_t* masks) const {
+void Map::ObservedFacesInBox(const Eigen::Vector3i& first_voxel, const Eigen::Vector3i& size,
+                             std::uint8_t* masks) const {
   if ((size.array() < 0).any()) throw UsageError("Map::ObservedFacesInBox: the box size must not be negative");
-  if (!specs_.observed_faces) throw UsageError("Map::ObservedFacesInBox: this map backend does not record observed faces (MapSpecs::observed_faces)");
+  if (!specs_.observed_faces)
+    throw UsageError(
+        "Map::ObservedFacesInBox: this map backend does not record observed faces (MapSpecs::observed_faces)");
   if ((size.array() == 0).any()) return;
   Guarded([&] { DoObservedFacesInBox(first_voxel, size, masks); });
 }
 
 void Map::DoObservedFacesInBox(const Eigen::Vector3i&, const Eigen::Vector3i&, std::uint8_t*) const {
   // Reached only by a backend that sets MapSpecs::observed_faces without overriding this.
-  throw UsageError("Map::ObservedFacesInBox: the backend sets MapSpecs::observed_faces but does not override DoObservedFacesInBox");
+  throw UsageError(
+      "Map::ObservedFacesInBox: the backend sets MapSpecs::observed_faces but does not override DoObservedFacesInBox");
 }
 
 RegionState Map::SphereState(const Eigen::Vector3d& centre_W, double radius_m) const {
@@ -139,8 +143,7 @@ RegionState Map::SphereState(const Eigen::Vector3d& centre_W, double radius_m) c
   return Guarded([&] { return DoSphereState(centre_W, radius_m); });
 }
 
-RegionState Map::SweptSphereState(const Eigen::Vector3d& a_W, const Eigen::Vector3d& b_W,
-                                  double radius_m) const {
+RegionState Map::SweptSphereState(const Eigen::Vector3d& a_W, const Eigen::Vector3d& b_W, double radius_m) const {
   RequireFinite(a_W, "Map::SweptSphereState", "start");
   RequireFinite(b_W, "Map::SweptSphereState", "end");
   RequireRadius(radius_m, "Map::SweptSphereState");
@@ -175,7 +178,8 @@ RaycastResult Map::Raycast(const Eigen::Vector3d& origin_W, const Eigen::Vector3
   RequireFinite(origin_W, "Map::Raycast", "origin");
   RequireFinite(direction_W, "Map::Raycast", "direction");
   if (std::abs(direction_W.norm() - 1.0) > 1e-6) throw UsageError("Map::Raycast: direction must be a unit vector");
-  if (!std::isfinite(max_range_m) || max_range_m < 0.0) throw UsageError("Map::Raycast: max range must be finite and >= 0");
+  if (!std::isfinite(max_range_m) || max_range_m < 0.0)
+    throw UsageError("Map::Raycast: max range must be finite and >= 0");
   return Guarded([&] { return DoRaycast(origin_W, direction_W, max_range_m); });
 }
 
@@ -249,7 +253,8 @@ void Vehicle::Follow(const Path& path_W) {
 }
 
 VehicleStep Vehicle::Advance(double dt_s) {
-  if (!std::isfinite(dt_s) || dt_s <= 0.0) throw UsageError("Vehicle::Advance: dt must be finite and > 0, got " + std::to_string(dt_s));
+  if (!std::isfinite(dt_s) || dt_s <= 0.0)
+    throw UsageError("Vehicle::Advance: dt must be finite and > 0, got " + std::to_string(dt_s));
   const VehicleStep step = Guarded([&] { return DoAdvance(dt_s); });
   postconditions::CheckStep(*this, step, dt_s);
   return step;
@@ -281,12 +286,18 @@ PathPlanner::~PathPlanner() = default;
 
 const char* ToString(PlanResult::Status status) {
   switch (status) {
-    case PlanResult::Status::kFound: return "found";
-    case PlanResult::Status::kPartial: return "partial";
-    case PlanResult::Status::kNoPath: return "no_path";
-    case PlanResult::Status::kStartBlocked: return "start_blocked";
-    case PlanResult::Status::kGoalBlocked: return "goal_blocked";
-    case PlanResult::Status::kStopped: return "stopped";
+    case PlanResult::Status::kFound:
+      return "found";
+    case PlanResult::Status::kPartial:
+      return "partial";
+    case PlanResult::Status::kNoPath:
+      return "no_path";
+    case PlanResult::Status::kStartBlocked:
+      return "start_blocked";
+    case PlanResult::Status::kGoalBlocked:
+      return "goal_blocked";
+    case PlanResult::Status::kStopped:
+      return "stopped";
   }
   return "invalid";
 }
@@ -303,7 +314,8 @@ PlanResult PathPlanner::Plan(const PlanRequest& request, const StopCondition& st
   const auto start = std::chrono::steady_clock::now();
   PlanResult result = Guarded([&] { return DoPlan(request, stop); });
   busy_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  postconditions::CheckPlan(*this, "PathPlanner::Plan", result, request.start_W, request.objective ? nullptr : &request.goal_W);
+  postconditions::CheckPlan(*this, "PathPlanner::Plan", result, request.start_W,
+                            request.objective ? nullptr : &request.goal_W);
   result.length_m = result.path_W.LengthM();
   return result;
 }
@@ -316,8 +328,8 @@ std::vector<PlanResult> PathPlanner::PlanMany(const Pose& start_W, const std::ve
   std::vector<PlanResult> results = Guarded([&] { return DoPlanMany(start_W, goals_W, stop); });
   busy_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (results.size() != goals_W.size()) {
-    throw RuntimeError((origin().empty() ? "" : origin() + ": ") + "PathPlanner::PlanMany: the plugin returned " + std::to_string(results.size()) +
-                       " results for " + std::to_string(goals_W.size()) + " goals");
+    throw RuntimeError((origin().empty() ? "" : origin() + ": ") + "PathPlanner::PlanMany: the plugin returned " +
+                       std::to_string(results.size()) + " results for " + std::to_string(goals_W.size()) + " goals");
   }
   for (std::size_t i = 0; i < results.size(); ++i) {
     postconditions::CheckPlan(*this, "PathPlanner::PlanMany", results[i], start_W, &goals_W[i]);
@@ -345,10 +357,14 @@ GoalSelector::~GoalSelector() = default;
 
 const char* ToString(GoalResult::Status status) {
   switch (status) {
-    case GoalResult::Status::kFound: return "found";
-    case GoalResult::Status::kExhausted: return "exhausted";
-    case GoalResult::Status::kNoReachable: return "no_reachable";
-    case GoalResult::Status::kStopped: return "stopped";
+    case GoalResult::Status::kFound:
+      return "found";
+    case GoalResult::Status::kExhausted:
+      return "exhausted";
+    case GoalResult::Status::kNoReachable:
+      return "no_reachable";
+    case GoalResult::Status::kStopped:
+      return "stopped";
   }
   return "invalid";
 }
@@ -361,10 +377,12 @@ GoalResult GoalSelector::Select(const GoalRequest& request, const StopCondition&
   return result;
 }
 
-std::vector<const FrontierBlock*> UsableFrontierBlocks(const Map& map, int min_voxels, const std::vector<std::uint64_t>& blacklisted) {
+std::vector<const FrontierBlock*> UsableFrontierBlocks(const Map& map, int min_voxels,
+                                                       const std::vector<std::uint64_t>& blacklisted) {
   std::vector<const FrontierBlock*> usable;
   for (const FrontierBlock& block : map.FrontierBlocks()) {
-    if (block.frontier_voxels >= min_voxels && !std::binary_search(blacklisted.begin(), blacklisted.end(), block.morton)) {
+    if (block.frontier_voxels >= min_voxels &&
+        !std::binary_search(blacklisted.begin(), blacklisted.end(), block.morton)) {
       usable.push_back(&block);
     }
   }
@@ -375,7 +393,8 @@ bool FacesUnknownInBounds(const Map& map, const Eigen::Vector3d& voxel_W, const 
   return UnknownNeighbourInBounds(map, voxel_W, bounds_W).has_value();
 }
 
-std::optional<Eigen::Vector3d> UnknownNeighbourInBounds(const Map& map, const Eigen::Vector3d& voxel_W, const Aabb& bounds_W) {
+std::optional<Eigen::Vector3d> UnknownNeighbourInBounds(const Map& map, const Eigen::Vector3d& voxel_W,
+                                                        const Aabb& bounds_W) {
   const double r = map.specs().resolution_m;
   for (int axis = 0; axis < 3; ++axis) {
     for (const double d : {r, -r}) {

@@ -16,7 +16,8 @@ constexpr double kStartToleranceM = 1e-6;
 
 /// ok(): a path of finite waypoints from `start` (kFound without an objective: to the goal too),
 /// a finite cost >= 0; otherwise no path.
-void CheckPlan(const PathPlanner& planner, const char* call, const PlanResult& result, const Pose& start_W, const Pose* goal_W);
+void CheckPlan(const PathPlanner& planner, const char* call, const PlanResult& result, const Pose& start_W,
+               const Pose* goal_W);
 /// kFound: a finite goal and utility and a path of finite waypoints from the current pose.
 void CheckSelection(const GoalSelector& selector, const GoalResult& result, const Pose& current_W);
 /// The image keeps its size; every depth is NaN or in (0, max_range].

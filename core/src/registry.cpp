@@ -70,16 +70,18 @@ void Registry::LoadLibrary(const fs::path& file) {
     } else if (const char* text = ::dlerror()) {
       why = text;
     }
-    throw PluginLoadError(name + ": cannot be loaded as a shared library (" + why + "); `ldd -r " + name + "` lists what it lacks");
+    throw PluginLoadError(name + ": cannot be loaded as a shared library (" + why + "); `ldd -r " + name +
+                          "` lists what it lacks");
   }
   if (!library->has("mavex_plugin_api")) {
-    throw PluginLoadError(name + ": not a mavex plugin library: it exports no 'mavex_plugin_api' "
+    throw PluginLoadError(name +
+                          ": not a mavex plugin library: it exports no 'mavex_plugin_api' "
                           "(a plugin library ends with MAVEX_PLUGIN_LIBRARY(...))");
   }
   const int api = library->get_alias<const int>("mavex_plugin_api");
   if (api != MAVEX_PLUGIN_API_VERSION) {
-    throw PluginLoadError(name + ": plugin API version " + std::to_string(api) + ", but this mavex (" +
-                          MAVEX_VERSION + ") has plugin API version " + std::to_string(MAVEX_PLUGIN_API_VERSION) +
+    throw PluginLoadError(name + ": plugin API version " + std::to_string(api) + ", but this mavex (" + MAVEX_VERSION +
+                          ") has plugin API version " + std::to_string(MAVEX_PLUGIN_API_VERSION) +
                           "; rebuild the plugin against this mavex");
   }
   if (!library->has("mavex_plugin_build")) {
@@ -107,18 +109,20 @@ void Registry::LoadLibrary(const fs::path& file) {
   std::set<std::string> in_this_library;
   for (PluginEntry& entry : registrar.entries()) {
     const std::string& plugin = entry.info.name;
-    const bool valid = !plugin.empty() && plugin.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789_/") == std::string::npos;
+    const bool valid =
+        !plugin.empty() && plugin.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789_/") == std::string::npos;
     if (!valid) {
-      throw PluginLoadError(name + ": invalid plugin name '" + plugin + "' (allowed: a-z, 0-9, '_', '/' as in vendor/name)");
+      throw PluginLoadError(name + ": invalid plugin name '" + plugin +
+                            "' (allowed: a-z, 0-9, '_', '/' as in vendor/name)");
     }
     if (!in_this_library.insert(plugin).second) {
       throw PluginLoadError(name + ": registers plugin '" + plugin + "' twice");
     }
     for (const Entry& existing : entries_) {
       if (existing.plugin.info.name == plugin) {
-        throw PluginLoadError("plugin '" + plugin + "' is registered by both " + existing.plugin.info.library +
-                              " (" + ToString(existing.plugin.info.role) + ") and " + name + " (" +
-                              ToString(entry.info.role) + ")");
+        throw PluginLoadError("plugin '" + plugin + "' is registered by both " + existing.plugin.info.library + " (" +
+                              ToString(existing.plugin.info.role) + ") and " + name + " (" + ToString(entry.info.role) +
+                              ")");
       }
     }
     entry.info.library = name;
@@ -197,7 +201,8 @@ void* Registry::CreateRaw(Role role, const std::string& name, const ConfigBlock&
     if (entry.plugin.info.role == role && entry.plugin.info.name == name) found = &entry;
   }
   if (!found) {
-    throw ConfigError(block.path + ": no " + ToString(role) + " plugin '" + name + "'; registered: " + JoinNames(Names(role)));
+    throw ConfigError(block.path + ": no " + ToString(role) + " plugin '" + name +
+                      "'; registered: " + JoinNames(Names(role)));
   }
   library = found->library;
   origin = block.path + " (" + name + ", " + found->plugin.info.library + ")";
@@ -210,18 +215,24 @@ void* Registry::CreateRaw(Role role, const std::string& name, const ConfigBlock&
 
 const char* ToString(Role role) {
   switch (role) {
-    case Role::kMap: return "map";
-    case Role::kSensor: return "sensor";
-    case Role::kVehicle: return "vehicle";
-    case Role::kGoalSelector: return "goal_selector";
-    case Role::kPathPlanner: return "path_planner";
-    case Role::kUtility: return "utility";
+    case Role::kMap:
+      return "map";
+    case Role::kSensor:
+      return "sensor";
+    case Role::kVehicle:
+      return "vehicle";
+    case Role::kGoalSelector:
+      return "goal_selector";
+    case Role::kPathPlanner:
+      return "path_planner";
+    case Role::kUtility:
+      return "utility";
   }
   return "invalid";
 }
 
 const std::vector<Role>& AllRoles() {
-  static const std::vector<Role> roles{Role::kMap, Role::kSensor, Role::kVehicle,
+  static const std::vector<Role> roles{Role::kMap,          Role::kSensor,      Role::kVehicle,
                                        Role::kGoalSelector, Role::kPathPlanner, Role::kUtility};
   return roles;
 }

@@ -29,9 +29,7 @@ double Path::LengthM() const {
   return length;
 }
 
-bool Aabb::IsValid() const {
-  return min_W.allFinite() && max_W.allFinite() && (min_W.array() <= max_W.array()).all();
-}
+bool Aabb::IsValid() const { return min_W.allFinite() && max_W.allFinite() && (min_W.array() <= max_W.array()).all(); }
 
 bool Aabb::Contains(const Eigen::Vector3d& p_W) const {
   return (p_W.array() >= min_W.array()).all() && (p_W.array() <= max_W.array()).all();
@@ -41,16 +39,19 @@ double Aabb::VolumeM3() const { return IsValid() ? Size().prod() : 0.0; }
 
 const char* ToString(VoxelState state) {
   switch (state) {
-    case VoxelState::kUnknown: return "unknown";
-    case VoxelState::kFree: return "free";
-    case VoxelState::kOccupied: return "occupied";
+    case VoxelState::kUnknown:
+      return "unknown";
+    case VoxelState::kFree:
+      return "free";
+    case VoxelState::kOccupied:
+      return "occupied";
   }
   return "invalid";
 }
 
 bool CameraIntrinsics::IsValid() const {
-  return width_px > 0 && height_px > 0 && std::isfinite(fx_px) && fx_px > 0.0 &&
-         std::isfinite(fy_px) && fy_px > 0.0 && std::isfinite(cx_px) && std::isfinite(cy_px);
+  return width_px > 0 && height_px > 0 && std::isfinite(fx_px) && fx_px > 0.0 && std::isfinite(fy_px) && fy_px > 0.0 &&
+         std::isfinite(cx_px) && std::isfinite(cy_px);
 }
 
 CameraIntrinsics CameraIntrinsics::FromHorizontalFov(int width_px, int height_px, double hfov_rad) {

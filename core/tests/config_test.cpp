@@ -96,7 +96,8 @@ TEST(ReadConfig, RejectsUnknownKeyWithDidYouMean) {
   ASSERT_EQ(r.diagnostics.size(), 1u);
   const std::string text = r.diagnostics.items()[0].ToString();
   EXPECT_THAT(text, HasSubstr("test.yaml:2:1: planner.max_iteration: unknown key 'max_iteration'"));
-  EXPECT_THAT(text, HasSubstr("known: band, box, extra, goal_bias, limit, max_iterations, mode, type, utility, verbose"));
+  EXPECT_THAT(text,
+              HasSubstr("known: band, box, extra, goal_bias, limit, max_iterations, mode, type, utility, verbose"));
   EXPECT_THAT(text, HasSubstr("did you mean 'max_iterations'?"));
 }
 
@@ -111,7 +112,8 @@ TEST(ReadConfig, RejectsWrongTypes) {
 }
 
 TEST(ReadConfig, RejectsValuesOutOfRange) {
-  const Read r = ReadText("box: {min: [0, 0, 0]}\ngoal_bias: 1.5\nmax_iterations: 0\nmode: slow\nband: [1, 2, 3]\nlimit: -1\n");
+  const Read r =
+      ReadText("box: {min: [0, 0, 0]}\ngoal_bias: 1.5\nmax_iterations: 0\nmode: slow\nband: [1, 2, 3]\nlimit: -1\n");
   const std::string text = AllText(r.diagnostics);
   EXPECT_THAT(text, HasSubstr("test.yaml:2:12: planner.goal_bias: expected a number in [0, 1], got '1.5'"));
   EXPECT_THAT(text, HasSubstr("planner.max_iterations: expected an integer >= 1, got '0'"));

@@ -18,8 +18,8 @@
 namespace mavex {
 namespace {
 
-using ::testing::HasSubstr;
 using testing::GridMap;
+using ::testing::HasSubstr;
 
 std::unique_ptr<GridMap> RoomWithWall() {
   // 4 x 4 x 2 m at 0.1 m: free everywhere, a wall 0.2 m thick at x in [1.9, 2.1].
@@ -45,7 +45,8 @@ TEST(Map, IntegrateRejectsBadFramesBeforeThePlugin) {
   EXPECT_THAT([&] { map.Integrate(frame); }, ::testing::ThrowsMessage<UsageError>(HasSubstr("pose is not finite")));
   frame = ValidFrame();
   frame.depth_m.resize(11);
-  EXPECT_THAT([&] { map.Integrate(frame); }, ::testing::ThrowsMessage<UsageError>(HasSubstr("11 pixels, intrinsics say 4x3")));
+  EXPECT_THAT([&] { map.Integrate(frame); },
+              ::testing::ThrowsMessage<UsageError>(HasSubstr("11 pixels, intrinsics say 4x3")));
   frame = ValidFrame();
   frame.max_range_m = NAN;
   EXPECT_THAT([&] { map.Integrate(frame); }, ::testing::ThrowsMessage<UsageError>(HasSubstr("range")));
@@ -95,7 +96,7 @@ TEST(GridMap, RaycastStopsAtTheWallAndSumsEntropy) {
 }
 
 TEST(GridMap, FrontierBlocksAreFreeVoxelsNextToUnknown) {
-  GridMap map(Aabb{{0, 0, 0}, {1.6, 0.8, 0.8}}, 0.1);  // 16 x 8 x 8 voxels = two blocks
+  GridMap map(Aabb{{0, 0, 0}, {1.6, 0.8, 0.8}}, 0.1);             // 16 x 8 x 8 voxels = two blocks
   map.Fill(Aabb{{0, 0, 0}, {0.8, 0.8, 0.8}}, VoxelState::kFree);  // the first block is free
   const auto& blocks = map.FrontierBlocks();
   ASSERT_EQ(blocks.size(), 1u);
@@ -221,7 +222,9 @@ TEST(VehicleSpecs, ThePlanningRadiusGrowsOnlyWhereVoxelsAreTooCoarseForTheBody) 
   // The worst voxel a free sphere leaves out, its centre just outside along a diagonal: its
   // nearest corner is the body's radius away with the planning radius, 0.15 m with R = 0.5.
   const Eigen::Vector3d diagonal = Eigen::Vector3d::Ones().normalized();
-  const auto corner_distance = [&](double radius) { return (radius * diagonal - Eigen::Vector3d::Constant(0.2)).norm(); };
+  const auto corner_distance = [&](double radius) {
+    return (radius * diagonal - Eigen::Vector3d::Constant(0.2)).norm();
+  };
   EXPECT_NEAR(corner_distance(v.PlanningRadiusM(0.4)), 0.2, 1e-12);
   EXPECT_LT(corner_distance(v.safety_radius_m), 0.16);
 }

@@ -27,9 +27,7 @@ TEST(Morton, RoundTripsTheWholeRange) {
   EXPECT_EQ(MortonDecode(MortonEncode(hi)), hi);
 }
 
-TEST(Morton, OrdersNegativeBelowPositive) {
-  EXPECT_LT(MortonEncode({-1, -1, -1}), MortonEncode({0, 0, 0}));
-}
+TEST(Morton, OrdersNegativeBelowPositive) { EXPECT_LT(MortonEncode({-1, -1, -1}), MortonEncode({0, 0, 0})); }
 
 }  // namespace
 }  // namespace mavex

@@ -93,7 +93,8 @@ TEST(Context, ThrowsNamingTheBlockWhenAPartIsMissing) {
     context.utility("entrpy");
     FAIL();
   } catch (const ConfigError& e) {
-    EXPECT_THAT(e.what(), ::testing::HasSubstr("no utility 'entrpy' under utilities:; defined: entropy; did you mean 'entropy'?"));
+    EXPECT_THAT(e.what(), ::testing::HasSubstr(
+                              "no utility 'entrpy' under utilities:; defined: entropy; did you mean 'entropy'?"));
   }
 }
 

@@ -1,5 +1,6 @@
 // Reading run directories for a report: collecting the runs of sweep folders and run folders,
 // grouping them by every axis but the seed, their time series and statistics.
+#include <yaml-cpp/yaml.h>
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
@@ -8,7 +9,6 @@
 #include <map>
 #include <set>
 #include <sstream>
-#include <yaml-cpp/yaml.h>
 
 #include "mavex/core/config.h"
 #include "mavex/core/errors.h"
@@ -97,7 +97,6 @@ double ParseNumber(const std::string& text) {
   return end == text.c_str() ? kNaN : value;
 }
 
-
 }  // namespace
 
 CollectedRuns CollectRuns(const std::vector<fs::path>& folders) {
@@ -105,7 +104,8 @@ CollectedRuns CollectRuns(const std::vector<fs::path>& folders) {
   std::set<fs::path> seen;
   for (const fs::path& folder : folders) {
     std::error_code ec;
-    if (!fs::is_directory(folder, ec)) throw ConfigError(folder.string() + ": no such folder (give sweep folders or run directories)");
+    if (!fs::is_directory(folder, ec))
+      throw ConfigError(folder.string() + ": no such folder (give sweep folders or run directories)");
     const std::size_t before = out.runs.size() + out.skipped.size();
     if (fs::exists(ManifestPath(folder))) {
       AddSweep(folder, out, seen);
@@ -182,7 +182,8 @@ Series ReadSeries(const fs::path& csv, const std::string& t_column, const std::s
   const std::vector<std::string> header = SplitCsvLine(line);
   auto column = [&](const std::string& name) {
     const auto it = std::find(header.begin(), header.end(), name);
-    if (it == header.end()) throw RuntimeError(csv.string() + ": no column '" + name + "' (the header is: " + line + ")");
+    if (it == header.end())
+      throw RuntimeError(csv.string() + ": no column '" + name + "' (the header is: " + line + ")");
     return static_cast<std::size_t>(it - header.begin());
   };
   const std::size_t ti = column(t_column), vi = column(value_column);
@@ -198,7 +199,9 @@ Series ReadSeries(const fs::path& csv, const std::string& t_column, const std::s
   return series;
 }
 
-std::vector<double> ReadColumn(const fs::path& csv, const std::string& column) { return ReadSeries(csv, column, column).value; }
+std::vector<double> ReadColumn(const fs::path& csv, const std::string& column) {
+  return ReadSeries(csv, column, column).value;
+}
 
 Band MeanBand(const std::vector<Series>& series, const std::vector<double>& grid) {
   Band band;
@@ -228,5 +231,30 @@ Band MeanBand(const std::vector<Series>& series, const std::vector<double>& grid
   return band;
 }
 
+std::vector<double> PooledPlanningMs(const Group& group) {
+  std::vector<double> all;
+  for (const ReportRun* run : group.runs) {
+    const std::vector<double> ms = ReadColumn(run->dir / "iterations.csv", "planning_ms");
+    all.insert(all.end(), ms.begin(), ms.end());
+  }
+  return all;
+}
+
+std::vector<std::string> AxisNames(const std::vector<Group>& groups) {
+  std::vector<std::string> names;
+  for (const Group& group : groups) {
+    for (const auto& axis : group.axes) {
+      if (std::find(names.begin(), names.end(), axis.first) == names.end()) names.push_back(axis.first);
+    }
+  }
+  return names;
+}
+
+std::string ValueOfAxis(const Group& group, const std::string& name) {
+  for (const auto& axis : group.axes) {
+    if (axis.first == name) return axis.second;
+  }
+  return "";
+}
 
 }  // namespace mavex::experiments

@@ -75,11 +75,14 @@ class SweepReader {
     for (const auto& item : root) {
       if (!item.first.IsScalar()) continue;  // reported as a duplicate-key problem
       const std::string key = item.first.Scalar();
-      if (std::find(kSweepKeys.begin(), kSweepKeys.end(), key) == kSweepKeys.end()) Unknown(key, "", item.first, kSweepKeys);
+      if (std::find(kSweepKeys.begin(), kSweepKeys.end(), key) == kSweepKeys.end())
+        Unknown(key, "", item.first, kSweepKeys);
     }
     if (const YAML::Node name = Lookup(root, "name")) {
       if (!name.IsScalar() || !IsFolderWord(name.Scalar())) {
-        Error("name", name, "expected a word of letters, digits and _ + . - (it names the output folder), got '" + NodeText(name) + "'");
+        Error("name", name,
+              "expected a word of letters, digits and _ + . - (it names the output folder), got '" + NodeText(name) +
+                  "'");
       } else {
         sweep.name = name.Scalar();
       }
@@ -89,7 +92,9 @@ class SweepReader {
     const YAML::Node axes = Lookup(root, "axes");
     if (axes && !axes.IsNull()) {
       if (!axes.IsMap()) {
-        Error("axes", axes, "expected a map of axes (`seed: [1..5]`, `map.type: [octree, block]`, or named variants), got '" + NodeText(axes) + "'");
+        Error("axes", axes,
+              "expected a map of axes (`seed: [1..5]`, `map.type: [octree, block]`, or named variants), got '" +
+                  NodeText(axes) + "'");
       } else {
         for (const auto& item : axes) {
           if (item.first.IsScalar()) sweep.axes.push_back(ReadAxis(item.first.Scalar(), item.second));
@@ -102,7 +107,8 @@ class SweepReader {
       });
       if (!every_variant_has_one) {
         diagnostics_.Add(document_.source().Where("", root.Mark()), "base",
-                         "missing: give the base experiment config (`base: ../default.yaml`), or a `base` in every variant of one axis");
+                         "missing: give the base experiment config (`base: ../default.yaml`), or a `base` in every "
+                         "variant of one axis");
       }
     }
     diagnostics_.ThrowIfAny();
@@ -114,7 +120,8 @@ class SweepReader {
     diagnostics_.Add(document_.source().Where(key_path, node.Mark()), key_path, message);
   }
 
-  void Unknown(const std::string& key, const std::string& path, const YAML::Node& node, const std::vector<std::string>& allowed) {
+  void Unknown(const std::string& key, const std::string& path, const YAML::Node& node,
+               const std::vector<std::string>& allowed) {
     std::string message = "unknown key '" + key + "'";
     if (const auto close = DidYouMean(key, allowed)) message += " (did you mean '" + *close + "'?)";
     Error(path.empty() ? key : path + "." + key, node, message + "; allowed: " + JoinNames(allowed));
@@ -122,7 +129,8 @@ class SweepReader {
 
   fs::path BaseFile(const std::string& key_path, const YAML::Node& node) {
     if (!node.IsScalar() || node.Scalar().empty()) {
-      Error(key_path, node, "expected the path of an experiment config, relative to this file, got '" + NodeText(node) + "'");
+      Error(key_path, node,
+            "expected the path of an experiment config, relative to this file, got '" + NodeText(node) + "'");
       return {};
     }
     const fs::path file = document_.Resolve(node.Scalar()).lexically_normal();
@@ -135,14 +143,16 @@ class SweepReader {
     std::vector<std::string> out;
     if (node.IsNull()) return out;
     if (!node.IsMap()) {
-      Error(key_path, node, "expected a map of config key paths to values (`mission.max_time_s: 300`), got '" + NodeText(node) + "'");
+      Error(key_path, node,
+            "expected a map of config key paths to values (`mission.max_time_s: 300`), got '" + NodeText(node) + "'");
       return out;
     }
     for (const auto& item : node) {
       if (!item.first.IsScalar()) continue;
       const std::string key = item.first.Scalar();
       if (!IsKeyPath(key)) {
-        Error(key_path + "." + key, item.first, "expected a config key path such as mission.max_time_s, got '" + key + "'");
+        Error(key_path + "." + key, item.first,
+              "expected a config key path such as mission.max_time_s, got '" + key + "'");
         continue;
       }
       out.push_back(key + "=" + NodeText(item.second));
@@ -155,7 +165,9 @@ class SweepReader {
     const std::string path = "axes." + name;
     if (node.IsSequence()) {
       if (!IsKeyPath(name)) {
-        Error(path, node, "an axis given as a list of values needs a config key path for its name (`map.type`, `seed`), got '" + name + "'");
+        Error(path, node,
+              "an axis given as a list of values needs a config key path for its name (`map.type`, `seed`), got '" +
+                  name + "'");
         return axis;
       }
       const std::string leaf = name.substr(name.rfind('.') + 1);
@@ -183,13 +195,15 @@ class SweepReader {
         const std::string variant = item.first.Scalar();
         const std::string variant_path = path + "." + variant;
         if (!IsFolderWord(variant)) {
-          Error(variant_path, item.first, "a variant's name goes into folder names: letters, digits and _ + . - only, got '" + variant + "'");
+          Error(variant_path, item.first,
+                "a variant's name goes into folder names: letters, digits and _ + . - only, got '" + variant + "'");
           continue;
         }
         AxisValue value{variant, variant, {}, {}};
         const YAML::Node body = item.second;
         if (!body.IsNull() && !body.IsMap()) {
-          Error(variant_path, body, "expected a map with `base` (a config) and/or `set` (overrides), got '" + NodeText(body) + "'");
+          Error(variant_path, body,
+                "expected a map with `base` (a config) and/or `set` (overrides), got '" + NodeText(body) + "'");
           continue;
         }
         for (const auto& entry : body) {
@@ -204,15 +218,18 @@ class SweepReader {
         axis.values.push_back(std::move(value));
       }
     } else {
-      Error(path, node,
-            "an axis is a list of values of a config key (`map.type: [octree, block]`, `seed: [1..5]`) or a map of named "
-            "variants (`world: {apartment: {base: ../missions/apartment.yaml}}`), got '" + NodeText(node) + "'");
+      Error(
+          path, node,
+          "an axis is a list of values of a config key (`map.type: [octree, block]`, `seed: [1..5]`) or a map of named "
+          "variants (`world: {apartment: {base: ../missions/apartment.yaml}}`), got '" +
+              NodeText(node) + "'");
       return axis;
     }
     if (axis.values.empty()) Error(path, node, "an axis needs at least one value");
     std::set<std::string> labels;
     for (const AxisValue& value : axis.values) {
-      if (!labels.insert(value.label).second) Error(path, node, "two values of the axis have the label '" + value.label + "'; each needs its own");
+      if (!labels.insert(value.label).second)
+        Error(path, node, "two values of the axis have the label '" + value.label + "'; each needs its own");
     }
     return axis;
   }
@@ -245,7 +262,10 @@ Json RunSpec::ToJson(const fs::path& out_dir) const {
   for (const auto& [name, value] : axes) axes_json[name] = value;
   const fs::path relative = run_dir.lexically_relative(fs::absolute(out_dir).lexically_normal());
   const bool inside = !relative.empty() && *relative.begin() != "..";
-  return Json{{"id", id}, {"config", config.string()}, {"overrides", overrides}, {"axes", axes_json},
+  return Json{{"id", id},
+              {"config", config.string()},
+              {"overrides", overrides},
+              {"axes", axes_json},
               {"run_dir", (inside ? relative : run_dir).string()}};
 }
 
@@ -280,12 +300,14 @@ std::vector<RunSpec> Expand(const Sweep& sweep, const fs::path& out_dir) {
     run.id = id.empty() ? sweep.name : id;
     run.run_dir = root / "runs" / run.id;
     if (run.config.empty()) {
-      throw ConfigError(sweep.file.string() + ": run '" + run.id + "' has no base config: give `base:` or a `base` in its variants");
+      throw ConfigError(sweep.file.string() + ": run '" + run.id +
+                        "' has no base config: give `base:` or a `base` in its variants");
     }
     const auto [it, inserted] = ids.emplace(run.id, runs.size());
     if (!inserted) {
-      throw ConfigError(sweep.file.string() + ": runs " + std::to_string(it->second + 1) + " and " + std::to_string(runs.size() + 1) +
-                        " would both be '" + run.id + "'; give the values of the axes distinct labels");
+      throw ConfigError(sweep.file.string() + ": runs " + std::to_string(it->second + 1) + " and " +
+                        std::to_string(runs.size() + 1) + " would both be '" + run.id +
+                        "'; give the values of the axes distinct labels");
     }
     runs.push_back(std::move(run));
     // Odometer: the last axis turns fastest.
@@ -331,9 +353,11 @@ void CheckCompatible(const std::vector<RunSpec>& previous, const std::vector<Run
       for (const std::string& o : r.overrides) text += " --set " + o;
       return text;
     };
-    throw ConfigError(manifest.string() + ": run '" + run.id + "' was " + describe(*it->second) + ", the sweep now makes it " +
-                      describe(run) + "; its results would be mistaken for the new run's. Use another --out folder, or "
-                      "delete " + manifest.string() + " and the runs that changed");
+    throw ConfigError(manifest.string() + ": run '" + run.id + "' was " + describe(*it->second) +
+                      ", the sweep now makes it " + describe(run) +
+                      "; its results would be mistaken for the new run's. Use another --out folder, or "
+                      "delete " +
+                      manifest.string() + " and the runs that changed");
   }
 }
 
@@ -341,23 +365,30 @@ RunState StateOf(const fs::path& run_dir) {
   std::ifstream in(run_dir / "summary.json");
   if (!in) return RunState::kMissing;
   const nlohmann::json summary = nlohmann::json::parse(in, nullptr, false);
-  if (summary.is_discarded() || !summary.is_object() || !summary.contains("termination") || !summary["termination"].is_string()) {
+  if (summary.is_discarded() || !summary.is_object() || !summary.contains("termination") ||
+      !summary["termination"].is_string()) {
     return RunState::kUnreadable;
   }
   const std::string termination = summary["termination"];
   if (termination == "interrupted") return RunState::kInterrupted;
   if (termination == "error") return RunState::kFailed;
-  if (termination == "no_frontiers" || termination == "time_limit" || termination == "stuck") return RunState::kComplete;
+  if (termination == "no_frontiers" || termination == "time_limit" || termination == "stuck")
+    return RunState::kComplete;
   return RunState::kUnreadable;
 }
 
 const char* ToString(RunState state) {
   switch (state) {
-    case RunState::kMissing: return "missing";
-    case RunState::kUnreadable: return "unreadable";
-    case RunState::kInterrupted: return "interrupted";
-    case RunState::kFailed: return "failed";
-    case RunState::kComplete: return "complete";
+    case RunState::kMissing:
+      return "missing";
+    case RunState::kUnreadable:
+      return "unreadable";
+    case RunState::kInterrupted:
+      return "interrupted";
+    case RunState::kFailed:
+      return "failed";
+    case RunState::kComplete:
+      return "complete";
   }
   return "?";
 }
@@ -387,24 +418,28 @@ fs::path EmitGnuParallel(const std::vector<RunSpec>& runs, const fs::path& out_d
   return jobs;
 }
 
-fs::path EmitSlurm(const std::vector<RunSpec>& runs, const fs::path& out_dir, const fs::path& mavex, const std::string& job_name,
-                   int max_parallel) {
+fs::path EmitSlurm(const std::vector<RunSpec>& runs, const fs::path& out_dir, const fs::path& mavex,
+                   const std::string& job_name, int max_parallel) {
   const fs::path root = fs::absolute(out_dir).lexically_normal();
   const fs::path jobs = EmitGnuParallel(runs, root, mavex);
   fs::create_directories(root / "slurm");
   std::ostringstream script;
   script << "#!/bin/bash\n"
-         << "# Written by `mavex sweep --emit slurm`: one array task per line of jobs.txt (" << runs.size() << " runs).\n"
+         << "# Written by `mavex sweep --emit slurm`: one array task per line of jobs.txt (" << runs.size()
+         << " runs).\n"
          << "# Submit with `sbatch " << (root / "slurm.sbatch").string() << "`; each task writes its run directory\n"
-         << "# under " << (root / "runs").string() << "/. Set MAVEX=/path/to/mavex if it lives elsewhere on the nodes.\n"
+         << "# under " << (root / "runs").string()
+         << "/. Set MAVEX=/path/to/mavex if it lives elsewhere on the nodes.\n"
          << "#SBATCH --job-name=" << FolderWord(job_name) << "\n"
          << "#SBATCH --array=1-" << runs.size() << (max_parallel > 0 ? "%" + std::to_string(max_parallel) : "") << "\n"
          << "#SBATCH --ntasks=1\n"
          << "#SBATCH --cpus-per-task=2\n"
          << "#SBATCH --output=" << (root / "slurm" / "%A_%a.out").string() << "\n"
          << "set -eu\n"
-         << "line=$(sed -n \"${SLURM_ARRAY_TASK_ID:?not inside a Slurm array task}p\" " << ShellQuote(jobs.string()) << ")\n"
-         << "if [ -z \"$line\" ]; then echo \"no line $SLURM_ARRAY_TASK_ID in " << jobs.string() << "\" >&2; exit 2; fi\n"
+         << "line=$(sed -n \"${SLURM_ARRAY_TASK_ID:?not inside a Slurm array task}p\" " << ShellQuote(jobs.string())
+         << ")\n"
+         << "if [ -z \"$line\" ]; then echo \"no line $SLURM_ARRAY_TASK_ID in " << jobs.string()
+         << "\" >&2; exit 2; fi\n"
          << "exec bash -c \"$line\"\n";
   const fs::path file = root / "slurm.sbatch";
   sim::WriteFileAtomically(file, script.str());

@@ -3,11 +3,11 @@
 
 #include <Eigen/Core>
 
+#include <yaml-cpp/yaml.h>
 #include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <sstream>
-#include <yaml-cpp/yaml.h>
 
 #include "mavex/core/config.h"
 #include "mavex/core/errors.h"
@@ -68,7 +68,8 @@ bool ConfigBounds(const fs::path& config, Eigen::Vector2d& lo, Eigen::Vector2d& 
 TopDown TopDownOf(const fs::path& run_dir, int max_cells) {
   const fs::path file = run_dir / "map.bt";
   std::error_code ec;
-  if (!fs::is_regular_file(file, ec)) throw RuntimeError(file.string() + ": no OctoMap file (a top-down view needs map.bt)");
+  if (!fs::is_regular_file(file, ec))
+    throw RuntimeError(file.string() + ": no OctoMap file (a top-down view needs map.bt)");
   octomap::OcTree tree(0.1);
   std::ostringstream discard;  // OctoMap reports errors on std::cerr; keep our own message instead
   std::streambuf* cerr = std::cerr.rdbuf(discard.rdbuf());
@@ -101,10 +102,12 @@ TopDown TopDownOf(const fs::path& run_dir, int max_cells) {
     x_max = std::min(x_max, hi.x());
     y_max = std::min(y_max, hi.y());
   }
-  if (tree.size() == 0 || !(x_max > x_min) || !(y_max > y_min)) throw RuntimeError(file.string() + ": the map is empty");
+  if (tree.size() == 0 || !(x_max > x_min) || !(y_max > y_min))
+    throw RuntimeError(file.string() + ": the map is empty");
   top.resolution_m = tree.getResolution();
   auto cells_along = [&](double extent) { return static_cast<int>(std::ceil(extent / top.resolution_m - 1e-9)); };
-  while (static_cast<double>(cells_along(x_max - x_min)) * cells_along(y_max - y_min) > max_cells) top.resolution_m *= 2.0;
+  while (static_cast<double>(cells_along(x_max - x_min)) * cells_along(y_max - y_min) > max_cells)
+    top.resolution_m *= 2.0;
   // Cells on the map's own grid (voxel v covers [v, v + 1) * resolution), so that no cell centre
   // falls on a voxel face.
   top.x0 = std::floor(x_min / tree.getResolution() + 1e-9) * tree.getResolution();
@@ -121,9 +124,11 @@ TopDown TopDownOf(const fs::path& run_dir, int max_cells) {
     const std::uint8_t state = tree.isNodeOccupied(*it) ? 2 : 1;
     // Cells whose centres lie inside the leaf's square.
     const int i0 = std::max(0, static_cast<int>(std::ceil((c.x() - half - top.x0) / top.resolution_m - 0.5)));
-    const int i1 = std::min(top.width - 1, static_cast<int>(std::floor((c.x() + half - top.x0) / top.resolution_m - 0.5)));
+    const int i1 =
+        std::min(top.width - 1, static_cast<int>(std::floor((c.x() + half - top.x0) / top.resolution_m - 0.5)));
     const int j0 = std::max(0, static_cast<int>(std::ceil((c.y() - half - top.y0) / top.resolution_m - 0.5)));
-    const int j1 = std::min(top.height - 1, static_cast<int>(std::floor((c.y() + half - top.y0) / top.resolution_m - 0.5)));
+    const int j1 =
+        std::min(top.height - 1, static_cast<int>(std::floor((c.y() + half - top.y0) / top.resolution_m - 0.5)));
     for (int j = j0; j <= j1; ++j) {
       for (int i = i0; i <= i1; ++i) {
         std::uint8_t& cell = top.cells[static_cast<std::size_t>(j) * top.width + i];
@@ -132,8 +137,10 @@ TopDown TopDownOf(const fs::path& run_dir, int max_cells) {
     }
   }
   const std::size_t stride = std::max<std::size_t>(1, path.size() / 4000);
-  for (std::size_t k = 0; k < path.size(); k += stride) top.trajectory.push_back({path[k].t, path[k].p.x(), path[k].p.y()});
-  if (!path.empty() && (path.size() - 1) % stride != 0) top.trajectory.push_back({path.back().t, path.back().p.x(), path.back().p.y()});
+  for (std::size_t k = 0; k < path.size(); k += stride)
+    top.trajectory.push_back({path[k].t, path[k].p.x(), path[k].p.y()});
+  if (!path.empty() && (path.size() - 1) % stride != 0)
+    top.trajectory.push_back({path.back().t, path.back().p.x(), path.back().p.y()});
   return top;
 }
 

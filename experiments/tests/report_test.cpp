@@ -76,18 +76,31 @@ TEST(ReadSeries, NamesTheFileAndTheMissingColumn) {
 // A complete run directory with the files a report reads.
 void FakeRun(const fs::path& dir, const std::string& world, int seed, double explored, std::optional<double> t95,
              const std::vector<double>& planning_ms, const std::string& termination = "no_frontiers") {
-  nlohmann::json summary{{"seed", seed}, {"world", world}, {"map", "octree"}, {"goal_selector", "nearest_frontier"},
-                         {"path_planner", "rrt_star"}, {"termination", termination}, {"explored_fraction", explored},
-                         {"time_to_90_s", 10.0 * seed}, {"coverage_fraction", 0.5}, {"path_length_m", 20.0 + seed},
-                         {"collisions", 0}, {"wall_time_s", 1.0}, {"planning_ms", {{"mean", 5.0}, {"median", 4.0}}},
-                         {"explorable_volume_m3", 100.0}, {"coverage_observable_fraction", 0.8}};
+  nlohmann::json summary{{"seed", seed},
+                         {"world", world},
+                         {"map", "octree"},
+                         {"goal_selector", "nearest_frontier"},
+                         {"path_planner", "rrt_star"},
+                         {"termination", termination},
+                         {"explored_fraction", explored},
+                         {"time_to_90_s", 10.0 * seed},
+                         {"coverage_fraction", 0.5},
+                         {"path_length_m", 20.0 + seed},
+                         {"collisions", 0},
+                         {"wall_time_s", 1.0},
+                         {"planning_ms", {{"mean", 5.0}, {"median", 4.0}}},
+                         {"explorable_volume_m3", 100.0},
+                         {"coverage_observable_fraction", 0.8}};
   summary["time_to_95_s"] = t95 ? nlohmann::json(*t95) : nlohmann::json(nullptr);
   WriteFile(dir / "summary.json", summary.dump());
   WriteFile(dir / "timeseries.csv",
-            "t_s,explored_volume_m3,explored_fraction,coverage_fraction,path_length_m\n0,0,0,0,0\n" + std::to_string(seed) + "," +
-                std::to_string(100 * explored) + "," + std::to_string(explored) + ",0.5,3\n");
-  std::string iterations = "iteration,t_s,planning_ms,candidates,goal_x,goal_y,goal_z,goal_yaw,utility,path_length_m,status\n";
-  for (std::size_t i = 0; i < planning_ms.size(); ++i) iterations += std::to_string(i) + ",0," + std::to_string(planning_ms[i]) + ",1,0,0,0,0,0,0,found\n";
+            "t_s,explored_volume_m3,explored_fraction,coverage_fraction,path_length_m\n0,0,0,0,0\n" +
+                std::to_string(seed) + "," + std::to_string(100 * explored) + "," + std::to_string(explored) +
+                ",0.5,3\n");
+  std::string iterations =
+      "iteration,t_s,planning_ms,candidates,goal_x,goal_y,goal_z,goal_yaw,utility,path_length_m,status\n";
+  for (std::size_t i = 0; i < planning_ms.size(); ++i)
+    iterations += std::to_string(i) + ",0," + std::to_string(planning_ms[i]) + ",1,0,0,0,0,0,0,found\n";
   WriteFile(dir / "iterations.csv", iterations);
   WriteFile(dir / "config.yaml", "map: {resolution_m: 0.2}\n");
 }
@@ -105,8 +118,9 @@ fs::path FakeSweep() {
       run.run_dir = out / "runs" / run.id;
       runs.push_back(run);
       const bool octree = std::string(map) == "octree";
-      FakeRun(run.run_dir, "apartment", seed, octree ? 0.9 + 0.02 * seed : 0.8, octree ? std::optional<double>(100.0 * seed) : std::nullopt,
-              {1.0, 2.0, 3.0}, seed == 3 ? "interrupted" : "no_frontiers");
+      FakeRun(run.run_dir, "apartment", seed, octree ? 0.9 + 0.02 * seed : 0.8,
+              octree ? std::optional<double>(100.0 * seed) : std::nullopt, {1.0, 2.0, 3.0},
+              seed == 3 ? "interrupted" : "no_frontiers");
     }
   }
   WriteManifest(out, runs);
@@ -149,11 +163,12 @@ TEST(WriteReport, TablesHoldMeanStdAndCountsPerGroup) {
   const std::string md = ReadText(out / "report" / "report.md");
   // octree: explored 92 and 94 %, 95 % at 100 and 200 s; block: 80 %, never 95 %.
   EXPECT_THAT(md, HasSubstr("| map.type | runs | termination | explored % |"));
-  EXPECT_THAT(md, HasSubstr("| octree | 2 | 2 no_frontiers | 93.0 ± 1.4 | 15.0 ± 7.1 | 150.0 ± 70.7 | 150.0 | 50.0 ± 0.0 |"));
+  EXPECT_THAT(
+      md, HasSubstr("| octree | 2 | 2 no_frontiers | 93.0 ± 1.4 | 15.0 ± 7.1 | 150.0 ± 70.7 | 150.0 | 50.0 ± 0.0 |"));
   EXPECT_THAT(md, HasSubstr("| block | 2 | 2 no_frontiers | 80.0 ± 0.0 | 15.0 ± 7.1 | — | — |"));
   EXPECT_THAT(md, HasSubstr("| coverage % | of the observable % | path (m) |"));
   EXPECT_THAT(md, HasSubstr("| 50.0 ± 0.0 | 80.0 ± 0.0 | 21.5 ± 0.7 |"));  // coverage, of the observable, path
-  EXPECT_THAT(md, HasSubstr("| 2.0 ± 0.9 (median 2.0) |"));  // planning: six iterations of 1, 2, 3 ms
+  EXPECT_THAT(md, HasSubstr("| 2.0 ± 0.9 (median 2.0) |"));                // planning: six iterations of 1, 2, 3 ms
   EXPECT_THAT(md, HasSubstr("octree-seed3: interrupted"));
   const std::string summary = ReadText(out / "report" / "summary.csv");
   EXPECT_THAT(summary, HasSubstr("group,map.type,metric,n,mean,std,median,min,max\n"));
@@ -171,10 +186,12 @@ TEST(WriteReport, TablesHoldMeanStdAndCountsPerGroup) {
 TEST(StyleOf, APlannersColourIsTheSameInEveryReport) {
   EXPECT_EQ(StyleOf("frontier_entropy", "rrt_star", "frontier_entropy").colour, "#ff7f0e");
   EXPECT_EQ(StyleOf("frontier_entropy", "rrt_star", "frontier_entropy, 0.4").colour, "#ff7f0e");
-  EXPECT_NE(StyleOf("lattice_gain", "lattice_coverage", "x").colour, StyleOf("lattice_gain", "lattice_shortest", "x").colour);
+  EXPECT_NE(StyleOf("lattice_gain", "lattice_coverage", "x").colour,
+            StyleOf("lattice_gain", "lattice_shortest", "x").colour);
   const PlotStyle other = StyleOf("my_selector", "my_planner", "mine");
   EXPECT_EQ(other.colour, StyleOf("my_selector", "my_planner", "theirs").colour);
-  EXPECT_THAT((std::vector<std::string>{"#e377c2", "#7f7f7f", "#bcbd22", "#17becf"}), ::testing::Contains(other.colour));
+  EXPECT_THAT((std::vector<std::string>{"#e377c2", "#7f7f7f", "#bcbd22", "#17becf"}),
+              ::testing::Contains(other.colour));
   EXPECT_EQ(other.line_style, StyleOf("a", "b", "mine").line_style);
 
   const fs::path out = FakeSweep();
@@ -215,7 +232,8 @@ TEST(TopDown, SlicesTheMapThroughTheSamplingBand) {
   EXPECT_DOUBLE_EQ(top.trajectory[1].x, 0.5);
   EXPECT_DOUBLE_EQ(top.trajectory[1].t_s, 1.0);
   // Clipped to the config's bounds.
-  WriteFile(run / "config.yaml", "world: {bounds_m: {min: [0, 0, 0], max: [1, 1, 3]}}\nmission: {sampling_z_m: [1.0, 2.0]}\n");
+  WriteFile(run / "config.yaml",
+            "world: {bounds_m: {min: [0, 0, 0], max: [1, 1, 3]}}\nmission: {sampling_z_m: [1.0, 2.0]}\n");
   const TopDown clipped = TopDownOf(run);
   EXPECT_DOUBLE_EQ(clipped.x0, 0.0);
   ASSERT_EQ(clipped.width, 2);

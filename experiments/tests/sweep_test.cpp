@@ -86,8 +86,10 @@ TEST(Sweep, ASweepWithoutAxesIsOneRunNamedAfterIt) {
 TEST(Sweep, NumbersAndListsAreLabelledWithTheirKey) {
   const fs::path dir = Fresh("labels");
   WriteFile(dir / "base.yaml", "seed: 1\n");
-  const std::vector<RunSpec> runs =
-      Expand(LoadSweep(WriteFile(dir / "s.yaml", "base: base.yaml\naxes:\n  map.resolution_m: [0.1, 0.4]\n  mission.start: [[0, 0, 1, 0]]\n")), dir);
+  const std::vector<RunSpec> runs = Expand(
+      LoadSweep(WriteFile(dir / "s.yaml",
+                          "base: base.yaml\naxes:\n  map.resolution_m: [0.1, 0.4]\n  mission.start: [[0, 0, 1, 0]]\n")),
+      dir);
   ASSERT_EQ(runs.size(), 2u);
   EXPECT_EQ(runs[0].id, "resolution_m0.1-start_0_0_1_0_");
   EXPECT_EQ(runs[0].axes[0].second, "0.1");
@@ -97,16 +99,16 @@ TEST(Sweep, NumbersAndListsAreLabelledWithTheirKey) {
 TEST(Sweep, ReportsEveryProblemOfTheFileWithLineAndKey) {
   const fs::path dir = Fresh("bad");
   const fs::path file = WriteFile(dir / "bad.yaml",
-                                  "base: missing.yaml\n"          // 1
-                                  "axis: {}\n"                    // 2
-                                  "set: [1, 2]\n"                 // 3
-                                  "axes:\n"                       // 4
-                                  "  seed: [5..1]\n"              // 5
-                                  "  map.type: []\n"              // 6
-                                  "  sensor.rate_hz: 10\n"        // 7
-                                  "  world:\n"                    // 8
-                                  "    a/b: {}\n"                 // 9
-                                  "    c: {bsae: x.yaml}\n"       // 10
+                                  "base: missing.yaml\n"              // 1
+                                  "axis: {}\n"                        // 2
+                                  "set: [1, 2]\n"                     // 3
+                                  "axes:\n"                           // 4
+                                  "  seed: [5..1]\n"                  // 5
+                                  "  map.type: []\n"                  // 6
+                                  "  sensor.rate_hz: 10\n"            // 7
+                                  "  world:\n"                        // 8
+                                  "    a/b: {}\n"                     // 9
+                                  "    c: {bsae: x.yaml}\n"           // 10
                                   "  mission.max_time_s: [1, 1]\n");  // 11
   try {
     LoadSweep(file);
@@ -165,7 +167,8 @@ TEST(Manifest, RoundTripsWithRunDirectoriesRelativeToItsFolder) {
   // A moved sweep folder still finds its runs.
   const fs::path moved = folder.dir / "moved";
   fs::rename(out, moved);
-  EXPECT_EQ(ReadManifest(ManifestPath(moved))[0].run_dir, fs::absolute(moved / "runs" / "first-octree-seed1").lexically_normal());
+  EXPECT_EQ(ReadManifest(ManifestPath(moved))[0].run_dir,
+            fs::absolute(moved / "runs" / "first-octree-seed1").lexically_normal());
   EXPECT_TRUE(ReadManifest(folder.dir / "none.jsonl").empty());
   WriteFile(folder.dir / "broken.jsonl", "{\"id\": 1}\n");
   EXPECT_THROW(ReadManifest(folder.dir / "broken.jsonl"), RuntimeError);
@@ -224,12 +227,13 @@ TEST(JobFiles, ShellLinesPassEveryArgumentIntact) {
   const RunSpec run = Spec(dir, "r1");
   // /bin/echo stands in for mavex: the log holds the arguments it received.
   ASSERT_EQ(std::system(("env -u MAVEX sh " + EmitGnuParallel({run}, dir, "/bin/echo").string()).c_str()), 0);
-  const std::string expected =
-      "run /configs/it's here.yaml --out " + run.run_dir.string() + " --set mission.start=[0, 0, 1, 0] --set world.name=a b'c\n";
+  const std::string expected = "run /configs/it's here.yaml --out " + run.run_dir.string() +
+                               " --set mission.start=[0, 0, 1, 0] --set world.name=a b'c\n";
   EXPECT_EQ(ReadText(dir / "runs" / "r1" / "run.log"), expected);
   // MAVEX swaps the executable without editing the job list.
   fs::remove(dir / "runs" / "r1" / "run.log");
-  ASSERT_EQ(std::system(("MAVEX=/bin/echo sh " + EmitGnuParallel({run}, dir, "/nonexistent/mavex").string()).c_str()), 0);
+  ASSERT_EQ(std::system(("MAVEX=/bin/echo sh " + EmitGnuParallel({run}, dir, "/nonexistent/mavex").string()).c_str()),
+            0);
   EXPECT_EQ(ReadText(dir / "runs" / "r1" / "run.log"), expected);
 }
 
@@ -242,7 +246,8 @@ TEST(JobFiles, TheSlurmArrayTaskRunsItsLineOfTheJobList) {
   ASSERT_EQ(std::system(("env -u MAVEX SLURM_ARRAY_TASK_ID=2 bash " + script.string()).c_str()), 0);
   EXPECT_FALSE(fs::exists(dir / "runs" / "r1" / "run.log"));
   EXPECT_THAT(ReadText(dir / "runs" / "r2" / "run.log"), HasSubstr("--out " + (dir / "runs" / "r2").string()));
-  EXPECT_NE(std::system(("SLURM_ARRAY_TASK_ID=3 bash " + script.string() + " 2>/dev/null").c_str()), 0);  // no such line
+  EXPECT_NE(std::system(("SLURM_ARRAY_TASK_ID=3 bash " + script.string() + " 2>/dev/null").c_str()),
+            0);  // no such line
 }
 
 // A stand-in for `mavex run` that writes a summary into its --out folder (argv[4]).

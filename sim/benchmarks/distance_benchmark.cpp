@@ -54,7 +54,8 @@ Fixture& Get(const std::string& name) {
 void BM_EmbreePointQuery(benchmark::State& state, const char* world, double max_distance_m) {
   Fixture& f = Get(world);
   std::size_t i = 0;
-  for (auto _ : state) benchmark::DoNotOptimize(f.world.world->DistanceToSurface(f.points[i++ % f.points.size()], max_distance_m));
+  for (auto _ : state)
+    benchmark::DoNotOptimize(f.world.world->DistanceToSurface(f.points[i++ % f.points.size()], max_distance_m));
 }
 
 void BM_FclDistance(benchmark::State& state, const char* world) {

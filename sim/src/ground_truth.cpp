@@ -11,7 +11,9 @@ namespace mavex::sim {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-double MsSince(Clock::time_point start) { return std::chrono::duration<double, std::milli>(Clock::now() - start).count(); }
+double MsSince(Clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
 
 std::string Text(const Eigen::Vector3d& p) {
   std::ostringstream out;
@@ -61,7 +63,8 @@ GroundTruth::GroundTruth(const MeshWorld& world, const GroundTruthOptions& optio
     throw ConfigError("ground truth: the exploration bounds " + Text(bounds.min_W) + " - " + Text(bounds.max_W) +
                       " are empty or the resolution " + std::to_string(resolution_m_) + " m is not > 0");
   }
-  const Eigen::Vector3d cells = (bounds.Size() / resolution_m_ - Eigen::Vector3d::Constant(1e-9)).array().ceil().max(1.0);
+  const Eigen::Vector3d cells =
+      (bounds.Size() / resolution_m_ - Eigen::Vector3d::Constant(1e-9)).array().ceil().max(1.0);
   if (cells.prod() > 2e9) {
     throw ConfigError("ground truth: " + std::to_string(static_cast<long long>(cells.prod())) + " voxels at " +
                       std::to_string(resolution_m_) + " m is too many; use a coarser metrics.resolution_m");
@@ -100,24 +103,31 @@ GroundTruth::GroundTruth(const MeshWorld& world, const GroundTruthOptions& optio
   // Explorable: free voxels 6-connected to the start (through enclosed ones with enclosed_only),
   // plus the occupied voxels next to them.
   start_time = Clock::now();
-  if (!options.start_W.allFinite()) throw ConfigError("ground truth: the start " + Text(options.start_W) + " is not finite");
+  if (!options.start_W.allFinite())
+    throw ConfigError("ground truth: the start " + Text(options.start_W) + " is not finite");
   const Eigen::Vector3i start = IndexOf(options.start_W);
   if (!Inside(start)) {
     throw ConfigError("ground truth: the start " + Text(options.start_W) + " is outside the exploration bounds " +
                       Text(bounds.min_W) + " - " + Text(bounds.max_W));
   }
   if (labels_[Linear(start)] != kFree) {
-    throw ConfigError("ground truth: the start " + Text(options.start_W) + " is in a voxel that meets the world's "
+    throw ConfigError("ground truth: the start " + Text(options.start_W) +
+                      " is in a voxel that meets the world's "
                       "geometry; choose a start in free space (mission.start, or --start)");
   }
   if (world.IsInsideSolid(options.start_W)) {
-    warnings_.push_back("ground truth: the start " + Text(options.start_W) + " seems to be inside a solid (most rays "
+    warnings_.push_back("ground truth: the start " + Text(options.start_W) +
+                        " seems to be inside a solid (most rays "
                         "from it meet the back of a face first); the explorable set is then that solid's inside");
   }
-  const auto enclosed = [&](const Eigen::Vector3i& voxel) { return !options.enclosed_only || IsEnclosed(world, Centre(voxel)); };
+  const auto enclosed = [&](const Eigen::Vector3i& voxel) {
+    return !options.enclosed_only || IsEnclosed(world, Centre(voxel));
+  };
   if (!enclosed(start)) {
-    throw ConfigError("ground truth: the start " + Text(options.start_W) + " is not enclosed by the world (no floor under it, "
-                      "or fewer than " + std::to_string(kEnclosedHits) + " of " + std::to_string(MeshWorld::kHorizontalRays) +
+    throw ConfigError("ground truth: the start " + Text(options.start_W) +
+                      " is not enclosed by the world (no floor under it, "
+                      "or fewer than " +
+                      std::to_string(kEnclosedHits) + " of " + std::to_string(MeshWorld::kHorizontalRays) +
                       " horizontal rays from it meet a surface), which metrics.explorable: enclosed needs");
   }
   std::vector<Eigen::Vector3i> queue{start};
@@ -163,11 +173,17 @@ GroundTruth::GroundTruth(const MeshWorld& world, const GroundTruthOptions& optio
   timings_.faces_ms = MsSince(start_time);
 }
 
-double GroundTruth::explorable_volume_m3() const { return static_cast<double>(explorable_) * std::pow(resolution_m_, 3); }
+double GroundTruth::explorable_volume_m3() const {
+  return static_cast<double>(explorable_) * std::pow(resolution_m_, 3);
+}
 
-bool GroundTruth::IsOccupied(const Eigen::Vector3i& index) const { return Inside(index) && (labels_[Linear(index)] & kOccupied); }
+bool GroundTruth::IsOccupied(const Eigen::Vector3i& index) const {
+  return Inside(index) && (labels_[Linear(index)] & kOccupied);
+}
 
-bool GroundTruth::IsExplorable(const Eigen::Vector3i& index) const { return Inside(index) && (labels_[Linear(index)] & kReached); }
+bool GroundTruth::IsExplorable(const Eigen::Vector3i& index) const {
+  return Inside(index) && (labels_[Linear(index)] & kReached);
+}
 
 Eigen::Vector3i GroundTruth::IndexOf(const Eigen::Vector3d& p_W) const {
   return ((p_W - origin_W_) / resolution_m_).array().floor().cast<int>();
@@ -207,7 +223,9 @@ bool ExplorableSpaceHolds(const GroundTruth& truth, const MeshWorld& world, doub
     for (int y = 0; y < dims.y(); ++y) {
       for (int x = 0; x < dims.x(); ++x) {
         const Eigen::Vector3i i(x, y, z);
-        if (truth.IsExplorable(i) && !truth.IsOccupied(i) && world.DistanceToSurface(truth.Centre(i), radius_m) >= radius_m) return true;
+        if (truth.IsExplorable(i) && !truth.IsOccupied(i) &&
+            world.DistanceToSurface(truth.Centre(i), radius_m) >= radius_m)
+          return true;
       }
     }
   }
@@ -239,7 +257,8 @@ Openness MeasureOpenness(const GroundTruth& truth, const MeshWorld& world, std::
     out.explorable_box_W = Aabb{truth.Centre(lo) - 0.5 * r, truth.Centre(hi) + 0.5 * r};
   }
   const Eigen::Vector3d up = Eigen::Vector3d(0.0123, -0.0071, 1.0).normalized();  // off the vertical edges of walls
-  const std::int64_t stride = std::max<std::int64_t>(1, (free + max_samples - 1) / std::max<std::int64_t>(1, max_samples));
+  const std::int64_t stride =
+      std::max<std::int64_t>(1, (free + max_samples - 1) / std::max<std::int64_t>(1, max_samples));
   std::int64_t k = 0;
   each_free([&](const Eigen::Vector3i& i, bool is_free) {
     if (!is_free || k++ % stride != 0) return;

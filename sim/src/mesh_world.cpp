@@ -25,7 +25,8 @@ namespace {
 
 void ThrowOnError(RTCDevice device, const char* what) {
   const RTCError error = rtcGetDeviceError(device);
-  if (error != RTC_ERROR_NONE) throw RuntimeError(std::string("Embree: ") + what + " failed (error " + std::to_string(error) + ")");
+  if (error != RTC_ERROR_NONE)
+    throw RuntimeError(std::string("Embree: ") + what + " failed (error " + std::to_string(error) + ")");
 }
 
 struct PointQueryData {
@@ -110,8 +111,8 @@ void MeshWorld::CastRays(const Eigen::Vector3f* origins_W, const Eigen::Vector3f
     }
     rtcIntersect16(valid, embree_->scene, &context, &packet);
     for (int i = 0; i < n; ++i) {
-      range_m[begin + i] = packet.hit.geomID[i] == RTC_INVALID_GEOMETRY_ID ? std::numeric_limits<float>::infinity()
-                                                                          : packet.ray.tfar[i];
+      range_m[begin + i] =
+          packet.hit.geomID[i] == RTC_INVALID_GEOMETRY_ID ? std::numeric_limits<float>::infinity() : packet.ray.tfar[i];
     }
   }
 }
@@ -142,7 +143,8 @@ bool MeshWorld::IsInsideSolid(const Eigen::Vector3d& p_W) const {
     ray.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
     rtcIntersect1(embree_->scene, &context, &ray);
     if (ray.hit.geomID == RTC_INVALID_GEOMETRY_ID) continue;
-    const Eigen::Vector3f a = mesh_.Vertex(ray.hit.primID, 0), b = mesh_.Vertex(ray.hit.primID, 1), c = mesh_.Vertex(ray.hit.primID, 2);
+    const Eigen::Vector3f a = mesh_.Vertex(ray.hit.primID, 0), b = mesh_.Vertex(ray.hit.primID, 1),
+                          c = mesh_.Vertex(ray.hit.primID, 2);
     back_faces += d.dot((b - a).cross(c - a)) > 0.0f;
   }
   return back_faces >= 4;
@@ -213,13 +215,16 @@ std::string Vec(const Eigen::Vector3d& v) {
 
 }  // namespace
 
-std::string StartProblem(const MeshWorld& world, const Aabb& bounds_W, const Eigen::Vector3d& p_W, double body_radius_m) {
+std::string StartProblem(const MeshWorld& world, const Aabb& bounds_W, const Eigen::Vector3d& p_W,
+                         double body_radius_m) {
   if (!p_W.allFinite()) return "the start " + Vec(p_W) + " is not finite";
-  if (!bounds_W.Contains(p_W)) return "the start " + Vec(p_W) + " is outside the exploration bounds " + Vec(bounds_W.min_W) + " - " + Vec(bounds_W.max_W);
+  if (!bounds_W.Contains(p_W))
+    return "the start " + Vec(p_W) + " is outside the exploration bounds " + Vec(bounds_W.min_W) + " - " +
+           Vec(bounds_W.max_W);
   const double clearance = world.DistanceToSurface(p_W, 1e3);
   if (clearance < body_radius_m) {
-    return "the start " + Vec(p_W) + " is " + FormatNumber(clearance) + " m from the world's surface, closer than vehicle.body_radius_m (" +
-           FormatNumber(body_radius_m) + ")";
+    return "the start " + Vec(p_W) + " is " + FormatNumber(clearance) +
+           " m from the world's surface, closer than vehicle.body_radius_m (" + FormatNumber(body_radius_m) + ")";
   }
   if (world.IsInsideSolid(p_W)) return "the start " + Vec(p_W) + " is inside a solid of the world";
   return {};

@@ -9,10 +9,10 @@
 #include "mavex/core/errors.h"
 #include "mavex/core/version.h"
 #include "mavex/sim/ground_truth.h"
+#include "mavex/sim/mission/assembly.h"
 #include "mavex/sim/mission/frontier_ledger.h"
 #include "mavex/sim/mission/judge.h"
 #include "mavex/sim/mission/run_files.h"
-#include "mavex/sim/mission/assembly.h"
 #include "mavex/sim/path_check.h"
 #include "mavex/sim/replay.h"
 
@@ -21,7 +21,9 @@ namespace {
 using Json = nlohmann::ordered_json;
 using Clock = std::chrono::steady_clock;
 
-double MsSince(Clock::time_point start) { return std::chrono::duration<double, std::milli>(Clock::now() - start).count(); }
+double MsSince(Clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
 
 std::string Vec(const Eigen::Vector3d& v) {
   std::ostringstream out;
@@ -36,7 +38,8 @@ std::string Vec(const Eigen::Vector3d& v) {
 // ReplayRecorder (the run directory).
 class Mission {
  public:
-  Mission(const Experiment& experiment, AssembledRun& parts, const GroundTruth& truth, RunFiles& files, const MissionOptions& options)
+  Mission(const Experiment& experiment, AssembledRun& parts, const GroundTruth& truth, RunFiles& files,
+          const MissionOptions& options)
       : experiment_(experiment),
         config_(experiment.mission),
         parts_(parts),
@@ -46,19 +49,23 @@ class Mission {
         selector_(*parts.selector),
         files_(files),
         options_(options),
-        judge_(truth, *parts.world.world, sensor_.specs(), vehicle_.specs(), map_.specs().resolution_m, experiment.metrics,
-               JudgeSetup{parts.sampling_min_z_m, parts.sampling_max_z_m, vehicle_.specs().PlanningRadiusM(map_.specs().resolution_m)}),
+        judge_(truth, *parts.world.world, sensor_.specs(), vehicle_.specs(), map_.specs().resolution_m,
+               experiment.metrics,
+               JudgeSetup{parts.sampling_min_z_m, parts.sampling_max_z_m,
+                          vehicle_.specs().PlanningRadiusM(map_.specs().resolution_m)}),
         ledger_(config_.blacklist_after_failures),
         dt_s_(1.0 / sensor_.specs().rate_hz) {
     if (experiment.output.recording) {
-      replay_.emplace(files.dir(), map_, sensor_.specs(), parts.bounds_W, ReplayOptions{experiment.output.replay_map_period_s});
+      replay_.emplace(files.dir(), map_, sensor_.specs(), parts.bounds_W,
+                      ReplayOptions{experiment.output.replay_map_period_s});
     }
   }
 
   void Run(const Pose& start) {
     wall_start_ = Clock::now();
     vehicle_.Reset(start);
-    const double free_radius = config_.start_free_radius_m.value_or(2.0 * vehicle_.specs().safety_radius_m + 2.0 * map_.specs().resolution_m);
+    const double free_radius =
+        config_.start_free_radius_m.value_or(2.0 * vehicle_.specs().safety_radius_m + 2.0 * map_.specs().resolution_m);
     if (free_radius > 0.0) {
       map_.MarkFree(start.position_W, free_radius);
       if (replay_) replay_->Touch(Aabb{start.position_W.array() - free_radius, start.position_W.array() + free_radius});
@@ -96,7 +103,8 @@ class Mission {
       case GoalResult::Status::kStopped:
         if (Interrupted()) return;  // the next call ends the run
         if (++failed_streak_ >= config_.stuck_after_failures) {
-          End("stuck", std::to_string(failed_streak_) + " planning iterations in a row without a path: " + goal.message);
+          End("stuck",
+              std::to_string(failed_streak_) + " planning iterations in a row without a path: " + goal.message);
           return;
         }
         if (failed_streak_ == 1) Fly(TurnInPlace(), nullptr);  // look around once before trying again
@@ -176,14 +184,19 @@ class Mission {
     ++frames_;
     std::optional<std::int64_t> map_faces;
     if (map_.specs().observed_faces) map_faces = map_.ObservedFaceCount();
-    files_.Frame(FrameRow{t, judge_.explored_volume_m3(), judge_.explored_fraction(), judge_.faces().coverage_fraction(), path_length_m_,
-                          judge_.faces().coverage_observable_fraction(), map_faces},
-                 pose);
+    files_.Frame(
+        FrameRow{t, judge_.explored_volume_m3(), judge_.explored_fraction(), judge_.faces().coverage_fraction(),
+                 path_length_m_, judge_.faces().coverage_observable_fraction(), map_faces},
+        pose);
     files_.Progress(ProgressNow(), false);
   }
 
   ProgressRow ProgressNow() const {
-    return ProgressRow{Now(), config_.max_time_s, judge_.explored_fraction(), judge_.faces().coverage_fraction(), planning_ms_.size(),
+    return ProgressRow{Now(),
+                       config_.max_time_s,
+                       judge_.explored_fraction(),
+                       judge_.faces().coverage_fraction(),
+                       planning_ms_.size(),
                        flight_s_ / std::max(WallS(), 1e-9)};
   }
 
@@ -194,8 +207,8 @@ class Mission {
   }
   bool RemainingPathBlocked(const Path& path, bool leaving) const {
     const double radius = PathRadiusM(path);
-    return PathAheadBlocked(map_, path, vehicle_.next_waypoint(), vehicle_.pose().position_W, radius, sensor_.specs().max_range_m + radius,
-                            leaving);
+    return PathAheadBlocked(map_, path, vehicle_.next_waypoint(), vehicle_.pose().position_W, radius,
+                            sensor_.specs().max_range_m + radius, leaving);
   }
 
   // Flies a path at the sensor rate; false when the mission must end (time cap, interrupt).
@@ -229,7 +242,8 @@ class Mission {
         }
         return true;
       }
-      if (goal && config_.replan_utility_fraction > 0.0 && selector_.CurrentUtility(*goal) < config_.replan_utility_fraction * goal->utility) {
+      if (goal && config_.replan_utility_fraction > 0.0 &&
+          selector_.CurrentUtility(*goal) < config_.replan_utility_fraction * goal->utility) {
         ++replans_utility_;
         return true;
       }
@@ -274,7 +288,8 @@ Json Mission::Summary() const {
   s["world"] = parts_.world.file.name;
   s["map"] = experiment_.plugins.at(Role::kMap).type;
   s["goal_selector"] = experiment_.plugins.at(Role::kGoalSelector).type;
-  s["path_planner"] = experiment_.plugins.count(Role::kPathPlanner) ? experiment_.plugins.at(Role::kPathPlanner).type : "none";  // nbvp needs none
+  s["path_planner"] = experiment_.plugins.count(Role::kPathPlanner) ? experiment_.plugins.at(Role::kPathPlanner).type
+                                                                    : "none";  // nbvp needs none
   s["termination"] = termination_.empty() ? "error" : termination_;
   s["sim_time_s"] = flight_s_;
   s["mission_time_with_planning_s"] = flight_s_ + planning_s_;
@@ -290,7 +305,8 @@ Json Mission::Summary() const {
   s["coverage_fraction"] = faces.coverage_fraction();
   s["surface_faces_observable"] = faces.all().observable;
   s["coverage_observable_fraction"] = faces.coverage_observable_fraction();
-  for (const auto& [name, c] : {std::pair{"wall", faces.walls()}, std::pair{"floor_ceiling", faces.floors_ceilings()}}) {
+  for (const auto& [name, c] :
+       {std::pair{"wall", faces.walls()}, std::pair{"floor_ceiling", faces.floors_ceilings()}}) {
     const std::string k = std::string("surface_faces_") + name;
     s[k + "_total"] = c.total;
     s[k + "_observed"] = c.observed;
@@ -315,9 +331,15 @@ Json Mission::Summary() const {
   s["collision_events"] = clearance.events();
   s["blacklisted_blocks"] = ledger_.blacklist().size();
   s["frontier_blocks_left"] = UsableFrontierBlocks(map_, config_.min_frontier_voxels, ledger_.blacklist()).size();
-  s["replans"] = Json{{"path_blocked", replans_blocked_}, {"blocked_as_given", replans_blocked_as_given_}, {"utility_dropped", replans_utility_}};
-  s["wall_ms"] = Json{{"render", render_ms_}, {"integrate", integrate_ms_}, {"judge", judge_.wall_ms()}, {"planning", planning_s_ * 1e3},
-                      {"observable_faces", judge_.observable().ms}, {"replay", replay_ ? replay_->wall_ms() : 0.0}};
+  s["replans"] = Json{{"path_blocked", replans_blocked_},
+                      {"blocked_as_given", replans_blocked_as_given_},
+                      {"utility_dropped", replans_utility_}};
+  s["wall_ms"] = Json{{"render", render_ms_},
+                      {"integrate", integrate_ms_},
+                      {"judge", judge_.wall_ms()},
+                      {"planning", planning_s_ * 1e3},
+                      {"observable_faces", judge_.observable().ms},
+                      {"replay", replay_ ? replay_->wall_ms() : 0.0}};
   return s;
 }
 
@@ -325,14 +347,18 @@ Json Mission::Summary() const {
 // leave the vehicle room to move.
 GroundTruth JudgedTruth(const Experiment& experiment, const AssembledRun& parts, const Pose& start, Logger& logger) {
   const double resolution = experiment.metrics.resolution_m.value_or(parts.map->specs().resolution_m);
-  GroundTruth truth(*parts.world.world, GroundTruthOptions{resolution, parts.bounds_W, start.position_W, experiment.metrics.explorable == "enclosed"});
+  GroundTruth truth(*parts.world.world, GroundTruthOptions{resolution, parts.bounds_W, start.position_W,
+                                                           experiment.metrics.explorable == "enclosed"});
   for (const std::string& warning : truth.warnings()) logger.Log(LogLevel::kWarning, warning);
   const double safety = parts.vehicle->specs().safety_radius_m;
   if (!ExplorableSpaceHolds(truth, *parts.world.world, safety)) {
-    throw StartError(experiment.document, "the free space the start " + Vec(start.position_W) + " reaches (" +
-                                              FormatNumber(truth.explorable_volume_m3()) + " m^3) has no room for the vehicle's "
-                                              "safety sphere (vehicle.safety_radius_m " + FormatNumber(safety) +
-                                              "): the start is inside a solid (an open pillar, say) or a small sealed pocket");
+    throw StartError(experiment.document,
+                     "the free space the start " + Vec(start.position_W) + " reaches (" +
+                         FormatNumber(truth.explorable_volume_m3()) +
+                         " m^3) has no room for the vehicle's "
+                         "safety sphere (vehicle.safety_radius_m " +
+                         FormatNumber(safety) +
+                         "): the start is inside a solid (an open pillar, say) or a small sealed pocket");
   }
   return truth;
 }
@@ -357,7 +383,8 @@ Json SaveMap(const Map& map, const std::filesystem::path& dir, Logger& logger) {
 
 Json RunMission(const Experiment& experiment, const Registry& registry, const MissionOptions& options) {
   const std::vector<std::string> missing = experiment.MissingForRun();
-  if (!missing.empty()) throw ConfigError(experiment.document.source().file.string() + ": a run needs the blocks " + JoinNames(missing));
+  if (!missing.empty())
+    throw ConfigError(experiment.document.source().file.string() + ": a run needs the blocks " + JoinNames(missing));
   StderrLogger logger(LogLevel::kWarning);
   AssembledRun parts;
   AssembleRun(experiment, registry, logger, parts);

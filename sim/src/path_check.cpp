@@ -14,8 +14,8 @@ double FreeRadiusM(const Map& map, const Eigen::Vector3d& p_W, double radius_m) 
   return lo;
 }
 
-bool PathAheadBlocked(const Map& map, const Path& path, std::size_t next, const Eigen::Vector3d& position_W, double radius_m,
-                      double reach_m, bool leaving) {
+bool PathAheadBlocked(const Map& map, const Path& path, std::size_t next, const Eigen::Vector3d& position_W,
+                      double radius_m, double reach_m, bool leaving) {
   Eigen::Vector3d a = position_W;
   for (std::size_t i = next; i < path.size(); ++i) {
     const Eigen::Vector3d& b = path.waypoints_W[i].position_W;

@@ -35,7 +35,8 @@ void Put(std::string& out, T v) {
 Json Round(double v, double unit) { return std::round(v / unit) * unit; }
 
 Json PoseJson(const Pose& p) {
-  return Json::array({Round(p.position_W.x(), 1e-4), Round(p.position_W.y(), 1e-4), Round(p.position_W.z(), 1e-4), Round(p.yaw_rad, 1e-4)});
+  return Json::array({Round(p.position_W.x(), 1e-4), Round(p.position_W.y(), 1e-4), Round(p.position_W.z(), 1e-4),
+                      Round(p.yaw_rad, 1e-4)});
 }
 
 std::ofstream OpenOut(const fs::path& file, std::ios::openmode mode) {
@@ -65,7 +66,8 @@ std::int64_t ReplayGrid::Linear(const Eigen::Vector3i& v) const {
 
 Eigen::Vector3i ReplayGrid::Voxel(std::int64_t linear) const {
   const std::int64_t x = linear % dims.x(), yz = linear / dims.x();
-  return first_voxel + Eigen::Vector3i(static_cast<int>(x), static_cast<int>(yz % dims.y()), static_cast<int>(yz / dims.y()));
+  return first_voxel +
+         Eigen::Vector3i(static_cast<int>(x), static_cast<int>(yz % dims.y()), static_cast<int>(yz / dims.y()));
 }
 
 ReplayRecorder::ReplayRecorder(const fs::path& run_dir, const Map& map, const SensorSpecs& sensor, const Aabb& bounds_W,
@@ -78,7 +80,8 @@ ReplayRecorder::ReplayRecorder(const fs::path& run_dir, const Map& map, const Se
   // A pyramid's far corners lie beyond max range along their rays; two voxels for the band
   // behind a return and a footprint's neighbours.
   const CameraIntrinsics& k = sensor.intrinsics;
-  const double tan_x = std::max(k.cx_px, k.width_px - k.cx_px) / k.fx_px, tan_y = std::max(k.cy_px, k.height_px - k.cy_px) / k.fy_px;
+  const double tan_x = std::max(k.cx_px, k.width_px - k.cx_px) / k.fx_px,
+               tan_y = std::max(k.cy_px, k.height_px - k.cy_px) / k.fy_px;
   const double corner = std::hypot(1.0, std::hypot(tan_x, tan_y));
   grid_ = ReplayGrid::Around(bounds_W, sensor.max_range_m * corner + 2.0 * r, r);
   states_.assign(static_cast<std::size_t>(grid_.size()), VoxelState::kUnknown);
@@ -93,9 +96,16 @@ ReplayRecorder::ReplayRecorder(const fs::path& run_dir, const Map& map, const Se
   const Eigen::Matrix4d X_BS = sensor.X_BS.matrix();
   Json mount = Json::array();
   for (int i = 0; i < 4; ++i) mount.push_back({X_BS(i, 0), X_BS(i, 1), X_BS(i, 2), X_BS(i, 3)});
-  meta["sensor"] = {{"width_px", k.width_px}, {"height_px", k.height_px}, {"fx_px", k.fx_px}, {"fy_px", k.fy_px},
-                    {"cx_px", k.cx_px}, {"cy_px", k.cy_px}, {"min_range_m", sensor.min_range_m}, {"max_range_m", sensor.max_range_m},
-                    {"rate_hz", sensor.rate_hz}, {"X_BS", mount}};
+  meta["sensor"] = {{"width_px", k.width_px},
+                    {"height_px", k.height_px},
+                    {"fx_px", k.fx_px},
+                    {"fy_px", k.fy_px},
+                    {"cx_px", k.cx_px},
+                    {"cy_px", k.cy_px},
+                    {"min_range_m", sensor.min_range_m},
+                    {"max_range_m", sensor.max_range_m},
+                    {"rate_hz", sensor.rate_hz},
+                    {"X_BS", mount}};
   meta["map_period_s"] = options_.map_period_s;
   OpenOut(dir_ / "meta.json", std::ios::trunc) << meta.dump(1) << '\n';
 
@@ -129,7 +139,8 @@ void ReplayRecorder::Frame(const Map& map, const DepthFrame& frame, std::uint32_
   const double z = frame.max_range_m;
   for (const double u : {0.0, static_cast<double>(k.width_px)}) {
     for (const double v : {0.0, static_cast<double>(k.height_px)}) {
-      const Eigen::Vector3d corner = frame.X_WS * Eigen::Vector3d((u - k.cx_px) / k.fx_px * z, (v - k.cy_px) / k.fy_px * z, z);
+      const Eigen::Vector3d corner =
+          frame.X_WS * Eigen::Vector3d((u - k.cx_px) / k.fx_px * z, (v - k.cy_px) / k.fy_px * z, z);
       box.min_W = box.min_W.cwiseMin(corner);
       box.max_W = box.max_W.cwiseMax(corner);
     }
@@ -169,7 +180,8 @@ void ReplayRecorder::Scan(const Map& map, std::uint32_t frame) {
           VoxelState& recorded = states_[static_cast<std::size_t>(row + dx)];
           if (buffer_[i] == recorded) continue;
           recorded = buffer_[i];
-          PutVarint(record, (static_cast<std::uint64_t>(row + dx - previous) << 2) | static_cast<std::uint64_t>(recorded));
+          PutVarint(record,
+                    (static_cast<std::uint64_t>(row + dx - previous) << 2) | static_cast<std::uint64_t>(recorded));
           previous = row + dx;
           ++count;
         }
@@ -185,7 +197,8 @@ void ReplayRecorder::Scan(const Map& map, std::uint32_t frame) {
   wall_ms_ += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 }
 
-void ReplayRecorder::Iteration(std::size_t iteration, double t_s, std::uint32_t frame, const GoalResult& goal, const Map& map) {
+void ReplayRecorder::Iteration(std::size_t iteration, double t_s, std::uint32_t frame, const GoalResult& goal,
+                               const Map& map) {
   const auto start = std::chrono::steady_clock::now();
   Json line;
   line["iteration"] = iteration;
@@ -198,8 +211,13 @@ void ReplayRecorder::Iteration(std::size_t iteration, double t_s, std::uint32_t 
   line["target_block"] = goal.target_block;
   Json candidates = Json::array();
   for (const GoalCandidate& c : goal.candidates) {
-    candidates.push_back({{"pose", PoseJson(c.pose_W)}, {"gain", c.gain}, {"utility", c.utility}, {"cost_s", c.cost_s},
-                          {"status", ToString(c.plan_status)}, {"block", c.block}, {"counts_against_block", c.CountsAgainstBlock()}});
+    candidates.push_back({{"pose", PoseJson(c.pose_W)},
+                          {"gain", c.gain},
+                          {"utility", c.utility},
+                          {"cost_s", c.cost_s},
+                          {"status", ToString(c.plan_status)},
+                          {"block", c.block},
+                          {"counts_against_block", c.CountsAgainstBlock()}});
   }
   line["candidates"] = std::move(candidates);
   Json path = Json::array();
@@ -208,7 +226,8 @@ void ReplayRecorder::Iteration(std::size_t iteration, double t_s, std::uint32_t 
   }
   line["path"] = std::move(path);
   Json blocks = Json::array();  // [bx, by, bz, frontier voxels]: the block's cube is [b s r, (b + 1) s r)
-  for (const FrontierBlock& b : map.FrontierBlocks()) blocks.push_back({b.block_index.x(), b.block_index.y(), b.block_index.z(), b.frontier_voxels});
+  for (const FrontierBlock& b : map.FrontierBlocks())
+    blocks.push_back({b.block_index.x(), b.block_index.y(), b.block_index.z(), b.frontier_voxels});
   line["frontier_blocks"] = std::move(blocks);
   iterations_ << line.dump() << '\n';
   if (!iterations_.flush()) throw RuntimeError((dir_ / "iterations.jsonl").string() + ": cannot write");
@@ -234,7 +253,8 @@ std::vector<VoxelChange> ReadMapChanges(const fs::path& file, ReplayGrid& grid) 
   get(grid.resolution_m);
   for (int a = 0; a < 3; ++a) get(grid.first_voxel[a]);
   for (int a = 0; a < 3; ++a) get(grid.dims[a]);
-  if (!(grid.resolution_m > 0.0) || (grid.dims.array() <= 0).any()) throw RuntimeError(file.string() + ": a grid with no voxels");
+  if (!(grid.resolution_m > 0.0) || (grid.dims.array() <= 0).any())
+    throw RuntimeError(file.string() + ": a grid with no voxels");
   std::vector<VoxelChange> changes;
   std::uint32_t last_frame = 0;
   while (at < bytes.size()) {
@@ -247,7 +267,8 @@ std::vector<VoxelChange> ReadMapChanges(const fs::path& file, ReplayGrid& grid) 
     for (std::uint32_t i = 0; i < count; ++i) {
       std::uint64_t v = 0;
       for (int shift = 0;; shift += 7) {
-        if (at >= bytes.size() || shift > 63) throw RuntimeError(file.string() + ": truncated at byte " + std::to_string(at));
+        if (at >= bytes.size() || shift > 63)
+          throw RuntimeError(file.string() + ": truncated at byte " + std::to_string(at));
         const auto byte = static_cast<std::uint8_t>(bytes[at++]);
         v |= static_cast<std::uint64_t>(byte & 0x7f) << shift;
         if (!(byte & 0x80)) break;

@@ -13,7 +13,9 @@ namespace mavex::sim {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-double MsSince(Clock::time_point start) { return std::chrono::duration<double, std::milli>(Clock::now() - start).count(); }
+double MsSince(Clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
 
 }  // namespace
 
@@ -49,7 +51,8 @@ FaceObserver::Test FaceObserver::Check(const SurfaceFace& face, const Eigen::Iso
   return Check(face, X_WS, X_WS.inverse());
 }
 
-FaceObserver::Test FaceObserver::Check(const SurfaceFace& face, const Eigen::Isometry3d& X_WS, const Eigen::Isometry3d& X_SW) const {
+FaceObserver::Test FaceObserver::Check(const SurfaceFace& face, const Eigen::Isometry3d& X_WS,
+                                       const Eigen::Isometry3d& X_SW) const {
   const Eigen::Vector3d c_W = face.centre_W.cast<double>();
   const Eigen::Vector3d c_S = X_SW * c_W;
   if (c_S.z() <= 0.0) return Test::kBehind;
@@ -79,7 +82,9 @@ FaceObserver::Test FaceObserver::Check(const SurfaceFace& face, const Eigen::Iso
   return Test::kVisible;
 }
 
-std::int64_t FaceObserver::Observe(const Eigen::Isometry3d& X_WS) { return Observe(std::vector<Eigen::Isometry3d>{X_WS}); }
+std::int64_t FaceObserver::Observe(const Eigen::Isometry3d& X_WS) {
+  return Observe(std::vector<Eigen::Isometry3d>{X_WS});
+}
 
 std::int64_t FaceObserver::Observe(const std::vector<Eigen::Isometry3d>& views_WS) {
   if (views_WS.empty()) return 0;
@@ -97,7 +102,8 @@ std::int64_t FaceObserver::Observe(const std::vector<Eigen::Isometry3d>& views_W
   // skipped when cos(incidence) < cos(theta_max + a).
   const Eigen::Vector3d mid = 0.5 * (around.min_W + around.max_W);
   const double spread = 0.5 * around.Size().norm();
-  const double tx = std::max(k.cx_px, k.width_px - k.cx_px) / k.fx_px, ty = std::max(k.cy_px, k.height_px - k.cy_px) / k.fy_px;
+  const double tx = std::max(k.cx_px, k.width_px - k.cx_px) / k.fx_px,
+               ty = std::max(k.cy_px, k.height_px - k.cy_px) / k.fy_px;
   const double reach = spread + camera_.max_range_m * std::sqrt(1.0 + tx * tx + ty * ty);
   const double cos_max = cos_max_incidence_, sin_max = std::sqrt(std::max(0.0, 1.0 - cos_max * cos_max));
   const auto& faces = truth_.faces();
@@ -118,7 +124,7 @@ std::int64_t FaceObserver::Observe(const std::vector<Eigen::Isometry3d>& views_W
       const double d = to_mid.norm();
       if (d > spread) {
         const double sin_a = spread / d, cos_a = std::sqrt(1.0 - sin_a * sin_a);
-        const double cos_limit = cos_max * cos_a - sin_max * sin_a;  // cos(theta_max + a), theta_max + a < pi
+        const double cos_limit = cos_max * cos_a - sin_max * sin_a;            // cos(theta_max + a), theta_max + a < pi
         if (to_mid.dot(faces[f].Normal()) < (cos_limit - 1e-9) * d) continue;  // (looser than Check by rounding)
       }
       for (const std::size_t v : seen_by) {
@@ -210,7 +216,8 @@ ObservableFaces FindObservableFaces(const GroundTruth& truth, const World& world
         if (!allowed(p)) continue;
         ++out.positions;
         std::vector<Eigen::Isometry3d> views;
-        for (int i = 0; i < poses.yaws; ++i) views.push_back(Pose(p, 2.0 * M_PI * i / poses.yaws).ToIsometry() * poses.X_BS);
+        for (int i = 0; i < poses.yaws; ++i)
+          views.push_back(Pose(p, 2.0 * M_PI * i / poses.yaws).ToIsometry() * poses.X_BS);
         observer.Observe(views);
       }
     }

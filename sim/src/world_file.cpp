@@ -1,8 +1,8 @@
 #include "mavex/sim/world_file.h"
 
-#include <assimp/Importer.hpp>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
+#include <assimp/Importer.hpp>
 
 #include <map>
 
@@ -52,22 +52,25 @@ struct HeaderConfig {
 };
 
 // Descriptive keys of the format that carry no geometry.
-const std::vector<std::string> kMetadataKeys{"description", "sources", "geometry_taken_from", "extent_m", "notes",
-                                             "element_counts", "nominal_size_m", "mesh_files", "elements"};
+const std::vector<std::string> kMetadataKeys{"description",    "sources",    "geometry_taken_from",
+                                             "extent_m",       "notes",      "element_counts",
+                                             "nominal_size_m", "mesh_files", "elements"};
 
 Eigen::Isometry3d PoseToIsometry(const std::vector<double>& pose) {
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
   if (pose.size() != 6) return X;
-  X.linear() = (Eigen::AngleAxisd(pose[5], Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(pose[4], Eigen::Vector3d::UnitY()) *
-                Eigen::AngleAxisd(pose[3], Eigen::Vector3d::UnitX()))
-                   .toRotationMatrix();
+  X.linear() =
+      (Eigen::AngleAxisd(pose[5], Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(pose[4], Eigen::Vector3d::UnitY()) *
+       Eigen::AngleAxisd(pose[3], Eigen::Vector3d::UnitX()))
+          .toRotationMatrix();
   X.translation() = Eigen::Vector3d(pose[0], pose[1], pose[2]);
   return X;
 }
 
 TriangleMesh UnitBox() {  // [-0.5, 0.5]^3, outward counter-clockwise faces
   TriangleMesh box;
-  for (int i = 0; i < 8; ++i) box.vertices.emplace_back(i & 1 ? 0.5f : -0.5f, i & 2 ? 0.5f : -0.5f, i & 4 ? 0.5f : -0.5f);
+  for (int i = 0; i < 8; ++i)
+    box.vertices.emplace_back(i & 1 ? 0.5f : -0.5f, i & 2 ? 0.5f : -0.5f, i & 4 ? 0.5f : -0.5f);
   box.triangles = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
                    {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
   return box;
@@ -80,7 +83,8 @@ TriangleMesh PlaneQuad(const WorldElement& e) {  // the drawn extent, centred, f
   const Eigen::Vector3d w = n.cross(u);
   const Eigen::Vector3d a = 0.5 * e.size[0] * u, b = 0.5 * e.size[1] * w;
   TriangleMesh quad;
-  for (const Eigen::Vector3d& p : {Eigen::Vector3d(-a - b), Eigen::Vector3d(a - b), Eigen::Vector3d(a + b), Eigen::Vector3d(-a + b)}) {
+  for (const Eigen::Vector3d& p :
+       {Eigen::Vector3d(-a - b), Eigen::Vector3d(a - b), Eigen::Vector3d(a + b), Eigen::Vector3d(-a + b)}) {
     quad.vertices.push_back(p.cast<float>());
   }
   quad.triangles = {{0, 1, 2}, {0, 2, 3}};
@@ -128,7 +132,8 @@ WorldFile ReadWorldFile(const fs::path& path) {
   WorldFile world;
   world.name = header.name;
   world.file = file;
-  if (header.exploration_bounds_m) world.exploration_bounds_W = Aabb{header.exploration_bounds_m->min, header.exploration_bounds_m->max};
+  if (header.exploration_bounds_m)
+    world.exploration_bounds_W = Aabb{header.exploration_bounds_m->min, header.exploration_bounds_m->max};
   const YAML::Node elements = Lookup(root, "elements");
   if (!elements.IsDefined() || !elements.IsSequence()) {
     diagnostics.Add(source.Where("elements", elements.IsDefined() ? elements.Mark() : root.Mark()), "elements",
@@ -171,7 +176,8 @@ TriangleMesh ReadMeshFile(const fs::path& file) {
     for (unsigned f = 0; f < part->mNumFaces; ++f) {
       const aiFace& face = part->mFaces[f];
       if (face.mNumIndices != 3) continue;
-      mesh.triangles.emplace_back(offset + static_cast<int>(face.mIndices[0]), offset + static_cast<int>(face.mIndices[1]),
+      mesh.triangles.emplace_back(offset + static_cast<int>(face.mIndices[0]),
+                                  offset + static_cast<int>(face.mIndices[1]),
                                   offset + static_cast<int>(face.mIndices[2]));
     }
   }
@@ -193,7 +199,8 @@ WorldGeometry BuildGeometry(const WorldFile& world, bool include_optional) {
       auto it = meshes.find(e.file);
       if (it == meshes.end()) it = meshes.emplace(e.file, ReadMeshFile(world.file.parent_path() / e.file)).first;
       if (it->second.triangles.empty()) {
-        geometry.warnings.push_back(world.file.string() + ": element '" + e.id + "': mesh '" + e.file + "' has no triangles");
+        geometry.warnings.push_back(world.file.string() + ": element '" + e.id + "': mesh '" + e.file +
+                                    "' has no triangles");
       }
       geometry.mesh.Append(it->second, e.Placement(), e.scale);
     }
@@ -211,10 +218,12 @@ WorldGeometry BuildGeometry(const WorldFile& world, bool include_optional) {
     }
   }
   geometry.bounding_box_W = Aabb{lo.cast<double>(), hi.cast<double>()};
-  for (std::size_t t = 0; t < geometry.solid_triangles; ++t) geometry.degenerate_triangles += IsDegenerate(geometry.mesh, t);
+  for (std::size_t t = 0; t < geometry.solid_triangles; ++t)
+    geometry.degenerate_triangles += IsDegenerate(geometry.mesh, t);
   if (geometry.degenerate_triangles > 0) {
-    geometry.warnings.push_back(world.file.string() + ": " + std::to_string(geometry.degenerate_triangles) +
-                                " zero-area triangles (counted, never hit by rays, no voxel made occupied by them alone)");
+    geometry.warnings.push_back(
+        world.file.string() + ": " + std::to_string(geometry.degenerate_triangles) +
+        " zero-area triangles (counted, never hit by rays, no voxel made occupied by them alone)");
   }
   for (const WorldElement* e : planes) geometry.mesh.Append(PlaneQuad(*e), e->Placement(), Eigen::Vector3d::Ones());
   geometry.plane_triangles = geometry.mesh.size() - geometry.solid_triangles;

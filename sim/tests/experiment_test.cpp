@@ -94,7 +94,8 @@ TEST(CheckExperiment, RejectsUnknownTopLevelKeysButIgnoresUnderscored) {
 }
 
 TEST(CheckExperiment, NamesUnknownPluginsWithTheRegisteredOnes) {
-  EXPECT_THAT(Problems("map: {type: octree}\n"), HasSubstr("exp.yaml:1:13: map.type: no map plugin 'octree'; registered: (none)"));
+  EXPECT_THAT(Problems("map: {type: octree}\n"),
+              HasSubstr("exp.yaml:1:13: map.type: no map plugin 'octree'; registered: (none)"));
   EXPECT_THAT(Problems("map: {resolution_m: 0.1}\n"), HasSubstr("map.type: missing required key 'type'"));
   EXPECT_THAT(Problems("map: octree\n"), HasSubstr("map: expected a map {type: PLUGIN, ...}, got 'octree'"));
 }
@@ -110,18 +111,21 @@ TEST(CheckExperiment, ChecksHostBlocks) {
   EXPECT_THAT(text, HasSubstr("metrics.max_incidence_deg: expected a number in [0, 90], got '100'"));
   EXPECT_THAT(text, HasSubstr("plugin_paths: folder '/nonexistent/plugins' does not exist"));
   EXPECT_THAT(Problems("world: {}\n"), HasSubstr("world.name: give either name (a shipped world) or file"));
-  EXPECT_THAT(Problems("mission: {sampling_z_m: [2, 1]}\n"), HasSubstr("mission.sampling_z_m: expected [min, max] with min < max"));
+  EXPECT_THAT(Problems("mission: {sampling_z_m: [2, 1]}\n"),
+              HasSubstr("mission.sampling_z_m: expected [min, max] with min < max"));
 }
 
 TEST(CheckExperiment, ReadsAValidConfigAndSaysWhatARunStillNeeds) {
   Registry registry;
   const Experiment experiment = CheckExperiment(
-      ConfigDocument::Parse("seed: 42\nworld: {name: apartment, bounds_m: {min: [-5, -10, 0], max: [5, 10, 3]}}\n", "e.yaml"),
+      ConfigDocument::Parse("seed: 42\nworld: {name: apartment, bounds_m: {min: [-5, -10, 0], max: [5, 10, 3]}}\n",
+                            "e.yaml"),
       registry, false);
   EXPECT_EQ(experiment.seed, 42);
   ASSERT_TRUE(experiment.world && experiment.world->bounds_m);
   EXPECT_EQ(experiment.world->bounds_m->max, Eigen::Vector3d(5, 10, 3));
-  EXPECT_EQ(experiment.MissingForRun(), (std::vector<std::string>{"map", "sensor", "vehicle", "path_planner", "goal_selector"}));
+  EXPECT_EQ(experiment.MissingForRun(),
+            (std::vector<std::string>{"map", "sensor", "vehicle", "path_planner", "goal_selector"}));
   const std::string yaml = experiment.EffectiveYaml(registry);
   EXPECT_THAT(yaml, HasSubstr("seed: 42\n"));
   EXPECT_THAT(yaml, HasSubstr("max_time_s: 600.0  # default"));

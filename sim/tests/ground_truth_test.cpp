@@ -41,9 +41,9 @@ GroundTruthOptions RoomOptions() {
 
 TEST(TriangleBoxOverlap, SeparatesAndTouches) {
   const Eigen::Vector3d c(0, 0, 0), h(0.5, 0.5, 0.5);
-  EXPECT_TRUE(TriangleBoxOverlap(c, h, {-1, -1, 0}, {1, -1, 0}, {0, 1, 0}));     // cuts through
-  EXPECT_FALSE(TriangleBoxOverlap(c, h, {-1, -1, 0.6}, {1, -1, 0.6}, {0, 1, 0.6}));  // above
-  EXPECT_TRUE(TriangleBoxOverlap(c, h, {-1, -1, 0.5}, {1, -1, 0.5}, {0, 1, 0.5}));   // on the top face
+  EXPECT_TRUE(TriangleBoxOverlap(c, h, {-1, -1, 0}, {1, -1, 0}, {0, 1, 0}));            // cuts through
+  EXPECT_FALSE(TriangleBoxOverlap(c, h, {-1, -1, 0.6}, {1, -1, 0.6}, {0, 1, 0.6}));     // above
+  EXPECT_TRUE(TriangleBoxOverlap(c, h, {-1, -1, 0.5}, {1, -1, 0.5}, {0, 1, 0.5}));      // on the top face
   EXPECT_FALSE(TriangleBoxOverlap(c, h, {0.6, 0.9, 0}, {0.9, 0.6, 0}, {0.9, 0.9, 0}));  // past the corner
   // In the plane z = 0, which cuts the box, with overlapping AABBs: only an edge axis separates.
   EXPECT_FALSE(TriangleBoxOverlap(c, h, {0.8, 0.3, 0}, {0.3, 0.8, 0}, {1, 1, 0}));  // edge beyond x + y = 1
@@ -88,9 +88,11 @@ TEST(GroundTruth, RejectsAStartOutsideOrInsideGeometry) {
   GroundTruthOptions options = RoomOptions();
   options.start_W = Eigen::Vector3d(5, 5, 5);
   const MeshWorld room = WorldOf(Room());
-  EXPECT_THAT([&] { GroundTruth(room, options); }, ::testing::ThrowsMessage<ConfigError>(::testing::HasSubstr("outside the exploration bounds")));
+  EXPECT_THAT([&] { GroundTruth(room, options); },
+              ::testing::ThrowsMessage<ConfigError>(::testing::HasSubstr("outside the exploration bounds")));
   options.start_W = Eigen::Vector3d(0.45, 1.5, 1.5);
-  EXPECT_THAT([&] { GroundTruth(room, options); }, ::testing::ThrowsMessage<ConfigError>(::testing::HasSubstr("meets the world's geometry")));
+  EXPECT_THAT([&] { GroundTruth(room, options); },
+              ::testing::ThrowsMessage<ConfigError>(::testing::HasSubstr("meets the world's geometry")));
   EXPECT_TRUE(GroundTruth(room, RoomOptions()).warnings().empty());
   TriangleMesh with_crate = Room();
   AddBox(with_crate, {1.05, 1.05, 1.05}, {1.95, 1.95, 1.95});
@@ -120,7 +122,7 @@ TEST(GroundTruth, TheEnclosedSetOfAnOpenTopStopsAtTheWalls) {
   EXPECT_EQ(enclosed.explorable_voxels(), 20 * 20 * 18 + 400 + 4 * 20 * 18);
   EXPECT_TRUE(enclosed.IsExplorable(enclosed.IndexOf({1.5, 1.5, 2.25})));
   EXPECT_FALSE(enclosed.IsExplorable(enclosed.IndexOf({1.5, 1.5, 2.35})));
-  EXPECT_EQ(enclosed.open_voxels(), 20 * 20);  // the layer above the walls' top, where it stopped
+  EXPECT_EQ(enclosed.open_voxels(), 20 * 20);        // the layer above the walls' top, where it stopped
   EXPECT_FALSE(IsEnclosed(world, {0.1, 1.5, 1.0}));  // beside the room: no floor under it
 
   options.enclosed_only = false;
@@ -239,10 +241,13 @@ TEST_F(FaceObservation, RejectsFacesTooSmallOrOutOfRange) {
   FaceObserver observer(truth_, world_, CameraModel{CameraIntrinsics::FromHorizontalFov(64, 48, M_PI / 2), 0.1, 5.0},
                         FaceObservationOptions{60.0, 25.0});
   // 64 px across 90 deg: a 0.1 m face 1 m away covers about 3.2 x 3.2 px.
-  EXPECT_EQ(observer.Check(FaceAt({2.5, 1.55, 1.55}), LookingAlongX({1.5, 1.5, 1.5}, 0.0)), FaceObserver::Test::kTooSmall);
+  EXPECT_EQ(observer.Check(FaceAt({2.5, 1.55, 1.55}), LookingAlongX({1.5, 1.5, 1.5}, 0.0)),
+            FaceObserver::Test::kTooSmall);
   const FaceObserver short_range(truth_, world_, CameraModel{Camera().intrinsics, 0.1, 0.5}, FaceObservationOptions{});
-  EXPECT_EQ(short_range.Check(FaceAt({2.5, 1.55, 1.55}), LookingAlongX({1.5, 1.5, 1.5}, 0.0)), FaceObserver::Test::kOutOfRange);
-  EXPECT_EQ(short_range.Check(FaceAt({2.5, 1.55, 1.55}), LookingAlongX({1.5, 1.5, 1.5}, M_PI)), FaceObserver::Test::kBehind);
+  EXPECT_EQ(short_range.Check(FaceAt({2.5, 1.55, 1.55}), LookingAlongX({1.5, 1.5, 1.5}, 0.0)),
+            FaceObserver::Test::kOutOfRange);
+  EXPECT_EQ(short_range.Check(FaceAt({2.5, 1.55, 1.55}), LookingAlongX({1.5, 1.5, 1.5}, M_PI)),
+            FaceObserver::Test::kBehind);
 }
 
 TEST(FaceObserverOcclusion, DoesNotCountAFaceBehindAnObstacle) {
@@ -306,7 +311,8 @@ TEST(ObservableFaces, AreThoseAPoseInTheBandObservesAndNoneOther) {
     int n = 0, all = 0;
     for (std::size_t f = 0; f < truth.faces().size(); ++f) {
       const SurfaceFace& face = truth.faces()[f];
-      if (face.axis != 2 || face.sign != sign || std::abs(face.centre_W.z() - z) > 1e-4 || face.centre_W.x() > 1.6f) continue;
+      if (face.axis != 2 || face.sign != sign || std::abs(face.centre_W.z() - z) > 1e-4 || face.centre_W.x() > 1.6f)
+        continue;
       ++all;
       n += o.observable[f];
     }
@@ -332,7 +338,8 @@ TEST(ObservableFaces, AreThoseAPoseInTheBandObservesAndNoneOther) {
   observer.Observe(Pose(Eigen::Vector3d(2.0, 1.5, 1.5), 0.0).ToIsometry() * X_BS);
   EXPECT_GT(observer.walls().observed_observable, 0);
   EXPECT_LE(observer.all().observed_observable, observer.observed());
-  EXPECT_NEAR(observer.coverage_observable_fraction(), static_cast<double>(observer.all().observed_observable) / high.count, 1e-12);
+  EXPECT_NEAR(observer.coverage_observable_fraction(),
+              static_cast<double>(observer.all().observed_observable) / high.count, 1e-12);
 }
 
 }  // namespace

@@ -40,10 +40,10 @@ TEST(MeshWorld, CastsRaysToTheExactDistance) {
 
 TEST(MeshWorld, DistanceToSurfaceMatchesGeometry) {
   const MeshWorld world = Wall();
-  EXPECT_NEAR(world.DistanceToSurface({1.0, 0.0, 0.0}, 10.0), 1.0, 1e-6);      // facing the front face
+  EXPECT_NEAR(world.DistanceToSurface({1.0, 0.0, 0.0}, 10.0), 1.0, 1e-6);             // facing the front face
   EXPECT_NEAR(world.DistanceToSurface({1.0, 3.0, 0.0}, 10.0), std::sqrt(2.0), 1e-6);  // nearest is the edge
-  EXPECT_NEAR(world.DistanceToSurface({2.1, 0.0, 0.0}, 10.0), 0.1, 1e-6);      // inside the slab
-  EXPECT_TRUE(std::isinf(world.DistanceToSurface({-5.0, 0.0, 0.0}, 1.0)));    // none within 1 m
+  EXPECT_NEAR(world.DistanceToSurface({2.1, 0.0, 0.0}, 10.0), 0.1, 1e-6);             // inside the slab
+  EXPECT_TRUE(std::isinf(world.DistanceToSurface({-5.0, 0.0, 0.0}, 1.0)));            // none within 1 m
 }
 
 TEST(ClosestPointOnTriangle, CoversEveryRegion) {

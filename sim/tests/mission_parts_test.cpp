@@ -137,7 +137,7 @@ TEST(FrontierLedger, APathStalledAsGivenTwiceInARowForOneBlockCounts) {
   EXPECT_TRUE(ledger.blacklist().empty());
   ledger.Stalled(8, ledger.TakeStalled());  // another block: nothing
   EXPECT_TRUE(ledger.blacklist().empty());
-  ledger.TakeStalled();                     // a flight that was not stalled in between
+  ledger.TakeStalled();  // a flight that was not stalled in between
   ledger.Stalled(8, ledger.TakeStalled());
   EXPECT_TRUE(ledger.blacklist().empty());
   ledger.Stalled(8, ledger.TakeStalled());  // twice in a row
@@ -186,11 +186,13 @@ TEST_F(RunFilesTest, WritesHeadersAndRowsAndRemovesAStaleSummary) {
     files.WriteText("summary.json", "{\"x\": 1}\n");
   }
   EXPECT_EQ(Slurp(dir_ / "timeseries.csv"),
-            "t_s,explored_volume_m3,explored_fraction,coverage_fraction,path_length_m,coverage_observable_fraction,map_faces_observed\n"
+            "t_s,explored_volume_m3,explored_fraction,coverage_fraction,path_length_m,coverage_observable_fraction,map_"
+            "faces_observed\n"
             "0.2,1.5,0.25,0.125,0.3,0.5,nan\n");
   EXPECT_EQ(Slurp(dir_ / "trajectory.tum"), "# t x y z qx qy qz qw\n0.2 1 2 3 0 0 0.7071067812 0.7071067812\n");
   const std::string iterations = Slurp(dir_ / "iterations.csv");
-  EXPECT_NE(iterations.find("\n1,0.2,12.5,2,4,5,6,0.5,2.5,5.196152423,found,found found,3\n"), std::string::npos) << iterations;
+  EXPECT_NE(iterations.find("\n1,0.2,12.5,2,4,5,6,0.5,2.5,5.196152423,found,found found,3\n"), std::string::npos)
+      << iterations;
   EXPECT_NE(iterations.find("\n2,0.4,1,0,,,,,,,no_reachable,,0\n"), std::string::npos) << iterations;
   EXPECT_EQ(Slurp(dir_ / "summary.json"), "{\"x\": 1}\n");
 }

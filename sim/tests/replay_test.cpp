@@ -4,8 +4,8 @@
 
 #include <cmath>
 #include <fstream>
-#include <set>
 #include <nlohmann/json.hpp>
+#include <set>
 
 #include "grid_map.h"
 #include "mavex/core/errors.h"
@@ -45,7 +45,8 @@ DepthFrame FrameAt(double x, double t) {
   return f;
 }
 
-std::vector<VoxelState> Replayed(const std::vector<VoxelChange>& changes, const ReplayGrid& grid, std::uint32_t up_to_frame) {
+std::vector<VoxelState> Replayed(const std::vector<VoxelChange>& changes, const ReplayGrid& grid,
+                                 std::uint32_t up_to_frame) {
   std::vector<VoxelState> states(static_cast<std::size_t>(grid.size()), VoxelState::kUnknown);
   for (const VoxelChange& c : changes) {
     if (c.frame <= up_to_frame) states[static_cast<std::size_t>(c.voxel)] = c.state;
@@ -63,7 +64,8 @@ TEST(ReplayGrid, HoldsTheBoundsGrownByTheMarginInWholeVoxels) {
   const ReplayGrid grid = ReplayGrid::Around(Aabb{{-1.05, 0.0, 0.0}, {1.0, 0.5, 0.3}}, 0.2, 0.1);
   EXPECT_EQ(grid.first_voxel, Eigen::Vector3i(-13, -2, -2));
   EXPECT_EQ(grid.dims, Eigen::Vector3i(25, 9, 7));
-  for (const std::int64_t i : {std::int64_t{0}, std::int64_t{1234}, grid.size() - 1}) EXPECT_EQ(grid.Linear(grid.Voxel(i)), i);
+  for (const std::int64_t i : {std::int64_t{0}, std::int64_t{1234}, grid.size() - 1})
+    EXPECT_EQ(grid.Linear(grid.Voxel(i)), i);
 }
 
 TEST(ReplayRecorder, RecordsWhatFramesChangeAtItsPeriodAndEndsEqualToTheMap) {
@@ -74,9 +76,9 @@ TEST(ReplayRecorder, RecordsWhatFramesChangeAtItsPeriodAndEndsEqualToTheMap) {
   map.Fill(Aabb{{2.5, 1.0, 1.0}, {2.6, 3.0, 2.0}}, VoxelState::kOccupied);
   recorder.Frame(map, FrameAt(1.0, 0.0), 0);  // scanned: the first frame
   map.Fill(Aabb{{2.6, 1.0, 1.0}, {2.7, 3.0, 2.0}}, VoxelState::kOccupied);
-  recorder.Frame(map, FrameAt(1.0, 0.1), 1);  // within the period: not yet
+  recorder.Frame(map, FrameAt(1.0, 0.1), 1);                             // within the period: not yet
   map.Fill(Aabb{{2.5, 1.0, 1.0}, {2.56, 3.0, 2.0}}, VoxelState::kFree);  // a wall voxel freed
-  recorder.Frame(map, FrameAt(1.0, 0.5), 5);  // scanned
+  recorder.Frame(map, FrameAt(1.0, 0.5), 5);                             // scanned
   map.Fill(Aabb{{2.8, 1.0, 1.0}, {2.9, 3.0, 2.0}}, VoxelState::kOccupied);
   recorder.Frame(map, FrameAt(1.0, 0.6), 6);
   recorder.Finish(map);

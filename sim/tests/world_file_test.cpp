@@ -24,11 +24,13 @@ fs::path Write(const std::string& name, const std::string& text) {
 const char* const kHeader = "format: mav-worlds/v1\nname: test\n";
 
 TEST(ReadWorldFile, ReadsBoxesPlanesAndPlacements) {
-  const fs::path file = Write("ok.yaml", std::string(kHeader) +
-      "description: a room\nelements:\n"
-      "  - {id: w, type: box, role: wall, pose: [1, 2, 1.5, 0, 0, 1.5707963267948966], size: [2, 0.2, 3]}\n"
-      "  - {id: g, type: plane, role: ground, pose: [0, 0, 0, 0, 0, 0], normal: [0, 0, 1], size: [10, 10]}\n"
-      "  - {id: o, type: box, role: floor, optional: true, pose: [0, 0, 3, 0, 0, 0], size: [4, 4, 0.1]}\n");
+  const fs::path file =
+      Write("ok.yaml",
+            std::string(kHeader) +
+                "description: a room\nelements:\n"
+                "  - {id: w, type: box, role: wall, pose: [1, 2, 1.5, 0, 0, 1.5707963267948966], size: [2, 0.2, 3]}\n"
+                "  - {id: g, type: plane, role: ground, pose: [0, 0, 0, 0, 0, 0], normal: [0, 0, 1], size: [10, 10]}\n"
+                "  - {id: o, type: box, role: floor, optional: true, pose: [0, 0, 3, 0, 0, 0], size: [4, 4, 0.1]}\n");
   const WorldFile world = ReadWorldFile(file);
   EXPECT_EQ(world.name, "test");
   ASSERT_EQ(world.elements.size(), 3u);
@@ -43,49 +45,58 @@ TEST(ReadWorldFile, ReadsBoxesPlanesAndPlacements) {
 
 TEST(ReadWorldFile, NamesFileLineAndKeyOfMalformedElements) {
   const fs::path file = Write("bad.yaml", std::string(kHeader) +
-      "elements:\n"
-      "  - {id: w, type: cube, pose: [0, 0, 0, 0, 0, 0], size: [1, 1, 1]}\n"
-      "  - {id: v, type: box, pose: [0, 0, 0], size: [1, 1, 1], colour: red}\n"
-      "  - {id: m, type: mesh, pose: [0, 0, 0, 0, 0, 0], file: missing.dae}\n");
+                                              "elements:\n"
+                                              "  - {id: w, type: cube, pose: [0, 0, 0, 0, 0, 0], size: [1, 1, 1]}\n"
+                                              "  - {id: v, type: box, pose: [0, 0, 0], size: [1, 1, 1], colour: red}\n"
+                                              "  - {id: m, type: mesh, pose: [0, 0, 0, 0, 0, 0], file: missing.dae}\n");
   try {
     ReadWorldFile(file);
     FAIL();
   } catch (const ConfigError& e) {
     const std::string text = e.what();
-    EXPECT_THAT(text, HasSubstr(file.string() + ":4:19: elements[0].type: expected a string one of: box, plane, mesh, got 'cube'"));
+    EXPECT_THAT(text, HasSubstr(file.string() +
+                                ":4:19: elements[0].type: expected a string one of: box, plane, mesh, got 'cube'"));
     EXPECT_THAT(text, HasSubstr(":5:30: elements[1].pose: expected a list of numbers with 6 elements"));
     EXPECT_THAT(text, HasSubstr("elements[1].colour: unknown key 'colour'"));
-    EXPECT_THAT(text, HasSubstr("elements[2].file: mesh file '" + (file.parent_path() / "missing.dae").string() + "' not found"));
+    EXPECT_THAT(text, HasSubstr("elements[2].file: mesh file '" + (file.parent_path() / "missing.dae").string() +
+                                "' not found"));
   }
 }
 
 TEST(ReadWorldFile, RejectsOtherFormatsAndBrokenYaml) {
   EXPECT_THAT([&] { ReadWorldFile(Write("v2.yaml", "format: mav-worlds/v2\nname: x\nelements: []\n")); },
-              ::testing::ThrowsMessage<ConfigError>(HasSubstr("format: expected a string one of: mav-worlds/v1, got 'mav-worlds/v2'")));
+              ::testing::ThrowsMessage<ConfigError>(
+                  HasSubstr("format: expected a string one of: mav-worlds/v1, got 'mav-worlds/v2'")));
   EXPECT_THAT([&] { ReadWorldFile(Write("syntax.yaml", "format: [\n")); },
               ::testing::ThrowsMessage<ConfigError>(HasSubstr("YAML syntax error")));
-  EXPECT_THAT([&] { ReadWorldFile(Write("dup.yaml", std::string(kHeader) + "name: again\nelements: []\n")); },
-              ::testing::ThrowsMessage<ConfigError>(HasSubstr("dup.yaml:3:1: name: duplicate key 'name' (first at line 2)")));
+  EXPECT_THAT(
+      [&] { ReadWorldFile(Write("dup.yaml", std::string(kHeader) + "name: again\nelements: []\n")); },
+      ::testing::ThrowsMessage<ConfigError>(HasSubstr("dup.yaml:3:1: name: duplicate key 'name' (first at line 2)")));
   EXPECT_THAT([&] { ReadWorldFile("/nonexistent/world.yaml"); },
               ::testing::ThrowsMessage<ConfigError>(HasSubstr("/nonexistent/world.yaml: world file not found")));
 }
 
 TEST(BuildGeometry, RejectsAnEmptyWorldAndAnUnreadableMesh) {
   const WorldFile empty = ReadWorldFile(Write("empty.yaml", std::string(kHeader) + "elements: []\n"));
-  EXPECT_THAT([&] { BuildGeometry(empty, false); }, ::testing::ThrowsMessage<RuntimeError>(HasSubstr("the world has no boxes or mesh triangles")));
+  EXPECT_THAT([&] { BuildGeometry(empty, false); },
+              ::testing::ThrowsMessage<RuntimeError>(HasSubstr("the world has no boxes or mesh triangles")));
   Write("garbage.dae", "this is not COLLADA");
-  const WorldFile garbage = ReadWorldFile(Write("garbage.yaml", std::string(kHeader) +
-      "elements:\n  - {id: m, type: mesh, pose: [0, 0, 0, 0, 0, 0], file: garbage.dae}\n"));
-  EXPECT_THAT([&] { BuildGeometry(garbage, false); }, ::testing::ThrowsMessage<RuntimeError>(HasSubstr("garbage.dae: cannot read the mesh")));
+  const WorldFile garbage = ReadWorldFile(Write(
+      "garbage.yaml",
+      std::string(kHeader) + "elements:\n  - {id: m, type: mesh, pose: [0, 0, 0, 0, 0, 0], file: garbage.dae}\n"));
+  EXPECT_THAT([&] { BuildGeometry(garbage, false); },
+              ::testing::ThrowsMessage<RuntimeError>(HasSubstr("garbage.dae: cannot read the mesh")));
 }
 
 TEST(Catalog, FindsShippedWorldsByName) {
   const std::vector<std::string> names = ShippedWorlds();
-  for (const char* name : {"apartment", "maze", "powerplant", "office_larics", "nbvp_flat", "forest_tare", "mine_edgar"}) {
+  for (const char* name :
+       {"apartment", "maze", "powerplant", "office_larics", "nbvp_flat", "forest_tare", "mine_edgar"}) {
     EXPECT_NE(std::find(names.begin(), names.end(), name), names.end()) << name;
   }
   EXPECT_EQ(ShippedWorldFile("maze").filename(), "maze.yaml");
-  EXPECT_THAT([] { ShippedWorldFile("apartmnt"); }, ::testing::ThrowsMessage<ConfigError>(HasSubstr("did you mean 'apartment'?")));
+  EXPECT_THAT([] { ShippedWorldFile("apartmnt"); },
+              ::testing::ThrowsMessage<ConfigError>(HasSubstr("did you mean 'apartment'?")));
 }
 
 }  // namespace

@@ -66,7 +66,8 @@ inline fs::path Write(const std::string& name, const std::string& yaml) {
 
 /// A summary without the fields that hold wall-clock times.
 inline nlohmann::json WithoutWallTimes(nlohmann::json summary) {
-  for (const char* wall : {"wall_time_s", "mission_time_with_planning_s", "planning_ms", "path_planning_ms", "real_time_factor", "wall_ms"}) {
+  for (const char* wall : {"wall_time_s", "mission_time_with_planning_s", "planning_ms", "path_planning_ms",
+                           "real_time_factor", "wall_ms"}) {
     summary.erase(wall);
   }
   return summary;

@@ -40,7 +40,8 @@ TEST(Cli, EveryExampleConfigValidates) {
 TEST(Cli, BenchUtilityAgreesWithBruteForceOnARecordedApartmentMap) {
   const fs::path cache = fs::temp_directory_path() / "mavex_cli_test" / "view_cache";  // kept: tables are reused
   ::setenv("MAVEX_CACHE_DIR", cache.c_str(), 1);
-  const Outcome o = Mavex("bench utility --world apartment --views 12 --reference-views 12 --utilities lattice_info_gain --json");
+  const Outcome o =
+      Mavex("bench utility --world apartment --views 12 --reference-views 12 --utilities lattice_info_gain --json");
   ::unsetenv("MAVEX_CACHE_DIR");
   ASSERT_EQ(o.code, 0) << o.output;
   const nlohmann::json out = nlohmann::json::parse(o.output.substr(o.output.find('{')));
@@ -55,7 +56,10 @@ TEST(Cli, BenchUtilityAgreesWithBruteForceOnARecordedApartmentMap) {
   EXPECT_GT(seen, 1000.0);  // the views see unknown space: the agreement is not of zeros
   const Outcome unknown = Mavex("bench utility --utilities no_such_utility");
   EXPECT_EQ(unknown.code, 2);  // a bad value, named with what is allowed
-  EXPECT_THAT(unknown.output, HasSubstr("no utility plugin 'no_such_utility'; registered: lattice_info_gain, sparse_entropy, zbuffer_coverage"));
+  EXPECT_THAT(
+      unknown.output,
+      HasSubstr(
+          "no utility plugin 'no_such_utility'; registered: lattice_info_gain, sparse_entropy, zbuffer_coverage"));
 }
 
 // Seed 000's Alg. 2 from the same tables against a z-buffer with true depths, on the same map
@@ -63,7 +67,8 @@ TEST(Cli, BenchUtilityAgreesWithBruteForceOnARecordedApartmentMap) {
 TEST(Cli, BenchUtilityCoverageAgreesWithBruteForce) {
   const fs::path cache = fs::temp_directory_path() / "mavex_cli_test" / "view_cache";
   ::setenv("MAVEX_CACHE_DIR", cache.c_str(), 1);
-  const Outcome o = Mavex("bench utility --world apartment --views 12 --reference-views 12 --utilities zbuffer_coverage --json");
+  const Outcome o =
+      Mavex("bench utility --world apartment --views 12 --reference-views 12 --utilities zbuffer_coverage --json");
   ::unsetenv("MAVEX_CACHE_DIR");
   ASSERT_EQ(o.code, 0) << o.output;
   const nlohmann::json out = nlohmann::json::parse(o.output.substr(o.output.find('{')));
@@ -78,12 +83,15 @@ TEST(Cli, BenchUtilityCoverageAgreesWithBruteForce) {
 // The orienteering instances recorded from a lattice_coverage run: the bench's JSON contract,
 // and the heuristic never above CBC's bound.
 TEST(Cli, BenchOrienteeringComparesTheHeuristicWithCbcOnRecordedInstances) {
-  const Outcome o = Mavex("bench orienteering --instances " MAVEX_SOURCE_DIR "/tests/data/orienteering --cbc-seconds 1 --json");
+  const Outcome o =
+      Mavex("bench orienteering --instances " MAVEX_SOURCE_DIR "/tests/data/orienteering --cbc-seconds 1 --json");
   ASSERT_EQ(o.code, 0) << o.output;
   const nlohmann::json out = nlohmann::json::parse(o.output.substr(o.output.find('{')));
   ASSERT_EQ(out["instances"].size(), 5u);
   for (const auto& i : out["instances"]) {
-    for (const char* key : {"name", "states", "heuristic_objective", "heuristic_ms", "cbc_objective", "cbc_bound", "cbc_ms"}) EXPECT_TRUE(i.contains(key)) << key;
+    for (const char* key :
+         {"name", "states", "heuristic_objective", "heuristic_ms", "cbc_objective", "cbc_bound", "cbc_ms"})
+      EXPECT_TRUE(i.contains(key)) << key;
     EXPECT_EQ(i["states"], 40);
     EXPECT_LE(i["heuristic_objective"].get<double>(), i["cbc_bound"].get<double>() + 1e-6);
     EXPECT_GT(i["heuristic_objective"].get<double>(), 0.0);
@@ -130,7 +138,8 @@ TEST(Cli, ValidateNamesFileLineColumnAndKey) {
 TEST(Cli, ValidateRejectsUnknownPluginsWrongTypesAndRanges) {
   Outcome o = Mavex("validate " + Write("plugin.yaml", "vehicle: {type: multirotr}\n").string());
   EXPECT_EQ(o.code, 2);
-  EXPECT_THAT(o.output, HasSubstr("plugin.yaml:1:17: vehicle.type: no vehicle plugin 'multirotr'; registered: multirotor; did you mean 'multirotor'?"));
+  EXPECT_THAT(o.output, HasSubstr("plugin.yaml:1:17: vehicle.type: no vehicle plugin 'multirotr'; registered: "
+                                  "multirotor; did you mean 'multirotor'?"));
   o = Mavex("validate " + Write("type.yaml", "vehicle: {type: multirotor, max_speed_mps: fast}\n").string());
   EXPECT_EQ(o.code, 2);
   EXPECT_THAT(o.output, HasSubstr("type.yaml:1:44: vehicle.max_speed_mps: expected a number, got 'fast'"));
@@ -150,7 +159,9 @@ TEST(Cli, ValidateChecksTheWorldName) {
 }
 
 TEST(Cli, ValidateReportsEveryProblemOfAFileAtOnce) {
-  const Outcome o = Mavex("validate " + Write("many.yaml", "sed: 1\nvehicle: {type: multirotor, max_speed_mps: 0}\nmission: {max_time_s: x}\n").string());
+  const Outcome o = Mavex(
+      "validate " +
+      Write("many.yaml", "sed: 1\nvehicle: {type: multirotor, max_speed_mps: 0}\nmission: {max_time_s: x}\n").string());
   EXPECT_EQ(o.code, 2);
   EXPECT_THAT(o.output, HasSubstr("many.yaml:1:1: sed: unknown key"));
   EXPECT_THAT(o.output, HasSubstr("many.yaml:2:44: vehicle.max_speed_mps"));
@@ -168,7 +179,8 @@ TEST(Cli, ValidateReportsMissingAndMalformedFiles) {
 
 TEST(Cli, SetOverridesAnyKeyAndIsNamedInErrors) {
   const std::string file = Write("valid.yaml", kValid).string();
-  Outcome o = Mavex("validate " + file + " --set vehicle.max_speed_mps=2.5 --set mission.start=[1,2,1,0] --effective -");
+  Outcome o =
+      Mavex("validate " + file + " --set vehicle.max_speed_mps=2.5 --set mission.start=[1,2,1,0] --effective -");
   EXPECT_EQ(o.code, 0) << o.output;
   EXPECT_THAT(o.output, HasSubstr("max_speed_mps: 2.5\n"));
   EXPECT_THAT(o.output, HasSubstr("start: [1.0, 2.0, 1.0, 0.0]"));
@@ -187,8 +199,11 @@ TEST(Cli, SetSwitchesAPluginTypeAndDropsTheOldPluginsKeys) {
                                   "'frontier_entropy' (utility, candidates)"));
   EXPECT_THAT(o.output, HasSubstr("type: nearest_frontier"));
   // A key set on the command line stays, before or after the switch; one the new type lacks is an error.
-  EXPECT_EQ(Mavex("validate " + config + " --set goal_selector.type=nearest_frontier --set goal_selector.max_plans=2").code, 0);
-  const Outcome bad = Mavex("validate " + config + " --set goal_selector.candidates=5 --set goal_selector.type=nearest_frontier");
+  EXPECT_EQ(
+      Mavex("validate " + config + " --set goal_selector.type=nearest_frontier --set goal_selector.max_plans=2").code,
+      0);
+  const Outcome bad =
+      Mavex("validate " + config + " --set goal_selector.candidates=5 --set goal_selector.type=nearest_frontier");
   EXPECT_EQ(bad.code, 2);
   EXPECT_THAT(bad.output, HasSubstr("goal_selector.candidates: unknown key 'candidates'"));
   // The same type again changes nothing.
@@ -203,7 +218,8 @@ TEST(Cli, UnsetRemovesAKeyOfTheFileBeforeEverySet) {
   ASSERT_EQ(o.code, 0) << o.output;
   EXPECT_THAT(o.output, HasSubstr("min_face_pixels: 25  # default"));
   // A whole block goes, and a --set builds it anew whatever its order on the command line.
-  const Outcome block = Mavex("validate " + config + " --set goal_selector.type=nbvp --unset goal_selector --effective -");
+  const Outcome block =
+      Mavex("validate " + config + " --set goal_selector.type=nbvp --unset goal_selector --effective -");
   ASSERT_EQ(block.code, 0) << block.output;
   EXPECT_THAT(block.output, HasSubstr("type: nbvp"));
   const Outcome missing = Mavex("validate " + config + " --unset goal_selector.max_plan");
@@ -228,7 +244,8 @@ TEST(Cli, PluginsJsonListsEveryShippedPluginWithItsParameters) {
   ASSERT_EQ(o.code, 0) << o.output;
   const nlohmann::json json = nlohmann::json::parse(o.output);
   const auto& plugins = json.at("plugins");
-  const auto multirotor = std::find_if(plugins.begin(), plugins.end(), [](const auto& p) { return p.at("name") == "multirotor"; });
+  const auto multirotor =
+      std::find_if(plugins.begin(), plugins.end(), [](const auto& p) { return p.at("name") == "multirotor"; });
   ASSERT_NE(multirotor, plugins.end());
   EXPECT_EQ(multirotor->at("role"), "vehicle");
   EXPECT_THAT(multirotor->at("library").template get<std::string>(), HasSubstr("libmavex_multirotor.so"));
@@ -308,16 +325,22 @@ TEST(CliWorld, BadWorldsExitWithAMessageNamingTheFile) {
   EXPECT_EQ(o.code, 2);
   EXPECT_THAT(o.output, HasSubstr("no shipped world 'apartmnt'"));
   EXPECT_THAT(o.output, HasSubstr("did you mean 'apartment'?"));
-  const fs::path malformed = Write("malformed_world.yaml", "format: mav-worlds/v1\nname: x\nelements:\n  - {id: a, type: box, pose: [0, 0, 0, 0, 0, 0]}\n");
+  const fs::path malformed =
+      Write("malformed_world.yaml",
+            "format: mav-worlds/v1\nname: x\nelements:\n  - {id: a, type: box, pose: [0, 0, 0, 0, 0, 0]}\n");
   o = Mavex("world " + malformed.string());
   EXPECT_EQ(o.code, 2);
   EXPECT_THAT(o.output, HasSubstr(malformed.string() + ":4:5: elements[0].size: a box needs size [x, y, z]"));
-  const fs::path missing = Write("missing_mesh.yaml", "format: mav-worlds/v1\nname: x\nelements:\n  - {id: m, type: mesh, pose: [0, 0, 0, 0, 0, 0], file: gone.dae}\n");
+  const fs::path missing = Write(
+      "missing_mesh.yaml",
+      "format: mav-worlds/v1\nname: x\nelements:\n  - {id: m, type: mesh, pose: [0, 0, 0, 0, 0, 0], file: gone.dae}\n");
   o = Mavex("world " + missing.string());
   EXPECT_EQ(o.code, 2);
   EXPECT_THAT(o.output, HasSubstr("gone.dae' not found"));
   Write("bad.dae", "not a mesh");
-  const fs::path unreadable = Write("unreadable_mesh.yaml", "format: mav-worlds/v1\nname: x\nelements:\n  - {id: m, type: mesh, pose: [0, 0, 0, 0, 0, 0], file: bad.dae}\n");
+  const fs::path unreadable = Write(
+      "unreadable_mesh.yaml",
+      "format: mav-worlds/v1\nname: x\nelements:\n  - {id: m, type: mesh, pose: [0, 0, 0, 0, 0, 0], file: bad.dae}\n");
   o = Mavex("world " + unreadable.string());
   EXPECT_EQ(o.code, 3);
   EXPECT_THAT(o.output, HasSubstr("bad.dae: cannot read the mesh"));
@@ -345,7 +368,8 @@ TEST(CliWorld, ChecksTheStartAndRefusesOneInsideAnOpenPillar) {
   const fs::path world = Write("open_pillar.yaml", kOpenPillarWorld);
   Outcome o = Mavex("world " + world.string() + " --start 0,0,1.2");
   EXPECT_EQ(o.code, 2) << o.output;
-  EXPECT_THAT(o.output, HasSubstr("--start: the free space the start reaches has no room for a safety sphere of 0.5 m"));
+  EXPECT_THAT(o.output,
+              HasSubstr("--start: the free space the start reaches has no room for a safety sphere of 0.5 m"));
   o = Mavex("world " + world.string() + " --start -1.85,0,1.2");
   EXPECT_EQ(o.code, 2) << o.output;
   EXPECT_THAT(o.output, HasSubstr("closer than vehicle.body_radius_m (0.2)"));
@@ -357,7 +381,8 @@ TEST(CliWorld, ChecksTheStartAndRefusesOneInsideAnOpenPillar) {
   EXPECT_GT(j["openness"]["ceiling_m2"].get<double>(), 14.0);  // 4 x 4 m less the pillar
   // The run refuses it too, before writing anything.
   const fs::path dir = FreshDir("open_pillar");
-  o = Mavex("run " + kSmallRun + " --out " + dir.string() + " --set world.file=" + world.string() + " --set 'mission.start=[0,0,1.2,0]'");
+  o = Mavex("run " + kSmallRun + " --out " + dir.string() + " --set world.file=" + world.string() +
+            " --set 'mission.start=[0,0,1.2,0]'");
   EXPECT_EQ(o.code, 2) << o.output;
   EXPECT_THAT(o.output, HasSubstr("has no room for the vehicle's safety sphere (vehicle.safety_radius_m 0.35)"));
   EXPECT_FALSE(fs::exists(dir));

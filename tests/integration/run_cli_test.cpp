@@ -17,19 +17,22 @@ using namespace mavex_test;
 // nbvp's tree is its planner (GoalSelectorSpecs::uses_path_planner false): its configs may leave
 // out path_planner; a selector that plans paths may not.
 TEST(CliRun, ASelectorThatPlansNoPathsNeedsNoPathPlannerBlock) {
-  const fs::path config = Write("no_planner.yaml", "world: {file: " MAVEX_SOURCE_DIR "/tests/data/worlds/two_rooms.yaml}\n"
-                                "map: {type: octree, resolution_m: 0.2}\n"
-                                "sensor: {type: depth_camera, width_px: 64, height_px: 48, range_m: 5.0, rate_hz: 5.0}\n"
-                                "vehicle: {type: multirotor, max_speed_mps: 1.0, safety_radius_m: 0.35, body_radius_m: 0.2}\n"
-                                "goal_selector: {type: nbvp}\n"
-                                "mission: {start: [-1.5, 0.0, 1.2, 0.0], max_time_s: 20.0, sampling_z_m: [0.8, 1.6]}\n");
+  const fs::path config = Write(
+      "no_planner.yaml", "world: {file: " MAVEX_SOURCE_DIR
+                         "/tests/data/worlds/two_rooms.yaml}\n"
+                         "map: {type: octree, resolution_m: 0.2}\n"
+                         "sensor: {type: depth_camera, width_px: 64, height_px: 48, range_m: 5.0, rate_hz: 5.0}\n"
+                         "vehicle: {type: multirotor, max_speed_mps: 1.0, safety_radius_m: 0.35, body_radius_m: 0.2}\n"
+                         "goal_selector: {type: nbvp}\n"
+                         "mission: {start: [-1.5, 0.0, 1.2, 0.0], max_time_s: 20.0, sampling_z_m: [0.8, 1.6]}\n");
   const fs::path dir = FreshDir("no_planner");
   const Outcome o = Mavex("run " + config.string() + " --out " + dir.string());
   ASSERT_EQ(o.code, 0) << o.output;
   EXPECT_THAT(o.output, HasSubstr("two_rooms with nbvp + none on octree"));
   EXPECT_EQ(ReadJson(dir / "summary.json")["path_planner"], "none");
   EXPECT_GT(ReadJson(dir / "summary.json")["planning_iterations"].get<int>(), 0);
-  const Outcome nf = Mavex("run " + config.string() + " --out " + dir.string() + " --set goal_selector.type=nearest_frontier");
+  const Outcome nf =
+      Mavex("run " + config.string() + " --out " + dir.string() + " --set goal_selector.type=nearest_frontier");
   EXPECT_EQ(nf.code, 2);
   EXPECT_THAT(nf.output, HasSubstr("a run needs the blocks path_planner"));
 }
@@ -39,18 +42,21 @@ TEST(CliRun, ASelectorThatPlansNoPathsNeedsNoPathPlannerBlock) {
 TEST(CliRun, TheCoveragePlannerFliesTheSmallWorldAndRejectsBadParameters) {
   const fs::path cache = fs::temp_directory_path() / "mavex_cli_test" / "view_cache";
   ::setenv("MAVEX_CACHE_DIR", cache.c_str(), 1);
-  const std::string full = " --set 'utilities.gain={type: lattice_info_gain, min_face_pixels: 4}'"
-                           " --set 'utilities.coverage={type: zbuffer_coverage, min_face_pixels: 4}'"
-                           " --set 'goal_selector={type: lattice_gain, utility: gain}'";
+  const std::string full =
+      " --set 'utilities.gain={type: lattice_info_gain, min_face_pixels: 4}'"
+      " --set 'utilities.coverage={type: zbuffer_coverage, min_face_pixels: 4}'"
+      " --set 'goal_selector={type: lattice_gain, utility: gain}'";
   const fs::path dir = FreshDir("run_coverage");
-  const Outcome o = Mavex("run " + kSmallRun + full + " --set 'path_planner={type: lattice_coverage, utility: coverage}' --out " + dir.string());
+  const Outcome o = Mavex("run " + kSmallRun + full +
+                          " --set 'path_planner={type: lattice_coverage, utility: coverage}' --out " + dir.string());
   ASSERT_EQ(o.code, 0) << o.output;
   const nlohmann::json s = ReadJson(dir / "summary.json");
   EXPECT_EQ(s["collisions"], 0);
   EXPECT_GT(s["explored_fraction"].get<double>(), 0.8);
   EXPECT_GT(s["coverage_observable_fraction"].get<double>(), 0.5);
   const auto fails = [&](const std::string& planner, const std::string& says, const std::string& more = "") {
-    const Outcome bad = Mavex("run " + kSmallRun + full + " --set 'path_planner=" + planner + "'" + more + " --out " + FreshDir("run_bad").string());
+    const Outcome bad = Mavex("run " + kSmallRun + full + " --set 'path_planner=" + planner + "'" + more + " --out " +
+                              FreshDir("run_bad").string());
     EXPECT_EQ(bad.code, 2) << planner;
     EXPECT_THAT(bad.output, HasSubstr(says)) << planner;
   };
@@ -58,7 +64,8 @@ TEST(CliRun, TheCoveragePlannerFliesTheSmallWorldAndRejectsBadParameters) {
   fails("{type: lattice_coverage, utility: coverage, samples: 0}", "path_planner.samples");
   fails("{type: lattice_coverage, utility: gain}", "the utility 'gain' is not marginal");
   fails("{type: lattice_coverage, utility: coverage, solver: gurobi}", "path_planner.solver");
-  fails("{type: lattice_coverage, utility: coverage}", "zbuffer_coverage needs a map that records observed faces", " --set map.type=octomap");
+  fails("{type: lattice_coverage, utility: coverage}", "zbuffer_coverage needs a map that records observed faces",
+        " --set map.type=octomap");
   ::unsetenv("MAVEX_CACHE_DIR");
 }
 
@@ -67,15 +74,36 @@ TEST(CliRun, FliesASmallWorldAndWritesTheRunDirectoryOfDesign5) {
   const Outcome o = Mavex("run " + kSmallRun + " --out " + dir.string());
   ASSERT_EQ(o.code, 0) << o.output;
   EXPECT_THAT(o.output, HasSubstr("run directory     " + dir.string()));
-  for (const char* file : {"config.yaml", "summary.json", "timeseries.csv", "iterations.csv", "trajectory.tum", "map.bt"}) {
+  for (const char* file :
+       {"config.yaml", "summary.json", "timeseries.csv", "iterations.csv", "trajectory.tum", "map.bt"}) {
     EXPECT_TRUE(fs::is_regular_file(dir / file)) << file;
   }
   const nlohmann::json s = ReadJson(dir / "summary.json");
-  for (const char* key : {"mavex_version", "source_id", "seed", "world", "map", "goal_selector", "path_planner", "termination", "sim_time_s",
-                          "mission_time_with_planning_s", "wall_time_s", "path_length_m", "explorable_volume_m3",
-                          "explored_volume_m3", "explored_fraction", "time_to_90_s", "time_to_95_s", "surface_faces_total",
-                          "surface_faces_observed", "coverage_fraction", "planning_iterations", "planning_ms", "collisions",
-                          "min_clearance_m", "frames"}) {
+  for (const char* key : {"mavex_version",
+                          "source_id",
+                          "seed",
+                          "world",
+                          "map",
+                          "goal_selector",
+                          "path_planner",
+                          "termination",
+                          "sim_time_s",
+                          "mission_time_with_planning_s",
+                          "wall_time_s",
+                          "path_length_m",
+                          "explorable_volume_m3",
+                          "explored_volume_m3",
+                          "explored_fraction",
+                          "time_to_90_s",
+                          "time_to_95_s",
+                          "surface_faces_total",
+                          "surface_faces_observed",
+                          "coverage_fraction",
+                          "planning_iterations",
+                          "planning_ms",
+                          "collisions",
+                          "min_clearance_m",
+                          "frames"}) {
     EXPECT_TRUE(s.contains(key)) << key;
   }
   for (const char* key : {"mean", "median", "p95", "max"}) EXPECT_TRUE(s["planning_ms"].contains(key)) << key;
@@ -92,7 +120,9 @@ TEST(CliRun, FliesASmallWorldAndWritesTheRunDirectoryOfDesign5) {
   const auto series = Lines(dir / "timeseries.csv");
   ASSERT_FALSE(series.empty());
   // DESIGN §5's columns first; after them, the coverage of the observable faces (issue 19).
-  EXPECT_EQ(series[0], "t_s,explored_volume_m3,explored_fraction,coverage_fraction,path_length_m,coverage_observable_fraction,map_faces_observed");
+  EXPECT_EQ(series[0],
+            "t_s,explored_volume_m3,explored_fraction,coverage_fraction,path_length_m,coverage_observable_fraction,map_"
+            "faces_observed");
   EXPECT_GT(s["surface_faces_observable"].get<long>(), 0);
   EXPECT_LE(s["surface_faces_observable"].get<long>(), s["surface_faces_total"].get<long>());
   EXPECT_GE(s["coverage_observable_fraction"].get<double>(), s["coverage_fraction"].get<double>());
@@ -103,9 +133,12 @@ TEST(CliRun, FliesASmallWorldAndWritesTheRunDirectoryOfDesign5) {
   EXPECT_EQ(static_cast<long>(series.size()) - 1, s["frames"].get<long>());
   EXPECT_EQ(static_cast<long>(Lines(dir / "trajectory.tum").size()) - 1, s["frames"].get<long>());
   const auto iterations = Lines(dir / "iterations.csv");
-  EXPECT_EQ(iterations[0].rfind("iteration,t_s,planning_ms,candidates,goal_x,goal_y,goal_z,goal_yaw,utility,path_length_m", 0), 0u);
+  EXPECT_EQ(iterations[0].rfind(
+                "iteration,t_s,planning_ms,candidates,goal_x,goal_y,goal_z,goal_yaw,utility,path_length_m", 0),
+            0u);
   EXPECT_EQ(iterations[0].substr(iterations[0].rfind(',')), ",path_planning_ms");
-  EXPECT_LE(s["path_planning_ms"]["max"].get<double>(), s["planning_ms"]["max"].get<double>());  // a part of each selection
+  EXPECT_LE(s["path_planning_ms"]["max"].get<double>(),
+            s["planning_ms"]["max"].get<double>());  // a part of each selection
   EXPECT_EQ(static_cast<long>(iterations.size()) - 1, s["planning_iterations"].get<long>());
   // The effective config runs again as it is.
   EXPECT_EQ(Mavex("validate " + (dir / "config.yaml").string()).code, 0);
@@ -117,21 +150,23 @@ TEST(CliRun, TheSameSeedGivesTheSameRun) {
   ASSERT_EQ(Mavex("run " + kSmallRun + " --out " + b.string()).code, 0);
   EXPECT_EQ(WithoutWallTimes(ReadJson(a / "summary.json")), WithoutWallTimes(ReadJson(b / "summary.json")));
   for (const char* file : {"timeseries.csv", "trajectory.tum"}) EXPECT_EQ(Lines(a / file), Lines(b / file)) << file;
-  auto without_wall = [](std::vector<std::string> rows) {  // iterations.csv minus its wall times: planning_ms, path_planning_ms (last)
-    for (std::string& row : rows) {
-      row.erase(row.rfind(','));
-      const std::size_t first = row.find(','), second = row.find(',', first + 1), third = row.find(',', second + 1);
-      row.erase(second, third - second);
-    }
-    return rows;
-  };
+  auto without_wall =
+      [](std::vector<std::string> rows) {  // iterations.csv minus its wall times: planning_ms, path_planning_ms (last)
+        for (std::string& row : rows) {
+          row.erase(row.rfind(','));
+          const std::size_t first = row.find(','), second = row.find(',', first + 1), third = row.find(',', second + 1);
+          row.erase(second, third - second);
+        }
+        return rows;
+      };
   EXPECT_EQ(without_wall(Lines(a / "iterations.csv")), without_wall(Lines(b / "iterations.csv")));
 }
 
 TEST(CliRun, EveryGoalSelectorExploresTheSmallWorldTheSameWayTwice) {
   for (const std::string selector : {"nbvp", "frontier_entropy", "frontier_tour"}) {
     const fs::path a = FreshDir(selector + "_a"), b = FreshDir(selector + "_b");
-    const std::string args = "run " + kSmallRun + " --set utilities.entropy.type=sparse_entropy --set goal_selector.type=" + selector;
+    const std::string args =
+        "run " + kSmallRun + " --set utilities.entropy.type=sparse_entropy --set goal_selector.type=" + selector;
     const Outcome o = Mavex(args + " --out " + a.string());
     ASSERT_EQ(o.code, 0) << o.output;
     ASSERT_EQ(Mavex(args + " --out " + b.string()).code, 0);
@@ -187,7 +222,8 @@ TEST(CliRun, APluginErrorMidRunExitsThreeAndKeepsWhatWasWritten) {
                           "] --set 'goal_selector={type: probe_failing_selector, fail_at: 3}'");
   EXPECT_EQ(o.code, 3) << o.output;
   // The error names its block, plugin and library.
-  const std::string named = "goal_selector (probe_failing_selector, " + probes + "/libprobe_failing_selector.so): probe selector failed at selection 3";
+  const std::string named = "goal_selector (probe_failing_selector, " + probes +
+                            "/libprobe_failing_selector.so): probe selector failed at selection 3";
   EXPECT_THAT(o.output, HasSubstr(named));
   const nlohmann::json s = ReadJson(dir / "summary.json");
   EXPECT_EQ(s["termination"], "error");
@@ -233,8 +269,9 @@ TEST(CliRun, APathBlockedAsGivenCountsAgainstItsBlock) {
 TEST(CliRun, AnInterruptedRunSaysSoInItsSummary) {
   for (const std::string signal : {"INT", "HUP"}) {
     const fs::path dir = FreshDir("interrupted");
-    const std::string command = "sh -c 'MAVEX_PLUGIN_PATH= " MAVEX_EXE " run " MAVEX_SOURCE_DIR "/configs/default.yaml --out " + dir.string() +
-                                " > /dev/null 2>&1 & pid=$!; sleep 3; kill -" + signal + " $pid; wait $pid; echo \"exit $?\"'";
+    const std::string command =
+        "sh -c 'MAVEX_PLUGIN_PATH= " MAVEX_EXE " run " MAVEX_SOURCE_DIR "/configs/default.yaml --out " + dir.string() +
+        " > /dev/null 2>&1 & pid=$!; sleep 3; kill -" + signal + " $pid; wait $pid; echo \"exit $?\"'";
     FILE* pipe = popen(command.c_str(), "r");
     ASSERT_NE(pipe, nullptr);
     char buffer[256] = {};

@@ -165,7 +165,8 @@ TEST(CliSweep, AKilledSweepFinishesOnASecondCallWithoutRedoingFinishedRuns) {
 
   const Outcome second = Mavex("sweep " + kTwoWorlds + " --out " + out.string() + " --jobs 2");
   ASSERT_EQ(second.code, 0) << second.output;
-  EXPECT_THAT(second.output, HasSubstr("12 runs (" + std::to_string(before) + " complete, " + std::to_string(12 - before) + " to run)"));
+  EXPECT_THAT(second.output, HasSubstr("12 runs (" + std::to_string(before) + " complete, " +
+                                       std::to_string(12 - before) + " to run)"));
   EXPECT_THAT(second.output, HasSubstr("12 of 12 runs complete"));
   EXPECT_EQ(CountComplete(out), 12);
   for (const auto& [dir, kept] : finished) {
@@ -213,8 +214,10 @@ fs::path WriteSweep(const std::string& name, const std::string& yaml) {
 bool IsPng(const fs::path& file) { return ReadText(file).rfind("\x89PNG\r\n\x1a\n", 0) == 0; }
 
 TEST(CliSweep, GnuParallelRunsTheSameManifestToTheSameSummariesAndTheReportHasEveryPlot) {
-  ASSERT_EQ(std::system("command -v parallel > /dev/null"), 0) << "GNU parallel is not installed (scripts/setup.sh installs it)";
-  const fs::path sweep = WriteSweep("backends.yaml", "name: backends\nbase: " + kSmallRun + "\naxes:\n  map.type: [octree, block]\n");
+  ASSERT_EQ(std::system("command -v parallel > /dev/null"), 0)
+      << "GNU parallel is not installed (scripts/setup.sh installs it)";
+  const fs::path sweep =
+      WriteSweep("backends.yaml", "name: backends\nbase: " + kSmallRun + "\naxes:\n  map.type: [octree, block]\n");
   const fs::path direct = FreshDir("sweep_direct"), gnu = FreshDir("sweep_gnu");
   const Outcome a = Mavex("sweep " + sweep.string() + " --out " + direct.string() + " --jobs 2");
   ASSERT_EQ(a.code, 0) << a.output;
@@ -223,10 +226,12 @@ TEST(CliSweep, GnuParallelRunsTheSameManifestToTheSameSummariesAndTheReportHasEv
   EXPECT_THAT(emit.output, HasSubstr("parallel --jobs 2"));
   EXPECT_EQ(Lines(gnu / "jobs.txt").size(), 2u);
   EXPECT_FALSE(fs::exists(gnu / "runs" / "octree" / "summary.json"));  // emitting runs nothing
-  ASSERT_EQ(std::system(("MAVEX_PLUGIN_PATH= parallel --will-cite --jobs 2 < " + (gnu / "jobs.txt").string()).c_str()), 0);
+  ASSERT_EQ(std::system(("MAVEX_PLUGIN_PATH= parallel --will-cite --jobs 2 < " + (gnu / "jobs.txt").string()).c_str()),
+            0);
   for (const char* id : {"octree", "block"}) {
     ASSERT_TRUE(Complete(gnu / "runs" / id)) << ReadText(gnu / "runs" / id / "run.log");
-    EXPECT_EQ(WithoutWallTimes(ReadJson(direct / "runs" / id / "summary.json")), WithoutWallTimes(ReadJson(gnu / "runs" / id / "summary.json")))
+    EXPECT_EQ(WithoutWallTimes(ReadJson(direct / "runs" / id / "summary.json")),
+              WithoutWallTimes(ReadJson(gnu / "runs" / id / "summary.json")))
         << id;
   }
   const Outcome resume = Mavex("sweep " + sweep.string() + " --out " + gnu.string());
@@ -271,7 +276,8 @@ TEST(CliSweep, BadSweepsAndChangedRunsAreConfigErrorsAndRunNothing) {
   EXPECT_THAT(bad.output, HasSubstr("typo.yaml: run 'octree'"));
   EXPECT_THAT(bad.output, HasSubstr("--set map.tpye=octree"));
   EXPECT_FALSE(fs::exists(out));
-  const Outcome syntax = Mavex("sweep " + WriteSweep("syntax.yaml", "base: " + kSmallRun + "\naxes: {seed: 3}\n").string());
+  const Outcome syntax =
+      Mavex("sweep " + WriteSweep("syntax.yaml", "base: " + kSmallRun + "\naxes: {seed: 3}\n").string());
   EXPECT_EQ(syntax.code, 2);
   EXPECT_THAT(syntax.output, HasSubstr("syntax.yaml:2:14: axes.seed: an axis is a list of values"));
   EXPECT_EQ(Mavex("sweep /nonexistent.yaml").code, 2);
@@ -279,7 +285,8 @@ TEST(CliSweep, BadSweepsAndChangedRunsAreConfigErrorsAndRunNothing) {
 
   // A folder whose manifest made the same id differently.
   const fs::path one = WriteSweep("one.yaml", "name: s\nbase: " + kSmallRun + "\naxes:\n  map.type: [block]\n");
-  const fs::path two = WriteSweep("two.yaml", "name: s\nbase: " + kSmallRun + "\nset: {mission.max_time_s: 30}\naxes:\n  map.type: [block]\n");
+  const fs::path two = WriteSweep(
+      "two.yaml", "name: s\nbase: " + kSmallRun + "\nset: {mission.max_time_s: 30}\naxes:\n  map.type: [block]\n");
   ASSERT_EQ(Mavex("sweep " + one.string() + " --out " + out.string() + " --dry-run").code, 0);
   const Outcome changed = Mavex("sweep " + two.string() + " --out " + out.string());
   EXPECT_EQ(changed.code, 2) << changed.output;

@@ -14,7 +14,6 @@ namespace {
 using namespace mavex_test;
 using ::testing::HasSubstr;
 
-
 // Occupied voxels of a saved map.bt, pruned leaves counted by the voxels they stand for.
 std::int64_t OccupiedVoxels(const fs::path& file) {
   octomap::OcTree tree(0.1);
@@ -31,7 +30,8 @@ TEST(CliView, ARunsPageOpensInChromiumAndShowsWhatTheRunRecorded) {
   const Outcome run = Mavex("run " + kSmallRun + " --out " + dir.string());
   ASSERT_EQ(run.code, 0) << run.output;
   EXPECT_THAT(run.output, HasSubstr("replay            mavex view " + dir.string()));  // the run says how to see it
-  for (const char* file : {"meta.json", "map_changes.bin", "iterations.jsonl"}) EXPECT_TRUE(fs::is_regular_file(dir / "replay" / file)) << file;
+  for (const char* file : {"meta.json", "map_changes.bin", "iterations.jsonl"})
+    EXPECT_TRUE(fs::is_regular_file(dir / "replay" / file)) << file;
   const Outcome view = Mavex("view " + dir.string());
   ASSERT_EQ(view.code, 0) << view.output;
   const fs::path page = dir / "replay.html";
@@ -66,7 +66,8 @@ TEST(CliView, ARunsPageOpensInChromiumAndShowsWhatTheRunRecorded) {
   EXPECT_GT(self["litPixels"].get<double>(), 0.02 * self["pixels"].get<double>());
 
   const fs::path shot = dir / "replay.png";
-  const Outcome screenshot = Shell(MAVEX_SOURCE_DIR "/scripts/view_in_chromium.sh screenshot " + page.string() + " " + shot.string());
+  const Outcome screenshot =
+      Shell(MAVEX_SOURCE_DIR "/scripts/view_in_chromium.sh screenshot " + page.string() + " " + shot.string());
   ASSERT_EQ(screenshot.code, 0) << screenshot.output;
   std::ifstream png(shot, std::ios::binary);
   char magic[8] = {};

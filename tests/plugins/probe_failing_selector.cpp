@@ -28,7 +28,8 @@ class FailingSelector final : public mavex::GoalSelector {
 
  private:
   mavex::GoalResult DoSelect(const mavex::GoalRequest& request, const mavex::StopCondition&) override {
-    if (++selections_ >= fail_at_) throw mavex::RuntimeError("probe selector failed at selection " + std::to_string(selections_));
+    if (++selections_ >= fail_at_)
+      throw mavex::RuntimeError("probe selector failed at selection " + std::to_string(selections_));
     mavex::GoalResult result;
     result.status = mavex::GoalResult::Status::kFound;
     result.goal_W = request.current_W;
@@ -54,14 +55,16 @@ struct BlockedConfig {
 class BlockedPathSelector final : public mavex::GoalSelector {
  public:
   BlockedPathSelector(const BlockedConfig& config, const mavex::Context& context)
-      : leg_W_(config.length_m * Eigen::Vector3d(std::cos(config.heading_deg * M_PI / 180.0), std::sin(config.heading_deg * M_PI / 180.0), 0.0)),
+      : leg_W_(config.length_m * Eigen::Vector3d(std::cos(config.heading_deg * M_PI / 180.0),
+                                                 std::sin(config.heading_deg * M_PI / 180.0), 0.0)),
         map_(context.map()) {}
 
  private:
   mavex::GoalResult DoSelect(const mavex::GoalRequest& request, const mavex::StopCondition&) override {
     mavex::GoalResult result;
     for (const mavex::FrontierBlock& block : map_.FrontierBlocks()) {
-      if (std::binary_search(request.blacklisted_blocks.begin(), request.blacklisted_blocks.end(), block.morton)) continue;
+      if (std::binary_search(request.blacklisted_blocks.begin(), request.blacklisted_blocks.end(), block.morton))
+        continue;
       const mavex::Pose& at = request.current_W;
       mavex::Pose turned = at;
       turned.yaw_rad += 0.3;
@@ -85,7 +88,8 @@ class BlockedPathSelector final : public mavex::GoalSelector {
 void Register(mavex::Registrar& registrar) {
   registrar.AddGoalSelector<FailingSelector, FailingConfig>("probe_failing_selector", "throws at a given selection");
   registrar.AddGoalSelector<FailingSelector, FailingConfig>("probe/failing", "the same under a vendor/name");
-  registrar.AddGoalSelector<BlockedPathSelector, BlockedConfig>("probe_blocked_path_selector", "paths blocked as given");
+  registrar.AddGoalSelector<BlockedPathSelector, BlockedConfig>("probe_blocked_path_selector",
+                                                                "paths blocked as given");
 }
 
 }  // namespace probe

@@ -18,9 +18,7 @@ namespace {
 using ::testing::HasSubstr;
 namespace fs = std::filesystem;
 
-fs::path Probe(const std::string& name) {
-  return fs::path(MAVEX_PROBE_DIR) / name / ("lib" + name + ".so");
-}
+fs::path Probe(const std::string& name) { return fs::path(MAVEX_PROBE_DIR) / name / ("lib" + name + ".so"); }
 
 std::string LoadError(Registry& registry, const fs::path& file) {
   try {
@@ -118,21 +116,26 @@ TEST(Registry, ErrorsOutOfAPluginNameItsBlockPluginAndLibrary) {
   Context context;
   const std::string library = Probe("probe_good").string();
   auto origin = [&](const std::string& plugin) { return "utilities.probe (" + plugin + ", " + library + "): "; };
-  EXPECT_THAT([&] { registry.Create<Utility>("probe/throws_std", Block("{type: probe/throws_std}"), context); },
-              ::testing::ThrowsMessage<RuntimeError>(::testing::StrEq(origin("probe/throws_std") + "failed: factory failed")));
+  EXPECT_THAT(
+      [&] { registry.Create<Utility>("probe/throws_std", Block("{type: probe/throws_std}"), context); },
+      ::testing::ThrowsMessage<RuntimeError>(::testing::StrEq(origin("probe/throws_std") + "failed: factory failed")));
   EXPECT_THAT([&] { registry.Create<Utility>("probe/throws_config", Block("{type: probe/throws_config}"), context); },
-              ::testing::ThrowsMessage<ConfigError>(::testing::StrEq(origin("probe/throws_config") + "probe/throws_config: bad setting")));
+              ::testing::ThrowsMessage<ConfigError>(
+                  ::testing::StrEq(origin("probe/throws_config") + "probe/throws_config: bad setting")));
   EXPECT_THAT([&] { registry.Create<Utility>("probe/throws_int", Block("{type: probe/throws_int}"), context); },
               ::testing::ThrowsMessage<RuntimeError>(
                   ::testing::StrEq(origin("probe/throws_int") + "threw an exception that is not a std::exception")));
-  Handle<Utility> utility = registry.Create<Utility>("probe/throws_in_evaluate", Block("{type: probe/throws_in_evaluate}"), context);
+  Handle<Utility> utility =
+      registry.Create<Utility>("probe/throws_in_evaluate", Block("{type: probe/throws_in_evaluate}"), context);
   EXPECT_EQ(utility->origin(), "utilities.probe (probe/throws_in_evaluate, " + library + ")");
   UtilityRequest request;
   EXPECT_THAT([&] { utility->Evaluate(request); },
-              ::testing::ThrowsMessage<RuntimeError>(::testing::StrEq(origin("probe/throws_in_evaluate") + "failed: evaluation failed")));
+              ::testing::ThrowsMessage<RuntimeError>(
+                  ::testing::StrEq(origin("probe/throws_in_evaluate") + "failed: evaluation failed")));
   // The interface's own check of its inputs is the caller's fault: not put on the plugin.
   request.view_W.position_W.x() = std::nan("");
-  EXPECT_THAT([&] { utility->Evaluate(request); }, ::testing::ThrowsMessage<UsageError>(::testing::StartsWith("Utility::Evaluate")));
+  EXPECT_THAT([&] { utility->Evaluate(request); },
+              ::testing::ThrowsMessage<UsageError>(::testing::StartsWith("Utility::Evaluate")));
 }
 
 TEST(Registry, PluginDefinedErrorsAreCaughtByTheirMavexBase) {
@@ -250,9 +253,12 @@ class ExperimentWithProbes : public ::testing::Test {
 
 TEST_F(ExperimentWithProbes, ChecksUtilityBlocksAndReferences) {
   EXPECT_EQ(Problems("utilities:\n  a: {type: probe/gain}\n  b: {type: probe/gain, base: a}\n"), "");
-  const std::string text = Problems("utilities:\n  a: {type: probe/gain, gain: 0}\n  b: {type: probe/gain, base: aa}\n");
+  const std::string text =
+      Problems("utilities:\n  a: {type: probe/gain, gain: 0}\n  b: {type: probe/gain, base: aa}\n");
   EXPECT_THAT(text, HasSubstr("exp.yaml:2:31: utilities.a.gain: expected a number > 0, got '0'"));
-  EXPECT_THAT(text, HasSubstr("exp.yaml:3:31: utilities.b.base: no utility 'aa' under utilities:; defined: a, b; did you mean 'a'?"));
+  EXPECT_THAT(
+      text,
+      HasSubstr("exp.yaml:3:31: utilities.b.base: no utility 'aa' under utilities:; defined: a, b; did you mean 'a'?"));
   EXPECT_THAT(Problems("utilities:\n  Bad-Name: {type: probe/gain}\n"), HasSubstr("utility names are snake_case"));
 }
 

@@ -31,16 +31,20 @@ GridMap::GridMap(const Aabb& bounds_W, double resolution_m) : Map(Specs(resoluti
 
 void GridMap::MarkFaceObserved(const Eigen::Vector3d& p_W, int face) {
   const Eigen::Vector3i i = IndexOf(p_W);
-  if (!Inside(i) || face < 0 || face >= kFaceBits) throw UsageError("GridMap::MarkFaceObserved: outside the grid or no face");
-  faces_[(static_cast<std::size_t>(i.z()) * size_.y() + i.y()) * size_.x() + i.x()] |= static_cast<std::uint8_t>(1u << face);
+  if (!Inside(i) || face < 0 || face >= kFaceBits)
+    throw UsageError("GridMap::MarkFaceObserved: outside the grid or no face");
+  faces_[(static_cast<std::size_t>(i.z()) * size_.y() + i.y()) * size_.x() + i.x()] |=
+      static_cast<std::uint8_t>(1u << face);
 }
 
-void GridMap::DoObservedFacesInBox(const Eigen::Vector3i& first, const Eigen::Vector3i& size, std::uint8_t* masks) const {
+void GridMap::DoObservedFacesInBox(const Eigen::Vector3i& first, const Eigen::Vector3i& size,
+                                   std::uint8_t* masks) const {
   const double r = specs().resolution_m;
   for (int z = 0; z < size.z(); ++z) {
     for (int y = 0; y < size.y(); ++y) {
       for (int x = 0; x < size.x(); ++x) {
-        const Eigen::Vector3i i = IndexOf(((first + Eigen::Vector3i(x, y, z)).cast<double>().array() + 0.5).matrix() * r);
+        const Eigen::Vector3i i =
+            IndexOf(((first + Eigen::Vector3i(x, y, z)).cast<double>().array() + 0.5).matrix() * r);
         *masks++ = Inside(i) ? faces_[(static_cast<std::size_t>(i.z()) * size_.y() + i.y()) * size_.x() + i.x()] : 0;
       }
     }
@@ -90,7 +94,8 @@ void GridMap::DoMarkFree(const Eigen::Vector3d& centre_W, double radius_m) {
     for (int y = 0; y < size_.y(); ++y) {
       for (int x = 0; x < size_.x(); ++x) {
         VoxelState& state = states_[(static_cast<std::size_t>(z) * size_.y() + y) * size_.x() + x];
-        if (state == VoxelState::kUnknown && (VoxelCentre({x, y, z}) - centre_W).norm() <= radius_m) state = VoxelState::kFree;
+        if (state == VoxelState::kUnknown && (VoxelCentre({x, y, z}) - centre_W).norm() <= radius_m)
+          state = VoxelState::kFree;
       }
     }
   }
@@ -104,9 +109,12 @@ IntegrationStats GridMap::DoIntegrate(const DepthFrame&) {
 
 double GridMap::DoOccupancyProbability(const Eigen::Vector3d& p_W) const {
   switch (At(IndexOf(p_W))) {
-    case VoxelState::kFree: return 0.1;
-    case VoxelState::kOccupied: return 0.9;
-    case VoxelState::kUnknown: break;
+    case VoxelState::kFree:
+      return 0.1;
+    case VoxelState::kOccupied:
+      return 0.9;
+    case VoxelState::kUnknown:
+      break;
   }
   return 0.5;
 }
@@ -132,8 +140,7 @@ RegionState GridMap::DoSphereState(const Eigen::Vector3d& centre_W, double radiu
   return worst;
 }
 
-RegionState GridMap::DoSweptSphereState(const Eigen::Vector3d& a_W, const Eigen::Vector3d& b_W,
-                                        double radius_m) const {
+RegionState GridMap::DoSweptSphereState(const Eigen::Vector3d& a_W, const Eigen::Vector3d& b_W, double radius_m) const {
   // Spheres every quarter voxel along the segment: brute force, slightly optimistic between samples.
   const double step = 0.25 * specs().resolution_m;
   const int samples = std::max(1, static_cast<int>(std::ceil((b_W - a_W).norm() / step)));
@@ -215,7 +222,8 @@ std::vector<Eigen::Vector3d> GridMap::DoFrontierVoxels(const FrontierBlock& bloc
 }
 
 double GridMap::DoKnownVolumeM3() const {
-  const auto known = std::count_if(states_.begin(), states_.end(), [](VoxelState s) { return s != VoxelState::kUnknown; });
+  const auto known =
+      std::count_if(states_.begin(), states_.end(), [](VoxelState s) { return s != VoxelState::kUnknown; });
   return static_cast<double>(known) * std::pow(specs().resolution_m, 3);
 }
 

@@ -41,7 +41,8 @@ class GridMap final : public Map {
   double DoKnownVolumeM3() const override;
   std::size_t DoMemoryBytes() const override;
   void DoSave(const std::filesystem::path& file) const override;
-  void DoObservedFacesInBox(const Eigen::Vector3i& first, const Eigen::Vector3i& size, std::uint8_t* masks) const override;
+  void DoObservedFacesInBox(const Eigen::Vector3i& first, const Eigen::Vector3i& size,
+                            std::uint8_t* masks) const override;
   std::int64_t DoObservedFaceCount() const override;
 
   Eigen::Vector3i IndexOf(const Eigen::Vector3d& p_W) const;

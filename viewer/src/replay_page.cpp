@@ -37,7 +37,8 @@ std::string Base64(const void* data, std::size_t size) {
   std::string out;
   out.reserve((size + 2) / 3 * 4);
   for (std::size_t i = 0; i < size; i += 3) {
-    const std::uint32_t n = (bytes[i] << 16) | (i + 1 < size ? bytes[i + 1] << 8 : 0) | (i + 2 < size ? bytes[i + 2] : 0);
+    const std::uint32_t n =
+        (bytes[i] << 16) | (i + 1 < size ? bytes[i + 1] << 8 : 0) | (i + 2 < size ? bytes[i + 2] : 0);
     out.push_back(kDigits[(n >> 18) & 63]);
     out.push_back(kDigits[(n >> 12) & 63]);
     out.push_back(i + 1 < size ? kDigits[(n >> 6) & 63] : '=');
@@ -59,7 +60,8 @@ std::vector<float> Trajectory(const fs::path& file) {
     if (line.empty() || line[0] == '#') continue;
     double t, x, y, z, qx, qy, qz, qw;
     std::istringstream row(line);
-    if (!(row >> t >> x >> y >> z >> qx >> qy >> qz >> qw)) throw RuntimeError(file.string() + ": a row that is not 't x y z qx qy qz qw': " + line);
+    if (!(row >> t >> x >> y >> z >> qx >> qy >> qz >> qw))
+      throw RuntimeError(file.string() + ": a row that is not 't x y z qx qy qz qw': " + line);
     const double yaw = std::atan2(2.0 * (qw * qz + qx * qy), 1.0 - 2.0 * (qy * qy + qz * qz));
     for (const double v : {t, x, y, z, yaw}) out.push_back(static_cast<float>(v));
   }
@@ -87,7 +89,11 @@ struct Layer {
     on_now += is_on ? 1 : -1;
   }
   Json ToJson() const {
-    return {{"count", slot_of.size()}, {"voxels", Base64(voxels)}, {"frames", Base64(frames)}, {"slots", Base64(slots)}, {"on", Base64(on)}};
+    return {{"count", slot_of.size()},
+            {"voxels", Base64(voxels)},
+            {"frames", Base64(frames)},
+            {"slots", Base64(slots)},
+            {"on", Base64(on)}};
   }
 };
 
@@ -116,13 +122,15 @@ Json WorldMesh(const fs::path& config_file, const PageOptions& options, PageStat
     std::sort(edges.begin(), edges.end());
     edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
     if (static_cast<std::int64_t>(edges.size()) > options.max_mesh_edges) {
-      stats.mesh_note = "left out: " + std::to_string(edges.size()) + " edges, more than " + std::to_string(options.max_mesh_edges);
+      stats.mesh_note =
+          "left out: " + std::to_string(edges.size()) + " edges, more than " + std::to_string(options.max_mesh_edges);
       return nullptr;
     }
     std::vector<float> vertices;
     for (const Eigen::Vector3f& v : mesh.vertices) vertices.insert(vertices.end(), {v.x(), v.y(), v.z()});
     std::vector<std::uint32_t> pairs;
-    for (const std::uint64_t e : edges) pairs.insert(pairs.end(), {static_cast<std::uint32_t>(e >> 32), static_cast<std::uint32_t>(e)});
+    for (const std::uint64_t e : edges)
+      pairs.insert(pairs.end(), {static_cast<std::uint32_t>(e >> 32), static_cast<std::uint32_t>(e)});
     stats.mesh_edges = static_cast<std::int64_t>(edges.size());
     return {{"vertices", Base64(vertices)}, {"edges", Base64(pairs)}};
   } catch (const std::exception& e) {  // the replay stands without it
@@ -134,7 +142,9 @@ Json WorldMesh(const fs::path& config_file, const PageOptions& options, PageStat
 Json RunData(const fs::path& dir, const PageOptions& options, PageStats& stats) {
   const fs::path replay = dir / "replay";
   if (!fs::is_directory(replay)) {
-    throw RuntimeError(dir.string() + ": no replay/ folder (the run was made with output.recording: false, or before mavex recorded replays)");
+    throw RuntimeError(
+        dir.string() +
+        ": no replay/ folder (the run was made with output.recording: false, or before mavex recorded replays)");
   }
   Json run;
   run["name"] = dir.filename().empty() ? dir.parent_path().filename().string() : dir.filename().string();
@@ -143,7 +153,8 @@ Json RunData(const fs::path& dir, const PageOptions& options, PageStats& stats) 
   if (run["summary"].is_discarded()) throw RuntimeError(summary_file.string() + ": not valid JSON");
   run["config_yaml"] = ReadText(dir / "config.yaml");
   const Json meta = Json::parse(ReadText(replay / "meta.json"), nullptr, false);
-  if (meta.is_discarded() || !meta.contains("sensor")) throw RuntimeError((replay / "meta.json").string() + ": not a replay's meta.json");
+  if (meta.is_discarded() || !meta.contains("sensor"))
+    throw RuntimeError((replay / "meta.json").string() + ": not a replay's meta.json");
   run["meta"] = meta;
 
   const std::vector<float> trajectory = Trajectory(dir / "trajectory.tum");
@@ -178,10 +189,12 @@ Json RunData(const fs::path& dir, const PageOptions& options, PageStats& stats) 
   std::unordered_map<std::int64_t, VoxelState> state;
   for (const sim::VoxelChange& c : changes) {
     VoxelState& old = state[c.voxel];
-    if (old == VoxelState::kOccupied || c.state == VoxelState::kOccupied) occupied.Change(grid, c.voxel, c.frame, c.state == VoxelState::kOccupied);
+    if (old == VoxelState::kOccupied || c.state == VoxelState::kOccupied)
+      occupied.Change(grid, c.voxel, c.frame, c.state == VoxelState::kOccupied);
     if (old == VoxelState::kFree || c.state == VoxelState::kFree) {
       const Eigen::Vector3i v = grid.Voxel(c.voxel);
-      if (v.x() % stride == 0 && v.y() % stride == 0 && v.z() % stride == 0) free.Change(grid, c.voxel, c.frame, c.state == VoxelState::kFree);
+      if (v.x() % stride == 0 && v.y() % stride == 0 && v.z() % stride == 0)
+        free.Change(grid, c.voxel, c.frame, c.state == VoxelState::kFree);
     }
     old = c.state;
   }
@@ -219,8 +232,12 @@ Json RunData(const fs::path& dir, const PageOptions& options, PageStats& stats) 
   stats.iterations = static_cast<std::int64_t>(iterations.size());
   run["iterations"] = std::move(iterations);
   run["world_mesh"] = WorldMesh(dir / "config.yaml", options, stats);
-  run["stats"] = {{"frames", stats.frames}, {"occupied_final", stats.occupied_final}, {"occupied_ever", stats.occupied_ever},
-                  {"free_points", stats.free_points}, {"free_stride", stats.free_stride}, {"mesh_note", stats.mesh_note}};
+  run["stats"] = {{"frames", stats.frames},
+                  {"occupied_final", stats.occupied_final},
+                  {"occupied_ever", stats.occupied_ever},
+                  {"free_points", stats.free_points},
+                  {"free_stride", stats.free_stride},
+                  {"mesh_note", stats.mesh_note}};
   return run;
 }
 
@@ -232,7 +249,8 @@ void ReplaceAll(std::string& text, const std::string& from, const std::string& t
 
 }  // namespace
 
-std::string ReplayPage(const std::vector<fs::path>& run_dirs, const PageOptions& options, std::vector<PageStats>* stats) {
+std::string ReplayPage(const std::vector<fs::path>& run_dirs, const PageOptions& options,
+                       std::vector<PageStats>* stats) {
   if (run_dirs.empty()) throw UsageError("ReplayPage: no run directory");
   Json data;
   data["format"] = "mavex-view 1";

@@ -82,7 +82,7 @@ TEST(ReplayPage, HoldsTheRunAndNeedsNoNetwork) {
   EXPECT_EQ(page.find("<script src"), std::string::npos);
   EXPECT_EQ(page.find("<link"), std::string::npos);
   EXPECT_NE(page.find("REVISION=\"111\""), std::string::npos);  // three.js inlined
-  const nlohmann::json data = PageData(page);  // the config's "</script>" did not end the data early
+  const nlohmann::json data = PageData(page);                   // the config's "</script>" did not end the data early
   ASSERT_EQ(data["runs"].size(), 1u);
   const nlohmann::json& run = data["runs"][0];
   EXPECT_EQ(run["occupied"]["count"], stats[0].occupied_ever);

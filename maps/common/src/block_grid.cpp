@@ -16,7 +16,10 @@ namespace mavex::maps {
 using namespace block_grid_detail;
 
 BlockGrid::BlockGrid(const OccupancyConfig& config)
-    : config_(config), resolution_m_(config.resolution_m), min_cell_(Encode(config.log_odds_min)), max_cell_(Encode(config.log_odds_max)) {}
+    : config_(config),
+      resolution_m_(config.resolution_m),
+      min_cell_(Encode(config.log_odds_min)),
+      max_cell_(Encode(config.log_odds_max)) {}
 
 Eigen::Vector3i BlockGrid::VoxelOf(const Eigen::Vector3d& p_W) const {
   return (p_W / resolution_m_).array().floor().cast<int>();
@@ -42,7 +45,8 @@ void BlockGrid::StatesInBox(const Eigen::Vector3i& first, const Eigen::Vector3i&
       for (int bx = b0.x(); bx <= b1.x(); ++bx) {
         const Eigen::Vector3i b(bx, by, bz);
         const Block* block = FindBlock(b);
-        const Eigen::Vector3i lo = (b * kBlockEdge).cwiseMax(first), hi = (b * kBlockEdge + Eigen::Vector3i::Constant(kBlockEdge - 1)).cwiseMin(last);
+        const Eigen::Vector3i lo = (b * kBlockEdge).cwiseMax(first),
+                              hi = (b * kBlockEdge + Eigen::Vector3i::Constant(kBlockEdge - 1)).cwiseMin(last);
         for (int z = lo.z(); z <= hi.z(); ++z) {
           for (int y = lo.y(); y <= hi.y(); ++y) {
             VoxelState* row = &out(lo.x(), y, z);
@@ -50,11 +54,13 @@ void BlockGrid::StatesInBox(const Eigen::Vector3i& first, const Eigen::Vector3i&
               std::fill(row, row + (hi.x() - lo.x() + 1), VoxelState::kUnknown);
               continue;
             }
-            const LogOddsCell* cells = &block->log_odds[Block::Local(lo.x() - bx * kBlockEdge, y - by * kBlockEdge, z - bz * kBlockEdge)];
+            const LogOddsCell* cells =
+                &block->log_odds[Block::Local(lo.x() - bx * kBlockEdge, y - by * kBlockEdge, z - bz * kBlockEdge)];
             // Branch-free, so that it vectorises: kUnknown 0, kFree 1, kOccupied 2.
             static_assert(static_cast<int>(VoxelState::kUnknown) == 0 && static_cast<int>(VoxelState::kFree) == 1 &&
                           static_cast<int>(VoxelState::kOccupied) == 2);
-            for (int x = 0; x <= hi.x() - lo.x(); ++x) row[x] = static_cast<VoxelState>(2 * (cells[x] > 0) + (cells[x] < 0));
+            for (int x = 0; x <= hi.x() - lo.x(); ++x)
+              row[x] = static_cast<VoxelState>(2 * (cells[x] > 0) + (cells[x] < 0));
           }
         }
       }
@@ -101,11 +107,11 @@ void BlockGrid::RefreshSummary(Block& block) const {
   block.max_log_odds = known ? Decode(static_cast<LogOddsCell>(max_value)) : 0.0f;
 }
 
-
 std::size_t BlockGrid::MemoryBytes() const {
   return blocks_.size() * (sizeof(Block) + sizeof(std::unique_ptr<Block>) + sizeof(std::uint64_t) + 2 * sizeof(void*)) +
          blocks_.bucket_count() * sizeof(void*) + frontier_counts_.size() * 48 +
-         faces_.size() * (kBlockVoxels + sizeof(std::uint64_t) + 2 * sizeof(void*)) + faces_.bucket_count() * sizeof(void*);
+         faces_.size() * (kBlockVoxels + sizeof(std::uint64_t) + 2 * sizeof(void*)) +
+         faces_.bucket_count() * sizeof(void*);
 }
 
 void BlockGrid::SetLogOdds(const Eigen::Vector3i& voxel, float log_odds) {
@@ -181,7 +187,8 @@ void BlockGrid::Save(const std::filesystem::path& file) const {
 }
 
 void BlockGrid::Load(const std::filesystem::path& file) {
-  if (file.extension() != ".bt") throw UsageError("map: cannot read '" + file.string() + "': only .bt (OctoMap binary)");
+  if (file.extension() != ".bt")
+    throw UsageError("map: cannot read '" + file.string() + "': only .bt (OctoMap binary)");
   octomap::OcTree tree(resolution_m_);
   if (!tree.readBinary(file.string())) throw RuntimeError("cannot read the OctoMap file " + file.string());
   if (std::abs(tree.getResolution() - resolution_m_) > 1e-9) {
@@ -199,7 +206,8 @@ void BlockGrid::Load(const std::filesystem::path& file) {
     const LogOddsCell value = Encode(tree.isNodeOccupied(*it) ? config_.log_odds_max : config_.log_odds_min);
     const int n = static_cast<int>(std::lround(it.getSize() / resolution_m_));
     const octomap::point3d c = it.getCoordinate();
-    const Eigen::Vector3i first = VoxelOf(Eigen::Vector3d(c.x(), c.y(), c.z()) - Eigen::Vector3d::Constant(0.5 * it.getSize() - 0.5 * resolution_m_));
+    const Eigen::Vector3i first = VoxelOf(Eigen::Vector3d(c.x(), c.y(), c.z()) -
+                                          Eigen::Vector3d::Constant(0.5 * it.getSize() - 0.5 * resolution_m_));
     for (int z = 0; z < n; ++z) {
       for (int y = 0; y < n; ++y) {
         for (int x = 0; x < n; ++x) {
@@ -222,6 +230,5 @@ void BlockGrid::Load(const std::filesystem::path& file) {
   }
   RetestFrontiers(pending);
 }
-
 
 }  // namespace mavex::maps

@@ -31,13 +31,13 @@ inline float Decode(LogOddsCell cell) { return static_cast<float>(cell) / kLogOd
 inline LogOddsCell Encode(double log_odds) { return static_cast<LogOddsCell>(std::lround(log_odds * kLogOddsScale)); }
 
 struct Block {
-  Eigen::Vector3i index = Eigen::Vector3i::Zero();  // block coordinates
-  std::array<LogOddsCell, kBlockVoxels> log_odds{}; // 0: never observed
+  Eigen::Vector3i index = Eigen::Vector3i::Zero();   // block coordinates
+  std::array<LogOddsCell, kBlockVoxels> log_odds{};  // 0: never observed
   std::bitset<kBlockVoxels> frontier;
   std::bitset<kBlockVoxels> retest;  // scratch of RetestFrontiers(): voxels to re-test
   int frontier_count = 0;
-  int known_count = 0;           // voxels with log-odds != 0
-  float max_log_odds = 0.0f;     // over the known voxels (0 when none)
+  int known_count = 0;        // voxels with log-odds != 0
+  float max_log_odds = 0.0f;  // over the known voxels (0 when none)
 
   static int Local(int x, int y, int z) { return (z * kBlockEdge + y) * kBlockEdge + x; }
   bool AllFree() const { return known_count == kBlockVoxels && max_log_odds < 0.0f; }
@@ -72,7 +72,8 @@ class BlockGrid {
   /// Worst state of the voxels the sphere covers (SphereCoversVoxel): block summaries first, voxels only
   /// in blocks that are neither all free nor unallocated (= all unknown). The search stops once
   /// the worst state reaches `enough` (Forbidden(): a free-space query's answer is known then).
-  RegionState SphereState(const Eigen::Vector3d& centre_W, double radius_m, VoxelState enough = VoxelState::kOccupied) const;
+  RegionState SphereState(const Eigen::Vector3d& centre_W, double radius_m,
+                          VoxelState enough = VoxelState::kOccupied) const;
   /// Worst state of the voxels of one block the sphere covers, up to `enough`.
   RegionState BlockSphereState(const Block& block, const Eigen::Vector3d& centre_W, double radius_m,
                                VoxelState enough = VoxelState::kOccupied) const;
@@ -124,9 +125,9 @@ class BlockGrid {
 
   OccupancyConfig config_;
   double resolution_m_;
-  int min_cell_, max_cell_;  // the clamps, encoded
+  int min_cell_, max_cell_;                                           // the clamps, encoded
   std::unordered_map<std::uint64_t, std::unique_ptr<Block>> blocks_;  // key: Morton code of the block index
-  std::map<std::uint64_t, int> frontier_counts_;                     // sorted frontier-block list
+  std::map<std::uint64_t, int> frontier_counts_;                      // sorted frontier-block list
   mutable std::vector<FrontierBlock> frontier_list_;
   mutable bool frontier_list_dirty_ = true;
   std::int64_t known_voxels_ = 0;

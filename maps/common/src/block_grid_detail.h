@@ -18,7 +18,8 @@ inline int LocalOf(const Eigen::Vector3i& v, const Eigen::Vector3i& block) {
   return Block::Local(l.x(), l.y(), l.z());
 }
 inline Eigen::Vector3i VoxelOfLocal(const Block& block, int local) {
-  return kBlockEdge * block.index + Eigen::Vector3i(local % kBlockEdge, (local / kBlockEdge) % kBlockEdge, local / (kBlockEdge * kBlockEdge));
+  return kBlockEdge * block.index +
+         Eigen::Vector3i(local % kBlockEdge, (local / kBlockEdge) % kBlockEdge, local / (kBlockEdge * kBlockEdge));
 }
 
 }  // namespace mavex::maps::block_grid_detail

@@ -15,7 +15,9 @@ using namespace block_grid_detail;
 namespace {
 
 using Clock = std::chrono::steady_clock;
-double MsSince(Clock::time_point start) { return std::chrono::duration<double, std::milli>(Clock::now() - start).count(); }
+double MsSince(Clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
 
 }  // namespace
 
@@ -37,7 +39,8 @@ IntegrationStats BlockGrid::Integrate(const DepthFrame& frame) {
     }
   }
   const double max_range = frame.max_range_m;
-  const double far = config_.clear_invalid_to_max_range ? max_range : std::min(max_range, static_cast<double>(farthest));
+  const double far =
+      config_.clear_invalid_to_max_range ? max_range : std::min(max_range, static_cast<double>(farthest));
   if (far <= 0.0) return stats;
 
   // The frustum: its planes in the camera frame (normals point inside) and its world AABB.
@@ -59,10 +62,13 @@ IntegrationStats BlockGrid::Integrate(const DepthFrame& frame) {
   const Eigen::Vector3i b_hi = (hi / block_m).array().floor().cast<int>();
   const Eigen::Isometry3d X_SW = frame.X_WS.inverse();
   const Eigen::Matrix3d R_SW = X_SW.linear();
-  const Eigen::Vector3d step[3] = {R_SW.col(0) * resolution_m_, R_SW.col(1) * resolution_m_, R_SW.col(2) * resolution_m_};
+  const Eigen::Vector3d step[3] = {R_SW.col(0) * resolution_m_, R_SW.col(1) * resolution_m_,
+                                   R_SW.col(2) * resolution_m_};
   const double block_radius = std::sqrt(3.0) * 0.5 * block_m;
-  const float half_voxel_fx = static_cast<float>(0.5 * resolution_m_ * k.fx_px), half_voxel_fy = static_cast<float>(0.5 * resolution_m_ * k.fy_px);
-  const float fx = static_cast<float>(k.fx_px), fy = static_cast<float>(k.fy_px), cx = static_cast<float>(k.cx_px), cy = static_cast<float>(k.cy_px);
+  const float half_voxel_fx = static_cast<float>(0.5 * resolution_m_ * k.fx_px),
+              half_voxel_fy = static_cast<float>(0.5 * resolution_m_ * k.fy_px);
+  const float fx = static_cast<float>(k.fx_px), fy = static_cast<float>(k.fy_px), cx = static_cast<float>(k.cx_px),
+              cy = static_cast<float>(k.cy_px);
   const float far_f = static_cast<float>(far), max_range_f = static_cast<float>(max_range);
   const Eigen::Vector3f step_f[3] = {step[0].cast<float>(), step[1].cast<float>(), step[2].cast<float>()};
   const std::int16_t hit = Encode(config_.log_odds_hit), miss = Encode(config_.log_odds_miss);
@@ -83,7 +89,8 @@ IntegrationStats BlockGrid::Integrate(const DepthFrame& frame) {
       const float d = frame.depth_m[i];
       const bool valid = std::isfinite(d) && d > 0.0f;
       const std::size_t t = static_cast<std::size_t>(v / kTile) * tiles_x + u / kTile;
-      tile_far[t] = std::max(tile_far[t], valid ? d + band[i] : (clear_invalid ? std::numeric_limits<float>::infinity() : -1.0f));
+      tile_far[t] =
+          std::max(tile_far[t], valid ? d + band[i] : (clear_invalid ? std::numeric_limits<float>::infinity() : -1.0f));
       tile_near[t] = std::min(tile_near[t], valid ? d - band[i] : -std::numeric_limits<float>::infinity());
     }
   }
@@ -92,7 +99,8 @@ IntegrationStats BlockGrid::Integrate(const DepthFrame& frame) {
     double z_near = std::numeric_limits<double>::infinity(), z_far = 0.0;
     double u_lo = w, u_hi = 0.0, v_lo = h, v_hi = 0.0;
     for (int corner = 0; corner < 8; ++corner) {
-      const Eigen::Vector3d p = X_SW * ((b + Eigen::Vector3i(corner & 1, (corner >> 1) & 1, (corner >> 2) & 1)).cast<double>() * block_m);
+      const Eigen::Vector3d p =
+          X_SW * ((b + Eigen::Vector3i(corner & 1, (corner >> 1) & 1, (corner >> 2) & 1)).cast<double>() * block_m);
       if (p.z() <= 1e-6) return Footprint::kMixed;  // straddles the camera plane: no cheap answer
       z_near = std::min(z_near, p.z());
       z_far = std::max(z_far, p.z());
@@ -103,8 +111,10 @@ IntegrationStats BlockGrid::Integrate(const DepthFrame& frame) {
       v_hi = std::max(v_hi, v);
     }
     const bool inside_image = u_lo >= 0.0 && v_lo >= 0.0 && u_hi < w && v_hi < h;
-    const int tx0 = std::clamp(static_cast<int>(u_lo) / kTile, 0, tiles_x - 1), tx1 = std::clamp(static_cast<int>(u_hi) / kTile, 0, tiles_x - 1);
-    const int ty0 = std::clamp(static_cast<int>(v_lo) / kTile, 0, tiles_y - 1), ty1 = std::clamp(static_cast<int>(v_hi) / kTile, 0, tiles_y - 1);
+    const int tx0 = std::clamp(static_cast<int>(u_lo) / kTile, 0, tiles_x - 1),
+              tx1 = std::clamp(static_cast<int>(u_hi) / kTile, 0, tiles_x - 1);
+    const int ty0 = std::clamp(static_cast<int>(v_lo) / kTile, 0, tiles_y - 1),
+              ty1 = std::clamp(static_cast<int>(v_hi) / kTile, 0, tiles_y - 1);
     float reach = -1.0f, nearest = std::numeric_limits<float>::infinity();
     for (int ty = ty0; ty <= ty1; ++ty) {
       for (int tx = tx0; tx <= tx1; ++tx) {
@@ -165,8 +175,10 @@ IntegrationStats BlockGrid::Integrate(const DepthFrame& frame) {
                   const float d = frame.depth_m[i];
                   // Conservative: a miss also needs every pixel of the voxel's footprint to see past it.
                   const auto footprint_clear = [&] {
-                    return !conservative || p.z() < near_.Min(static_cast<int>(std::floor(u - mu)), static_cast<int>(std::floor(v - mv)),
-                                                              static_cast<int>(std::floor(u + mu)), static_cast<int>(std::floor(v + mv)));
+                    return !conservative ||
+                           p.z() < near_.Min(static_cast<int>(std::floor(u - mu)), static_cast<int>(std::floor(v - mv)),
+                                             static_cast<int>(std::floor(u + mu)),
+                                             static_cast<int>(std::floor(v + mv)));
                   };
                   if (std::isfinite(d) && d > 0.0f) {
                     if (p.z() < d - band[i]) {
@@ -231,7 +243,8 @@ void BlockGrid::MarkObservedFaces(const DepthFrame& frame, const std::vector<Hit
     const Eigen::Vector3i voxel = VoxelOfLocal(block, hit.local);
     const Eigen::Vector3d c = VoxelCentre(voxel);
     const double d = frame.depth_m[hit.pixel], band = band_[hit.pixel];
-    const int coords[3] = {hit.local % kBlockEdge, (hit.local / kBlockEdge) % kBlockEdge, hit.local / (kBlockEdge * kBlockEdge)};
+    const int coords[3] = {hit.local % kBlockEdge, (hit.local / kBlockEdge) % kBlockEdge,
+                           hit.local / (kBlockEdge * kBlockEdge)};
     constexpr int kStrides[3] = {1, kBlockEdge, kBlockEdge * kBlockEdge};
     for (int axis = 0; axis < 3; ++axis) {
       const double to_camera = o[axis] - c[axis];
@@ -280,7 +293,8 @@ void BlockGrid::MarkObservedFaces(const DepthFrame& frame, const std::vector<Hit
   }
 }
 
-void BlockGrid::ObservedFacesInBox(const Eigen::Vector3i& first, const Eigen::Vector3i& size, std::uint8_t* masks) const {
+void BlockGrid::ObservedFacesInBox(const Eigen::Vector3i& first, const Eigen::Vector3i& size,
+                                   std::uint8_t* masks) const {
   const Eigen::Vector3i last = first + size - Eigen::Vector3i::Ones();
   const Eigen::Vector3i b0 = BlockOfVoxel(first), b1 = BlockOfVoxel(last);
   for (int bz = b0.z(); bz <= b1.z(); ++bz) {
@@ -289,16 +303,20 @@ void BlockGrid::ObservedFacesInBox(const Eigen::Vector3i& first, const Eigen::Ve
         const Eigen::Vector3i b(bx, by, bz);
         const auto it = faces_.find(MortonEncode(b));
         const std::array<std::uint8_t, kBlockVoxels>* block = it == faces_.end() ? nullptr : &it->second;
-        const Eigen::Vector3i lo = (b * kBlockEdge).cwiseMax(first), hi = (b * kBlockEdge + Eigen::Vector3i::Constant(kBlockEdge - 1)).cwiseMin(last);
+        const Eigen::Vector3i lo = (b * kBlockEdge).cwiseMax(first),
+                              hi = (b * kBlockEdge + Eigen::Vector3i::Constant(kBlockEdge - 1)).cwiseMin(last);
         for (int z = lo.z(); z <= hi.z(); ++z) {
           for (int y = lo.y(); y <= hi.y(); ++y) {
-            std::uint8_t* row = masks + (static_cast<std::size_t>(z - first.z()) * size.y() + (y - first.y())) * size.x() + (lo.x() - first.x());
+            std::uint8_t* row = masks +
+                                (static_cast<std::size_t>(z - first.z()) * size.y() + (y - first.y())) * size.x() +
+                                (lo.x() - first.x());
             const int n = hi.x() - lo.x() + 1;
             if (!block) {
               std::fill(row, row + n, std::uint8_t{0});
               continue;
             }
-            const std::uint8_t* cells = &(*block)[Block::Local(lo.x() - bx * kBlockEdge, y - by * kBlockEdge, z - bz * kBlockEdge)];
+            const std::uint8_t* cells =
+                &(*block)[Block::Local(lo.x() - bx * kBlockEdge, y - by * kBlockEdge, z - bz * kBlockEdge)];
             std::copy(cells, cells + n, row);
           }
         }

@@ -29,12 +29,15 @@ class BlockGridMap : public Map {
 
  protected:
   IntegrationStats DoIntegrate(const DepthFrame& frame) override { return grid_.Integrate(frame); }
-  double DoOccupancyProbability(const Eigen::Vector3d& p_W) const override { return ProbabilityOf(grid_.LogOdds(grid_.VoxelOf(p_W))); }
+  double DoOccupancyProbability(const Eigen::Vector3d& p_W) const override {
+    return ProbabilityOf(grid_.LogOdds(grid_.VoxelOf(p_W)));
+  }
   VoxelState DoState(const Eigen::Vector3d& p_W) const override { return grid_.State(grid_.VoxelOf(p_W)); }
   void DoStatesInBox(const Eigen::Vector3i& first, const Eigen::Vector3i& size, VoxelState* states) const override {
     grid_.StatesInBox(first, size, states);
   }
-  void DoObservedFacesInBox(const Eigen::Vector3i& first, const Eigen::Vector3i& size, std::uint8_t* masks) const override {
+  void DoObservedFacesInBox(const Eigen::Vector3i& first, const Eigen::Vector3i& size,
+                            std::uint8_t* masks) const override {
     grid_.ObservedFacesInBox(first, size, masks);
   }
   std::int64_t DoObservedFaceCount() const override { return grid_.observed_faces(); }
@@ -45,16 +48,21 @@ class BlockGridMap : public Map {
   bool DoIsSphereFree(const Eigen::Vector3d& c, double r, UnknownSpace unknown) const override {
     return Allowed(grid_.SphereState(c, r, Forbidden(unknown)), unknown);
   }
-  bool DoIsSweptSphereFree(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double r, UnknownSpace unknown) const override {
+  bool DoIsSweptSphereFree(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double r,
+                           UnknownSpace unknown) const override {
     return Allowed(grid_.SweptSphereState(a, b, r, Forbidden(unknown)), unknown);
   }
   RaycastResult DoRaycast(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double range) const override {
     return grid_.Raycast(o, d, range);
   }
   const std::vector<FrontierBlock>& DoFrontierBlocks() const override { return grid_.FrontierBlocks(); }
-  std::vector<Eigen::Vector3d> DoFrontierVoxels(const FrontierBlock& block) const override { return grid_.FrontierVoxels(block); }
+  std::vector<Eigen::Vector3d> DoFrontierVoxels(const FrontierBlock& block) const override {
+    return grid_.FrontierVoxels(block);
+  }
   void DoMarkFree(const Eigen::Vector3d& c, double r) override { grid_.MarkFree(c, r); }
-  double DoKnownVolumeM3() const override { return static_cast<double>(grid_.known_voxels()) * std::pow(grid_.resolution_m(), 3); }
+  double DoKnownVolumeM3() const override {
+    return static_cast<double>(grid_.known_voxels()) * std::pow(grid_.resolution_m(), 3);
+  }
   std::size_t DoMemoryBytes() const override { return grid_.MemoryBytes(); }
   void DoSave(const std::filesystem::path& file) const override { grid_.Save(file); }
   void DoLoad(const std::filesystem::path& file) override { grid_.Load(file); }

@@ -129,7 +129,8 @@ RegionState BlockGrid::SphereState(const Eigen::Vector3d& c, double radius, Voxe
   return worst;
 }
 
-RegionState BlockGrid::BlockSphereState(const Block& block, const Eigen::Vector3d& c, double radius, VoxelState enough) const {
+RegionState BlockGrid::BlockSphereState(const Block& block, const Eigen::Vector3d& c, double radius,
+                                        VoxelState enough) const {
   // Only a cell that can worsen the answer takes the coverage test: free cells never do, and
   // unknown ones no longer once an unknown voxel is covered. The order of the cells does not
   // change the answer (the worst state up to `enough`).
@@ -156,12 +157,15 @@ RegionState BlockGrid::BlockSphereState(const Block& block, const Eigen::Vector3
   return worst;
 }
 
-RegionState BlockGrid::SweptSphereState(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double radius, VoxelState enough) const {
+RegionState BlockGrid::SweptSphereState(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double radius,
+                                        VoxelState enough) const {
   return SweptBySpheres(
-      a, b, radius, resolution_m_, [&](const Eigen::Vector3d& c, double r) { return SphereState(c, r, enough); }, enough);
+      a, b, radius, resolution_m_, [&](const Eigen::Vector3d& c, double r) { return SphereState(c, r, enough); },
+      enough);
 }
 
-RaycastResult BlockGrid::Raycast(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, double max_range) const {
+RaycastResult BlockGrid::Raycast(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
+                                 double max_range) const {
   RaycastResult result;
   Eigen::Vector3i voxel = VoxelOf(origin);
   Eigen::Vector3i step;
@@ -194,6 +198,5 @@ RaycastResult BlockGrid::Raycast(const Eigen::Vector3d& origin, const Eigen::Vec
   result.end_W = origin + max_range * direction;
   return result;
 }
-
 
 }  // namespace mavex::maps

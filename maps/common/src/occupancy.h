@@ -41,19 +41,28 @@ struct OccupancyConfig {
     v("log_odds_min", log_odds_min, "lower clamp of the log-odds").AtMost(-1e-6);
     v("log_odds_max", log_odds_max, "upper clamp of the log-odds").Positive();
     v("surface_thickness_m", surface_thickness_m, "sigma of the sensor model, m (null: half a voxel)").Positive();
-    v("surface_normal_thickness_m", surface_normal_thickness_m, "least half-width of the band along the surface normal, m (null: a quarter voxel; 0: none)").AtLeast(0.0);
+    v("surface_normal_thickness_m", surface_normal_thickness_m,
+      "least half-width of the band along the surface normal, m (null: a quarter voxel; 0: none)")
+        .AtLeast(0.0);
     v("clear_invalid_to_max_range", clear_invalid_to_max_range, "invalid pixels mark free space up to the max range");
     v("conservative_free_space", conservative_free_space,
-      "a voxel is marked free only when every pixel its cube covers sees past it, so a thin surface inside it (a branch, a "
+      "a voxel is marked free only when every pixel its cube covers sees past it, so a thin surface inside it (a "
+      "branch, a "
       "wall's end) keeps it from being cleared; off: the pixel of its centre decides");
-    v("face_max_incidence_deg", face_max_incidence_deg, "observed faces: largest angle between the ray to a face's centre and its normal, deg (as metrics.max_incidence_deg)").Within(0.0, 90.0);
-    v("face_min_pixels", face_min_pixels, "observed faces: least projected area, pixels (as metrics.min_face_pixels)").AtLeast(0.0);
+    v("face_max_incidence_deg", face_max_incidence_deg,
+      "observed faces: largest angle between the ray to a face's centre and its normal, deg (as "
+      "metrics.max_incidence_deg)")
+        .Within(0.0, 90.0);
+    v("face_min_pixels", face_min_pixels, "observed faces: least projected area, pixels (as metrics.min_face_pixels)")
+        .AtLeast(0.0);
   }
   void Validate(Rules& rules) const {
     rules.Check(log_odds_min <= log_odds_miss, "log_odds_min", "must be <= log_odds_miss");
     rules.Check(log_odds_max >= log_odds_hit, "log_odds_max", "must be >= log_odds_hit");
-    rules.Check(log_odds_min >= -kMaxAbsLogOdds, "log_odds_min", "must be >= -32.767 (log-odds are stored in thousandths as int16)");
-    rules.Check(log_odds_max <= kMaxAbsLogOdds, "log_odds_max", "must be <= 32.767 (log-odds are stored in thousandths as int16)");
+    rules.Check(log_odds_min >= -kMaxAbsLogOdds, "log_odds_min",
+                "must be >= -32.767 (log-odds are stored in thousandths as int16)");
+    rules.Check(log_odds_max <= kMaxAbsLogOdds, "log_odds_max",
+                "must be <= 32.767 (log-odds are stored in thousandths as int16)");
   }
   double Sigma() const { return surface_thickness_m.value_or(0.5 * resolution_m); }
   double NormalSigma() const { return surface_normal_thickness_m.value_or(0.25 * resolution_m); }

@@ -76,9 +76,11 @@ DepthFrame FacingPlaneX(const Eigen::Vector3d& eye, const Eigen::Vector3d& forwa
   const CameraIntrinsics& k = frame.intrinsics;
   for (int v = 0; v < k.height_px; ++v) {
     for (int u = 0; u < k.width_px; ++u) {
-      const Eigen::Vector3d ray_W = frame.X_WS.linear() * Eigen::Vector3d((u + 0.5 - k.cx_px) / k.fx_px, (v + 0.5 - k.cy_px) / k.fy_px, 1.0);
+      const Eigen::Vector3d ray_W =
+          frame.X_WS.linear() * Eigen::Vector3d((u + 0.5 - k.cx_px) / k.fx_px, (v + 0.5 - k.cy_px) / k.fy_px, 1.0);
       const double z = ray_W.x() > 0.0 ? (wall_x - eye.x()) / ray_W.x() : INFINITY;  // ray z_S component is 1
-      frame.depth_m[static_cast<std::size_t>(v) * k.width_px + u] = z <= frame.max_range_m ? static_cast<float>(z) : NAN;
+      frame.depth_m[static_cast<std::size_t>(v) * k.width_px + u] =
+          z <= frame.max_range_m ? static_cast<float>(z) : NAN;
     }
   }
   return frame;
@@ -173,7 +175,8 @@ TEST(BlockGrid, FrontiersMatchAMapWideSearchOverRandomFrames) {
   }
   EXPECT_FALSE(grid.FrontierBlocks().empty());
   const auto& blocks = grid.FrontierBlocks();
-  EXPECT_TRUE(std::is_sorted(blocks.begin(), blocks.end(), [](const auto& a, const auto& b) { return a.morton < b.morton; }));
+  EXPECT_TRUE(
+      std::is_sorted(blocks.begin(), blocks.end(), [](const auto& a, const auto& b) { return a.morton < b.morton; }));
   EXPECT_EQ(grid.FrontierVoxels(blocks[0]).size(), static_cast<std::size_t>(blocks[0].frontier_voxels));
 }
 

@@ -36,7 +36,8 @@ std::vector<float> SurfaceBands(const DepthFrame& frame, double sigma_m, double 
 }
 
 float Centre(const std::vector<float>& band, const DepthFrame& frame) {
-  return band[static_cast<std::size_t>(frame.intrinsics.height_px / 2) * frame.intrinsics.width_px + frame.intrinsics.width_px / 2];
+  return band[static_cast<std::size_t>(frame.intrinsics.height_px / 2) * frame.intrinsics.width_px +
+              frame.intrinsics.width_px / 2];
 }
 
 // Half the depth step from the central pixel to its nearer neighbour along u (the plane is tilted
@@ -57,9 +58,11 @@ TEST(SurfaceBands, AnObliqueSurfaceGetsTheNormalSigmaOverTheCosinePlusHalfAPixel
   for (const double deg : {30.0, 60.0, 75.0}) {
     const DepthFrame frame = TiltedPlane(deg);
     EXPECT_NEAR(Centre(SurfaceBands(frame, kSigma, kNormalSigma), frame),
-                std::max(kSigma, kNormalSigma / cosine(deg) + HalfStep(frame)), 1e-4) << deg;
+                std::max(kSigma, kNormalSigma / cosine(deg) + HalfStep(frame)), 1e-4)
+        << deg;
   }
-  EXPECT_FLOAT_EQ(Centre(SurfaceBands(TiltedPlane(30.0), kSigma, 0.01), TiltedPlane(30.0)), kSigma);  // sigma is the floor
+  EXPECT_FLOAT_EQ(Centre(SurfaceBands(TiltedPlane(30.0), kSigma, 0.01), TiltedPlane(30.0)),
+                  kSigma);  // sigma is the floor
   const DepthFrame grazing = TiltedPlane(86.0);
   EXPECT_NEAR(Centre(SurfaceBands(grazing, kSigma, kNormalSigma), grazing),
               kNormalSigma / cosine(kMaxBandIncidenceDeg) + HalfStep(grazing), 1e-4);

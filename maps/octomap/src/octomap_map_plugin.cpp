@@ -4,35 +4,39 @@
 #include <octomap/OcTree.h>
 
 #include <bitset>
-#include <fstream>
 #include <chrono>
 #include <cmath>
+#include <fstream>
 #include <map>
 #include <unordered_map>
 #include <unordered_set>
 
+#include "block_grid_map.h"
 #include "mavex/core/errors.h"
 #include "mavex/core/map.h"
 #include "mavex/core/morton.h"
 #include "mavex/core/plugin.h"
-#include "block_grid_map.h"
 #include "octomap_file.h"
 
 namespace mavex::maps {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-double MsSince(Clock::time_point start) { return std::chrono::duration<double, std::milli>(Clock::now() - start).count(); }
+double MsSince(Clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
 constexpr int kEdge = 8;
 constexpr int kKeyOffset = 32768;  // OctoMap's key of the voxel at the origin
 const Eigen::Vector3i kFaces[6] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
 
 int FloorDiv(int v, int d) { return v >= 0 ? v / d : -((-v + d - 1) / d); }
 
-
 class OctomapMap final : public Map {
  public:
-  OctomapMap(const OccupancyConfig& config, const Context&) : Map(BlockGridSpecs(config)), config_(config), tree_(config.resolution_m) {  // frontier blocks are 8^3 groups here too
+  OctomapMap(const OccupancyConfig& config, const Context&)
+      : Map(BlockGridSpecs(config)),
+        config_(config),
+        tree_(config.resolution_m) {  // frontier blocks are 8^3 groups here too
     tree_.setProbHit(ProbabilityOf(static_cast<float>(config.log_odds_hit)));
     tree_.setProbMiss(ProbabilityOf(static_cast<float>(config.log_odds_miss)));
     tree_.setClampingThresMin(ProbabilityOf(static_cast<float>(config.log_odds_min)));
@@ -43,12 +47,19 @@ class OctomapMap final : public Map {
 
  private:
   octomap::OcTreeKey KeyOf(const Eigen::Vector3i& v) const {
-    return octomap::OcTreeKey(static_cast<octomap::key_type>(v.x() + kKeyOffset), static_cast<octomap::key_type>(v.y() + kKeyOffset),
+    return octomap::OcTreeKey(static_cast<octomap::key_type>(v.x() + kKeyOffset),
+                              static_cast<octomap::key_type>(v.y() + kKeyOffset),
                               static_cast<octomap::key_type>(v.z() + kKeyOffset));
   }
-  Eigen::Vector3i VoxelOf(const octomap::OcTreeKey& k) const { return Eigen::Vector3i(k[0], k[1], k[2]) - Eigen::Vector3i::Constant(kKeyOffset); }
-  Eigen::Vector3i VoxelOf(const Eigen::Vector3d& p) const { return (p / specs().resolution_m).array().floor().cast<int>(); }
-  Eigen::Vector3d Centre(const Eigen::Vector3i& v) const { return (v.cast<double>().array() + 0.5).matrix() * specs().resolution_m; }
+  Eigen::Vector3i VoxelOf(const octomap::OcTreeKey& k) const {
+    return Eigen::Vector3i(k[0], k[1], k[2]) - Eigen::Vector3i::Constant(kKeyOffset);
+  }
+  Eigen::Vector3i VoxelOf(const Eigen::Vector3d& p) const {
+    return (p / specs().resolution_m).array().floor().cast<int>();
+  }
+  Eigen::Vector3d Centre(const Eigen::Vector3i& v) const {
+    return (v.cast<double>().array() + 0.5).matrix() * specs().resolution_m;
+  }
   VoxelState StateOfVoxel(const Eigen::Vector3i& v) const {
     if ((v.array() < -kKeyOffset).any() || (v.array() >= kKeyOffset).any()) return VoxelState::kUnknown;
     const octomap::OcTreeNode* node = tree_.search(KeyOf(v));
@@ -73,8 +84,10 @@ class OctomapMap final : public Map {
           if (!config_.clear_invalid_to_max_range) continue;
           d = static_cast<float>(frame.max_range_m * 2.0);
         }
-        const Eigen::Vector3d p = frame.X_WS * (d * Eigen::Vector3d((u + 0.5 - k.cx_px) / k.fx_px, (v + 0.5 - k.cy_px) / k.fy_px, 1.0));
-        (valid ? hits : misses).push_back(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()));
+        const Eigen::Vector3d p =
+            frame.X_WS * (d * Eigen::Vector3d((u + 0.5 - k.cx_px) / k.fx_px, (v + 0.5 - k.cy_px) / k.fy_px, 1.0));
+        (valid ? hits : misses)
+            .push_back(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()));
       }
     }
     const Eigen::Vector3d o = frame.X_WS.translation();
@@ -111,7 +124,8 @@ class OctomapMap final : public Map {
       for (int y = lo.y(); y <= hi.y(); ++y) {
         for (int x = lo.x(); x <= hi.x(); ++x) {
           const Eigen::Vector3i v(x, y, z);
-          if ((Centre(v) - c).norm() > r || (v.array() < -kKeyOffset).any() || (v.array() >= kKeyOffset).any()) continue;
+          if ((Centre(v) - c).norm() > r || (v.array() < -kKeyOffset).any() || (v.array() >= kKeyOffset).any())
+            continue;
           if (!tree_.search(KeyOf(v))) tree_.updateNode(KeyOf(v), false);
         }
       }
@@ -150,21 +164,28 @@ class OctomapMap final : public Map {
   }
   VoxelState DoState(const Eigen::Vector3d& p_W) const override { return StateOfVoxel(VoxelOf(p_W)); }
 
-  RegionState DoSphereState(const Eigen::Vector3d& c, double radius) const override { return SphereStateUpTo(c, radius, VoxelState::kOccupied); }
+  RegionState DoSphereState(const Eigen::Vector3d& c, double radius) const override {
+    return SphereStateUpTo(c, radius, VoxelState::kOccupied);
+  }
   RegionState DoSweptSphereState(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double radius) const override {
-    return SweptBySpheres(a, b, radius, specs().resolution_m, [this](const Eigen::Vector3d& c, double r) { return DoSphereState(c, r); });
+    return SweptBySpheres(a, b, radius, specs().resolution_m,
+                          [this](const Eigen::Vector3d& c, double r) { return DoSphereState(c, r); });
   }
   bool DoIsSphereFree(const Eigen::Vector3d& c, double radius, UnknownSpace unknown) const override {
     return Allowed(SphereStateUpTo(c, radius, Forbidden(unknown)), unknown);
   }
-  bool DoIsSweptSphereFree(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double radius, UnknownSpace unknown) const override {
-    const auto sphere = [this](const Eigen::Vector3d& c, double r, VoxelState enough) { return SphereStateUpTo(c, r, enough); };
+  bool DoIsSweptSphereFree(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double radius,
+                           UnknownSpace unknown) const override {
+    const auto sphere = [this](const Eigen::Vector3d& c, double r, VoxelState enough) {
+      return SphereStateUpTo(c, r, enough);
+    };
     return SweptSpheresAllowed(a, b, radius, specs().resolution_m, sphere, unknown);
   }
   // Every voxel the sphere covers (SphereCoversVoxel), by OctoMap's key search, up to `enough`.
   RegionState SphereStateUpTo(const Eigen::Vector3d& c, double radius, VoxelState enough) const {
     const double r = specs().resolution_m;
-    const Eigen::Vector3i lo = VoxelOf(Eigen::Vector3d(c.array() - radius)), hi = VoxelOf(Eigen::Vector3d(c.array() + radius));
+    const Eigen::Vector3i lo = VoxelOf(Eigen::Vector3d(c.array() - radius)),
+                          hi = VoxelOf(Eigen::Vector3d(c.array() + radius));
     RegionState worst = VoxelState::kFree;
     for (int z = lo.z(); z <= hi.z(); ++z) {
       for (int y = lo.y(); y <= hi.y(); ++y) {
@@ -215,7 +236,9 @@ class OctomapMap final : public Map {
     const auto it = frontier_bits_.find(block.morton);
     if (it == frontier_bits_.end()) return voxels;
     for (int i = 0; i < 512; ++i) {
-      if (it->second[i]) voxels.push_back(Centre(kEdge * block.block_index + Eigen::Vector3i(i % kEdge, (i / kEdge) % kEdge, i / (kEdge * kEdge))));
+      if (it->second[i])
+        voxels.push_back(
+            Centre(kEdge * block.block_index + Eigen::Vector3i(i % kEdge, (i / kEdge) % kEdge, i / (kEdge * kEdge))));
     }
     return voxels;
   }
@@ -232,24 +255,28 @@ class OctomapMap final : public Map {
       WriteBinaryTree(copy, file);
       return;
     }
-    if (extension != ".ply") throw UsageError("map: cannot write '" + file.string() + "': the formats are .bt (OctoMap) and .ply");
+    if (extension != ".ply")
+      throw UsageError("map: cannot write '" + file.string() + "': the formats are .bt (OctoMap) and .ply");
     std::vector<Eigen::Vector3d> occupied;
     const double r = specs().resolution_m;
     for (auto it = tree_.begin_leafs(); it != tree_.end_leafs(); ++it) {
       if (!tree_.isNodeOccupied(*it)) continue;
       const int n = static_cast<int>(std::lround(it.getSize() / r));
-      const Eigen::Vector3d first = Eigen::Vector3d(it.getX(), it.getY(), it.getZ()) - Eigen::Vector3d::Constant(0.5 * it.getSize() - 0.5 * r);
+      const Eigen::Vector3d first =
+          Eigen::Vector3d(it.getX(), it.getY(), it.getZ()) - Eigen::Vector3d::Constant(0.5 * it.getSize() - 0.5 * r);
       for (int z = 0; z < n; ++z)
         for (int y = 0; y < n; ++y)
           for (int x = 0; x < n; ++x) occupied.push_back(first + r * Eigen::Vector3d(x, y, z));
     }
     std::ofstream out(file);
-    out << "ply\nformat ascii 1.0\nelement vertex " << occupied.size() << "\nproperty float x\nproperty float y\nproperty float z\nend_header\n";
+    out << "ply\nformat ascii 1.0\nelement vertex " << occupied.size()
+        << "\nproperty float x\nproperty float y\nproperty float z\nend_header\n";
     for (const Eigen::Vector3d& p : occupied) out << p.x() << ' ' << p.y() << ' ' << p.z() << '\n';
     if (!out) throw RuntimeError("cannot write " + file.string());
   }
   void DoLoad(const std::filesystem::path& file) override {
-    if (file.extension() != ".bt") throw UsageError("map: cannot read '" + file.string() + "': only .bt (OctoMap binary)");
+    if (file.extension() != ".bt")
+      throw UsageError("map: cannot read '" + file.string() + "': only .bt (OctoMap binary)");
     octomap::OcTree loaded(specs().resolution_m);
     if (!loaded.readBinary(file.string())) throw RuntimeError("cannot read the OctoMap file " + file.string());
     if (std::abs(loaded.getResolution() - specs().resolution_m) > 1e-9) {
@@ -263,9 +290,11 @@ class OctomapMap final : public Map {
     std::vector<Eigen::Vector3i> voxels;
     const double r = specs().resolution_m;
     for (auto it = loaded.begin_leafs(); it != loaded.end_leafs(); ++it) {
-      const float value = loaded.isNodeOccupied(*it) ? static_cast<float>(config_.log_odds_max) : static_cast<float>(config_.log_odds_min);
+      const float value = loaded.isNodeOccupied(*it) ? static_cast<float>(config_.log_odds_max)
+                                                     : static_cast<float>(config_.log_odds_min);
       const int n = static_cast<int>(std::lround(it.getSize() / r));
-      const Eigen::Vector3i first = VoxelOf(Eigen::Vector3d(it.getX(), it.getY(), it.getZ()) - Eigen::Vector3d::Constant(0.5 * it.getSize() - 0.5 * r));
+      const Eigen::Vector3i first = VoxelOf(Eigen::Vector3d(it.getX(), it.getY(), it.getZ()) -
+                                            Eigen::Vector3d::Constant(0.5 * it.getSize() - 0.5 * r));
       for (int z = 0; z < n; ++z)
         for (int y = 0; y < n; ++y)
           for (int x = 0; x < n; ++x) {

@@ -23,13 +23,17 @@ class OctreeMap final : public BlockGridMap {
   }
   RegionState DoSphereState(const Eigen::Vector3d& c, double r) const override { return tree_.SphereState(c, r); }
   RegionState DoSweptSphereState(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double r) const override {
-    return SweptBySpheres(a, b, r, grid_.resolution_m(), [this](const Eigen::Vector3d& c, double rr) { return tree_.SphereState(c, rr); });
+    return SweptBySpheres(a, b, r, grid_.resolution_m(),
+                          [this](const Eigen::Vector3d& c, double rr) { return tree_.SphereState(c, rr); });
   }
   bool DoIsSphereFree(const Eigen::Vector3d& c, double r, UnknownSpace unknown) const override {
     return Allowed(tree_.SphereState(c, r, Forbidden(unknown)), unknown);
   }
-  bool DoIsSweptSphereFree(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double r, UnknownSpace unknown) const override {
-    const auto sphere = [this](const Eigen::Vector3d& c, double rr, VoxelState enough) { return tree_.SphereState(c, rr, enough); };
+  bool DoIsSweptSphereFree(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double r,
+                           UnknownSpace unknown) const override {
+    const auto sphere = [this](const Eigen::Vector3d& c, double rr, VoxelState enough) {
+      return tree_.SphereState(c, rr, enough);
+    };
     return SweptSpheresAllowed(a, b, r, grid_.resolution_m(), sphere, unknown);
   }
   void DoMarkFree(const Eigen::Vector3d& c, double r) override {

@@ -52,7 +52,7 @@ void SummaryOctree::Update(const std::vector<Eigen::Vector3i>& touched_blocks) {
   std::vector<std::pair<std::int32_t, Eigen::Vector3i>> levels[kLevels + 1];
   ++generation_;
   for (const Eigen::Vector3i& block : touched_blocks) {
-    const Eigen::Vector3i u = block + Eigen::Vector3i::Constant(kHalfSpan);  // in [0, 2^kLevels)
+    const Eigen::Vector3i u = block + Eigen::Vector3i::Constant(kHalfSpan);     // in [0, 2^kLevels)
     if ((u.array() < 0).any() || (u.array() >= 2 * kHalfSpan).any()) continue;  // beyond the root (> 26 km at 0.1 m)
     std::int32_t index = 0;
     Eigen::Vector3i corner = Eigen::Vector3i::Zero();
@@ -79,7 +79,8 @@ void SummaryOctree::Update(const std::vector<Eigen::Vector3i>& touched_blocks) {
   }
 }
 
-void SummaryOctree::Visit(std::int32_t index, int level, const Eigen::Vector3i& corner, const Query& q, RegionState& worst) const {
+void SummaryOctree::Visit(std::int32_t index, int level, const Eigen::Vector3i& corner, const Query& q,
+                          RegionState& worst) const {
   const Eigen::Vector3d& c = q.centre_W;
   const double r = q.radius_m;
   const double block_m = kBlockEdge * grid_.resolution_m();
@@ -87,7 +88,7 @@ void SummaryOctree::Visit(std::int32_t index, int level, const Eigen::Vector3i& 
   const Eigen::Vector3d hi = lo + Eigen::Vector3d::Constant((1 << level) * block_m);
   const double voxel_m = grid_.resolution_m();
   if (!SphereMayCoverBox(c, r, lo, hi, voxel_m)) return;  // no voxel of the node is covered
-  if (index < 0) {  // nothing ever observed there
+  if (index < 0) {                                        // nothing ever observed there
     Worsen(worst, VoxelState::kUnknown);
     return;
   }
@@ -141,7 +142,8 @@ RegionState SummaryOctree::SphereState(const Eigen::Vector3d& centre_W, double r
   const Eigen::Array3d hi_blocks = ((centre_W.array() + reach) / block_m).floor() + kHalfSpan;
   RegionState worst = VoxelState::kFree;
   constexpr double kLimit = 2.0 * kHalfSpan;
-  const Query q{centre_W, radius_m, enough, lo_blocks.max(-1.0).min(kLimit).cast<int>(), hi_blocks.max(-1.0).min(kLimit).cast<int>()};
+  const Query q{centre_W, radius_m, enough, lo_blocks.max(-1.0).min(kLimit).cast<int>(),
+                hi_blocks.max(-1.0).min(kLimit).cast<int>()};
   if ((lo_blocks < 0.0).any() || (hi_blocks >= kLimit).any()) {  // beyond the root: search it all
     Visit(0, kLevels, Eigen::Vector3i::Zero(), q, worst);
     return worst;

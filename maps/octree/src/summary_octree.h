@@ -23,7 +23,8 @@ class SummaryOctree {
   void Update(const std::vector<Eigen::Vector3i>& touched_blocks);
   /// Worst state of the voxels the sphere covers, searched up to `enough` (as
   /// BlockGrid::SphereState), from the smallest node that holds the sphere.
-  RegionState SphereState(const Eigen::Vector3d& centre_W, double radius_m, VoxelState enough = VoxelState::kOccupied) const;
+  RegionState SphereState(const Eigen::Vector3d& centre_W, double radius_m,
+                          VoxelState enough = VoxelState::kOccupied) const;
 
   std::size_t node_count() const { return nodes_.size(); }
   std::size_t MemoryBytes() const { return nodes_.capacity() * sizeof(Node); }
@@ -31,7 +32,7 @@ class SummaryOctree {
  private:
   struct Node {
     std::int32_t children[8] = {-1, -1, -1, -1, -1, -1, -1, -1};  // inner children; level-1 nodes use the grid's blocks
-    float max_log_odds = 0.0f;  // over the known voxels below (0 when none)
+    float max_log_odds = 0.0f;                                    // over the known voxels below (0 when none)
     bool has_known = false;
     bool has_unknown = true;
     std::uint32_t stamp = 0;  // the Update() that last listed this node for recomputation

@@ -20,8 +20,10 @@ void ForEachPixel(const std::array<std::int64_t, 8>& q, int w, int h, F&& f) {
   }
   // Pixel x has its centre at 8 x + 4.
   const auto first = [](std::int64_t lo) { return lo <= 4 ? 0 : (lo - 4 + 7) / 8; };
-  const int px0 = static_cast<int>(std::max<std::int64_t>(0, first(x_lo))), px1 = static_cast<int>(std::min<std::int64_t>(w - 1, (x_hi - 4) >> 3));
-  const int py0 = static_cast<int>(std::max<std::int64_t>(0, first(y_lo))), py1 = static_cast<int>(std::min<std::int64_t>(h - 1, (y_hi - 4) >> 3));
+  const int px0 = static_cast<int>(std::max<std::int64_t>(0, first(x_lo))),
+            px1 = static_cast<int>(std::min<std::int64_t>(w - 1, (x_hi - 4) >> 3));
+  const int py0 = static_cast<int>(std::max<std::int64_t>(0, first(y_lo))),
+            py1 = static_cast<int>(std::min<std::int64_t>(h - 1, (y_hi - 4) >> 3));
   if (px0 > px1 || py0 > py1) return;
   std::int64_t twice_area = 0;
   for (int k = 0; k < 4; ++k) twice_area += q[2 * k] * q[2 * ((k + 1) % 4) + 1] - q[2 * ((k + 1) % 4)] * q[2 * k + 1];
@@ -51,8 +53,8 @@ constexpr int kSignOfFace[6] = {-1, 1, -1, 1, -1, 1};
 
 std::uint64_t FaceSet::Key(const VoxelFace& f) { return PackKey(f.voxel, f.face); }
 
-int Coverage(const ViewTable& t, const Map& map, const Eigen::Vector3i& voxel, int width_px, int height_px, const FaceSet* claimed,
-             CoverageScratch& scratch, std::vector<VoxelFace>* counted) {
+int Coverage(const ViewTable& t, const Map& map, const Eigen::Vector3i& voxel, int width_px, int height_px,
+             const FaceSet* claimed, CoverageScratch& scratch, std::vector<VoxelFace>* counted) {
   const Eigen::Vector3i size = t.hi - t.lo + Eigen::Vector3i::Ones();
   const std::size_t cells = static_cast<std::size_t>(size.prod());
   scratch.states.resize(cells);
@@ -119,7 +121,8 @@ int Coverage(const ViewTable& t, const Map& map, const Eigen::Vector3i& voxel, i
     across[kAxisOfFace[face.face]] += kSignOfFace[face.face];
     if ((across.array() >= t.lo.array()).all() && (across.array() <= t.hi.array()).all()) {
       const Eigen::Vector3i a = across - t.lo;
-      if (s[(static_cast<std::size_t>(a.z()) * size.y() + a.y()) * size.x() + a.x()] == VoxelState::kOccupied) continue;  // inside a surface
+      if (s[(static_cast<std::size_t>(a.z()) * size.y() + a.y()) * size.x() + a.x()] == VoxelState::kOccupied)
+        continue;  // inside a surface
     }
     for (int k = 0; k < 8; ++k) quad[k] = face.uv[k];
     bool wrote = false;
@@ -137,8 +140,9 @@ int Coverage(const ViewTable& t, const Map& map, const Eigen::Vector3i& voxel, i
   return coverage;
 }
 
-int BruteForceCoverage(const Map& map, const Eigen::Isometry3d& X_WS, const CameraIntrinsics& k, double min_range_m, double max_range_m,
-                       double max_incidence_rad, double min_face_pixels, const FaceSet* claimed, std::vector<VoxelFace>* counted) {
+int BruteForceCoverage(const Map& map, const Eigen::Isometry3d& X_WS, const CameraIntrinsics& k, double min_range_m,
+                       double max_range_m, double max_incidence_rad, double min_face_pixels, const FaceSet* claimed,
+                       std::vector<VoxelFace>* counted) {
   const double r = map.specs().resolution_m;
   const Eigen::Isometry3d X_SW = X_WS.inverse();
   const Eigen::Vector3d o = X_WS.translation();
@@ -159,8 +163,12 @@ int BruteForceCoverage(const Map& map, const Eigen::Isometry3d& X_WS, const Came
   std::vector<std::uint8_t> masks(states.size());
   map.StatesInBox(lo, size, states.data());
   map.ObservedFacesInBox(lo, size, masks.data());
-  const auto at = [&](const Eigen::Vector3i& v) { return (static_cast<std::size_t>(v.z() - lo.z()) * size.y() + (v.y() - lo.y())) * size.x() + (v.x() - lo.x()); };
-  const auto inside = [&](const Eigen::Vector3i& v) { return (v.array() >= lo.array()).all() && (v.array() <= hi.array()).all(); };
+  const auto at = [&](const Eigen::Vector3i& v) {
+    return (static_cast<std::size_t>(v.z() - lo.z()) * size.y() + (v.y() - lo.y())) * size.x() + (v.x() - lo.x());
+  };
+  const auto inside = [&](const Eigen::Vector3i& v) {
+    return (v.array() >= lo.array()).all() && (v.array() <= hi.array()).all();
+  };
 
   struct Face {
     VoxelFace id;
@@ -205,7 +213,8 @@ int BruteForceCoverage(const Map& map, const Eigen::Isometry3d& X_WS, const Came
           }
           if (!front) continue;
           double twice_area = 0.0;
-          for (int c = 0; c < 4; ++c) twice_area += uv[2 * c] * uv[2 * ((c + 1) % 4) + 1] - uv[2 * ((c + 1) % 4)] * uv[2 * c + 1];
+          for (int c = 0; c < 4; ++c)
+            twice_area += uv[2 * c] * uv[2 * ((c + 1) % 4) + 1] - uv[2 * ((c + 1) % 4)] * uv[2 * c + 1];
           const Eigen::Vector3d c_S = X_SW * centre;
           const double cu = k.fx_px * c_S.x() / c_S.z() + k.cx_px, cv = k.fy_px * c_S.y() / c_S.z() + k.cy_px;
           const Eigen::Vector3d ray = (centre - o).normalized();
@@ -220,7 +229,8 @@ int BruteForceCoverage(const Map& map, const Eigen::Isometry3d& X_WS, const Came
           for (int c = 0; c < 8; ++c) quad[c] = std::llround(uv[c] * 8.0);
           ForEachPixel(quad, w, h, [&](std::size_t p) {
             const double u = static_cast<double>(p % w) + 0.5, vv = static_cast<double>(p / w) + 0.5;
-            const Eigen::Vector3d d = X_WS.linear() * Eigen::Vector3d((u - k.cx_px) / k.fx_px, (vv - k.cy_px) / k.fy_px, 1.0);
+            const Eigen::Vector3d d =
+                X_WS.linear() * Eigen::Vector3d((u - k.cx_px) / k.fx_px, (vv - k.cy_px) / k.fy_px, 1.0);
             if (std::abs(d[axis]) < 1e-12) return;
             const double t = (plane - o[axis]) / d[axis];
             if (t > 0.0 && t < depth[p]) depth[p] = t, owner[p] = index;

@@ -38,8 +38,8 @@ class FaceSet {
 struct CoverageScratch {
   std::vector<VoxelState> states;
   std::vector<std::uint8_t> masks;
-  std::vector<std::uint32_t> visible;   // per table node: the generation that found it visible
-  std::vector<std::uint32_t> written;   // per pixel: the generation that wrote it
+  std::vector<std::uint32_t> visible;  // per table node: the generation that found it visible
+  std::vector<std::uint32_t> written;  // per pixel: the generation that wrote it
   std::uint32_t generation = 0;
 };
 
@@ -57,13 +57,12 @@ int Coverage(const ViewTable& table, const Map& map, const Eigen::Vector3i& voxe
              const FaceSet* claimed, CoverageScratch& scratch, std::vector<VoxelFace>* counted = nullptr);
 
 /// The definition by brute force, for tests and benchmarks: every face of an occupied voxel of
-/// V_psi (centre in the frustum and the range) whose neighbour across it is not occupied, rasterised with its true depth
-/// per pixel (the face's plane on the pixel centre's ray) into a z-buffer; the faces that own a
-/// pixel, whose centre lies in the image and the range, seen at an incidence <= max_incidence
-/// and with a projected area >= min_face_pixels, not marked observed in the map and not in
-/// `claimed`, count.
-int BruteForceCoverage(const Map& map, const Eigen::Isometry3d& X_WS, const CameraIntrinsics& intrinsics, double min_range_m,
-                       double max_range_m, double max_incidence_rad, double min_face_pixels, const FaceSet* claimed,
-                       std::vector<VoxelFace>* counted = nullptr);
+/// V_psi (centre in the frustum and the range) whose neighbour across it is not occupied, rasterised with its true
+/// depth per pixel (the face's plane on the pixel centre's ray) into a z-buffer; the faces that own a pixel, whose
+/// centre lies in the image and the range, seen at an incidence <= max_incidence and with a projected area >=
+/// min_face_pixels, not marked observed in the map and not in `claimed`, count.
+int BruteForceCoverage(const Map& map, const Eigen::Isometry3d& X_WS, const CameraIntrinsics& intrinsics,
+                       double min_range_m, double max_range_m, double max_incidence_rad, double min_face_pixels,
+                       const FaceSet* claimed, std::vector<VoxelFace>* counted = nullptr);
 
 }  // namespace mavex::lattice

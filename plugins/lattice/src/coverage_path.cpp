@@ -13,17 +13,25 @@ namespace mavex::lattice {
 namespace {
 
 using Status = PlanResult::Status;
-double Seconds(std::chrono::steady_clock::time_point since) { return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count(); }
+double Seconds(std::chrono::steady_clock::time_point since) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
+}
 
 }  // namespace
 
-CoveragePlanner::CoveragePlanner(const LatticeCoverageConfig& config, const LatticeSetup& setup, const Vehicle& vehicle, const Map& map,
-                                 Utility& utility, std::uint64_t seed)
-    : config_(config), vehicle_(vehicle), utility_(utility), lattice_(setup, vehicle), collision_(lattice_, map), rng_(seed) {}
+CoveragePlanner::CoveragePlanner(const LatticeCoverageConfig& config, const LatticeSetup& setup, const Vehicle& vehicle,
+                                 const Map& map, Utility& utility, std::uint64_t seed)
+    : config_(config),
+      vehicle_(vehicle),
+      utility_(utility),
+      lattice_(setup, vehicle),
+      collision_(lattice_, map),
+      rng_(seed) {}
 
 // Dijkstra backwards: the least flight time from each state to `goal` (predecessors by the
 // primitives that lead into a state), up to `bound` s.
-std::unordered_map<LatticeKey, double> CoveragePlanner::CostsTo(const LatticeState& goal, double bound, const StopCondition& stop) {
+std::unordered_map<LatticeKey, double> CoveragePlanner::CostsTo(const LatticeState& goal, double bound,
+                                                                const StopCondition& stop) {
   BestFirstSearch search;
   search.AddStart(goal.key(), 0.0);
   std::unordered_map<LatticeKey, double> to;
@@ -65,8 +73,9 @@ PlanResult CoveragePlanner::Plan(const PlanRequest& request, const StopCondition
   const std::optional<Eigen::Vector3i> at = collision_.FreeStateAt(request.goal_W.position_W);
   if (!at) {
     result.status = Status::kGoalBlocked;
-    result.message = lattice_.InLattice(lattice_.Nearest(request.goal_W.position_W)) ? "the goal's lattice state is not free"
-                                                                                       : "the goal is off the lattice (bounds, levels)";
+    result.message = lattice_.InLattice(lattice_.Nearest(request.goal_W.position_W))
+                         ? "the goal's lattice state is not free"
+                         : "the goal is off the lattice (bounds, levels)";
     return result;
   }
   const LatticeState goal{*at, heading};
@@ -90,7 +99,8 @@ PlanResult CoveragePlanner::Plan(const PlanRequest& request, const StopCondition
     }
     if (s->key == goal.key()) {
       l_min = s->cost;
-      budget = std::isfinite(request.length_budget_m) ? request.length_budget_m / vehicle_.specs().max_speed_mps : config_.kappa * l_min;
+      budget = std::isfinite(request.length_budget_m) ? request.length_budget_m / vehicle_.specs().max_speed_mps
+                                                      : config_.kappa * l_min;
     }
   }
   if (l_min < 0.0) {
@@ -99,7 +109,11 @@ PlanResult CoveragePlanner::Plan(const PlanRequest& request, const StopCondition
     return result;
   }
   const Path shortest = forward.PathTo(goal.key());
-  if (budget < l_min) return Finish(shortest, request.goal_W, 0.0, "the budget " + FormatNumber(budget) + " s is below l_min " + FormatNumber(l_min) + " s: the shortest path", start_time);
+  if (budget < l_min)
+    return Finish(
+        shortest, request.goal_W, 0.0,
+        "the budget " + FormatNumber(budget) + " s is below l_min " + FormatNumber(l_min) + " s: the shortest path",
+        start_time);
 
   // The ellipse l(a, s) + l(s, b) <= B, less the goal, drawn without replacement.
   const std::unordered_map<LatticeKey, double> to = CostsTo(goal, budget, stop);
@@ -113,7 +127,9 @@ PlanResult CoveragePlanner::Plan(const PlanRequest& request, const StopCondition
     std::swap(ellipse[i], ellipse[i + std::uniform_int_distribution<std::size_t>(0, ellipse.size() - 1 - i)(rng_)]);
   }
   ellipse.resize(std::min<std::size_t>(ellipse.size(), static_cast<std::size_t>(config_.samples)));
-  if (ellipse.empty()) return Finish(shortest, request.goal_W, 0.0, "no lattice state within the budget's ellipse: the shortest path", start_time);
+  if (ellipse.empty())
+    return Finish(shortest, request.goal_W, 0.0, "no lattice state within the budget's ellipse: the shortest path",
+                  start_time);
 
   // Weights: C(s_i | s_1 .. s_{i-1}), the modular surrogate.
   Utility& objective = request.objective && request.objective->specs().marginal ? *request.objective : utility_;
@@ -147,18 +163,22 @@ PlanResult CoveragePlanner::Plan(const PlanRequest& request, const StopCondition
     }
   }
   instance.budget = budget;
-  if (const std::string why = instance.Check(); !why.empty()) throw std::logic_error("lattice_coverage: a malformed instance: " + why);
+  if (const std::string why = instance.Check(); !why.empty())
+    throw std::logic_error("lattice_coverage: a malformed instance: " + why);
   if (config_.record_dir) {
-    const std::filesystem::path file = std::filesystem::path(*config_.record_dir) / ("instance-" + std::to_string(++recorded_) + ".json");
+    const std::filesystem::path file =
+        std::filesystem::path(*config_.record_dir) / ("instance-" + std::to_string(++recorded_) + ".json");
     std::filesystem::create_directories(file.parent_path());
     std::ofstream(file) << InstanceToJson(instance);
   }
   OrienteeringSolution solution = SolveOrienteeringHeuristic(instance);
   std::string solved = "heuristic";
   if (config_.solver == "cbc") {
-    const MipSolution mip = SolveOrienteeringMip(instance, solution, MipOptions{config_.cbc_max_nodes, config_.cbc_time_limit_s});
+    const MipSolution mip =
+        SolveOrienteeringMip(instance, solution, MipOptions{config_.cbc_max_nodes, config_.cbc_time_limit_s});
     solution = mip.solution;
-    solved = "cbc (bound " + FormatNumber(std::round(mip.bound)) + ", " + std::to_string(mip.nodes) + " nodes" + (mip.optimal ? ", optimal)" : ")");
+    solved = "cbc (bound " + FormatNumber(std::round(mip.bound)) + ", " + std::to_string(mip.nodes) + " nodes" +
+             (mip.optimal ? ", optimal)" : ")");
   }
 
   // Fly it: shortest lattice paths between the route's states; while that is over the budget
@@ -176,7 +196,9 @@ PlanResult CoveragePlanner::Plan(const PlanRequest& request, const StopCondition
     }
     if (flown && vehicle_.PathTimeS(path) <= budget + 1e-9) {
       return Finish(path, request.goal_W, solution.objective,
-                    "through " + std::to_string(solution.route.size() - 2) + " of " + std::to_string(ellipse.size()) + " drawn states by " + solved, start_time);
+                    "through " + std::to_string(solution.route.size() - 2) + " of " + std::to_string(ellipse.size()) +
+                        " drawn states by " + solved,
+                    start_time);
     }
     std::size_t drop = 1;
     double least = std::numeric_limits<double>::infinity();
@@ -189,14 +211,16 @@ PlanResult CoveragePlanner::Plan(const PlanRequest& request, const StopCondition
     solution.objective -= instance.weight[solution.route[drop]];
     solution.route.erase(solution.route.begin() + static_cast<std::ptrdiff_t>(drop));
   }
-  return Finish(shortest, request.goal_W, 0.0, "no drawn state fits the budget when flown: the shortest path", start_time);
+  return Finish(shortest, request.goal_W, 0.0, "no drawn state fits the budget when flown: the shortest path",
+                start_time);
 }
 
 PlanResult CoveragePlanner::Finish(const Path& path, const Pose& goal_W, double objective, const std::string& how,
                                    std::chrono::steady_clock::time_point start) const {
   PlanResult r;
   r.path_W = path;
-  r.status = JoinGoal(r.path_W, goal_W, collision_.map(), lattice_.setup().safety_radius_m) ? Status::kFound : Status::kPartial;
+  r.status = JoinGoal(r.path_W, goal_W, collision_.map(), lattice_.setup().safety_radius_m) ? Status::kFound
+                                                                                            : Status::kPartial;
   r.cost_s = vehicle_.PathTimeS(r.path_W);
   r.objective = objective;
   r.message = "coverage path " + how + ": objective " + FormatNumber(std::round(objective)) + " faces, " +

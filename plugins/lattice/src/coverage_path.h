@@ -6,8 +6,8 @@
 // orienteering problem over them solved (orienteering.h), and the route flown along shortest
 // lattice paths between its states. The algorithm alone (the `lattice_coverage` plugin is glue).
 #include <chrono>
-#include <optional>
 #include <cstdint>
+#include <optional>
 #include <random>
 #include <string>
 #include <unordered_map>
@@ -33,13 +33,23 @@ struct LatticeCoverageConfig {
   void Visit(V& v) {
     lattice.Visit(v);
     v("utility", utility, "the entry of `utilities:` giving C(s | S), a marginal utility (type zbuffer_coverage)");
-    v("kappa", kappa, "path budget B = kappa l_min(a, b), the least flight time to the goal (seed 000: 1.5); PlanRequest::length_budget_m, when set, is read as a flight time at full speed").AtLeast(1.0);
-    v("samples", samples, "N: lattice states drawn from the budget's ellipse and weighted (the modular surrogate)").Within(1, 10000);
-    v("solver", solver, "orienteering solver: heuristic (insertion, 2-opt, swaps); cbc (the MIP with COIN-OR CBC, warm-started by the heuristic)").OneOf({"heuristic", "cbc"});
+    v("kappa", kappa,
+      "path budget B = kappa l_min(a, b), the least flight time to the goal (seed 000: 1.5); "
+      "PlanRequest::length_budget_m, when set, is read as a flight time at full speed")
+        .AtLeast(1.0);
+    v("samples", samples, "N: lattice states drawn from the budget's ellipse and weighted (the modular surrogate)")
+        .Within(1, 10000);
+    v("solver", solver,
+      "orienteering solver: heuristic (insertion, 2-opt, swaps); cbc (the MIP with COIN-OR CBC, warm-started by the "
+      "heuristic)")
+        .OneOf({"heuristic", "cbc"});
     v("cbc_max_nodes", cbc_max_nodes, "cbc: branch-and-bound nodes at most (deterministic)").AtLeast(0);
-    v("cbc_time_limit_s", cbc_time_limit_s, "cbc: wall-clock limit, s (seed 000: 3 s); where it binds, results depend on the machine").Positive();
+    v("cbc_time_limit_s", cbc_time_limit_s,
+      "cbc: wall-clock limit, s (seed 000: 3 s); where it binds, results depend on the machine")
+        .Positive();
     v("max_states", max_states, "lattice states settled per search at most").AtLeast(1);
-    v("record_dir", record_dir, "write each orienteering instance solved here as instance-<n>.json (for mavex bench orienteering; null: none)");
+    v("record_dir", record_dir,
+      "write each orienteering instance solved here as instance-<n>.json (for mavex bench orienteering; null: none)");
   }
 };
 
@@ -47,8 +57,8 @@ struct LatticeCoverageConfig {
 /// sequence is the seed's).
 class CoveragePlanner {
  public:
-  CoveragePlanner(const LatticeCoverageConfig& config, const LatticeSetup& setup, const Vehicle& vehicle, const Map& map, Utility& utility,
-                  std::uint64_t seed);
+  CoveragePlanner(const LatticeCoverageConfig& config, const LatticeSetup& setup, const Vehicle& vehicle,
+                  const Map& map, Utility& utility, std::uint64_t seed);
   /// kGoalBlocked (goal state not free or off the lattice), kStartBlocked, kNoPath, kStopped;
   /// else kFound with the coverage path, or the shortest path when the budget is below l_min,
   /// no state lies in the ellipse or none fits when flown (the message says which). objective:

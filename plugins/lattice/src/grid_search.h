@@ -23,13 +23,17 @@ constexpr int kKeyCoordinateBits = 19;
 constexpr std::int64_t kKeyOffset = std::int64_t{1} << (kKeyCoordinateBits - 1);
 
 inline LatticeKey PackKey(const Eigen::Vector3i& i, int layer = 0) {
-  const auto field = [](int v) { return static_cast<std::uint64_t>(v + kKeyOffset) & ((std::uint64_t{1} << kKeyCoordinateBits) - 1); };
+  const auto field = [](int v) {
+    return static_cast<std::uint64_t>(v + kKeyOffset) & ((std::uint64_t{1} << kKeyCoordinateBits) - 1);
+  };
   return field(i.x()) | field(i.y()) << kKeyCoordinateBits | field(i.z()) << (2 * kKeyCoordinateBits) |
          static_cast<std::uint64_t>(layer) << (3 * kKeyCoordinateBits);
 }
 inline Eigen::Vector3i KeyIndex(LatticeKey key) {
   const auto field = [&](int n) {
-    return static_cast<int>(static_cast<std::int64_t>((key >> (n * kKeyCoordinateBits)) & ((std::uint64_t{1} << kKeyCoordinateBits) - 1)) - kKeyOffset);
+    return static_cast<int>(
+        static_cast<std::int64_t>((key >> (n * kKeyCoordinateBits)) & ((std::uint64_t{1} << kKeyCoordinateBits) - 1)) -
+        kKeyOffset);
   };
   return {field(0), field(1), field(2)};
 }
@@ -69,7 +73,8 @@ class BestFirstSearch {
   /// Relaxes the edges of a settled node: `neighbours(key, emit)` calls emit(next_key, edge_cost).
   template <class Neighbours>
   void Expand(const Settled& settled, Neighbours&& neighbours) {
-    neighbours(settled.key, [&](LatticeKey next, double edge_cost) { Relax(next, settled.cost + edge_cost, settled.key); });
+    neighbours(settled.key,
+               [&](LatticeKey next, double edge_cost) { Relax(next, settled.cost + edge_cost, settled.key); });
   }
   /// Pop() then Expand(): the next node in order, expanded.
   template <class Neighbours>
@@ -123,7 +128,8 @@ class BestFirstSearch {
 /// that `free(a, b)` connects, else the next one. With `keep_first_hop`, the first segment is kept
 /// as searched (it leaves the vehicle's own position, which need not pass the check).
 template <class Point, class Free>
-std::vector<Point> ShortcutPath(const std::vector<Point>& points, Free&& free, std::size_t lookahead = 0, bool keep_first_hop = false) {
+std::vector<Point> ShortcutPath(const std::vector<Point>& points, Free&& free, std::size_t lookahead = 0,
+                                bool keep_first_hop = false) {
   if (points.size() <= 2) return points;
   std::vector<Point> kept{points.front()};
   std::size_t i = 0;

@@ -9,14 +9,16 @@
 
 namespace mavex::lattice {
 
-std::unordered_map<LatticeKey, OnFrontier> FrontierStates(const StateLattice& lattice, const Map& map, const Aabb& bounds_W,
-                                                        const GoalRequest& request, int min_frontier_voxels, double reach_m) {
+std::unordered_map<LatticeKey, OnFrontier> FrontierStates(const StateLattice& lattice, const Map& map,
+                                                          const Aabb& bounds_W, const GoalRequest& request,
+                                                          int min_frontier_voxels, double reach_m) {
   const double h = lattice.setup().spacing_m;
   const int n = static_cast<int>(std::ceil(reach_m / h));
   std::unordered_map<LatticeKey, std::uint64_t> cells;  // lattice positions nearest to frontier voxels
   for (const FrontierBlock& block : map.FrontierBlocks()) {
     if (block.frontier_voxels < min_frontier_voxels) continue;
-    if (std::binary_search(request.blacklisted_blocks.begin(), request.blacklisted_blocks.end(), block.morton)) continue;
+    if (std::binary_search(request.blacklisted_blocks.begin(), request.blacklisted_blocks.end(), block.morton))
+      continue;
     for (const Eigen::Vector3d& voxel : map.FrontierVoxels(block)) {
       if (!bounds_W.Contains(voxel) || !FacesUnknownInBounds(map, voxel, bounds_W)) continue;
       const auto [it, inserted] = cells.try_emplace(PackKey(lattice.Nearest(voxel)), block.morton);
@@ -33,7 +35,8 @@ std::unordered_map<LatticeKey, OnFrontier> FrontierStates(const StateLattice& la
           const Eigen::Vector3i i = c + Eigen::Vector3i(dx, dy, dz);
           if (d > reach_m || !lattice.InLattice(i)) continue;
           const auto [it, inserted] = states.try_emplace(PackKey(i), OnFrontier{d, morton});
-          if (!inserted && (d < it->second.distance_m || (d == it->second.distance_m && morton < it->second.block))) it->second = OnFrontier{d, morton};
+          if (!inserted && (d < it->second.distance_m || (d == it->second.distance_m && morton < it->second.block)))
+            it->second = OnFrontier{d, morton};
         }
       }
     }
@@ -41,14 +44,17 @@ std::unordered_map<LatticeKey, OnFrontier> FrontierStates(const StateLattice& la
   return states;
 }
 
-double NarrowRadiusM(const LatticeGainConfig& config, const std::string& block, const VehicleSpecs& vehicle, double resolution_m) {
+double NarrowRadiusM(const LatticeGainConfig& config, const std::string& block, const VehicleSpecs& vehicle,
+                     double resolution_m) {
   const double planning = vehicle.PlanningRadiusM(resolution_m);
   const double r = config.narrow_radius_m.value_or(SphereRadiusForClearance(vehicle.body_radius_m, resolution_m));
   if (r == 0.0) return 0.0;
   if (r >= planning) {
     if (!config.narrow_radius_m) return 0.0;  // the body's clearance is the planning radius: nothing narrower to try
-    throw ConfigError(block + ".narrow_radius_m: " + FormatNumber(r) + " m is not below the planning radius " + FormatNumber(planning) +
-                      " m (vehicle.safety_radius_m, or the body's clearance on this map); set a smaller radius, or 0 for no narrow search");
+    throw ConfigError(block + ".narrow_radius_m: " + FormatNumber(r) + " m is not below the planning radius " +
+                      FormatNumber(planning) +
+                      " m (vehicle.safety_radius_m, or the body's clearance on this map); set a smaller radius, or 0 "
+                      "for no narrow search");
   }
   return r;
 }
@@ -72,9 +78,10 @@ struct Pass {
 // settles; `goal_radius_m` > 0: only states whose sphere of that radius is free are evaluated.
 // `gains` keeps I by view (voxel and heading) across the passes of one selection: the map is
 // the same, so a view the first pass evaluated is not evaluated again.
-Pass Evaluate(const LatticeGainConfig& config, const StateLattice& lattice, LatticeCollision& collision, const GainTools& tools, const Map& map,
-              const std::unordered_map<LatticeKey, OnFrontier>& frontier, const GoalRequest& request, const StopCondition& stop,
-              double goal_radius_m, std::unordered_map<LatticeKey, double>& gains) {
+Pass Evaluate(const LatticeGainConfig& config, const StateLattice& lattice, LatticeCollision& collision,
+              const GainTools& tools, const Map& map, const std::unordered_map<LatticeKey, OnFrontier>& frontier,
+              const GoalRequest& request, const StopCondition& stop, double goal_radius_m,
+              std::unordered_map<LatticeKey, double>& gains) {
   Pass pass;
   collision.Reset();
   pass.search = std::make_unique<LatticeSearch>(lattice, collision, tools.vehicle, request.current_W);
@@ -106,8 +113,10 @@ Pass Evaluate(const LatticeGainConfig& config, const StateLattice& lattice, Latt
         YawDistance(view.view_W.yaw_rad, request.current_W.yaw_rad) < 0.1) {
       continue;
     }
-    if (goal_radius_m > 0.0 && !map.IsSphereFree(view.view_W.position_W, goal_radius_m, UnknownSpace::kBlocked)) continue;
-    if (!pass.scored.empty() && static_cast<int>(evaluated) >= config.max_evaluations) break;  // (never before a candidate)
+    if (goal_radius_m > 0.0 && !map.IsSphereFree(view.view_W.position_W, goal_radius_m, UnknownSpace::kBlocked))
+      continue;
+    if (!pass.scored.empty() && static_cast<int>(evaluated) >= config.max_evaluations)
+      break;  // (never before a candidate)
     const auto [known, fresh] = gains.try_emplace(PackKey(lattice.VoxelAt(view.view_W.position_W), state.heading), 0.0);
     if (fresh) known->second = tools.utility.Evaluate(view).value;
     const double gain = known->second;
@@ -123,8 +132,8 @@ Pass Evaluate(const LatticeGainConfig& config, const StateLattice& lattice, Latt
     best = std::max(best, c.utility);
     pass.scored.push_back({c, s->key});
   }
-  pass.summary = std::to_string(evaluated) + " frontier states evaluated of " + std::to_string(search.search().settled()) + " settled" +
-                 (bounded ? " (stopped by the bound)" : "");
+  pass.summary = std::to_string(evaluated) + " frontier states evaluated of " +
+                 std::to_string(search.search().settled()) + " settled" + (bounded ? " (stopped by the bound)" : "");
   return pass;
 }
 
@@ -135,8 +144,8 @@ GoalResult SelectByGain(const LatticeGainConfig& config, const GainTools& tools,
   GoalResult result;
   tools.utility.Observed(request.current_W);  // the mission's latest frame is from here
   const std::unordered_map<LatticeKey, OnFrontier> frontier = FrontierStates(
-    tools.lattice, map, bounds_W, request, config.min_frontier_voxels.value_or(request.min_frontier_voxels),
-    config.frontier_reach_m.value_or(tools.lattice.setup().safety_radius_m + tools.lattice.setup().spacing_m));
+      tools.lattice, map, bounds_W, request, config.min_frontier_voxels.value_or(request.min_frontier_voxels),
+      config.frontier_reach_m.value_or(tools.lattice.setup().safety_radius_m + tools.lattice.setup().spacing_m));
   if (frontier.empty()) {
     result.status = GoalResult::Status::kExhausted;
     result.message = "no lattice state lies near a usable frontier voxel";
@@ -148,9 +157,12 @@ GoalResult SelectByGain(const LatticeGainConfig& config, const GainTools& tools,
   std::string summary = pass.summary;
   if (pass.scored.empty() && !pass.stopped && tools.narrow_lattice) {
     const double R = tools.lattice.setup().safety_radius_m;
-    Pass second = Evaluate(config, *tools.narrow_lattice, *tools.narrow_collision, tools, map, frontier, request, stop, R, gains);
+    Pass second =
+        Evaluate(config, *tools.narrow_lattice, *tools.narrow_collision, tools, map, frontier, request, stop, R, gains);
     started = started || second.search->started();
-    summary += "; at the narrow radius " + FormatNumber(std::round(tools.narrow_lattice->setup().safety_radius_m * 1000.0) / 1000.0) + " m: " + second.summary;
+    summary += "; at the narrow radius " +
+               FormatNumber(std::round(tools.narrow_lattice->setup().safety_radius_m * 1000.0) / 1000.0) +
+               " m: " + second.summary;
     narrow = !second.scored.empty();
     if (narrow || second.stopped) pass = std::move(second);
   }
@@ -165,9 +177,12 @@ GoalResult SelectByGain(const LatticeGainConfig& config, const GainTools& tools,
     result.message = "no reachable lattice state near a frontier sees unknown space: " + summary;
     return result;
   }
-  std::stable_sort(scored.begin(), scored.end(), [](const ScoredState& a, const ScoredState& b) { return a.candidate.utility > b.candidate.utility; });
+  std::stable_sort(scored.begin(), scored.end(), [](const ScoredState& a, const ScoredState& b) {
+    return a.candidate.utility > b.candidate.utility;
+  });
   const ScoredState& chosen = scored.front();
-  for (std::size_t i = 0; i < scored.size() && static_cast<int>(i) < config.recorded_candidates; ++i) result.candidates.push_back(scored[i].candidate);
+  for (std::size_t i = 0; i < scored.size() && static_cast<int>(i) < config.recorded_candidates; ++i)
+    result.candidates.push_back(scored[i].candidate);
 
   PlanResult plan;
   std::string how;

@@ -31,16 +31,31 @@ struct LatticeGainConfig {
   void Visit(V& v) {
     lattice.Visit(v);
     v("utility", utility, "the entry of `utilities:` giving I(s) and its bound max(I) (type lattice_info_gain)");
-    v("lambda_per_s", lambda_per_s, "lambda of U1 = I exp(-lambda l), 1/s (l: flight time); chosen by the sweep in docs/results/heng2015.md").NonNegative();
-    v("min_gain_fraction", min_gain_fraction, "a state seeing fewer unknown voxels than this fraction of max(I) is no candidate").Within(0.0, 1.0);
-    v("min_frontier_voxels", min_frontier_voxels, "blocks with fewer frontier voxels are ignored; null: mission.min_frontier_voxels");
-    v("frontier_reach_m", frontier_reach_m, "a state is on a frontier when the lattice position nearest to a usable frontier voxel (levels clamped) lies this close, m (null: planning radius + 1 spacing)").Positive();
+    v("lambda_per_s", lambda_per_s,
+      "lambda of U1 = I exp(-lambda l), 1/s (l: flight time); chosen by the sweep in docs/results/heng2015.md")
+        .NonNegative();
+    v("min_gain_fraction", min_gain_fraction,
+      "a state seeing fewer unknown voxels than this fraction of max(I) is no candidate")
+        .Within(0.0, 1.0);
+    v("min_frontier_voxels", min_frontier_voxels,
+      "blocks with fewer frontier voxels are ignored; null: mission.min_frontier_voxels");
+    v("frontier_reach_m", frontier_reach_m,
+      "a state is on a frontier when the lattice position nearest to a usable frontier voxel (levels clamped) lies "
+      "this close, m (null: planning radius + 1 spacing)")
+        .Positive();
     v("max_states", max_states, "lattice states settled per selection at most").AtLeast(1);
-    v("max_evaluations", max_evaluations, "frontier states evaluated per selection at most once one is a candidate, nearest first; then the best so far wins (bounds planning time; the paper has none)").AtLeast(1);
+    v("max_evaluations", max_evaluations,
+      "frontier states evaluated per selection at most once one is a candidate, nearest first; then the best so far "
+      "wins (bounds planning time; the paper has none)")
+        .AtLeast(1);
     v("recorded_candidates", recorded_candidates, "the best evaluated states kept in iterations.csv").Within(1, 10000);
-    v("narrow_radius_m", narrow_radius_m, "when no frontier state is reachable at the planning radius, the lattice is searched again at this smaller one, m, "
-      "for a way through a passage the map has narrowed (a door whose jambs were seen late); the goal still fits the planning radius "
-      "(null: the body's clearance, vehicle.body_radius_m + (sqrt 3 / 2) resolution; 0: off)").NonNegative();
+    v("narrow_radius_m", narrow_radius_m,
+      "when no frontier state is reachable at the planning radius, the lattice is searched again at this smaller one, "
+      "m, "
+      "for a way through a passage the map has narrowed (a door whose jambs were seen late); the goal still fits the "
+      "planning radius "
+      "(null: the body's clearance, vehicle.body_radius_m + (sqrt 3 / 2) resolution; 0: off)")
+        .NonNegative();
   }
 };
 
@@ -53,8 +68,9 @@ struct OnFrontier {
   double distance_m;
   std::uint64_t block;
 };
-std::unordered_map<LatticeKey, OnFrontier> FrontierStates(const StateLattice& lattice, const Map& map, const Aabb& bounds_W,
-                                                          const GoalRequest& request, int min_frontier_voxels, double reach_m);
+std::unordered_map<LatticeKey, OnFrontier> FrontierStates(const StateLattice& lattice, const Map& map,
+                                                          const Aabb& bounds_W, const GoalRequest& request,
+                                                          int min_frontier_voxels, double reach_m);
 
 /// What the selection uses besides the map.
 struct GainTools {
@@ -72,7 +88,8 @@ struct GainTools {
 /// The radius of the narrow search a config asks for on a map of this resolution (0: none):
 /// narrow_radius_m, else the body's clearance sphere; ConfigError naming `block` when it is not
 /// below the planning radius.
-double NarrowRadiusM(const LatticeGainConfig& config, const std::string& block, const VehicleSpecs& vehicle, double resolution_m);
+double NarrowRadiusM(const LatticeGainConfig& config, const std::string& block, const VehicleSpecs& vehicle,
+                     double resolution_m);
 
 /// One selection: kExhausted when no state near a frontier is reachable with a gain of at least
 /// min_gain_fraction max(I); the chosen state's path from the planner (the lattice's own path

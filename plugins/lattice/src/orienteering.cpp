@@ -11,12 +11,16 @@ namespace mavex::lattice {
 std::string OrienteeringInstance::Check() const {
   const int n = size();
   if (n < 2) return "an instance needs its two ends";
-  if (static_cast<int>(cost.size()) != n) return "the cost matrix has " + std::to_string(cost.size()) + " rows for " + std::to_string(n) + " nodes";
+  if (static_cast<int>(cost.size()) != n)
+    return "the cost matrix has " + std::to_string(cost.size()) + " rows for " + std::to_string(n) + " nodes";
   for (int i = 0; i < n; ++i) {
-    if (static_cast<int>(cost[i].size()) != n) return "cost row " + std::to_string(i) + " has " + std::to_string(cost[i].size()) + " entries";
-    if (!std::isfinite(weight[i]) || weight[i] < 0.0) return "weight " + std::to_string(i) + " is negative or not finite";
+    if (static_cast<int>(cost[i].size()) != n)
+      return "cost row " + std::to_string(i) + " has " + std::to_string(cost[i].size()) + " entries";
+    if (!std::isfinite(weight[i]) || weight[i] < 0.0)
+      return "weight " + std::to_string(i) + " is negative or not finite";
     for (int j = 0; j < n; ++j) {
-      if (!std::isfinite(cost[i][j]) || cost[i][j] < 0.0) return "cost " + std::to_string(i) + "," + std::to_string(j) + " is negative or not finite";
+      if (!std::isfinite(cost[i][j]) || cost[i][j] < 0.0)
+        return "cost " + std::to_string(i) + "," + std::to_string(j) + " is negative or not finite";
     }
   }
   if (!(budget >= cost[0][n - 1])) return "the budget is below the cost of going straight to the end";
@@ -45,7 +49,8 @@ OrienteeringInstance InstanceFromJson(const std::string& text, const std::string
     in.cost = j.at("costs").get<std::vector<std::vector<double>>>();
     in.budget = j.at("budget").get<double>();
   } catch (const nlohmann::json::exception& e) {
-    throw std::runtime_error(source + ": not an orienteering instance ({\"weights\", \"costs\", \"budget\"}): " + e.what());
+    throw std::runtime_error(source +
+                             ": not an orienteering instance ({\"weights\", \"costs\", \"budget\"}): " + e.what());
   }
   if (const std::string why = in.Check(); !why.empty()) throw std::runtime_error(source + ": " + why);
   return in;
@@ -68,13 +73,15 @@ void TwoOpt(const OrienteeringInstance& instance, std::vector<int>& route) {
     improved = false;
     for (std::size_t i = 1; i + 2 < route.size(); ++i) {
       for (std::size_t j = i + 1; j + 1 < route.size(); ++j) {
-        std::reverse(route.begin() + static_cast<std::ptrdiff_t>(i), route.begin() + static_cast<std::ptrdiff_t>(j) + 1);
+        std::reverse(route.begin() + static_cast<std::ptrdiff_t>(i),
+                     route.begin() + static_cast<std::ptrdiff_t>(j) + 1);
         const double c = RouteCost(instance, route);
         if (c < best - 1e-12) {
           best = c;
           improved = true;
         } else {
-          std::reverse(route.begin() + static_cast<std::ptrdiff_t>(i), route.begin() + static_cast<std::ptrdiff_t>(j) + 1);
+          std::reverse(route.begin() + static_cast<std::ptrdiff_t>(i),
+                       route.begin() + static_cast<std::ptrdiff_t>(j) + 1);
         }
       }
     }
@@ -82,11 +89,13 @@ void TwoOpt(const OrienteeringInstance& instance, std::vector<int>& route) {
 }
 
 // The cheapest place to insert `node` into the route: the added cost and the position.
-std::pair<double, std::size_t> CheapestInsertion(const OrienteeringInstance& instance, const std::vector<int>& route, int node) {
+std::pair<double, std::size_t> CheapestInsertion(const OrienteeringInstance& instance, const std::vector<int>& route,
+                                                 int node) {
   double best = std::numeric_limits<double>::infinity();
   std::size_t at = 1;
   for (std::size_t p = 1; p < route.size(); ++p) {
-    const double delta = instance.cost[route[p - 1]][node] + instance.cost[node][route[p]] - instance.cost[route[p - 1]][route[p]];
+    const double delta =
+        instance.cost[route[p - 1]][node] + instance.cost[node][route[p]] - instance.cost[route[p - 1]][route[p]];
     if (delta < best) best = delta, at = p;
   }
   return {best, at};
@@ -159,7 +168,8 @@ OrienteeringSolution SolveOrienteeringExactly(const OrienteeringInstance& instan
     route.push_back(n - 1);
     const double total = cost + instance.cost[route[route.size() - 2]][n - 1];
     const double objective = Objective(instance, route);
-    if (total <= instance.budget + 1e-9 && (objective > best.objective + 1e-12 || (objective >= best.objective - 1e-12 && total < best.cost - 1e-12))) {
+    if (total <= instance.budget + 1e-9 &&
+        (objective > best.objective + 1e-12 || (objective >= best.objective - 1e-12 && total < best.cost - 1e-12))) {
       best.route = route, best.cost = total, best.objective = objective;
     }
     route.pop_back();

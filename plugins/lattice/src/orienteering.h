@@ -63,6 +63,7 @@ struct MipSolution {
 /// by COIN-OR CBC, warm-started by `start` (a feasible route, e.g. the heuristic's), under the node
 /// and time limits. Requires a well formed instance (Check()). In `orienteering_mip.cpp`, the
 /// `mavex_coverage_path` library (links CBC).
-MipSolution SolveOrienteeringMip(const OrienteeringInstance& instance, const OrienteeringSolution& start, const MipOptions& options);
+MipSolution SolveOrienteeringMip(const OrienteeringInstance& instance, const OrienteeringSolution& start,
+                                 const MipOptions& options);
 
 }  // namespace mavex::lattice

@@ -10,7 +10,8 @@
 
 namespace mavex::lattice {
 
-MipSolution SolveOrienteeringMip(const OrienteeringInstance& in, const OrienteeringSolution& start, const MipOptions& options) {
+MipSolution SolveOrienteeringMip(const OrienteeringInstance& in, const OrienteeringSolution& start,
+                                 const MipOptions& options) {
   const int n = in.size(), end = n - 1;
   // Columns: x_ij for arcs i -> j (i != end, j != 0, i != j), then y_k and u_k for k in 1..n-2.
   std::vector<std::pair<int, int>> arcs;
@@ -22,7 +23,8 @@ MipSolution SolveOrienteeringMip(const OrienteeringInstance& in, const Orienteer
       arcs.emplace_back(i, j);
     }
   }
-  const int inner = n - 2, first_y = static_cast<int>(arcs.size()), first_u = first_y + inner, columns = first_u + inner;
+  const int inner = n - 2, first_y = static_cast<int>(arcs.size()), first_u = first_y + inner,
+            columns = first_u + inner;
   const auto y = [&](int k) { return first_y + k - 1; };
   const auto u = [&](int k) { return first_u + k - 1; };
   std::vector<double> lo(columns, 0.0), hi(columns, 1.0), objective(columns, 0.0);
@@ -44,7 +46,8 @@ MipSolution SolveOrienteeringMip(const OrienteeringInstance& in, const Orienteer
     for (int i = 0; i < end; ++i) in_end.insert(arc[i][end], 1.0);
     add(out0, 1.0, 1.0);
     add(in_end, 1.0, 1.0);
-    for (std::size_t a = 0; a < arcs.size(); ++a) length.insert(static_cast<int>(a), in.cost[arcs[a].first][arcs[a].second]);
+    for (std::size_t a = 0; a < arcs.size(); ++a)
+      length.insert(static_cast<int>(a), in.cost[arcs[a].first][arcs[a].second]);
     add(length, -COIN_DBL_MAX, in.budget);
   }
   for (int k = 1; k <= inner; ++k) {
@@ -86,7 +89,8 @@ MipSolution SolveOrienteeringMip(const OrienteeringInstance& in, const Orienteer
   for (int k = 1; k <= inner; ++k) warm[u(k)] = 1.0;
   for (std::size_t p = 1; p < start.route.size(); ++p) {
     const int a = start.route[p - 1], b = start.route[p];
-    if (arc[a][b] < 0) throw std::invalid_argument("SolveOrienteeringMip: the warm start is no route from the first node to the last");
+    if (arc[a][b] < 0)
+      throw std::invalid_argument("SolveOrienteeringMip: the warm start is no route from the first node to the last");
     warm[arc[a][b]] = 1.0;
     if (b != end) {
       warm[y(b)] = 1.0;
@@ -115,7 +119,8 @@ MipSolution SolveOrienteeringMip(const OrienteeringInstance& in, const Orienteer
     found.route = route;
     found.cost = RouteCost(in, route);
     for (std::size_t p = 1; p + 1 < route.size(); ++p) found.objective += in.weight[route[p]];
-    if (route.back() == end && found.cost <= in.budget + 1e-6 && found.objective > start.objective + 1e-9) out.solution = found;
+    if (route.back() == end && found.cost <= in.budget + 1e-6 && found.objective > start.objective + 1e-9)
+      out.solution = found;
   }
   out.bound = std::max(out.bound, out.solution.objective);
   return out;

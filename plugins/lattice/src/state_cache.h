@@ -34,8 +34,12 @@ class StateCache {
 
  private:
   static constexpr int kShift = 3, kEdge = 8, kVolume = 512;
-  static Eigen::Vector3i BlockOf(const Eigen::Vector3i& v) { return {v.x() >> kShift, v.y() >> kShift, v.z() >> kShift}; }  // floor(v / 8)
-  bool Inside(const Eigen::Vector3i& v) const { return (v.array() >= first_.array()).all() && (v.array() <= last_.array()).all(); }
+  static Eigen::Vector3i BlockOf(const Eigen::Vector3i& v) {
+    return {v.x() >> kShift, v.y() >> kShift, v.z() >> kShift};
+  }  // floor(v / 8)
+  bool Inside(const Eigen::Vector3i& v) const {
+    return (v.array() >= first_.array()).all() && (v.array() <= last_.array()).all();
+  }
   std::int32_t Fetch(const Eigen::Vector3i& block);
 
   const Map& map_;

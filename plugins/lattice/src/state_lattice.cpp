@@ -22,10 +22,11 @@ double SegmentDistance(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const
 
 const std::array<Heading, 16>& Headings() {
   static const std::array<Heading, 16> headings = [] {
-    const int steps[16][2] = {{1, 0}, {2, 1}, {1, 1}, {1, 2}, {0, 1}, {-1, 2}, {-1, 1}, {-2, 1},
+    const int steps[16][2] = {{1, 0},  {2, 1},   {1, 1},   {1, 2},   {0, 1},  {-1, 2}, {-1, 1}, {-2, 1},
                               {-1, 0}, {-2, -1}, {-1, -1}, {-1, -2}, {0, -1}, {1, -2}, {1, -1}, {2, -1}};
     std::array<Heading, 16> h;
-    for (int i = 0; i < 16; ++i) h[i] = {Eigen::Vector2i(steps[i][0], steps[i][1]), std::atan2(steps[i][1], steps[i][0])};
+    for (int i = 0; i < 16; ++i)
+      h[i] = {Eigen::Vector2i(steps[i][0], steps[i][1]), std::atan2(steps[i][1], steps[i][0])};
     return h;
   }();
   return headings;
@@ -41,7 +42,8 @@ int NearestHeading(double yaw_rad) {
 
 LatticeSetup MakeSetup(const LatticeConfig& config, const std::string& block, double resolution_m, double hfov_rad,
                        double safety_radius_m, const Aabb& bounds_W, double band_min_z_m, double band_max_z_m) {
-  if (!bounds_W.IsValid()) throw UsageError(block + ": the state lattice lies inside the exploration bounds, which the host did not give");
+  if (!bounds_W.IsValid())
+    throw UsageError(block + ": the state lattice lies inside the exploration bounds, which the host did not give");
   LatticeSetup s;
   s.resolution_m = resolution_m;
   s.safety_radius_m = safety_radius_m;
@@ -50,8 +52,9 @@ LatticeSetup MakeSetup(const LatticeConfig& config, const std::string& block, do
   const double voxels = s.spacing_m / resolution_m;
   if (std::abs(voxels - std::round(voxels)) > 1e-6 * std::max(1.0, voxels) || std::round(voxels) < 1.0) {
     const double below = std::max(1.0, std::floor(voxels)) * resolution_m, above = std::ceil(voxels) * resolution_m;
-    throw ConfigError(block + ".spacing_m: " + FormatNumber(s.spacing_m) + " m is not a whole number of map voxels (map.resolution_m " +
-                      FormatNumber(resolution_m) + " m); allowed: multiples of it, e.g. " + FormatNumber(below) + " or " + FormatNumber(above));
+    throw ConfigError(block + ".spacing_m: " + FormatNumber(s.spacing_m) +
+                      " m is not a whole number of map voxels (map.resolution_m " + FormatNumber(resolution_m) +
+                      " m); allowed: multiples of it, e.g. " + FormatNumber(below) + " or " + FormatNumber(above));
   }
   s.spacing_m = std::round(voxels) * resolution_m;
   s.max_move_angle_rad = config.max_move_angle_deg ? *config.max_move_angle_deg * M_PI / 180.0 : 0.5 * hfov_rad;
@@ -60,13 +63,15 @@ LatticeSetup MakeSetup(const LatticeConfig& config, const std::string& block, do
   if (config.fixed_height_m) {
     const double z = *config.fixed_height_m;
     if (!(z >= bounds_W.min_W.z() && z <= bounds_W.max_W.z())) {
-      throw ConfigError(block + ".fixed_height_m: " + FormatNumber(z) + " m is outside the exploration bounds (z from " +
-                        FormatNumber(bounds_W.min_W.z()) + " to " + FormatNumber(bounds_W.max_W.z()) + " m)");
+      throw ConfigError(block + ".fixed_height_m: " + FormatNumber(z) +
+                        " m is outside the exploration bounds (z from " + FormatNumber(bounds_W.min_W.z()) + " to " +
+                        FormatNumber(bounds_W.max_W.z()) + " m)");
     }
     s.origin_z_m = z;
     s.levels = 1;
   } else {
-    if (!(z_hi >= z_lo)) throw ConfigError(block + ": the sampling band lies outside the exploration bounds; the lattice has no level");
+    if (!(z_hi >= z_lo))
+      throw ConfigError(block + ": the sampling band lies outside the exploration bounds; the lattice has no level");
     s.origin_z_m = z_lo;
     s.levels = static_cast<int>(std::floor((z_hi - z_lo) / s.spacing_m + 1e-9)) + 1;
   }
@@ -76,8 +81,9 @@ LatticeSetup MakeSetup(const LatticeConfig& config, const std::string& block, do
 
 LatticeSetup MakeSetup(const LatticeConfig& config, const Context& context) {
   const double r = context.map().specs().resolution_m;
-  return MakeSetup(config, context.block, r, context.sensor().specs().hfov_rad, context.vehicle().specs().PlanningRadiusM(r),
-                   context.exploration_bounds_W, context.sampling_min_z_m, context.sampling_max_z_m);
+  return MakeSetup(config, context.block, r, context.sensor().specs().hfov_rad,
+                   context.vehicle().specs().PlanningRadiusM(r), context.exploration_bounds_W, context.sampling_min_z_m,
+                   context.sampling_max_z_m);
 }
 
 StateLattice::StateLattice(const LatticeSetup& setup, const Vehicle& vehicle) : setup_(setup) {
@@ -108,7 +114,9 @@ StateLattice::StateLattice(const LatticeSetup& setup, const Vehicle& vehicle) : 
       if (x != 0 || y != 0) shifts_.emplace_back(x, y, 0);
     }
   }
-  std::stable_sort(shifts_.begin(), shifts_.end(), [](const Eigen::Vector3i& a, const Eigen::Vector3i& b) { return a.squaredNorm() < b.squaredNorm(); });
+  std::stable_sort(shifts_.begin(), shifts_.end(), [](const Eigen::Vector3i& a, const Eigen::Vector3i& b) {
+    return a.squaredNorm() < b.squaredNorm();
+  });
 
   for (int h = 0; h < 16; ++h) {
     const double yaw = Headings()[h].yaw_rad;
@@ -159,12 +167,15 @@ bool StateLattice::VoxelLess(const Eigen::Vector3i& a, const Eigen::Vector3i& b)
 std::vector<Eigen::Vector3i> StateLattice::Swath(const Eigen::Vector3i& end) const {
   const double r = setup_.resolution_m, R = setup_.safety_radius_m;
   const Eigen::Vector3d p0 = sub_voxel_ * r, p1 = p0 + r * end.cast<double>();
-  const auto in_sphere = [&](const Eigen::Vector3i& v) { return std::binary_search(sphere_.begin(), sphere_.end(), v, VoxelLess); };
+  const auto in_sphere = [&](const Eigen::Vector3i& v) {
+    return std::binary_search(sphere_.begin(), sphere_.end(), v, VoxelLess);
+  };
   const Eigen::Vector3i lo = (p0.cwiseMin(p1).array() / r - R / r - 1).floor().cast<int>();
   const Eigen::Vector3i hi = (p0.cwiseMax(p1).array() / r + R / r + 1).floor().cast<int>();
   std::vector<Eigen::Vector3i> held;
   const int samples = std::max(1, static_cast<int>(std::ceil((p1 - p0).norm() / (0.25 * r))));
-  for (int i = 0; i <= samples; ++i) held.push_back(((p0 + (p1 - p0) * (static_cast<double>(i) / samples)) / r).array().floor().cast<int>());
+  for (int i = 0; i <= samples; ++i)
+    held.push_back(((p0 + (p1 - p0) * (static_cast<double>(i) / samples)) / r).array().floor().cast<int>());
   std::vector<Eigen::Vector3i> out;
   for (int z = lo.z(); z <= hi.z(); ++z) {
     for (int y = lo.y(); y <= hi.y(); ++y) {
@@ -207,7 +218,10 @@ std::size_t StateLattice::SwathVoxels() const {
   return n;
 }
 
-LatticeCollision::LatticeCollision(const StateLattice& lattice, const Map& map) : lattice_(lattice), map_(map), cache_(map) { Reset(); }
+LatticeCollision::LatticeCollision(const StateLattice& lattice, const Map& map)
+    : lattice_(lattice), map_(map), cache_(map) {
+  Reset();
+}
 
 void LatticeCollision::Reset() {
   const LatticeSetup& s = lattice_.setup();
@@ -231,7 +245,8 @@ std::optional<Eigen::Vector3i> LatticeCollision::StateVoxel(const Eigen::Vector3
   if (inserted && lattice_.InLattice(index)) {
     for (int i = 0; i <= static_cast<int>(shifts.size()); ++i) {
       const Eigen::Vector3i v = i == 0 ? voxel : Eigen::Vector3i(voxel + shifts[i - 1]);
-      if ((i == 0 || lattice_.setup().bounds_W.Contains(lattice_.VoxelPosition(v))) && AllFree(v, lattice_.SphereOffsets())) {
+      if ((i == 0 || lattice_.setup().bounds_W.Contains(lattice_.VoxelPosition(v))) &&
+          AllFree(v, lattice_.SphereOffsets())) {
         it->second = i;
         break;
       }
@@ -270,7 +285,8 @@ std::optional<Eigen::Vector3i> LatticeCollision::FreeStateAt(const Eigen::Vector
   return IsStateFree(nearest) ? std::optional<Eigen::Vector3i>(nearest) : std::nullopt;
 }
 
-BestFirstSearch::Heuristic TimeToHeuristic(const StateLattice& lattice, const Vehicle& vehicle, const LatticeState& goal) {
+BestFirstSearch::Heuristic TimeToHeuristic(const StateLattice& lattice, const Vehicle& vehicle,
+                                           const LatticeState& goal) {
   const Eigen::Vector3d g = lattice.Position(goal.index);
   const double yaw_g = Headings()[goal.heading].yaw_rad;
   const VehicleSpecs v = vehicle.specs();
@@ -291,11 +307,12 @@ std::optional<double> LatticeCollision::MoveCost(const Eigen::Vector3i& from, co
   }
   auto it = shifted_swaths_.find(PackKey(end));
   if (it == shifted_swaths_.end()) it = shifted_swaths_.emplace(PackKey(end), lattice_.Swath(end)).first;
-  return AllFree(*a, it->second) ? std::optional<double>(lattice_.ShiftedMoveCost(end, primitive.to_heading)) : std::nullopt;
+  return AllFree(*a, it->second) ? std::optional<double>(lattice_.ShiftedMoveCost(end, primitive.to_heading))
+                                 : std::nullopt;
 }
 
-LatticeSearch::LatticeSearch(const StateLattice& lattice, LatticeCollision& collision, const Vehicle& vehicle, const Pose& start_W,
-                             BestFirstSearch::Heuristic heuristic)
+LatticeSearch::LatticeSearch(const StateLattice& lattice, LatticeCollision& collision, const Vehicle& vehicle,
+                             const Pose& start_W, BestFirstSearch::Heuristic heuristic)
     : lattice_(lattice), collision_(collision), start_W_(start_W), search_(std::move(heuristic)) {
   const LatticeSetup& s = lattice.setup();
   const Map& map = collision.map();
@@ -325,11 +342,12 @@ LatticeSearch::LatticeSearch(const StateLattice& lattice, LatticeCollision& coll
       if (how == Join::kNear && d > s.spacing_m * 1.8) break;  // the states around the start's cell
       if (!collision.IsStateFree(i)) continue;
       const Eigen::Vector3d p = collision.StatePose({i, heading}).position_W;
-      const bool free =
-          how == Join::kNear ? map.IsSweptSphereFree(start_W.position_W, p, s.safety_radius_m, UnknownSpace::kBlocked)
-          : how == Join::kKeepingClearance
-              ? map.IsSweptSphereFree(start_W.position_W, p, clearance, UnknownSpace::kFree)
-              : map.IsSweptSphereFree(LeavingVoxel(start_W.position_W, p, s.resolution_m), p, 0.5 * s.resolution_m, UnknownSpace::kFree);
+      const bool free = how == Join::kNear
+                            ? map.IsSweptSphereFree(start_W.position_W, p, s.safety_radius_m, UnknownSpace::kBlocked)
+                        : how == Join::kKeepingClearance
+                            ? map.IsSweptSphereFree(start_W.position_W, p, clearance, UnknownSpace::kFree)
+                            : map.IsSweptSphereFree(LeavingVoxel(start_W.position_W, p, s.resolution_m), p,
+                                                    0.5 * s.resolution_m, UnknownSpace::kFree);
       if (!free) continue;
       search_.AddStart(PackKey(i, heading), vehicle.SegmentTimeS(start_W, Pose(p, Headings()[heading].yaw_rad)));
       started_ = true;
@@ -362,8 +380,10 @@ Path LatticeSearch::PathTo(LatticeKey key) const {
   for (LatticeKey k : keys) poses.push_back(collision_.StatePose(LatticeState::FromKey(k)));
   for (std::size_t i = 0; i < poses.size(); ++i) {
     // A state between two moves of the same displacement and heading is no turning point.
-    if (i >= 1 && i + 1 < poses.size() && poses[i - 1].yaw_rad == poses[i].yaw_rad && poses[i].yaw_rad == poses[i + 1].yaw_rad) {
-      const Eigen::Vector3d in = poses[i].position_W - poses[i - 1].position_W, out = poses[i + 1].position_W - poses[i].position_W;
+    if (i >= 1 && i + 1 < poses.size() && poses[i - 1].yaw_rad == poses[i].yaw_rad &&
+        poses[i].yaw_rad == poses[i + 1].yaw_rad) {
+      const Eigen::Vector3d in = poses[i].position_W - poses[i - 1].position_W,
+                            out = poses[i + 1].position_W - poses[i].position_W;
       if (in.squaredNorm() > 0.0 && (in - out).norm() < 1e-9) continue;
     }
     path.waypoints_W.push_back(poses[i]);

@@ -28,20 +28,28 @@ namespace mavex::lattice {
 /// The lattice's parameters, declared alike by every lattice plugin (the same keys, the same
 /// defaults: a planner, a selector and a utility that keep them agree on the lattice).
 struct LatticeConfig {
-  std::optional<double> spacing_m;       // null: the least multiple of the resolution >= 0.2 m
-  std::optional<double> fixed_height_m;  // null: levels through the sampling band
-  bool vertical_moves = true;            // up and down one level (only without a fixed height)
+  std::optional<double> spacing_m;           // null: the least multiple of the resolution >= 0.2 m
+  std::optional<double> fixed_height_m;      // null: levels through the sampling band
+  bool vertical_moves = true;                // up and down one level (only without a fixed height)
   std::optional<double> max_move_angle_deg;  // null: half the camera's horizontal field of view
   std::optional<int> shift_voxels;           // null: half the spacing in voxels
 
   template <class V>
   void Visit(V& v) {
-    v("spacing_m", spacing_m, "lattice spacing, m: a whole number of map voxels (null: the least multiple of the resolution >= 0.2 m)").Positive();
-    v("fixed_height_m", fixed_height_m, "fly every state at this height, m (seed 000: 1 m); null: levels from the sampling band's floor up through it");
+    v("spacing_m", spacing_m,
+      "lattice spacing, m: a whole number of map voxels (null: the least multiple of the resolution >= 0.2 m)")
+        .Positive();
+    v("fixed_height_m", fixed_height_m,
+      "fly every state at this height, m (seed 000: 1 m); null: levels from the sampling band's floor up through it");
     v("vertical_moves", vertical_moves, "primitives up and down one level (ignored with a fixed height)");
-    v("max_move_angle_deg", max_move_angle_deg, "moves deviate at most this much from the heading, deg (null: half the camera's horizontal FOV)").Within(0.0, 90.0);
-    v("shift_voxels", shift_voxels, "a lattice point whose safety sphere is not free sits instead at the nearest voxel up to this many voxels away in x and y "
-      "whose sphere is (narrow doors between lattice points); null: half the spacing in voxels, 0: off").Within(0, 4);
+    v("max_move_angle_deg", max_move_angle_deg,
+      "moves deviate at most this much from the heading, deg (null: half the camera's horizontal FOV)")
+        .Within(0.0, 90.0);
+    v("shift_voxels", shift_voxels,
+      "a lattice point whose safety sphere is not free sits instead at the nearest voxel up to this many voxels away "
+      "in x and y "
+      "whose sphere is (narrow doors between lattice points); null: half the spacing in voxels, 0: off")
+        .Within(0, 4);
   }
 };
 
@@ -58,7 +66,7 @@ int NearestHeading(double yaw_rad);
 struct Primitive {
   Eigen::Vector3i step = Eigen::Vector3i::Zero();  // lattice units
   int to_heading = 0;
-  double cost_s = 0.0;                              // flight time by the vehicle model
+  double cost_s = 0.0;  // flight time by the vehicle model
   /// Voxels the safety sphere sweeps that neither end's sphere covers, as offsets from the start
   /// state's voxel (the end spheres are checked as states).
   std::vector<Eigen::Vector3i> swath;
@@ -74,14 +82,14 @@ struct LatticeState {
 /// Where the lattice lies and what it is built from.
 struct LatticeSetup {
   double resolution_m = 0.1;
-  double spacing_m = 0.2;         // a multiple of the resolution
-  double origin_z_m = 1.0;        // height of level 0
-  int levels = 1;                 // levels 0 .. levels - 1
+  double spacing_m = 0.2;   // a multiple of the resolution
+  double origin_z_m = 1.0;  // height of level 0
+  int levels = 1;           // levels 0 .. levels - 1
   bool vertical_moves = false;
   double max_move_angle_rad = M_PI / 4.0;
-  int shift_voxels = 1;           // how far a blocked lattice point may move, voxels in x and y
-  double safety_radius_m = 0.5;   // the planning radius
-  Aabb bounds_W;                  // states lie inside (valid)
+  int shift_voxels = 1;          // how far a blocked lattice point may move, voxels in x and y
+  double safety_radius_m = 0.5;  // the planning radius
+  Aabb bounds_W;                 // states lie inside (valid)
 };
 
 /// Builds a LatticeSetup from the config and what the host gives; throws ConfigError naming
@@ -99,12 +107,16 @@ class StateLattice {
   StateLattice(const LatticeSetup& setup, const Vehicle& vehicle);
 
   const LatticeSetup& setup() const { return setup_; }
-  Eigen::Vector3d Position(const Eigen::Vector3i& index) const { return origin_W_ + setup_.spacing_m * index.cast<double>(); }
+  Eigen::Vector3d Position(const Eigen::Vector3i& index) const {
+    return origin_W_ + setup_.spacing_m * index.cast<double>();
+  }
   Pose StatePose(const LatticeState& s) const { return Pose(Position(s.index), Headings()[s.heading].yaw_rad); }
   /// The map voxel holding a lattice position (integer arithmetic from the origin's voxel).
   Eigen::Vector3i VoxelOf(const Eigen::Vector3i& index) const { return origin_voxel_ + voxels_per_step_ * index; }
   /// Where a lattice point sits when moved to another voxel (the same place inside it).
-  Eigen::Vector3d VoxelPosition(const Eigen::Vector3i& voxel) const { return origin_W_ + setup_.resolution_m * (voxel - origin_voxel_).cast<double>(); }
+  Eigen::Vector3d VoxelPosition(const Eigen::Vector3i& voxel) const {
+    return origin_W_ + setup_.resolution_m * (voxel - origin_voxel_).cast<double>();
+  }
   /// The lattice position nearest to a point (levels clamped to the lattice's).
   Eigen::Vector3i Nearest(const Eigen::Vector3d& p_W) const;
   /// Whether the position lies in the bounds and on a level.
@@ -176,7 +188,8 @@ class LatticeCollision {
 /// A*'s heuristic towards a state: the straight flight at v_max between lattice positions, less
 /// what shifting both ends can save, plus the turn at w_max. Not a lower bound for a vehicle that
 /// turns while it flies (then the paths are near-shortest), kept as lattice_shortest had it.
-BestFirstSearch::Heuristic TimeToHeuristic(const StateLattice& lattice, const Vehicle& vehicle, const LatticeState& goal);
+BestFirstSearch::Heuristic TimeToHeuristic(const StateLattice& lattice, const Vehicle& vehicle,
+                                           const LatticeState& goal);
 
 /// A lattice path to the goal's state ends where that state sits, which need not be the goal: it
 /// is joined to the goal by a straight segment when its swept sphere is free of occupied and

@@ -16,7 +16,9 @@ namespace {
 
 // The block of a voxel (8^3, as the maps' blocks; packed by PackKey) and the voxel's bit in it.
 int BitInBlock(const Eigen::Vector3i& voxel) { return (voxel.z() & 7) << 6 | (voxel.y() & 7) << 3 | (voxel.x() & 7); }
-Eigen::Vector3i BlockOf(const Eigen::Vector3i& voxel) { return Eigen::Vector3i(voxel.x() >> 3, voxel.y() >> 3, voxel.z() >> 3); }
+Eigen::Vector3i BlockOf(const Eigen::Vector3i& voxel) {
+  return Eigen::Vector3i(voxel.x() >> 3, voxel.y() >> 3, voxel.z() >> 3);
+}
 
 }  // namespace
 
@@ -43,13 +45,15 @@ void VoxelSet::ClearIn(const Eigen::Vector3i& first, const Eigen::Vector3i& size
       for (int bx = b0.x(); bx <= b1.x(); ++bx) {
         const auto it = blocks_.find(PackKey(Eigen::Vector3i(bx, by, bz)));
         if (it == blocks_.end()) continue;
-        const Eigen::Vector3i lo = first.cwiseMax(Eigen::Vector3i(bx, by, bz) * 8), hi = last.cwiseMin(Eigen::Vector3i(bx, by, bz) * 8 + Eigen::Vector3i::Constant(7));
+        const Eigen::Vector3i lo = first.cwiseMax(Eigen::Vector3i(bx, by, bz) * 8),
+                              hi = last.cwiseMin(Eigen::Vector3i(bx, by, bz) * 8 + Eigen::Vector3i::Constant(7));
         for (int z = lo.z(); z <= hi.z(); ++z) {
           for (int y = lo.y(); y <= hi.y(); ++y) {
             for (int x = lo.x(); x <= hi.x(); ++x) {
               const int b = BitInBlock(Eigen::Vector3i(x, y, z));
               if ((it->second[b >> 6] >> (b & 63) & 1) == 0) continue;
-              VoxelState& v = states[(static_cast<std::size_t>(z - first.z()) * size.y() + (y - first.y())) * size.x() + (x - first.x())];
+              VoxelState& v = states[(static_cast<std::size_t>(z - first.z()) * size.y() + (y - first.y())) * size.x() +
+                                     (x - first.x())];
               if (v == VoxelState::kUnknown) v = VoxelState::kFree;
             }
           }
@@ -63,8 +67,9 @@ Eigen::Vector3i ViewVoxel(const ViewSetup& setup, const Eigen::Vector3d& p_W) {
   return (p_W / setup.resolution_m - setup.sub_voxel).array().round().cast<int>();
 }
 
-int UnobservedVoxels::Learn(const ViewTables& tables, const Map& map, const Pose& view_W, const Eigen::Vector3i& count_lo,
-                            const Eigen::Vector3i& count_hi, std::vector<VoxelState>& scratch) {
+int UnobservedVoxels::Learn(const ViewTables& tables, const Map& map, const Pose& view_W,
+                            const Eigen::Vector3i& count_lo, const Eigen::Vector3i& count_hi,
+                            std::vector<VoxelState>& scratch) {
   const ViewSetup& s = tables.setup();
   const Eigen::Vector3i voxel = ViewVoxel(s, view_W.position_W);
   const int h = NearestHeading(view_W.yaw_rad);
@@ -87,7 +92,8 @@ int InformationGain(const ViewTable& t, const Map& map, const Eigen::Vector3i& v
   map.StatesInBox(first, size, states.data());
   if (ignored != nullptr) ignored->ClearIn(first, size, states.data());
   // Unknown voxels outside the bounds count for nothing and occlude nothing: as free ones.
-  const Eigen::Vector3i lo = (count_lo - first).cwiseMax(0).cwiseMin(size), hi = (count_hi - first + Eigen::Vector3i::Ones()).cwiseMax(0).cwiseMin(size);
+  const Eigen::Vector3i lo = (count_lo - first).cwiseMax(0).cwiseMin(size),
+                        hi = (count_hi - first + Eigen::Vector3i::Ones()).cwiseMax(0).cwiseMin(size);
   const auto clear = [](VoxelState* a, VoxelState* b) {
     for (; a < b; ++a) *a = *a == VoxelState::kUnknown ? VoxelState::kFree : *a;
   };
@@ -111,21 +117,24 @@ int InformationGain(const ViewTable& t, const Map& map, const Eigen::Vector3i& v
   for (std::int32_t i = 0; i < n;) {
     const VoxelState v = s[walk[i].linear];
     bool occluded = v == VoxelState::kOccupied;
-    for (std::int32_t e = walk[i].extra_begin; e < walk[i + 1].extra_begin; ++e) occluded |= s[extra[e]] == VoxelState::kOccupied;
+    for (std::int32_t e = walk[i].extra_begin; e < walk[i + 1].extra_begin; ++e)
+      occluded |= s[extra[e]] == VoxelState::kOccupied;
     if (occluded) {
       i = walk[i].end_counted >> 1;
       continue;
     }
     const bool count = (v == VoxelState::kUnknown) & (walk[i].end_counted & 1);
     gain += count;
-    if (counted != nullptr && count) counted->push_back(voxel + Eigen::Vector3i(t.offset[i][0], t.offset[i][1], t.offset[i][2]));
+    if (counted != nullptr && count)
+      counted->push_back(voxel + Eigen::Vector3i(t.offset[i][0], t.offset[i][1], t.offset[i][2]));
     ++i;
   }
   return gain;
 }
 
-int BruteForceInformationGain(const Map& map, const Eigen::Isometry3d& X_WS, const CameraIntrinsics& k, double min_range_m,
-                              double max_range_m, const Eigen::Vector3i& count_lo, const Eigen::Vector3i& count_hi) {
+int BruteForceInformationGain(const Map& map, const Eigen::Isometry3d& X_WS, const CameraIntrinsics& k,
+                              double min_range_m, double max_range_m, const Eigen::Vector3i& count_lo,
+                              const Eigen::Vector3i& count_hi) {
   const double r = map.specs().resolution_m;
   Camera cam;
   cam.X_LS = X_WS;
@@ -147,7 +156,9 @@ int BruteForceInformationGain(const Map& map, const Eigen::Isometry3d& X_WS, con
         const Eigen::Vector3d t = Centre(w, r);
         if (w == camera_voxel || !cam.Contains(t) || map.State(t) != VoxelState::kUnknown) continue;
         bool occluded = false;
-        Traverse(c, w, r, [&](const Eigen::Vector3i& v) { return !(occluded = map.State(Centre(v, r)) == VoxelState::kOccupied); });
+        Traverse(c, w, r, [&](const Eigen::Vector3i& v) {
+          return !(occluded = map.State(Centre(v, r)) == VoxelState::kOccupied);
+        });
         gain += !occluded;
       }
     }

@@ -31,7 +31,6 @@ Camera MakeCamera(const ViewSetup& s, double yaw_rad) {
   return c;
 }
 
-
 ViewTable BuildTable(const ViewSetup& s, double yaw_rad) {
   const double r = s.resolution_m;
   const Camera cam = MakeCamera(s, yaw_rad);
@@ -91,19 +90,22 @@ ViewTable BuildTable(const ViewSetup& s, double yaw_rad) {
   // Children nearest first (ties: by offset), then depth-first.
   const auto nearer = [&](int a, int b) {
     if (nodes[a].distance != nodes[b].distance) return nodes[a].distance < nodes[b].distance;
-    return std::lexicographical_compare(nodes[a].v.data(), nodes[a].v.data() + 3, nodes[b].v.data(), nodes[b].v.data() + 3);
+    return std::lexicographical_compare(nodes[a].v.data(), nodes[a].v.data() + 3, nodes[b].v.data(),
+                                        nodes[b].v.data() + 3);
   };
   std::vector<std::vector<int>> children(nodes.size());
   std::vector<int> roots;
-  for (std::size_t i = 0; i < nodes.size(); ++i) (nodes[i].parent < 0 ? roots : children[nodes[i].parent]).push_back(static_cast<int>(i));
+  for (std::size_t i = 0; i < nodes.size(); ++i)
+    (nodes[i].parent < 0 ? roots : children[nodes[i].parent]).push_back(static_cast<int>(i));
   std::sort(roots.begin(), roots.end(), nearer);
   for (auto& ch : children) std::sort(ch.begin(), ch.end(), nearer);
 
   ViewTable t;
-  std::vector<int> position(nodes.size(), -1);  // node -> DFS index
+  std::vector<int> position(nodes.size(), -1);     // node -> DFS index
   std::vector<std::pair<int, std::size_t>> stack;  // (node, next child)
   const auto offset16 = [](const Eigen::Vector3i& v) {
-    return std::array<std::int16_t, 3>{static_cast<std::int16_t>(v.x()), static_cast<std::int16_t>(v.y()), static_cast<std::int16_t>(v.z())};
+    return std::array<std::int16_t, 3>{static_cast<std::int16_t>(v.x()), static_cast<std::int16_t>(v.y()),
+                                       static_cast<std::int16_t>(v.z())};
   };
   const auto emit_extras = [&](int n) {
     t.extra_begin.push_back(static_cast<std::int32_t>(t.extras.size()));
@@ -112,7 +114,8 @@ ViewTable BuildTable(const ViewSetup& s, double yaw_rad) {
   for (int root : roots) {
     stack.emplace_back(root, 0);
     position[root] = static_cast<int>(t.offset.size());
-    t.offset.push_back({static_cast<std::int16_t>(nodes[root].v.x()), static_cast<std::int16_t>(nodes[root].v.y()), static_cast<std::int16_t>(nodes[root].v.z())});
+    t.offset.push_back({static_cast<std::int16_t>(nodes[root].v.x()), static_cast<std::int16_t>(nodes[root].v.y()),
+                        static_cast<std::int16_t>(nodes[root].v.z())});
     t.counted.push_back(nodes[root].counted);
     t.end.push_back(0);
     emit_extras(root);
@@ -121,7 +124,8 @@ ViewTable BuildTable(const ViewSetup& s, double yaw_rad) {
       if (next < children[n].size()) {
         const int ch = children[n][next++];
         position[ch] = static_cast<int>(t.offset.size());
-        t.offset.push_back({static_cast<std::int16_t>(nodes[ch].v.x()), static_cast<std::int16_t>(nodes[ch].v.y()), static_cast<std::int16_t>(nodes[ch].v.z())});
+        t.offset.push_back({static_cast<std::int16_t>(nodes[ch].v.x()), static_cast<std::int16_t>(nodes[ch].v.y()),
+                            static_cast<std::int16_t>(nodes[ch].v.z())});
         t.counted.push_back(nodes[ch].counted);
         t.end.push_back(0);
         emit_extras(ch);
@@ -188,7 +192,6 @@ ViewTable BuildTable(const ViewSetup& s, double yaw_rad) {
   return t;
 }
 
-
 }  // namespace
 
 ViewSetup MakeViewSetup(const ViewConfig& config, const Context& context) {
@@ -196,11 +199,14 @@ ViewSetup MakeViewSetup(const ViewConfig& config, const Context& context) {
   ViewSetup s;
   s.resolution_m = context.map().specs().resolution_m;
   const Aabb& bounds = context.exploration_bounds_W;
-  if (!bounds.IsValid()) throw UsageError(context.block + ": the view tables count voxels inside the exploration bounds, which the host did not give");
+  if (!bounds.IsValid())
+    throw UsageError(context.block +
+                     ": the view tables count voxels inside the exploration bounds, which the host did not give");
   const double z = config.fixed_height_m.value_or(std::max(context.sampling_min_z_m, bounds.min_W.z()));
   if (config.fixed_height_m && !(z >= bounds.min_W.z() && z <= bounds.max_W.z())) {
-    throw ConfigError(context.block + ".fixed_height_m: " + FormatNumber(z) + " m is outside the exploration bounds (z from " +
-                      FormatNumber(bounds.min_W.z()) + " to " + FormatNumber(bounds.max_W.z()) + " m)");
+    throw ConfigError(context.block + ".fixed_height_m: " + FormatNumber(z) +
+                      " m is outside the exploration bounds (z from " + FormatNumber(bounds.min_W.z()) + " to " +
+                      FormatNumber(bounds.max_W.z()) + " m)");
   }
   const double zr = z / s.resolution_m;
   s.sub_voxel = Eigen::Vector3d(0.5, 0.5, zr - std::floor(zr + 1e-9));  // as StateLattice places its points
@@ -227,12 +233,14 @@ std::string ViewSetup::Key() const {
   k << "view_tables format " << kFormat << "; resolution_m " << FormatNumber(resolution_m) << "; sub_voxel";
   for (int i = 0; i < 3; ++i) k << ' ' << FormatNumber(sub_voxel[i]);
   k << "; camera " << intrinsics.width_px << 'x' << intrinsics.height_px << ' ' << FormatNumber(intrinsics.fx_px) << ' '
-    << FormatNumber(intrinsics.fy_px) << ' ' << FormatNumber(intrinsics.cx_px) << ' ' << FormatNumber(intrinsics.cy_px) << "; X_BS";
+    << FormatNumber(intrinsics.fy_px) << ' ' << FormatNumber(intrinsics.cx_px) << ' ' << FormatNumber(intrinsics.cy_px)
+    << "; X_BS";
   for (int i = 0; i < 3; ++i) {
     for (int j = 0; j < 4; ++j) k << ' ' << FormatNumber(X_BS.matrix()(i, j));
   }
   k << "; range_m " << FormatNumber(min_range_m) << ' ' << FormatNumber(max_range_m) << "; max_incidence_rad "
-    << FormatNumber(max_incidence_rad) << "; min_face_pixels " << FormatNumber(min_face_pixels) << "; headings 16; parent_reach " << kParentReach;
+    << FormatNumber(max_incidence_rad) << "; min_face_pixels " << FormatNumber(min_face_pixels)
+    << "; headings 16; parent_reach " << kParentReach;
   return k.str();
 }
 
@@ -273,9 +281,10 @@ std::int32_t ViewTables::max_frustum_voxels() const {
 std::size_t ViewTables::Bytes() const {
   std::size_t n = 0;
   for (const ViewTable& t : tables_) {
-    n += t.offset.size() * (sizeof(t.offset[0]) + sizeof(t.end[0]) + sizeof(t.counted[0]) + sizeof(t.walk[0]) + sizeof(std::int32_t)) +
-         t.extras.size() * (sizeof(t.extras[0]) + sizeof(std::int32_t)) +
-         t.by_distance.size() * sizeof(std::int32_t) + t.faces.size() * sizeof(FaceProjection);
+    n += t.offset.size() * (sizeof(t.offset[0]) + sizeof(t.end[0]) + sizeof(t.counted[0]) + sizeof(t.walk[0]) +
+                            sizeof(std::int32_t)) +
+         t.extras.size() * (sizeof(t.extras[0]) + sizeof(std::int32_t)) + t.by_distance.size() * sizeof(std::int32_t) +
+         t.faces.size() * sizeof(FaceProjection);
   }
   return n;
 }

@@ -33,10 +33,10 @@ struct ViewSetup {
   double resolution_m = 0.1;
   Eigen::Vector3d sub_voxel = Eigen::Vector3d::Constant(0.5);  // lattice points inside their voxel, in voxels
   CameraIntrinsics intrinsics;
-  Eigen::Isometry3d X_BS = Eigen::Isometry3d::Identity();      // camera mount on the body
-  double min_range_m = 0.0, max_range_m = 5.0;                 // depth along the optical axis
-  double max_incidence_rad = M_PI / 3.0;                       // theta_max of the faces
-  double min_face_pixels = 25.0;                               // p
+  Eigen::Isometry3d X_BS = Eigen::Isometry3d::Identity();  // camera mount on the body
+  double min_range_m = 0.0, max_range_m = 5.0;             // depth along the optical axis
+  double max_incidence_rad = M_PI / 3.0;                   // theta_max of the faces
+  double min_face_pixels = 25.0;                           // p
   std::string Key() const;
 };
 
@@ -49,10 +49,13 @@ struct ViewConfig {
   std::optional<std::string> cache_dir;
   template <class V>
   void Visit(V& v) {
-    v("fixed_height_m", fixed_height_m, "the lattice's fixed flight height, m, as in the planner and selector (null: the sampling band's floor)");
+    v("fixed_height_m", fixed_height_m,
+      "the lattice's fixed flight height, m, as in the planner and selector (null: the sampling band's floor)");
     v("max_incidence_deg", max_incidence_deg, "theta_max of the face tables (Alg. 2's), deg").Within(0.0, 90.0);
     v("min_face_pixels", min_face_pixels, "p: least projected area of a tabled face, pixels").NonNegative();
-    v("cache_dir", cache_dir, "folder of the table cache (null: $MAVEX_CACHE_DIR, else $XDG_CACHE_HOME/mavex, else ~/.cache/mavex; \"\": no cache)");
+    v("cache_dir", cache_dir,
+      "folder of the table cache (null: $MAVEX_CACHE_DIR, else $XDG_CACHE_HOME/mavex, else ~/.cache/mavex; \"\": no "
+      "cache)");
   }
 };
 
@@ -75,14 +78,15 @@ struct FaceProjection {
 /// The tables of one heading. Nodes are voxel offsets from the lattice point's voxel.
 struct ViewTable {
   std::vector<std::array<std::int16_t, 3>> offset;  // depth-first order of the ray tree
-  std::vector<std::int32_t> end;        // one past the last node of each node's subtree
-  std::vector<std::uint8_t> counted;    // 1: in the frustum; 0: an occluder outside it (a ray's voxel whose centre is not)
-  std::vector<std::int32_t> extra_begin;  // per node (and one past the last): its extra occluders in `extras`
+  std::vector<std::int32_t> end;                    // one past the last node of each node's subtree
+  std::vector<std::uint8_t>
+      counted;  // 1: in the frustum; 0: an occluder outside it (a ray's voxel whose centre is not)
+  std::vector<std::int32_t> extra_begin;            // per node (and one past the last): its extra occluders in `extras`
   std::vector<std::array<std::int16_t, 3>> extras;  // the ray's voxels between a node's parent and the node
   std::vector<std::int32_t> by_distance;  // the counted nodes, by increasing distance of their centres from the camera
-  std::vector<FaceProjection> faces;    // in the order of by_distance
+  std::vector<FaceProjection> faces;      // in the order of by_distance
   Eigen::Vector3i lo = Eigen::Vector3i::Zero(), hi = Eigen::Vector3i::Zero();  // box of the offsets
-  std::int32_t frustum_voxels = 0;      // |V_psi|
+  std::int32_t frustum_voxels = 0;                                             // |V_psi|
   /// Derived, what Alg. 1 reads, one 8-byte record a node in depth-first order: its index in the
   /// box lo..hi (x fastest) and its subtree's end shifted left by one, with `counted` in bit 0.
   struct Walk {
@@ -90,7 +94,7 @@ struct ViewTable {
     std::int32_t end_counted;
     std::int32_t extra_begin;
   };
-  std::vector<Walk> walk;                // one more than the nodes: a sentinel
+  std::vector<Walk> walk;                  // one more than the nodes: a sentinel
   std::vector<std::int32_t> extra_linear;  // derived: the extras' box indices
 };
 
@@ -163,15 +167,16 @@ class UnobservedVoxels {
 /// that no occupied voxel occludes, counting only voxels inside [count_lo, count_hi] (the
 /// exploration bounds, in voxels) and not in `ignored` (may be null). `states` is scratch,
 /// resized to the table's box. With `counted`, the counted voxels are appended to it.
-int InformationGain(const ViewTable& table, const Map& map, const Eigen::Vector3i& voxel, const Eigen::Vector3i& count_lo,
-                    const Eigen::Vector3i& count_hi, std::vector<VoxelState>& states, const VoxelSet* ignored = nullptr,
-                    std::vector<Eigen::Vector3i>* counted = nullptr);
+int InformationGain(const ViewTable& table, const Map& map, const Eigen::Vector3i& voxel,
+                    const Eigen::Vector3i& count_lo, const Eigen::Vector3i& count_hi, std::vector<VoxelState>& states,
+                    const VoxelSet* ignored = nullptr, std::vector<Eigen::Vector3i>* counted = nullptr);
 
 /// The paper's definition by brute force, for tests and benchmarks: every voxel whose centre lies
 /// in the camera's frustum (six planes: the image's four edges, the min and max depth), unknown
 /// and inside [count_lo, count_hi], with no occupied voxel on the ray from the camera to its centre
 /// (Amanatides-Woo, the camera's own voxel and the voxel itself left out).
-int BruteForceInformationGain(const Map& map, const Eigen::Isometry3d& X_WS, const CameraIntrinsics& intrinsics, double min_range_m,
-                              double max_range_m, const Eigen::Vector3i& count_lo, const Eigen::Vector3i& count_hi);
+int BruteForceInformationGain(const Map& map, const Eigen::Isometry3d& X_WS, const CameraIntrinsics& intrinsics,
+                              double min_range_m, double max_range_m, const Eigen::Vector3i& count_lo,
+                              const Eigen::Vector3i& count_hi);
 
 }  // namespace mavex::lattice

@@ -31,7 +31,9 @@ inline std::uint64_t Fnv1a(const char* data, std::size_t n, std::uint64_t h = 14
   return h;
 }
 
-inline Eigen::Vector3d Centre(const Eigen::Vector3i& v, double r) { return (v.cast<double>().array() + 0.5).matrix() * r; }
+inline Eigen::Vector3d Centre(const Eigen::Vector3i& v, double r) {
+  return (v.cast<double>().array() + 0.5).matrix() * r;
+}
 
 // The voxels the ray from c to the centre of w crosses (Amanatides-Woo), in order, after c's own
 // voxel and before w: `visit(voxel)` returns false to stop. The one traversal of the tables and
@@ -82,7 +84,8 @@ struct Camera {
     for (double z : {near_m, far_m}) {
       for (double u : {0.0, static_cast<double>(k->width_px)}) {
         for (double v : {0.0, static_cast<double>(k->height_px)}) {
-          const Eigen::Vector3d q = X_LS * Eigen::Vector3d((u - k->cx_px) / k->fx_px * z, (v - k->cy_px) / k->fy_px * z, z);
+          const Eigen::Vector3d q =
+              X_LS * Eigen::Vector3d((u - k->cx_px) / k->fx_px * z, (v - k->cy_px) / k->fy_px * z, z);
           mn = mn.cwiseMin(q);
           mx = mx.cwiseMax(q);
         }

@@ -22,7 +22,9 @@ namespace {
 struct Writer {
   std::string bytes;
   template <class T>
-  void Put(const T& v) { bytes.append(reinterpret_cast<const char*>(&v), sizeof(T)); }
+  void Put(const T& v) {
+    bytes.append(reinterpret_cast<const char*>(&v), sizeof(T));
+  }
   template <class T>
   void PutVector(const std::vector<T>& v) {
     Put<std::uint64_t>(v.size());
@@ -92,11 +94,11 @@ struct Reader {
 
 }  // namespace
 
-
 std::filesystem::path ViewTables::CacheFile(const ViewSetup& setup, const std::filesystem::path& dir) {
   const std::string key = setup.Key();
   char name[64];
-  std::snprintf(name, sizeof(name), "view_tables-%016llx.bin", static_cast<unsigned long long>(Fnv1a(key.data(), key.size())));
+  std::snprintf(name, sizeof(name), "view_tables-%016llx.bin",
+                static_cast<unsigned long long>(Fnv1a(key.data(), key.size())));
   return dir / name;
 }
 
@@ -126,7 +128,8 @@ void ViewTables::Save(const std::filesystem::path& file) const {
   if (!out) throw RuntimeError("cannot write the lattice view tables to " + file.string());
 }
 
-std::optional<ViewTables> ViewTables::Load(const std::filesystem::path& file, const ViewSetup& setup, std::string* why) {
+std::optional<ViewTables> ViewTables::Load(const std::filesystem::path& file, const ViewSetup& setup,
+                                           std::string* why) {
   const auto start = std::chrono::steady_clock::now();
   const MappedFile mapped(file);
   if (!mapped.readable()) {
@@ -170,8 +173,9 @@ std::optional<ViewTables> ViewTables::Load(const std::filesystem::path& file, co
     r.GetVector(t.by_distance, max_count);
     r.GetVector(t.faces, max_count);
     const std::size_t n = t.offset.size();
-    bool valid = r.ok && t.end.size() == n && t.counted.size() == n && t.extra_begin.size() == n + 1 && (t.lo.array() <= t.hi.array()).all() &&
-                 t.extra_begin.front() == 0 && t.extra_begin.back() == static_cast<std::int32_t>(t.extras.size());
+    bool valid = r.ok && t.end.size() == n && t.counted.size() == n && t.extra_begin.size() == n + 1 &&
+                 (t.lo.array() <= t.hi.array()).all() && t.extra_begin.front() == 0 &&
+                 t.extra_begin.back() == static_cast<std::int32_t>(t.extras.size());
     for (std::size_t i = 0; valid && i < n; ++i) valid = t.extra_begin[i] <= t.extra_begin[i + 1];
     for (std::size_t i = 0; valid && i < t.extras.size(); ++i) {
       for (int a = 0; a < 3 && valid; ++a) valid = t.extras[i][a] >= t.lo[a] && t.extras[i][a] <= t.hi[a];
@@ -180,8 +184,10 @@ std::optional<ViewTables> ViewTables::Load(const std::filesystem::path& file, co
       valid = t.end[i] > static_cast<std::int32_t>(i) && t.end[i] <= static_cast<std::int32_t>(n);
       for (int a = 0; a < 3 && valid; ++a) valid = t.offset[i][a] >= t.lo[a] && t.offset[i][a] <= t.hi[a];
     }
-    for (std::size_t i = 0; valid && i < t.by_distance.size(); ++i) valid = t.by_distance[i] >= 0 && t.by_distance[i] < static_cast<std::int32_t>(n);
-    for (std::size_t i = 0; valid && i < t.faces.size(); ++i) valid = t.faces[i].node >= 0 && t.faces[i].node < static_cast<std::int32_t>(n) && t.faces[i].face < 6;
+    for (std::size_t i = 0; valid && i < t.by_distance.size(); ++i)
+      valid = t.by_distance[i] >= 0 && t.by_distance[i] < static_cast<std::int32_t>(n);
+    for (std::size_t i = 0; valid && i < t.faces.size(); ++i)
+      valid = t.faces[i].node >= 0 && t.faces[i].node < static_cast<std::int32_t>(n) && t.faces[i].face < 6;
     if (!valid) {
       *why = "holds inconsistent tables";
       return std::nullopt;
@@ -204,14 +210,15 @@ ViewTables ViewTables::LoadOrBuild(const ViewSetup& setup, const std::filesystem
   if (std::filesystem::exists(file, ec)) {
     std::string why;
     if (std::optional<ViewTables> loaded = Load(file, setup, &why)) {
-      log(LogLevel::kInfo, "lattice view tables: loaded " + file.string() + " in " + FormatNumber(std::round(loaded->load_ms) / 1000.0) + " s");
+      log(LogLevel::kInfo, "lattice view tables: loaded " + file.string() + " in " +
+                               FormatNumber(std::round(loaded->load_ms) / 1000.0) + " s");
       return std::move(*loaded);
     }
     log(LogLevel::kWarning, "lattice view tables: " + file.string() + " " + why + "; rebuilding them");
   }
   ViewTables built = Build(setup);
-  const std::string how = "lattice view tables: built in " + FormatNumber(std::round(built.build_ms) / 1000.0) + " s (" +
-                          std::to_string(built.Bytes() >> 20) + " MiB)";
+  const std::string how = "lattice view tables: built in " + FormatNumber(std::round(built.build_ms) / 1000.0) +
+                          " s (" + std::to_string(built.Bytes() >> 20) + " MiB)";
   std::filesystem::create_directories(dir, ec);
   const std::filesystem::path tmp = file.string() + ".tmp" + std::to_string(::getpid());
   try {
@@ -224,6 +231,5 @@ ViewTables ViewTables::LoadOrBuild(const ViewSetup& setup, const std::filesystem
   }
   return built;
 }
-
 
 }  // namespace mavex::lattice

@@ -9,8 +9,8 @@
 namespace mavex::lattice {
 namespace {
 
-using ::testing::HasSubstr;
 using testing::Box;
+using ::testing::HasSubstr;
 
 // A marginal stand-in for Alg. 2: one face per 0.1 m of the view's distance from the line y = 0
 // (states off the straight route are worth more), none for a view within 0.3 m of one of S.
@@ -24,7 +24,8 @@ class OffsetUtility final : public Utility {
     ++calls;
     if (request.given_W) {
       for (const Pose& p : *request.given_W) {
-        if ((p.position_W - request.view_W.position_W).norm() < 0.3) return UtilityResult{0.0, request.view_W.yaw_rad, {}};
+        if ((p.position_W - request.view_W.position_W).norm() < 0.3)
+          return UtilityResult{0.0, request.view_W.yaw_rad, {}};
       }
     }
     return UtilityResult{std::round(std::abs(request.view_W.position_W.y()) * 10.0), request.view_W.yaw_rad, {}};
@@ -45,7 +46,8 @@ class CoveragePath : public ::testing::Test {
     config.lattice.fixed_height_m = 1.0;
     config.kappa = kappa;
     config.samples = 30;
-    const LatticeSetup setup = MakeSetup(config.lattice, "path_planner", 0.1, M_PI / 2.0, kRadius, Box(-4, -4, 0, 4, 4, 2), 0.6, 1.6);
+    const LatticeSetup setup =
+        MakeSetup(config.lattice, "path_planner", 0.1, M_PI / 2.0, kRadius, Box(-4, -4, 0, 4, 4, 2), 0.6, 1.6);
     return CoveragePlanner(config, setup, vehicle_, map_, utility_, seed);
   }
   static PlanRequest Request(const Eigen::Vector3d& goal) {
@@ -56,7 +58,8 @@ class CoveragePath : public ::testing::Test {
   }
   void ExpectFree(const Path& path) {
     for (std::size_t i = 0; i + 1 < path.waypoints_W.size(); ++i) {
-      EXPECT_TRUE(map_.IsSweptSphereFree(path.waypoints_W[i].position_W, path.waypoints_W[i + 1].position_W, kRadius, UnknownSpace::kBlocked));
+      EXPECT_TRUE(map_.IsSweptSphereFree(path.waypoints_W[i].position_W, path.waypoints_W[i + 1].position_W, kRadius,
+                                         UnknownSpace::kBlocked));
     }
   }
   testing::GridMap map_;
@@ -82,7 +85,8 @@ TEST_F(CoveragePath, SpendsTheBudgetOnWeightedStatesAndStaysWithinIt) {
   EXPECT_GE(utility_.calls, 30);  // one weight per drawn state
   // The same seed, the same path.
   CoveragePlanner again = Planner();
-  EXPECT_EQ(again.Plan(Request({2.05, 0.05, 1.0}), StopCondition::Never()).path_W.waypoints_W.size(), r.path_W.waypoints_W.size());
+  EXPECT_EQ(again.Plan(Request({2.05, 0.05, 1.0}), StopCondition::Never()).path_W.waypoints_W.size(),
+            r.path_W.waypoints_W.size());
 }
 
 TEST_F(CoveragePath, TheMipSolverPlansFromTheSameDrawsNoWorse) {

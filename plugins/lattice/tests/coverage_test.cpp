@@ -38,7 +38,8 @@ class CoverageOnHandBuiltMaps : public ::testing::Test {
   static void TearDownTestSuite() { delete tables_; }
   static Eigen::Isometry3d CameraPose(const View& v) {
     const ViewSetup& s = tables_->setup();
-    return Pose((v.voxel.cast<double>() + s.sub_voxel) * s.resolution_m, Headings()[v.heading].yaw_rad).ToIsometry() * s.X_BS;
+    return Pose((v.voxel.cast<double>() + s.sub_voxel) * s.resolution_m, Headings()[v.heading].yaw_rad).ToIsometry() *
+           s.X_BS;
   }
   int Fast(const Map& map, const View& v, const FaceSet* claimed = nullptr, std::vector<VoxelFace>* counted = nullptr) {
     const CameraIntrinsics& k = tables_->setup().intrinsics;
@@ -46,11 +47,13 @@ class CoverageOnHandBuiltMaps : public ::testing::Test {
   }
   int Slow(const Map& map, const View& v, const FaceSet* claimed = nullptr) {
     const ViewSetup& s = tables_->setup();
-    return BruteForceCoverage(map, CameraPose(v), s.intrinsics, s.min_range_m, s.max_range_m, s.max_incidence_rad, s.min_face_pixels, claimed);
+    return BruteForceCoverage(map, CameraPose(v), s.intrinsics, s.min_range_m, s.max_range_m, s.max_incidence_rad,
+                              s.min_face_pixels, claimed);
   }
   // The tables against the definition, over views of several headings.
   void ExpectAgreement(const Map& map, double tolerance) {
-    for (const View& v : {View{{0, 0, 10}, 0}, View{{0, 0, 10}, 1}, View{{0, 0, 10}, 2}, View{{2, -3, 10}, 15}, View{{-1, 2, 11}, 14}}) {
+    for (const View& v : {View{{0, 0, 10}, 0}, View{{0, 0, 10}, 1}, View{{0, 0, 10}, 2}, View{{2, -3, 10}, 15},
+                          View{{-1, 2, 11}, 14}}) {
       const int fast = Fast(map, v), slow = Slow(map, v);
       EXPECT_NEAR(fast, slow, tolerance * slow + 1.0) << "heading " << v.heading;
     }

@@ -8,7 +8,8 @@ namespace mavex::lattice {
 namespace {
 
 TEST(LatticeKey, RoundTripsNegativeIndicesAndLayers) {
-  for (const Eigen::Vector3i& i : {Eigen::Vector3i(0, 0, 0), Eigen::Vector3i(-5, 7, -1), Eigen::Vector3i(200000, -200000, 3)}) {
+  for (const Eigen::Vector3i& i :
+       {Eigen::Vector3i(0, 0, 0), Eigen::Vector3i(-5, 7, -1), Eigen::Vector3i(200000, -200000, 3)}) {
     for (int layer : {0, 5, 15, 63}) {
       const LatticeKey k = PackKey(i, layer);
       EXPECT_EQ(KeyIndex(k), i);
@@ -28,7 +29,8 @@ struct Grid {
   template <class Emit>
   void operator()(LatticeKey key, const Emit& emit) const {
     const Eigen::Vector3i i = KeyIndex(key);
-    for (const Eigen::Vector3i& d : {Eigen::Vector3i(1, 0, 0), Eigen::Vector3i(-1, 0, 0), Eigen::Vector3i(0, 1, 0), Eigen::Vector3i(0, -1, 0)}) {
+    for (const Eigen::Vector3i& d :
+         {Eigen::Vector3i(1, 0, 0), Eigen::Vector3i(-1, 0, 0), Eigen::Vector3i(0, 1, 0), Eigen::Vector3i(0, -1, 0)}) {
       if (!Blocked(i + d)) emit(PackKey(i + d), 1.0);
     }
   }

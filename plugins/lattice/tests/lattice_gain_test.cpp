@@ -46,8 +46,8 @@ struct Scene {
   GoalResult Select(ScriptedGain& gain, const LatticeGainConfig& config, double* chosen = nullptr) {
     GoalRequest request;
     request.current_W = Pose(Eigen::Vector3d(-1.05, 0.05, 1.0), 0.0);
-    return SelectByGain(config, GainTools{*lattice, *collision, vehicle, planner, gain}, map, Box(-3, -3, 0, 3, 3, 2), request,
-                        StopCondition::Never(), chosen);
+    return SelectByGain(config, GainTools{*lattice, *collision, vehicle, planner, gain}, map, Box(-3, -3, 0, 3, 3, 2),
+                        request, StopCondition::Never(), chosen);
   }
 };
 
@@ -122,15 +122,18 @@ TEST(SelectByGain, LeavesThroughADoorTooNarrowForThePlanningRadiusByTheNarrowLat
   GoalRequest request;
   request.current_W = Pose(Eigen::Vector3d(-1.05, 0.05, 1.0), 0.0);
   double chosen = -1.0;
-  const GoalResult r = SelectByGain(config, GainTools{*scene.lattice, *scene.collision, scene.vehicle, scene.planner, gain, &narrow, &narrow_collision},
-                                    scene.map, Box(-3, -3, 0, 3, 3, 2), request, StopCondition::Never(), &chosen);
+  const GoalResult r = SelectByGain(
+      config,
+      GainTools{*scene.lattice, *scene.collision, scene.vehicle, scene.planner, gain, &narrow, &narrow_collision},
+      scene.map, Box(-3, -3, 0, 3, 3, 2), request, StopCondition::Never(), &chosen);
   ASSERT_EQ(r.status, GoalResult::Status::kFound) << r.message;
   EXPECT_THAT(r.message, HasSubstr("narrow passage"));
   EXPECT_DOUBLE_EQ(r.path_W.radius_m, 0.15);
-  EXPECT_DOUBLE_EQ(chosen, 0.0);  // no replanning on its gain
+  EXPECT_DOUBLE_EQ(chosen, 0.0);      // no replanning on its gain
   EXPECT_EQ(scene.planner.calls, 0);  // the planner keeps the 0.3 m the door does not fit
   EXPECT_GT(r.goal_W.position_W.x(), 0.2);
-  EXPECT_TRUE(scene.map.IsSphereFree(r.goal_W.position_W, 0.3, UnknownSpace::kBlocked));  // the goal fits the planning radius
+  EXPECT_TRUE(
+      scene.map.IsSphereFree(r.goal_W.position_W, 0.3, UnknownSpace::kBlocked));  // the goal fits the planning radius
   bool fits_planning_radius = true;
   for (std::size_t i = 1; i < r.path_W.size(); ++i) {
     const Eigen::Vector3d& a = r.path_W.waypoints_W[i - 1].position_W;
@@ -145,7 +148,8 @@ TEST(NarrowRadiusM, TheBodysClearanceByDefaultZeroForOffAndAboveThePlanningRadiu
   const VehicleSpecs vehicle{1.5, 0.75, 0.5, 0.2};
   LatticeGainConfig config;
   EXPECT_NEAR(NarrowRadiusM(config, "goal_selector", vehicle, 0.1), 0.2 + std::sqrt(3.0) / 2.0 * 0.1, 1e-12);
-  EXPECT_EQ(NarrowRadiusM(config, "goal_selector", VehicleSpecs{1.5, 0.75, 0.2, 0.2}, 0.1), 0.0);  // nothing narrower than the planning radius
+  EXPECT_EQ(NarrowRadiusM(config, "goal_selector", VehicleSpecs{1.5, 0.75, 0.2, 0.2}, 0.1),
+            0.0);  // nothing narrower than the planning radius
   config.narrow_radius_m = 0.0;
   EXPECT_EQ(NarrowRadiusM(config, "goal_selector", vehicle, 0.1), 0.0);
   config.narrow_radius_m = 0.35;

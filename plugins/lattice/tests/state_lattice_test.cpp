@@ -15,7 +15,8 @@ namespace {
 using testing::Box;
 using ::testing::HasSubstr;
 
-LatticeSetup TestSetup(double spacing = 0.2, std::optional<double> height = 1.0, std::optional<int> shift_voxels = std::nullopt) {
+LatticeSetup TestSetup(double spacing = 0.2, std::optional<double> height = 1.0,
+                       std::optional<int> shift_voxels = std::nullopt) {
   LatticeConfig config;
   config.spacing_m = spacing;
   config.fixed_height_m = height;
@@ -43,9 +44,11 @@ TEST(StateLattice, HeadingsFollowTheGridDirections) {
 }
 
 TEST(StateLattice, RejectsASpacingThatIsNoMultipleOfTheResolutionAndAHeightOutsideTheBounds) {
-  EXPECT_THAT(ErrorOf([] { TestSetup(0.25); }), HasSubstr("path_planner.spacing_m: 0.25 m is not a whole number of map voxels"));
+  EXPECT_THAT(ErrorOf([] { TestSetup(0.25); }),
+              HasSubstr("path_planner.spacing_m: 0.25 m is not a whole number of map voxels"));
   EXPECT_THAT(ErrorOf([] { TestSetup(0.05); }), HasSubstr("spacing_m"));
-  EXPECT_THAT(ErrorOf([] { TestSetup(0.2, 2.5); }), HasSubstr("path_planner.fixed_height_m: 2.5 m is outside the exploration bounds"));
+  EXPECT_THAT(ErrorOf([] { TestSetup(0.2, 2.5); }),
+              HasSubstr("path_planner.fixed_height_m: 2.5 m is outside the exploration bounds"));
   EXPECT_EQ(ErrorOf([] { TestSetup(0.3); }), "");
   const LatticeSetup band = TestSetup(0.2, std::nullopt);
   EXPECT_DOUBLE_EQ(band.origin_z_m, 0.6);
@@ -193,13 +196,15 @@ TEST(LatticeCollision, AFreeStateKeepsItsPointAndABlockedOneMovesToTheNearestFre
   LatticeCollision collision(lattice, map);
   const Eigen::Vector3i far = lattice.Nearest(Eigen::Vector3d(0.05, -1.0, 1.0));
   EXPECT_EQ(collision.StateVoxel(far), lattice.VoxelOf(far));
-  const Eigen::Vector3i near = lattice.Nearest(Eigen::Vector3d(0.05, 0.05, 1.0));  // 0.3 m from the wall's voxel centres
+  const Eigen::Vector3i near =
+      lattice.Nearest(Eigen::Vector3d(0.05, 0.05, 1.0));  // 0.3 m from the wall's voxel centres
   ASSERT_TRUE(collision.StateVoxel(near));
   EXPECT_EQ(*collision.StateVoxel(near) - lattice.VoxelOf(near), Eigen::Vector3i(0, -1, 0));
   EXPECT_NEAR(collision.StatePose({near, 0}).position_W.y(), -0.05, 1e-9);
   EXPECT_EQ(collision.StateAt(Eigen::Vector3d(0.05, -0.05, 1.0)), near);
   EXPECT_FALSE(collision.StateAt(Eigen::Vector3d(0.05, 0.05, 1.0)));
-  EXPECT_FALSE(collision.StateVoxel(lattice.Nearest(Eigen::Vector3d(0.05, 0.45, 1.0))));  // in the wall's sphere and its shifts'
+  EXPECT_FALSE(
+      collision.StateVoxel(lattice.Nearest(Eigen::Vector3d(0.05, 0.45, 1.0))));  // in the wall's sphere and its shifts'
 }
 
 TEST(LatticeSearch, UnknownSpaceIsBlocked) {
@@ -210,7 +215,8 @@ TEST(LatticeSearch, UnknownSpaceIsBlocked) {
   LatticeCollision collision(lattice, map);
   LatticeSearch search(lattice, collision, vehicle, Pose(Eigen::Vector3d(-1.45, 0.05, 1.0), 0.0));
   // Sphere centres 0.3 m or more from the unknown voxels' (x >= 0.05).
-  while (const auto s = search.Next()) EXPECT_LE(collision.StatePose(LatticeState::FromKey(s->key)).position_W.x(), -0.25 + 1e-9);
+  while (const auto s = search.Next())
+    EXPECT_LE(collision.StatePose(LatticeState::FromKey(s->key)).position_W.x(), -0.25 + 1e-9);
   EXPECT_GT(search.search().settled(), 100u);
 }
 

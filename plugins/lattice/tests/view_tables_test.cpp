@@ -53,8 +53,8 @@ class HandBuiltMaps : public ::testing::Test {
   static void TearDownTestSuite() { delete tables_; }
   void ExpectEqualEverywhere(const testing::GridMap& map) {
     const Eigen::Vector3i lo(-40, -40, -10), hi(40, 40, 30);
-    for (const View& v : {View{{0, 0, 10}, 0}, View{{0, 0, 10}, 1}, View{{0, 0, 10}, 2}, View{{3, -2, 9}, 5}, View{{-1, 4, 12}, 9},
-                          View{{2, 2, 10}, 14}}) {
+    for (const View& v : {View{{0, 0, 10}, 0}, View{{0, 0, 10}, 1}, View{{0, 0, 10}, 2}, View{{3, -2, 9}, 5},
+                          View{{-1, 4, 12}, 9}, View{{2, 2, 10}, 14}}) {
       const auto [fast, slow] = BothGains(*tables_, map, v, lo, hi);
       EXPECT_EQ(fast, slow) << "heading " << v.heading;
     }
@@ -67,7 +67,8 @@ TEST_F(HandBuiltMaps, UnknownSpaceCountsTheWholeFrustum) {
   testing::GridMap map(Box(-4, -4, -1, 4, 4, 3), 0.1);
   ExpectEqualEverywhere(map);
   std::vector<VoxelState> scratch;
-  const int gain = InformationGain(tables_->table(0), map, {0, 0, 10}, Eigen::Vector3i::Constant(-1000), Eigen::Vector3i::Constant(1000), scratch);
+  const int gain = InformationGain(tables_->table(0), map, {0, 0, 10}, Eigen::Vector3i::Constant(-1000),
+                                   Eigen::Vector3i::Constant(1000), scratch);
   EXPECT_EQ(gain, tables_->table(0).frustum_voxels);
   EXPECT_GT(gain, 5000);  // about a third of 2 x 2 x 1.5 m^3 at 1 dm^3
 }
@@ -76,7 +77,9 @@ TEST_F(HandBuiltMaps, KnownFreeSpaceCountsNothing) {
   testing::GridMap map(Box(-4, -4, -1, 4, 4, 3), 0.1);
   map.Fill(Box(-4, -4, -1, 4, 4, 3), VoxelState::kFree);
   std::vector<VoxelState> scratch;
-  EXPECT_EQ(InformationGain(tables_->table(3), map, {0, 0, 10}, Eigen::Vector3i::Constant(-1000), Eigen::Vector3i::Constant(1000), scratch), 0);
+  EXPECT_EQ(InformationGain(tables_->table(3), map, {0, 0, 10}, Eigen::Vector3i::Constant(-1000),
+                            Eigen::Vector3i::Constant(1000), scratch),
+            0);
   ExpectEqualEverywhere(map);
 }
 
@@ -86,7 +89,9 @@ TEST_F(HandBuiltMaps, AWallHidesWhatLiesBehindIt) {
   map.Fill(Box(1.02, -4, -1, 1.08, 4, 3), VoxelState::kOccupied);  // the voxels of x in [1.0, 1.1]: unknown behind
   ExpectEqualEverywhere(map);
   std::vector<VoxelState> scratch;
-  EXPECT_EQ(InformationGain(tables_->table(0), map, {0, 0, 10}, Eigen::Vector3i::Constant(-1000), Eigen::Vector3i::Constant(1000), scratch), 0);
+  EXPECT_EQ(InformationGain(tables_->table(0), map, {0, 0, 10}, Eigen::Vector3i::Constant(-1000),
+                            Eigen::Vector3i::Constant(1000), scratch),
+            0);
 }
 
 TEST_F(HandBuiltMaps, ARoomWithFloorCeilingAndWallsCountsItsUnknownInside) {
@@ -102,7 +107,9 @@ TEST_F(HandBuiltMaps, ARoomWithFloorCeilingAndWallsCountsItsUnknownInside) {
   map.Fill(Box(0.52, -1.38, 0.22, 1.38, -0.52, 1.78), VoxelState::kUnknown);  // an unknown corner inside
   ExpectEqualEverywhere(map);
   std::vector<VoxelState> scratch;
-  EXPECT_GT(InformationGain(tables_->table(14), map, {2, 2, 10}, Eigen::Vector3i::Constant(-1000), Eigen::Vector3i::Constant(1000), scratch), 100);
+  EXPECT_GT(InformationGain(tables_->table(14), map, {2, 2, 10}, Eigen::Vector3i::Constant(-1000),
+                            Eigen::Vector3i::Constant(1000), scratch),
+            100);
 }
 
 // Where a surface ends in view, the chain of a voxel's ancestors and its own ray may pass the rim
@@ -114,7 +121,8 @@ TEST_F(HandBuiltMaps, AtASurfacesRimTheTreeApproximatesTheRay) {
   map.Fill(Box(-1.52, -1.52, 0.12, 1.52, 1.52, 0.18), VoxelState::kOccupied);
   map.Fill(Box(-1.52, -1.52, 1.82, 1.52, 1.52, 1.88), VoxelState::kOccupied);
   for (int h = 0; h < 16; h += 3) {
-    const auto [fast, slow] = BothGains(*tables_, map, {{0, 0, 10}, h}, Eigen::Vector3i(-40, -40, -10), Eigen::Vector3i(40, 40, 30));
+    const auto [fast, slow] =
+        BothGains(*tables_, map, {{0, 0, 10}, h}, Eigen::Vector3i(-40, -40, -10), Eigen::Vector3i(40, 40, 30));
     EXPECT_NEAR(fast, slow, 0.25 * slow) << "heading " << h;
     EXPECT_GT(slow, 500);
   }
@@ -132,14 +140,16 @@ TEST_F(HandBuiltMaps, AWallWithHolesIsSeenThroughAboutAsTheRaysSee) {
     const double y = -2.0 + 4.0 * (rng() % 1000) / 1000.0, z = 2.0 * (rng() % 1000) / 1000.0;
     map.Fill(Box(1.02, y, z, 1.08, y + 0.05, z + 0.05), VoxelState::kFree);
   }
-  const auto [fast, slow] = BothGains(*tables_, map, {{0, 0, 10}, 0}, Eigen::Vector3i(-40, -40, -10), Eigen::Vector3i(40, 40, 30));
+  const auto [fast, slow] =
+      BothGains(*tables_, map, {{0, 0, 10}, 0}, Eigen::Vector3i(-40, -40, -10), Eigen::Vector3i(40, 40, 30));
   EXPECT_EQ(slow, 81);
   EXPECT_NEAR(fast, slow, 0.15 * slow);
 }
 
 TEST_F(HandBuiltMaps, OnlyVoxelsInsideTheBoundsCount) {
   testing::GridMap map(Box(-4, -4, -1, 4, 4, 3), 0.1);
-  const auto [inside, slow] = BothGains(*tables_, map, {{0, 0, 10}, 0}, Eigen::Vector3i(-40, -40, -10), Eigen::Vector3i(9, 40, 30));  // x < 1 m
+  const auto [inside, slow] =
+      BothGains(*tables_, map, {{0, 0, 10}, 0}, Eigen::Vector3i(-40, -40, -10), Eigen::Vector3i(9, 40, 30));  // x < 1 m
   EXPECT_EQ(inside, slow);
   EXPECT_LT(inside, tables_->table(0).frustum_voxels / 4);
 }
@@ -171,7 +181,8 @@ TEST_F(HandBuiltMaps, IgnoredVoxelsCountForNothing) {
   map.Fill(Box(1.52, -0.48, 0.52, 1.98, 0.48, 1.48), VoxelState::kUnknown);
   std::vector<Eigen::Vector3i> side_counted;
   const int side = InformationGain(tables_->table(4), map, {10, -10, 10}, lo, hi, scratch, nullptr, &side_counted);
-  const auto first_view = std::count_if(side_counted.begin(), side_counted.end(), [&](const Eigen::Vector3i& v) { return ignored.Contains(v); });
+  const auto first_view = std::count_if(side_counted.begin(), side_counted.end(),
+                                        [&](const Eigen::Vector3i& v) { return ignored.Contains(v); });
   EXPECT_GT(first_view, 100);
   EXPECT_LT(first_view, side);
   EXPECT_EQ(InformationGain(tables_->table(4), map, {10, -10, 10}, lo, hi, scratch, &ignored), side - first_view);
@@ -220,14 +231,16 @@ TEST(ViewTables, FacesPassTheIncidenceAndAreaRulesInOrderOfDistance) {
   EXPECT_EQ(tables.max_frustum_voxels(), std::max(tables.table(0).frustum_voxels, tables.table(1).frustum_voxels));
   for (const FaceProjection& f : t.faces) {
     double area = 0.0;
-    for (int k = 0; k < 4; ++k) area += t.faces.empty() ? 0 : (f.uv[2 * k] * f.uv[(2 * k + 3) % 8] - f.uv[(2 * k + 2) % 8] * f.uv[2 * k + 1]);
+    for (int k = 0; k < 4; ++k)
+      area += t.faces.empty() ? 0 : (f.uv[2 * k] * f.uv[(2 * k + 3) % 8] - f.uv[(2 * k + 2) % 8] * f.uv[2 * k + 1]);
     EXPECT_GE(0.5 * std::abs(area) / 64.0, 25.0 - 1.0);  // 1/8-pixel rounding
     EXPECT_TRUE(t.counted[f.node]);
   }
 }
 
 TEST(ViewTables, TheCacheIsReusedOnlyWhenItMatches) {
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() / ("mavex_view_tables_" + std::to_string(::getpid()));
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("mavex_view_tables_" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
   std::vector<std::string> log;  // "info: ..." or "warning: ..."
   const auto sink = [&](LogLevel level, const std::string& line) {

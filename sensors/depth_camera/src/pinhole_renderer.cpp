@@ -8,14 +8,17 @@
 namespace mavex::depth_camera {
 
 PinholeRenderer::PinholeRenderer(const CameraIntrinsics& intrinsics, double min_range_m, double max_range_m)
-    : intrinsics_(intrinsics), min_range_m_(static_cast<float>(min_range_m)), max_range_m_(static_cast<float>(max_range_m)) {
+    : intrinsics_(intrinsics),
+      min_range_m_(static_cast<float>(min_range_m)),
+      max_range_m_(static_cast<float>(max_range_m)) {
   const int w = intrinsics.width_px, h = intrinsics.height_px;
   directions_S_.reserve(static_cast<std::size_t>(w) * h);
   depth_per_length_.reserve(static_cast<std::size_t>(w) * h);
   float smallest_z = 1.0f;
   for (int v = 0; v < h; ++v) {
     for (int u = 0; u < w; ++u) {
-      const Eigen::Vector3d ray((u + 0.5 - intrinsics.cx_px) / intrinsics.fx_px, (v + 0.5 - intrinsics.cy_px) / intrinsics.fy_px, 1.0);
+      const Eigen::Vector3d ray((u + 0.5 - intrinsics.cx_px) / intrinsics.fx_px,
+                                (v + 0.5 - intrinsics.cy_px) / intrinsics.fy_px, 1.0);
       const Eigen::Vector3d unit = ray.normalized();
       directions_S_.push_back(unit.cast<float>());
       depth_per_length_.push_back(static_cast<float>(unit.z()));
@@ -35,10 +38,12 @@ void PinholeRenderer::RenderRows(const World& world, const Eigen::Isometry3d& X_
   for (int v = row_begin; v < row_end; ++v) {
     const std::size_t row = static_cast<std::size_t>(v) * w;
     for (int u = 0; u < w; ++u) directions[u] = R_WS * directions_S_[row + u];
-    world.CastRays(origins.data(), directions.data(), static_cast<std::size_t>(w), 0.0f, max_ray_length_m_, lengths.data());
+    world.CastRays(origins.data(), directions.data(), static_cast<std::size_t>(w), 0.0f, max_ray_length_m_,
+                   lengths.data());
     for (int u = 0; u < w; ++u) {
       const float depth = lengths[u] * depth_per_length_[row + u];
-      depth_m[row + u] = depth >= min_range_m_ && depth <= max_range_m_ ? depth : std::numeric_limits<float>::quiet_NaN();
+      depth_m[row + u] =
+          depth >= min_range_m_ && depth <= max_range_m_ ? depth : std::numeric_limits<float>::quiet_NaN();
     }
   }
 }

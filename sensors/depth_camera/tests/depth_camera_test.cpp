@@ -32,12 +32,14 @@ class DepthCameraTest : public ::testing::Test {
     context.block = "sensor";
     context.seed = seed;
     context.world_ptr = world;
-    return registry_.Create<Sensor>("depth_camera", ConfigBlock{YAML::Load(yaml), "sensor", &source, {"type"}}, context);
+    return registry_.Create<Sensor>("depth_camera", ConfigBlock{YAML::Load(yaml), "sensor", &source, {"type"}},
+                                    context);
   }
   // The analytic depth of pixel (u, v) on the plane n.(p - p0) = 0, or NaN when the ray misses it.
   static double PlaneDepth(const DepthFrame& f, int u, int v, const Eigen::Vector3d& p0, const Eigen::Vector3d& n) {
     const CameraIntrinsics& k = f.intrinsics;
-    const Eigen::Vector3d ray_S((u + 0.5 - k.cx_px) / k.fx_px, (v + 0.5 - k.cy_px) / k.fy_px, 1.0);  // z = 1: t is depth
+    const Eigen::Vector3d ray_S((u + 0.5 - k.cx_px) / k.fx_px, (v + 0.5 - k.cy_px) / k.fy_px,
+                                1.0);  // z = 1: t is depth
     const Eigen::Vector3d ray_W = f.X_WS.linear() * ray_S;
     const double denominator = n.dot(ray_W);
     if (std::abs(denominator) < 1e-12) return NAN;
@@ -60,7 +62,8 @@ TEST_F(DepthCameraTest, AWallAtAnAngleMatchesTheAnalyticDepthPerPixel) {
   const Eigen::Vector3d p0(2.0, 0.5, 1.0);
   const Eigen::Vector3d n = -Eigen::Vector3d(std::cos(0.5), std::sin(0.5), 0.2).normalized();
   const sim::MeshWorld wall = Slab(p0, n);
-  const Handle<Sensor> camera = Make("{type: depth_camera, width_px: 80, height_px: 60, hfov_deg: 90, range_m: 10}", &wall);
+  const Handle<Sensor> camera =
+      Make("{type: depth_camera, width_px: 80, height_px: 60, hfov_deg: 90, range_m: 10}", &wall);
   const DepthFrame frame = camera->Render(Pose({0.1, -0.2, 1.1}, 0.3), 0.0);
   int valid = 0;
   for (int v = 0; v < 60; ++v) {
@@ -81,10 +84,12 @@ TEST_F(DepthCameraTest, MountOffsetAndPitchLookDownAtTheFloor) {
   const sim::MeshWorld floor = Slab({0.0, 0.0, 0.0}, {0.0, 0.0, 1.0});
   const Handle<Sensor> camera = Make(
       "{type: depth_camera, width_px: 40, height_px: 30, hfov_deg: 80, vfov_deg: 60, range_m: 10, "
-      "offset_m: [0.1, 0.0, 0.05], pitch_deg: 30}", &floor);
+      "offset_m: [0.1, 0.0, 0.05], pitch_deg: 30}",
+      &floor);
   EXPECT_NEAR(camera->specs().vfov_rad, 60.0 * M_PI / 180.0, 1e-12);
   const DepthFrame frame = camera->Render(Pose({1.0, 2.0, 1.0}, 0.7), 0.0);
-  EXPECT_TRUE(frame.X_WS.translation().isApprox(Eigen::Vector3d(1.0 + 0.1 * std::cos(0.7), 2.0 + 0.1 * std::sin(0.7), 1.05)));
+  EXPECT_TRUE(
+      frame.X_WS.translation().isApprox(Eigen::Vector3d(1.0 + 0.1 * std::cos(0.7), 2.0 + 0.1 * std::sin(0.7), 1.05)));
   // The optical axis points 30 degrees below the horizon.
   EXPECT_NEAR(frame.X_WS.linear().col(2).z(), -std::sin(30.0 * M_PI / 180.0), 1e-12);
   for (int v = 0; v < 30; ++v) {
@@ -128,7 +133,8 @@ TEST_F(DepthCameraTest, NoiseIsSeededAndProportionalToDepth) {
 
 TEST_F(DepthCameraTest, DropoutsLeaveTheConfiguredShareOfPixelsInvalid) {
   const sim::MeshWorld wall = Slab({2.0, 0.0, 0.0}, {-1.0, 0.0, 0.0});
-  const DepthFrame frame = Make("{type: depth_camera, width_px: 320, height_px: 240, dropout_probability: 0.25}", &wall)->Render(Pose(), 0.0);
+  const DepthFrame frame = Make("{type: depth_camera, width_px: 320, height_px: 240, dropout_probability: 0.25}", &wall)
+                               ->Render(Pose(), 0.0);
   const auto dropped = std::count_if(frame.depth_m.begin(), frame.depth_m.end(), [](float d) { return std::isnan(d); });
   EXPECT_NEAR(static_cast<double>(dropped) / frame.depth_m.size(), 0.25, 0.01);
 }
@@ -147,8 +153,9 @@ TEST_F(DepthCameraTest, RejectsBadConfigAndAMissingWorld) {
               ::testing::ThrowsMessage<ConfigError>(HasSubstr("sensor.min_range_m: must be below range_m (5.0)")));
   EXPECT_THAT([&] { Make("{type: depth_camera, fx_px: 300}", &wall); },
               ::testing::ThrowsMessage<ConfigError>(HasSubstr("give fx_px and fy_px together")));
-  EXPECT_THAT([&] { Make("{type: depth_camera, hfov_deg: 180}", &wall); },
-              ::testing::ThrowsMessage<ConfigError>(HasSubstr("sensor.hfov_deg: expected a number in [1, 179], got '180'")));
+  EXPECT_THAT(
+      [&] { Make("{type: depth_camera, hfov_deg: 180}", &wall); },
+      ::testing::ThrowsMessage<ConfigError>(HasSubstr("sensor.hfov_deg: expected a number in [1, 179], got '180'")));
   EXPECT_THAT([&] { Make("{type: depth_camera}", nullptr); },
               ::testing::ThrowsMessage<UsageError>(HasSubstr("plugin of block 'sensor' needs the world")));
   EXPECT_THROW(Make("{type: depth_camera}", &wall)->Render(Pose({0, NAN, 0}, 0), 0.0), UsageError);

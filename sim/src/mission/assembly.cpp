@@ -43,7 +43,8 @@ void AssembleRun(const Experiment& experiment, const Registry& registry, Logger&
     parts.utilities[utility.key_path.substr(utility.key_path.find('.') + 1)] = parts.utility_handles.back().get();
   }
   if (const auto planner = experiment.plugins.find(Role::kPathPlanner); planner != experiment.plugins.end()) {
-    parts.planner = registry.Create<PathPlanner>(planner->second.type, block_of(planner->second), context_for(planner->second));
+    parts.planner =
+        registry.Create<PathPlanner>(planner->second.type, block_of(planner->second), context_for(planner->second));
   }
   const PluginBlock& selector = experiment.plugins.at(Role::kGoalSelector);
   parts.selector = registry.Create<GoalSelector>(selector.type, block_of(selector), context_for(selector));
@@ -51,14 +52,16 @@ void AssembleRun(const Experiment& experiment, const Registry& registry, Logger&
 
 ConfigError StartError(const ConfigDocument& document, const std::string& message) {
   const YAML::Node node = Lookup(Lookup(document.root(), "mission"), "start");
-  const std::string where = node ? document.source().Where("mission.start", node.Mark()) : document.source().file.string();
+  const std::string where =
+      node ? document.source().Where("mission.start", node.Mark()) : document.source().file.string();
   return ConfigError({Diagnostic{where, "mission.start", message}});
 }
 
 Pose CheckedStart(const Experiment& experiment, const AssembledRun& parts) {
   const std::vector<double>& s = experiment.mission.start;
   const Pose start(Eigen::Vector3d(s[0], s[1], s[2]), s[3]);
-  const std::string problem = StartProblem(*parts.world.world, parts.bounds_W, start.position_W, parts.vehicle->specs().body_radius_m);
+  const std::string problem =
+      StartProblem(*parts.world.world, parts.bounds_W, start.position_W, parts.vehicle->specs().body_radius_m);
   if (!problem.empty()) throw StartError(experiment.document, problem);
   return start;
 }

@@ -14,7 +14,8 @@ bool LexicographicLess(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
 
 std::vector<Eigen::Vector3d> SortedFrontierVoxels(const Map& map, std::uint64_t morton) {
   const auto& blocks = map.FrontierBlocks();
-  const auto it = std::lower_bound(blocks.begin(), blocks.end(), morton, [](const FrontierBlock& b, std::uint64_t key) { return b.morton < key; });
+  const auto it = std::lower_bound(blocks.begin(), blocks.end(), morton,
+                                   [](const FrontierBlock& b, std::uint64_t key) { return b.morton < key; });
   if (it == blocks.end() || it->morton != morton) return {};
   std::vector<Eigen::Vector3d> voxels = map.FrontierVoxels(*it);
   std::sort(voxels.begin(), voxels.end(), LexicographicLess);
@@ -45,10 +46,12 @@ void FrontierLedger::EndVisit(const Map& map, const Visit& visit, const Pose& at
   const std::vector<Eigen::Vector3d> after = SortedFrontierVoxels(map, visit.block);
   const std::vector<Eigen::Vector3d>& before = visit.frontier_before;
   const double resolution = map.specs().resolution_m;
-  const bool useless = learned_m3 < before.size() * std::pow(resolution, 3) &&
-                       std::includes(after.begin(), after.end(), before.begin(), before.end(), LexicographicLess);  // none cleared
+  const bool useless =
+      learned_m3 < before.size() * std::pow(resolution, 3) &&
+      std::includes(after.begin(), after.end(), before.begin(), before.end(), LexicographicLess);  // none cleared
   if (after.empty() || !useless) return;
-  const bool stayed = (at_W.position_W - visit.from_W.position_W).norm() < resolution && YawDistance(visit.from_W.yaw_rad, at_W.yaw_rad) < 0.2;
+  const bool stayed = (at_W.position_W - visit.from_W.position_W).norm() < resolution &&
+                      YawDistance(visit.from_W.yaw_rad, at_W.yaw_rad) < 0.2;
   Fail(visit.block, stayed ? blacklist_after_failures_ : 1);
 }
 

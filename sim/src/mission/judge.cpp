@@ -11,7 +11,8 @@ void ClearanceJudge::Point(const Eigen::Vector3d& p_W, double t_s) {
   min_clearance_m_ = std::min(min_clearance_m_, d);
   const bool colliding = d < body_radius_m_;
   if (colliding && !colliding_) {
-    events_.push_back(nlohmann::ordered_json{{"t_s", t_s}, {"position_m", {p_W.x(), p_W.y(), p_W.z()}}, {"clearance_m", d}});
+    events_.push_back(
+        nlohmann::ordered_json{{"t_s", t_s}, {"position_m", {p_W.x(), p_W.y(), p_W.z()}}, {"clearance_m", d}});
   }
   colliding_ = colliding;
 }

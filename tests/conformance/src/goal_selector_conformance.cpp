@@ -49,9 +49,13 @@ TEST_P(GoalSelectorConformance, FindsAGoalWithAClearPathAfterALookAround) {
   const GoalResult goal = Select(request, StopCondition::AfterWallTime(10.0));
   ASSERT_EQ(goal.status, GoalResult::Status::kFound) << ToString(goal.status) << ": " << goal.message;
   const Map& map = scene_->map();
-  const double radius = goal.path_W.radius_m > 0.0 ? goal.path_W.radius_m : scene_->vehicle().specs().PlanningRadiusM(map.specs().resolution_m);
+  const double radius = goal.path_W.radius_m > 0.0
+                            ? goal.path_W.radius_m
+                            : scene_->vehicle().specs().PlanningRadiusM(map.specs().resolution_m);
   for (std::size_t i = 1; i < goal.path_W.waypoints_W.size(); ++i) {
-    EXPECT_NE(map.SweptSphereState(goal.path_W.waypoints_W[i - 1].position_W, goal.path_W.waypoints_W[i].position_W, radius), VoxelState::kOccupied)
+    EXPECT_NE(
+        map.SweptSphereState(goal.path_W.waypoints_W[i - 1].position_W, goal.path_W.waypoints_W[i].position_W, radius),
+        VoxelState::kOccupied)
         << "segment " << i << " of the goal's path meets occupied space";
   }
   EXPECT_TRUE(scene_->bounds().Contains(goal.goal_W.position_W)) << "a goal outside the exploration bounds";
@@ -89,10 +93,12 @@ TEST_P(GoalSelectorConformance, IsExhaustedExactlyWhenNoUsableFrontierIsLeft) {
   GoalRequest request = Request();
   for (const FrontierBlock& block : scene_->map().FrontierBlocks()) request.blacklisted_blocks.push_back(block.morton);
   ASSERT_FALSE(request.blacklisted_blocks.empty());
-  EXPECT_EQ(Select(request, StopCondition::AfterWallTime(10.0)).status, GoalResult::Status::kExhausted) << "every block blacklisted";
+  EXPECT_EQ(Select(request, StopCondition::AfterWallTime(10.0)).status, GoalResult::Status::kExhausted)
+      << "every block blacklisted";
   request.blacklisted_blocks.clear();
   request.min_frontier_voxels = 1 << 20;
-  EXPECT_EQ(Select(request, StopCondition::AfterWallTime(10.0)).status, GoalResult::Status::kExhausted) << "no block big enough";
+  EXPECT_EQ(Select(request, StopCondition::AfterWallTime(10.0)).status, GoalResult::Status::kExhausted)
+      << "no block big enough";
 }
 
 TEST_P(GoalSelectorConformance, TheSameSeedGivesTheSameGoal) {
@@ -105,7 +111,8 @@ TEST_P(GoalSelectorConformance, TheSameSeedGivesTheSameGoal) {
   EXPECT_EQ(a.goal_W.yaw_rad, b.goal_W.yaw_rad);
   EXPECT_EQ(a.target_block, b.target_block);
   ASSERT_EQ(a.path_W.waypoints_W.size(), b.path_W.waypoints_W.size());
-  for (std::size_t i = 0; i < a.path_W.waypoints_W.size(); ++i) EXPECT_EQ(a.path_W.waypoints_W[i].position_W, b.path_W.waypoints_W[i].position_W);
+  for (std::size_t i = 0; i < a.path_W.waypoints_W.size(); ++i)
+    EXPECT_EQ(a.path_W.waypoints_W[i].position_W, b.path_W.waypoints_W[i].position_W);
 }
 
 TEST_P(GoalSelectorConformance, ReturnsWithinTheSlackOfABudgetOrACancel) {
@@ -114,11 +121,13 @@ TEST_P(GoalSelectorConformance, ReturnsWithinTheSlackOfABudgetOrACancel) {
   const double budget_s = 0.05;
   const GoalResult budgeted = Select(Request(), StopCondition::AfterWallTime(budget_s), &elapsed_s);
   EXPECT_LE(elapsed_s, budget_s + kStopSlackS) << ToString(budgeted.status);
-  EXPECT_NE(budgeted.status, GoalResult::Status::kExhausted) << "frontiers are left: a stopped selection is not exhausted";
+  EXPECT_NE(budgeted.status, GoalResult::Status::kExhausted)
+      << "frontiers are left: a stopped selection is not exhausted";
   std::atomic<bool> cancel{true};
   const GoalResult cancelled = Select(Request(), StopCondition().WithCancelFlag(&cancel), &elapsed_s);
   EXPECT_LE(elapsed_s, kStopSlackS) << ToString(cancelled.status);
-  EXPECT_NE(cancelled.status, GoalResult::Status::kExhausted) << "frontiers are left: a stopped selection is not exhausted";
+  EXPECT_NE(cancelled.status, GoalResult::Status::kExhausted)
+      << "frontiers are left: a stopped selection is not exhausted";
 }
 
 TEST_P(GoalSelectorConformance, RejectsANonFinitePose) {

@@ -109,7 +109,7 @@ TEST_P(MapConformance, ObservedFacesAreTheFacesOfAWallTowardsTheCamera) {
     return;
   }
   const Handle<Map> map = Make(0.1, "{face_min_pixels: 1}");  // 64 x 48 px: a face 2 m away covers 2.7 px
-  map->Integrate(Frame({0.05, 0.05, 0.05}, 0.0, 2.0f));  // the wall's voxels at x 2.0-2.1
+  map->Integrate(Frame({0.05, 0.05, 0.05}, 0.0, 2.0f));       // the wall's voxels at x 2.0-2.1
   map->ObservedFacesInBox({0, -30, -30}, {40, 60, 60}, masks.data());
   std::int64_t bits = 0, towards = 0;
   for (int z = 0; z < 60; ++z) {
@@ -140,8 +140,8 @@ TEST_P(MapConformance, StatesInBoxMatchesStateAtEveryVoxel) {
   IntegrateRandomFrames(*map, 6, 7);
   const double r = map->specs().resolution_m;
   for (const auto& [first, size] : {std::pair{Eigen::Vector3i(-13, -9, -5), Eigen::Vector3i(37, 21, 11)},
-                                     std::pair{Eigen::Vector3i(3, -1, 0), Eigen::Vector3i(1, 1, 1)},
-                                     std::pair{Eigen::Vector3i(-40, -40, -40), Eigen::Vector3i(9, 8, 17)}}) {
+                                    std::pair{Eigen::Vector3i(3, -1, 0), Eigen::Vector3i(1, 1, 1)},
+                                    std::pair{Eigen::Vector3i(-40, -40, -40), Eigen::Vector3i(9, 8, 17)}}) {
     std::vector<VoxelState> states(static_cast<std::size_t>(size.prod()), VoxelState::kFree);
     map->StatesInBox(first, size, states.data());
     int known = 0;
@@ -184,7 +184,8 @@ TEST_P(MapConformance, FrontierBlocksMatchAMapWideSearch) {
   }
   const auto& blocks = map->FrontierBlocks();
   ASSERT_FALSE(blocks.empty());
-  EXPECT_TRUE(std::is_sorted(blocks.begin(), blocks.end(), [](const auto& a, const auto& b) { return a.morton < b.morton; }));
+  EXPECT_TRUE(
+      std::is_sorted(blocks.begin(), blocks.end(), [](const auto& a, const auto& b) { return a.morton < b.morton; }));
   for (const FrontierBlock& block : blocks) {
     const auto voxels = map->FrontierVoxels(block);
     EXPECT_EQ(static_cast<int>(voxels.size()), block.frontier_voxels);
@@ -202,8 +203,8 @@ TEST_P(MapConformance, FrontierBlocksMatchAMapWideSearch) {
 TEST_P(MapConformance, MarkFreeFreesOnlyUnknownVoxelsAndUpdatesFrontiersAndRegions) {
   const Handle<Map> map = Make();
   map->Integrate(Frame({0.05, 0.05, 0.05}, 0.0, 2.0f));  // wall at x = 2
-  const Eigen::Vector3d centre(1.0, 0.05, -1.3);  // mostly below the frustum
-  const Eigen::Vector3d seen(1.3, 0.05, -0.9);     // in the sphere and observed free
+  const Eigen::Vector3d centre(1.0, 0.05, -1.3);         // mostly below the frustum
+  const Eigen::Vector3d seen(1.3, 0.05, -0.9);           // in the sphere and observed free
   ASSERT_EQ(map->State(centre), VoxelState::kUnknown);
   ASSERT_EQ(map->State(seen), VoxelState::kFree);
   const double seen_probability = map->OccupancyProbability(seen);
@@ -215,12 +216,13 @@ TEST_P(MapConformance, MarkFreeFreesOnlyUnknownVoxelsAndUpdatesFrontiersAndRegio
   EXPECT_GT(known, 850u);  // ~ 4/3 pi 6^3 voxels
   EXPECT_EQ(map->State(centre), VoxelState::kFree);
   EXPECT_DOUBLE_EQ(map->OccupancyProbability(seen), seen_probability);  // observed: left alone
-  EXPECT_EQ(map->State({1.0, 0.05, -2.05}), VoxelState::kUnknown);  // outside the sphere
+  EXPECT_EQ(map->State({1.0, 0.05, -2.05}), VoxelState::kUnknown);      // outside the sphere
   EXPECT_EQ(map->SphereState(centre + Eigen::Vector3d(-0.2, 0, 0), 0.2), VoxelState::kFree);
   // The sphere's rim is a frontier now (free voxels with unknown neighbours below it).
   bool rim = false;
   for (const FrontierBlock& block : map->FrontierBlocks()) {
-    for (const Eigen::Vector3d& v : map->FrontierVoxels(block)) rim = rim || ((v - centre).norm() <= 0.6 && v.z() < centre.z() - 0.3);
+    for (const Eigen::Vector3d& v : map->FrontierVoxels(block))
+      rim = rim || ((v - centre).norm() <= 0.6 && v.z() < centre.z() - 0.3);
   }
   EXPECT_TRUE(rim);
   EXPECT_THROW(map->MarkFree({NAN, 0, 0}, 0.5), UsageError);
@@ -268,7 +270,8 @@ TEST_P(MapConformance, RaycastStopsAtTheFirstOccupiedVoxel) {
 TEST_P(MapConformance, SavesAndLoadsBtAndWritesPly) {
   const Handle<Map> map = Make();
   IntegrateRandomFrames(*map, 3, 7);
-  const auto dir = std::filesystem::temp_directory_path() / ("mavex_conformance_" + FileSafe(GetParam().type) + "_" + std::to_string(::getpid()));
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("mavex_conformance_" + FileSafe(GetParam().type) + "_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   map->Save(dir / "map.bt");
   map->Save(dir / "map.ply");

@@ -34,7 +34,8 @@ void PathPlannerConformance::SetUp() {
 
 Handle<PathPlanner> PathPlannerConformance::Make() { return scene_->Create<PathPlanner>(GetParam(), "path_planner"); }
 
-PlanResult PathPlannerConformance::Plan(PathPlanner& planner, const PlanRequest& request, const StopCondition& stop, double* elapsed_s) {
+PlanResult PathPlannerConformance::Plan(PathPlanner& planner, const PlanRequest& request, const StopCondition& stop,
+                                        double* elapsed_s) {
   const auto start = std::chrono::steady_clock::now();
   PlanResult result = planner.Plan(request, stop);
   if (elapsed_s) *elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -43,7 +44,8 @@ PlanResult PathPlannerConformance::Plan(PathPlanner& planner, const PlanRequest&
 
 ::testing::AssertionResult PathPlannerConformance::Clear(const Path& path) {
   const Map& map = scene_->map();
-  const double radius = path.radius_m > 0.0 ? path.radius_m : scene_->vehicle().specs().PlanningRadiusM(map.specs().resolution_m);
+  const double radius =
+      path.radius_m > 0.0 ? path.radius_m : scene_->vehicle().specs().PlanningRadiusM(map.specs().resolution_m);
   for (std::size_t i = 1; i < path.waypoints_W.size(); ++i) {
     const Eigen::Vector3d &a = path.waypoints_W[i - 1].position_W, &b = path.waypoints_W[i].position_W;
     if (map.SweptSphereState(a, b, radius) == VoxelState::kOccupied) {

@@ -73,14 +73,15 @@ Aabb BoxWorld::bounding_box_W() const {
   return box;
 }
 
-double BoxWorld::Cast(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double min_range_m, double max_range_m) const {
+double BoxWorld::Cast(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double min_range_m,
+                      double max_range_m) const {
   double nearest = std::numeric_limits<double>::infinity();
   for (const Aabb& s : solids_) nearest = std::min(nearest, Enter(s, o, d, min_range_m, max_range_m));
   return nearest;
 }
 
-void BoxWorld::CastRays(const Eigen::Vector3f* origins_W, const Eigen::Vector3f* directions_W, std::size_t count, float min_range_m,
-                        float max_range_m, float* range_m) const {
+void BoxWorld::CastRays(const Eigen::Vector3f* origins_W, const Eigen::Vector3f* directions_W, std::size_t count,
+                        float min_range_m, float max_range_m, float* range_m) const {
   for (std::size_t i = 0; i < count; ++i) {
     const double t = Cast(origins_W[i].cast<double>(), directions_W[i].cast<double>(), min_range_m, max_range_m);
     range_m[i] = std::isfinite(t) ? static_cast<float>(t) : std::numeric_limits<float>::infinity();
@@ -93,8 +94,10 @@ bool BoxWorld::InSolid(const Eigen::Vector3d& p_W) const {
 
 std::string DefaultSceneYaml() {
   return "map: {type: octree, resolution_m: 0.1}\n"
-         "sensor: {type: depth_camera, width_px: 96, height_px: 72, hfov_deg: 90.0, vfov_deg: 60.0, range_m: 5.0, rate_hz: 10.0}\n"
-         "vehicle: {type: multirotor, max_speed_mps: 1.5, max_yaw_rate_radps: 0.75, safety_radius_m: 0.3, body_radius_m: 0.2}\n"
+         "sensor: {type: depth_camera, width_px: 96, height_px: 72, hfov_deg: 90.0, vfov_deg: 60.0, range_m: 5.0, "
+         "rate_hz: 10.0}\n"
+         "vehicle: {type: multirotor, max_speed_mps: 1.5, max_yaw_rate_radps: 0.75, safety_radius_m: 0.3, "
+         "body_radius_m: 0.2}\n"
          "utilities: {entropy: {type: sparse_entropy}}\n"
          "path_planner: {type: rrt_star}\n";
 }
@@ -125,13 +128,15 @@ Scene::Scene(const std::string& overrides, std::uint64_t seed) : world_(BoxWorld
       utilities_[name] = utility_handles_.back().get();
     }
   }
-  if (const YAML::Node planner = Lookup(blocks_, "path_planner"); planner.IsMap()) planner_ = Create<PathPlanner>(block("path_planner"), "path_planner");
+  if (const YAML::Node planner = Lookup(blocks_, "path_planner"); planner.IsMap())
+    planner_ = Create<PathPlanner>(block("path_planner"), "path_planner");
 }
 
 ConfigBlock Scene::Block(const PluginUnderTest& plugin, const std::string& block) {
   YAML::Node node = YAML::Load(plugin.params);
   if (node.IsNull()) node = YAML::Node(YAML::NodeType::Map);
-  if (!node.IsMap()) throw UsageError("conformance: the parameters of " + plugin.type + " are not a YAML map: " + plugin.params);
+  if (!node.IsMap())
+    throw UsageError("conformance: the parameters of " + plugin.type + " are not a YAML map: " + plugin.params);
   node.remove("type");
   auto source = std::make_unique<ConfigSource>();
   source->file = "conformance:" + block;

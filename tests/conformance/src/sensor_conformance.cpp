@@ -59,14 +59,15 @@ TEST_P(SensorConformance, EveryPixelSeesTheFirstSurfaceAlongItsRay) {
         const double expected = ExpectedDepth(scene_->world(), frame, u, v);
         const float got = frame.At(u, v);
         if (!std::isnan(got)) ++valid;
-        const bool agree = std::isnan(expected) ? std::isnan(got) : !std::isnan(got) && std::abs(got - expected) <= kDepthToleranceM;
+        const bool agree =
+            std::isnan(expected) ? std::isnan(got) : !std::isnan(got) && std::abs(got - expected) <= kDepthToleranceM;
         if (!agree) ++disagree;
       }
     }
     EXPECT_GT(valid, w * h / 2) << "from " << X_WB.position_W.transpose();
     EXPECT_LE(disagree, kMaxDisagreeingPixelFraction * w * h)
-        << disagree << " of " << w * h << " pixels differ from the exact depth by more than " << kDepthToleranceM << " m, from "
-        << X_WB.position_W.transpose();
+        << disagree << " of " << w * h << " pixels differ from the exact depth by more than " << kDepthToleranceM
+        << " m, from " << X_WB.position_W.transpose();
   }
 }
 
@@ -75,7 +76,8 @@ TEST_P(SensorConformance, TwoSensorsOfOneSeedRenderTheSameImage) {
   const Pose X_WB(Eigen::Vector3d(6.0, 2.0, 1.0), 2.0);
   const DepthFrame fa = a->Render(X_WB, 0.0), fb = b->Render(X_WB, 0.0);
   ASSERT_EQ(fa.depth_m.size(), fb.depth_m.size());
-  for (std::size_t i = 0; i < fa.depth_m.size(); ++i) ASSERT_TRUE(SameDepth(fa.depth_m[i], fb.depth_m[i])) << "pixel " << i;
+  for (std::size_t i = 0; i < fa.depth_m.size(); ++i)
+    ASSERT_TRUE(SameDepth(fa.depth_m[i], fb.depth_m[i])) << "pixel " << i;
 }
 
 TEST_P(SensorConformance, RejectsANonFinitePoseOrTime) {

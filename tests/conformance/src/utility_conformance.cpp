@@ -30,7 +30,8 @@ TEST_P(UtilityConformance, ValuesAreBoundedAndRepeatable) {
   for (const Pose& view : Views()) {
     UtilityRequest request;
     request.view_W = view;
-    const UtilityResult a = utility_->Evaluate(request), again = utility_->Evaluate(request), b = twin->Evaluate(request);
+    const UtilityResult a = utility_->Evaluate(request), again = utility_->Evaluate(request),
+                        b = twin->Evaluate(request);
     EXPECT_LE(a.value, utility_->specs().max_value) << "above specs().max_value at " << view.position_W.transpose();
     EXPECT_EQ(a.value, again.value) << "a second evaluation differs at " << view.position_W.transpose();
     EXPECT_EQ(a.value, b.value) << "another instance of one seed differs at " << view.position_W.transpose();
@@ -67,10 +68,12 @@ TEST_P(UtilityConformance, AMarginalValueNeverExceedsTheValueAloneAndAGivenViewA
     const std::vector<Pose> others{views[(i + 1) % views.size()], views[(i + 4) % views.size()]};
     UtilityRequest given = alone;
     given.given_W = &others;
-    EXPECT_LE(utility_->Evaluate(given).value, value * (1.0 + 1e-12) + 1e-12) << "C(s | S) > C(s) at " << views[i].position_W.transpose();
+    EXPECT_LE(utility_->Evaluate(given).value, value * (1.0 + 1e-12) + 1e-12)
+        << "C(s | S) > C(s) at " << views[i].position_W.transpose();
     const std::vector<Pose> itself{views[i]};
     given.given_W = &itself;
-    EXPECT_LE(utility_->Evaluate(given).value, 1e-9 * std::max(1.0, value)) << "C(s | {s}) > 0 at " << views[i].position_W.transpose();
+    EXPECT_LE(utility_->Evaluate(given).value, 1e-9 * std::max(1.0, value))
+        << "C(s | {s}) > 0 at " << views[i].position_W.transpose();
   }
 }
 

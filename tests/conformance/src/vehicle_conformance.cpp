@@ -15,8 +15,8 @@ constexpr double kDt = 0.05;
 
 Path Corner(const Pose& start) {
   Path path;
-  path.waypoints_W = {start, Pose(Eigen::Vector3d(3.0, 3.0, 1.0), 0.0), Pose(Eigen::Vector3d(3.0, 4.5, 1.0), M_PI / 2.0),
-                      Pose(Eigen::Vector3d(2.0, 4.5, 1.5), M_PI)};
+  path.waypoints_W = {start, Pose(Eigen::Vector3d(3.0, 3.0, 1.0), 0.0),
+                      Pose(Eigen::Vector3d(3.0, 4.5, 1.0), M_PI / 2.0), Pose(Eigen::Vector3d(2.0, 4.5, 1.5), M_PI)};
   return path;
 }
 
@@ -37,7 +37,8 @@ Flight Fly(Vehicle& vehicle, const Path& path, int max_steps) {
 }
 
 int MaxSteps(const Vehicle& vehicle, const Path& path) {
-  return static_cast<int>(std::ceil(vehicle.PathTimeS(path) / kDt)) * 2 + 10 * static_cast<int>(path.waypoints_W.size()) + 100;
+  return static_cast<int>(std::ceil(vehicle.PathTimeS(path) / kDt)) * 2 +
+         10 * static_cast<int>(path.waypoints_W.size()) + 100;
 }
 
 }  // namespace
@@ -67,8 +68,10 @@ TEST_P(VehicleConformance, FliesAPathToItsLastWaypointWithinItsLimits) {
   double flown_s = 0.0;
   for (const VehicleStep& step : flight.steps) {
     const double moved = (step.pose_W.position_W - before.position_W).norm();
-    EXPECT_LE(moved, specs.max_speed_mps * step.elapsed_s * (1.0 + 1e-9) + 1e-9) << "faster than max_speed_mps at t " << flown_s;
-    EXPECT_LE(YawDistance(before.yaw_rad, step.pose_W.yaw_rad), specs.max_yaw_rate_radps * step.elapsed_s * (1.0 + 1e-9) + 1e-9)
+    EXPECT_LE(moved, specs.max_speed_mps * step.elapsed_s * (1.0 + 1e-9) + 1e-9)
+        << "faster than max_speed_mps at t " << flown_s;
+    EXPECT_LE(YawDistance(before.yaw_rad, step.pose_W.yaw_rad),
+              specs.max_yaw_rate_radps * step.elapsed_s * (1.0 + 1e-9) + 1e-9)
         << "turned faster than max_yaw_rate_radps at t " << flown_s;
     EXPECT_GE(step.distance_m, moved - 1e-9) << "the step's distance is shorter than the chord";
     flown_s += step.elapsed_s;
@@ -89,8 +92,8 @@ TEST_P(VehicleConformance, SegmentTimeIsAtLeastDistanceOverSpeedAndTurnOverYawRa
   for (int i = 0; i < 200; ++i) {
     const Pose a(Eigen::Vector3d(coordinate(rng), coordinate(rng) * 0.75, 1.0), yaw(rng));
     const Pose b(Eigen::Vector3d(coordinate(rng), coordinate(rng) * 0.75, 1.5), yaw(rng));
-    const double bound =
-        std::max((b.position_W - a.position_W).norm() / specs.max_speed_mps, YawDistance(a.yaw_rad, b.yaw_rad) / specs.max_yaw_rate_radps);
+    const double bound = std::max((b.position_W - a.position_W).norm() / specs.max_speed_mps,
+                                  YawDistance(a.yaw_rad, b.yaw_rad) / specs.max_yaw_rate_radps);
     EXPECT_GE(vehicle->SegmentTimeS(a, b), bound - 1e-9);
   }
   EXPECT_EQ(vehicle->SegmentTimeS(Scene::Start(), Scene::Start()), 0.0);

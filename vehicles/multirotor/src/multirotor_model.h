@@ -27,8 +27,8 @@ class MultirotorModel {
   VehicleSpecs specs_;
   Pose pose_;
   Path path_;
-  std::size_t next_ = 0;       // index of the waypoint being flown to
-  Pose segment_start_;         // where the current segment began
+  std::size_t next_ = 0;  // index of the waypoint being flown to
+  Pose segment_start_;    // where the current segment began
   double segment_elapsed_s_ = 0.0;
 };
 

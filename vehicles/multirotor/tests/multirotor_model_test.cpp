@@ -11,7 +11,7 @@ VehicleSpecs Specs() { return VehicleSpecs{2.0, 0.5, 0.5, 0.2}; }
 
 TEST(MultirotorModel, SegmentTimeIsTheSlowerOfTranslationAndRotation) {
   const MultirotorModel model(Specs());
-  EXPECT_DOUBLE_EQ(model.SegmentTime(Pose({0, 0, 0}, 0), Pose({4, 0, 0}, 0)), 2.0);   // 4 m at 2 m/s
+  EXPECT_DOUBLE_EQ(model.SegmentTime(Pose({0, 0, 0}, 0), Pose({4, 0, 0}, 0)), 2.0);    // 4 m at 2 m/s
   EXPECT_DOUBLE_EQ(model.SegmentTime(Pose({0, 0, 0}, 0), Pose({0, 0, 0}, 1.5)), 3.0);  // 1.5 rad at 0.5 rad/s
   EXPECT_DOUBLE_EQ(model.SegmentTime(Pose({0, 0, 0}, 0), Pose({1, 0, 0}, 1.0)), 2.0);
   // Yaw turns the short way: from 3 rad to -3 rad is 2*pi - 6 rad.

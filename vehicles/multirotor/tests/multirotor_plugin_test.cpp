@@ -30,8 +30,9 @@ TEST(MultirotorPlugin, BuildsFromYamlWithItsSpecs) {
 TEST(MultirotorPlugin, RejectsBadParameters) {
   Registry registry;
   registry.LoadLibrary(MAVEX_PLUGIN_FILE);
-  EXPECT_THAT([&] { Make(registry, "{type: multirotor, body_radius_m: 0.6}"); },
-              ::testing::ThrowsMessage<ConfigError>(HasSubstr("vehicle.body_radius_m: must not exceed safety_radius_m")));
+  EXPECT_THAT(
+      [&] { Make(registry, "{type: multirotor, body_radius_m: 0.6}"); },
+      ::testing::ThrowsMessage<ConfigError>(HasSubstr("vehicle.body_radius_m: must not exceed safety_radius_m")));
   EXPECT_THROW(Make(registry, "{type: multirotor, max_speed_mps: 0}"), ConfigError);
 }
 
@@ -48,7 +49,8 @@ TEST(MultirotorPlugin, RejectsNonFinitePosesAndSteps) {
   Path bad_radius;
   bad_radius.waypoints_W = {Pose({1, 0, 1}, 0)};
   bad_radius.radius_m = NAN;
-  EXPECT_THAT([&] { vehicle->Follow(bad_radius); }, ::testing::ThrowsMessage<UsageError>(HasSubstr("the path's radius_m")));
+  EXPECT_THAT([&] { vehicle->Follow(bad_radius); },
+              ::testing::ThrowsMessage<UsageError>(HasSubstr("the path's radius_m")));
   EXPECT_TRUE(vehicle->idle());
 }
 

@@ -45,9 +45,9 @@ class MAVEX_API Diagnostics {
 
 /// A YAML map to read, with its key path and source.
 struct ConfigBlock {
-  YAML::Node node;             // a map (or null for an absent block)
-  std::string path;            // "path_planner", "utilities.entropy", "" for the root
-  const ConfigSource* source;  // never null
+  YAML::Node node;                    // a map (or null for an absent block)
+  std::string path;                   // "path_planner", "utilities.entropy", "" for the root
+  const ConfigSource* source;         // never null
   std::vector<std::string> reserved;  // keys the host owns in this block (e.g. "type")
 
   std::string KeyPath(const std::string& key) const { return path.empty() ? key : path + "." + key; }
@@ -59,8 +59,7 @@ struct ConfigBlock {
 MAVEX_API YAML::Node Lookup(const YAML::Node& map, const std::string& key);
 
 /// The closest candidate to `word` by edit distance, if close enough to suggest.
-MAVEX_API std::optional<std::string> DidYouMean(const std::string& word,
-                                                const std::vector<std::string>& candidates);
+MAVEX_API std::optional<std::string> DidYouMean(const std::string& word, const std::vector<std::string>& candidates);
 /// "a, b, c" (or "(none)").
 MAVEX_API std::string JoinNames(const std::vector<std::string>& names);
 /// A node as one line of YAML text, for messages.
@@ -280,8 +279,7 @@ class MAVEX_API ReadVisitor {
 /// fields themselves are fine. Problems go to `diagnostics`; `refs`, if given, collects the
 /// utility names the block refers to.
 template <class C>
-C ReadConfig(const ConfigBlock& block, Diagnostics& diagnostics,
-             std::vector<ReadVisitor::Reference>* refs = nullptr) {
+C ReadConfig(const ConfigBlock& block, Diagnostics& diagnostics, std::vector<ReadVisitor::Reference>* refs = nullptr) {
   C config{};
   ReadVisitor visitor(block, diagnostics);
   config.Visit(visitor);
@@ -322,11 +320,11 @@ void ReadVisitor::ReadNested(const char* key, const YAML::Node& child, T& value)
 
 /// One declared parameter, as `mavex plugins` shows it.
 struct ParamInfo {
-  std::string name;     // key, dotted for nested structs ("bounds_m.min")
-  std::string type;     // "number", "int", "bool", "string", "[x, y, z]", "list of number", ...
+  std::string name;           // key, dotted for nested structs ("bounds_m.min")
+  std::string type;           // "number", "int", "bool", "string", "[x, y, z]", "list of number", ...
   std::string default_value;  // YAML text of the default ("null" when there is none)
-  std::string range;    // constraints, "; "-separated ("in [0, 1]"), may be empty
-  std::string doc;      // one line
+  std::string range;          // constraints, "; "-separated ("in [0, 1]"), may be empty
+  std::string doc;            // one line
   bool required = false;
 };
 

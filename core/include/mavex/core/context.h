@@ -41,17 +41,17 @@ class MAVEX_API StderrLogger final : public Logger {
 /// Construction order of the host: world, map, sensor, vehicle, utilities, path planner, goal
 /// selector; each sees the parts built before it.
 struct MAVEX_API Context {
-  std::string block;          // config key path of the plugin's block ("path_planner", "utilities.entropy")
-  std::uint64_t seed = 0;     // run seed; derive the plugin's own generator from it and `block`
+  std::string block;       // config key path of the plugin's block ("path_planner", "utilities.entropy")
+  std::uint64_t seed = 0;  // run seed; derive the plugin's own generator from it and `block`
   Logger* logger = nullptr;
-  const World* world_ptr = nullptr;          // ground truth: sensors and metrics only
+  const World* world_ptr = nullptr;  // ground truth: sensors and metrics only
   const Map* map_ptr = nullptr;
   const Sensor* sensor_ptr = nullptr;
   const Vehicle* vehicle_ptr = nullptr;
-  PathPlanner* path_planner_ptr = nullptr;   // for goal selectors
+  PathPlanner* path_planner_ptr = nullptr;                         // for goal selectors
   const std::map<std::string, Utility*>* utilities_ptr = nullptr;  // the config's `utilities:`
-  Aabb exploration_bounds_W;                  // where the mission explores (invalid: not set)
-  double sampling_min_z_m = -1e9;             // band in which goals are sampled
+  Aabb exploration_bounds_W;                                       // where the mission explores (invalid: not set)
+  double sampling_min_z_m = -1e9;                                  // band in which goals are sampled
   double sampling_max_z_m = 1e9;
   SamplingRegion sampling_region() const { return {exploration_bounds_W, sampling_min_z_m, sampling_max_z_m}; }
 

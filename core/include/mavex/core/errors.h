@@ -75,7 +75,6 @@ class MAVEX_API RuntimeError : public Error {
   ~RuntimeError() override;
 };
 
-
 /// The base of every role (Map, Sensor, Vehicle, PathPlanner, GoalSelector, Utility): the name
 /// the host gave the object, which its interface's calls put on what they throw.
 class MAVEX_API PluginObject {

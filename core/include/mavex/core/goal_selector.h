@@ -15,7 +15,7 @@ namespace mavex {
 
 struct GoalRequest {
   Pose current_W;
-  double time_s = 0.0;                           // simulated mission time
+  double time_s = 0.0;  // simulated mission time
   /// Frontier blocks (Morton codes) the mission gave up on after repeated planning failures,
   /// sorted.
   std::vector<std::uint64_t> blacklisted_blocks;
@@ -26,12 +26,12 @@ struct GoalRequest {
 /// One candidate the selector scored (kept for iterations.csv, the replay and debugging).
 struct GoalCandidate {
   Pose pose_W;
-  double utility = 0.0;      // the selector's score (e.g. entropy / travel time)
-  double gain = 0.0;         // the view's raw value in its utility's unit
-  double cost_s = 0.0;       // travel time from the current pose
+  double utility = 0.0;  // the selector's score (e.g. entropy / travel time)
+  double gain = 0.0;     // the view's raw value in its utility's unit
+  double cost_s = 0.0;   // travel time from the current pose
   /// The path planner's answer for it; kStopped for a candidate not planned.
   PlanResult::Status plan_status = PlanResult::Status::kNoPath;
-  std::uint64_t block = 0;   // the frontier block it came from (0 if none)
+  std::uint64_t block = 0;  // the frontier block it came from (0 if none)
   /// The selector's verdict for `block`: true when this candidate shows the block cannot be
   /// cleared from here (a goal the planner cannot reach, or one that sees too little to be worth
   /// a flight). Unset: the plan's answer decides (kNoPath and kGoalBlocked count; a blocked start,
@@ -39,7 +39,8 @@ struct GoalCandidate {
   std::optional<bool> counts_against_block;
 
   bool CountsAgainstBlock() const {
-    return counts_against_block.value_or(plan_status == PlanResult::Status::kNoPath || plan_status == PlanResult::Status::kGoalBlocked);
+    return counts_against_block.value_or(plan_status == PlanResult::Status::kNoPath ||
+                                         plan_status == PlanResult::Status::kGoalBlocked);
   }
 };
 
@@ -49,7 +50,7 @@ struct GoalResult {
   enum class Status { kFound, kExhausted, kNoReachable, kStopped };
   Status status = Status::kExhausted;
   Pose goal_W;
-  Path path_W;               // from the current pose, with yaws assigned
+  Path path_W;  // from the current pose, with yaws assigned
   double utility = 0.0;
   std::uint64_t target_block = 0;
   std::vector<GoalCandidate> candidates;

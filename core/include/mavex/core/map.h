@@ -79,24 +79,26 @@ struct MapSpecs {
 
 /// The six faces of a voxel, as bits of a mask, by their outward normal: -x, +x, -y, +y, -z, +z.
 constexpr int kFaceBits = 6;
-inline constexpr std::uint8_t FaceBit(int axis, int sign) { return static_cast<std::uint8_t>(1u << (2 * axis + (sign > 0))); }
+inline constexpr std::uint8_t FaceBit(int axis, int sign) {
+  return static_cast<std::uint8_t>(1u << (2 * axis + (sign > 0)));
+}
 
 /// What one integration did, for benchmarks and logs (times are wall clock).
 struct IntegrationStats {
   std::int64_t voxels_updated = 0;
   std::int64_t blocks_touched = 0;
-  std::int64_t pixels_skipped = 0;   // NaN or out-of-range pixels not used
-  double integration_ms = 0.0;       // occupancy update
-  double frontier_ms = 0.0;          // frontier bookkeeping of the touched voxels
+  std::int64_t pixels_skipped = 0;  // NaN or out-of-range pixels not used
+  double integration_ms = 0.0;      // occupancy update
+  double frontier_ms = 0.0;         // frontier bookkeeping of the touched voxels
 };
 
 /// Result of Map::Raycast.
 struct RaycastResult {
   enum class Status { kHit, kMaxRange };
   Status status = Status::kMaxRange;
-  double distance_m = 0.0;                         // to the hit voxel's entry, or max range
-  Eigen::Vector3d end_W = Eigen::Vector3d::Zero(); // where the ray stopped
-  double entropy_bits = 0.0;  // sum of voxel entropies crossed before the hit (seed 001 §IV-F)
+  double distance_m = 0.0;                          // to the hit voxel's entry, or max range
+  Eigen::Vector3d end_W = Eigen::Vector3d::Zero();  // where the ray stopped
+  double entropy_bits = 0.0;                        // sum of voxel entropies crossed before the hit (seed 001 §IV-F)
   int voxels_crossed = 0;
 };
 
@@ -144,8 +146,7 @@ class MAVEX_API Map : public PluginObject {
   RegionState SphereState(const Eigen::Vector3d& centre_W, double radius_m) const;
   /// Worst state of the voxels covered by the segment a-b swept by a sphere (a capsule): spheres
   /// every quarter voxel along it.
-  RegionState SweptSphereState(const Eigen::Vector3d& a_W, const Eigen::Vector3d& b_W,
-                               double radius_m) const;
+  RegionState SweptSphereState(const Eigen::Vector3d& a_W, const Eigen::Vector3d& b_W, double radius_m) const;
   /// Whether the region holds no voxel the policy forbids (occupied; unknown too when blocked).
   /// The same answer as testing SphereState(), but a backend may stop at the first such voxel.
   bool IsSphereFree(const Eigen::Vector3d& centre_W, double radius_m, UnknownSpace unknown) const;
@@ -154,8 +155,7 @@ class MAVEX_API Map : public PluginObject {
 
   /// Marches from origin along a unit direction until the first occupied voxel or max range,
   /// summing the entropy of the voxels crossed.
-  RaycastResult Raycast(const Eigen::Vector3d& origin_W, const Eigen::Vector3d& direction_W,
-                        double max_range_m) const;
+  RaycastResult Raycast(const Eigen::Vector3d& origin_W, const Eigen::Vector3d& direction_W, double max_range_m) const;
 
   /// Blocks holding frontier voxels, sorted by Morton code, kept up to date by Integrate().
   const std::vector<FrontierBlock>& FrontierBlocks() const { return DoFrontierBlocks(); }
@@ -196,7 +196,8 @@ class MAVEX_API Map : public PluginObject {
   // Default: DoStates() at the voxel centres.
   virtual void DoStatesInBox(const Eigen::Vector3i& first_voxel, const Eigen::Vector3i& size, VoxelState* states) const;
   // Defaults: UsageError (no observed faces), 0.
-  virtual void DoObservedFacesInBox(const Eigen::Vector3i& first_voxel, const Eigen::Vector3i& size, std::uint8_t* masks) const;
+  virtual void DoObservedFacesInBox(const Eigen::Vector3i& first_voxel, const Eigen::Vector3i& size,
+                                    std::uint8_t* masks) const;
   virtual std::int64_t DoObservedFaceCount() const { return 0; }
   virtual RegionState DoSphereState(const Eigen::Vector3d& centre_W, double radius_m) const = 0;
   virtual RegionState DoSweptSphereState(const Eigen::Vector3d& a_W, const Eigen::Vector3d& b_W,
@@ -205,8 +206,8 @@ class MAVEX_API Map : public PluginObject {
   virtual bool DoIsSphereFree(const Eigen::Vector3d& centre_W, double radius_m, UnknownSpace unknown) const;
   virtual bool DoIsSweptSphereFree(const Eigen::Vector3d& a_W, const Eigen::Vector3d& b_W, double radius_m,
                                    UnknownSpace unknown) const;
-  virtual RaycastResult DoRaycast(const Eigen::Vector3d& origin_W,
-                                  const Eigen::Vector3d& direction_W, double max_range_m) const = 0;
+  virtual RaycastResult DoRaycast(const Eigen::Vector3d& origin_W, const Eigen::Vector3d& direction_W,
+                                  double max_range_m) const = 0;
   virtual const std::vector<FrontierBlock>& DoFrontierBlocks() const = 0;
   virtual std::vector<Eigen::Vector3d> DoFrontierVoxels(const FrontierBlock& block) const = 0;
   virtual void DoMarkFree(const Eigen::Vector3d& centre_W, double radius_m) = 0;

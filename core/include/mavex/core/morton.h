@@ -34,13 +34,17 @@ inline std::uint64_t CompactBits(std::uint64_t x) {
 /// Interleaves x, y, z (x in the lowest bit) after shifting each into [0, 2^21).
 /// Coordinates outside [kMortonMinCoordinate, kMortonMaxCoordinate] are a caller bug.
 inline std::uint64_t MortonEncode(const Eigen::Vector3i& c) {
-  const auto shift = [](int v) { return static_cast<std::uint64_t>(static_cast<std::int64_t>(v) - kMortonMinCoordinate); };
+  const auto shift = [](int v) {
+    return static_cast<std::uint64_t>(static_cast<std::int64_t>(v) - kMortonMinCoordinate);
+  };
   return detail::SpreadBits(shift(c.x())) | detail::SpreadBits(shift(c.y())) << 1 |
          detail::SpreadBits(shift(c.z())) << 2;
 }
 
 inline Eigen::Vector3i MortonDecode(std::uint64_t code) {
-  const auto unshift = [](std::uint64_t v) { return static_cast<int>(static_cast<std::int64_t>(v) + kMortonMinCoordinate); };
+  const auto unshift = [](std::uint64_t v) {
+    return static_cast<int>(static_cast<std::int64_t>(v) + kMortonMinCoordinate);
+  };
   return {unshift(detail::CompactBits(code)), unshift(detail::CompactBits(code >> 1)),
           unshift(detail::CompactBits(code >> 2))};
 }

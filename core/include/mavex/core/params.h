@@ -69,8 +69,7 @@ bool AllNumbers(const T& value, P pred) {
   } else if constexpr (std::is_same_v<T, Eigen::Vector3d>) {
     return pred(value.x()) && pred(value.y()) && pred(value.z());
   } else {
-    static_assert(std::is_arithmetic_v<T> && !std::is_same_v<T, bool>,
-                  "numeric constraints need a numeric field");
+    static_assert(std::is_arithmetic_v<T> && !std::is_same_v<T, bool>, "numeric constraints need a numeric field");
     return pred(static_cast<double>(value));
   }
 }
@@ -163,8 +162,7 @@ class MAVEX_API Rules {
 
 namespace detail {
 template <class T>
-struct HasVisit<T, std::void_t<decltype(std::declval<T&>().Visit(std::declval<NullVisitor&>()))>>
-    : std::true_type {};
+struct HasVisit<T, std::void_t<decltype(std::declval<T&>().Visit(std::declval<NullVisitor&>()))>> : std::true_type {};
 template <class T>
 struct IsOptionalStruct : std::false_type {};
 template <class T>

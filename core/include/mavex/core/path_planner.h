@@ -28,12 +28,12 @@ struct PlanRequest {
 struct PlanResult {
   enum class Status { kFound, kPartial, kNoPath, kStartBlocked, kGoalBlocked, kStopped };
   Status status = Status::kNoPath;
-  Path path_W;               // start first; goal (or the partial end) last; empty unless found
+  Path path_W;  // start first; goal (or the partial end) last; empty unless found
   double length_m = 0.0;
-  double cost_s = 0.0;       // flight time of path_W by the Context's vehicle model, s
-  double objective = 0.0;    // value of the objective along the path, when one was given
+  double cost_s = 0.0;     // flight time of path_W by the Context's vehicle model, s
+  double objective = 0.0;  // value of the objective along the path, when one was given
   std::int64_t iterations = 0;
-  std::string message;       // one sentence on why, for logs and tests
+  std::string message;  // one sentence on why, for logs and tests
 
   bool ok() const { return status == Status::kFound || status == Status::kPartial; }
 };
@@ -41,9 +41,9 @@ MAVEX_API const char* ToString(PlanResult::Status status);
 
 /// Capabilities of a planner, fixed at construction.
 struct PlannerSpecs {
-  bool plans_yaw = false;        // sets waypoint yaws itself; otherwise the caller assigns them
-  bool uses_objective = false;   // honours PlanRequest::objective and length_budget_m
-  bool batched = false;          // PlanMany() is cheaper than one Plan() per goal (one search)
+  bool plans_yaw = false;       // sets waypoint yaws itself; otherwise the caller assigns them
+  bool uses_objective = false;  // honours PlanRequest::objective and length_budget_m
+  bool batched = false;         // PlanMany() is cheaper than one Plan() per goal (one search)
 };
 
 /// Finds collision-free paths for one vehicle in one map (both from its Context).

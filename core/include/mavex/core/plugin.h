@@ -26,12 +26,30 @@ MAVEX_API const std::vector<Role>& AllRoles();
 
 template <class Base>
 struct RoleOf;
-template <> struct RoleOf<Map> { static constexpr Role value = Role::kMap; };
-template <> struct RoleOf<Sensor> { static constexpr Role value = Role::kSensor; };
-template <> struct RoleOf<Vehicle> { static constexpr Role value = Role::kVehicle; };
-template <> struct RoleOf<GoalSelector> { static constexpr Role value = Role::kGoalSelector; };
-template <> struct RoleOf<PathPlanner> { static constexpr Role value = Role::kPathPlanner; };
-template <> struct RoleOf<Utility> { static constexpr Role value = Role::kUtility; };
+template <>
+struct RoleOf<Map> {
+  static constexpr Role value = Role::kMap;
+};
+template <>
+struct RoleOf<Sensor> {
+  static constexpr Role value = Role::kSensor;
+};
+template <>
+struct RoleOf<Vehicle> {
+  static constexpr Role value = Role::kVehicle;
+};
+template <>
+struct RoleOf<GoalSelector> {
+  static constexpr Role value = Role::kGoalSelector;
+};
+template <>
+struct RoleOf<PathPlanner> {
+  static constexpr Role value = Role::kPathPlanner;
+};
+template <>
+struct RoleOf<Utility> {
+  static constexpr Role value = Role::kUtility;
+};
 
 /// For plugins without parameters.
 struct NoParams {
@@ -48,11 +66,11 @@ struct GoalSelectorSpecs {
 };
 
 struct PluginInfo {
-  std::string name;     // registered name, used as `type:` in configs
+  std::string name;  // registered name, used as `type:` in configs
   Role role = Role::kMap;
-  std::string doc;      // one line
+  std::string doc;  // one line
   std::vector<ParamInfo> parameters;
-  std::string library;  // file it was loaded from (set by the Registry)
+  std::string library;              // file it was loaded from (set by the Registry)
   GoalSelectorSpecs goal_selector;  // goal selectors only
 };
 
@@ -62,8 +80,8 @@ struct PluginEntry {
   PluginInfo info;
   /// Reads and checks a block's parameters, reporting every problem; writes the parameters with
   /// defaults into `effective` (an open YAML map) when it is not null.
-  std::function<void(const ConfigBlock& block, Diagnostics& diagnostics,
-                     std::vector<ReadVisitor::Reference>* refs, YAML::Emitter* effective)>
+  std::function<void(const ConfigBlock& block, Diagnostics& diagnostics, std::vector<ReadVisitor::Reference>* refs,
+                     YAML::Emitter* effective)>
       check;
   /// Builds the object from a block (throws ConfigError if the block is bad); returns the
   /// role's interface pointer (Map*, Sensor*, ...) as void*.
@@ -75,16 +93,31 @@ struct PluginEntry {
 /// T must be constructible as T(const C& config, const Context& context); C has a Visit().
 class MAVEX_API Registrar {
  public:
-  template <class T, class C> void AddMap(const std::string& name, const std::string& doc) { Add<Map, T, C>(name, doc); }
-  template <class T, class C> void AddSensor(const std::string& name, const std::string& doc) { Add<Sensor, T, C>(name, doc); }
-  template <class T, class C> void AddVehicle(const std::string& name, const std::string& doc) { Add<Vehicle, T, C>(name, doc); }
+  template <class T, class C>
+  void AddMap(const std::string& name, const std::string& doc) {
+    Add<Map, T, C>(name, doc);
+  }
+  template <class T, class C>
+  void AddSensor(const std::string& name, const std::string& doc) {
+    Add<Sensor, T, C>(name, doc);
+  }
+  template <class T, class C>
+  void AddVehicle(const std::string& name, const std::string& doc) {
+    Add<Vehicle, T, C>(name, doc);
+  }
   template <class T, class C>
   void AddGoalSelector(const std::string& name, const std::string& doc, GoalSelectorSpecs specs = {}) {
     Add<GoalSelector, T, C>(name, doc);
     entries_.back().info.goal_selector = specs;
   }
-  template <class T, class C> void AddPathPlanner(const std::string& name, const std::string& doc) { Add<PathPlanner, T, C>(name, doc); }
-  template <class T, class C> void AddUtility(const std::string& name, const std::string& doc) { Add<Utility, T, C>(name, doc); }
+  template <class T, class C>
+  void AddPathPlanner(const std::string& name, const std::string& doc) {
+    Add<PathPlanner, T, C>(name, doc);
+  }
+  template <class T, class C>
+  void AddUtility(const std::string& name, const std::string& doc) {
+    Add<Utility, T, C>(name, doc);
+  }
 
   std::vector<PluginEntry>& entries() { return entries_; }
 
@@ -94,8 +127,8 @@ class MAVEX_API Registrar {
     static_assert(std::is_base_of_v<Base, T>, "the plugin class must implement the role's interface");
     PluginEntry entry;
     entry.info = PluginInfo{name, RoleOf<Base>::value, doc, DescribeConfig<C>(), "", {}};
-    entry.check = [](const ConfigBlock& block, Diagnostics& diagnostics,
-                     std::vector<ReadVisitor::Reference>* refs, YAML::Emitter* effective) {
+    entry.check = [](const ConfigBlock& block, Diagnostics& diagnostics, std::vector<ReadVisitor::Reference>* refs,
+                     YAML::Emitter* effective) {
       const C config = ReadConfig<C>(block, diagnostics, refs);
       if (effective) EmitConfig(*effective, config, block.node);
     };
@@ -115,11 +148,11 @@ class MAVEX_API Registrar {
 /// Exports a plugin library's three entry points (its plugin API version, its build id, its
 /// register function). Use exactly once per library, at global scope:
 ///   MAVEX_PLUGIN_LIBRARY(acme::RegisterPlugins)   // void RegisterPlugins(mavex::Registrar&)
-#define MAVEX_PLUGIN_LIBRARY(register_function)                              \
-  namespace mavex_plugin_library {                                           \
-  const int api_version = MAVEX_PLUGIN_API_VERSION;                          \
-  const char* const build_id = MAVEX_BUILD_ID;                               \
-  }                                                                          \
-  BOOST_DLL_ALIAS(mavex_plugin_library::api_version, mavex_plugin_api)       \
-  BOOST_DLL_ALIAS(mavex_plugin_library::build_id, mavex_plugin_build)        \
+#define MAVEX_PLUGIN_LIBRARY(register_function)                        \
+  namespace mavex_plugin_library {                                     \
+  const int api_version = MAVEX_PLUGIN_API_VERSION;                    \
+  const char* const build_id = MAVEX_BUILD_ID;                         \
+  }                                                                    \
+  BOOST_DLL_ALIAS(mavex_plugin_library::api_version, mavex_plugin_api) \
+  BOOST_DLL_ALIAS(mavex_plugin_library::build_id, mavex_plugin_build)  \
   BOOST_DLL_ALIAS(register_function, mavex_register_plugins)

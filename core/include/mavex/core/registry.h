@@ -46,8 +46,7 @@ class MAVEX_API Registry {
   /// plugin_paths, already resolved), the entries of MAVEX_PLUGIN_PATH (':'-separated), the
   /// plugin folder beside the running libmavex_core (lib/mavex/plugins: the build tree when run
   /// from it, else the install), and the install prefix's plugin folder. Duplicates removed.
-  static std::vector<std::filesystem::path> SearchPath(
-      const std::vector<std::filesystem::path>& config_paths = {});
+  static std::vector<std::filesystem::path> SearchPath(const std::vector<std::filesystem::path>& config_paths = {});
 
   /// Loads one library. Throws PluginLoadError.
   void LoadLibrary(const std::filesystem::path& file);
@@ -85,8 +84,8 @@ class MAVEX_API Registry {
     PluginEntry plugin;
     std::shared_ptr<const void> library;
   };
-  void* CreateRaw(Role role, const std::string& name, const ConfigBlock& block,
-                  const Context& context, std::shared_ptr<const void>& library, std::string& origin) const;
+  void* CreateRaw(Role role, const std::string& name, const ConfigBlock& block, const Context& context,
+                  std::shared_ptr<const void>& library, std::string& origin) const;
 
   // Declared before the entries: members are destroyed in reverse, so the factories (code of
   // the libraries) go first and the libraries after.

@@ -14,7 +14,7 @@ struct SensorSpecs {
   double vfov_rad = 0.0;
   double min_range_m = 0.0;
   double max_range_m = 0.0;
-  double rate_hz = 0.0;                                   // frames per simulated second
+  double rate_hz = 0.0;                                    // frames per simulated second
   Eigen::Isometry3d X_BS = Eigen::Isometry3d::Identity();  // camera mount on the body
 };
 

@@ -86,7 +86,7 @@ struct CameraIntrinsics {
 /// `depth_m` is row-major (index v * width + u), the metric depth along z_S (not the ray length).
 /// A pixel without a valid return (no hit within range, dropout) is NaN; nothing else is invalid.
 struct DepthFrame {
-  double time_s = 0.0;                                   // simulated time of capture
+  double time_s = 0.0;                                     // simulated time of capture
   Eigen::Isometry3d X_WS = Eigen::Isometry3d::Identity();  // camera pose in the world
   CameraIntrinsics intrinsics;
   double min_range_m = 0.0;
@@ -99,10 +99,10 @@ struct DepthFrame {
 /// A map block (8^3 voxels in the shipped maps) that holds at least one frontier voxel:
 /// a free voxel with an unknown face neighbour (seed 001, §IV-C).
 struct FrontierBlock {
-  std::uint64_t morton = 0;                          // key of the block; lists are sorted by it
+  std::uint64_t morton = 0;                               // key of the block; lists are sorted by it
   Eigen::Vector3i block_index = Eigen::Vector3i::Zero();  // block coordinates in the map's grid
-  Eigen::Vector3d centre_W = Eigen::Vector3d::Zero();  // centre of the block's cube, m
-  int frontier_voxels = 0;                           // count of frontier voxels in the block
+  Eigen::Vector3d centre_W = Eigen::Vector3d::Zero();     // centre of the block's cube, m
+  int frontier_voxels = 0;                                // count of frontier voxels in the block
 };
 
 }  // namespace mavex

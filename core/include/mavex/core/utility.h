@@ -11,17 +11,17 @@ namespace mavex {
 
 /// What a utility measures and what it can do, fixed at construction.
 struct UtilitySpecs {
-  std::string unit;             // "bits" (entropy), "faces" (coverage), "voxels" (information gain)
-  bool optimises_yaw = false;   // Evaluate() can choose the best yaw for a position (seed 001 §IV-F)
-  bool marginal = false;        // honours UtilityRequest::given_W: value of a view given others (seed 000 Alg. 2)
+  std::string unit;            // "bits" (entropy), "faces" (coverage), "voxels" (information gain)
+  bool optimises_yaw = false;  // Evaluate() can choose the best yaw for a position (seed 001 §IV-F)
+  bool marginal = false;       // honours UtilityRequest::given_W: value of a view given others (seed 000 Alg. 2)
   /// An upper bound of value over every view (seed 000's max(I) = max |V_psi|), for selectors
   /// that stop evaluating once no view can win; infinity when none is known.
   double max_value = std::numeric_limits<double>::infinity();
 };
 
 struct UtilityRequest {
-  Pose view_W;                  // the vehicle pose the sensor would see from
-  bool optimise_yaw = false;    // ignore view_W.yaw_rad and return the best yaw (needs specs().optimises_yaw)
+  Pose view_W;                // the vehicle pose the sensor would see from
+  bool optimise_yaw = false;  // ignore view_W.yaw_rad and return the best yaw (needs specs().optimises_yaw)
   /// With optimise_yaw: only yaws at most this far from view_W.yaw_rad, rad (the turn a path
   /// segment allows at full speed); none within it keeps view_W's yaw. Default: any yaw.
   double max_turn_rad = 3.141592653589793;
@@ -37,8 +37,8 @@ struct YawValue {
 };
 
 struct UtilityResult {
-  double value = 0.0;   // in specs().unit, >= 0
-  double yaw_rad = 0.0; // the yaw the value is for (the best one when optimise_yaw)
+  double value = 0.0;    // in specs().unit, >= 0
+  double yaw_rad = 0.0;  // the yaw the value is for (the best one when optimise_yaw)
   /// With optimise_yaw, from utilities that weigh discrete yaws: every yaw weighed within
   /// max_turn_rad and its value, so a caller can trade value against the time to turn. May be
   /// empty (then only the best is known).

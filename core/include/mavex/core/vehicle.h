@@ -14,7 +14,7 @@ struct VehicleSpecs {
   // Planners keep the voxels a sphere of this radius covers free (Map::SphereState), or of
   // PlanningRadiusM() where the map's voxels are too coarse for it.
   double safety_radius_m = 0.5;
-  double body_radius_m = 0.2;    // the judge counts a collision below this distance to the mesh
+  double body_radius_m = 0.2;  // the judge counts a collision below this distance to the mesh
 
   /// The radius planners keep free on a map of voxels resolution_m wide: safety_radius_m, grown
   /// where it must be for the body to clear the corners of every occupied and unknown voxel,
@@ -24,10 +24,10 @@ struct VehicleSpecs {
 
 /// What one Advance() did.
 struct VehicleStep {
-  Pose pose_W;               // pose at the end of the step
-  double distance_m = 0.0;   // flown during the step
-  double elapsed_s = 0.0;    // simulated time the step covered (the dt asked for, less when idle)
-  bool path_done = false;    // the last waypoint is reached (also true when idle)
+  Pose pose_W;              // pose at the end of the step
+  double distance_m = 0.0;  // flown during the step
+  double elapsed_s = 0.0;   // simulated time the step covered (the dt asked for, less when idle)
+  bool path_done = false;   // the last waypoint is reached (also true when idle)
 };
 
 /// A kinematic vehicle model advanced by the simulated clock.

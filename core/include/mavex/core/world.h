@@ -25,9 +25,8 @@ class MAVEX_API World {
   /// Casts `count` rays from origins_W[i] along unit directions_W[i] (world frame) and writes to
   /// range_m[i] the distance to the first surface in [min_range_m, max_range_m], or +infinity
   /// when nothing is hit. Arrays hold `count` elements each.
-  virtual void CastRays(const Eigen::Vector3f* origins_W, const Eigen::Vector3f* directions_W,
-                        std::size_t count, float min_range_m, float max_range_m,
-                        float* range_m) const = 0;
+  virtual void CastRays(const Eigen::Vector3f* origins_W, const Eigen::Vector3f* directions_W, std::size_t count,
+                        float min_range_m, float max_range_m, float* range_m) const = 0;
 
  protected:
   World() = default;

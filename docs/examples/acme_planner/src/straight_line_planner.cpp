@@ -21,7 +21,9 @@ struct StraightLineConfig {
   void Visit(V& v) {
     v("step_m", step_m, "step of the search for the last safe point, m").Positive();
     v("unknown_is_free", unknown_is_free, "fly through unknown space (default: treat it as blocked)");
-    v("clearance_m", clearance_m, "clearance to keep, m (null: the vehicle's planning radius, VehicleSpecs::PlanningRadiusM)").NonNegative();
+    v("clearance_m", clearance_m,
+      "clearance to keep, m (null: the vehicle's planning radius, VehicleSpecs::PlanningRadiusM)")
+        .NonNegative();
   }
 };
 
@@ -30,7 +32,7 @@ class StraightLinePlanner final : public mavex::PathPlanner {
   StraightLinePlanner(const StraightLineConfig& config, const mavex::Context& context)
       : mavex::PathPlanner(mavex::PlannerSpecs{}),
         config_(config),
-        map_(context.map()),          // throws UsageError if the host gave no map
+        map_(context.map()),  // throws UsageError if the host gave no map
         vehicle_(context.vehicle()),
         clearance_m_(config.clearance_m.value_or(vehicle_.specs().PlanningRadiusM(map_.specs().resolution_m))),
         unknown_(config.unknown_is_free ? mavex::UnknownSpace::kFree : mavex::UnknownSpace::kBlocked) {}
@@ -42,7 +44,8 @@ class StraightLinePlanner final : public mavex::PathPlanner {
     const Eigen::Vector3d a = request.start_W.position_W;
     const Eigen::Vector3d b = request.goal_W.position_W;
     if (!map_.IsSphereFree(a, clearance_m_, unknown_)) return Fail(Status::kStartBlocked, "start is not free");
-    if (map_.IsSweptSphereFree(a, b, clearance_m_, unknown_)) return Done(Status::kFound, request.start_W, request.goal_W, 1);
+    if (map_.IsSweptSphereFree(a, b, clearance_m_, unknown_))
+      return Done(Status::kFound, request.start_W, request.goal_W, 1);
     if (!request.allow_partial) {
       const bool goal_free = map_.IsSphereFree(b, clearance_m_, unknown_);
       return Fail(goal_free ? Status::kNoPath : Status::kGoalBlocked,
@@ -63,7 +66,8 @@ class StraightLinePlanner final : public mavex::PathPlanner {
     return Done(Status::kPartial, request.start_W, end, iterations);
   }
 
-  mavex::PlanResult Done(Status status, const mavex::Pose& start, const mavex::Pose& end, std::int64_t iterations) const {
+  mavex::PlanResult Done(Status status, const mavex::Pose& start, const mavex::Pose& end,
+                         std::int64_t iterations) const {
     mavex::PlanResult result;
     result.status = status;
     result.path_W.waypoints_W = {start, end};

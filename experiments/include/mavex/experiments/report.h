@@ -14,9 +14,9 @@ using AxisValues = std::vector<std::pair<std::string, std::string>>;  // (axis, 
 /// One complete run found.
 struct ReportRun {
   std::filesystem::path dir;
-  AxisValues axes;             // what it is grouped by: its sweep's axes but the seed; else
-                               // world, goal_selector, path_planner, map, map.resolution_m
-  nlohmann::json summary;      // its summary.json
+  AxisValues axes;         // what it is grouped by: its sweep's axes but the seed; else
+                           // world, goal_selector, path_planner, map, map.resolution_m
+  nlohmann::json summary;  // its summary.json
 };
 
 struct CollectedRuns {
@@ -38,6 +38,12 @@ struct Group {
 };
 /// Groups by equal axis values, in order of first appearance.
 std::vector<Group> GroupRuns(const std::vector<ReportRun>& runs);
+/// Every axis name of the groups, in order of first appearance.
+std::vector<std::string> AxisNames(const std::vector<Group>& groups);
+/// The group's value of an axis ("" when it has none).
+std::string ValueOfAxis(const Group& group, const std::string& name);
+/// Every planning time of the group's runs (iterations.csv), ms.
+std::vector<double> PooledPlanningMs(const Group& group);
 
 /// n, mean, sample standard deviation (0 for n < 2), median, min, max of the finite values.
 struct Stats {
@@ -73,12 +79,17 @@ struct PlotStyle {
 };
 PlotStyle StyleOf(const std::string& goal_selector, const std::string& path_planner, const std::string& legend);
 
+/// What plot_report.py draws (plot_data.json): per world at one map resolution, the groups' mean
+/// explored volume and coverage with their spread on a shared time grid, their line styles, and
+/// top-down maps with one scale per world.
+nlohmann::ordered_json PlotData(const std::vector<Group>& groups);
+
 struct TopDown {
   double resolution_m = 0.0;
-  double x0 = 0.0, y0 = 0.0;           // world position of cell (0, 0)'s lower corner
-  int width = 0, height = 0;           // cells along x and y
-  std::vector<std::uint8_t> cells;     // row-major from y0: 0 unknown, 1 free, 2 occupied
-  double z_min = 0.0, z_max = 0.0;     // the band, m
+  double x0 = 0.0, y0 = 0.0;        // world position of cell (0, 0)'s lower corner
+  int width = 0, height = 0;        // cells along x and y
+  std::vector<std::uint8_t> cells;  // row-major from y0: 0 unknown, 1 free, 2 occupied
+  double z_min = 0.0, z_max = 0.0;  // the band, m
   struct TrackPoint {
     double t_s, x, y;
   };
@@ -92,8 +103,8 @@ TopDown TopDownOf(const std::filesystem::path& run_dir, int max_cells = 1 << 21)
 struct ReportOptions {
   std::filesystem::path out_dir;
   bool plots = true;
-  std::string python;                // empty: $MAVEX_PYTHON, else /usr/bin/python3
-  std::filesystem::path plot_script; // empty: found beside the install or in the source tree
+  std::string python;                 // empty: $MAVEX_PYTHON, else /usr/bin/python3
+  std::filesystem::path plot_script;  // empty: found beside the install or in the source tree
 };
 struct ReportResult {
   std::vector<std::filesystem::path> files;  // written, in order

@@ -18,8 +18,8 @@ struct RunnerOptions {
 /// How one run ended.
 struct RunOutcome {
   const RunSpec* run = nullptr;
-  int exit_code = -1;        // of the process; -1 when it died of a signal
-  int signal = 0;            // the signal that ended it, if one did
+  int exit_code = -1;  // of the process; -1 when it died of a signal
+  int signal = 0;      // the signal that ended it, if one did
   double wall_s = 0.0;
   RunState state = RunState::kMissing;  // of its directory afterwards
 };

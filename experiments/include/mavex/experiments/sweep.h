@@ -27,11 +27,11 @@ struct Axis {
 };
 
 struct Sweep {
-  std::string name;                   // `name:`, else the file's stem
-  std::filesystem::path file;         // absolute
-  std::filesystem::path base;         // absolute; empty when every run takes one from a variant
-  std::vector<std::string> set;       // overrides of every run
-  std::vector<Axis> axes;             // the runs are their Cartesian product, first axis slowest
+  std::string name;              // `name:`, else the file's stem
+  std::filesystem::path file;    // absolute
+  std::filesystem::path base;    // absolute; empty when every run takes one from a variant
+  std::vector<std::string> set;  // overrides of every run
+  std::vector<Axis> axes;        // the runs are their Cartesian product, first axis slowest
 };
 
 /// Reads a sweep file strictly. Throws ConfigError naming file:line:column, the key and what is
@@ -40,16 +40,17 @@ Sweep LoadSweep(const std::filesystem::path& file);
 
 /// One run of a sweep: everything `mavex run` needs, and the axis values reports group by.
 struct RunSpec {
-  std::string id;                                          // unique in the sweep; a folder name
-  std::filesystem::path config;                            // absolute
-  std::vector<std::string> overrides;                      // "KEY.PATH=YAML", in order
-  std::vector<std::pair<std::string, std::string>> axes;   // (axis name, value text), axis order
-  std::filesystem::path run_dir;                           // absolute: OUT/runs/<id>
+  std::string id;                                         // unique in the sweep; a folder name
+  std::filesystem::path config;                           // absolute
+  std::vector<std::string> overrides;                     // "KEY.PATH=YAML", in order
+  std::vector<std::pair<std::string, std::string>> axes;  // (axis name, value text), axis order
+  std::filesystem::path run_dir;                          // absolute: OUT/runs/<id>
 
   /// The manifest line; run_dir is written relative to `out_dir`, so that a sweep folder can be
   /// moved (results copied back from a cluster) and still be read.
   nlohmann::ordered_json ToJson(const std::filesystem::path& out_dir) const;
-  static RunSpec FromJson(const nlohmann::ordered_json& json, const std::filesystem::path& out_dir);  // throws on bad lines
+  static RunSpec FromJson(const nlohmann::ordered_json& json,
+                          const std::filesystem::path& out_dir);  // throws on bad lines
   bool SameRun(const RunSpec& other) const { return config == other.config && overrides == other.overrides; }
 };
 

@@ -76,8 +76,8 @@ constexpr double kStayM = 0.05;
 
 }  // namespace
 
-YawRate BestYawRate(const std::vector<YawValue>& views, double start_yaw_rad, double length_m, const VehicleSpecs& vehicle,
-                    double min_turn_rad) {
+YawRate BestYawRate(const std::vector<YawValue>& views, double start_yaw_rad, double length_m,
+                    const VehicleSpecs& vehicle, double min_turn_rad) {
   YawRate best;
   bool any = false;
   for (const YawValue& view : views) {
@@ -106,12 +106,13 @@ YawArc IntersectYawArcs(const YawArc& a, const YawArc& b) {
   return {WrapAngle(a.centre_rad + 0.5 * (lo + hi)), 0.5 * (hi - lo)};
 }
 
-GoalResult SelectByEntropy(const std::vector<Candidate>& candidates, const GoalRequest& request, const SelectionInputs& inputs,
-                           const SelectOptions& options, const StopCondition& stop) {
+GoalResult SelectByEntropy(const std::vector<Candidate>& candidates, const GoalRequest& request,
+                           const SelectionInputs& inputs, const SelectOptions& options, const StopCondition& stop) {
   GoalResult result;
   const Pose& start = request.current_W;
   const VehicleSpecs& v = inputs.vehicle.specs();
-  const bool any_frontier = std::any_of(candidates.begin(), candidates.end(), [](const Candidate& c) { return !c.current; });
+  const bool any_frontier =
+      std::any_of(candidates.begin(), candidates.end(), [](const Candidate& c) { return !c.current; });
   if (!any_frontier) {
     result.status = GoalResult::Status::kExhausted;
     result.message = "no usable frontier block";
@@ -147,7 +148,8 @@ GoalResult SelectByEntropy(const std::vector<Candidate>& candidates, const GoalR
   }
   std::vector<std::size_t> order(scored.size());
   std::iota(order.begin(), order.end(), 0);
-  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return scored[a].bound > scored[b].bound; });
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return scored[a].bound > scored[b].bound; });
 
   int best = -1;
   double best_utility = 0.0;
@@ -193,7 +195,8 @@ GoalResult SelectByEntropy(const std::vector<Candidate>& candidates, const GoalR
       s.path.waypoints_W.back() = s.pose_W;
     }
     s.planned = true;
-    const double t = std::max(s.path.LengthM() / v.max_speed_mps, YawDistance(start.yaw_rad, s.pose_W.yaw_rad) / v.max_yaw_rate_radps);
+    const double t = std::max(s.path.LengthM() / v.max_speed_mps,
+                              YawDistance(start.yaw_rad, s.pose_W.yaw_rad) / v.max_yaw_rate_radps);
     s.report.cost_s = t;
     s.report.utility = s.entropy / std::max(t, 1e-6);
     if (best < 0 || s.report.utility > best_utility) {
@@ -217,7 +220,8 @@ GoalResult SelectByEntropy(const std::vector<Candidate>& candidates, const GoalR
     for (std::size_t i = 1; i + 1 < w.size(); ++i) {
       const double step_m = (w[i].position_W - w[i - 1].position_W).norm();
       remaining_m -= step_m;
-      const YawArc arc = IntersectYawArcs({w[i - 1].yaw_rad, rad_per_m * step_m}, {w.back().yaw_rad, rad_per_m * remaining_m});
+      const YawArc arc =
+          IntersectYawArcs({w[i - 1].yaw_rad, rad_per_m * step_m}, {w.back().yaw_rad, rad_per_m * remaining_m});
       w[i].yaw_rad = BestYaw(inputs.utility, w[i].position_W, arc.centre_rad, arc.half_width_rad).yaw_rad;
     }
   }

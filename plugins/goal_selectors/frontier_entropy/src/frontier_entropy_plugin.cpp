@@ -27,15 +27,17 @@ class FrontierEntropySelector final : public GoalSelector {
       : config_(config),
         map_(context.map()),
         inputs_{context.path_planner(), context.vehicle(), YawUtility(context, config.utility.name),
-               config.min_turn_deg ? *config.min_turn_deg * M_PI / 180.0 : 0.5 * context.sensor().specs().hfov_rad},
+                config.min_turn_deg ? *config.min_turn_deg * M_PI / 180.0 : 0.5 * context.sensor().specs().hfov_rad},
         area_(context.sampling_region()),
         rng_(context.PluginSeed()) {}
 
  private:
   GoalResult DoSelect(const GoalRequest& request, const StopCondition& stop) override {
     const int threshold = config_.min_frontier_voxels.value_or(request.min_frontier_voxels);
-    const std::vector<Candidate> candidates = SampleCandidates(map_, request, area_, config_.candidates, threshold, rng_);
-    const SelectOptions options{config_.plan_only_possible_winners, config_.optimise_path_yaws, config_.trade_yaw_for_time, config_.min_entropy_bits};
+    const std::vector<Candidate> candidates =
+        SampleCandidates(map_, request, area_, config_.candidates, threshold, rng_);
+    const SelectOptions options{config_.plan_only_possible_winners, config_.optimise_path_yaws,
+                                config_.trade_yaw_for_time, config_.min_entropy_bits};
     return SelectByEntropy(candidates, request, inputs_, options, stop);
   }
 
@@ -48,7 +50,8 @@ class FrontierEntropySelector final : public GoalSelector {
 
 void RegisterPlugins(Registrar& registrar) {
   registrar.AddGoalSelector<FrontierEntropySelector, FrontierEntropyConfig>(
-      "frontier_entropy", "Dai et al. 2020: candidates from frontier blocks, utility = entropy of the best yaw / travel time");
+      "frontier_entropy",
+      "Dai et al. 2020: candidates from frontier blocks, utility = entropy of the best yaw / travel time");
 }
 
 }  // namespace

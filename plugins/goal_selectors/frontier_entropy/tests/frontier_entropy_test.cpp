@@ -110,7 +110,8 @@ TEST(SampleCandidates, DrawsEveryFrontierVoxelOfABlockAlikeAndSkipsSmallBlacklis
   for (const Candidate& k : c) sampled.insert(k.block);
   EXPECT_EQ(sampled.count(blocks[0].morton), 0u);
   for (const Candidate& k : c) EXPECT_LE(k.position_W.z(), 1.6 + 1e-9);
-  EXPECT_EQ(SampleCandidates(map, At({3.0, 6.0, 1.5}), everywhere, 20, 1000, rng).size(), 1u);  // all below the threshold
+  EXPECT_EQ(SampleCandidates(map, At({3.0, 6.0, 1.5}), everywhere, 20, 1000, rng).size(),
+            1u);  // all below the threshold
 }
 
 // Entropy by position, with a best yaw pointing along +x.
@@ -124,7 +125,8 @@ class FieldUtility final : public Utility {
  private:
   UtilityResult DoEvaluate(const UtilityRequest& request) override {
     ++evaluations;
-    return UtilityResult{field(request.view_W.position_W), request.optimise_yaw ? best_yaw : request.view_W.yaw_rad, {}};
+    return UtilityResult{
+        field(request.view_W.position_W), request.optimise_yaw ? best_yaw : request.view_W.yaw_rad, {}};
   }
 };
 
@@ -138,12 +140,17 @@ std::vector<Candidate> Line(const std::vector<double>& xs) {
 TEST(SelectByEntropy, PicksTheBestEntropyOverTimeAndPlansOnlyWhatCanStillWin) {
   PointVehicle vehicle;
   FieldUtility utility;
-  utility.field = [](const Eigen::Vector3d& p) { return p.x() > 0.5 ? 10.0 * std::sqrt(p.x()) : 0.0; };  // H grows slower than T
+  utility.field = [](const Eigen::Vector3d& p) {
+    return p.x() > 0.5 ? 10.0 * std::sqrt(p.x()) : 0.0;
+  };  // H grows slower than T
   for (const bool prune : {false, true}) {
     ScriptedPlanner planner;
-    planner.via = [](const Eigen::Vector3d& g) { return Eigen::Vector3d(g.x() / 2, 1.0, g.z()); };  // a 1 m detour sideways
+    planner.via = [](const Eigen::Vector3d& g) {
+      return Eigen::Vector3d(g.x() / 2, 1.0, g.z());
+    };  // a 1 m detour sideways
     const SelectionInputs inputs{planner, vehicle, utility, 5.0 * M_PI / 180.0};
-    const GoalResult r = SelectByEntropy(Line({1, 2, 3, 8, 16}), At({0.0, 0.0, 1.5}), inputs, {prune, false}, StopCondition::Never());
+    const GoalResult r =
+        SelectByEntropy(Line({1, 2, 3, 8, 16}), At({0.0, 0.0, 1.5}), inputs, {prune, false}, StopCondition::Never());
     ASSERT_EQ(r.status, GoalResult::Status::kFound) << r.message;
     // u = 10 sqrt(x) / path length, the path 2 sqrt((x/2)^2 + 1) long: x = 1: 4.47, 2: 5.00, 3: 4.80, 8: 3.43.
     EXPECT_EQ(r.goal_W.position_W.x(), 2.0) << prune;
@@ -186,7 +193,8 @@ TEST(SelectByEntropy, PruningNeverChangesTheChoice) {
       planner.via = [&](const Eigen::Vector3d& g) { return Eigen::Vector3d(g.x() / 2, 0.2 * g.x(), g.z()); };
       planner.blocked = [&](const Eigen::Vector3d& g) { return std::fmod(g.x() * 7.0, 1.0) < 0.2; };
       const SelectionInputs inputs{planner, vehicle, utility, 0.1};
-      const GoalResult r = SelectByEntropy(Line(xs), At({0.0, 0.0, 1.5}), inputs, {prune, false}, StopCondition::Never());
+      const GoalResult r =
+          SelectByEntropy(Line(xs), At({0.0, 0.0, 1.5}), inputs, {prune, false}, StopCondition::Never());
       chosen.push_back(r.status == GoalResult::Status::kFound ? r.goal_W.position_W : Eigen::Vector3d::Constant(-1));
     }
     EXPECT_EQ(chosen[0], chosen[1]) << trial;
@@ -196,7 +204,9 @@ TEST(SelectByEntropy, PruningNeverChangesTheChoice) {
 TEST(SelectByEntropy, TurnsInPlaceMovesUnsafeCandidatesAndSaysWhenNothingIsLeft) {
   PointVehicle vehicle;
   FieldUtility utility;
-  utility.field = [](const Eigen::Vector3d& p) { return p.x() < 0.5 ? 50.0 : 1.0; };  // behind the vehicle: a turn is best
+  utility.field = [](const Eigen::Vector3d& p) {
+    return p.x() < 0.5 ? 50.0 : 1.0;
+  };  // behind the vehicle: a turn is best
   utility.best_yaw = M_PI;
   ScriptedPlanner planner;
   const SelectionInputs inputs{planner, vehicle, utility, 5.0 * M_PI / 180.0};
@@ -249,11 +259,11 @@ TEST(SelectByEntropy, APathThatEndsWhereTheVehicleIsMustTurnAsFarAsATurnInPlace)
   planner.via = planner.ends;
   const SelectionInputs inputs{planner, vehicle, utility, 5.0 * M_PI / 180.0};
   std::vector<Candidate> candidates = Line({2});
-  candidates.pop_back();  // no turn-in-place candidate of its own
+  candidates.pop_back();   // no turn-in-place candidate of its own
   utility.best_yaw = 0.0;  // where it looks already
   GoalResult r = SelectByEntropy(candidates, At({0.0, 0.0, 1.5}), inputs, {true, false}, StopCondition::Never());
   EXPECT_EQ(r.status, GoalResult::Status::kNoReachable) << r.message;
-  EXPECT_TRUE(r.candidates[0].CountsAgainstBlock());  // planned, but nothing to see at its end
+  EXPECT_TRUE(r.candidates[0].CountsAgainstBlock());                         // planned, but nothing to see at its end
   EXPECT_NE(r.candidates[0].plan_status, PlanResult::Status::kGoalBlocked);  // the planner's answer stays
   utility.best_yaw = M_PI / 2;
   r = SelectByEntropy(candidates, At({0.0, 0.0, 1.5}), inputs, {true, false}, StopCondition::Never());
@@ -315,7 +325,9 @@ class BehindUtility final : public Utility {
   BehindUtility() : Utility(UtilitySpecs{"bits", true, false}) {}
 
  private:
-  UtilityResult DoEvaluate(const UtilityRequest&) override { return UtilityResult{12.0, M_PI, {{0.0, 5.0}, {M_PI / 2, 1.0}, {M_PI, 12.0}}}; }
+  UtilityResult DoEvaluate(const UtilityRequest&) override {
+    return UtilityResult{12.0, M_PI, {{0.0, 5.0}, {M_PI / 2, 1.0}, {M_PI, 12.0}}};
+  }
 };
 
 TEST(SelectByEntropy, TradesTheGoalsYawForTimeOrKeepsThePapersBestYaw) {
@@ -353,7 +365,7 @@ TEST(IntersectYawArcs, OverlapsAcrossPiDisjointAndFull) {
   expect(IntersectYawArcs({3.0, 0.3}, {-3.0, 0.3}), M_PI, 0.3 - (M_PI - 3.0));  // meets across +-pi
   expect(IntersectYawArcs({0.0, 0.2}, {2.0, 0.3}), 0.2, 0.0);                   // apart: a's edge towards b
   expect(IntersectYawArcs({0.0, 0.2}, {-2.0, 0.3}), -0.2, 0.0);
-  expect(IntersectYawArcs({1.0, 0.2}, {-2.0, M_PI}), 1.0, 0.2);                 // b is every yaw
+  expect(IntersectYawArcs({1.0, 0.2}, {-2.0, M_PI}), 1.0, 0.2);  // b is every yaw
   expect(IntersectYawArcs({1.0, 4.0}, {-2.0, 0.3}), -2.0, 0.3);
 }
 
@@ -366,7 +378,8 @@ class TurnLimitedUtility final : public Utility {
  private:
   UtilityResult DoEvaluate(const UtilityRequest& request) override {
     const double from = request.view_W.yaw_rad;
-    const double turn = std::clamp(WrapAngle(best_yaw(request.view_W.position_W) - from), -request.max_turn_rad, request.max_turn_rad);
+    const double turn =
+        std::clamp(WrapAngle(best_yaw(request.view_W.position_W) - from), -request.max_turn_rad, request.max_turn_rad);
     return UtilityResult{request.view_W.position_W.x(), WrapAngle(from + turn), {}};
   }
 };

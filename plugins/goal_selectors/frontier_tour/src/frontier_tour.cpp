@@ -14,10 +14,12 @@
 
 namespace mavex::frontier_tour {
 
-std::vector<Viewpoint> FindViewpoints(const Map& map, const std::vector<Eigen::Vector3d>& voxels_W, const Eigen::Vector3d& centre_W,
-                                      const SamplingRegion& area, const ViewOptions& o) {
+std::vector<Viewpoint> FindViewpoints(const Map& map, const std::vector<Eigen::Vector3d>& voxels_W,
+                                      const Eigen::Vector3d& centre_W, const SamplingRegion& area,
+                                      const ViewOptions& o) {
   std::vector<Eigen::Vector3d> checked;
-  const std::size_t stride = std::max<std::size_t>(1, (voxels_W.size() + o.max_voxels_checked - 1) / o.max_voxels_checked);
+  const std::size_t stride =
+      std::max<std::size_t>(1, (voxels_W.size() + o.max_voxels_checked - 1) / o.max_voxels_checked);
   for (std::size_t k = 0; k < voxels_W.size(); k += stride) checked.push_back(voxels_W[k]);
   std::vector<Viewpoint> found;
   const int rings = static_cast<int>(std::floor(o.max_view_distance_m + 1e-9));
@@ -51,10 +53,12 @@ std::vector<Viewpoint> FindViewpoints(const Map& map, const std::vector<Eigen::V
   return best;
 }
 
-const std::vector<Cluster>& ClusterSet::Update(const Map& map, const GoalRequest& request, const SamplingRegion& area, const ViewOptions& o) {
+const std::vector<Cluster>& ClusterSet::Update(const Map& map, const GoalRequest& request, const SamplingRegion& area,
+                                               const ViewOptions& o) {
   searched_ = 0;
   clusters_.clear();
-  const int blocks_per_cube = std::max(1, static_cast<int>(std::lround(cluster_size_m_ / (8.0 * map.specs().resolution_m))));
+  const int blocks_per_cube =
+      std::max(1, static_cast<int>(std::lround(cluster_size_m_ / (8.0 * map.specs().resolution_m))));
   std::map<lattice::LatticeKey, std::vector<const FrontierBlock*>> cubes;  // in key order: deterministic
   for (const FrontierBlock* block : UsableFrontierBlocks(map, request)) {
     const Eigen::Vector3i cube = (block->block_index.cast<double>() / blocks_per_cube).array().floor().cast<int>();
@@ -106,14 +110,16 @@ void ClusterSet::Forget(std::uint64_t block) {
   }
 }
 
-double TourCost(const std::vector<int>& order, const std::vector<double>& from_start, const std::vector<std::vector<double>>& between) {
+double TourCost(const std::vector<int>& order, const std::vector<double>& from_start,
+                const std::vector<std::vector<double>>& between) {
   if (order.empty()) return 0.0;
   double cost = from_start[order[0]];
   for (std::size_t k = 1; k < order.size(); ++k) cost += between[order[k - 1]][order[k]];
   return cost;
 }
 
-std::vector<int> SolveOpenTour(const std::vector<double>& from_start, const std::vector<std::vector<double>>& between, int max_passes) {
+std::vector<int> SolveOpenTour(const std::vector<double>& from_start, const std::vector<std::vector<double>>& between,
+                               int max_passes) {
   const int n = static_cast<int>(from_start.size());
   std::vector<int> order;
   std::vector<bool> visited(n, false);
@@ -176,8 +182,9 @@ std::vector<int> SolveOpenTour(const std::vector<double>& from_start, const std:
   return order;
 }
 
-std::vector<std::vector<double>> StartTimes(const Map& map, const Pose& start, const std::vector<Cluster>& clusters, const Vehicle& vehicle,
-                                            const SamplingRegion& area, const StartTimeOptions& o) {
+std::vector<std::vector<double>> StartTimes(const Map& map, const Pose& start, const std::vector<Cluster>& clusters,
+                                            const Vehicle& vehicle, const SamplingRegion& area,
+                                            const StartTimeOptions& o) {
   std::vector<Eigen::Vector3d> goals;
   for (const Cluster& c : clusters) {
     for (const Viewpoint& v : c.viewpoints) goals.push_back(v.pose_W.position_W);
@@ -199,7 +206,10 @@ std::vector<std::vector<double>> StartTimes(const Map& map, const Pose& start, c
   wavefront.emplace(map, start.position_W, goals, w);
   // A lattice coarser than the voxels can miss a passage the sphere only just fits: once more at
   // a voxel's spacing when it ran out of space with viewpoints unreached.
-  const auto unreached = [&] { return std::any_of(wavefront->costs().begin(), wavefront->costs().end(), [](double c) { return !std::isfinite(c); }); };
+  const auto unreached = [&] {
+    return std::any_of(wavefront->costs().begin(), wavefront->costs().end(),
+                       [](double c) { return !std::isfinite(c); });
+  };
   if (wavefront->exhausted() && unreached() && w.step_m > map.specs().resolution_m) {
     w.step_m = map.specs().resolution_m;
     wavefront.emplace(map, start.position_W, goals, w);
@@ -234,7 +244,8 @@ GoalResult SelectByTour(const std::vector<Cluster>& clusters, const GoalRequest&
   const Pose& start = request.current_W;
   // The time from the vehicle to a cluster's viewpoint.
   const auto time_to = [&](std::size_t cluster, std::size_t viewpoint) {
-    return start_times ? (*start_times)[cluster][viewpoint] : vehicle.SegmentTimeS(start, clusters[cluster].viewpoints[viewpoint].pose_W);
+    return start_times ? (*start_times)[cluster][viewpoint]
+                       : vehicle.SegmentTimeS(start, clusters[cluster].viewpoints[viewpoint].pose_W);
   };
   std::vector<int> nodes;    // clusters with viewpoints the vehicle can reach
   std::vector<int> primary;  // each one's best such viewpoint: how the tour enters it
@@ -266,8 +277,10 @@ GoalResult SelectByTour(const std::vector<Cluster>& clusters, const GoalRequest&
   }
   if (nodes.empty()) {
     result.status = GoalResult::Status::kNoReachable;
-    result.message = unreachable > 0 ? "no way through known free space to a viewpoint of the " + std::to_string(unreachable) + " frontier clusters seen"
-                                     : "no viewpoint sees any of the " + std::to_string(clusters.size()) + " frontier clusters";
+    result.message = unreachable > 0
+                         ? "no way through known free space to a viewpoint of the " + std::to_string(unreachable) +
+                               " frontier clusters seen"
+                         : "no viewpoint sees any of the " + std::to_string(clusters.size()) + " frontier clusters";
     return result;
   }
   // The tour's heuristics cost O(n^2) a pass, or-opt O(n^3) at worst: far clusters wait (the mine
@@ -292,13 +305,16 @@ GoalResult SelectByTour(const std::vector<Cluster>& clusters, const GoalRequest&
     nodes = std::move(kept_nodes);
     primary = std::move(kept_primary);
   }
-  const auto view = [&](int node, int choice) -> const Pose& { return clusters[nodes[node]].viewpoints[choice].pose_W; };
+  const auto view = [&](int node, int choice) -> const Pose& {
+    return clusters[nodes[node]].viewpoints[choice].pose_W;
+  };
   const int n = static_cast<int>(nodes.size());
   std::vector<double> from_start(n);
   std::vector<std::vector<double>> between(n, std::vector<double>(n, 0.0));
   for (int a = 0; a < n; ++a) {
     from_start[a] = time_to(nodes[a], primary[a]);
-    for (int b = a + 1; b < n; ++b) between[a][b] = between[b][a] = vehicle.SegmentTimeS(view(a, primary[a]), view(b, primary[b]));
+    for (int b = a + 1; b < n; ++b)
+      between[a][b] = between[b][a] = vehicle.SegmentTimeS(view(a, primary[a]), view(b, primary[b]));
   }
   const std::vector<int> order = SolveOpenTour(from_start, between);
 
@@ -327,7 +343,9 @@ GoalResult SelectByTour(const std::vector<Cluster>& clusters, const GoalRequest&
     int best = 0;
     double best_cost = std::numeric_limits<double>::infinity();
     for (int o = 0; o < static_cast<int>(cost[layers - 1].size()); ++o) {
-      const double rest = layers < n ? vehicle.SegmentTimeS(view(order[layers - 1], o), view(order[layers], primary[order[layers]])) : 0.0;
+      const double rest =
+          layers < n ? vehicle.SegmentTimeS(view(order[layers - 1], o), view(order[layers], primary[order[layers]]))
+                     : 0.0;
       if (cost[layers - 1][o] + rest < best_cost) best = o, best_cost = cost[layers - 1][o] + rest;
     }
     for (int l = layers - 1; l >= 0; --l) {
@@ -372,8 +390,9 @@ GoalResult SelectByTour(const std::vector<Cluster>& clusters, const GoalRequest&
     result.goal_W = plan.path_W.waypoints_W.back();
     result.utility = candidate.utility;
     result.target_block = cluster.block;
-    result.message = std::string(ToString(plan.status)) + " path to the tour's cluster " + std::to_string(rank + 1) + " of " +
-                     std::to_string(n) + " (tour " + std::to_string(TourCost(order, from_start, between)) + " s)";
+    result.message = std::string(ToString(plan.status)) + " path to the tour's cluster " + std::to_string(rank + 1) +
+                     " of " + std::to_string(n) + " (tour " + std::to_string(TourCost(order, from_start, between)) +
+                     " s)";
     ++rank;
     break;
   }
@@ -393,7 +412,8 @@ GoalResult SelectByTour(const std::vector<Cluster>& clusters, const GoalRequest&
   }
   if (result.status != GoalResult::Status::kFound) {
     result.status = stop.ShouldStop(plans) ? GoalResult::Status::kStopped : GoalResult::Status::kNoReachable;
-    result.message = "no path to the first " + std::to_string(plans) + " of the tour's " + std::to_string(n) + " clusters";
+    result.message =
+        "no path to the first " + std::to_string(plans) + " of the tour's " + std::to_string(n) + " clusters";
   }
   return result;
 }

@@ -33,22 +33,36 @@ struct FrontierTourConfig {
   template <class V>
   void Visit(V& v) {
     v("max_plans", max_plans, "paths planned per selection at most, to the clusters in tour order").AtLeast(1);
-    v("max_view_distance_m", max_view_distance_m, "viewpoints lie on rings 1 m apart around a cluster's centre, out to this, m").Within(1.0, 20.0);
+    v("max_view_distance_m", max_view_distance_m,
+      "viewpoints lie on rings 1 m apart around a cluster's centre, out to this, m")
+        .Within(1.0, 20.0);
     v("ring_points", ring_points, "viewpoint candidates per ring, evenly around").Within(4, 64);
     v("viewpoints_per_cluster", viewpoints_per_cluster, "viewpoints kept per cluster, the best first").Within(1, 10);
-    v("refine_clusters", refine_clusters, "clusters at the tour's start whose viewpoints are chosen again together (0: none)").Within(0, 10);
-    v("max_voxels_checked", max_voxels_checked, "a cluster's frontier voxels checked for sight from a viewpoint, at most").Within(1, 512);
-    v("cluster_size_m", cluster_size_m, "frontier blocks are clustered in cubes of about this edge (a whole number of blocks, one at least), m").Within(0.1, 20.0);
-    v("max_tour_clusters", max_tour_clusters, "the tour runs through this many clusters at most, those nearest in time from the vehicle").Within(2, 10000);
-    v("wavefront_max_nodes", wavefront_max_nodes, "the tour's times from the vehicle come from a wavefront through known free space of at most this many points (0: straight lines)").NonNegative();
-    v("lattice_step_m", lattice_step_m, "spacing of that wavefront's lattice, m (rounded to a multiple of half a voxel)").Within(0.02, 5.0);
+    v("refine_clusters", refine_clusters,
+      "clusters at the tour's start whose viewpoints are chosen again together (0: none)")
+        .Within(0, 10);
+    v("max_voxels_checked", max_voxels_checked,
+      "a cluster's frontier voxels checked for sight from a viewpoint, at most")
+        .Within(1, 512);
+    v("cluster_size_m", cluster_size_m,
+      "frontier blocks are clustered in cubes of about this edge (a whole number of blocks, one at least), m")
+        .Within(0.1, 20.0);
+    v("max_tour_clusters", max_tour_clusters,
+      "the tour runs through this many clusters at most, those nearest in time from the vehicle")
+        .Within(2, 10000);
+    v("wavefront_max_nodes", wavefront_max_nodes,
+      "the tour's times from the vehicle come from a wavefront through known free space of at most this many points "
+      "(0: straight lines)")
+        .NonNegative();
+    v("lattice_step_m", lattice_step_m,
+      "spacing of that wavefront's lattice, m (rounded to a multiple of half a voxel)")
+        .Within(0.02, 5.0);
   }
 };
 
-
 /// How viewpoints are found and judged.
 struct ViewOptions {
-  double radius_m = 0.5;            // the vehicle's planning radius: a viewpoint's sphere is free
+  double radius_m = 0.5;  // the vehicle's planning radius: a viewpoint's sphere is free
   double max_view_distance_m = 3.0;
   int ring_points = 16;
   int max_viewpoints = 3;
@@ -77,8 +91,9 @@ struct Cluster {
 /// max_voxels_checked, evenly through them) within range and both fields of view that
 /// Map::Raycast reaches without a hit. The best max_viewpoints seeing at least half as many as
 /// the best (and one at least), best first, ties in ring order.
-std::vector<Viewpoint> FindViewpoints(const Map& map, const std::vector<Eigen::Vector3d>& voxels_W, const Eigen::Vector3d& centre_W,
-                                      const SamplingRegion& area, const ViewOptions& options);
+std::vector<Viewpoint> FindViewpoints(const Map& map, const std::vector<Eigen::Vector3d>& voxels_W,
+                                      const Eigen::Vector3d& centre_W, const SamplingRegion& area,
+                                      const ViewOptions& options);
 
 /// The clusters: the frontier blocks with at least `request.min_frontier_voxels` voxels, not
 /// blacklisted, holding frontier voxels inside the bounds that face unknown space inside them,
@@ -91,7 +106,8 @@ class ClusterSet {
  public:
   explicit ClusterSet(double cluster_size_m = 2.0) : cluster_size_m_(cluster_size_m) {}
   /// Brings the set up to date with the map; the clusters in Morton order.
-  const std::vector<Cluster>& Update(const Map& map, const GoalRequest& request, const SamplingRegion& area, const ViewOptions& options);
+  const std::vector<Cluster>& Update(const Map& map, const GoalRequest& request, const SamplingRegion& area,
+                                     const ViewOptions& options);
   /// Clusters whose viewpoints the last Update searched.
   int searched() const { return searched_; }
   /// The viewpoints of the cluster holding this block are searched again at the next Update (a
@@ -113,13 +129,14 @@ class ClusterSet {
 /// one shortens the tour, at most `max_passes`. A heuristic, deterministic.
 std::vector<int> SolveOpenTour(const std::vector<double>& from_start, const std::vector<std::vector<double>>& between,
                                int max_passes = 100);
-double TourCost(const std::vector<int>& order, const std::vector<double>& from_start, const std::vector<std::vector<double>>& between);
+double TourCost(const std::vector<int>& order, const std::vector<double>& from_start,
+                const std::vector<std::vector<double>>& between);
 
 /// How the tour's times from the vehicle are found.
 struct StartTimeOptions {
-  double step_m = 0.25;            // lattice spacing
+  double step_m = 0.25;              // lattice spacing
   std::size_t max_expanded = 20000;  // lattice points expanded at most
-  double radius_m = 0.5;           // the vehicle's planning radius
+  double radius_m = 0.5;             // the vehicle's planning radius
 };
 
 /// Added to the time of a viewpoint the wavefront could not reach although it searched all it
@@ -137,8 +154,9 @@ inline constexpr double kUnreachedS = 1e5;
 /// passages a sphere only just fits). FUEL's costs are A* paths; straight lines led tours through
 /// walls (a cluster behind one looks near) and into clusters with no path at all (the mine's tour
 /// stuck on them).
-std::vector<std::vector<double>> StartTimes(const Map& map, const Pose& start, const std::vector<Cluster>& clusters, const Vehicle& vehicle,
-                                            const SamplingRegion& area, const StartTimeOptions& options);
+std::vector<std::vector<double>> StartTimes(const Map& map, const Pose& start, const std::vector<Cluster>& clusters,
+                                            const Vehicle& vehicle, const SamplingRegion& area,
+                                            const StartTimeOptions& options);
 
 struct TourOptions {
   int max_plans = 4;
@@ -153,11 +171,10 @@ struct TourOptions {
 /// takes the first path. Yaws: along the path, the goal facing the cluster's centre. Utility
 /// 1 / (1 + flight time, s). Clusters no viewpoint sees report kGoalBlocked, clusters without a
 /// path their planner status, once for each of their blocks (the mission counts that against
-/// every block, and gives the cluster up as a whole); clusters not planned report kStopped. kExhausted without clusters,
-/// kNoReachable when no path was found.
-/// With `start_times` (StartTimes), the times from the vehicle are those, each cluster enters the
-/// tour through its best viewpoint with a finite time, and a cluster without one (a caller that
-/// knows none can be reached) reports kNoPath without a plan.
+/// every block, and gives the cluster up as a whole); clusters not planned report kStopped. kExhausted without
+/// clusters, kNoReachable when no path was found. With `start_times` (StartTimes), the times from the vehicle are
+/// those, each cluster enters the tour through its best viewpoint with a finite time, and a cluster without one (a
+/// caller that knows none can be reached) reports kNoPath without a plan.
 GoalResult SelectByTour(const std::vector<Cluster>& clusters, const GoalRequest& request, PathPlanner& planner,
                         const Vehicle& vehicle, const TourOptions& options, const StopCondition& stop,
                         const std::vector<std::vector<double>>* start_times = nullptr);

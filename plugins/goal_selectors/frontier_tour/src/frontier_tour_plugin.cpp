@@ -35,10 +35,12 @@ class FrontierTourSelector final : public GoalSelector {
     std::vector<std::vector<double>> times;
     if (config_.wavefront_max_nodes > 0) {
       times = StartTimes(map_, request.current_W, clusters, vehicle_, area_,
-                         StartTimeOptions{config_.lattice_step_m, static_cast<std::size_t>(config_.wavefront_max_nodes), view_.radius_m});
+                         StartTimeOptions{config_.lattice_step_m, static_cast<std::size_t>(config_.wavefront_max_nodes),
+                                          view_.radius_m});
     }
-    GoalResult result = SelectByTour(clusters, request, planner_, vehicle_, TourOptions{config_.max_plans, config_.refine_clusters, config_.max_tour_clusters}, stop,
-                                     config_.wavefront_max_nodes > 0 ? &times : nullptr);
+    GoalResult result = SelectByTour(clusters, request, planner_, vehicle_,
+                                     TourOptions{config_.max_plans, config_.refine_clusters, config_.max_tour_clusters},
+                                     stop, config_.wavefront_max_nodes > 0 ? &times : nullptr);
     result.message += " (" + std::to_string(clusters_.searched()) + " clusters' viewpoints searched anew)";
     for (const GoalCandidate& c : result.candidates) {
       if (c.CountsAgainstBlock()) clusters_.Forget(c.block);
@@ -63,7 +65,9 @@ class FrontierTourSelector final : public GoalSelector {
 
 void RegisterPlugins(Registrar& registrar) {
   registrar.AddGoalSelector<FrontierTourSelector, FrontierTourConfig>(
-      "frontier_tour", "global tour over frontier clusters with viewpoints (after FUEL): nearest neighbour + 2-opt, refined near the vehicle");
+      "frontier_tour",
+      "global tour over frontier clusters with viewpoints (after FUEL): nearest neighbour + 2-opt, refined near the "
+      "vehicle");
 }
 
 }  // namespace

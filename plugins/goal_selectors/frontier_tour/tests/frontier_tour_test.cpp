@@ -110,7 +110,8 @@ TEST(FindViewpoints, FaceTheClusterFromFreeSpaceInTheBandAndInSightOfIt) {
     EXPECT_NEAR(v.pose_W.yaw_rad, std::atan2(centre.y() - p.y(), centre.x() - p.x()), 1e-12);
     EXPECT_GE(2 * v.sees, views.front().sees);
   }
-  EXPECT_TRUE(std::is_sorted(views.begin(), views.end(), [](const Viewpoint& a, const Viewpoint& b) { return a.sees > b.sees; }));
+  EXPECT_TRUE(std::is_sorted(views.begin(), views.end(),
+                             [](const Viewpoint& a, const Viewpoint& b) { return a.sees > b.sees; }));
   // Out of the band: none.
   EXPECT_TRUE(FindViewpoints(*map, voxels, centre, SamplingRegion{kBounds, 5.0, 6.0}, Camera()).empty());
 }
@@ -144,7 +145,8 @@ Cluster At(std::uint64_t block, const std::vector<Eigen::Vector3d>& views) {
   Cluster c;
   c.block = block;
   c.members = {{block, 10}};
-  c.centre_W = views.empty() ? Eigen::Vector3d::Zero() : Eigen::Vector3d(views[0].x(), views[0].y() + 1.0, views[0].z());
+  c.centre_W =
+      views.empty() ? Eigen::Vector3d::Zero() : Eigen::Vector3d(views[0].x(), views[0].y() + 1.0, views[0].z());
   for (const Eigen::Vector3d& v : views) c.viewpoints.push_back(Viewpoint{Pose(v, 0.0), 10});
   return c;
 }
@@ -155,7 +157,8 @@ TEST(SelectByTour, FliesToTheTourFirstClusterAndFallsBackAlongTheTour) {
   GoalRequest request;
   request.current_W = Pose(Eigen::Vector3d(0.0, 0.0, 1.0), 0.0);
   // On a line: x = 1, -1.5, 3, 5. Nearest is x = 1, but the tour goes to -1.5 first.
-  const std::vector<Cluster> clusters = {At(1, {{1, 0, 1}}), At(2, {{-1.5, 0, 1}}), At(3, {{3, 0, 1}}), At(4, {{5, 0, 1}}), At(5, {})};
+  const std::vector<Cluster> clusters = {At(1, {{1, 0, 1}}), At(2, {{-1.5, 0, 1}}), At(3, {{3, 0, 1}}),
+                                         At(4, {{5, 0, 1}}), At(5, {})};
   GoalResult r = SelectByTour(clusters, request, planner, vehicle, TourOptions{4, 0}, StopCondition::Never());
   ASSERT_EQ(r.status, GoalResult::Status::kFound) << r.message;
   EXPECT_EQ(r.target_block, 2u);
@@ -194,7 +197,8 @@ TEST(SelectByTour, FliesToTheTourFirstClusterAndFallsBackAlongTheTour) {
   planner.blocked = [](const Eigen::Vector3d&) { return true; };
   r = SelectByTour(clusters, request, planner, vehicle, TourOptions{2, 0}, StopCondition::Never());
   EXPECT_EQ(r.status, GoalResult::Status::kNoReachable);
-  EXPECT_EQ(SelectByTour({}, request, planner, vehicle, TourOptions{}, StopCondition::Never()).status, GoalResult::Status::kExhausted);
+  EXPECT_EQ(SelectByTour({}, request, planner, vehicle, TourOptions{}, StopCondition::Never()).status,
+            GoalResult::Status::kExhausted);
 }
 
 TEST(SelectByTour, ChoosesTheFirstClustersViewpointsTogether) {
@@ -250,8 +254,8 @@ TEST(StartTimes, SearchAgainAtTheVoxelSpacingWhereTheLatticeMissesAPassage) {
   map->Fill(Aabb{{0.3, 5.0, 0.3}, {3.0, 7.0, 2.9}}, VoxelState::kFree);
   PointVehicle vehicle;
   const std::vector<std::vector<double>> t =
-      StartTimes(*map, Pose(Eigen::Vector3d(1.0, 1.5, 1.5), 0.0), {At(1, {{1.5, 6.0, 1.5}})}, vehicle, SamplingRegion{kBounds, 1.0, 2.0},
-                 StartTimeOptions{0.25, 0, 0.3});
+      StartTimes(*map, Pose(Eigen::Vector3d(1.0, 1.5, 1.5), 0.0), {At(1, {{1.5, 6.0, 1.5}})}, vehicle,
+                 SamplingRegion{kBounds, 1.0, 2.0}, StartTimeOptions{0.25, 0, 0.3});
   ASSERT_EQ(t.size(), 1u);
   EXPECT_LT(t[0][0], kUnreachedS);
   EXPECT_GT(t[0][0], 4.5);  // through the corridor
@@ -271,8 +275,8 @@ TEST(StartTimes, UseALatticeNoFinerThanTheVoxels) {
   map->Fill(Aabb{{1.0, 10.0, 0.5}, {44.0, 13.0, 3.5}}, VoxelState::kFree);
   PointVehicle vehicle;  // 1 m/s
   const std::vector<std::vector<double>> t =
-      StartTimes(*map, Pose(Eigen::Vector3d(2.5, 2.5, 2.0), 0.0), {At(1, {{2.5, 11.5, 2.0}})}, vehicle, SamplingRegion{bounds, 1.5, 2.5},
-                 StartTimeOptions{0.25, 6000, 0.5});
+      StartTimes(*map, Pose(Eigen::Vector3d(2.5, 2.5, 2.0), 0.0), {At(1, {{2.5, 11.5, 2.0}})}, vehicle,
+                 SamplingRegion{bounds, 1.5, 2.5}, StartTimeOptions{0.25, 6000, 0.5});
   ASSERT_EQ(t.size(), 1u);
   EXPECT_GT(t[0][0], 80.0);
   EXPECT_LT(t[0][0], 100.0);
@@ -289,21 +293,25 @@ TEST(SelectByTour, ToursByTheTimesFromTheVehicleAndPassesOverClustersItCannotRea
                                          At(4, {{-8, 0, 1}, {-6, 0, 1}})};
   const double inf = std::numeric_limits<double>::infinity();
   const std::vector<std::vector<double>> times = {{9.0}, {3.0}, {inf}, {inf, 6.0}};
-  const GoalResult r = SelectByTour(clusters, request, planner, vehicle, TourOptions{4, 0}, StopCondition::Never(), &times);
+  const GoalResult r =
+      SelectByTour(clusters, request, planner, vehicle, TourOptions{4, 0}, StopCondition::Never(), &times);
   ASSERT_EQ(r.status, GoalResult::Status::kFound) << r.message;
   EXPECT_EQ(r.target_block, 2u);
   EXPECT_EQ(planner.calls, 1);
-  const auto unreachable = std::find_if(r.candidates.begin(), r.candidates.end(), [](const GoalCandidate& c) { return c.block == 3u; });
+  const auto unreachable =
+      std::find_if(r.candidates.begin(), r.candidates.end(), [](const GoalCandidate& c) { return c.block == 3u; });
   ASSERT_NE(unreachable, r.candidates.end());
   EXPECT_EQ(unreachable->plan_status, PlanResult::Status::kNoPath);  // without a plan
   // Cluster 4 enters the tour through its reachable viewpoint.
-  const auto skipped = std::find_if(r.candidates.begin(), r.candidates.end(), [](const GoalCandidate& c) { return c.block == 4u; });
+  const auto skipped =
+      std::find_if(r.candidates.begin(), r.candidates.end(), [](const GoalCandidate& c) { return c.block == 4u; });
   ASSERT_NE(skipped, r.candidates.end());
   EXPECT_EQ(skipped->pose_W.position_W, Eigen::Vector3d(-6, 0, 1));
   // Nothing reachable: no plan at all.
   const std::vector<std::vector<double>> none = {{inf}, {inf}, {inf}, {inf, inf}};
   ScriptedPlanner unused;
-  const GoalResult n = SelectByTour(clusters, request, unused, vehicle, TourOptions{4, 0}, StopCondition::Never(), &none);
+  const GoalResult n =
+      SelectByTour(clusters, request, unused, vehicle, TourOptions{4, 0}, StopCondition::Never(), &none);
   EXPECT_EQ(n.status, GoalResult::Status::kNoReachable);
   EXPECT_EQ(unused.calls, 0);
 }

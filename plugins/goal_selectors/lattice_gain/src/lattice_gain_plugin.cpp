@@ -6,6 +6,7 @@
 #include <cmath>
 #include <optional>
 
+#include "lattice_gain.h"
 #include "mavex/core/context.h"
 #include "mavex/core/errors.h"
 #include "mavex/core/goal_selector.h"
@@ -13,7 +14,6 @@
 #include "mavex/core/sensor.h"
 #include "mavex/core/utility.h"
 #include "mavex/core/vehicle.h"
-#include "lattice_gain.h"
 #include "state_lattice.h"
 
 namespace mavex::lattice {
@@ -22,8 +22,9 @@ namespace {
 Utility& GainUtility(const Context& context, const std::string& name) {
   Utility& utility = context.utility(name);
   if (!std::isfinite(utility.specs().max_value)) {
-    throw ConfigError(context.block + ".utility: the utility '" + name +
-                      "' gives no bound max(I) for lazy evaluation; lattice_gain needs one that does (type lattice_info_gain)");
+    throw ConfigError(
+        context.block + ".utility: the utility '" + name +
+        "' gives no bound max(I) for lazy evaluation; lattice_gain needs one that does (type lattice_info_gain)");
   }
   return utility;
 }
@@ -50,8 +51,11 @@ class LatticeGainSelector final : public GoalSelector {
  private:
   GoalResult DoSelect(const GoalRequest& request, const StopCondition& stop) override {
     double gain = 0.0;
-    GoalResult result = SelectByGain(config_, GainTools{lattice_, collision_, vehicle_, planner_, utility_, narrow_lattice_ ? &*narrow_lattice_ : nullptr,
-                                                         narrow_collision_ ? &*narrow_collision_ : nullptr}, map_, bounds_W_, request, stop, &gain);
+    GoalResult result = SelectByGain(
+        config_,
+        GainTools{lattice_, collision_, vehicle_, planner_, utility_, narrow_lattice_ ? &*narrow_lattice_ : nullptr,
+                  narrow_collision_ ? &*narrow_collision_ : nullptr},
+        map_, bounds_W_, request, stop, &gain);
     if (result.status == GoalResult::Status::kFound) {
       last_goal_ = result.goal_W;
       last_gain_ = gain;

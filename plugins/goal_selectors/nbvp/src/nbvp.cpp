@@ -15,7 +15,8 @@ std::int64_t VisibleUnknownVoxels(const Map& map, const Pose& pose_W, const View
   Eigen::Vector3d lo = origin, hi = origin;
   for (const double sx : {-1.0, 1.0}) {
     for (const double sy : {-1.0, 1.0}) {
-      const Eigen::Vector3d corner = X_WS * Eigen::Vector3d(sx * view.tan_half_hfov * range, sy * view.tan_half_vfov * range, range);
+      const Eigen::Vector3d corner =
+          X_WS * Eigen::Vector3d(sx * view.tan_half_hfov * range, sy * view.tan_half_vfov * range, range);
       lo = lo.cwiseMin(corner);
       hi = hi.cwiseMax(corner);
     }
@@ -27,8 +28,8 @@ std::int64_t VisibleUnknownVoxels(const Map& map, const Pose& pose_W, const View
   const double res = map.specs().resolution_m;
   Eigen::Vector3i first, last;
   for (int a = 0; a < 3; ++a) {
-    first[a] = static_cast<int>(std::ceil(lo[a] / res - 0.5));   // centres (i + 0.5) res >= lo
-    last[a] = static_cast<int>(std::floor(hi[a] / res - 0.5));   // centres <= hi
+    first[a] = static_cast<int>(std::ceil(lo[a] / res - 0.5));  // centres (i + 0.5) res >= lo
+    last[a] = static_cast<int>(std::floor(hi[a] / res - 0.5));  // centres <= hi
   }
   std::vector<Eigen::Vector3d> centres;
   for (int i = first.x(); i <= last.x(); ++i) {
@@ -38,7 +39,8 @@ std::int64_t VisibleUnknownVoxels(const Map& map, const Pose& pose_W, const View
         const Eigen::Vector3d d = c - origin;
         if (d.squaredNorm() > range * range) continue;
         const Eigen::Vector3d p_S = R_SW * d;
-        if (p_S.z() <= 0.0 || std::abs(p_S.x()) > view.tan_half_hfov * p_S.z() || std::abs(p_S.y()) > view.tan_half_vfov * p_S.z()) {
+        if (p_S.z() <= 0.0 || std::abs(p_S.x()) > view.tan_half_hfov * p_S.z() ||
+            std::abs(p_S.y()) > view.tan_half_vfov * p_S.z()) {
           continue;
         }
         centres.push_back(c);
@@ -52,7 +54,8 @@ std::int64_t VisibleUnknownVoxels(const Map& map, const Pose& pose_W, const View
     if (states[n] != VoxelState::kUnknown) continue;
     const Eigen::Vector3d d = centres[n] - origin;
     const double distance = d.norm();
-    if (distance < 1e-9 || map.Raycast(origin, d / distance, distance).status == RaycastResult::Status::kMaxRange) ++visible;
+    if (distance < 1e-9 || map.Raycast(origin, d / distance, distance).status == RaycastResult::Status::kMaxRange)
+      ++visible;
   }
   return visible;
 }
@@ -66,7 +69,7 @@ double Nbvp::TreeRadius(const Map& map, const Eigen::Vector3d& root_W) const {
   const double full = workspace_.radius_m, least = std::min(workspace_.min_radius_m, full);
   if (map.IsSphereFree(root_W, full, UnknownSpace::kBlocked)) return full;
   if (!map.IsSphereFree(root_W, least, UnknownSpace::kBlocked)) return least;  // no edge will be free
-  double lo = least, hi = full;  // free at lo, not at hi
+  double lo = least, hi = full;                                                // free at lo, not at hi
   for (int i = 0; i < 10; ++i) {
     const double mid = 0.5 * (lo + hi);
     (map.IsSphereFree(root_W, mid, UnknownSpace::kBlocked) ? lo : hi) = mid;
@@ -189,13 +192,18 @@ PlanOutcome Nbvp::Plan(const Map& map, const Pose& current_W, const StopConditio
 
   memory_.clear();
   if (out.best < 0) {
-    out.status = stopped ? PlanOutcome::Status::kStopped : out.tree.size() == 1 ? PlanOutcome::Status::kNoEdge : PlanOutcome::Status::kNoGain;
-    out.message = out.tree.size() == 1
-                      ? "no free edge from the current pose in " + std::to_string(out.samples) + " samples" +
-                            (out.radius_m < workspace_.radius_m ? " at a clearance of " + std::to_string(out.radius_m) + " m" : "") +
-                            " and " + std::to_string(out.escapes) + " grid moves down to a clearance of " + std::to_string(least) + " m"
-                      : "no branch sees more than " + std::to_string(config_.zero_gain_m3) + " m^3 of unknown space after " +
-                            std::to_string(out.samples) + " samples (" + std::to_string(out.tree.size() - 1) + " nodes)";
+    out.status = stopped                ? PlanOutcome::Status::kStopped
+                 : out.tree.size() == 1 ? PlanOutcome::Status::kNoEdge
+                                        : PlanOutcome::Status::kNoGain;
+    out.message =
+        out.tree.size() == 1
+            ? "no free edge from the current pose in " + std::to_string(out.samples) + " samples" +
+                  (out.radius_m < workspace_.radius_m ? " at a clearance of " + std::to_string(out.radius_m) + " m"
+                                                      : "") +
+                  " and " + std::to_string(out.escapes) + " grid moves down to a clearance of " +
+                  std::to_string(least) + " m"
+            : "no branch sees more than " + std::to_string(config_.zero_gain_m3) + " m^3 of unknown space after " +
+                  std::to_string(out.samples) + " samples (" + std::to_string(out.tree.size() - 1) + " nodes)";
     return out;
   }
   // The first node of the best branch is flown to; the rest is remembered, outward.
@@ -204,9 +212,10 @@ PlanOutcome Nbvp::Plan(const Map& map, const Pose& current_W, const StopConditio
   out.first = branch.back();
   for (auto it = branch.rbegin() + 1; it != branch.rend(); ++it) memory_.push_back(out.tree[*it].pose_W);
   out.status = PlanOutcome::Status::kFound;
-  out.message = "best branch: " + std::to_string(branch.size()) + " nodes, gain " + std::to_string(best_gain) + " m^3; tree of " +
-                std::to_string(out.tree.size()) + " nodes (" + std::to_string(out.reused) + " reused) from " +
-                std::to_string(out.samples) + " samples, clearance " + std::to_string(out.radius_m) + " m";
+  out.message = "best branch: " + std::to_string(branch.size()) + " nodes, gain " + std::to_string(best_gain) +
+                " m^3; tree of " + std::to_string(out.tree.size()) + " nodes (" + std::to_string(out.reused) +
+                " reused) from " + std::to_string(out.samples) + " samples, clearance " + std::to_string(out.radius_m) +
+                " m";
   return out;
 }
 

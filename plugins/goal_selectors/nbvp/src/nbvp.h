@@ -21,28 +21,37 @@ namespace mavex::nbvp {
 /// Parameters, named and defaulted as in the authors' public configuration
 /// (ethz-asl/nbvplanner, nbvplanner/resource/exploration.yaml) where it has them.
 struct NbvpConfig {
-  double extension_range_m = 1.0;       // nbvp/tree/extension_range
-  int initial_iterations = 30;          // nbvp/tree/initial_iterations (15 in the later rotors interface)
-  int cutoff_iterations = 200;          // nbvp/tree/cuttoff_iterations
-  double degressive_coeff = 0.5;        // nbvp/gain/degressive_coeff, lambda, 1/m
-  double zero_gain_m3 = 0.0;            // nbvp/gain/zero
-  std::optional<double> gain_range_m;   // nbvp/gain/range; null: the sensor's max range (d_max)
-  double overshoot_m = 0.5;             // system/bbx/overshoot
-  bool reuse_best_branch = true;        // the receding horizon: seed the next tree with the branch
-  bool global_fallback = true;          // a mavex addition, after AEP (Selin et al. 2019)
+  double extension_range_m = 1.0;      // nbvp/tree/extension_range
+  int initial_iterations = 30;         // nbvp/tree/initial_iterations (15 in the later rotors interface)
+  int cutoff_iterations = 200;         // nbvp/tree/cuttoff_iterations
+  double degressive_coeff = 0.5;       // nbvp/gain/degressive_coeff, lambda, 1/m
+  double zero_gain_m3 = 0.0;           // nbvp/gain/zero
+  std::optional<double> gain_range_m;  // nbvp/gain/range; null: the sensor's max range (d_max)
+  double overshoot_m = 0.5;            // system/bbx/overshoot
+  bool reuse_best_branch = true;       // the receding horizon: seed the next tree with the branch
+  bool global_fallback = true;         // a mavex addition, after AEP (Selin et al. 2019)
   template <class V>
   void Visit(V& v) {
     v("extension_range_m", extension_range_m, "longest edge of the tree, m (nbvp/tree/extension_range)").Positive();
-    v("initial_iterations", initial_iterations, "samples drawn at least per planning iteration (nbvp/tree/initial_iterations)").AtLeast(1);
+    v("initial_iterations", initial_iterations,
+      "samples drawn at least per planning iteration (nbvp/tree/initial_iterations)")
+        .AtLeast(1);
     v("cutoff_iterations", cutoff_iterations,
-      "samples at most while no node has gain above zero_gain_m3; then exploration ends (nbvp/tree/cuttoff_iterations)").AtLeast(1);
-    v("degressive_coeff", degressive_coeff, "lambda of the gain's distance discount e^(-lambda d), 1/m (nbvp/gain/degressive_coeff)").NonNegative();
-    v("zero_gain_m3", zero_gain_m3, "a branch must see more unknown volume than this, m^3 (nbvp/gain/zero)").NonNegative();
-    v("gain_range_m", gain_range_m, "farthest voxel counted in a view's gain, m (nbvp/gain/range); null: the sensor's max range");
-    v("overshoot_m", overshoot_m, "each edge must also be free this far beyond its end, m (system/bbx/overshoot)").NonNegative();
+      "samples at most while no node has gain above zero_gain_m3; then exploration ends (nbvp/tree/cuttoff_iterations)")
+        .AtLeast(1);
+    v("degressive_coeff", degressive_coeff,
+      "lambda of the gain's distance discount e^(-lambda d), 1/m (nbvp/gain/degressive_coeff)")
+        .NonNegative();
+    v("zero_gain_m3", zero_gain_m3, "a branch must see more unknown volume than this, m^3 (nbvp/gain/zero)")
+        .NonNegative();
+    v("gain_range_m", gain_range_m,
+      "farthest voxel counted in a view's gain, m (nbvp/gain/range); null: the sensor's max range");
+    v("overshoot_m", overshoot_m, "each edge must also be free this far beyond its end, m (system/bbx/overshoot)")
+        .NonNegative();
     v("reuse_best_branch", reuse_best_branch, "seed each tree with the rest of the previous best branch");
     v("global_fallback", global_fallback,
-      "where the tree sees nothing (or leaves no edge) but frontier remains, fly the wavefront path to the nearest frontier "
+      "where the tree sees nothing (or leaves no edge) but frontier remains, fly the wavefront path to the nearest "
+      "frontier "
       "(AEP, Selin et al. 2019; a mavex addition) instead of ending");
   }
   template <class R>
@@ -87,10 +96,10 @@ struct PlanOutcome {
 };
 
 struct Workspace {
-  Aabb bounds_W;                         // where nodes may lie (and gain is counted)
-  double radius_m = 0.5;                 // the vehicle's safety radius
-  double min_radius_m = 0.2;             // the least clearance a tree may keep (the plugin: the body's, SphereRadiusForClearance)
-                                         // where the safety sphere does not fit (a mavex addition)
+  Aabb bounds_W;              // where nodes may lie (and gain is counted)
+  double radius_m = 0.5;      // the vehicle's safety radius
+  double min_radius_m = 0.2;  // the least clearance a tree may keep (the plugin: the body's, SphereRadiusForClearance)
+                              // where the safety sphere does not fit (a mavex addition)
 };
 
 /// One NBVP planner across a mission: the random stream and the remembered branch.
@@ -107,8 +116,8 @@ class Nbvp {
   /// A tree still a root after the cutoff tries moves of whole voxels along the 26 grid
   /// directions, without the overshoot (from a root whose sphere is not free: to a free sphere
   /// along a segment free of occupied voxels but the root's own), at the tree's clearance and
-  /// then at smaller ones down to min_radius_m (the tree keeps the first that lets an edge leave). kNoEdge: no edge from the root is free; kNoGain: nothing worth seeing after the cutoff.
-  /// Polls `stop` once per sample.
+  /// then at smaller ones down to min_radius_m (the tree keeps the first that lets an edge leave). kNoEdge: no edge
+  /// from the root is free; kNoGain: nothing worth seeing after the cutoff. Polls `stop` once per sample.
   PlanOutcome Plan(const Map& map, const Pose& current_W, const StopCondition& stop);
 
   /// Poses of the remembered branch, from the node after the first outward.
@@ -118,8 +127,8 @@ class Nbvp {
  private:
   // A node towards `target` (at most the extension away from its nearest node) if the edge is
   // free; `escaping`: without the overshoot, and out of the root's voxel if its sphere is not free.
-  bool Insert(const Map& map, std::vector<TreeNode>& tree, Eigen::Vector3d target, double yaw, bool reused, double radius_m,
-              bool escaping) const;
+  bool Insert(const Map& map, std::vector<TreeNode>& tree, Eigen::Vector3d target, double yaw, bool reused,
+              double radius_m, bool escaping) const;
   double TreeRadius(const Map& map, const Eigen::Vector3d& root_W) const;
   double Uniform();
 

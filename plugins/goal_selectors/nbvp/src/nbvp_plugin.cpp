@@ -34,7 +34,8 @@ Workspace WorkspaceOf(const Context& context) {
   const VehicleSpecs& vehicle = context.vehicle().specs();
   // The least clearance keeps the body off every voxel corner the sphere does not cover.
   const double resolution_m = context.map().specs().resolution_m;
-  return Workspace{context.exploration_bounds_W, vehicle.PlanningRadiusM(resolution_m), SphereRadiusForClearance(vehicle.body_radius_m, resolution_m)};
+  return Workspace{context.exploration_bounds_W, vehicle.PlanningRadiusM(resolution_m),
+                   SphereRadiusForClearance(vehicle.body_radius_m, resolution_m)};
 }
 
 class NbvpSelector final : public GoalSelector {
@@ -75,11 +76,18 @@ class NbvpSelector final : public GoalSelector {
         result.path_W.waypoints_W = {request.current_W, result.goal_W};
         result.utility = plan.tree[plan.best].gain;
         break;
-      case PlanOutcome::Status::kNoGain: result.status = GoalResult::Status::kExhausted; break;
-      case PlanOutcome::Status::kNoEdge: result.status = GoalResult::Status::kNoReachable; break;
-      case PlanOutcome::Status::kStopped: result.status = GoalResult::Status::kStopped; break;
+      case PlanOutcome::Status::kNoGain:
+        result.status = GoalResult::Status::kExhausted;
+        break;
+      case PlanOutcome::Status::kNoEdge:
+        result.status = GoalResult::Status::kNoReachable;
+        break;
+      case PlanOutcome::Status::kStopped:
+        result.status = GoalResult::Status::kStopped;
+        break;
     }
-    if (global_fallback_ && (plan.status == PlanOutcome::Status::kNoGain || plan.status == PlanOutcome::Status::kNoEdge)) {
+    if (global_fallback_ &&
+        (plan.status == PlanOutcome::Status::kNoGain || plan.status == PlanOutcome::Status::kNoEdge)) {
       Fallback(request, result);
     }
     return result;
@@ -97,7 +105,8 @@ class NbvpSelector final : public GoalSelector {
         map_, request, area_, options, nearest_frontier::NearestFrontierConfig{}.targets_per_block,
         [&](const Eigen::Vector3d& v) { return tried_.Contains(v); });
     if (path.block == 0) {
-      result.message += "; no frontier target of " + std::to_string(path.targets) + " is reachable through known free space";
+      result.message +=
+          "; no frontier target of " + std::to_string(path.targets) + " is reachable through known free space";
       return;
     }
     tried_.Went(path.path_W.waypoints_W.back(), path.voxel_W);
@@ -127,7 +136,8 @@ class NbvpSelector final : public GoalSelector {
 
 void RegisterPlugins(Registrar& registrar) {
   registrar.AddGoalSelector<NbvpSelector, NbvpConfig>(
-      "nbvp", "receding-horizon next-best-view (Bircher et al. 2016): RRT of viewpoints, unknown volume seen, first edge flown",
+      "nbvp",
+      "receding-horizon next-best-view (Bircher et al. 2016): RRT of viewpoints, unknown volume seen, first edge flown",
       GoalSelectorSpecs{false});  // its tree is the planner: a config may leave out path_planner
 }
 

@@ -43,7 +43,8 @@ std::int64_t BruteForce(const GridMap& map, const Aabb& grid, double res, const 
         if (d > range || b.x() <= 0) continue;
         if (std::atan2(std::abs(b.y()), b.x()) > M_PI / 4 || std::atan2(std::abs(b.z()), b.x()) > M_PI / 6) continue;
         if (map.State(c) != VoxelState::kUnknown) continue;
-        if (map.Raycast(pose.position_W, (c - pose.position_W) / d, d).status == RaycastResult::Status::kMaxRange) ++count;
+        if (map.Raycast(pose.position_W, (c - pose.position_W) / d, d).status == RaycastResult::Status::kMaxRange)
+          ++count;
       }
     }
   }
@@ -53,7 +54,7 @@ std::int64_t BruteForce(const GridMap& map, const Aabb& grid, double res, const 
 TEST(ViewGain, CountsTheUnknownVoxelsInSightAsABruteForceRaycastDoes) {
   const Aabb grid = Box(-2.0, -3.0, 0.0, 4.0, 3.0, 2.4);
   GridMap map(grid, 0.2);
-  map.Fill(Box(-2.0, -3.0, 0.0, 0.8, 3.0, 2.4), VoxelState::kFree);    // the known room
+  map.Fill(Box(-2.0, -3.0, 0.0, 0.8, 3.0, 2.4), VoxelState::kFree);     // the known room
   map.Fill(Box(1.0, -3.0, 0.0, 1.2, 0.3, 2.4), VoxelState::kOccupied);  // a wall hiding part of the rest
   map.Fill(Box(2.6, 1.0, 0.0, 3.0, 1.4, 2.4), VoxelState::kFree);       // a known pocket beyond
   for (const Pose& pose : {Pose(Eigen::Vector3d(0.03, 0.07, 1.23), 0.1), Pose(Eigen::Vector3d(-0.5, 0.4, 1.0), -0.6),
@@ -78,7 +79,8 @@ TEST(ViewGain, MatchesACountByHand) {
   // Out of range, behind the camera, or outside the bounds counted in: nothing.
   EXPECT_EQ(VisibleUnknownVoxels(map, Pose(Eigen::Vector3d(0, 0, 1.2), 0.0), Camera(1.9), grid), 0);
   EXPECT_EQ(VisibleUnknownVoxels(map, Pose(Eigen::Vector3d(0, 0, 1.2), M_PI), Camera(3.0), grid), 0);
-  EXPECT_EQ(VisibleUnknownVoxels(map, Pose(Eigen::Vector3d(0, 0, 1.2), 0.0), Camera(3.0), Box(-1, -2, 0, 1.9, 2, 2.4)), 0);
+  EXPECT_EQ(VisibleUnknownVoxels(map, Pose(Eigen::Vector3d(0, 0, 1.2), 0.0), Camera(3.0), Box(-1, -2, 0, 1.9, 2, 2.4)),
+            0);
 }
 
 // A known corridor along x (free, 2 m wide and high) inside unknown space, walls left and right.
@@ -174,11 +176,12 @@ TEST(Nbvp, EndsWhenNothingIsWorthSeeingOrNothingIsReachable) {
   EXPECT_EQ(boxed_in.status, PlanOutcome::Status::kFound) << boxed_in.message;
   EXPECT_GT(boxed_in.escapes, 0);
   for (std::size_t n = 1; n < boxed_in.tree.size(); ++n) {
-    EXPECT_TRUE(boxed.IsSweptSphereFree(boxed_in.tree[boxed_in.tree[n].parent].pose_W.position_W, boxed_in.tree[n].pose_W.position_W,
-                                        boxed_in.radius_m, UnknownSpace::kBlocked));
+    EXPECT_TRUE(boxed.IsSweptSphereFree(boxed_in.tree[boxed_in.tree[n].parent].pose_W.position_W,
+                                        boxed_in.tree[n].pose_W.position_W, boxed_in.radius_m, UnknownSpace::kBlocked));
   }
 
-  const PlanOutcome stopped = nbvp.Plan(boxed, Pose(Eigen::Vector3d(0.5, 0.0, 1.2), 0.0), StopCondition::AfterIterations(5));
+  const PlanOutcome stopped =
+      nbvp.Plan(boxed, Pose(Eigen::Vector3d(0.5, 0.0, 1.2), 0.0), StopCondition::AfterIterations(5));
   EXPECT_EQ(stopped.status, PlanOutcome::Status::kStopped);
   EXPECT_EQ(stopped.samples, 5);
 }
@@ -215,9 +218,9 @@ TEST(Nbvp, WhereTheSafetySphereDoesNotFitTheTreeKeepsTheLargestClearanceTheRootH
 TEST(Nbvp, ATreeStillARootAfterTheCutoffTriesTheGridDirections) {
   Corridor c;
   GridMap pocket(c.bounds, 0.2);
-  pocket.Fill(Box(0.0, -0.6, 0.6, 1.0, 0.6, 1.8), VoxelState::kFree);  // the pocket: 1.0 x 1.2 x 1.2 m
-  pocket.Fill(Box(0.2, -0.4, 1.8, 0.8, 0.4, 2.4), VoxelState::kFree);  // the duct up
-  pocket.Fill(Box(-1.0, -2.0, 2.2, 12.0, 2.0, 2.4), VoxelState::kFree);   // open space above it
+  pocket.Fill(Box(0.0, -0.6, 0.6, 1.0, 0.6, 1.8), VoxelState::kFree);    // the pocket: 1.0 x 1.2 x 1.2 m
+  pocket.Fill(Box(0.2, -0.4, 1.8, 0.8, 0.4, 2.4), VoxelState::kFree);    // the duct up
+  pocket.Fill(Box(-1.0, -2.0, 2.2, 12.0, 2.0, 2.4), VoxelState::kFree);  // open space above it
   NbvpConfig config = Config();
   config.initial_iterations = 10;
   config.cutoff_iterations = 10;
@@ -237,7 +240,8 @@ TEST(Nbvp, ATreeStillARootAfterTheCutoffTriesTheGridDirections) {
 
 TEST(Nbvp, TheSameSeedGrowsTheSameTree) {
   Corridor c;
-  Nbvp a(Config(), Camera(3.0), c.Space(), 5), b(Config(), Camera(3.0), c.Space(), 5), other(Config(), Camera(3.0), c.Space(), 6);
+  Nbvp a(Config(), Camera(3.0), c.Space(), 5), b(Config(), Camera(3.0), c.Space(), 5),
+      other(Config(), Camera(3.0), c.Space(), 6);
   const Pose start(Eigen::Vector3d(0.5, 0.0, 1.2), 0.0);
   const PlanOutcome x = a.Plan(c.map, start, StopCondition::Never()), y = b.Plan(c.map, start, StopCondition::Never());
   ASSERT_EQ(x.tree.size(), y.tree.size());

@@ -6,7 +6,8 @@
 
 namespace mavex::nearest_frontier {
 
-std::vector<FrontierTarget> FrontierTargets(const Map& map, const GoalRequest& request, const SamplingRegion& area, int per_block,
+std::vector<FrontierTarget> FrontierTargets(const Map& map, const GoalRequest& request, const SamplingRegion& area,
+                                            int per_block,
                                             const std::function<bool(const Eigen::Vector3d& voxel_W)>& skip) {
   const Eigen::Vector3d& p = request.current_W.position_W;
   std::vector<FrontierTarget> targets;
@@ -65,7 +66,8 @@ void TriedVoxels::Update(const Map& map, const Pose& current_W, const Aabb& boun
   if (!last_) return;
   const Last last = *last_;
   last_.reset();
-  if (At(current_W, last.goal_W) && map.State(last.voxel_W) == VoxelState::kFree && FacesUnknownInBounds(map, last.voxel_W, bounds_W)) {
+  if (At(current_W, last.goal_W) && map.State(last.voxel_W) == VoxelState::kFree &&
+      FacesUnknownInBounds(map, last.voxel_W, bounds_W)) {
     Add(last.voxel_W);
   }
 }
@@ -76,7 +78,9 @@ void TriedVoxels::Add(const Eigen::Vector3d& voxel_W) {
   if (it == tried_.end() || *it != key) tried_.insert(it, key);
 }
 
-bool TriedVoxels::Contains(const Eigen::Vector3d& voxel_W) const { return std::binary_search(tried_.begin(), tried_.end(), Key(voxel_W)); }
+bool TriedVoxels::Contains(const Eigen::Vector3d& voxel_W) const {
+  return std::binary_search(tried_.begin(), tried_.end(), Key(voxel_W));
+}
 
 Wavefront::Wavefront(const Map& map, const Eigen::Vector3d& origin_W, const std::vector<Eigen::Vector3d>& targets_W,
                      const WavefrontOptions& o)
@@ -87,13 +91,16 @@ Wavefront::Wavefront(const Map& map, const Eigen::Vector3d& origin_W, const std:
       // the point midway between two free voxels, the only one a sphere may pass through where
       // an opening is barely wider than the vehicle, is then on it.
       step_m_(std::max(1.0, std::round(o.step_m / (0.5 * map.specs().resolution_m))) * 0.5 * map.specs().resolution_m),
-      anchor_W_((origin_W / (0.5 * map.specs().resolution_m)).array().round().matrix() * (0.5 * map.specs().resolution_m)) {
+      anchor_W_((origin_W / (0.5 * map.specs().resolution_m)).array().round().matrix() *
+                (0.5 * map.specs().resolution_m)) {
   const double step_m = step_m_;
   const Eigen::Vector3d& anchor_W = anchor_W_;
   const Aabb& bounds_W = o.bounds_W;
   const std::size_t wanted = o.wanted;
   // Targets bucketed in cells of the reach, so a lattice point finds the ones it may view.
-  auto bucket_of = [&](const Eigen::Vector3d& p) { return PackKey(((p - anchor_W) / o.reach_m).array().floor().cast<int>()); };
+  auto bucket_of = [&](const Eigen::Vector3d& p) {
+    return PackKey(((p - anchor_W) / o.reach_m).array().floor().cast<int>());
+  };
   std::unordered_multimap<std::uint64_t, std::uint32_t> buckets;
   for (std::uint32_t t = 0; t < targets_W.size(); ++t) buckets.emplace(bucket_of(targets_W[t]), t);
   const double max_slope = std::tan(o.max_elevation_rad);
@@ -112,7 +119,8 @@ Wavefront::Wavefront(const Map& map, const Eigen::Vector3d& origin_W, const std:
   auto in_sight = [&](const Eigen::Vector3d& p, std::uint32_t t, double gap) {
     const int n = static_cast<int>(std::ceil((gap - short_m) / short_m));
     for (int k = 0; k <= n; ++k) {
-      if (map.State(p + (targets_W[t] - p) * (k * (gap - short_m) / (std::max(n, 1) * gap))) != VoxelState::kFree) return false;
+      if (map.State(p + (targets_W[t] - p) * (k * (gap - short_m) / (std::max(n, 1) * gap))) != VoxelState::kFree)
+        return false;
     }
     return true;
   };
@@ -155,8 +163,12 @@ Wavefront::Wavefront(const Map& map, const Eigen::Vector3d& origin_W, const std:
           const Eigen::Vector3i i(x, y, z);
           const Eigen::Vector3d p = anchor_W + step_m * i.cast<double>();
           const double d = (p - origin_W).norm();
-          if (d > 2.0 * o.radius_m || i.isZero() || (!escapes.empty() && d > escapes.front().first + 1e-9) || !is_valid(i)) continue;
-          if (!map.IsSweptSphereFree(LeavingVoxel(origin_W, p, map.specs().resolution_m), p, half_voxel, UnknownSpace::kFree)) continue;
+          if (d > 2.0 * o.radius_m || i.isZero() || (!escapes.empty() && d > escapes.front().first + 1e-9) ||
+              !is_valid(i))
+            continue;
+          if (!map.IsSweptSphereFree(LeavingVoxel(origin_W, p, map.specs().resolution_m), p, half_voxel,
+                                     UnknownSpace::kFree))
+            continue;
           if (!escapes.empty() && d < escapes.front().first - 1e-9) escapes.clear();
           escapes.emplace_back(d, i);
         }
@@ -212,15 +224,19 @@ std::vector<Eigen::Vector3d> Wavefront::PathTo(std::size_t target) const {
   return path;
 }
 
-std::vector<Eigen::Vector3d> FlyablePath(const Map& map, const Wavefront& wavefront, std::size_t target, double radius_m) {
+std::vector<Eigen::Vector3d> FlyablePath(const Map& map, const Wavefront& wavefront, std::size_t target,
+                                         double radius_m) {
   return lattice::ShortcutPath(
       wavefront.PathTo(target),
-      [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b) { return map.IsSweptSphereFree(a, b, radius_m, UnknownSpace::kBlocked); }, 16,
-      true);
+      [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+        return map.IsSweptSphereFree(a, b, radius_m, UnknownSpace::kBlocked);
+      },
+      16, true);
 }
 
-FrontierPath PathToNearestFrontier(const Map& map, const GoalRequest& request, const SamplingRegion& area, WavefrontOptions options,
-                                   int per_block, const std::function<bool(const Eigen::Vector3d& voxel_W)>& skip) {
+FrontierPath PathToNearestFrontier(const Map& map, const GoalRequest& request, const SamplingRegion& area,
+                                   WavefrontOptions options, int per_block,
+                                   const std::function<bool(const Eigen::Vector3d& voxel_W)>& skip) {
   FrontierPath out;
   const std::vector<FrontierTarget> targets = FrontierTargets(map, request, area, per_block, skip);
   out.targets = targets.size();
@@ -241,8 +257,9 @@ FrontierPath PathToNearestFrontier(const Map& map, const GoalRequest& request, c
   return out;
 }
 
-GoalResult SelectNearest(const std::vector<FrontierTarget>& targets, const Wavefront& wavefront, const GoalRequest& request,
-                         PathPlanner& planner, const Vehicle& vehicle, int max_plans, const StopCondition& stop,
+GoalResult SelectNearest(const std::vector<FrontierTarget>& targets, const Wavefront& wavefront,
+                         const GoalRequest& request, PathPlanner& planner, const Vehicle& vehicle, int max_plans,
+                         const StopCondition& stop,
                          const std::function<std::vector<Eigen::Vector3d>(std::size_t target)>& fallback,
                          TriedVoxels* tried) {
   GoalResult result;
@@ -263,7 +280,8 @@ GoalResult SelectNearest(const std::vector<FrontierTarget>& targets, const Wavef
   }
   if (ranked.empty()) {  // what is left cannot be reached through known free space (or was seen)
     result.status = GoalResult::Status::kExhausted;
-    result.message = "none of the " + std::to_string(targets.size()) + " frontier targets is reachable through known free space (" +
+    result.message = "none of the " + std::to_string(targets.size()) +
+                     " frontier targets is reachable through known free space (" +
                      std::to_string(wavefront.expanded()) + " lattice points searched)";
     return result;
   }
@@ -309,8 +327,9 @@ GoalResult SelectNearest(const std::vector<FrontierTarget>& targets, const Wavef
     result.utility = candidate.utility;
     result.target_block = target->block;
     if (tried) tried->Went(result.goal_W, target->voxel_W);
-    result.message = (plan.message.rfind("wavefront", 0) == 0 ? plan.message : std::string(ToString(plan.status))) + " path to frontier block " + std::to_string(target->block) +
-                     " (wavefront " + std::to_string(cost) + " s)";
+    result.message = (plan.message.rfind("wavefront", 0) == 0 ? plan.message : std::string(ToString(plan.status))) +
+                     " path to frontier block " + std::to_string(target->block) + " (wavefront " +
+                     std::to_string(cost) + " s)";
     return result;
   }
   result.status = stop.ShouldStop(plans) ? GoalResult::Status::kStopped : GoalResult::Status::kNoReachable;
@@ -318,14 +337,15 @@ GoalResult SelectNearest(const std::vector<FrontierTarget>& targets, const Wavef
   return result;
 }
 
-GoalResult SelectNearestFrontier(const Map& map, const GoalRequest& request, const SamplingRegion& area, const NearestFrontierConfig& config,
-                                 const WavefrontOptions& options, PathPlanner& planner, const Vehicle& vehicle,
-                                 const StopCondition& stop, TriedVoxels& tried) {
+GoalResult SelectNearestFrontier(const Map& map, const GoalRequest& request, const SamplingRegion& area,
+                                 const NearestFrontierConfig& config, const WavefrontOptions& options,
+                                 PathPlanner& planner, const Vehicle& vehicle, const StopCondition& stop,
+                                 TriedVoxels& tried) {
   WavefrontOptions o = options;
   o.wanted = static_cast<std::size_t>(config.max_plans);
   while (true) {
-    const std::vector<FrontierTarget> targets =
-        FrontierTargets(map, request, area, config.targets_per_block, [&](const Eigen::Vector3d& v) { return tried.Contains(v); });
+    const std::vector<FrontierTarget> targets = FrontierTargets(
+        map, request, area, config.targets_per_block, [&](const Eigen::Vector3d& v) { return tried.Contains(v); });
     if (targets.empty()) {
       GoalResult exhausted;
       exhausted.status = GoalResult::Status::kExhausted;
@@ -337,9 +357,10 @@ GoalResult SelectNearestFrontier(const Map& map, const GoalRequest& request, con
     const Wavefront wavefront(map, request.current_W.position_W, looks, o);
     auto fallback = [&](std::size_t t) { return FlyablePath(map, wavefront, t, o.radius_m); };
     const std::size_t tried_before = tried.size();
-    GoalResult result = SelectNearest(targets, wavefront, request, planner, vehicle, config.max_plans, stop,
-                                      config.wavefront_fallback ? std::function<std::vector<Eigen::Vector3d>(std::size_t)>(fallback) : nullptr,
-                                      &tried);
+    GoalResult result = SelectNearest(
+        targets, wavefront, request, planner, vehicle, config.max_plans, stop,
+        config.wavefront_fallback ? std::function<std::vector<Eigen::Vector3d>(std::size_t)>(fallback) : nullptr,
+        &tried);
     if (result.status != GoalResult::Status::kExhausted) return result;
     if (tried.size() > tried_before) continue;
     // A lattice coarser than the map's voxels can miss a passage a sphere only just fits (a 1.2 m

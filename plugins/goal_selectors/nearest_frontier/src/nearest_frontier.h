@@ -9,12 +9,12 @@
 #include <vector>
 
 #include "grid_search.h"
-#include "travel_yaws.h"
 #include "mavex/core/goal_selector.h"
 #include "mavex/core/map.h"
 #include "mavex/core/params.h"
 #include "mavex/core/path_planner.h"
 #include "mavex/core/vehicle.h"
+#include "travel_yaws.h"
 
 namespace mavex::nearest_frontier {
 
@@ -27,11 +27,19 @@ struct NearestFrontierConfig {
   bool wavefront_fallback = true;
   template <class V>
   void Visit(V& v) {
-    v("max_plans", max_plans, "paths planned per selection at most, to the targets of lowest wavefront cost first").AtLeast(1);
-    v("targets_per_block", targets_per_block, "frontier voxels of a block offered to the wavefront at most, spread over it").AtLeast(1);
-    v("lattice_step_m", lattice_step_m, "spacing of the wavefront lattice over known free space, m (rounded to a multiple of half a voxel)").Within(0.02, 5.0);
-    v("reach_m", reach_m, "farthest a viewpoint (a reached lattice point) may be from its frontier voxel, m").Positive();
-    v("max_elevation_deg", max_elevation_deg, "steepest angle above or below the horizon from a viewpoint to its frontier voxel, deg").Within(1.0, 89.0);
+    v("max_plans", max_plans, "paths planned per selection at most, to the targets of lowest wavefront cost first")
+        .AtLeast(1);
+    v("targets_per_block", targets_per_block,
+      "frontier voxels of a block offered to the wavefront at most, spread over it")
+        .AtLeast(1);
+    v("lattice_step_m", lattice_step_m,
+      "spacing of the wavefront lattice over known free space, m (rounded to a multiple of half a voxel)")
+        .Within(0.02, 5.0);
+    v("reach_m", reach_m, "farthest a viewpoint (a reached lattice point) may be from its frontier voxel, m")
+        .Positive();
+    v("max_elevation_deg", max_elevation_deg,
+      "steepest angle above or below the horizon from a viewpoint to its frontier voxel, deg")
+        .Within(1.0, 89.0);
     v("wavefront_fallback", wavefront_fallback, "fly the shortcut wavefront path where the path planner finds none");
   }
 };
@@ -49,14 +57,14 @@ struct FrontierTarget {
   double distance_m = 0.0;  // straight line from the vehicle to the goal
 };
 
-
 /// Usable frontier targets, nearest first (ties by Morton code): of each block with at least
 /// `request.min_frontier_voxels` voxels, not blacklisted, up to `per_block` of its frontier voxels
 /// in the bounds that face unknown space in the bounds — the one nearest to the vehicle, then
 /// each one farthest from those taken, so that a block whose nearest voxel cannot be seen from
 /// known free space still offers others.
 /// Voxels for which `skip` is true are left out.
-std::vector<FrontierTarget> FrontierTargets(const Map& map, const GoalRequest& request, const SamplingRegion& area, int per_block = 1,
+std::vector<FrontierTarget> FrontierTargets(const Map& map, const GoalRequest& request, const SamplingRegion& area,
+                                            int per_block = 1,
                                             const std::function<bool(const Eigen::Vector3d& voxel_W)>& skip = {});
 
 /// Frontier voxels a selection has looked at without clearing them: the target of a goal the
@@ -94,33 +102,34 @@ class TriedVoxels {
 };
 
 struct WavefrontOptions {
-  double step_m = 0.25;      // lattice spacing
-  double radius_m = 0.5;     // the vehicle's safety radius
-  Aabb bounds_W;             // points outside (if valid) are not entered
-  double reach_m = 3.0;      // farthest a viewpoint may be from its target
+  double step_m = 0.25;                  // lattice spacing
+  double radius_m = 0.5;                 // the vehicle's safety radius
+  Aabb bounds_W;                         // points outside (if valid) are not entered
+  double reach_m = 3.0;                  // farthest a viewpoint may be from its target
   double min_z_m = -1e9, max_z_m = 1e9;  // viewpoints lie in this band (the sampling band)
   double max_elevation_rad = 0.4;        // the target at most this far above or below the horizon
   double min_view_distance_m = 0.3;      // horizontally, from a viewpoint to its target
-  std::size_t wanted = 0;    // stop once this many targets are settled (0: search everything)
-  std::size_t max_expanded = 0;  // stop after expanding this many points (0: no limit)
-  bool lattice_in_band = false;  // the lattice itself kept within a step of the band
+  std::size_t wanted = 0;                // stop once this many targets are settled (0: search everything)
+  std::size_t max_expanded = 0;          // stop after expanding this many points (0: no limit)
+  bool lattice_in_band = false;          // the lattice itself kept within a step of the band
 };
 
-/// Dijkstra (lattice::BestFirstSearch) over a 26-connected lattice from the vehicle through points whose safety sphere is
-/// free (unknown space blocked) — the wavefront of the classic method. A target's cost is the
-/// lattice path to its best viewpoint plus the straight gap from there: a reached point in the
-/// band, within reach, from which the target is no steeper than `max_elevation_rad` and in sight
-/// (known free voxels up to a quarter voxel short of it: behind unknown ones may be a wall), so
-/// a camera facing it sees it. The search stops once `wanted` targets have a cost below every cost still
-/// to come (they are then the nearest `wanted`); the others keep what they had then (+infinity
-/// if none). The flown path comes from the path planner.
+/// Dijkstra (lattice::BestFirstSearch) over a 26-connected lattice from the vehicle through points whose safety sphere
+/// is free (unknown space blocked) — the wavefront of the classic method. A target's cost is the lattice path to its
+/// best viewpoint plus the straight gap from there: a reached point in the band, within reach, from which the target is
+/// no steeper than `max_elevation_rad` and in sight (known free voxels up to a quarter voxel short of it: behind
+/// unknown ones may be a wall), so a camera facing it sees it. The search stops once `wanted` targets have a cost below
+/// every cost still to come (they are then the nearest `wanted`); the others keep what they had then (+infinity if
+/// none). The flown path comes from the path planner.
 class Wavefront {
  public:
   Wavefront(const Map& map, const Eigen::Vector3d& origin_W, const std::vector<Eigen::Vector3d>& targets_W,
             const WavefrontOptions& options);
   const std::vector<double>& costs() const { return costs_; }
   /// For each target with a cost, the reached lattice point that gives it: a valid viewpoint.
-  Eigen::Vector3d Viewpoint(std::size_t target) const { return anchor_W_ + step_m_ * viewpoint_cells_[target].cast<double>(); }
+  Eigen::Vector3d Viewpoint(std::size_t target) const {
+    return anchor_W_ + step_m_ * viewpoint_cells_[target].cast<double>();
+  }
   /// The lattice path from the origin to a target's viewpoint (the origin first). An origin
   /// whose own sphere is not free also starts from the valid points within two radii that a
   /// half-voxel sphere reaches from it once out of its voxel (unknown space free), as the path
@@ -139,7 +148,7 @@ class Wavefront {
   std::vector<double> costs_;
   std::vector<Eigen::Vector3i> viewpoint_cells_;
   lattice::BestFirstSearch search_;
-  Eigen::Vector3d start_W_;   // the origin
+  Eigen::Vector3d start_W_;  // the origin
   double step_m_;
   Eigen::Vector3d anchor_W_;  // lattice index 0: the grid point nearest to the origin
   std::size_t expanded_ = 0;
@@ -150,7 +159,8 @@ class Wavefront {
 /// The wavefront's path to a target's viewpoint made flyable: shortcut where the `radius_m`
 /// sphere swept between points is free (unknown space blocked), the first hop, which leaves the
 /// vehicle's own position, kept as searched.
-std::vector<Eigen::Vector3d> FlyablePath(const Map& map, const Wavefront& wavefront, std::size_t target, double radius_m);
+std::vector<Eigen::Vector3d> FlyablePath(const Map& map, const Wavefront& wavefront, std::size_t target,
+                                         double radius_m);
 
 /// A path to the frontier target nearest along the wavefront (of those FrontierTargets offers,
 /// `per_block` a block, `skip` left out), with yaws facing its look point on arrival: what a
@@ -162,8 +172,9 @@ struct FrontierPath {
   Eigen::Vector3d voxel_W = Eigen::Vector3d::Zero();
   std::size_t targets = 0;  // offered to the wavefront
 };
-FrontierPath PathToNearestFrontier(const Map& map, const GoalRequest& request, const SamplingRegion& area, WavefrontOptions options,
-                                   int per_block, const std::function<bool(const Eigen::Vector3d& voxel_W)>& skip = {});
+FrontierPath PathToNearestFrontier(const Map& map, const GoalRequest& request, const SamplingRegion& area,
+                                   WavefrontOptions options, int per_block,
+                                   const std::function<bool(const Eigen::Vector3d& voxel_W)>& skip = {});
 
 /// Ranks the targets by flight time along the wavefront — max(lattice path / v_max, turn to face
 /// the voxel / w_max), the vehicle model's segment time — (ties: the straight-line order of
@@ -175,8 +186,9 @@ FrontierPath PathToNearestFrontier(const Map& map, const GoalRequest& request, c
 /// at (facing its look point) is added to it and passed over, and the chosen one is recorded
 /// (Went). kExhausted when the wavefront reaches no target: what frontier is
 /// left cannot be reached through known free space.
-GoalResult SelectNearest(const std::vector<FrontierTarget>& targets, const Wavefront& wavefront, const GoalRequest& request,
-                         PathPlanner& planner, const Vehicle& vehicle, int max_plans, const StopCondition& stop,
+GoalResult SelectNearest(const std::vector<FrontierTarget>& targets, const Wavefront& wavefront,
+                         const GoalRequest& request, PathPlanner& planner, const Vehicle& vehicle, int max_plans,
+                         const StopCondition& stop,
                          const std::function<std::vector<Eigen::Vector3d>(std::size_t target)>& fallback = {},
                          TriedVoxels* tried = nullptr);
 
@@ -187,8 +199,9 @@ GoalResult SelectNearest(const std::vector<FrontierTarget>& targets, const Wavef
 /// target and ran out of space runs again at the map's voxel spacing (a coarser lattice misses
 /// passages a sphere only just fits: office, 0.1 m, "none of the 755 frontier targets is
 /// reachable" at 95.0 % explored). kExhausted only when no target is left or none is reachable.
-GoalResult SelectNearestFrontier(const Map& map, const GoalRequest& request, const SamplingRegion& area, const NearestFrontierConfig& config,
-                                 const WavefrontOptions& options, PathPlanner& planner, const Vehicle& vehicle,
-                                 const StopCondition& stop, TriedVoxels& tried);
+GoalResult SelectNearestFrontier(const Map& map, const GoalRequest& request, const SamplingRegion& area,
+                                 const NearestFrontierConfig& config, const WavefrontOptions& options,
+                                 PathPlanner& planner, const Vehicle& vehicle, const StopCondition& stop,
+                                 TriedVoxels& tried);
 
 }  // namespace mavex::nearest_frontier

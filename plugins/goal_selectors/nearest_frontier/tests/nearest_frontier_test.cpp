@@ -131,7 +131,8 @@ TEST(SelectNearest, TakesTheTargetOfShortestFlightNotTheNearestStraightLine) {
   const std::vector<FrontierTarget> targets = FrontierTargets(*map, request, SamplingRegion{kBounds, 1.2, 2.0});
   ScriptedPlanner planner;
   PointVehicle vehicle;
-  const GoalResult result = SelectNearest(targets, Costs(*map, request, targets, 0.3), request, planner, vehicle, 4, StopCondition::Never());
+  const GoalResult result =
+      SelectNearest(targets, Costs(*map, request, targets, 0.3), request, planner, vehicle, 4, StopCondition::Never());
   ASSERT_EQ(result.status, GoalResult::Status::kFound);
   EXPECT_EQ(planner.calls, 1);
   EXPECT_GT(result.goal_W.position_W.x(), 2.9);  // a viewpoint within reach of a frontier voxel
@@ -166,7 +167,8 @@ TEST(SelectNearest, FallsBackToTheNextTargetAndReportsFailures) {
   sealed->Fill(Aabb{{1.5, 1.5, 1.0}, {2.5, 2.5, 2.0}}, VoxelState::kOccupied);
   sealed->Fill(Aabb{{1.8, 1.8, 1.3}, {2.2, 2.2, 1.7}}, VoxelState::kFree);
   ScriptedPlanner unused;
-  const GoalResult pocket = SelectNearest(targets, Costs(*sealed, request, targets, 0.1), request, unused, vehicle, 3, StopCondition::Never());
+  const GoalResult pocket = SelectNearest(targets, Costs(*sealed, request, targets, 0.1), request, unused, vehicle, 3,
+                                          StopCondition::Never());
   EXPECT_EQ(pocket.status, GoalResult::Status::kExhausted);
   EXPECT_EQ(unused.calls, 0);
   EXPECT_TRUE(pocket.candidates.empty());
@@ -188,7 +190,8 @@ TEST(FrontierTargets, SpreadSeveralOverABlockEachLookingThroughTheFaceIntoTheUnk
     ASSERT_EQ(of_block.size(), 4u);
     EXPECT_EQ(of_block.front(), first.voxel_W);  // the nearest first (both lists nearest first)
     for (std::size_t a = 0; a < of_block.size(); ++a) {
-      for (std::size_t b = a + 1; b < of_block.size(); ++b) EXPECT_GT((of_block[a] - of_block[b]).norm(), 0.25);  // spread
+      for (std::size_t b = a + 1; b < of_block.size(); ++b)
+        EXPECT_GT((of_block[a] - of_block[b]).norm(), 0.25);  // spread
     }
   }
   for (const FrontierTarget& t : four) {
@@ -288,7 +291,8 @@ TEST(SelectNearest, PassesOverATargetAlreadySeenFromWhereTheVehicleStandsAndReme
   ScriptedPlanner planner;
   PointVehicle vehicle;
   TriedVoxels tried(0.1);
-  const GoalResult first = SelectNearest(targets, first_costs, request, planner, vehicle, 4, StopCondition::Never(), {}, &tried);
+  const GoalResult first =
+      SelectNearest(targets, first_costs, request, planner, vehicle, 4, StopCondition::Never(), {}, &tried);
   ASSERT_EQ(first.status, GoalResult::Status::kFound);
   EXPECT_EQ(tried.size(), 0u);
   // Standing at that goal, facing as planned, the same target is not chosen again.
@@ -297,7 +301,8 @@ TEST(SelectNearest, PassesOverATargetAlreadySeenFromWhereTheVehicleStandsAndReme
   EXPECT_EQ(tried.size(), 1u);
   const std::vector<FrontierTarget> left = FrontierTargets(*map, request, SamplingRegion{kBounds, 1.2, 2.0}, 1,
                                                            [&](const Eigen::Vector3d& v) { return tried.Contains(v); });
-  const GoalResult second = SelectNearest(left, Costs(*map, request, left, 0.3), request, planner, vehicle, 4, StopCondition::Never(), {}, &tried);
+  const GoalResult second = SelectNearest(left, Costs(*map, request, left, 0.3), request, planner, vehicle, 4,
+                                          StopCondition::Never(), {}, &tried);
   ASSERT_EQ(second.status, GoalResult::Status::kFound);
   EXPECT_FALSE(tried.At(request.current_W, second.goal_W));
 }
@@ -326,13 +331,14 @@ TEST(SelectNearestFrontier, LooksFartherWhenEveryNearTargetWasSeenFromWhereTheVe
   for (const FrontierTarget& t : targets) looks.push_back(t.look_W);
   WavefrontOptions wanted = options;
   wanted.wanted = static_cast<std::size_t>(config.max_plans);
-  const GoalResult one = SelectNearest(targets, Wavefront(*map, request.current_W.position_W, looks, wanted), request, planner,
-                                       vehicle, config.max_plans, StopCondition::Never(), {}, &once);
+  const GoalResult one = SelectNearest(targets, Wavefront(*map, request.current_W.position_W, looks, wanted), request,
+                                       planner, vehicle, config.max_plans, StopCondition::Never(), {}, &once);
   EXPECT_EQ(one.status, GoalResult::Status::kExhausted);
   EXPECT_EQ(once.size(), 4u);
   // The selection searches again without them and flies to the pocket behind.
   TriedVoxels tried(0.1);
-  const GoalResult result = SelectNearestFrontier(*map, request, area, config, options, planner, vehicle, StopCondition::Never(), tried);
+  const GoalResult result =
+      SelectNearestFrontier(*map, request, area, config, options, planner, vehicle, StopCondition::Never(), tried);
   ASSERT_EQ(result.status, GoalResult::Status::kFound);
   EXPECT_LT(result.goal_W.position_W.x(), 3.5);
   EXPECT_EQ(tried.size(), 4u);
@@ -341,7 +347,8 @@ TEST(SelectNearestFrontier, LooksFartherWhenEveryNearTargetWasSeenFromWhereTheVe
   tried.Add({0.35, 4.05, 1.45});
   tried.Add({0.35, 3.95, 1.55});
   tried.Add({0.35, 4.05, 1.55});
-  EXPECT_EQ(SelectNearestFrontier(*map, request, area, config, options, planner, vehicle, StopCondition::Never(), tried).status,
+  EXPECT_EQ(SelectNearestFrontier(*map, request, area, config, options, planner, vehicle, StopCondition::Never(), tried)
+                .status,
             GoalResult::Status::kExhausted);
 }
 
@@ -366,8 +373,8 @@ TEST(SelectNearestFrontier, SearchesAgainAtTheVoxelSpacingWhereTheLatticeMissesA
   ScriptedPlanner planner;
   PointVehicle vehicle;
   TriedVoxels tried(0.1);
-  const GoalResult result = SelectNearestFrontier(*map, request, area, NearestFrontierConfig{}, options, planner, vehicle,
-                                                  StopCondition::Never(), tried);
+  const GoalResult result = SelectNearestFrontier(*map, request, area, NearestFrontierConfig{}, options, planner,
+                                                  vehicle, StopCondition::Never(), tried);
   ASSERT_EQ(result.status, GoalResult::Status::kFound) << result.message;
   EXPECT_GT(result.goal_W.position_W.y(), 3.0);  // in the corridor, or beyond it
 }
@@ -383,14 +390,15 @@ TEST(PathToNearestFrontier, FliesKnownFreeSpaceAroundTheWallToAViewpointFacingTh
   ASSERT_GE(path.path_W.size(), 2u);
   EXPECT_EQ(path.path_W.waypoints_W.front().position_W, request.current_W.position_W);
   for (std::size_t i = 1; i + 1 < path.path_W.size(); ++i) {
-    EXPECT_TRUE(map->IsSweptSphereFree(path.path_W.waypoints_W[i].position_W, path.path_W.waypoints_W[i + 1].position_W, 0.3,
-                                       UnknownSpace::kBlocked));
+    EXPECT_TRUE(map->IsSweptSphereFree(path.path_W.waypoints_W[i].position_W, path.path_W.waypoints_W[i + 1].position_W,
+                                       0.3, UnknownSpace::kBlocked));
   }
   const Pose& end = path.path_W.waypoints_W.back();
-  EXPECT_GT(end.position_W.y(), 4.1);  // the nearest frontier is on the vehicle's side of the wall
+  EXPECT_GT(end.position_W.y(), 4.1);                // the nearest frontier is on the vehicle's side of the wall
   EXPECT_LT(std::abs(WrapAngle(end.yaw_rad)), 1.2);  // facing the frontier (+x) at the end
   // Skipping every voxel leaves nothing to fly to.
-  const FrontierPath none = PathToNearestFrontier(*map, request, SamplingRegion{kBounds, 1.2, 2.0}, o, 8, [](const Eigen::Vector3d&) { return true; });
+  const FrontierPath none = PathToNearestFrontier(*map, request, SamplingRegion{kBounds, 1.2, 2.0}, o, 8,
+                                                  [](const Eigen::Vector3d&) { return true; });
   EXPECT_EQ(none.block, 0u);
   EXPECT_TRUE(none.path_W.waypoints_W.empty());
 }

@@ -12,7 +12,9 @@ namespace {
 Utility& MarginalUtility(const Context& context, const std::string& name) {
   Utility& u = context.utility(name);
   if (!u.specs().marginal) {
-    throw ConfigError(context.block + ".utility: the utility '" + name + "' is not marginal (it ignores the states before); lattice_coverage needs one that is (type zbuffer_coverage)");
+    throw ConfigError(
+        context.block + ".utility: the utility '" + name +
+        "' is not marginal (it ignores the states before); lattice_coverage needs one that is (type zbuffer_coverage)");
   }
   return u;
 }
@@ -21,17 +23,21 @@ class LatticeCoveragePlanner final : public PathPlanner {
  public:
   LatticeCoveragePlanner(const LatticeCoverageConfig& config, const Context& context)
       : PathPlanner(PlannerSpecs{true, true, false}),
-        planner_(config, MakeSetup(config.lattice, context), context.vehicle(), context.map(), MarginalUtility(context, config.utility.name),
-                 context.PluginSeed()) {}
+        planner_(config, MakeSetup(config.lattice, context), context.vehicle(), context.map(),
+                 MarginalUtility(context, config.utility.name), context.PluginSeed()) {}
 
  private:
-  PlanResult DoPlan(const PlanRequest& request, const StopCondition& stop) override { return planner_.Plan(request, stop); }
+  PlanResult DoPlan(const PlanRequest& request, const StopCondition& stop) override {
+    return planner_.Plan(request, stop);
+  }
   CoveragePlanner planner_;
 };
 
 void RegisterPlugins(Registrar& registrar) {
   registrar.AddPathPlanner<LatticeCoveragePlanner, LatticeCoverageConfig>(
-      "lattice_coverage", "seed 000: coverage paths through the state lattice, orienteering over sampled states weighted by Alg. 2 within kappa l_min");
+      "lattice_coverage",
+      "seed 000: coverage paths through the state lattice, orienteering over sampled states weighted by Alg. 2 within "
+      "kappa l_min");
 }
 
 }  // namespace

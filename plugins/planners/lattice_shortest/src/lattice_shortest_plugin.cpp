@@ -25,7 +25,9 @@ struct LatticeShortestConfig {
   void Visit(V& v) {
     lattice.Visit(v);
     v("max_states", max_states, "lattice states settled per search at most (then no path)").AtLeast(1);
-    v("partial_max_gap_m", partial_max_gap_m, "with allow_partial, an unsafe goal is replaced by the nearest free lattice position this close, m").Positive();
+    v("partial_max_gap_m", partial_max_gap_m,
+      "with allow_partial, an unsafe goal is replaced by the nearest free lattice position this close, m")
+        .Positive();
   }
 };
 
@@ -47,7 +49,8 @@ class LatticeShortestPlanner final : public PathPlanner {
   std::optional<LatticeState> GoalState(const Pose& goal_W, bool allow_partial, bool* partial) {
     const int heading = NearestHeading(goal_W.yaw_rad);
     *partial = false;
-    if (const std::optional<Eigen::Vector3i> at = collision_.FreeStateAt(goal_W.position_W)) return LatticeState{*at, heading};
+    if (const std::optional<Eigen::Vector3i> at = collision_.FreeStateAt(goal_W.position_W))
+      return LatticeState{*at, heading};
     const LatticeState exact{lattice_.Nearest(goal_W.position_W), heading};
     if (!allow_partial) return std::nullopt;
     const int n = static_cast<int>(std::ceil(config_.partial_max_gap_m / lattice_.setup().spacing_m));
@@ -90,8 +93,9 @@ class LatticeShortestPlanner final : public PathPlanner {
     const std::optional<LatticeState> goal = GoalState(request.goal_W, request.allow_partial, &partial);
     if (!goal) {
       result.status = Status::kGoalBlocked;
-      result.message = lattice_.InLattice(lattice_.Nearest(request.goal_W.position_W)) ? "the goal's lattice state is not free"
-                                                                                         : "the goal is outside the lattice (bounds, levels)";
+      result.message = lattice_.InLattice(lattice_.Nearest(request.goal_W.position_W))
+                           ? "the goal's lattice state is not free"
+                           : "the goal is outside the lattice (bounds, levels)";
       return result;
     }
     LatticeSearch search(lattice_, collision_, vehicle_, request.start_W, TimeToHeuristic(lattice_, vehicle_, *goal));
@@ -118,7 +122,8 @@ class LatticeShortestPlanner final : public PathPlanner {
   }
 
   // One Dijkstra from the start until every goal's state is settled.
-  std::vector<PlanResult> DoPlanMany(const Pose& start_W, const std::vector<Pose>& goals_W, const StopCondition& stop) override {
+  std::vector<PlanResult> DoPlanMany(const Pose& start_W, const std::vector<Pose>& goals_W,
+                                     const StopCondition& stop) override {
     collision_.Reset();
     std::vector<PlanResult> results(goals_W.size());
     std::unordered_multimap<LatticeKey, std::size_t> wanted;
@@ -132,7 +137,8 @@ class LatticeShortestPlanner final : public PathPlanner {
     LatticeSearch search(lattice_, collision_, vehicle_, start_W);
     if (!search.started()) {
       for (PlanResult& r : results) {
-        if (r.status == Status::kNoPath) r.status = Status::kStartBlocked, r.message = "no free lattice state joins the start";
+        if (r.status == Status::kNoPath)
+          r.status = Status::kStartBlocked, r.message = "no free lattice state joins the start";
       }
       return results;
     }
@@ -141,7 +147,8 @@ class LatticeShortestPlanner final : public PathPlanner {
       const auto s = search.Next();
       if (!s) break;
       const auto [lo, hi] = wanted.equal_range(s->key);
-      for (auto it = lo; it != hi; ++it, --left) results[it->second] = Finish(search, s->key, goals_W[it->second], false);
+      for (auto it = lo; it != hi; ++it, --left)
+        results[it->second] = Finish(search, s->key, goals_W[it->second], false);
       const auto settled = static_cast<std::int64_t>(search.search().settled());
       if (settled >= config_.max_states || ((settled & 1023) == 0 && stop.ShouldStop(settled))) break;
     }
@@ -157,7 +164,8 @@ class LatticeShortestPlanner final : public PathPlanner {
 
 void RegisterPlugins(Registrar& registrar) {
   registrar.AddPathPlanner<LatticeShortestPlanner, LatticeShortestConfig>(
-      "lattice_shortest", "seed 000: least-time paths through the 4D state lattice, precomputed swaths, unknown space blocked");
+      "lattice_shortest",
+      "seed 000: least-time paths through the 4D state lattice, precomputed swaths, unknown space blocked");
 }
 
 }  // namespace

@@ -111,14 +111,16 @@ LatticeOutcome LatticeSearch(const SphereCollision& collision, const Aabb& bound
   std::vector<Eigen::Vector3d> path{start_W};
   for (const LatticeKey k : search.PathTo(*reached)) path.push_back(grid.Point(k));
   path.push_back(goal_W);
-  out.points_W = lattice::ShortcutPath(path, [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b) { return collision.IsSegmentFree(a, b); });
+  out.points_W = lattice::ShortcutPath(
+      path, [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b) { return collision.IsSegmentFree(a, b); });
   return out;
 }
 
 namespace {
 
 // The lattice points a path to the goal may end at: the free corners of its cell in free sight.
-std::vector<lattice::LatticeKey> EndPoints(SphereLattice& grid, const SphereCollision& collision, const Eigen::Vector3d& goal_W) {
+std::vector<lattice::LatticeKey> EndPoints(SphereLattice& grid, const SphereCollision& collision,
+                                           const Eigen::Vector3d& goal_W) {
   std::vector<lattice::LatticeKey> ends;
   for (const Eigen::Vector3i& i : grid.Corners(goal_W)) {
     if (grid.IsFree(i) && collision.IsSegmentFree(grid.Point(i), goal_W)) ends.push_back(lattice::PackKey(i));
@@ -139,10 +141,12 @@ bool SealedPockets::Holds(const SphereCollision& collision, const Aabb& bounds_W
   if (sealed_.empty()) return false;
   SphereLattice grid(collision, bounds_W, 8);
   const std::vector<lattice::LatticeKey> ends = EndPoints(grid, collision, goal_W);
-  return !ends.empty() && std::all_of(ends.begin(), ends.end(), [&](lattice::LatticeKey k) { return sealed_.count(k) > 0; });
+  return !ends.empty() &&
+         std::all_of(ends.begin(), ends.end(), [&](lattice::LatticeKey k) { return sealed_.count(k) > 0; });
 }
 
-bool SealedPockets::Seal(const SphereCollision& collision, const Aabb& bounds_W, const Eigen::Vector3d& goal_W, std::int64_t max_nodes) {
+bool SealedPockets::Seal(const SphereCollision& collision, const Aabb& bounds_W, const Eigen::Vector3d& goal_W,
+                         std::int64_t max_nodes) {
   using lattice::LatticeKey;
   SphereLattice grid(collision, bounds_W, max_nodes);
   std::unordered_set<LatticeKey> start_corners;

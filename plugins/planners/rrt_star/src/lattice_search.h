@@ -50,7 +50,8 @@ class SealedPockets {
   /// Floods the lattice from the goal's end points: when fewer than `max_nodes` points connect to
   /// them and none is a corner of the start's cell, they are remembered as a pocket and the
   /// result is true; false when the start was met or the budget ran out (a path may exist).
-  bool Seal(const SphereCollision& collision, const Aabb& bounds_W, const Eigen::Vector3d& goal_W, std::int64_t max_nodes);
+  bool Seal(const SphereCollision& collision, const Aabb& bounds_W, const Eigen::Vector3d& goal_W,
+            std::int64_t max_nodes);
   std::size_t points() const { return sealed_.size(); }
 
  private:

@@ -46,7 +46,8 @@ std::uint32_t MixSeed(std::uint64_t seed, std::uint64_t salt) {
 
 class Motions final : public ob::MotionValidator {
  public:
-  Motions(const ob::SpaceInformationPtr& si, const SphereCollision& collision) : ob::MotionValidator(si), collision_(collision) {}
+  Motions(const ob::SpaceInformationPtr& si, const SphereCollision& collision)
+      : ob::MotionValidator(si), collision_(collision) {}
   bool checkMotion(const ob::State* a, const ob::State* b) const override {
     return collision_.IsSegmentFree(ToVector(a), ToVector(b));
   }
@@ -77,7 +78,8 @@ class SpheroidSampler final : public ob::InformedSampler {
       : ob::InformedSampler(problem, max_calls), bounds_W_(bounds_W), start_W_(start_W), goal_W_(goal_W), rng_(seed) {
     c_min_ = (goal_W - start_W).norm();
     centre_W_ = 0.5 * (start_W + goal_W);
-    const Eigen::Vector3d axis = c_min_ > 1e-9 ? Eigen::Vector3d((goal_W - start_W) / c_min_) : Eigen::Vector3d::UnitX();
+    const Eigen::Vector3d axis =
+        c_min_ > 1e-9 ? Eigen::Vector3d((goal_W - start_W) / c_min_) : Eigen::Vector3d::UnitX();
     rotation_ = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitX(), axis).toRotationMatrix();
   }
 
@@ -103,7 +105,8 @@ class SpheroidSampler final : public ob::InformedSampler {
   }
   bool hasInformedMeasure() const override { return true; }
   double getInformedMeasure(const ob::Cost& cost) const override {
-    return std::isfinite(cost.value()) ? std::min(SpheroidVolume(cost.value()), bounds_W_.VolumeM3()) : bounds_W_.VolumeM3();
+    return std::isfinite(cost.value()) ? std::min(SpheroidVolume(cost.value()), bounds_W_.VolumeM3())
+                                       : bounds_W_.VolumeM3();
   }
 
  private:
@@ -113,7 +116,8 @@ class SpheroidSampler final : public ob::InformedSampler {
   }
   Eigen::Vector3d BoxPoint() {
     Eigen::Vector3d p;
-    for (int i = 0; i < 3; ++i) p[i] = std::uniform_real_distribution<double>(bounds_W_.min_W[i], bounds_W_.max_W[i])(rng_);
+    for (int i = 0; i < 3; ++i)
+      p[i] = std::uniform_real_distribution<double>(bounds_W_.min_W[i], bounds_W_.max_W[i])(rng_);
     return p;
   }
   Eigen::Vector3d SpheroidPoint(double c) {
@@ -158,7 +162,10 @@ class SeededRrtStar final : public og::RRTstar {
 }  // namespace
 
 SphereCollision::SphereCollision(const Map& map, double radius_m, UnknownSpace unknown)
-    : map_(map), radius_m_(radius_m), spacing_m_(std::max(0.5 * radius_m, 0.5 * map.specs().resolution_m)), unknown_(unknown) {}
+    : map_(map),
+      radius_m_(radius_m),
+      spacing_m_(std::max(0.5 * radius_m, 0.5 * map.specs().resolution_m)),
+      unknown_(unknown) {}
 
 bool SphereCollision::IsSegmentFree(const Eigen::Vector3d& a_W, const Eigen::Vector3d& b_W) const {
   const double length = (b_W - a_W).norm();
@@ -184,7 +191,8 @@ RrtStar::RrtStar(const Map& map, const Aabb& bounds_W, double radius_m, const Rr
   ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
 }
 
-std::optional<Eigen::Vector3d> SphereCollision::NearestFreePoint(const Eigen::Vector3d& p_W, double max_distance_m, const Aabb& within_W) const {
+std::optional<Eigen::Vector3d> SphereCollision::NearestFreePoint(const Eigen::Vector3d& p_W, double max_distance_m,
+                                                                 const Aabb& within_W) const {
   const double step = std::max(0.5 * radius_m_, map_.specs().resolution_m);
   const int n = static_cast<int>(std::ceil(max_distance_m / step));
   std::vector<std::pair<double, Eigen::Vector3d>> lattice;
@@ -198,11 +206,12 @@ std::optional<Eigen::Vector3d> SphereCollision::NearestFreePoint(const Eigen::Ve
   }
   std::stable_sort(lattice.begin(), lattice.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
   for (const auto& [distance, q] : lattice) {
-    if (IsPointFree(q) && map_.IsSweptSphereFree(LeavingVoxel(p_W, q, map_.specs().resolution_m), q, 0.5 * map_.specs().resolution_m, UnknownSpace::kFree)) return q;
+    if (IsPointFree(q) && map_.IsSweptSphereFree(LeavingVoxel(p_W, q, map_.specs().resolution_m), q,
+                                                 0.5 * map_.specs().resolution_m, UnknownSpace::kFree))
+      return q;
   }
   return std::nullopt;
 }
-
 
 RrtStarOutcome RrtStar::Plan(const Eigen::Vector3d& start_W, const Eigen::Vector3d& goal_W, bool allow_partial,
                              const StopCondition& stop) {
@@ -211,11 +220,13 @@ RrtStarOutcome RrtStar::Plan(const Eigen::Vector3d& start_W, const Eigen::Vector
   // A blocked start, or one outside the bounds, is left first along the shortest free segment.
   Eigen::Vector3d from = start_W;
   if (!bounds_W_.Contains(start_W) || !collision_.IsPointFree(start_W)) {
-    const std::optional<Eigen::Vector3d> escape = collision_.NearestFreePoint(start_W, 2.0 * collision_.radius_m(), bounds_W_);
+    const std::optional<Eigen::Vector3d> escape =
+        collision_.NearestFreePoint(start_W, 2.0 * collision_.radius_m(), bounds_W_);
     if (!escape) {
       out.status = Status::kStartBlocked;
-      out.message = bounds_W_.Contains(start_W) ? "the start's safety sphere is not free and no free point is near"
-                                                : "the start is outside the planning bounds and no free point inside them is near";
+      out.message = bounds_W_.Contains(start_W)
+                        ? "the start's safety sphere is not free and no free point is near"
+                        : "the start is outside the planning bounds and no free point inside them is near";
       return out;
     }
     from = *escape;
@@ -223,7 +234,8 @@ RrtStarOutcome RrtStar::Plan(const Eigen::Vector3d& start_W, const Eigen::Vector
   Eigen::Vector3d to = goal_W;
   const bool goal_free = bounds_W_.Contains(goal_W) && collision_.IsPointFree(goal_W);
   if (!goal_free) {
-    const char* why = bounds_W_.Contains(goal_W) ? "the goal's safety sphere is not free" : "the goal is outside the planning bounds";
+    const char* why =
+        bounds_W_.Contains(goal_W) ? "the goal's safety sphere is not free" : "the goal is outside the planning bounds";
     const std::optional<Eigen::Vector3d> safe =
         allow_partial ? collision_.NearestFreePoint(goal_W, config_.partial_max_gap_m, goal_bounds_W_) : std::nullopt;
     if (!safe) {
@@ -241,7 +253,9 @@ RrtStarOutcome RrtStar::Plan(const Eigen::Vector3d& start_W, const Eigen::Vector
   if (found.status == Status::kNoPath && !sealed && config_.pocket_max_nodes > 0) {
     const std::size_t before = pockets_.points();
     sealed = pockets_.Seal(collision_, bounds_W_, to, config_.pocket_max_nodes);
-    if (sealed) found.message += "; the goal lies in a pocket of " + std::to_string(pockets_.points() - before) + " lattice points sealed off from the start";
+    if (sealed)
+      found.message += "; the goal lies in a pocket of " + std::to_string(pockets_.points() - before) +
+                       " lattice points sealed off from the start";
   }
   if (found.status == Status::kNoPath && !sealed && config_.lattice_max_nodes > 0) {
     const LatticeOutcome lattice = LatticeSearch(collision_, bounds_W_, from, to, config_.lattice_max_nodes, stop);
@@ -262,7 +276,8 @@ RrtStarOutcome RrtStar::Plan(const Eigen::Vector3d& start_W, const Eigen::Vector
   return found;
 }
 
-RrtStarOutcome RrtStar::Search(const Eigen::Vector3d& start_W, const Eigen::Vector3d& goal_W, bool tree, const StopCondition& stop) {
+RrtStarOutcome RrtStar::Search(const Eigen::Vector3d& start_W, const Eigen::Vector3d& goal_W, bool tree,
+                               const StopCondition& stop) {
   using Status = PlanResult::Status;
   RrtStarOutcome out;
   const std::uint32_t seed = MixSeed(seed_, plans_++);
@@ -318,10 +333,12 @@ RrtStarOutcome RrtStar::Search(const Eigen::Vector3d& start_W, const Eigen::Vect
     ++iterations;
     return false;
   });
-  const StopCondition budget = config_.solve_time_s ? StopCondition::AfterWallTime(*config_.solve_time_s) : StopCondition::Never();
-  const ob::PlannerTerminationCondition timed = config_.solve_time_s
-      ? ob::plannerOrTerminationCondition(ptc, ob::PlannerTerminationCondition([&] { return budget.ShouldStop(0); }))
-      : ptc;
+  const StopCondition budget =
+      config_.solve_time_s ? StopCondition::AfterWallTime(*config_.solve_time_s) : StopCondition::Never();
+  const ob::PlannerTerminationCondition timed =
+      config_.solve_time_s ? ob::plannerOrTerminationCondition(
+                                 ptc, ob::PlannerTerminationCondition([&] { return budget.ShouldStop(0); }))
+                           : ptc;
   const ob::PlannerStatus status = planner->solve(timed);
   out.iterations = iterations;
   if (status != ob::PlannerStatus::EXACT_SOLUTION) {
@@ -334,7 +351,9 @@ RrtStarOutcome RrtStar::Search(const Eigen::Vector3d& start_W, const Eigen::Vect
   out.status = Status::kFound;
   out.message = "found in " + std::to_string(iterations) + " expansions";
   if (config_.simplify) {
-    out.points_W = lattice::ShortcutPath(out.points_W, [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b) { return collision_.IsSegmentFree(a, b); });
+    out.points_W = lattice::ShortcutPath(out.points_W, [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+      return collision_.IsSegmentFree(a, b);
+    });
   }
   return out;
 }

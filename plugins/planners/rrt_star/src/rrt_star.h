@@ -7,20 +7,20 @@
 #include <string>
 #include <vector>
 
+#include "lattice_search.h"
 #include "mavex/core/config.h"
 #include "mavex/core/map.h"
 #include "mavex/core/params.h"
 #include "mavex/core/path_planner.h"
 #include "mavex/core/stop_condition.h"
-#include "lattice_search.h"
 
 namespace mavex::rrt_star {
 
 struct RrtStarConfig {
-  std::int64_t max_iterations = 5000;      // deterministic cap on tree expansions
-  std::int64_t refine_iterations = 200;    // expansions spent improving the first exact solution
-  std::optional<double> solve_time_s;      // wall budget per plan (results then depend on the machine)
-  std::optional<double> range_m;           // longest edge (null: OMPL's 0.2 * extent of the bounds)
+  std::int64_t max_iterations = 5000;    // deterministic cap on tree expansions
+  std::int64_t refine_iterations = 200;  // expansions spent improving the first exact solution
+  std::optional<double> solve_time_s;    // wall budget per plan (results then depend on the machine)
+  std::optional<double> range_m;         // longest edge (null: OMPL's 0.2 * extent of the bounds)
   double goal_bias = 0.05;
   std::string unknown_space = "blocked";
   double partial_max_gap_m = 1.5;
@@ -32,14 +32,23 @@ struct RrtStarConfig {
   void Visit(V& v) {
     v("max_iterations", max_iterations, "tree expansions per plan at most (deterministic)").AtLeast(1);
     v("refine_iterations", refine_iterations, "expansions after the first exact solution, to shorten it").NonNegative();
-    v("solve_time_s", solve_time_s, "wall-clock budget per plan, s (null: none; when hit, results depend on the machine)").Positive();
+    v("solve_time_s", solve_time_s,
+      "wall-clock budget per plan, s (null: none; when hit, results depend on the machine)")
+        .Positive();
     v("range_m", range_m, "longest tree edge, m (null: OMPL's default, 0.2 x the bounds' largest extent)").Positive();
     v("goal_bias", goal_bias, "probability of sampling the goal").Within(0.0, 1.0);
     v("unknown_space", unknown_space, "how unknown voxels count in collision checks").OneOf({"blocked", "free"});
-    v("partial_max_gap_m", partial_max_gap_m, "with allow_partial, an unsafe goal is replaced by the nearest valid point this close to it, m").Positive();
+    v("partial_max_gap_m", partial_max_gap_m,
+      "with allow_partial, an unsafe goal is replaced by the nearest valid point this close to it, m")
+        .Positive();
     v("simplify", simplify, "shortcut the path greedily (deterministic) after solving");
-    v("lattice_max_nodes", lattice_max_nodes, "when the tree finds no path, an A* lattice search checks this many points at most (0: none)").NonNegative();
-    v("pocket_max_nodes", pocket_max_nodes, "before that search, a flood from the goal checks this many points at most for a pocket sealed off from the start (0: none)").NonNegative();
+    v("lattice_max_nodes", lattice_max_nodes,
+      "when the tree finds no path, an A* lattice search checks this many points at most (0: none)")
+        .NonNegative();
+    v("pocket_max_nodes", pocket_max_nodes,
+      "before that search, a flood from the goal checks this many points at most for a pocket sealed off from the "
+      "start (0: none)")
+        .NonNegative();
   }
 };
 
@@ -56,7 +65,8 @@ class SphereCollision {
   /// half-radius steps, searched by distance, ties in lattice order) whose segment from `p_W`
   /// passes no occupied voxel but the one holding `p_W` (a vehicle whose own voxel turned
   /// occupied must get out); none if there is none.
-  std::optional<Eigen::Vector3d> NearestFreePoint(const Eigen::Vector3d& p_W, double max_distance_m, const Aabb& within_W) const;
+  std::optional<Eigen::Vector3d> NearestFreePoint(const Eigen::Vector3d& p_W, double max_distance_m,
+                                                  const Aabb& within_W) const;
   double radius_m() const { return radius_m_; }
   /// The step between the spheres of a segment check, m.
   double segment_step_m() const { return spacing_m_; }
@@ -99,7 +109,8 @@ class RrtStar {
  private:
   // Informed RRT* between two valid points: a straight line if it is free, else the tree (if
   // `tree`; else no path). Each call spends one plan's seed.
-  RrtStarOutcome Search(const Eigen::Vector3d& start_W, const Eigen::Vector3d& goal_W, bool tree, const StopCondition& stop);
+  RrtStarOutcome Search(const Eigen::Vector3d& start_W, const Eigen::Vector3d& goal_W, bool tree,
+                        const StopCondition& stop);
 
   Aabb bounds_W_, goal_bounds_W_;
   RrtStarConfig config_;

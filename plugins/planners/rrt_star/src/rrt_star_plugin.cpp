@@ -28,18 +28,21 @@ class RrtStarPlanner final : public PathPlanner {
   RrtStarPlanner(const RrtStarConfig& config, const Context& context)
       : PathPlanner(PlannerSpecs{}),
         vehicle_(context.vehicle()),
-        planner_(context.map(), PlanningBounds(context), context.vehicle().specs().PlanningRadiusM(context.map().specs().resolution_m), config,
+        planner_(context.map(), PlanningBounds(context),
+                 context.vehicle().specs().PlanningRadiusM(context.map().specs().resolution_m), config,
                  context.PluginSeed(), GoalBounds(context)) {}
 
  private:
   PlanResult DoPlan(const PlanRequest& request, const StopCondition& stop) override {
-    const RrtStarOutcome outcome = planner_.Plan(request.start_W.position_W, request.goal_W.position_W, request.allow_partial, stop);
+    const RrtStarOutcome outcome =
+        planner_.Plan(request.start_W.position_W, request.goal_W.position_W, request.allow_partial, stop);
     PlanResult result;
     result.status = outcome.status;
     result.iterations = outcome.iterations;
     result.message = outcome.message;
     for (std::size_t i = 0; i < outcome.points_W.size(); ++i) {
-      result.path_W.waypoints_W.emplace_back(outcome.points_W[i], i == 0 ? request.start_W.yaw_rad : request.goal_W.yaw_rad);
+      result.path_W.waypoints_W.emplace_back(outcome.points_W[i],
+                                             i == 0 ? request.start_W.yaw_rad : request.goal_W.yaw_rad);
     }
     if (!result.path_W.empty()) result.cost_s = vehicle_.PathTimeS(result.path_W);
     return result;

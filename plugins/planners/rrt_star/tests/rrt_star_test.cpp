@@ -1,5 +1,5 @@
-#include "grid_search.h"
 #include "rrt_star.h"
+#include "grid_search.h"
 
 #include <gtest/gtest.h>
 
@@ -62,7 +62,11 @@ TEST(RrtStar, GoesThroughTheDoor) {
   EXPECT_TRUE(through);
   EXPECT_LE(out.iterations, Small().max_iterations);
   // Shortcut: no waypoint can be dropped.
-  EXPECT_EQ(lattice::ShortcutPath(out.points_W, [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b) { return planner.collision().IsSegmentFree(a, b); }).size(),
+  EXPECT_EQ(lattice::ShortcutPath(out.points_W,
+                                  [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+                                    return planner.collision().IsSegmentFree(a, b);
+                                  })
+                .size(),
             out.points_W.size());
   double length = 0.0;
   for (std::size_t i = 0; i + 1 < out.points_W.size(); ++i) length += (out.points_W[i + 1] - out.points_W[i]).norm();
@@ -202,7 +206,8 @@ TEST(RrtStar, FindsANarrowPassageThroughTheLattice) {
   const Eigen::Vector3d start(1.0, 1.5, 1.5), goal(4.5, 3.3, 1.5);
   RrtStarConfig tree_only = Small();
   tree_only.lattice_max_nodes = 0;
-  EXPECT_EQ(RrtStar(*map, kRock, 0.5, tree_only, 7).Plan(start, goal, false, StopCondition::Never()).status, Status::kNoPath);
+  EXPECT_EQ(RrtStar(*map, kRock, 0.5, tree_only, 7).Plan(start, goal, false, StopCondition::Never()).status,
+            Status::kNoPath);
   RrtStar planner(*map, kRock, 0.5, Small(), 7);
   const RrtStarOutcome out = planner.Plan(start, goal, false, StopCondition::Never());
   ASSERT_EQ(out.status, Status::kFound) << out.message;

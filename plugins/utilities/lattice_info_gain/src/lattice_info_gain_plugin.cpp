@@ -23,18 +23,23 @@ struct LatticeInfoGainConfig {
   template <class V>
   void Visit(V& v) {
     view.Visit(v);
-    v("method", method, "tables: Alg. 1; brute_force: the definition by ray marching (a reference, slow)").OneOf({"tables", "brute_force"});
-    v("learn_unobserved", learn_unobserved, "voxels a lattice view counted that stayed unknown once the sensor observed from that view "
-      "(behind surfaces the map does not hold as occupied) count no more in views of that heading (tables only; false: Alg. 1 as published)");
+    v("method", method, "tables: Alg. 1; brute_force: the definition by ray marching (a reference, slow)")
+        .OneOf({"tables", "brute_force"});
+    v("learn_unobserved", learn_unobserved,
+      "voxels a lattice view counted that stayed unknown once the sensor observed from that view "
+      "(behind surfaces the map does not hold as occupied) count no more in views of that heading (tables only; false: "
+      "Alg. 1 as published)");
   }
 };
 
 class LatticeInfoGainUtility final : public Utility {
  public:
   LatticeInfoGainUtility(const LatticeInfoGainConfig& config, const Context& context)
-      : LatticeInfoGainUtility(config, context,
-                        ViewTables::LoadOrBuild(MakeViewSetup(config.view, context), CacheDir(config.view.cache_dir),
-                                                [&](LogLevel level, const std::string& line) { context.log().Log(level, line); })) {}
+      : LatticeInfoGainUtility(
+            config, context,
+            ViewTables::LoadOrBuild(MakeViewSetup(config.view, context), CacheDir(config.view.cache_dir),
+                                    [&](LogLevel level, const std::string& line) { context.log().Log(level, line); })) {
+  }
 
  private:
   LatticeInfoGainUtility(const LatticeInfoGainConfig& config, const Context& context, ViewTables&& tables)
@@ -73,12 +78,15 @@ class LatticeInfoGainUtility final : public Utility {
         result.yaw_rad = Headings()[h].yaw_rad;
       }
     }
-    if (result.value < 0.0) result = UtilityResult{Gain(voxel, NearestHeading(yaw)), yaw, {}};  // no heading within the turn
+    if (result.value < 0.0)
+      result = UtilityResult{Gain(voxel, NearestHeading(yaw)), yaw, {}};  // no heading within the turn
     return result;
   }
 
   double Gain(const Eigen::Vector3i& voxel, int heading) {
-    if (!brute_force_) return InformationGain(tables_.table(heading), map_, voxel, count_lo_, count_hi_, scratch_, &unobserved_.at(heading));
+    if (!brute_force_)
+      return InformationGain(tables_.table(heading), map_, voxel, count_lo_, count_hi_, scratch_,
+                             &unobserved_.at(heading));
     const ViewSetup& s = tables_.setup();
     const Eigen::Vector3d p = (voxel.cast<double>() + s.sub_voxel) * s.resolution_m;
     const Eigen::Isometry3d X_WS = Pose(p, Headings()[heading].yaw_rad).ToIsometry() * s.X_BS;
@@ -95,7 +103,9 @@ class LatticeInfoGainUtility final : public Utility {
 
 void RegisterPlugins(Registrar& registrar) {
   registrar.AddUtility<LatticeInfoGainUtility, LatticeInfoGainConfig>(
-      "lattice_info_gain", "seed 000 Alg. 1: unknown, unoccluded voxels of a lattice state's frustum from precomputed tables (no raycasting)");
+      "lattice_info_gain",
+      "seed 000 Alg. 1: unknown, unoccluded voxels of a lattice state's frustum from precomputed tables (no "
+      "raycasting)");
 }
 
 }  // namespace

@@ -28,7 +28,8 @@ EntropyImage Raycast360(const Map& map, const Eigen::Vector3d& position_W, const
       const RaycastResult ray = map.Raycast(position_W, fan.Direction(i, j), fan.range_m);
       const std::size_t k = static_cast<std::size_t>(j) * fan.width + i;
       image.entropy_bits[k] = ray.entropy_bits;
-      image.depth_m[k] = ray.status == RaycastResult::Status::kHit ? ray.distance_m : std::numeric_limits<double>::quiet_NaN();
+      image.depth_m[k] =
+          ray.status == RaycastResult::Status::kHit ? ray.distance_m : std::numeric_limits<double>::quiet_NaN();
     }
   }
   return image;

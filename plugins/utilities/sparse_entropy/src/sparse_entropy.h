@@ -11,21 +11,24 @@
 namespace mavex::sparse_entropy {
 
 struct SparseEntropyConfig {
-  int horizontal_rays = 36;             // 360 / delta_psi (10 deg)
-  int vertical_rays = 10;               // over the sensor's vertical field of view
-  std::optional<double> range_m;        // d_max; null: the sensor's max range
-  std::optional<double> window_deg;     // alpha_h; null: the sensor's horizontal field of view
+  int horizontal_rays = 36;          // 360 / delta_psi (10 deg)
+  int vertical_rays = 10;            // over the sensor's vertical field of view
+  std::optional<double> range_m;     // d_max; null: the sensor's max range
+  std::optional<double> window_deg;  // alpha_h; null: the sensor's horizontal field of view
   template <class V>
   void Visit(V& v) {
     v("horizontal_rays", horizontal_rays, "rays around the vertical axis (360 / delta_psi)").Within(4, 3600);
-    v("vertical_rays", vertical_rays, "rays across the sensor's vertical field of view (alpha_v / delta_theta)").Within(1, 1000);
+    v("vertical_rays", vertical_rays, "rays across the sensor's vertical field of view (alpha_v / delta_theta)")
+        .Within(1, 1000);
     v("range_m", range_m, "d_max: rays stop there, m; null: the sensor's max range");
-    v("window_deg", window_deg, "alpha_h: width of the yaw window summed, deg; null: the sensor's horizontal field of view");
+    v("window_deg", window_deg,
+      "alpha_h: width of the yaw window summed, deg; null: the sensor's horizontal field of view");
   }
   template <class R>
   void Validate(R& rules) {
     rules.Check(!range_m || *range_m > 0.0, "range_m", "must be positive (or null)");
-    rules.Check(!window_deg || (*window_deg > 0.0 && *window_deg <= 360.0), "window_deg", "must be in (0, 360] (or null)");
+    rules.Check(!window_deg || (*window_deg > 0.0 && *window_deg <= 360.0), "window_deg",
+                "must be in (0, 360] (or null)");
   }
 };
 
@@ -53,7 +56,7 @@ EntropyImage Raycast360(const Map& map, const Eigen::Vector3d& position_W, const
 /// A window of `window_columns` columns (wrapping around) and the entropy it holds.
 struct YawWindow {
   int first_column = 0;
-  double yaw_rad = 0.0;      // the window's centre
+  double yaw_rad = 0.0;  // the window's centre
   double entropy_bits = 0.0;
 };
 /// Columns of an angular window: round(window / column spacing), at least 1, at most all.

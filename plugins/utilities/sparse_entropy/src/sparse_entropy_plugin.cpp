@@ -35,7 +35,8 @@ class SparseEntropyUtility final : public Utility {
     const YawWindow best = BestWindowWithin(image, columns_, yaw, request.max_turn_rad);
     UtilityResult result{best.entropy_bits, best.yaw_rad, {}};
     for (const YawWindow& w : Windows(image, columns_)) {
-      if (YawDistance(yaw, w.yaw_rad) <= request.max_turn_rad + 1e-12) result.yaw_values.push_back({w.yaw_rad, w.entropy_bits});
+      if (YawDistance(yaw, w.yaw_rad) <= request.max_turn_rad + 1e-12)
+        result.yaw_values.push_back({w.yaw_rad, w.entropy_bits});
     }
     return result;
   }
@@ -48,7 +49,8 @@ class SparseEntropyUtility final : public Utility {
 
 void RegisterPlugins(Registrar& registrar) {
   registrar.AddUtility<SparseEntropyUtility, SparseEntropyConfig>(
-      "sparse_entropy", "seed 001: 360-degree sparse raycast of map entropy, best yaw by a sliding window of the camera's width");
+      "sparse_entropy",
+      "seed 001: 360-degree sparse raycast of map entropy, best yaw by a sliding window of the camera's width");
 }
 
 }  // namespace

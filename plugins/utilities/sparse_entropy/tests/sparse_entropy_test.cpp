@@ -28,8 +28,8 @@ TEST(Raycast360, EachRaySumsTheEntropyOfTheVoxelsItCrossesUntilAnOccupiedOneOrRa
   fan.range_m = 2.0;
   const EntropyImage image = Raycast360(map, Eigen::Vector3d(0.1, 0.1, 1.1), fan);
   ASSERT_EQ(image.entropy_bits.size(), 4u);
-  EXPECT_NEAR(image.At(0, 0), 5 * H(0.1), 1e-9);       // five free voxels, then the occupied one stops it
-  EXPECT_NEAR(image.depth_m[0], 0.9, 0.03);             // the occupied voxel starts 0.9 m away
+  EXPECT_NEAR(image.At(0, 0), 5 * H(0.1), 1e-9);  // five free voxels, then the occupied one stops it
+  EXPECT_NEAR(image.depth_m[0], 0.9, 0.03);       // the occupied voxel starts 0.9 m away
   for (int i : {1, 2, 3}) {
     EXPECT_NEAR(image.At(i, 0), H(0.1) + 10.0, 1e-9) << i;  // its own voxel, then ten unknown ones to 2 m
     EXPECT_TRUE(std::isnan(image.depth_m[i])) << i;         // no return

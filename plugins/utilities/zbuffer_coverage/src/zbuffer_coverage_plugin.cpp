@@ -24,7 +24,9 @@ struct ZbufferCoverageConfig {
   template <class V>
   void Visit(V& v) {
     view.Visit(v);
-    v("method", method, "tables: Alg. 2; brute_force: the definition by a z-buffer with true depths (a reference, slow)").OneOf({"tables", "brute_force"});
+    v("method", method,
+      "tables: Alg. 2; brute_force: the definition by a z-buffer with true depths (a reference, slow)")
+        .OneOf({"tables", "brute_force"});
   }
 };
 
@@ -42,7 +44,8 @@ class ZbufferCoverageUtility final : public Utility {
  private:
   static ViewTables Tables(const ZbufferCoverageConfig& config, const Context& context) {
     if (!context.map().specs().observed_faces) {
-      throw ConfigError(context.block + ": zbuffer_coverage needs a map that records observed faces (MapSpecs::observed_faces: "
+      throw ConfigError(context.block +
+                        ": zbuffer_coverage needs a map that records observed faces (MapSpecs::observed_faces: "
                         "the octree and block backends); this map backend does not");
     }
     return ViewTables::LoadOrBuild(MakeViewSetup(config.view, context), CacheDir(config.view.cache_dir),
@@ -59,7 +62,9 @@ class ZbufferCoverageUtility final : public Utility {
     int heading;
     bool operator==(const View& o) const { return voxel == o.voxel && heading == o.heading; }
   };
-  View ViewOf(const Pose& pose_W) const { return View{ViewVoxel(tables_.setup(), pose_W.position_W), NearestHeading(pose_W.yaw_rad)}; }
+  View ViewOf(const Pose& pose_W) const {
+    return View{ViewVoxel(tables_.setup(), pose_W.position_W), NearestHeading(pose_W.yaw_rad)};
+  }
 
   // What tells a changed map: every integrated frame marks faces or changes known space.
   std::pair<std::int64_t, double> Fingerprint() const { return {map_.ObservedFaceCount(), map_.KnownVolumeM3()}; }
@@ -67,11 +72,13 @@ class ZbufferCoverageUtility final : public Utility {
   int Count(const View& v, const FaceSet* claimed, std::vector<VoxelFace>* counted) {
     const ViewSetup& s = tables_.setup();
     if (!brute_force_) {
-      return Coverage(tables_.table(v.heading), map_, v.voxel, s.intrinsics.width_px, s.intrinsics.height_px, claimed, scratch_, counted);
+      return Coverage(tables_.table(v.heading), map_, v.voxel, s.intrinsics.width_px, s.intrinsics.height_px, claimed,
+                      scratch_, counted);
     }
     const Eigen::Vector3d p = (v.voxel.cast<double>() + s.sub_voxel) * s.resolution_m;
     const Eigen::Isometry3d X_WS = Pose(p, Headings()[v.heading].yaw_rad).ToIsometry() * s.X_BS;
-    return BruteForceCoverage(map_, X_WS, s.intrinsics, s.min_range_m, s.max_range_m, s.max_incidence_rad, s.min_face_pixels, claimed, counted);
+    return BruteForceCoverage(map_, X_WS, s.intrinsics, s.min_range_m, s.max_range_m, s.max_incidence_rad,
+                              s.min_face_pixels, claimed, counted);
   }
 
   // An empty S at the map as it is now; the last view's faces were counted given another S.
@@ -86,7 +93,8 @@ class ZbufferCoverageUtility final : public Utility {
   const FaceSet& Claimed(const std::vector<Pose>& given_W) {
     std::vector<View> given;
     for (const Pose& p : given_W) given.push_back(ViewOf(p));
-    const bool extends = Fingerprint() == fingerprint_ && given.size() >= given_.size() && std::equal(given_.begin(), given_.end(), given.begin());
+    const bool extends = Fingerprint() == fingerprint_ && given.size() >= given_.size() &&
+                         std::equal(given_.begin(), given_.end(), given.begin());
     if (!extends) Restart();
     for (std::size_t i = given_.size(); i < given.size(); ++i) {
       if (last_ && *last_ == given[i] && last_given_ == i) {
@@ -128,7 +136,9 @@ class ZbufferCoverageUtility final : public Utility {
 
 void RegisterPlugins(Registrar& registrar) {
   registrar.AddUtility<ZbufferCoverageUtility, ZbufferCoverageConfig>(
-      "zbuffer_coverage", "seed 000 Alg. 2: new voxel faces a lattice view observes, C(s | S), by a z-buffer of precomputed face projections");
+      "zbuffer_coverage",
+      "seed 000 Alg. 2: new voxel faces a lattice view observes, C(s | S), by a z-buffer of precomputed face "
+      "projections");
 }
 
 }  // namespace

@@ -31,8 +31,7 @@ class ConfigDocument {
   /// old plugin's (keys set by earlier overrides stay); notes() says which.
   /// `unsets` ("a.b.c", --unset) remove keys of the file before any override is applied; a key
   /// the file does not hold is a problem.
-  static ConfigDocument Load(const std::filesystem::path& file,
-                             const std::vector<std::string>& overrides = {},
+  static ConfigDocument Load(const std::filesystem::path& file, const std::vector<std::string>& overrides = {},
                              const std::vector<std::string>& unsets = {});
   /// The same from text; `name` stands in for the file name in messages, relative paths in the
   /// config resolve against the current directory.
@@ -82,7 +81,8 @@ struct WorldConfig {
     v("name", name, "shipped world to load (apartment, maze, powerplant, ...)");
     v("file", file, "mav-worlds/v1 YAML file, relative to this config (instead of name)");
     v("bounds_m", bounds_m, "exploration bounds {min, max} where the world file has none");
-    v("include_optional", include_optional, "also load the world's optional elements (enclosures, floor/ceiling slabs)");
+    v("include_optional", include_optional,
+      "also load the world's optional elements (enclosures, floor/ceiling slabs)");
   }
   void Validate(Rules& rules) const;
 };
@@ -105,13 +105,28 @@ struct MissionConfig {
     v("max_time_s", max_time_s, "simulated time cap, s").Positive();
     v("sampling_z_m", sampling_z_m, "[min, max] height band for goal sampling, m (null: the bounds)").Size(2);
     v("charge_planning_time", charge_planning_time, "advance the mission clock by planning wall time");
-    v("start_free_radius_m", start_free_radius_m, "the map marks unknown space this close to the start free, m (null: twice the safety radius + 2 voxels, so the safety sphere can leave the start; 0: off)").NonNegative();
+    v("start_free_radius_m", start_free_radius_m,
+      "the map marks unknown space this close to the start free, m (null: twice the safety radius + 2 voxels, so the "
+      "safety sphere can leave the start; 0: off)")
+        .NonNegative();
     v("initial_turn", initial_turn, "turn a full circle in place before the first plan");
-    v("min_frontier_voxels", min_frontier_voxels, "frontier blocks with fewer frontier voxels are ignored (and do not keep the mission going)").AtLeast(1);
-    v("blacklist_after_failures", blacklist_after_failures, "a frontier block is given up after this many failed plans, visits that left it, taught the map less than its frontier and cleared none of its frontier voxels, or paths to it that the mission's path check blocked as they were given and that got the vehicle nowhere, twice in a row").AtLeast(1);
-    v("stuck_after_failures", stuck_after_failures, "consecutive planning iterations without a path before termination `stuck`").AtLeast(1);
-    v("replan_utility_fraction", replan_utility_fraction, "replan when the goal's utility falls below this fraction of its value at selection (0: never)").Within(0.0, 1.0);
-    v("planning_budget_s", planning_budget_s, "wall-clock budget per planning iteration, s (null: none; when hit, results depend on the machine)").Positive();
+    v("min_frontier_voxels", min_frontier_voxels,
+      "frontier blocks with fewer frontier voxels are ignored (and do not keep the mission going)")
+        .AtLeast(1);
+    v("blacklist_after_failures", blacklist_after_failures,
+      "a frontier block is given up after this many failed plans, visits that left it, taught the map less than its "
+      "frontier and cleared none of its frontier voxels, or paths to it that the mission's path check blocked as they "
+      "were given and that got the vehicle nowhere, twice in a row")
+        .AtLeast(1);
+    v("stuck_after_failures", stuck_after_failures,
+      "consecutive planning iterations without a path before termination `stuck`")
+        .AtLeast(1);
+    v("replan_utility_fraction", replan_utility_fraction,
+      "replan when the goal's utility falls below this fraction of its value at selection (0: never)")
+        .Within(0.0, 1.0);
+    v("planning_budget_s", planning_budget_s,
+      "wall-clock budget per planning iteration, s (null: none; when hit, results depend on the machine)")
+        .Positive();
   }
   void Validate(Rules& rules) const;
 };
@@ -126,12 +141,18 @@ struct MetricsConfig {
   template <class V>
   void Visit(V& v) {
     v("resolution_m", resolution_m, "ground-truth voxel edge, m (null: map.resolution_m)").Positive();
-    v("max_incidence_deg", max_incidence_deg, "largest view/normal angle at which a face counts as seen").Within(0.0, 90.0);
+    v("max_incidence_deg", max_incidence_deg, "largest view/normal angle at which a face counts as seen")
+        .Within(0.0, 90.0);
     v("min_face_pixels", min_face_pixels, "smallest projected area of a seen face, pixels").NonNegative();
-    v("observable_stride_m", observable_stride_m, "observable faces: camera positions every this much in x and y (and levels through the sampling band every 0.2 m), m").Within(0.05, 5.0);
+    v("observable_stride_m", observable_stride_m,
+      "observable faces: camera positions every this much in x and y (and levels through the sampling band every 0.2 "
+      "m), m")
+        .Within(0.05, 5.0);
     v("observable_yaws", observable_yaws, "observable faces: yaws per camera position, evenly around").Within(1, 360);
-    v("explorable", explorable, "explorable set: every free voxel the start's flood fill reaches in the bounds, or only those "
-      "the world encloses (12 of 16 horizontal rays meet a surface: for open meshes, walls only, mines)").OneOf({"flood_fill", "enclosed"});
+    v("explorable", explorable,
+      "explorable set: every free voxel the start's flood fill reaches in the bounds, or only those "
+      "the world encloses (12 of 16 horizontal rays meet a surface: for open meshes, walls only, mines)")
+        .OneOf({"flood_fill", "enclosed"});
   }
 };
 
@@ -142,8 +163,11 @@ struct OutputConfig {
   template <class V>
   void Visit(V& v) {
     v("dir", dir, "folder under which run directories are made (relative to the working directory)");
-    v("recording", recording, "write the run's replay (replay/ in the run directory: map changes, candidates, paths) for `mavex view`");
-    v("replay_map_period_s", replay_map_period_s, "the replay records the map's changes at most this often, simulated s (0: every frame)").Within(0.0, 60.0);
+    v("recording", recording,
+      "write the run's replay (replay/ in the run directory: map changes, candidates, paths) for `mavex view`");
+    v("replay_map_period_s", replay_map_period_s,
+      "the replay records the map's changes at most this often, simulated s (0: every frame)")
+        .Within(0.0, 60.0);
   }
 };
 
@@ -166,8 +190,8 @@ struct Experiment {
   MissionConfig mission;
   MetricsConfig metrics;
   OutputConfig output;
-  std::map<Role, PluginBlock> plugins;          // the role blocks present
-  std::vector<PluginBlock> utilities;           // in file order
+  std::map<Role, PluginBlock> plugins;  // the role blocks present
+  std::vector<PluginBlock> utilities;   // in file order
   /// The goal selector calls the path planner (GoalSelectorSpecs): then a run needs path_planner.
   bool selector_uses_path_planner = true;
 
@@ -195,7 +219,6 @@ const std::vector<std::string>& ExperimentKeys();
 /// Reads and checks a whole config. Loads the plugin libraries of the search path (the config's
 /// plugin_paths first) into `registry` unless `load_plugins` is false. Throws ConfigError with
 /// every problem of the file at once, PluginLoadError for a library that cannot be used.
-Experiment CheckExperiment(ConfigDocument document, Registry& registry,
-                                     bool load_plugins = true);
+Experiment CheckExperiment(ConfigDocument document, Registry& registry, bool load_plugins = true);
 
 }  // namespace mavex

@@ -21,8 +21,8 @@ bool TriangleBoxOverlap(const Eigen::Vector3d& centre, const Eigen::Vector3d& ha
                         const Eigen::Vector3d& b, const Eigen::Vector3d& c);
 
 struct GroundTruthOptions {
-  double resolution_m = 0.1;  // metrics.resolution_m
-  Aabb bounds_W;              // exploration bounds; the grid covers them from bounds.min
+  double resolution_m = 0.1;                          // metrics.resolution_m
+  Aabb bounds_W;                                      // exploration bounds; the grid covers them from bounds.min
   Eigen::Vector3d start_W = Eigen::Vector3d::Zero();  // where the flood fill starts
   /// Only through free voxels the world encloses (IsEnclosed): for open meshes (walls only, no
   /// ceiling, a mine's entrance), whose flood fill leaks out over the bounds.
@@ -150,7 +150,7 @@ class ExploredCounter {
 
  private:
   struct Chunk {
-    Aabb box_W;                          // of the voxel cubes
+    Aabb box_W;                              // of the voxel cubes
     std::vector<Eigen::Vector3d> unknown_W;  // centres of explorable voxels not yet known
   };
   const GroundTruth& truth_;
@@ -247,8 +247,8 @@ struct ObservableOptions {
 struct ObservableFaces {
   std::vector<std::uint8_t> observable;  // per face of GroundTruth::faces()
   std::int64_t count = 0;
-  std::int64_t positions = 0;            // allowed positions found on the grid
-  double ms = 0.0;                       // wall time of the computation
+  std::int64_t positions = 0;  // allowed positions found on the grid
+  double ms = 0.0;             // wall time of the computation
 };
 
 /// The surface faces that some allowed pose observes under the rules of FaceObserver (frustum,

@@ -14,10 +14,10 @@ struct LoadedWorld {
   WorldFile file;
   WorldGeometry geometry;
   std::unique_ptr<MeshWorld> world;
-  Aabb bounds_W;             // exploration bounds
-  std::string bounds_source; // "config", "world file" or "bounding box"
-  double read_ms = 0.0;      // world file and meshes
-  double scene_ms = 0.0;     // Embree BVH
+  Aabb bounds_W;              // exploration bounds
+  std::string bounds_source;  // "config", "world file" or "bounding box"
+  double read_ms = 0.0;       // world file and meshes
+  double scene_ms = 0.0;      // Embree BVH
 };
 
 /// Loads a world by shipped name or file, with the exploration bounds of the config (else the

@@ -53,7 +53,8 @@ class MeshWorld final : public World {
 /// Why a vehicle of radius `body_radius_m` cannot start at p (outside `bounds_W`, closer than its
 /// body to a surface, inside a solid by MeshWorld::IsInsideSolid); empty when it can. The
 /// mission refuses such a start, `mavex world` reports it.
-std::string StartProblem(const MeshWorld& world, const Aabb& bounds_W, const Eigen::Vector3d& p_W, double body_radius_m);
+std::string StartProblem(const MeshWorld& world, const Aabb& bounds_W, const Eigen::Vector3d& p_W,
+                         double body_radius_m);
 
 /// The first point of a spiral search from the bounds' centre, 1 m above their floor, that lies
 /// in the bounds, `clearance_m` from any surface and not inside a solid; none if there is none.

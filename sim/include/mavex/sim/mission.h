@@ -11,9 +11,9 @@
 namespace mavex::sim {
 
 struct MissionOptions {
-  std::filesystem::path run_dir;           // created if missing; the run's files are overwritten
+  std::filesystem::path run_dir;                 // created if missing; the run's files are overwritten
   const std::atomic<bool>* interrupt = nullptr;  // set (Ctrl-C) to end the run as `interrupted`
-  bool progress = false;                   // progress line on stderr
+  bool progress = false;                         // progress line on stderr
 };
 
 /// Flies the experiment: builds world, ground truth, map, sensor, vehicle, utilities, path
@@ -23,6 +23,7 @@ struct MissionOptions {
 /// summary.json (atomically) at the end, also when the run ends in an error (then rethrown).
 /// Throws ConfigError before writing anything for a bad start (outside the bounds, in or too
 /// near an obstacle) and RuntimeError for I/O. Returns the summary.
-nlohmann::ordered_json RunMission(const Experiment& experiment, const Registry& registry, const MissionOptions& options);
+nlohmann::ordered_json RunMission(const Experiment& experiment, const Registry& registry,
+                                  const MissionOptions& options);
 
 }  // namespace mavex::sim

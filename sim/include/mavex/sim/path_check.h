@@ -20,8 +20,8 @@ namespace mavex::sim {
 /// was blocked at once, and the replanned one the same, every frame (a livelock: office,
 /// nearest_frontier, at a 1.2 m door). A sphere that closes in on the vehicle during a path
 /// still blocks it: the vehicle replans, and the new path may leave.
-bool PathAheadBlocked(const Map& map, const Path& path, std::size_t next, const Eigen::Vector3d& position_W, double radius_m,
-                      double reach_m, bool leaving = false);
+bool PathAheadBlocked(const Map& map, const Path& path, std::size_t next, const Eigen::Vector3d& position_W,
+                      double radius_m, double reach_m, bool leaving = false);
 
 /// The radius, up to `radius_m`, of the largest sphere around `p_W` free of occupied voxels
 /// (unknown space free), to 1/64 of `radius_m`; 0 when p's own voxel is occupied.

@@ -71,9 +71,9 @@ class ReplayRecorder {
   ReplayGrid grid_;
   ReplayOptions options_;
   int block_size_voxels_;
-  std::vector<VoxelState> states_;         // as last recorded, over the grid
-  std::vector<VoxelState> buffer_;         // StatesInBox's answer
-  Eigen::AlignedBox3i dirty_;              // voxels to scan at the next scan (inclusive corners)
+  std::vector<VoxelState> states_;  // as last recorded, over the grid
+  std::vector<VoxelState> buffer_;  // StatesInBox's answer
+  Eigen::AlignedBox3i dirty_;       // voxels to scan at the next scan (inclusive corners)
   double last_scan_s_ = -1e300;
   std::uint32_t last_frame_ = 0;
   std::ofstream changes_, iterations_;

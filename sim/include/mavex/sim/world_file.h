@@ -15,15 +15,15 @@ namespace mavex::sim {
 /// One element of a world file: a box, a ground plane or a mesh, with its placement.
 struct WorldElement {
   std::string id;
-  std::string type;                   // "box", "plane" or "mesh"
-  std::string role;                   // wall, floor, ground, tree, ... (informative)
-  std::vector<double> pose;           // [x, y, z, roll, pitch, yaw]: R = Rz(yaw) Ry(pitch) Rx(roll)
-  std::vector<double> size;           // box: full edges [x, y, z]; plane: drawn extent [x, y]
+  std::string type;                                   // "box", "plane" or "mesh"
+  std::string role;                                   // wall, floor, ground, tree, ... (informative)
+  std::vector<double> pose;                           // [x, y, z, roll, pitch, yaw]: R = Rz(yaw) Ry(pitch) Rx(roll)
+  std::vector<double> size;                           // box: full edges [x, y, z]; plane: drawn extent [x, y]
   Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();  // plane normal, in the plane's frame
-  std::string file;                   // mesh file, relative to the world file's folder
+  std::string file;                                   // mesh file, relative to the world file's folder
   Eigen::Vector3d scale = Eigen::Vector3d::Ones();    // per-axis mesh scale
-  std::string submesh;                // unused by the format so far
-  bool optional = false;              // not part of the original world; off unless asked for
+  std::string submesh;                                // unused by the format so far
+  bool optional = false;                              // not part of the original world; off unless asked for
 
   /// X_W<element>: the rotation and translation of `pose`.
   Eigen::Isometry3d Placement() const;
@@ -32,8 +32,8 @@ struct WorldElement {
 /// A parsed world file.
 struct WorldFile {
   std::string name;
-  std::filesystem::path file;                 // absolute
-  std::optional<Aabb> exploration_bounds_W;   // exploration_bounds_m, where the file has one
+  std::filesystem::path file;                // absolute
+  std::optional<Aabb> exploration_bounds_W;  // exploration_bounds_m, where the file has one
   std::vector<WorldElement> elements;
 };
 
@@ -56,11 +56,11 @@ TriangleMesh BoxMesh(const Eigen::Vector3d& size);
 
 /// A world's geometry, counted as configs/worlds/README.md counts it.
 struct WorldGeometry {
-  TriangleMesh mesh;                 // everything: solids first, then planes
-  std::size_t solid_triangles = 0;   // boxes (12 each) and meshes (lines dropped): the README's count
-  std::size_t plane_triangles = 0;   // ground planes, as finite quads of their drawn size
-  Aabb bounding_box_W;               // of the solids (planes left out, as the README's table)
-  std::size_t degenerate_triangles = 0;   // zero-area triangles (kept in the count, never hit)
+  TriangleMesh mesh;                     // everything: solids first, then planes
+  std::size_t solid_triangles = 0;       // boxes (12 each) and meshes (lines dropped): the README's count
+  std::size_t plane_triangles = 0;       // ground planes, as finite quads of their drawn size
+  Aabb bounding_box_W;                   // of the solids (planes left out, as the README's table)
+  std::size_t degenerate_triangles = 0;  // zero-area triangles (kept in the count, never hit)
   std::vector<std::string> warnings;
 };
 

@@ -21,14 +21,14 @@ namespace mavex::sim {
 
 struct AssembledRun {
   LoadedWorld world;
-  Aabb bounds_W;                                    // the exploration bounds
+  Aabb bounds_W;                                          // the exploration bounds
   double sampling_min_z_m = 0.0, sampling_max_z_m = 0.0;  // mission.sampling_z_m, else the bounds' z
   Handle<Map> map;
   Handle<Sensor> sensor;
   Handle<Vehicle> vehicle;
   std::vector<Handle<Utility>> utility_handles;
-  std::map<std::string, Utility*> utilities;        // by name (the key under `utilities`)
-  Handle<PathPlanner> planner;                      // null when the goal selector needs none
+  std::map<std::string, Utility*> utilities;  // by name (the key under `utilities`)
+  Handle<PathPlanner> planner;                // null when the goal selector needs none
   Handle<GoalSelector> selector;
 };
 

@@ -56,7 +56,9 @@ class Judge {
   /// The vehicle at its start (t = 0).
   void Start(const Eigen::Vector3d& p_W) { clearance_.Point(p_W, 0.0); }
   /// A step flown from a to b between t0 and t1.
-  void Flown(const Eigen::Vector3d& a_W, const Eigen::Vector3d& b_W, double t0_s, double t1_s) { clearance_.Segment(a_W, b_W, t0_s, t1_s); }
+  void Flown(const Eigen::Vector3d& a_W, const Eigen::Vector3d& b_W, double t0_s, double t1_s) {
+    clearance_.Segment(a_W, b_W, t0_s, t1_s);
+  }
   /// A frame the map has integrated, taken at t: explored voxels, faces seen, times to 90 / 95 %.
   void Frame(const Map& map, const DepthFrame& frame, double t_s);
 

@@ -45,7 +45,8 @@ class RunFiles {
   /// A frame: its row of timeseries.csv and its pose in trajectory.tum (yaw about z).
   void Frame(const FrameRow& row, const Pose& pose_W);
   /// A planning iteration's row of iterations.csv (`iteration` counts from 1).
-  void Iteration(std::size_t iteration, double t_s, double planning_ms, double path_planning_ms, const GoalResult& goal);
+  void Iteration(std::size_t iteration, double t_s, double planning_ms, double path_planning_ms,
+                 const GoalResult& goal);
   /// The progress line, at most every 200 ms unless `final` (which ends the line).
   void Progress(const ProgressRow& row, bool final);
 

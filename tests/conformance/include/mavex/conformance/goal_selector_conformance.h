@@ -5,7 +5,8 @@
 // block is left; the same goal for the same seed; a return within kStopSlackS of a wall-time budget
 // or a cancel. The scene's path_planner and utilities are the selector's (PluginUnderTest::scene;
 // `path_planner: null` for a selector that plans its own paths). Join with
-//   INSTANTIATE_TEST_SUITE_P(Name, GoalSelectorConformance, ::testing::Values(PluginUnderTest{"name"}), PluginTestName);
+//   INSTANTIATE_TEST_SUITE_P(Name, GoalSelectorConformance, ::testing::Values(PluginUnderTest{"name"}),
+//   PluginTestName);
 #include "mavex/conformance/scene.h"
 #include "mavex/core/goal_selector.h"
 

@@ -6,8 +6,8 @@
 
 #include <string>
 
-#include "mavex/core/map.h"
 #include "mavex/conformance/scene.h"
+#include "mavex/core/map.h"
 #include "mavex/core/registry.h"
 
 namespace mavex::conformance {

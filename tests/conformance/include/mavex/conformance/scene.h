@@ -54,10 +54,11 @@ class BoxWorld final : public World {
 
   const std::string& name() const override { return name_; }
   Aabb bounding_box_W() const override;
-  void CastRays(const Eigen::Vector3f* origins_W, const Eigen::Vector3f* directions_W, std::size_t count, float min_range_m,
-                float max_range_m, float* range_m) const override;
+  void CastRays(const Eigen::Vector3f* origins_W, const Eigen::Vector3f* directions_W, std::size_t count,
+                float min_range_m, float max_range_m, float* range_m) const override;
   /// Distance along a unit ray to the first solid within [min, max], else +infinity.
-  double Cast(const Eigen::Vector3d& origin_W, const Eigen::Vector3d& direction_W, double min_range_m, double max_range_m) const;
+  double Cast(const Eigen::Vector3d& origin_W, const Eigen::Vector3d& direction_W, double min_range_m,
+              double max_range_m) const;
   bool InSolid(const Eigen::Vector3d& p_W) const;
   const std::vector<Aabb>& solids() const { return solids_; }
 
