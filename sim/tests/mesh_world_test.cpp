@@ -4,17 +4,12 @@
 
 #include <cmath>
 
+#include "wall_world.h"
+
 namespace mavex::sim {
 namespace {
 
-// A 4 x 4 x 0.2 m wall whose front face is the plane x = 2.
-MeshWorld Wall() {
-  TriangleMesh mesh;
-  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  X.translation() = Eigen::Vector3d(2.1, 0.0, 0.0);
-  mesh.Append(BoxMesh(Eigen::Vector3d(0.2, 4.0, 4.0)), X, Eigen::Vector3d::Ones());
-  return MeshWorld("wall", mesh, Aabb{{2.0, -2.0, -2.0}, {2.2, 2.0, 2.0}});
-}
+using test_worlds::Wall;
 
 TEST(MeshWorld, CastsRaysToTheExactDistance) {
   const MeshWorld world = Wall();

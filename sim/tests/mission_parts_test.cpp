@@ -8,9 +8,12 @@
 #include "mavex/sim/mission/frontier_ledger.h"
 #include "mavex/sim/mission/judge.h"
 #include "mavex/sim/mission/run_files.h"
+#include "wall_world.h"
 
 namespace mavex::sim {
 namespace {
+
+using test_worlds::Wall;
 namespace fs = std::filesystem;
 
 std::string Slurp(const fs::path& file) {
@@ -18,15 +21,6 @@ std::string Slurp(const fs::path& file) {
   std::stringstream text;
   text << in.rdbuf();
   return text.str();
-}
-
-// A 4 x 4 x 0.2 m wall whose front face is the plane x = 2.
-MeshWorld Wall() {
-  TriangleMesh mesh;
-  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  X.translation() = Eigen::Vector3d(2.1, 0.0, 0.0);
-  mesh.Append(BoxMesh(Eigen::Vector3d(0.2, 4.0, 4.0)), X, Eigen::Vector3d::Ones());
-  return MeshWorld("wall", mesh, Aabb{{2.0, -2.0, -2.0}, {2.2, 2.0, 2.0}});
 }
 
 TEST(ClearanceJudge, CountsEachEntryIntoTheBodyRadiusOnce) {
