@@ -31,8 +31,7 @@ double Enter(const Aabb& box, const Eigen::Vector3d& o, const Eigen::Vector3d& d
 }  // namespace
 
 void PrintTo(const PluginUnderTest& plugin, std::ostream* out) {
-  *out << plugin.type << " " << plugin.params;
-  if (plugin.scene != "{}") *out << " in scene " << plugin.scene;
+  *out << plugin.type << " " << plugin.params;  // the scene left out: ctest pads every name to the longest
 }
 
 std::string FileSafe(std::string text) {
