@@ -110,6 +110,7 @@ int Run(const RunArgs& args) {
   }
   sim::MissionOptions options;
   options.run_dir = args.out_dir.empty() ? NewRunDir(experiment) : fs::path(args.out_dir);
+  options.replace_finished = args.force;
   options.interrupt = &g_interrupt;
   options.progress = isatty(STDERR_FILENO) != 0;
   const nlohmann::ordered_json s = sim::RunMission(experiment, registry, options);

@@ -22,6 +22,7 @@ Experiment LoadExperiment(const ConfigArgs& args, Registry& registry);
 struct RunArgs {
   ConfigArgs config;
   std::string out_dir;  // --out; empty: output.dir of the config
+  bool force = false;   // --force: replace a finished run in --out
 };
 int Run(const RunArgs& args);
 

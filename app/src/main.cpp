@@ -1,6 +1,7 @@
 // mavex: command line front end (DESIGN §4).
 // Exit codes: 0 done; 2 usage or config error; 3 runtime error (plugin, I/O, world).
 #include <CLI/CLI.hpp>
+#include <csignal>
 #include <iostream>
 
 #include "commands.h"
@@ -31,6 +32,9 @@ int Report(const char* kind, const std::exception& error, int code) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // A file size limit (ulimit -f) makes writes past it fail (EFBIG), which every write reports
+  // as an error naming its file, instead of killing the process with half-written files.
+  std::signal(SIGXFSZ, SIG_IGN);
   CLI::App app{"mavex " + std::string(mavex::Version()) +
                ": autonomous exploration and coverage of unknown 3D worlds by a simulated MAV"};
   app.require_subcommand(1);
@@ -42,6 +46,7 @@ int main(int argc, char** argv) {
   CLI::App* run = app.add_subcommand("run", "fly one closed-loop exploration run from a config");
   AddConfigOptions(*run, run_args.config, false);
   run->add_option("--out", run_args.out_dir, "the run directory (default: a new folder under the config's output.dir)");
+  run->add_flag("--force", run_args.force, "replace the finished run that --out holds");
   run->add_option("--seed", seed, "run seed (same as --set seed=N)")->check(CLI::NonNegativeNumber);
 
   mavex::cli::ValidateArgs validate_args;

@@ -361,40 +361,10 @@ void CheckCompatible(const std::vector<RunSpec>& previous, const std::vector<Run
   }
 }
 
-RunState StateOf(const fs::path& run_dir) {
-  std::ifstream in(run_dir / "summary.json");
-  if (!in) return RunState::kMissing;
-  const nlohmann::json summary = nlohmann::json::parse(in, nullptr, false);
-  if (summary.is_discarded() || !summary.is_object() || !summary.contains("termination") ||
-      !summary["termination"].is_string()) {
-    return RunState::kUnreadable;
-  }
-  const std::string termination = summary["termination"];
-  if (termination == "interrupted") return RunState::kInterrupted;
-  if (termination == "error") return RunState::kFailed;
-  if (termination == "no_frontiers" || termination == "time_limit" || termination == "stuck")
-    return RunState::kComplete;
-  return RunState::kUnreadable;
-}
-
-const char* ToString(RunState state) {
-  switch (state) {
-    case RunState::kMissing:
-      return "missing";
-    case RunState::kUnreadable:
-      return "unreadable";
-    case RunState::kInterrupted:
-      return "interrupted";
-    case RunState::kFailed:
-      return "failed";
-    case RunState::kComplete:
-      return "complete";
-  }
-  return "?";
-}
-
 std::vector<std::string> RunArgv(const RunSpec& run, const fs::path& mavex) {
-  std::vector<std::string> argv{mavex.string(), "run", run.config.string(), "--out", run.run_dir.string()};
+  // --force: the sweep runs only what it has to redo (missing, failed, interrupted, stale), and
+  // a redone run replaces its directory's old summary.
+  std::vector<std::string> argv{mavex.string(), "run", run.config.string(), "--out", run.run_dir.string(), "--force"};
   for (const std::string& o : run.overrides) {
     argv.push_back("--set");
     argv.push_back(o);

@@ -208,6 +208,30 @@ TEST(RunStates, AreReadFromTheSummary) {
   }
 }
 
+// A run whose disk filled: its summary vouches for rows its files do not hold (fewer, more, or
+// a garbled last row of the same count), so it is no result and the sweep redoes it.
+TEST(RunStates, ARunWhoseFilesDisagreeWithItsSummaryIsInconsistent) {
+  const fs::path dir = Fresh("inconsistent");
+  const std::string rows = "t_s,x\n0.1,1\n0.2,2\n";
+  WriteFile(dir / "timeseries.csv", rows);
+  const auto summary = [&](int n, std::size_t bytes) {
+    WriteFile(dir / "summary.json", "{\"termination\": \"time_limit\", \"files\": {\"timeseries.csv\": {\"rows\": " +
+                                        std::to_string(n) + ", \"bytes\": " + std::to_string(bytes) + "}}}");
+  };
+  summary(2, rows.size());
+  EXPECT_EQ(StateOf(dir), RunState::kComplete);
+  summary(3, rows.size() + 6);
+  EXPECT_EQ(StateOf(dir), RunState::kInconsistent);
+  WriteFile(dir / "timeseries.csv", "t_s,x\n0.1,1\n0.2,2.0.2,2\n");  // a garbled row, counts equal
+  summary(2, rows.size());
+  EXPECT_EQ(StateOf(dir), RunState::kInconsistent);
+  const nlohmann::json vouched = nlohmann::json::parse(std::ifstream(dir / "summary.json"));
+  EXPECT_THAT(FilesDisagree(dir, vouched), HasSubstr("timeseries.csv holds 2 rows in 24 bytes; summary.json vouches "
+                                                     "for 2 in 18"));
+  fs::remove(dir / "timeseries.csv");
+  EXPECT_THAT(FilesDisagree(dir, vouched), HasSubstr("timeseries.csv is missing"));
+}
+
 std::string ReadText(const fs::path& file) {
   std::ifstream in(file);
   return std::string(std::istreambuf_iterator<char>(in), {});
@@ -228,7 +252,7 @@ TEST(JobFiles, ShellLinesPassEveryArgumentIntact) {
   // /bin/echo stands in for mavex: the log holds the arguments it received.
   ASSERT_EQ(std::system(("env -u MAVEX sh " + EmitGnuParallel({run}, dir, "/bin/echo").string()).c_str()), 0);
   const std::string expected = "run /configs/it's here.yaml --out " + run.run_dir.string() +
-                               " --set mission.start=[0, 0, 1, 0] --set world.name=a b'c\n";
+                               " --force --set mission.start=[0, 0, 1, 0] --set world.name=a b'c\n";
   EXPECT_EQ(ReadText(dir / "runs" / "r1" / "run.log"), expected);
   // MAVEX swaps the executable without editing the job list.
   fs::remove(dir / "runs" / "r1" / "run.log");

@@ -8,6 +8,7 @@
 
 #include "mavex/core/errors.h"
 #include "mavex/core/version.h"
+#include "mavex/sim/files.h"
 #include "mavex/sim/ground_truth.h"
 #include "mavex/sim/mission/assembly.h"
 #include "mavex/sim/mission/frontier_ledger.h"
@@ -363,20 +364,28 @@ GroundTruth JudgedTruth(const Experiment& experiment, const AssembledRun& parts,
   return truth;
 }
 
-// The map: OctoMap's .bt where the backend writes it, else PLY of the occupied voxels (null: not written).
+// The map: OctoMap's .bt where the backend writes it, else PLY of the occupied voxels (null: not
+// written). A backend that writes neither is logged; a write that fails is the run's error.
 Json SaveMap(const Map& map, const std::filesystem::path& dir, Logger& logger) {
   try {
-    try {
-      map.Save(dir / "map.bt");
-      return "map.bt";
-    } catch (const UsageError&) {
-      map.Save(dir / "map.ply");
-      return "map.ply";
-    }
-  } catch (const std::exception& e) {
-    logger.Log(LogLevel::kError, std::string("the final map was not written: ") + e.what());
+    map.Save(dir / "map.bt");
+    return "map.bt";
+  } catch (const UsageError&) {
+  }
+  try {
+    map.Save(dir / "map.ply");
+    return "map.ply";
+  } catch (const UsageError& e) {
+    logger.Log(LogLevel::kWarning, std::string("the final map was not written: ") + e.what());
     return nullptr;
   }
+}
+
+// A run directory that holds a finished run is replaced only when asked (--force).
+void CheckReplaceable(const MissionOptions& options) {
+  if (options.replace_finished || !std::filesystem::exists(options.run_dir / "summary.json")) return;
+  throw ConfigError(options.run_dir.string() +
+                    " holds a finished run (summary.json); choose another --out, or pass --force to replace it");
 }
 
 }  // namespace
@@ -385,6 +394,8 @@ Json RunMission(const Experiment& experiment, const Registry& registry, const Mi
   const std::vector<std::string> missing = experiment.MissingForRun();
   if (!missing.empty())
     throw ConfigError(experiment.document.source().file.string() + ": a run needs the blocks " + JoinNames(missing));
+  const RunDirLock lock(options.run_dir);
+  CheckReplaceable(options);
   StderrLogger logger(LogLevel::kWarning);
   AssembledRun parts;
   AssembleRun(experiment, registry, logger, parts);
@@ -403,9 +414,22 @@ Json RunMission(const Experiment& experiment, const Registry& registry, const Mi
     failure = std::current_exception();
   }
   mission.Finish();
-  const Json map_file = SaveMap(*parts.map, options.run_dir, logger);
+  // Whatever fails to be written ends the run as an error, naming the file.
+  const auto recording = [&](const auto& write) {
+    try {
+      write();
+    } catch (const std::exception& e) {
+      if (failure) return;
+      mission.SetError(e.what());
+      failure = std::current_exception();
+    }
+  };
+  Json map_file = nullptr;
+  recording([&] { map_file = SaveMap(*parts.map, options.run_dir, logger); });
+  recording([&] { files.Close(); });
   Json summary = mission.Summary();
   summary["map_file"] = map_file;
+  summary["files"] = files.Record();
   files.WriteText("summary.json", summary.dump(2) + "\n");
   if (failure) std::rethrow_exception(failure);
   return summary;

@@ -3,11 +3,13 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstring>
 
 #include "mavex/core/errors.h"
+#include "mavex/sim/files.h"
 
 namespace mavex::sim {
 namespace fs = std::filesystem;
@@ -41,7 +43,7 @@ Json PoseJson(const Pose& p) {
 
 std::ofstream OpenOut(const fs::path& file, std::ios::openmode mode) {
   std::ofstream out(file, mode);
-  if (!out) throw RuntimeError(file.string() + ": cannot write");
+  if (!out) throw RuntimeError(file.string() + ": cannot write (" + std::strerror(errno) + ")");
   return out;
 }
 
@@ -107,7 +109,7 @@ ReplayRecorder::ReplayRecorder(const fs::path& run_dir, const Map& map, const Se
                     {"rate_hz", sensor.rate_hz},
                     {"X_BS", mount}};
   meta["map_period_s"] = options_.map_period_s;
-  OpenOut(dir_ / "meta.json", std::ios::trunc) << meta.dump(1) << '\n';
+  WriteFileAtomically(dir_ / "meta.json", meta.dump(1) + "\n");
 
   changes_ = OpenOut(dir_ / "map_changes.bin", std::ios::binary | std::ios::trunc);
   std::string header(kMagic, sizeof(kMagic));
@@ -115,7 +117,7 @@ ReplayRecorder::ReplayRecorder(const fs::path& run_dir, const Map& map, const Se
   for (int a = 0; a < 3; ++a) Put(header, static_cast<std::int32_t>(grid_.first_voxel[a]));
   for (int a = 0; a < 3; ++a) Put(header, static_cast<std::int32_t>(grid_.dims[a]));
   changes_.write(header.data(), static_cast<std::streamsize>(header.size()));
-  changes_.flush();
+  FlushChecked(changes_, dir_ / "map_changes.bin");
   iterations_ = OpenOut(dir_ / "iterations.jsonl", std::ios::trunc);
 }
 
@@ -192,7 +194,7 @@ void ReplayRecorder::Scan(const Map& map, std::uint32_t frame) {
   if (count > 0) {
     std::memcpy(record.data() + sizeof(std::uint32_t), &count, sizeof(count));
     changes_.write(record.data(), static_cast<std::streamsize>(record.size()));
-    if (!changes_.flush()) throw RuntimeError((dir_ / "map_changes.bin").string() + ": cannot write");
+    FlushChecked(changes_, dir_ / "map_changes.bin");
   }
   wall_ms_ += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 }
@@ -230,7 +232,7 @@ void ReplayRecorder::Iteration(std::size_t iteration, double t_s, std::uint32_t 
     blocks.push_back({b.block_index.x(), b.block_index.y(), b.block_index.z(), b.frontier_voxels});
   line["frontier_blocks"] = std::move(blocks);
   iterations_ << line.dump() << '\n';
-  if (!iterations_.flush()) throw RuntimeError((dir_ / "iterations.jsonl").string() + ": cannot write");
+  FlushChecked(iterations_, dir_ / "iterations.jsonl");
   wall_ms_ += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 }
 

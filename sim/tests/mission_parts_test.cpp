@@ -1,6 +1,11 @@
 // The mission's parts alone: the judge's clearance, the frontier ledger, the run files.
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <sys/resource.h>
+
+#include <algorithm>
+#include <csignal>
 #include <fstream>
 #include <sstream>
 
@@ -14,6 +19,7 @@ namespace mavex::sim {
 namespace {
 
 using test_worlds::Wall;
+using ::testing::HasSubstr;
 namespace fs = std::filesystem;
 
 std::string Slurp(const fs::path& file) {
@@ -189,6 +195,64 @@ TEST_F(RunFilesTest, WritesHeadersAndRowsAndRemovesAStaleSummary) {
       << iterations;
   EXPECT_NE(iterations.find("\n2,0.4,1,0,,,,,,,no_reachable,,0\n"), std::string::npos) << iterations;
   EXPECT_EQ(Slurp(dir_ / "summary.json"), "{\"x\": 1}\n");
+}
+
+TEST_F(RunFilesTest, RecordsTheRowsAndBytesEachFileHolds) {
+  RunFiles files(dir_, false);
+  for (int i = 0; i < 3; ++i) files.Frame(FrameRow{0.1 * i, 1.0, 0.5, 0.25, 0.0, 0.5, 7}, Pose());
+  files.Close();
+  const nlohmann::ordered_json record = files.Record();
+  EXPECT_EQ(record["timeseries.csv"]["rows"], 3);
+  EXPECT_EQ(record["trajectory.tum"]["rows"], 3);
+  EXPECT_EQ(record["iterations.csv"]["rows"], 0);
+  for (const char* name : {"timeseries.csv", "trajectory.tum", "iterations.csv"})
+    EXPECT_EQ(record[name]["bytes"].get<std::int64_t>(), static_cast<std::int64_t>(fs::file_size(dir_ / name))) << name;
+}
+
+// A full disk: every write to /dev/full fails with ENOSPC once the stream flushes.
+TEST_F(RunFilesTest, AFullDiskThrowsNamingTheFile) {
+  fs::create_directories(dir_);
+  fs::create_symlink("/dev/full", dir_ / "trajectory.tum");
+  try {
+    RunFiles files(dir_, false);
+    FAIL() << "the header's write to a full disk passed";
+  } catch (const RuntimeError& e) {
+    EXPECT_THAT(e.what(), HasSubstr((dir_ / "trajectory.tum").string() + ": cannot write (No space left on device)"));
+  }
+}
+
+// The disk fills mid-run (a file size limit: writes past it fail with EFBIG): the rows end at the
+// last whole one the record vouches for, and closing does not throw again.
+TEST_F(RunFilesTest, ADiskThatFillsMidRunEndsTheRecordAtTheLastWholeRow) {
+  const auto old_handler = std::signal(SIGXFSZ, SIG_IGN);
+  rlimit old_limit{};
+  ASSERT_EQ(::getrlimit(RLIMIT_FSIZE, &old_limit), 0);
+  std::string message;
+  nlohmann::ordered_json record;
+  {
+    RunFiles files(dir_, false);
+    rlimit small = old_limit;
+    small.rlim_cur = 3000;
+    ASSERT_EQ(::setrlimit(RLIMIT_FSIZE, &small), 0);
+    try {
+      for (int i = 0; i < 1000; ++i) files.Frame(FrameRow{0.1 * i, 1.0, 0.5, 0.25, 0.0, 0.5, 7}, Pose());
+    } catch (const RuntimeError& e) {
+      message = e.what();
+    }
+    ::setrlimit(RLIMIT_FSIZE, &old_limit);
+    EXPECT_NO_THROW(files.Close());
+    record = files.Record();
+  }
+  std::signal(SIGXFSZ, old_handler);
+  EXPECT_THAT(message, HasSubstr("timeseries.csv: cannot write (File too large)"));
+  const std::int64_t rows = record["timeseries.csv"]["rows"], bytes = record["timeseries.csv"]["bytes"];
+  EXPECT_GT(rows, 10);
+  EXPECT_LT(rows, 1000);
+  const std::string text = Slurp(dir_ / "timeseries.csv");
+  ASSERT_GE(static_cast<std::int64_t>(text.size()), bytes);
+  const std::string vouched = text.substr(0, static_cast<std::size_t>(bytes));
+  EXPECT_EQ(vouched.back(), '\n');
+  EXPECT_EQ(std::count(vouched.begin(), vouched.end(), '\n'), rows + 1);
 }
 
 TEST_F(RunFilesTest, SaysWhenItCannotCreateTheDirectory) {

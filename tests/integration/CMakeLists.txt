@@ -1,7 +1,7 @@
 # End-to-end: the mavex CLI as a user runs it, and an out-of-tree plugin built against an
 # installed copy of mavex.
-add_executable(cli_tests cli_test.cpp run_cli_test.cpp sweep_cli_test.cpp view_cli_test.cpp)
-target_link_libraries(cli_tests PRIVATE GTest::gtest_main GTest::gmock nlohmann_json::nlohmann_json octomap)
+add_executable(cli_tests cli_test.cpp run_cli_test.cpp sweep_cli_test.cpp view_cli_test.cpp reliability_cli_test.cpp)
+target_link_libraries(cli_tests PRIVATE mavex_experiments GTest::gtest_main GTest::gmock nlohmann_json::nlohmann_json octomap)
 target_compile_definitions(cli_tests PRIVATE
   MAVEX_EXE="$<TARGET_FILE:mavex>"
   MAVEX_PROBE_DIR="${PROJECT_BINARY_DIR}/tests/plugins"

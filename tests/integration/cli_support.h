@@ -64,10 +64,11 @@ inline fs::path Write(const std::string& name, const std::string& yaml) {
   return dir / name;
 }
 
-/// A summary without the fields that hold wall-clock times.
+/// A summary without the fields that hold wall-clock times (`files`: iterations.csv holds wall
+/// times, so its bytes vary).
 inline nlohmann::json WithoutWallTimes(nlohmann::json summary) {
   for (const char* wall : {"wall_time_s", "mission_time_with_planning_s", "planning_ms", "path_planning_ms",
-                           "real_time_factor", "wall_ms"}) {
+                           "real_time_factor", "wall_ms", "files"}) {
     summary.erase(wall);
   }
   return summary;

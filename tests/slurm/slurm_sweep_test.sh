@@ -202,7 +202,8 @@ direct="$work/direct_runs"
 same_summaries() {
   python3 - "$out/runs" "$direct/runs" << 'EOF'
 import json, os, sys
-wall = {"wall_time_s", "mission_time_with_planning_s", "planning_ms", "path_planning_ms", "real_time_factor", "wall_ms"}
+wall = {"wall_time_s", "mission_time_with_planning_s", "planning_ms", "path_planning_ms", "real_time_factor", "wall_ms",
+        "files"}  # files: iterations.csv holds wall times, so its bytes vary
 a, b = sys.argv[1], sys.argv[2]
 runs = sorted(os.listdir(a))
 ok = runs == sorted(os.listdir(b)) and len(runs) == 6

@@ -169,7 +169,7 @@ void BlockGrid::Save(const std::filesystem::path& file) const {
     out << "ply\nformat ascii 1.0\nelement vertex " << occupied.size()
         << "\nproperty float x\nproperty float y\nproperty float z\nend_header\n";
     for (const Eigen::Vector3d& p : occupied) out << p.x() << ' ' << p.y() << ' ' << p.z() << '\n';
-    if (!out) throw RuntimeError("cannot write " + file.string());
+    if (!out.flush()) throw RuntimeError("cannot write " + file.string());
   } else if (extension == ".bt") {
     octomap::OcTree tree(resolution_m_);
     ForEachBlock([&](const Block& block) {

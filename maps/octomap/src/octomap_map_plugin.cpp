@@ -272,7 +272,7 @@ class OctomapMap final : public Map {
     out << "ply\nformat ascii 1.0\nelement vertex " << occupied.size()
         << "\nproperty float x\nproperty float y\nproperty float z\nend_header\n";
     for (const Eigen::Vector3d& p : occupied) out << p.x() << ' ' << p.y() << ' ' << p.z() << '\n';
-    if (!out) throw RuntimeError("cannot write " + file.string());
+    if (!out.flush()) throw RuntimeError("cannot write " + file.string());
   }
   void DoLoad(const std::filesystem::path& file) override {
     if (file.extension() != ".bt")

@@ -2,8 +2,10 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <iomanip>
 
 #include "mavex/core/errors.h"
@@ -18,18 +20,51 @@ RunFiles::RunFiles(const fs::path& dir, bool progress) : dir_(dir), progress_(pr
   if (ec || !fs::is_directory(dir))
     throw RuntimeError(dir.string() + ": cannot create the run directory (" + ec.message() + ")");
   fs::remove(dir / "summary.json", ec);  // a stale summary never stands for this run
-  Open(timeseries_, "timeseries.csv") << "t_s,explored_volume_m3,explored_fraction,coverage_fraction,path_length_m,"
-                                         "coverage_observable_fraction,map_faces_observed\n";
-  Open(iterations_, "iterations.csv") << "iteration,t_s,planning_ms,candidates,goal_x,goal_y,goal_z,goal_yaw,utility,"
-                                         "path_length_m,status,plan_outcomes,path_planning_ms\n";
-  Open(trajectory_, "trajectory.tum") << "# t x y z qx qy qz qw\n";
+  Open(timeseries_) << "t_s,explored_volume_m3,explored_fraction,coverage_fraction,path_length_m,"
+                       "coverage_observable_fraction,map_faces_observed\n";
+  Written(timeseries_);
+  Open(iterations_) << "iteration,t_s,planning_ms,candidates,goal_x,goal_y,goal_z,goal_yaw,utility,"
+                       "path_length_m,status,plan_outcomes,path_planning_ms\n";
+  Written(iterations_);
+  Open(trajectory_) << "# t x y z qx qy qz qw\n";
+  Written(trajectory_);
 }
 
-std::ofstream& RunFiles::Open(std::ofstream& out, const std::string& name) {
-  out.open(dir_ / name);
-  if (!out) throw RuntimeError((dir_ / name).string() + ": cannot write");
-  out << std::setprecision(10);
-  return out;
+std::ostream& RunFiles::Open(RowFile& file) {
+  file.out.open(dir_ / file.name, std::ios::binary | std::ios::trunc);
+  if (!file.out) throw RuntimeError((dir_ / file.name).string() + ": cannot write (" + std::strerror(errno) + ")");
+  file.out << std::setprecision(10);
+  return file.out;
+}
+
+void RunFiles::Written(RowFile& file) {
+  try {
+    FlushChecked(file.out, dir_ / file.name);
+  } catch (...) {
+    failed_ = true;
+    throw;
+  }
+  ++file.rows;
+  file.bytes = static_cast<std::int64_t>(file.out.tellp());
+}
+
+void RunFiles::Close() {
+  for (RowFile* file : {&timeseries_, &iterations_, &trajectory_}) {
+    file->out.close();
+    if (failed_) continue;
+    if (file->out.fail()) {
+      failed_ = true;
+      throw RuntimeError((dir_ / file->name).string() + ": cannot write (closing it failed)");
+    }
+    SyncFile(dir_ / file->name);
+  }
+}
+
+nlohmann::ordered_json RunFiles::Record() const {
+  nlohmann::ordered_json record;
+  for (const RowFile* file : {&timeseries_, &iterations_, &trajectory_})
+    record[file->name] = {{"rows", std::max<std::int64_t>(0, file->rows)}, {"bytes", file->bytes}};
+  return record;
 }
 
 void RunFiles::WriteText(const std::string& name, const std::string& text) const {
@@ -37,14 +72,15 @@ void RunFiles::WriteText(const std::string& name, const std::string& text) const
 }
 
 void RunFiles::Frame(const FrameRow& row, const Pose& pose) {
-  timeseries_ << row.t_s << ',' << row.explored_volume_m3 << ',' << row.explored_fraction << ','
-              << row.coverage_fraction << ',' << row.path_length_m << ',' << row.coverage_observable_fraction << ','
-              << (row.map_faces_observed ? std::to_string(*row.map_faces_observed) : std::string("nan")) << '\n';
+  std::ostream& timeseries = timeseries_.out;
+  timeseries << row.t_s << ',' << row.explored_volume_m3 << ',' << row.explored_fraction << ',' << row.coverage_fraction
+             << ',' << row.path_length_m << ',' << row.coverage_observable_fraction << ','
+             << (row.map_faces_observed ? std::to_string(*row.map_faces_observed) : std::string("nan")) << '\n';
   const Eigen::Quaterniond q(Eigen::AngleAxisd(pose.yaw_rad, Eigen::Vector3d::UnitZ()));
-  trajectory_ << row.t_s << ' ' << pose.position_W.x() << ' ' << pose.position_W.y() << ' ' << pose.position_W.z()
-              << ' ' << q.x() << ' ' << q.y() << ' ' << q.z() << ' ' << q.w() << '\n';
-  timeseries_.flush();
-  trajectory_.flush();
+  trajectory_.out << row.t_s << ' ' << pose.position_W.x() << ' ' << pose.position_W.y() << ' ' << pose.position_W.z()
+                  << ' ' << q.x() << ' ' << q.y() << ' ' << q.z() << ' ' << q.w() << '\n';
+  Written(timeseries_);
+  Written(trajectory_);
 }
 
 void RunFiles::Iteration(std::size_t iteration, double t_s, double planning_ms, double path_planning_ms,
@@ -54,16 +90,17 @@ void RunFiles::Iteration(std::size_t iteration, double t_s, double planning_ms, 
     if (!outcomes.empty()) outcomes += ' ';
     outcomes += ToString(c.plan_status);
   }
-  iterations_ << iteration << ',' << t_s << ',' << planning_ms << ',' << goal.candidates.size() << ',';
+  std::ostream& iterations = iterations_.out;
+  iterations << iteration << ',' << t_s << ',' << planning_ms << ',' << goal.candidates.size() << ',';
   if (goal.status == GoalResult::Status::kFound) {
     const Pose& g = goal.goal_W;
-    iterations_ << g.position_W.x() << ',' << g.position_W.y() << ',' << g.position_W.z() << ',' << g.yaw_rad << ','
-                << goal.utility << ',' << goal.path_W.LengthM();
+    iterations << g.position_W.x() << ',' << g.position_W.y() << ',' << g.position_W.z() << ',' << g.yaw_rad << ','
+               << goal.utility << ',' << goal.path_W.LengthM();
   } else {
-    iterations_ << ",,,,,";
+    iterations << ",,,,,";
   }
-  iterations_ << ',' << ToString(goal.status) << ',' << outcomes << ',' << path_planning_ms << '\n';
-  iterations_.flush();
+  iterations << ',' << ToString(goal.status) << ',' << outcomes << ',' << path_planning_ms << '\n';
+  Written(iterations_);
 }
 
 void RunFiles::Progress(const ProgressRow& row, bool final) {

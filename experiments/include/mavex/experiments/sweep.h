@@ -71,13 +71,17 @@ void CheckCompatible(const std::vector<RunSpec>& previous, const std::vector<Run
 
 /// What a run directory holds.
 enum class RunState {
-  kMissing,      // no summary.json (never run, running, or killed without one)
-  kUnreadable,   // summary.json that does not parse or has no termination
-  kInterrupted,  // termination "interrupted"
-  kFailed,       // termination "error"
-  kComplete,     // no_frontiers, time_limit or stuck: a result
+  kMissing,       // no summary.json (never run, running, or killed without one)
+  kUnreadable,    // summary.json that does not parse or has no termination
+  kInterrupted,   // termination "interrupted"
+  kFailed,        // termination "error"
+  kInconsistent,  // a result whose files do not hold the rows and bytes its summary vouches for
+  kComplete,      // no_frontiers, time_limit or stuck: a result
 };
 RunState StateOf(const std::filesystem::path& run_dir);
+/// Why the row files of a run disagree with its summary's `files` record ("" when they agree, or
+/// when the summary predates the record).
+std::string FilesDisagree(const std::filesystem::path& run_dir, const nlohmann::json& summary);
 const char* ToString(RunState state);
 
 /// argv of the `mavex run` of a run (argv[0] = `mavex`).

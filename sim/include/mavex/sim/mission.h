@@ -11,7 +11,8 @@
 namespace mavex::sim {
 
 struct MissionOptions {
-  std::filesystem::path run_dir;                 // created if missing; the run's files are overwritten
+  std::filesystem::path run_dir;                 // created if missing; locked while the run writes it
+  bool replace_finished = false;                 // a run_dir holding a summary.json is replaced (--force)
   const std::atomic<bool>* interrupt = nullptr;  // set (Ctrl-C) to end the run as `interrupted`
   bool progress = false;                         // progress line on stderr
 };
@@ -20,9 +21,11 @@ struct MissionOptions {
 /// planner and goal selector (in that order), then loops — plan, fly at the sensor rate with
 /// one integrated and judged frame per step — until no frontier is left, the time cap, `stuck`,
 /// or an interrupt. Writes config.yaml first, the CSV/TUM rows as they happen, the map and
-/// summary.json (atomically) at the end, also when the run ends in an error (then rethrown).
-/// Throws ConfigError before writing anything for a bad start (outside the bounds, in or too
-/// near an obstacle) and RuntimeError for I/O. Returns the summary.
+/// summary.json (atomically, after the rows are synced; its `files` vouches for their rows and
+/// bytes) at the end, also when the run ends in an error (then rethrown): a failed write of any
+/// file is such an error. Throws ConfigError before writing anything for a bad start (outside the
+/// bounds, in or too near an obstacle), a run_dir another run holds, or one holding a finished
+/// run without `replace_finished`; RuntimeError for I/O. Returns the summary.
 nlohmann::ordered_json RunMission(const Experiment& experiment, const Registry& registry,
                                   const MissionOptions& options);
 

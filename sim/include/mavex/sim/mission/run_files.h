@@ -1,6 +1,9 @@
 #pragma once
 // The mission's recorder: the rows of a run directory (DESIGN §5) as they happen, and the
-// progress line. Every row is flushed as written, so an interrupted run keeps its rows.
+// progress line. Every row is flushed as written, so an interrupted run keeps its rows, and
+// checked: a write that fails (a full disk) throws, naming the file. Close() syncs the files and
+// gives what summary.json vouches for (`files`: rows and bytes of each), which `mavex report`
+// and `mavex sweep` check against the files (experiments::StateOf).
 #include <chrono>
 #include <cstdint>
 #include <filesystem>
@@ -37,7 +40,8 @@ struct ProgressRow {
 class RunFiles {
  public:
   /// Creates `dir` (and parents), removes a stale summary.json and writes the CSV/TUM headers.
-  /// Throws RuntimeError when it cannot. `progress`: draw the progress line on stderr.
+  /// Throws RuntimeError naming the file when it cannot. `progress`: draw the progress line on
+  /// stderr.
   RunFiles(const std::filesystem::path& dir, bool progress);
 
   /// A whole file of the run directory, written atomically (config.yaml, summary.json).
@@ -49,15 +53,32 @@ class RunFiles {
                  const GoalResult& goal);
   /// The progress line, at most every 200 ms unless `final` (which ends the line).
   void Progress(const ProgressRow& row, bool final);
+  /// Closes and syncs the row files; throws RuntimeError naming the first that fails. After an
+  /// earlier write error it closes without throwing again.
+  void Close();
+  /// {"timeseries.csv": {"rows": N, "bytes": B}, ...}: the data rows (headers not counted) and
+  /// bytes each file held after its last successful flush.
+  nlohmann::ordered_json Record() const;
 
   const std::filesystem::path& dir() const { return dir_; }
 
  private:
-  std::ofstream& Open(std::ofstream& out, const std::string& name);
+  // A file of rows: its stream and what it held after its last checked flush.
+  struct RowFile {
+    explicit RowFile(const char* file_name) : name(file_name) {}
+    std::string name;
+    std::ofstream out;
+    std::int64_t rows = -1;  // the header is not a row
+    std::int64_t bytes = 0;
+  };
+  std::ostream& Open(RowFile& file);
+  // Flushes a row just written (throws naming the file when it failed).
+  void Written(RowFile& file);
 
   std::filesystem::path dir_;
   bool progress_;
-  std::ofstream timeseries_, iterations_, trajectory_;
+  bool failed_ = false;
+  RowFile timeseries_{"timeseries.csv"}, iterations_{"iterations.csv"}, trajectory_{"trajectory.tum"};
   std::chrono::steady_clock::time_point last_progress_{};
 };
 

@@ -1,0 +1,74 @@
+// What a run directory promises (docs/reliability.md): nothing in it claims more than it holds.
+// A write that fails ends the run as an error naming the file; a directory another run is
+// writing, or one that holds a finished run, is not written over without --force.
+#include <fcntl.h>
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "cli_support.h"
+#include "mavex/experiments/sweep.h"
+
+namespace {
+
+using ::testing::HasSubstr;
+using namespace mavex_test;
+
+// The disk fills mid-run: `ulimit -f` (512-byte blocks in Debian's sh) lets the files grow to
+// 16 KiB, then every write past it fails (EFBIG). The run ends `error`, exit 3, naming the file;
+// its summary vouches only for the rows written whole, and a sweep or report takes it for no
+// result.
+TEST(CliReliability, ADiskThatFillsMidRunEndsItAsAnErrorNamingTheFile) {
+  const fs::path dir = FreshDir("disk_full");
+  const Outcome o = Shell("ulimit -f 32; MAVEX_PLUGIN_PATH= " MAVEX_EXE " run " + kSmallRun + " --out " + dir.string());
+  EXPECT_EQ(o.code, 3) << o.output;
+  EXPECT_THAT(o.output, HasSubstr(": cannot write (File too large)"));
+  const nlohmann::json s = ReadJson(dir / "summary.json");
+  EXPECT_EQ(s["termination"], "error");
+  EXPECT_THAT(s["termination_detail"].get<std::string>(), HasSubstr("cannot write (File too large)"));
+  EXPECT_EQ(mavex::experiments::StateOf(dir), mavex::experiments::RunState::kFailed);
+  for (const char* name : {"timeseries.csv", "trajectory.tum", "iterations.csv"}) {
+    const std::int64_t rows = s["files"][name]["rows"];
+    EXPECT_LE(rows + 1, static_cast<std::int64_t>(Lines(dir / name).size())) << name;
+    EXPECT_LE(s["files"][name]["bytes"].get<std::int64_t>(), static_cast<std::int64_t>(fs::file_size(dir / name)));
+  }
+  const Outcome report = Mavex("report " + dir.string() + " --out " + FreshDir("disk_full_report").string());
+  EXPECT_NE(report.code, 0);
+  EXPECT_THAT(report.output, HasSubstr("failed"));
+}
+
+TEST(CliReliability, AFinishedRunIsReplacedOnlyWithForce) {
+  const fs::path dir = FreshDir("force");
+  ASSERT_EQ(Mavex("run " + kSmallRun + " --set mission.max_time_s=2 --out " + dir.string()).code, 0);
+  const std::string before = ReadJson(dir / "summary.json").dump();
+  const Outcome again = Mavex("run " + kSmallRun + " --set mission.max_time_s=3 --out " + dir.string());
+  EXPECT_EQ(again.code, 2) << again.output;
+  EXPECT_THAT(again.output, HasSubstr(dir.string() + " holds a finished run (summary.json)"));
+  EXPECT_THAT(again.output, HasSubstr("--force"));
+  EXPECT_EQ(ReadJson(dir / "summary.json").dump(), before);  // nothing written over
+  const Outcome forced = Mavex("run " + kSmallRun + " --set mission.max_time_s=3 --out " + dir.string() + " --force");
+  ASSERT_EQ(forced.code, 0) << forced.output;
+  EXPECT_DOUBLE_EQ(ReadJson(dir / "summary.json")["sim_time_s"].get<double>(), 3.0);
+}
+
+// Two runs into one --out: the second is refused while the first holds the directory's lock
+// (the test holds it as a run would).
+TEST(CliReliability, ARunDirectoryAnotherRunIsWritingIsRefused) {
+  const fs::path dir = FreshDir("locked");
+  fs::create_directories(dir);
+  const int fd = ::open((dir / ".lock").c_str(), O_RDWR | O_CREAT, 0644);
+  ASSERT_GE(fd, 0);
+  ASSERT_EQ(::flock(fd, LOCK_EX | LOCK_NB), 0);
+  const Outcome o = Mavex("run " + kSmallRun + " --set mission.max_time_s=2 --out " + dir.string());
+  ::close(fd);
+  EXPECT_EQ(o.code, 2) << o.output;
+  EXPECT_THAT(o.output, HasSubstr("another mavex run is writing this run directory"));
+  EXPECT_FALSE(fs::exists(dir / "timeseries.csv"));
+  EXPECT_EQ(Mavex("run " + kSmallRun + " --set mission.max_time_s=2 --out " + dir.string()).code, 0);
+}
+
+}  // namespace
