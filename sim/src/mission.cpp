@@ -65,8 +65,7 @@ class Mission {
   void Run(const Pose& start) {
     wall_start_ = Clock::now();
     vehicle_.Reset(start);
-    const double free_radius =
-        config_.start_free_radius_m.value_or(2.0 * vehicle_.specs().safety_radius_m + 2.0 * map_.specs().resolution_m);
+    const double free_radius = StartFreeRadiusM(experiment_, parts_);
     if (free_radius > 0.0) {
       map_.MarkFree(start.position_W, free_radius);
       if (replay_) replay_->Touch(Aabb{start.position_W.array() - free_radius, start.position_W.array() + free_radius});

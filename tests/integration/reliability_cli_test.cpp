@@ -71,4 +71,23 @@ TEST(CliReliability, ARunDirectoryAnotherRunIsWritingIsRefused) {
   EXPECT_EQ(Mavex("run " + kSmallRun + " --set mission.max_time_s=2 --out " + dir.string()).code, 0);
 }
 
+// A free sphere that would free walls, or a safety radius that blows it up (2 x 100 m at 0.2 m
+// voxels: 4.4 GB after 10 minutes), is a config error naming the setting, before anything runs.
+TEST(CliReliability, AStartSphereThatWouldFreeSolidSpaceIsRefused) {
+  const fs::path dir = FreshDir("free_sphere");
+  Outcome o = Mavex("run " + kSmallRun + " --set mission.start_free_radius_m=10 --out " + dir.string());
+  EXPECT_EQ(o.code, 2) << o.output;
+  EXPECT_THAT(o.output, HasSubstr("mission.start_free_radius_m"));
+  EXPECT_THAT(o.output, HasSubstr("10.0 m reaches past the nearest surface"));
+  EXPECT_FALSE(fs::exists(dir));
+  o = Mavex("run " + kSmallRun + " --set vehicle.safety_radius_m=100 --out " + dir.string());
+  EXPECT_EQ(o.code, 2) << o.output;
+  EXPECT_THAT(o.output, HasSubstr("vehicle.safety_radius_m"));
+  EXPECT_FALSE(fs::exists(dir));
+  // Within the clearance it is allowed.
+  o = Mavex("run " + kSmallRun + " --set mission.start_free_radius_m=0.5 --set mission.max_time_s=1 --out " +
+            dir.string());
+  EXPECT_EQ(o.code, 0) << o.output;
+}
+
 }  // namespace

@@ -50,11 +50,16 @@ void AssembleRun(const Experiment& experiment, const Registry& registry, Logger&
   parts.selector = registry.Create<GoalSelector>(selector.type, block_of(selector), context_for(selector));
 }
 
-ConfigError StartError(const ConfigDocument& document, const std::string& message) {
-  const YAML::Node node = Lookup(Lookup(document.root(), "mission"), "start");
+ConfigError StartError(const ConfigDocument& document, const std::string& message, const std::string& key) {
+  const YAML::Node node = Lookup(Lookup(document.root(), "mission"), key);
   const std::string where =
-      node ? document.source().Where("mission.start", node.Mark()) : document.source().file.string();
-  return ConfigError({Diagnostic{where, "mission.start", message}});
+      node ? document.source().Where("mission." + key, node.Mark()) : document.source().file.string();
+  return ConfigError({Diagnostic{where, "mission." + key, message}});
+}
+
+double StartFreeRadiusM(const Experiment& experiment, const AssembledRun& parts) {
+  return experiment.mission.start_free_radius_m.value_or(2.0 * parts.vehicle->specs().safety_radius_m +
+                                                         2.0 * parts.map->specs().resolution_m);
 }
 
 Pose CheckedStart(const Experiment& experiment, const AssembledRun& parts) {
@@ -63,6 +68,19 @@ Pose CheckedStart(const Experiment& experiment, const AssembledRun& parts) {
   const std::string problem =
       StartProblem(*parts.world.world, parts.bounds_W, start.position_W, parts.vehicle->specs().body_radius_m);
   if (!problem.empty()) throw StartError(experiment.document, problem);
+  const std::optional<double> free_m = experiment.mission.start_free_radius_m;
+  const double usual_m = 2.0 * parts.vehicle->specs().safety_radius_m + 2.0 * parts.map->specs().resolution_m;
+  if (free_m && *free_m > usual_m) {
+    const double clearance_m = parts.world.world->DistanceToSurface(start.position_W, *free_m);
+    if (clearance_m < *free_m) {
+      throw StartError(experiment.document,
+                       FormatNumber(*free_m) + " m reaches past the nearest surface, " + FormatNumber(clearance_m) +
+                           " m from the start: the map would mark solid space free and count it explored; at most " +
+                           FormatNumber(std::max(usual_m, clearance_m)) +
+                           " m here (the default, twice the safety radius + 2 voxels, is always allowed)",
+                       "start_free_radius_m");
+    }
+  }
   return start;
 }
 

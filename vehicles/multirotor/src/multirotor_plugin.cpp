@@ -6,6 +6,10 @@
 namespace mavex::multirotor {
 namespace {
 
+// A MAV's radii are well under this; larger ones only blow up the start's free sphere (twice the
+// safety radius) and every planner's collision checks.
+constexpr double kMaxRadiusM = 5.0;
+
 struct MultirotorConfig {
   double max_speed_mps = 1.5;
   double max_yaw_rate_radps = 0.75;
@@ -15,8 +19,9 @@ struct MultirotorConfig {
   void Visit(V& v) {
     v("max_speed_mps", max_speed_mps, "top speed v_max, m/s").Positive();
     v("max_yaw_rate_radps", max_yaw_rate_radps, "top yaw rate w_max, rad/s").Positive();
-    v("safety_radius_m", safety_radius_m, "clearance planners keep from obstacles, m").NonNegative();
-    v("body_radius_m", body_radius_m, "radius of the body for collision judging, m (<= safety_radius_m)").NonNegative();
+    v("safety_radius_m", safety_radius_m, "clearance planners keep from obstacles, m").Within(0.0, kMaxRadiusM);
+    v("body_radius_m", body_radius_m, "radius of the body for collision judging, m (<= safety_radius_m)")
+        .Within(0.0, kMaxRadiusM);
   }
   void Validate(Rules& rules) const {
     rules.Check(body_radius_m <= safety_radius_m, "body_radius_m",

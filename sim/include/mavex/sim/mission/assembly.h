@@ -38,10 +38,16 @@ struct AssembledRun {
 void AssembleRun(const Experiment& experiment, const Registry& registry, Logger& logger, AssembledRun& parts);
 
 /// mission.start as a pose; throws ConfigError (at mission.start) for a start outside the
-/// bounds, in a solid or nearer a surface than the vehicle's body radius.
+/// bounds, in a solid or nearer a surface than the vehicle's body radius, and (at
+/// mission.start_free_radius_m) for a free sphere set larger than its default that reaches past
+/// the nearest surface: it would mark solid space free and count it explored.
 Pose CheckedStart(const Experiment& experiment, const AssembledRun& parts);
 
-/// A ConfigError at mission.start of the experiment's file.
-ConfigError StartError(const ConfigDocument& document, const std::string& message);
+/// The radius of the sphere the map marks free around the start, m: mission.start_free_radius_m,
+/// else twice the safety radius + 2 voxels (so the safety sphere can leave the start).
+double StartFreeRadiusM(const Experiment& experiment, const AssembledRun& parts);
+
+/// A ConfigError at mission.KEY of the experiment's file.
+ConfigError StartError(const ConfigDocument& document, const std::string& message, const std::string& key = "start");
 
 }  // namespace mavex::sim
