@@ -15,6 +15,7 @@ add_library(mavex_core SHARED
   src/interfaces.cpp
   src/postconditions.cpp
   src/registry.cpp
+  src/elf_check.cpp
   src/stop_condition.cpp
   src/types.cpp
   src/version.cpp)

@@ -9,6 +9,7 @@
 #include <cstring>
 #include <set>
 
+#include "elf_check.h"
 #include "mavex/core/errors.h"
 #include "mavex/core/version.h"
 
@@ -56,6 +57,8 @@ void Registry::LoadLibrary(const fs::path& file) {
   const std::string name = file.string();
   std::error_code fs_error;
   if (!fs::is_regular_file(file, fs_error)) throw PluginLoadError(name + ": plugin library not found");
+  const std::string problem = elf::SharedObjectProblem(file);
+  if (!problem.empty()) throw PluginLoadError(name + ": not a shared library of this machine: " + problem);
 
   auto library = std::make_shared<boost::dll::shared_library>();
   boost::dll::fs::error_code error;
@@ -140,6 +143,13 @@ void Registry::LoadFolders(const std::vector<fs::path>& folders) {
   for (const fs::path& folder : folders) {
     std::error_code ec;
     if (!fs::is_directory(folder, ec)) continue;
+    if (elf::IsSystemLibraryFolder(folder)) {
+      failures.push_back(folder.string() +
+                         ": a system library folder (it holds libc.so.6), not a plugin folder: each of its libraries "
+                         "would be loaded and its code run; plugin folders hold mavex plugins only "
+                         "(lib/mavex/plugins of an install)");
+      continue;
+    }
     std::vector<fs::path> files;
     for (const auto& item : fs::directory_iterator(folder, ec)) {
       if (item.is_regular_file(ec) && item.path().extension() == ".so") files.push_back(item.path());

@@ -90,4 +90,15 @@ TEST(CliReliability, AStartSphereThatWouldFreeSolidSpaceIsRefused) {
   EXPECT_EQ(o.code, 0) << o.output;
 }
 
+// The reproduction: a plugin library cut short crashed every command (Bus error, 135).
+TEST(CliReliability, ATruncatedPluginLibraryIsAPluginErrorNotACrash) {
+  const fs::path dir = FreshDir("truncated_plugin");
+  fs::create_directories(dir);
+  const fs::path probe = fs::path(MAVEX_PROBE_DIR) / "probe_good" / "libprobe_good.so";
+  ASSERT_EQ(Shell("head -c 20000 " + probe.string() + " > " + (dir / "libx.so").string()).code, 0);
+  const Outcome o = Shell("MAVEX_PLUGIN_PATH=" + dir.string() + " " MAVEX_EXE " plugins");
+  EXPECT_EQ(o.code, 3) << o.output;
+  EXPECT_THAT(o.output, HasSubstr((dir / "libx.so").string() + ": not a shared library of this machine: truncated"));
+}
+
 }  // namespace

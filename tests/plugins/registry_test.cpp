@@ -7,6 +7,8 @@
 #include <gtest/gtest.h>
 
 #include <cstdlib>
+#include <fstream>
+#include <iterator>
 
 #include "mavex/core/utility.h"
 #include "mavex/core/version.h"
@@ -223,6 +225,44 @@ TEST(Registry, LoadFoldersLetsTheEarlierFolderWinAndReportsEveryFailure) {
   }
   ASSERT_EQ(registry.libraries().size(), 1u);
   EXPECT_EQ(registry.libraries()[0], a / "libprobe.so");
+}
+
+// A truncated copy of a plugin (a copy cut short, a full disk) used to crash every command with
+// SIGBUS once dlopen mapped pages past its end; a text file or another machine's library is named.
+TEST(Registry, RefusesFilesThatAreNotWholeSharedLibrariesOfThisMachineBeforeLoadingThem) {
+  const fs::path dir = fs::temp_directory_path() / "mavex_registry_elf";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::ifstream in(Probe("probe_good"), std::ios::binary);
+  const std::string whole((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::ofstream(dir / "libcut.so", std::ios::binary) << whole.substr(0, 20000);
+  std::ofstream(dir / "libtext.so") << "not a library\n";
+  std::string foreign = whole;
+  foreign[18] = 40;  // e_machine: ARM
+  std::ofstream(dir / "libarm.so", std::ios::binary) << foreign;
+  Registry registry;
+  EXPECT_THAT(LoadError(registry, dir / "libcut.so"),
+              HasSubstr("libcut.so: not a shared library of this machine: truncated: 20000 bytes"));
+  EXPECT_THAT(LoadError(registry, dir / "libtext.so"), HasSubstr("libtext.so: not a shared library of this machine: "
+                                                                 "not an ELF file"));
+  EXPECT_THAT(LoadError(registry, dir / "libarm.so"), HasSubstr("a shared object for another machine (e_machine 40"));
+  EXPECT_TRUE(registry.libraries().empty());
+}
+
+TEST(Registry, RefusesASystemLibraryFolderAsAPluginFolder) {
+  const fs::path dir = fs::temp_directory_path() / "mavex_registry_system";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  fs::copy_file(Probe("probe_good"), dir / "libprobe.so");
+  std::ofstream(dir / "libc.so.6") << "";
+  Registry registry;
+  try {
+    registry.LoadFolders({dir});
+    FAIL() << "a system library folder was searched";
+  } catch (const PluginLoadError& e) {
+    EXPECT_THAT(e.what(), HasSubstr(dir.string() + ": a system library folder (it holds libc.so.6)"));
+  }
+  EXPECT_TRUE(registry.libraries().empty());
 }
 
 TEST(Registry, SearchPathOrder) {
