@@ -17,7 +17,9 @@
 #include "mavex/core/version.h"
 #include "mavex/sim/catalog.h"
 #include "mavex/sim/experiment.h"
+#include "mavex/sim/ground_truth.h"
 #include "mavex/sim/mission.h"
+#include "mavex/sim/mission/assembly.h"
 
 namespace mavex::cli {
 namespace fs = std::filesystem;
@@ -36,6 +38,18 @@ Experiment LoadExperiment(const ConfigArgs& args, Registry& registry) {
     }
   }
   return experiment;
+}
+
+std::string PreflightCheck(const Experiment& experiment, const Registry& registry) {
+  StderrLogger logger(LogLevel::kWarning);
+  sim::AssembledRun parts;
+  sim::Preflight(experiment, registry, logger, parts);
+  const double r = sim::MetricsResolutionM(experiment, parts);
+  std::ostringstream line;
+  line << "world " << parts.world.file.name << " loaded (" << parts.world.world->mesh().triangles.size()
+       << " triangles), start clear, ground truth " << std::setprecision(3)
+       << sim::GroundTruthVoxels(parts.bounds_W, r) / 1e6 << " million voxels at " << FormatNumber(r) << " m";
+  return line.str();
 }
 
 namespace {
@@ -150,9 +164,10 @@ int Validate(const ValidateArgs& args) {
       if (!(out << yaml)) throw RuntimeError(args.effective + ": cannot write the effective config");
     }
   }
-  std::cerr << args.config.config.string() << ": valid (" << registry.List().size() << " plugins from "
-            << registry.libraries().size() << " libraries)\n";
   const std::vector<std::string> missing = experiment.MissingForRun();
+  const std::string checked = missing.empty() ? "; " + PreflightCheck(experiment, registry) : "";
+  std::cerr << args.config.config.string() << ": valid (" << registry.List().size() << " plugins from "
+            << registry.libraries().size() << " libraries" << checked << ")\n";
   if (!missing.empty()) {
     std::cerr << "note: `mavex run` also needs the blocks " << JoinNames(missing) << "\n";
   }

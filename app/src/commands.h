@@ -19,6 +19,11 @@ struct ConfigArgs {
 /// Checks the config, then that a named world is shipped (the core does not know the catalog).
 Experiment LoadExperiment(const ConfigArgs& args, Registry& registry);
 
+/// What a run checks before it writes anything (sim::Preflight: the world and its meshes load,
+/// the start, the ground truth's size), for an experiment with every block a run needs. Throws
+/// ConfigError; returns a line saying what was checked.
+std::string PreflightCheck(const Experiment& experiment, const Registry& registry);
+
 struct RunArgs {
   ConfigArgs config;
   std::string out_dir;  // --out; empty: output.dir of the config

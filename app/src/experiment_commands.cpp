@@ -8,6 +8,7 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <set>
 #include <sstream>
 
 #include "commands.h"
@@ -36,12 +37,17 @@ std::string Describe(const ex::RunSpec& run) {
 std::vector<std::string> ValidateRuns(const ex::Sweep& sweep, const std::vector<ex::RunSpec>& runs) {
   Registry registry;
   std::vector<std::string> effective;
+  std::set<std::string> preflown;  // the blocks the preflight reads, of each run checked
   for (const ex::RunSpec& run : runs) {
     try {
       const Experiment experiment = LoadExperiment(ConfigArgs{run.config, run.overrides, {}}, registry);
       const std::vector<std::string> missing = experiment.MissingForRun();
       if (!missing.empty())
         throw ConfigError("a run needs the blocks " + JoinNames(missing) + ", which the config does not give");
+      std::string key;
+      for (const char* block : {"world", "map", "sensor", "vehicle", "mission", "metrics"})
+        key += YAML::Dump(Lookup(experiment.document.root(), block)) + "\n---\n";
+      if (preflown.insert(key).second) PreflightCheck(experiment, registry);
       effective.push_back(experiment.EffectiveYaml(registry));
     } catch (const ConfigError& e) {
       throw ConfigError(sweep.file.string() + ": run '" + run.id + "' (" + Describe(run) + ") has a bad config:\n" +

@@ -55,6 +55,10 @@ bool IsEnclosed(const MeshWorld& world, const Eigen::Vector3d& p_W) {
   return !world.RayEscapes(p_W, kDown) && world.HorizontalHits(p_W) >= kEnclosedHits;
 }
 
+double GroundTruthVoxels(const Aabb& bounds_W, double resolution_m) {
+  return (bounds_W.Size() / resolution_m - Eigen::Vector3d::Constant(1e-9)).array().ceil().max(1.0).prod();
+}
+
 GroundTruth::GroundTruth(const MeshWorld& world, const GroundTruthOptions& options)
     : resolution_m_(options.resolution_m), origin_W_(options.bounds_W.min_W) {
   const TriangleMesh& mesh = world.mesh();
@@ -65,7 +69,7 @@ GroundTruth::GroundTruth(const MeshWorld& world, const GroundTruthOptions& optio
   }
   const Eigen::Vector3d cells =
       (bounds.Size() / resolution_m_ - Eigen::Vector3d::Constant(1e-9)).array().ceil().max(1.0);
-  if (cells.prod() > 2e9) {
+  if (GroundTruthVoxels(bounds, resolution_m_) > kMaxGroundTruthVoxels) {
     throw ConfigError("ground truth: " + std::to_string(static_cast<long long>(cells.prod())) + " voxels at " +
                       std::to_string(resolution_m_) + " m is too many; use a coarser metrics.resolution_m");
   }

@@ -346,7 +346,7 @@ Json Mission::Summary() const {
 // The ground truth of the run: the explorable set the start's flood fill reaches, which must
 // leave the vehicle room to move.
 GroundTruth JudgedTruth(const Experiment& experiment, const AssembledRun& parts, const Pose& start, Logger& logger) {
-  const double resolution = experiment.metrics.resolution_m.value_or(parts.map->specs().resolution_m);
+  const double resolution = MetricsResolutionM(experiment, parts);
   GroundTruth truth(*parts.world.world, GroundTruthOptions{resolution, parts.bounds_W, start.position_W,
                                                            experiment.metrics.explorable == "enclosed"});
   for (const std::string& warning : truth.warnings()) logger.Log(LogLevel::kWarning, warning);
@@ -397,8 +397,8 @@ Json RunMission(const Experiment& experiment, const Registry& registry, const Mi
   CheckReplaceable(options);
   StderrLogger logger(LogLevel::kWarning);
   AssembledRun parts;
-  AssembleRun(experiment, registry, logger, parts);
-  const Pose start = CheckedStart(experiment, parts);
+  const Pose start = Preflight(experiment, registry, logger, parts);
+  AssemblePlanning(experiment, registry, logger, parts);
   const GroundTruth truth = JudgedTruth(experiment, parts, start, logger);
 
   RunFiles files(options.run_dir, options.progress);

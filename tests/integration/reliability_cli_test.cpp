@@ -101,4 +101,40 @@ TEST(CliReliability, ATruncatedPluginLibraryIsAPluginErrorNotACrash) {
   EXPECT_THAT(o.output, HasSubstr((dir / "libx.so").string() + ": not a shared library of this machine: truncated"));
 }
 
+// `validate` (and a sweep's pre-check) checks what `run` will: the world file and its meshes,
+// the start, the ground truth's size. Each used to pass as valid, and the sweep ran and failed
+// every run (exit 3).
+TEST(CliReliability, ValidateAndASweepsPreCheckOpenTheWorld) {
+  const fs::path world =
+      Write("negative_box.yaml",
+            "format: mav-worlds/v1\nname: bad\nexploration_bounds_m: {min: [-3, -3, 0], max: [3, 3, 2]}\n"
+            "elements:\n  - {id: b, type: box, pose: [0, 0, 1, 0, 0, 0], size: [1, -1, 1]}\n");
+  const fs::path missing_mesh = Write(
+      "missing_mesh.yaml", "format: mav-worlds/v1\nname: bad\nelements:\n  - {id: m, type: mesh, file: nowhere.obj}\n");
+  for (const fs::path& bad : {world, missing_mesh}) {
+    const Outcome o = Mavex("validate " + kSmallRun + " --set world.file=" + bad.string());
+    EXPECT_EQ(o.code, 2) << bad << ": " << o.output;
+    EXPECT_THAT(o.output, HasSubstr(bad.filename().string())) << o.output;
+  }
+  Outcome o = Mavex("validate " + kSmallRun + " --set 'mission.start=[-2.95,0,1.2,0]'");
+  EXPECT_EQ(o.code, 2) << o.output;
+  EXPECT_THAT(o.output, HasSubstr("closer than vehicle.body_radius_m"));
+  o = Mavex("validate " + kSmallRun + " --set map.resolution_m=0.005");
+  EXPECT_EQ(o.code, 2) << o.output;
+  EXPECT_THAT(o.output, HasSubstr("map.resolution_m 0.005 m makes the ground truth"));
+  o = Mavex("validate " + kSmallRun);
+  EXPECT_EQ(o.code, 0) << o.output;
+  EXPECT_THAT(o.output, HasSubstr("world two_rooms loaded (108 triangles), start clear, ground truth"));
+  // A sweep with one such run runs nothing and exits 2.
+  const fs::path sweep =
+      Write("bad_world_sweep.yaml", "name: bad_world\nbase: " + kSmallRun + "\naxes:\n  world.file: [" +
+                                        fs::path(MAVEX_SOURCE_DIR "/tests/data/worlds/two_rooms.yaml").string() + ", " +
+                                        world.string() + "]\n");
+  const fs::path out = FreshDir("bad_world_sweep");
+  o = Mavex("sweep " + sweep.string() + " --out " + out.string());
+  EXPECT_EQ(o.code, 2) << o.output;
+  EXPECT_THAT(o.output, HasSubstr("negative_box.yaml"));
+  EXPECT_FALSE(fs::exists(out / "runs"));
+}
+
 }  // namespace

@@ -1,10 +1,43 @@
 #include "mavex/sim/mission/assembly.h"
 
 #include "mavex/core/errors.h"
+#include "mavex/sim/ground_truth.h"
 
 namespace mavex::sim {
 
-void AssembleRun(const Experiment& experiment, const Registry& registry, Logger& logger, AssembledRun& parts) {
+namespace {
+
+Context ContextFor(const Experiment& experiment, const AssembledRun& parts, const PluginBlock& block, Logger& logger) {
+  Context context;
+  context.block = block.key_path;
+  context.seed = static_cast<std::uint64_t>(experiment.seed);
+  context.logger = &logger;
+  context.map_ptr = parts.map.get();
+  context.sensor_ptr = parts.sensor.get();
+  context.vehicle_ptr = parts.vehicle.get();
+  context.path_planner_ptr = parts.planner.get();
+  context.utilities_ptr = &parts.utilities;
+  context.exploration_bounds_W = parts.bounds_W;
+  context.sampling_min_z_m = parts.sampling_min_z_m;
+  context.sampling_max_z_m = parts.sampling_max_z_m;
+  return context;
+}
+
+ConfigBlock BlockOf(const Experiment& experiment, const PluginBlock& block) {
+  return ConfigBlock{block.node, block.key_path, &experiment.document.source(), {"type"}};
+}
+
+template <class T>
+Handle<T> Create(const Experiment& experiment, const Registry& registry, const AssembledRun& parts,
+                 const PluginBlock& block, Logger& logger, const World* world = nullptr) {
+  Context context = ContextFor(experiment, parts, block, logger);
+  context.world_ptr = world;
+  return registry.Create<T>(block.type, BlockOf(experiment, block), context);
+}
+
+}  // namespace
+
+void AssembleBody(const Experiment& experiment, const Registry& registry, Logger& logger, AssembledRun& parts) {
   parts.world = LoadWorld(*experiment.world, &experiment.document);
   parts.bounds_W = parts.world.bounds_W;
   parts.sampling_min_z_m = parts.bounds_W.min_W.z();
@@ -13,41 +46,27 @@ void AssembleRun(const Experiment& experiment, const Registry& registry, Logger&
     parts.sampling_min_z_m = (*experiment.mission.sampling_z_m)[0];
     parts.sampling_max_z_m = (*experiment.mission.sampling_z_m)[1];
   }
-  const ConfigSource& source = experiment.document.source();
-  auto context_for = [&](const PluginBlock& block) {
-    Context context;
-    context.block = block.key_path;
-    context.seed = static_cast<std::uint64_t>(experiment.seed);
-    context.logger = &logger;
-    context.map_ptr = parts.map.get();
-    context.sensor_ptr = parts.sensor.get();
-    context.vehicle_ptr = parts.vehicle.get();
-    context.path_planner_ptr = parts.planner.get();
-    context.utilities_ptr = &parts.utilities;
-    context.exploration_bounds_W = parts.bounds_W;
-    context.sampling_min_z_m = parts.sampling_min_z_m;
-    context.sampling_max_z_m = parts.sampling_max_z_m;
-    return context;
-  };
-  auto block_of = [&](const PluginBlock& block) { return ConfigBlock{block.node, block.key_path, &source, {"type"}}; };
-  const PluginBlock& map = experiment.plugins.at(Role::kMap);
-  parts.map = registry.Create<Map>(map.type, block_of(map), context_for(map));
-  const PluginBlock& sensor = experiment.plugins.at(Role::kSensor);
-  Context sensor_context = context_for(sensor);
-  sensor_context.world_ptr = parts.world.world.get();  // the only part that sees the ground truth
-  parts.sensor = registry.Create<Sensor>(sensor.type, block_of(sensor), sensor_context);
-  const PluginBlock& vehicle = experiment.plugins.at(Role::kVehicle);
-  parts.vehicle = registry.Create<Vehicle>(vehicle.type, block_of(vehicle), context_for(vehicle));
+  parts.map = Create<Map>(experiment, registry, parts, experiment.plugins.at(Role::kMap), logger);
+  // The sensor is the only part that sees the ground truth.
+  parts.sensor = Create<Sensor>(experiment, registry, parts, experiment.plugins.at(Role::kSensor), logger,
+                                parts.world.world.get());
+  parts.vehicle = Create<Vehicle>(experiment, registry, parts, experiment.plugins.at(Role::kVehicle), logger);
+}
+
+void AssembleRun(const Experiment& experiment, const Registry& registry, Logger& logger, AssembledRun& parts) {
+  AssembleBody(experiment, registry, logger, parts);
+  AssemblePlanning(experiment, registry, logger, parts);
+}
+
+void AssemblePlanning(const Experiment& experiment, const Registry& registry, Logger& logger, AssembledRun& parts) {
   for (const PluginBlock& utility : experiment.utilities) {
-    parts.utility_handles.push_back(registry.Create<Utility>(utility.type, block_of(utility), context_for(utility)));
+    parts.utility_handles.push_back(Create<Utility>(experiment, registry, parts, utility, logger));
     parts.utilities[utility.key_path.substr(utility.key_path.find('.') + 1)] = parts.utility_handles.back().get();
   }
-  if (const auto planner = experiment.plugins.find(Role::kPathPlanner); planner != experiment.plugins.end()) {
-    parts.planner =
-        registry.Create<PathPlanner>(planner->second.type, block_of(planner->second), context_for(planner->second));
-  }
-  const PluginBlock& selector = experiment.plugins.at(Role::kGoalSelector);
-  parts.selector = registry.Create<GoalSelector>(selector.type, block_of(selector), context_for(selector));
+  if (const auto planner = experiment.plugins.find(Role::kPathPlanner); planner != experiment.plugins.end())
+    parts.planner = Create<PathPlanner>(experiment, registry, parts, planner->second, logger);
+  parts.selector =
+      Create<GoalSelector>(experiment, registry, parts, experiment.plugins.at(Role::kGoalSelector), logger);
 }
 
 ConfigError StartError(const ConfigDocument& document, const std::string& message, const std::string& key) {
@@ -80,6 +99,26 @@ Pose CheckedStart(const Experiment& experiment, const AssembledRun& parts) {
                            " m here (the default, twice the safety radius + 2 voxels, is always allowed)",
                        "start_free_radius_m");
     }
+  }
+  return start;
+}
+
+double MetricsResolutionM(const Experiment& experiment, const AssembledRun& parts) {
+  return experiment.metrics.resolution_m.value_or(parts.map->specs().resolution_m);
+}
+
+Pose Preflight(const Experiment& experiment, const Registry& registry, Logger& logger, AssembledRun& parts) {
+  AssembleBody(experiment, registry, logger, parts);
+  const Pose start = CheckedStart(experiment, parts);
+  const double resolution_m = MetricsResolutionM(experiment, parts);
+  const double voxels = GroundTruthVoxels(parts.bounds_W, resolution_m);
+  if (voxels > kMaxGroundTruthVoxels) {
+    const std::string key = experiment.metrics.resolution_m ? "metrics.resolution_m" : "map.resolution_m";
+    throw ConfigError(experiment.document.source().file.string() + ": " + key + " " + FormatNumber(resolution_m) +
+                      " m makes the ground truth " + FormatNumber(voxels / 1e6) + " million voxels over the bounds (" +
+                      FormatNumber(parts.bounds_W.VolumeM3()) + " m^3), above its limit of " +
+                      FormatNumber(kMaxGroundTruthVoxels / 1e6) +
+                      " million; use a coarser metrics.resolution_m (the map may stay finer) or smaller bounds");
   }
   return start;
 }

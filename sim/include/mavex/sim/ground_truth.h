@@ -20,6 +20,12 @@ namespace mavex::sim {
 bool TriangleBoxOverlap(const Eigen::Vector3d& centre, const Eigen::Vector3d& half, const Eigen::Vector3d& a,
                         const Eigen::Vector3d& b, const Eigen::Vector3d& c);
 
+/// The ground truth's grid is refused above this many voxels (a byte each for the labels, more
+/// for the flood fill and the faces: about 1 GB of memory and a minute of building at the limit).
+inline constexpr double kMaxGroundTruthVoxels = 400e6;
+/// The voxels of the grid over `bounds_W` at `resolution_m` (each axis rounded up).
+double GroundTruthVoxels(const Aabb& bounds_W, double resolution_m);
+
 struct GroundTruthOptions {
   double resolution_m = 0.1;                          // metrics.resolution_m
   Aabb bounds_W;                                      // exploration bounds; the grid covers them from bounds.min

@@ -32,6 +32,11 @@ struct AssembledRun {
   Handle<GoalSelector> selector;
 };
 
+/// AssembleRun in two steps: the world, map, sensor and vehicle (the body), then the
+/// utilities, path planner and goal selector (the planning parts, which see the body).
+void AssembleBody(const Experiment& experiment, const Registry& registry, Logger& logger, AssembledRun& parts);
+void AssemblePlanning(const Experiment& experiment, const Registry& registry, Logger& logger, AssembledRun& parts);
+
 /// Loads the world and creates every plugin of the experiment into `parts` (each sees in its
 /// Context what was built before it; only the sensor sees the world). Errors are those of
 /// LoadWorld and Registry::Create (a plugin's, naming its block).
@@ -42,6 +47,15 @@ void AssembleRun(const Experiment& experiment, const Registry& registry, Logger&
 /// mission.start_free_radius_m) for a free sphere set larger than its default that reaches past
 /// the nearest surface: it would mark solid space free and count it explored.
 Pose CheckedStart(const Experiment& experiment, const AssembledRun& parts);
+
+/// What a run checks before it writes anything, and `mavex validate` and a sweep's pre-check
+/// with it: the world loads (its file and meshes), the start passes CheckedStart, and the ground
+/// truth's grid fits kMaxGroundTruthVoxels. Builds the world, map, sensor and vehicle
+/// (AssembleBody) into `parts`; throws ConfigError naming the setting. Returns the start.
+Pose Preflight(const Experiment& experiment, const Registry& registry, Logger& logger, AssembledRun& parts);
+
+/// The ground truth's resolution: metrics.resolution_m, else the map's.
+double MetricsResolutionM(const Experiment& experiment, const AssembledRun& parts);
 
 /// The radius of the sphere the map marks free around the start, m: mission.start_free_radius_m,
 /// else twice the safety radius + 2 voxels (so the safety sphere can leave the start).
