@@ -197,28 +197,47 @@ Eigen::Vector3d GroundTruth::Centre(const Eigen::Vector3i& index) const {
   return origin_W_ + (index.cast<double>().array() + 0.5).matrix() * resolution_m_;
 }
 
-std::int64_t GroundTruth::CountExplored(const Map& map) const {
+template <class F>
+void GroundTruth::VisitExplorable(const Map& map, const F& f) const {
   constexpr std::size_t kBatch = 4096;
   std::vector<Eigen::Vector3d> centres;
+  std::vector<std::uint8_t> labels;
   std::vector<VoxelState> states(kBatch);
   centres.reserve(kBatch);
-  std::int64_t known = 0;
   auto flush = [&] {
     map.States(centres.data(), centres.size(), states.data());
-    for (std::size_t i = 0; i < centres.size(); ++i) known += states[i] != VoxelState::kUnknown;
+    for (std::size_t i = 0; i < centres.size(); ++i) f(labels[i], states[i]);
     centres.clear();
+    labels.clear();
   };
   for (int z = 0; z < dims_.z(); ++z) {
     for (int y = 0; y < dims_.y(); ++y) {
       for (int x = 0; x < dims_.x(); ++x) {
-        if (!(labels_[Linear({x, y, z})] & kReached)) continue;
+        const std::uint8_t label = labels_[Linear({x, y, z})];
+        if (!(label & kReached)) continue;
         centres.push_back(Centre({x, y, z}));
+        labels.push_back(label);
         if (centres.size() == kBatch) flush();
       }
     }
   }
   flush();
+}
+
+std::int64_t GroundTruth::CountExplored(const Map& map) const {
+  std::int64_t known = 0;
+  VisitExplorable(map, [&](std::uint8_t, VoxelState state) { known += state != VoxelState::kUnknown; });
   return known;
+}
+
+GroundTruth::MapErrors GroundTruth::CountMapErrors(const Map& map) const {
+  MapErrors errors;
+  VisitExplorable(map, [&](std::uint8_t label, VoxelState state) {
+    const bool solid = label & kOccupied;
+    errors.false_free += solid && state == VoxelState::kFree;
+    errors.false_occupied += !solid && state == VoxelState::kOccupied;
+  });
+  return errors;
 }
 
 bool ExplorableSpaceHolds(const GroundTruth& truth, const MeshWorld& world, double radius_m) {

@@ -328,6 +328,9 @@ Json Mission::Summary() const {
   s["explorable_voxels"] = truth.explorable_voxels();
   s["explored_voxels"] = judge_.explored_voxels();
   s["explored_voxels_recount"] = judge_.Recount(map_);
+  const GroundTruth::MapErrors wrong = truth.CountMapErrors(map_);
+  s["false_free_voxels"] = wrong.false_free;          // explorable and solid, held free
+  s["false_occupied_voxels"] = wrong.false_occupied;  // explorable and free, held occupied
   s["collision_events"] = clearance.events();
   s["blacklisted_blocks"] = ledger_.blacklist().size();
   s["frontier_blocks_left"] = UsableFrontierBlocks(map_, config_.min_frontier_voxels, ledger_.blacklist()).size();

@@ -9,6 +9,9 @@
 
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "cli_support.h"
 #include "mavex/experiments/sweep.h"
@@ -135,6 +138,31 @@ TEST(CliReliability, ValidateAndASweepsPreCheckOpenTheWorld) {
   EXPECT_EQ(o.code, 2) << o.output;
   EXPECT_THAT(o.output, HasSubstr("negative_box.yaml"));
   EXPECT_FALSE(fs::exists(out / "runs"));
+}
+
+// In-range values that gave misleading results: each is refused naming the setting, or warned of.
+TEST(CliReliability, SensorValuesThatMisleadAreRefusedOrWarnedOf) {
+  const std::vector<std::pair<std::string, std::string>> refused = {
+      {"sensor.rate_hz=1e-9", "sensor.rate_hz: expected a number in [0.1, 1000]"},  // reported 1e9 s simulated
+      {"sensor.fx_px=1e-300 --set sensor.fy_px=1", "sensor.fx_px: gives a field of view of 180.0 deg"},
+      {"sensor.width_px=16384 --set sensor.height_px=16384", "at most 16.777216 million (4096 x 4096)"},  // bad_alloc
+      {"mission.max_time_s=1e9", "makes 5e+09 frames; a run needs at least 1 and at most 10.0 million"},
+  };
+  for (const auto& [set, says] : refused) {
+    const Outcome o = Mavex("validate " + kSmallRun + " --set " + set);
+    EXPECT_EQ(o.code, 2) << set << ": " << o.output;
+    EXPECT_THAT(o.output, HasSubstr(says)) << set;
+  }
+  // A 1 x 1 camera "explored" 100 % faster than a 64 x 48 one: projective integration freed walls.
+  const fs::path coarse = FreshDir("one_pixel"), fine = FreshDir("one_pixel_anchor");
+  const Outcome o =
+      Mavex("run " + kSmallRun + " --set sensor.width_px=1 --set sensor.height_px=1 --out " + coarse.string());
+  ASSERT_EQ(o.code, 0) << o.output;
+  EXPECT_THAT(o.output, HasSubstr("warning: sensor: a pixel at the image centre spans"));
+  ASSERT_EQ(Mavex("run " + kSmallRun + " --out " + fine.string()).code, 0);
+  const nlohmann::json a = ReadJson(fine / "summary.json"), b = ReadJson(coarse / "summary.json");
+  EXPECT_GT(b["false_free_voxels"].get<double>(), 2.0 * a["false_free_voxels"].get<double>());
+  EXPECT_GT(b["false_occupied_voxels"].get<double>(), a["false_occupied_voxels"].get<double>());
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 #include <optional>
 #include <random>
 #include <thread>
+#include <tuple>
 
 #include "mavex/core/plugin.h"
 #include "mavex/core/sensor.h"
@@ -12,6 +13,8 @@ namespace mavex::depth_camera {
 namespace {
 
 constexpr double kDegToRad = M_PI / 180.0;
+
+constexpr double kMaxPixels = 4096.0 * 4096.0;
 
 struct DepthCameraConfig {
   int width_px = 640;
@@ -39,7 +42,7 @@ struct DepthCameraConfig {
     v("fy_px", fy_px, "focal length along y, pixels (with fx_px)").Positive();
     v("min_range_m", min_range_m, "closest valid depth, m").NonNegative();
     v("range_m", range_m, "farthest valid depth (max range), m").Positive();
-    v("rate_hz", rate_hz, "frames per simulated second").Positive();
+    v("rate_hz", rate_hz, "frames per simulated second").Within(0.1, 1000.0);
     v("offset_m", offset_m, "camera position on the body [x forward, y left, z up], m");
     v("pitch_deg", pitch_deg, "camera tilt about the body y axis, deg (positive looks down)").Within(-90.0, 90.0);
     v("noise_stddev_per_m", noise_stddev_per_m, "depth noise: Gaussian with stddev = this * depth").NonNegative();
@@ -50,6 +53,20 @@ struct DepthCameraConfig {
     rules.Check(min_range_m < range_m, "min_range_m", "must be below range_m (" + FormatNumber(range_m) + ")");
     rules.Check(fx_px.has_value() == fy_px.has_value(), fx_px ? "fy_px" : "fx_px", "give fx_px and fy_px together");
     rules.Check(!(fx_px && vfov_deg), "vfov_deg", "give either the focal lengths or vfov_deg, not both");
+    // Every buffer of a frame holds a float or more a pixel (a 16384 x 16384 camera ended in a bare
+    // std::bad_alloc).
+    rules.Check(static_cast<double>(width_px) * height_px <= kMaxPixels, "width_px",
+                "width_px x height_px is " + FormatNumber(static_cast<double>(width_px) * height_px / 1e6) +
+                    " million pixels; at most " + FormatNumber(kMaxPixels / 1e6) + " million (4096 x 4096)");
+    // Focal lengths must give the fields of view the FOV settings allow (fx_px 1e-300 gave 180 deg).
+    for (const auto& [key, focal, pixels] :
+         {std::tuple{"fx_px", fx_px, width_px}, std::tuple{"fy_px", fy_px, height_px}}) {
+      if (!focal) continue;
+      const double fov_deg = 2.0 * std::atan(0.5 * pixels / *focal) / kDegToRad;
+      rules.Check(
+          fov_deg >= 1.0 && fov_deg <= 179.0, key,
+          "gives a field of view of " + FormatNumber(fov_deg) + " deg over the image; it must be within [1, 179]");
+    }
   }
 };
 

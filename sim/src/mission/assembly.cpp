@@ -5,6 +5,9 @@
 
 namespace mavex::sim {
 
+// A run is refused above this many frames (1000 Hz for almost 3 hours).
+constexpr double kMaxFrames = 10e6;
+
 namespace {
 
 Context ContextFor(const Experiment& experiment, const AssembledRun& parts, const PluginBlock& block, Logger& logger) {
@@ -119,6 +122,24 @@ Pose Preflight(const Experiment& experiment, const Registry& registry, Logger& l
                       FormatNumber(parts.bounds_W.VolumeM3()) + " m^3), above its limit of " +
                       FormatNumber(kMaxGroundTruthVoxels / 1e6) +
                       " million; use a coarser metrics.resolution_m (the map may stay finer) or smaller bounds");
+  }
+  // Frames: the run's length and every per-frame file grow with them.
+  const double rate_hz = parts.sensor->specs().rate_hz, max_time_s = experiment.mission.max_time_s;
+  if (max_time_s * rate_hz > kMaxFrames || 1.0 / rate_hz > max_time_s) {
+    throw ConfigError(experiment.document.source().file.string() + ": mission.max_time_s " + FormatNumber(max_time_s) +
+                      " s at sensor.rate_hz " + FormatNumber(rate_hz) + " makes " + FormatNumber(max_time_s * rate_hz) +
+                      " frames; a run needs at least 1 and at most " + FormatNumber(kMaxFrames / 1e6) + " million");
+  }
+  // A camera too coarse for the map: neighbouring rays pass more than a voxel apart at range.
+  const double pixel_m = parts.sensor->specs().max_range_m / parts.sensor->specs().intrinsics.fx_px;
+  const double map_m = parts.map->specs().resolution_m;
+  if (pixel_m > map_m) {
+    logger.Log(LogLevel::kWarning,
+               "sensor: a pixel at the image centre spans " + FormatNumber(pixel_m) + " m at the camera's range (" +
+                   FormatNumber(parts.sensor->specs().max_range_m) + " m), more than map.resolution_m (" +
+                   FormatNumber(map_m) +
+                   " m): voxels between neighbouring rays are missed, and projective integration may hold solid "
+                   "voxels free (summary.json false_free_voxels); use more pixels, a shorter range or coarser voxels");
   }
   return start;
 }

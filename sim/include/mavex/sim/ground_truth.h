@@ -83,6 +83,15 @@ class GroundTruth {
   /// Explorable voxels whose centre is known (free or occupied) in `map`: DESIGN §6 "explored".
   std::int64_t CountExplored(const Map& map) const;
 
+  /// The explorable voxels `map` holds against the world at their centres: free where the world
+  /// is solid (GT-occupied: a triangle meets the cube), occupied where it is free. A few of
+  /// either come of a surface through a voxel's corner; many false free voxels mean a map that
+  /// "explores" by freeing walls (a sensor too coarse for the resolution).
+  struct MapErrors {
+    std::int64_t false_free = 0, false_occupied = 0;
+  };
+  MapErrors CountMapErrors(const Map& map) const;
+
   struct Timings {
     double occupied_ms = 0.0, explorable_ms = 0.0, faces_ms = 0.0;
   };
@@ -96,6 +105,9 @@ class GroundTruth {
     return (static_cast<std::size_t>(i.z()) * dims_.y() + i.y()) * dims_.x() + i.x();
   }
   bool Inside(const Eigen::Vector3i& i) const { return (i.array() >= 0).all() && (i.array() < dims_.array()).all(); }
+  // f(label, state) for every explorable voxel, with the map's state at its centre.
+  template <class F>
+  void VisitExplorable(const Map& map, const F& f) const;
 
   double resolution_m_;
   Eigen::Vector3d origin_W_;
