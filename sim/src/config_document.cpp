@@ -32,12 +32,23 @@ std::string DropOldPluginKeys(YAML::Node& block, const std::string& block_path, 
   return "dropped " + block_path + "'s keys of '" + old_type.Scalar() + "' (" + JoinNames(dropped) + ")";
 }
 
-// yaml-cpp 0.7 keeps the first of two equal keys silently: find them ourselves.
+// Limits of what a config (or world) file may hold: its size, and the nodes it expands to. YAML
+// aliases share nodes, so 460 bytes of nested anchors expand to a billion (18.6 s before these).
+constexpr std::uintmax_t kMaxFileBytes = 4u << 20;
+constexpr std::int64_t kMaxNodes = 1'000'000;
+
+// yaml-cpp 0.7 keeps the first of two equal keys silently: find them ourselves. Counts the nodes
+// walked (aliases expanded) and throws ConfigError past kMaxNodes.
 void CheckDuplicateKeys(const YAML::Node& node, const std::string& path, const ConfigSource& source,
-                        Diagnostics& diagnostics) {
+                        Diagnostics& diagnostics, std::int64_t& nodes) {
+  if (++nodes > kMaxNodes) {
+    throw ConfigError({Diagnostic{source.Where(path, node.Mark()), path,
+                                  "the file expands to more than " + std::to_string(kMaxNodes) +
+                                      " YAML nodes (through aliases?); a config or world file holds fewer"}});
+  }
   if (node.IsSequence()) {
     for (std::size_t i = 0; i < node.size(); ++i) {
-      CheckDuplicateKeys(node[i], path + "[" + std::to_string(i) + "]", source, diagnostics);
+      CheckDuplicateKeys(node[i], path + "[" + std::to_string(i) + "]", source, diagnostics, nodes);
     }
     return;
   }
@@ -57,7 +68,7 @@ void CheckDuplicateKeys(const YAML::Node& node, const std::string& path, const C
                       "duplicate key '" + key + "' (first at line " + std::to_string(it->second.line + 1) +
                           "); remove one of them");
     }
-    CheckDuplicateKeys(item.second, key_path, source, diagnostics);
+    CheckDuplicateKeys(item.second, key_path, source, diagnostics, nodes);
   }
 }
 
@@ -66,6 +77,10 @@ std::string ReadFile(const fs::path& file) {
   if (!fs::exists(file, ec)) throw ConfigError(file.string() + ": cannot read the config file (no such file)");
   if (!fs::is_regular_file(file, ec))
     throw ConfigError(file.string() + ": cannot read the config file (not a regular file)");
+  if (fs::file_size(file, ec) > kMaxFileBytes)
+    throw ConfigError(file.string() + ": " + std::to_string(fs::file_size(file, ec)) +
+                      " bytes; a config or world file " + "holds at most " + std::to_string(kMaxFileBytes >> 20) +
+                      " MiB (meshes go in mesh files)");
   std::ifstream in(file, std::ios::binary);
   if (!in) throw ConfigError(file.string() + ": cannot read the config file (permission denied?)");
   std::ostringstream text;
@@ -92,7 +107,14 @@ ConfigDocument ConfigDocument::Parse(const std::string& yaml, const std::string&
   document.base_dir_ = fs::current_path();
   Diagnostics diagnostics;
   try {
-    document.root_ = YAML::Load(yaml);
+    const std::vector<YAML::Node> documents = YAML::LoadAll(yaml);
+    if (documents.size() > 1) {
+      diagnostics.Add(document.source_.Where("", documents[1].Mark()), "",
+                      "a second YAML document ('---'): a config or world file is one document, and the rest would "
+                      "be ignored");
+      diagnostics.ThrowIfAny();
+    }
+    document.root_ = documents.empty() ? YAML::Node() : documents.front();
   } catch (const YAML::ParserException& e) {
     diagnostics.Add(document.source_.Where("", e.mark), "", "YAML syntax error: " + e.msg);
     diagnostics.ThrowIfAny();
@@ -105,7 +127,8 @@ ConfigDocument ConfigDocument::Parse(const std::string& yaml, const std::string&
         "the config must be a map of blocks (seed, world, map, ...), got '" + NodeText(document.root_) + "'");
     diagnostics.ThrowIfAny();
   }
-  CheckDuplicateKeys(document.root_, "", document.source_, document.problems_);
+  std::int64_t nodes = 0;
+  CheckDuplicateKeys(document.root_, "", document.source_, document.problems_, nodes);
   document.ApplyUnsets(unsets);
   document.ApplyOverrides(overrides);
   return document;

@@ -37,6 +37,40 @@ TEST(ConfigDocument, RejectsARootThatIsNotAMap) {
   EXPECT_THROW(ConfigDocument::Parse("- a\n- b\n", "exp.yaml"), ConfigError);
 }
 
+std::string ParseError(const std::string& yaml) {
+  try {
+    ConfigDocument::Parse(yaml, "exp.yaml");
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// 570 bytes of nested anchors expand to 10^10 nodes: walking them took 18.6 s and more.
+TEST(ConfigDocument, StopsAtAMillionNodesOfExpandedAliases) {
+  std::string yaml = "a0: &a0 [x, x, x, x, x, x, x, x, x, x]\n";
+  for (int i = 1; i < 10; ++i) {
+    yaml += "a" + std::to_string(i) + ": &a" + std::to_string(i) + " [";
+    for (int k = 0; k < 10; ++k) yaml += (k ? ", *a" : "*a") + std::to_string(i - 1);
+    yaml += "]\n";
+  }
+  EXPECT_THAT(ParseError(yaml), HasSubstr("expands to more than 1000000 YAML nodes (through aliases?)"));
+  EXPECT_EQ(ParseError("a: &x [1, 2]\nb: *x\n"), "");  // a few aliases are fine
+}
+
+TEST(ConfigDocument, RejectsASecondDocumentAndAFileOverItsSizeLimit) {
+  EXPECT_THAT(ParseError("seed: 1\n---\nseed: 2\n"), HasSubstr("exp.yaml:3:1: a second YAML document"));
+  const std::filesystem::path big = std::filesystem::temp_directory_path() / "mavex_big_config.yaml";
+  std::ofstream(big) << "seed: 1\nnote: '" << std::string(5 << 20, 'x') << "'\n";
+  try {
+    ConfigDocument::Load(big);
+    FAIL() << "a 5 MiB config was read";
+  } catch (const ConfigError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("a config or world file holds at most 4 MiB"));
+  }
+  std::filesystem::remove(big);
+}
+
 TEST(ConfigDocument, ReportsAMissingFile) {
   try {
     ConfigDocument::Load("/nonexistent/exp.yaml");
