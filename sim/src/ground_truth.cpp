@@ -55,6 +55,10 @@ bool IsEnclosed(const MeshWorld& world, const Eigen::Vector3d& p_W) {
   return !world.RayEscapes(p_W, kDown) && world.HorizontalHits(p_W) >= kEnclosedHits;
 }
 
+void ThrowIfCancelled(const std::atomic<bool>* cancel, const char* phase) {
+  if (cancel && cancel->load()) throw RuntimeError(std::string("interrupted by a signal while ") + phase);
+}
+
 double GroundTruthVoxels(const Aabb& bounds_W, double resolution_m) {
   return (bounds_W.Size() / resolution_m - Eigen::Vector3d::Constant(1e-9)).array().ceil().max(1.0).prod();
 }
@@ -80,6 +84,7 @@ GroundTruth::GroundTruth(const MeshWorld& world, const GroundTruthOptions& optio
   auto start_time = Clock::now();
   const Eigen::Vector3d half = Eigen::Vector3d::Constant(0.5 * resolution_m_);
   for (std::size_t t = 0; t < mesh.size(); ++t) {
+    if (t % 256 == 0) ThrowIfCancelled(options.cancel, "building the ground truth");
     const Eigen::Vector3d a = mesh.Vertex(t, 0).cast<double>(), b = mesh.Vertex(t, 1).cast<double>(),
                           c = mesh.Vertex(t, 2).cast<double>();
     if ((b - a).cross(c - a).squaredNorm() <= 0.0) continue;
@@ -138,6 +143,7 @@ GroundTruth::GroundTruth(const MeshWorld& world, const GroundTruthOptions& optio
   labels_[Linear(start)] = kReached;
   std::int64_t reached_free = 0;
   for (std::size_t head = 0; head < queue.size(); ++head) {
+    if (head % (1 << 16) == 0) ThrowIfCancelled(options.cancel, "building the ground truth");
     const Eigen::Vector3i voxel = queue[head];
     ++reached_free;
     for (const Eigen::Vector3i& step : kFaceSteps) {

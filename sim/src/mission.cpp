@@ -53,7 +53,7 @@ class Mission {
         judge_(truth, *parts.world.world, sensor_.specs(), vehicle_.specs(), map_.specs().resolution_m,
                experiment.metrics,
                JudgeSetup{parts.sampling_min_z_m, parts.sampling_max_z_m,
-                          vehicle_.specs().PlanningRadiusM(map_.specs().resolution_m)}),
+                          vehicle_.specs().PlanningRadiusM(map_.specs().resolution_m), options.interrupt}),
         ledger_(config_.blacklist_after_failures),
         dt_s_(1.0 / sensor_.specs().rate_hz) {
     if (experiment.output.recording) {
@@ -348,10 +348,11 @@ Json Mission::Summary() const {
 
 // The ground truth of the run: the explorable set the start's flood fill reaches, which must
 // leave the vehicle room to move.
-GroundTruth JudgedTruth(const Experiment& experiment, const AssembledRun& parts, const Pose& start, Logger& logger) {
+GroundTruth JudgedTruth(const Experiment& experiment, const AssembledRun& parts, const Pose& start, Logger& logger,
+                        const std::atomic<bool>* interrupt) {
   const double resolution = MetricsResolutionM(experiment, parts);
   GroundTruth truth(*parts.world.world, GroundTruthOptions{resolution, parts.bounds_W, start.position_W,
-                                                           experiment.metrics.explorable == "enclosed"});
+                                                           experiment.metrics.explorable == "enclosed", interrupt});
   for (const std::string& warning : truth.warnings()) logger.Log(LogLevel::kWarning, warning);
   const double safety = parts.vehicle->specs().safety_radius_m;
   if (!ExplorableSpaceHolds(truth, *parts.world.world, safety)) {
@@ -402,7 +403,7 @@ Json RunMission(const Experiment& experiment, const Registry& registry, const Mi
   AssembledRun parts;
   const Pose start = Preflight(experiment, registry, logger, parts);
   AssemblePlanning(experiment, registry, logger, parts);
-  const GroundTruth truth = JudgedTruth(experiment, parts, start, logger);
+  const GroundTruth truth = JudgedTruth(experiment, parts, start, logger, options.interrupt);
 
   RunFiles files(options.run_dir, options.progress);
   files.WriteText("config.yaml", experiment.EffectiveYaml(registry));

@@ -214,6 +214,7 @@ ObservableFaces FindObservableFaces(const GroundTruth& truth, const World& world
       for (double x = lo.x() + 0.5 * poses.stride_m; x < hi.x(); x += poses.stride_m) {
         const Eigen::Vector3d p(x, y, z);
         if (!allowed(p)) continue;
+        ThrowIfCancelled(poses.cancel, "finding the observable faces");
         ++out.positions;
         std::vector<Eigen::Isometry3d> views;
         for (int i = 0; i < poses.yaws; ++i)

@@ -165,4 +165,20 @@ TEST(CliReliability, SensorValuesThatMisleadAreRefusedOrWarnedOf) {
   EXPECT_GT(b["false_occupied_voxels"].get<double>(), a["false_occupied_voxels"].get<double>());
 }
 
+// Ctrl-C during a long phase before the first frame (a ground truth of 60 million voxels takes a
+// minute here) ends the run within a second, with nothing left that claims a result.
+TEST(CliReliability, CtrlCDuringTheGroundTruthEndsTheRunWithinASecond) {
+  const fs::path dir = FreshDir("interrupt_ground_truth");
+  const Outcome o = Shell("(MAVEX_PLUGIN_PATH= " MAVEX_EXE " run " + kSmallRun +
+                          " --set metrics.resolution_m=0.012 --out " + dir.string() +
+                          " & pid=$!; sleep 1.5; kill -INT $pid; t=$(date +%s%N); wait $pid; rc=$?; "
+                          "echo \"rc=$rc ms=$(( ($(date +%s%N) - t) / 1000000 ))\")");
+  EXPECT_THAT(o.output, HasSubstr("interrupted by a signal while building the ground truth")) << o.output;
+  EXPECT_THAT(o.output, HasSubstr("rc=3 ")) << o.output;
+  const std::size_t at = o.output.find("ms=");
+  ASSERT_NE(at, std::string::npos) << o.output;
+  EXPECT_LT(std::stoi(o.output.substr(at + 3)), 1000) << o.output;
+  EXPECT_FALSE(fs::exists(dir / "summary.json"));
+}
+
 }  // namespace

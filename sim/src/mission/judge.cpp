@@ -39,6 +39,7 @@ Judge::Judge(const GroundTruth& truth, const MeshWorld& world, const SensorSpecs
   poses.stride_m = metrics.observable_stride_m;
   poses.yaws = metrics.observable_yaws;
   poses.X_BS = sensor.X_BS;
+  poses.cancel = setup.cancel;
   observable_ = FindObservableFaces(truth, world, faces_.camera(), faces_.options(), poses);
   faces_.SetObservable(observable_.observable);
 }

@@ -3,6 +3,7 @@
 // and which faces the camera has observed.
 #include <Eigen/Geometry>
 #include <array>
+#include <atomic>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -33,7 +34,12 @@ struct GroundTruthOptions {
   /// Only through free voxels the world encloses (IsEnclosed): for open meshes (walls only, no
   /// ceiling, a mine's entrance), whose flood fill leaks out over the bounds.
   bool enclosed_only = false;
+  /// Set (Ctrl-C) to stop building: the constructor then throws RuntimeError within a second.
+  const std::atomic<bool>* cancel = nullptr;
 };
+
+/// Throws RuntimeError "interrupted by a signal while PHASE" when `cancel` is set.
+void ThrowIfCancelled(const std::atomic<bool>* cancel, const char* phase);
 
 /// Horizontal rays of 16 that must meet a surface for a free voxel to count as enclosed: a
 /// voxel within about half a door's width of an opening to the outside is not.
@@ -257,7 +263,8 @@ struct ObservableOptions {
   double min_z_m = 0.0, max_z_m = 0.0;
   double planning_radius_m = 0.5;
   double stride_m = 0.5;
-  double level_stride_m = 0.2;  // levels through the band: ceil(height / this) + 1
+  double level_stride_m = 0.2;                // levels through the band: ceil(height / this) + 1
+  const std::atomic<bool>* cancel = nullptr;  // set (Ctrl-C): throws RuntimeError within a second
   int yaws = 16;
   Eigen::Isometry3d X_BS = Eigen::Isometry3d::Identity();
 };

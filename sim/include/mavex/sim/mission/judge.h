@@ -45,6 +45,7 @@ class ClearanceJudge {
 struct JudgeSetup {
   double sampling_min_z_m = 0.0, sampling_max_z_m = 0.0;
   double planning_radius_m = 0.5;
+  const std::atomic<bool>* cancel = nullptr;  // ends the observable faces' search (Ctrl-C)
 };
 
 class Judge {
