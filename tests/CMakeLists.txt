@@ -14,3 +14,7 @@ set_tests_properties(include_layers PROPERTIES LABELS unit)
 # The style: .clang-format's formatting, no source over 450 lines (scripts/check_style.sh).
 add_test(NAME source_style COMMAND ${PROJECT_SOURCE_DIR}/scripts/check_style.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(source_style PROPERTIES LABELS unit)
+# Runs killed at random moments leave nothing that claims more than it holds (docs/reliability.md);
+# `scripts/chaos.sh build/bin/mavex 100` is the full campaign, this a short one.
+add_test(NAME chaos_kills COMMAND ${PROJECT_SOURCE_DIR}/scripts/chaos.sh $<TARGET_FILE:mavex> 12 3.0 7)
+set_tests_properties(chaos_kills PROPERTIES LABELS integration TIMEOUT 300)

@@ -4,6 +4,8 @@
 #include <assimp/scene.h>
 #include <assimp/Importer.hpp>
 
+#include <algorithm>
+#include <cmath>
 #include <map>
 
 #include "mavex/core/config.h"
@@ -14,6 +16,8 @@ namespace mavex::sim {
 namespace fs = std::filesystem;
 
 namespace {
+
+constexpr double kMaxExtentM = 1e5;
 
 // The fields of one element, read strictly through the config machinery.
 struct ElementConfig {
@@ -36,6 +40,12 @@ struct ElementConfig {
     rules.Check(e.type != "plane" || e.size.size() == 2, "size", "a plane needs size [x, y]");
     rules.Check(e.type != "plane" || e.normal.norm() > 0.0, "normal", "a plane needs a non-zero normal");
     rules.Check(e.type != "mesh" || !e.file.empty(), "file", "a mesh needs a file");
+    // A world is at most kMaxExtentM across: 1e308 boxes made the bounding box infinite.
+    const auto within = [](const std::vector<double>& values) {
+      return std::all_of(values.begin(), values.end(), [](double v) { return std::abs(v) <= kMaxExtentM; });
+    };
+    rules.Check(within(e.pose), "pose", "every value must lie within +-1e5 (m, rad)");
+    rules.Check(within(e.size), "size", "every edge must be at most 1e5 m");
   }
 };
 
@@ -167,11 +177,13 @@ TriangleMesh ReadMeshFile(const fs::path& file) {
     throw RuntimeError(file.string() + ": cannot read the mesh: " + importer.GetErrorString());
   }
   TriangleMesh mesh;
+  std::size_t non_finite = 0;
   for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
     const aiMesh* part = scene->mMeshes[m];
     const int offset = static_cast<int>(mesh.vertices.size());
     for (unsigned v = 0; v < part->mNumVertices; ++v) {
       mesh.vertices.emplace_back(part->mVertices[v].x, part->mVertices[v].y, part->mVertices[v].z);
+      non_finite += !mesh.vertices.back().allFinite() || (mesh.vertices.back().array().abs() > kMaxExtentM).any();
     }
     for (unsigned f = 0; f < part->mNumFaces; ++f) {
       const aiFace& face = part->mFaces[f];
@@ -180,6 +192,12 @@ TriangleMesh ReadMeshFile(const fs::path& file) {
                                   offset + static_cast<int>(face.mIndices[1]),
                                   offset + static_cast<int>(face.mIndices[2]));
     }
+  }
+  if (non_finite > 0) {
+    throw RuntimeError(file.string() + ": " + std::to_string(non_finite) + " of " +
+                       std::to_string(mesh.vertices.size()) +
+                       " vertices are not finite or lie beyond 1e5 m; the ground truth and the ray caster would drop "
+                       "their triangles without a word");
   }
   return mesh;
 }

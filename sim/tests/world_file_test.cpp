@@ -88,6 +88,23 @@ TEST(BuildGeometry, RejectsAnEmptyWorldAndAnUnreadableMesh) {
               ::testing::ThrowsMessage<RuntimeError>(HasSubstr("garbage.dae: cannot read the mesh")));
 }
 
+// They were dropped without a word, and the bounding box printed inf.
+TEST(BuildGeometry, RejectsNonFiniteVerticesAndBoxesBeyondAHundredKilometres) {
+  Write("nan.obj", "v 0 0 0\nv 1 0 0\nv nan 1 0\nv 0 0 1\nf 1 2 3\nf 1 2 4\n");
+  const WorldFile nan = ReadWorldFile(
+      Write("nan.yaml",
+            std::string(kHeader) + "elements:\n  - {id: m, type: mesh, pose: [0, 0, 0, 0, 0, 0], file: nan.obj}\n"));
+  EXPECT_THAT([&] { BuildGeometry(nan, false); },
+              ::testing::ThrowsMessage<RuntimeError>(HasSubstr("vertices are not finite or lie beyond 1e5 m")));
+  EXPECT_THAT(
+      [&] {
+        ReadWorldFile(Write("huge.yaml",
+                            std::string(kHeader) +
+                                "elements:\n  - {id: b, type: box, pose: [0, 0, 0, 0, 0, 0], size: [1e308, 1, 1]}\n"));
+      },
+      ::testing::ThrowsMessage<ConfigError>(HasSubstr("elements[0].size: every edge must be at most 1e5 m")));
+}
+
 TEST(Catalog, FindsShippedWorldsByName) {
   const std::vector<std::string> names = ShippedWorlds();
   for (const char* name :
