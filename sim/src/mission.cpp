@@ -418,7 +418,7 @@ Json RunMission(const Experiment& experiment, const Registry& registry, const Mi
   }
   mission.Finish();
   // Whatever fails to be written ends the run as an error, naming the file.
-  const auto recording = [&](const auto& write) {
+  const auto or_error = [&](const auto& write) {
     try {
       write();
     } catch (const std::exception& e) {
@@ -428,8 +428,8 @@ Json RunMission(const Experiment& experiment, const Registry& registry, const Mi
     }
   };
   Json map_file = nullptr;
-  recording([&] { map_file = SaveMap(*parts.map, options.run_dir, logger); });
-  recording([&] { files.Close(); });
+  or_error([&] { map_file = SaveMap(*parts.map, options.run_dir, logger); });
+  or_error([&] { files.Close(); });
   Json summary = mission.Summary();
   summary["map_file"] = map_file;
   summary["files"] = files.Record();

@@ -5,10 +5,10 @@
 
 namespace mavex::sim {
 
+namespace {
+
 // A run is refused above this many frames (1000 Hz for almost 3 hours).
 constexpr double kMaxFrames = 10e6;
-
-namespace {
 
 Context ContextFor(const Experiment& experiment, const AssembledRun& parts, const PluginBlock& block, Logger& logger) {
   Context context;
@@ -26,16 +26,13 @@ Context ContextFor(const Experiment& experiment, const AssembledRun& parts, cons
   return context;
 }
 
-ConfigBlock BlockOf(const Experiment& experiment, const PluginBlock& block) {
-  return ConfigBlock{block.node, block.key_path, &experiment.document.source(), {"type"}};
-}
-
 template <class T>
 Handle<T> Create(const Experiment& experiment, const Registry& registry, const AssembledRun& parts,
                  const PluginBlock& block, Logger& logger, const World* world = nullptr) {
   Context context = ContextFor(experiment, parts, block, logger);
   context.world_ptr = world;
-  return registry.Create<T>(block.type, BlockOf(experiment, block), context);
+  return registry.Create<T>(block.type,
+                            ConfigBlock{block.node, block.key_path, &experiment.document.source(), {"type"}}, context);
 }
 
 }  // namespace
