@@ -72,6 +72,17 @@ void CheckDuplicateKeys(const YAML::Node& node, const std::string& path, const C
   }
 }
 
+// Whether `node` expands (aliases and all) to at most kMaxNodes nodes, counting into `nodes`.
+bool WithinNodeLimit(const YAML::Node& node, std::int64_t& nodes) {
+  if (++nodes > kMaxNodes) return false;
+  if (node.IsSequence() || node.IsMap()) {
+    for (const auto& item : node) {
+      if (node.IsMap() ? !WithinNodeLimit(item.second, nodes) : !WithinNodeLimit(item, nodes)) return false;
+    }
+  }
+  return true;
+}
+
 std::string ReadFile(const fs::path& file) {
   std::error_code ec;
   if (!fs::exists(file, ec)) throw ConfigError(file.string() + ": cannot read the config file (no such file)");
@@ -192,6 +203,12 @@ void ConfigDocument::ApplyOverrides(const std::vector<std::string>& overrides) {
       value = YAML::Load(text.substr(equals + 1));
     } catch (const YAML::ParserException& e) {
       diagnostics.Add(where, key_path, "the value is not valid YAML: " + e.msg);
+      continue;
+    }
+    std::int64_t nodes = 0;  // a value's own aliases count against the file's limit
+    if (!WithinNodeLimit(value, nodes)) {
+      diagnostics.Add(where, key_path,
+                      "the value expands to more than " + std::to_string(kMaxNodes) + " YAML nodes (through aliases?)");
       continue;
     }
     // Walk down, creating maps; reset() rebinds a handle without writing into the tree.

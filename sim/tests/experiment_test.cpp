@@ -55,7 +55,15 @@ TEST(ConfigDocument, StopsAtAMillionNodesOfExpandedAliases) {
     yaml += "]\n";
   }
   EXPECT_THAT(ParseError(yaml), HasSubstr("expands to more than 1000000 YAML nodes (through aliases?)"));
-  EXPECT_EQ(ParseError("a: &x [1, 2]\nb: *x\n"), "");  // a few aliases are fine
+  EXPECT_EQ(ParseError("a: &x [1, 2]\nb: *x\n"), "");         // a few aliases are fine
+  std::string value = "[&a0 [x, x, x, x, x, x, x, x, x, x]";  // the same in one --set value
+  for (int i = 1; i < 8; ++i) {
+    value += ", &a" + std::to_string(i) + " [";
+    for (int k = 0; k < 10; ++k) value += (k ? ", *a" : "*a") + std::to_string(i - 1);
+    value += "]";
+  }
+  EXPECT_THAT(Problems("seed: 1\n", {"mission.note=" + value + "]"}),
+              HasSubstr("mission.note: the value expands to more than 1000000 YAML nodes"));
 }
 
 TEST(ConfigDocument, RejectsASecondDocumentAndAFileOverItsSizeLimit) {
