@@ -37,18 +37,23 @@ std::string DropOldPluginKeys(YAML::Node& block, const std::string& block_path, 
 constexpr std::uintmax_t kMaxFileBytes = 4u << 20;
 constexpr std::int64_t kMaxNodes = 1'000'000;
 
-// yaml-cpp 0.7 keeps the first of two equal keys silently: find them ourselves. Counts the nodes
-// walked (aliases expanded) and throws ConfigError past kMaxNodes.
-void CheckDuplicateKeys(const YAML::Node& node, const std::string& path, const ConfigSource& source,
-                        Diagnostics& diagnostics, std::int64_t& nodes) {
-  if (++nodes > kMaxNodes) {
-    throw ConfigError({Diagnostic{source.Where(path, node.Mark()), path,
-                                  "the file expands to more than " + std::to_string(kMaxNodes) +
-                                      " YAML nodes (through aliases?); a config or world file holds fewer"}});
+// Whether `node` expands (aliases and all) to at most kMaxNodes nodes, counting into `nodes`.
+bool WithinNodeLimit(const YAML::Node& node, std::int64_t& nodes) {
+  if (++nodes > kMaxNodes) return false;
+  if (node.IsSequence() || node.IsMap()) {
+    for (const auto& item : node) {
+      if (node.IsMap() ? !WithinNodeLimit(item.second, nodes) : !WithinNodeLimit(item, nodes)) return false;
+    }
   }
+  return true;
+}
+
+// yaml-cpp 0.7 keeps the first of two equal keys silently: find them ourselves.
+void CheckDuplicateKeys(const YAML::Node& node, const std::string& path, const ConfigSource& source,
+                        Diagnostics& diagnostics) {
   if (node.IsSequence()) {
     for (std::size_t i = 0; i < node.size(); ++i) {
-      CheckDuplicateKeys(node[i], path + "[" + std::to_string(i) + "]", source, diagnostics, nodes);
+      CheckDuplicateKeys(node[i], path + "[" + std::to_string(i) + "]", source, diagnostics);
     }
     return;
   }
@@ -68,19 +73,8 @@ void CheckDuplicateKeys(const YAML::Node& node, const std::string& path, const C
                       "duplicate key '" + key + "' (first at line " + std::to_string(it->second.line + 1) +
                           "); remove one of them");
     }
-    CheckDuplicateKeys(item.second, key_path, source, diagnostics, nodes);
+    CheckDuplicateKeys(item.second, key_path, source, diagnostics);
   }
-}
-
-// Whether `node` expands (aliases and all) to at most kMaxNodes nodes, counting into `nodes`.
-bool WithinNodeLimit(const YAML::Node& node, std::int64_t& nodes) {
-  if (++nodes > kMaxNodes) return false;
-  if (node.IsSequence() || node.IsMap()) {
-    for (const auto& item : node) {
-      if (node.IsMap() ? !WithinNodeLimit(item.second, nodes) : !WithinNodeLimit(item, nodes)) return false;
-    }
-  }
-  return true;
 }
 
 std::string ReadFile(const fs::path& file) {
@@ -138,8 +132,15 @@ ConfigDocument ConfigDocument::Parse(const std::string& yaml, const std::string&
         "the config must be a map of blocks (seed, world, map, ...), got '" + NodeText(document.root_) + "'");
     diagnostics.ThrowIfAny();
   }
+  // Before anything walks the tree: aliases share nodes, and every walk expands them.
   std::int64_t nodes = 0;
-  CheckDuplicateKeys(document.root_, "", document.source_, document.problems_, nodes);
+  if (!WithinNodeLimit(document.root_, nodes)) {
+    diagnostics.Add(document.source_.Where("", document.root_.Mark()), "",
+                    "the file expands to more than " + std::to_string(kMaxNodes) +
+                        " YAML nodes (through aliases?); a config or world file holds fewer");
+    diagnostics.ThrowIfAny();
+  }
+  CheckDuplicateKeys(document.root_, "", document.source_, document.problems_);
   document.ApplyUnsets(unsets);
   document.ApplyOverrides(overrides);
   return document;
