@@ -44,6 +44,21 @@ endif()
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 
+# Sanitizer and fuzzing builds (scripts/setup.sh sanitize; tests/fuzz/README.md): a build folder
+# of their own, since every library and plugin must be built alike.
+option(MAVEX_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(MAVEX_FUZZ "Also build the libFuzzer programs of tests/fuzz (clang; implies MAVEX_SANITIZE)" OFF)
+if(MAVEX_SANITIZE OR MAVEX_FUZZ)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(MAVEX_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "MAVEX_FUZZ needs clang for libFuzzer: configure with CXX=clang++")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)  # coverage for libFuzzer in every library
+endif()
+
 include(cmake/MavexPlugin.cmake)
 include(cmake/MavexInternal.cmake)
 

@@ -16,6 +16,7 @@ add_library(mavex_core SHARED
   src/postconditions.cpp
   src/registry.cpp
   src/elf_check.cpp
+  src/octomap_format.cpp
   src/stop_condition.cpp
   src/types.cpp
   src/version.cpp)

@@ -6,6 +6,7 @@ target_link_libraries(mavex_test_support PUBLIC mavex_core)
 add_subdirectory(conformance)
 add_subdirectory(plugins)
 add_subdirectory(integration)
+add_subdirectory(fuzz)
 add_subdirectory(slurm)
 
 # The layers: every include runs downward (scripts/check_layers.sh, docs/architecture.md).

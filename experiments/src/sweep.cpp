@@ -19,6 +19,7 @@ namespace {
 
 const std::vector<std::string> kSweepKeys{"name", "base", "set", "axes"};
 const std::vector<std::string> kVariantKeys{"base", "set"};
+constexpr long long kMaxRuns = 100000;  // a sweep's runs (the product of its axes' values)
 
 bool IsKeyPath(const std::string& text) {
   static const std::regex pattern("[A-Za-z_][A-Za-z0-9_]*(\\.[A-Za-z_][A-Za-z0-9_]*)*");
@@ -47,7 +48,8 @@ std::string FolderWord(const std::string& text) {
 
 // "1..10" in a key axis: the integers 1 to 10.
 bool IntegerRange(const YAML::Node& node, long long& first, long long& last) {
-  static const std::regex pattern("\\s*(-?[0-9]+)\\s*\\.\\.\\s*(-?[0-9]+)\\s*");
+  // At most 15 digits a bound: within long long, and beyond any range of 100000 values.
+  static const std::regex pattern("\\s*(-?[0-9]{1,15})\\s*\\.\\.\\s*(-?[0-9]{1,15})\\s*");
   std::smatch match;
   if (!node.IsScalar() || !std::regex_match(node.Scalar(), match, pattern)) return false;
   first = std::stoll(match[1]);
@@ -100,6 +102,14 @@ class SweepReader {
           if (item.first.IsScalar()) sweep.axes.push_back(ReadAxis(item.first.Scalar(), item.second));
         }
       }
+    }
+    long long runs = 1;  // up to the first product over the limit
+    for (const Axis& axis : sweep.axes)
+      if (runs <= kMaxRuns) runs *= std::max<long long>(static_cast<long long>(axis.values.size()), 1);
+    if (runs > kMaxRuns) {
+      diagnostics_.Add(document_.source().Where("axes", axes.Mark()), "axes",
+                       "the axes make over " + std::to_string(kMaxRuns) +
+                           " runs, the most a sweep holds; split it into several sweeps");
     }
     if (sweep.base.empty() && !diagnostics_.size()) {
       const bool every_variant_has_one = std::any_of(sweep.axes.begin(), sweep.axes.end(), [](const Axis& axis) {
@@ -175,8 +185,10 @@ class SweepReader {
         const YAML::Node value = node[i];
         long long first = 0, last = 0;
         if (IntegerRange(value, first, last)) {
-          if (last < first || last - first >= 100000) {
-            Error(path, value, "a range A..B needs A <= B and at most 100000 values, got '" + value.Scalar() + "'");
+          if (last < first || last - first >= kMaxRuns) {
+            Error(path, value,
+                  "a range A..B needs A <= B and at most " + std::to_string(kMaxRuns) + " values, got '" +
+                      value.Scalar() + "'");
             continue;
           }
           for (long long k = first; k <= last; ++k) {

@@ -11,6 +11,7 @@
 
 #include "mavex/core/config.h"
 #include "mavex/core/errors.h"
+#include "mavex/core/octomap_format.h"
 #include "mavex/experiments/report.h"
 
 namespace mavex::experiments {
@@ -70,6 +71,7 @@ TopDown TopDownOf(const fs::path& run_dir, int max_cells) {
   std::error_code ec;
   if (!fs::is_regular_file(file, ec))
     throw RuntimeError(file.string() + ": no OctoMap file (a top-down view needs map.bt)");
+  CheckOctomapBinaryFile(file);
   octomap::OcTree tree(0.1);
   std::ostringstream discard;  // OctoMap reports errors on std::cerr; keep our own message instead
   std::streambuf* cerr = std::cerr.rdbuf(discard.rdbuf());

@@ -15,6 +15,7 @@ namespace mavex::experiments {
 namespace {
 
 using ::testing::HasSubstr;
+using ::testing::ThrowsMessage;
 namespace fs = std::filesystem;
 
 fs::path Fresh(const std::string& name) {
@@ -241,6 +242,11 @@ TEST(TopDown, SlicesTheMapThroughTheSamplingBand) {
   EXPECT_THROW(TopDownOf(Fresh("no_map")), RuntimeError);
   WriteFile(Fresh("bad_map") / "map.bt", "not a tree");
   EXPECT_THROW(TopDownOf(fs::temp_directory_path() / "mavex_report_test" / "bad_map"), RuntimeError);
+  // A node stream of 0xff: OctoMap's reader recursed until the stack overflowed (SIGSEGV).
+  WriteFile(Fresh("deep_map") / "map.bt",
+            "# Octomap OcTree binary file\nid OcTree\nsize 100\nres 0.1\ndata\n" + std::string(1 << 20, '\xff'));
+  EXPECT_THAT([&] { TopDownOf(fs::temp_directory_path() / "mavex_report_test" / "deep_map"); },
+              ThrowsMessage<RuntimeError>(HasSubstr("deep_map/map.bt: not an OctoMap binary tree")));
 }
 
 }  // namespace

@@ -18,6 +18,7 @@ namespace {
 
 using ::testing::ElementsAre;
 using ::testing::HasSubstr;
+using ::testing::ThrowsMessage;
 namespace fs = std::filesystem;
 
 // Per process: ctest runs each test as its own process, two at a time, and two tests sharing a
@@ -125,6 +126,20 @@ TEST(Sweep, ReportsEveryProblemOfTheFileWithLineAndKey) {
     EXPECT_THAT(text, HasSubstr("axes.world.c.bsae: unknown key 'bsae' (did you mean 'base'?)"));
     EXPECT_THAT(text, HasSubstr("axes.mission.max_time_s: two values of the axis have the label 'max_time_s1'"));
   }
+}
+
+TEST(Sweep, LimitsItsRunsAndTheDigitsOfARange) {
+  const fs::path dir = Fresh("limits");
+  WriteFile(dir / "base.yaml", "seed: 1\n");
+  // 1000 x 1000 runs: Expand would have made them all, a million RunSpecs.
+  EXPECT_THAT(
+      [&] { LoadSweep(WriteFile(dir / "big.yaml", "base: base.yaml\naxes: {seed: [1..1000], a.b: [1..1000]}\n")); },
+      ThrowsMessage<ConfigError>(HasSubstr("big.yaml:2:7: axes: the axes make over 100000 runs")));
+  // A bound past long long threw std::out_of_range (no file, no key); now it is a plain value.
+  const Sweep sweep =
+      LoadSweep(WriteFile(dir / "digits.yaml", "base: base.yaml\naxes: {seed: [99999999999999999999..1]}\n"));
+  ASSERT_EQ(sweep.axes.at(0).values.size(), 1u);
+  EXPECT_EQ(sweep.axes[0].values[0].overrides.at(0), "seed=99999999999999999999..1");
 }
 
 TEST(Sweep, DuplicateKeysAndAMissingFileAreErrors) {

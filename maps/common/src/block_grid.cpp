@@ -190,11 +190,7 @@ void BlockGrid::Load(const std::filesystem::path& file) {
   if (file.extension() != ".bt")
     throw UsageError("map: cannot read '" + file.string() + "': only .bt (OctoMap binary)");
   octomap::OcTree tree(resolution_m_);
-  if (!tree.readBinary(file.string())) throw RuntimeError("cannot read the OctoMap file " + file.string());
-  if (std::abs(tree.getResolution() - resolution_m_) > 1e-9) {
-    throw RuntimeError(file.string() + ": resolution " + std::to_string(tree.getResolution()) + " m, the map has " +
-                       std::to_string(resolution_m_) + " m");
-  }
+  ReadBinaryTree(tree, file, resolution_m_);
   blocks_.clear();
   faces_.clear();  // a loaded map has no observed faces
   observed_faces_ = 0;

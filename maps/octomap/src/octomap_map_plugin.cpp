@@ -278,11 +278,7 @@ class OctomapMap final : public Map {
     if (file.extension() != ".bt")
       throw UsageError("map: cannot read '" + file.string() + "': only .bt (OctoMap binary)");
     octomap::OcTree loaded(specs().resolution_m);
-    if (!loaded.readBinary(file.string())) throw RuntimeError("cannot read the OctoMap file " + file.string());
-    if (std::abs(loaded.getResolution() - specs().resolution_m) > 1e-9) {
-      throw RuntimeError(file.string() + ": resolution " + std::to_string(loaded.getResolution()) + " m, the map has " +
-                         std::to_string(specs().resolution_m) + " m");
-    }
+    ReadBinaryTree(loaded, file, specs().resolution_m);
     tree_.clear();
     frontier_bits_.clear();
     frontier_counts_.clear();
