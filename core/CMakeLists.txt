@@ -35,6 +35,9 @@ target_link_libraries(mavex_core PUBLIC Eigen3::Eigen yaml-cpp Boost::headers Bo
 target_compile_features(mavex_core PUBLIC cxx_std_17)
 add_dependencies(mavex_core mavex_source_id)
 set_source_files_properties(src/version.cpp PROPERTIES INCLUDE_DIRECTORIES ${CMAKE_CURRENT_BINARY_DIR}/generated OBJECT_DEPENDS ${MAVEX_SOURCE_ID_HEADER})
+if(MAVEX_SANITIZE OR MAVEX_FUZZ)
+  target_compile_definitions(mavex_core PRIVATE MAVEX_KEEP_PLUGINS_LOADED)  # src/registry.cpp
+endif()
 target_compile_definitions(mavex_core PRIVATE
   MAVEX_PLUGIN_SUBDIR="${MAVEX_PLUGIN_SUBDIR}"
   MAVEX_BUILD_LIB_DIR="${PROJECT_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}"

@@ -13,12 +13,13 @@ add_library(mavex_sim STATIC
   src/mission/frontier_ledger.cpp
   src/mission/judge.cpp
   src/mission/run_files.cpp
+  src/mission/watchdog.cpp
   src/mission/assembly.cpp
   src/path_check.cpp
   src/replay.cpp
   src/world_file.cpp)
 target_include_directories(mavex_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(mavex_sim PUBLIC mavex_core nlohmann_json::nlohmann_json PRIVATE embree assimp::assimp Boost::filesystem)
+target_link_libraries(mavex_sim PUBLIC mavex_core nlohmann_json::nlohmann_json PRIVATE embree assimp::assimp Boost::filesystem Threads::Threads)
 target_compile_definitions(mavex_sim PRIVATE MAVEX_SOURCE_WORLDS_DIR="${PROJECT_SOURCE_DIR}/configs/worlds")
 
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/configs/worlds/ DESTINATION ${CMAKE_INSTALL_DATADIR}/mavex/worlds)

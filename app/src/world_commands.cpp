@@ -52,13 +52,6 @@ bool IsWorldFile(const fs::path& file) {
   }
 }
 
-// A default start: the bounds' centre in x and y, 1 m above their floor.
-Eigen::Vector3d DefaultStart(const Aabb& bounds) {
-  Eigen::Vector3d start = 0.5 * (bounds.min_W + bounds.max_W);
-  start.z() = std::min(bounds.min_W.z() + 1.0, 0.5 * (bounds.min_W.z() + bounds.max_W.z()));
-  return start;
-}
-
 }  // namespace
 
 int World(const WorldArgs& args) {
@@ -112,9 +105,13 @@ int World(const WorldArgs& args) {
   // Default start: a free point near the bounds' centre, far enough from every surface that its
   // voxel (half-diagonal sqrt(3) r / 2) meets none, and at least 0.3 m clear.
   const double clearance_m = std::max(0.3, std::sqrt(3.0) * r);
-  const Eigen::Vector3d start_W =
-      start ? *start
-            : sim::FindFreePoint(*loaded.world, loaded.bounds_W, clearance_m).value_or(DefaultStart(loaded.bounds_W));
+  if (!start) start = sim::FindFreePoint(*loaded.world, loaded.bounds_W, clearance_m);
+  if (!start) {
+    throw ConfigError("world: no point of the exploration bounds tried is in free space " + FormatNumber(clearance_m) +
+                      " m clear of the world's surfaces (every one is inside a solid or too close to one): nothing "
+                      "to explore, or give --start");
+  }
+  const Eigen::Vector3d start_W = *start;
 
   const std::string start_key =
       args.start.empty() ? "mission.start: " : "--start: ";  // where an explicit start came from
@@ -155,7 +152,6 @@ int World(const WorldArgs& args) {
       timings["occupied"] = truth.timings().occupied_ms;
       timings["explorable"] = truth.timings().explorable_ms;
       timings["faces"] = truth.timings().faces_ms;
-      warnings.insert(warnings.end(), truth.warnings().begin(), truth.warnings().end());
       if (!sim::ExplorableSpaceHolds(truth, *loaded.world, safety_radius)) {
         const std::string problem =
             "the free space the start reaches has no room for a safety sphere of " + FormatNumber(safety_radius) +

@@ -76,6 +76,11 @@ void Registry::LoadLibrary(const fs::path& file) {
     throw PluginLoadError(name + ": cannot be loaded as a shared library (" + why + "); `ldd -r " + name +
                           "` lists what it lacks");
   }
+#ifdef MAVEX_KEEP_PLUGINS_LOADED
+  // Sanitizer builds: a library stays mapped to the end, so LeakSanitizer can still see (and
+  // name) what its registrations hold; unloaded, those look leaked from an unknown module.
+  ::dlopen(name.c_str(), RTLD_NOW | RTLD_LOCAL | RTLD_NODELETE);
+#endif
   if (!library->has("mavex_plugin_api")) {
     throw PluginLoadError(name +
                           ": not a mavex plugin library: it exports no 'mavex_plugin_api' "

@@ -125,9 +125,9 @@ GroundTruth::GroundTruth(const MeshWorld& world, const GroundTruthOptions& optio
                       "geometry; choose a start in free space (mission.start, or --start)");
   }
   if (world.IsInsideSolid(options.start_W)) {
-    warnings_.push_back("ground truth: the start " + Text(options.start_W) +
-                        " seems to be inside a solid (most rays "
-                        "from it meet the back of a face first); the explorable set is then that solid's inside");
+    throw ConfigError("ground truth: the start " + Text(options.start_W) +
+                      " is inside a solid (most rays from it meet the back of a face first), whose inside would be "
+                      "the explorable set; choose a start in free space (mission.start, or --start)");
   }
   const auto enclosed = [&](const Eigen::Vector3i& voxel) {
     return !options.enclosed_only || IsEnclosed(world, Centre(voxel));

@@ -14,6 +14,7 @@
 #include "mavex/sim/mission/frontier_ledger.h"
 #include "mavex/sim/mission/judge.h"
 #include "mavex/sim/mission/run_files.h"
+#include "mavex/sim/mission/watchdog.h"
 #include "mavex/sim/path_check.h"
 #include "mavex/sim/replay.h"
 
@@ -35,12 +36,12 @@ std::string Vec(const Eigen::Vector3d& v) {
 // The loop of seed 001 §IV: select a goal among the frontier's candidates, fly the path to it
 // at the sensor rate (each frame rendered, integrated into the map and judged), until no
 // frontier is left, the time cap, `stuck`, or an interrupt. The parts it drives: AssembledRun (the
-// plugins), Judge (the ground truth's view), FrontierLedger (blocks given up on), RunFiles and
-// ReplayRecorder (the run directory).
+// plugins, each long call made under the Watchdog), Judge (the ground truth's view),
+// FrontierLedger (blocks given up on), RunFiles and ReplayRecorder (the run directory).
 class Mission {
  public:
   Mission(const Experiment& experiment, AssembledRun& parts, const GroundTruth& truth, RunFiles& files,
-          const MissionOptions& options)
+          Watchdog& watchdog, const MissionOptions& options)
       : experiment_(experiment),
         config_(experiment.mission),
         parts_(parts),
@@ -49,6 +50,7 @@ class Mission {
         vehicle_(*parts.vehicle),
         selector_(*parts.selector),
         files_(files),
+        watchdog_(watchdog),
         options_(options),
         judge_(truth, *parts.world.world, sensor_.specs(), vehicle_.specs(), map_.specs().resolution_m,
                experiment.metrics,
@@ -67,7 +69,7 @@ class Mission {
     vehicle_.Reset(start);
     const double free_radius = StartFreeRadiusM(experiment_, parts_);
     if (free_radius > 0.0) {
-      map_.MarkFree(start.position_W, free_radius);
+      watchdog_.Call(&map_, "MarkFree", [&] { map_.MarkFree(start.position_W, free_radius); });
       if (replay_) replay_->Touch(Aabb{start.position_W.array() - free_radius, start.position_W.array() + free_radius});
     }
     judge_.Start(start.position_W);
@@ -112,9 +114,15 @@ class Mission {
     }
   }
 
-  Json Summary() const;
+  /// `read_map` false: the fields that ask the map are null (the watchdog's last words, spoken
+  /// while a plugin may still be inside it).
+  Json Summary(bool read_map = true) const;
 
   void SetError(const std::string& message) { End("error", message); }
+  void End(const std::string& termination, const std::string& detail) {
+    termination_ = termination;
+    detail_ = detail;
+  }
   // The map's last changes into the replay (an error run's replay stops where the error struck).
   void FinishReplay() {
     if (replay_) replay_->Finish(map_);
@@ -124,10 +132,6 @@ class Mission {
  private:
   double Now() const { return flight_s_ + (config_.charge_planning_time ? planning_s_ : 0.0); }
   double WallS() const { return MsSince(wall_start_) / 1e3; }
-  void End(const std::string& termination, const std::string& detail) {
-    termination_ = termination;
-    detail_ = detail;
-  }
   bool Interrupted() const { return options_.interrupt && options_.interrupt->load(); }
   // An interrupt or the time cap ends the mission (recorded as its termination).
   bool MustEnd() {
@@ -158,7 +162,7 @@ class Mission {
     if (config_.planning_budget_s) stop.WithWallTime(*config_.planning_budget_s);
     const auto start = Clock::now();
     const double planner_before_s = parts_.planner ? parts_.planner->busy_s() : 0.0;
-    GoalResult goal = selector_.Select(request, stop);
+    GoalResult goal = watchdog_.Call(&selector_, "Select", [&] { return selector_.Select(request, stop); });
     const double ms = MsSince(start);
     const double planner_ms = parts_.planner ? (parts_.planner->busy_s() - planner_before_s) * 1e3 : 0.0;
     path_planning_ms_.push_back(planner_ms);
@@ -174,10 +178,10 @@ class Mission {
   void Capture(const Pose& pose) {
     const double t = Now();
     auto start = Clock::now();
-    const DepthFrame frame = sensor_.Render(pose, t);
+    const DepthFrame frame = watchdog_.Call(&sensor_, "Render", [&] { return sensor_.Render(pose, t); });
     render_ms_ += MsSince(start);
     start = Clock::now();
-    map_.Integrate(frame);
+    watchdog_.Call(&map_, "Integrate", [&] { map_.Integrate(frame); });
     integrate_ms_ += MsSince(start);
     if (replay_) replay_->Frame(map_, frame, static_cast<std::uint32_t>(frames_));
     judge_.Frame(map_, frame, t);
@@ -228,7 +232,7 @@ class Mission {
     for (int steps = 1;; ++steps) {
       if (MustEnd()) return false;
       const Pose before = vehicle_.pose();
-      const VehicleStep step = vehicle_.Advance(dt_s_);
+      const VehicleStep step = watchdog_.Call(&vehicle_, "Advance", [&] { return vehicle_.Advance(dt_s_); });
       judge_.Flown(before.position_W, step.pose_W.position_W, Now(), Now() + step.elapsed_s);
       path_length_m_ += step.distance_m;
       flight_s_ = static_cast<double>(++steps_) * dt_s_;  // the sensor's clock; an idle vehicle hovers
@@ -242,8 +246,9 @@ class Mission {
         }
         return true;
       }
-      if (goal && config_.replan_utility_fraction > 0.0 &&
-          selector_.CurrentUtility(*goal) < config_.replan_utility_fraction * goal->utility) {
+      if (goal && config_.replan_utility_fraction > 0.0 && watchdog_.Call(&selector_, "CurrentUtility", [&] {
+            return selector_.CurrentUtility(*goal);
+          }) < config_.replan_utility_fraction * goal->utility) {
         ++replans_utility_;
         return true;
       }
@@ -258,6 +263,7 @@ class Mission {
   Vehicle& vehicle_;
   GoalSelector& selector_;
   RunFiles& files_;
+  Watchdog& watchdog_;
   const MissionOptions& options_;
   Judge judge_;
   FrontierLedger ledger_;
@@ -277,7 +283,7 @@ class Mission {
 };
 
 // summary.json (DESIGN §5): the run's figures in the contract's order, then the extras.
-Json Mission::Summary() const {
+Json Mission::Summary(bool read_map) const {
   const GroundTruth& truth = judge_.truth();
   const FaceObserver& faces = judge_.faces();
   const ClearanceJudge& clearance = judge_.clearance();
@@ -314,7 +320,7 @@ Json Mission::Summary() const {
     s[k + "_observed_observable"] = c.observed_observable;
   }
   s["observable_positions"] = judge_.observable().positions;
-  s["map_faces_observed"] = map_.specs().observed_faces ? Json(map_.ObservedFaceCount()) : Json(nullptr);
+  s["map_faces_observed"] = read_map && map_.specs().observed_faces ? Json(map_.ObservedFaceCount()) : Json(nullptr);
   s["planning_iterations"] = planning_ms_.size();
   s["planning_ms"] = Stats(planning_ms_);
   s["path_planning_ms"] = Stats(path_planning_ms_);  // the path planner's part of it
@@ -327,13 +333,16 @@ Json Mission::Summary() const {
   s["metrics_resolution_m"] = truth.resolution_m();
   s["explorable_voxels"] = truth.explorable_voxels();
   s["explored_voxels"] = judge_.explored_voxels();
-  s["explored_voxels_recount"] = judge_.Recount(map_);
-  const GroundTruth::MapErrors wrong = truth.CountMapErrors(map_);
-  s["false_free_voxels"] = wrong.false_free;          // explorable and solid, held free
-  s["false_occupied_voxels"] = wrong.false_occupied;  // explorable and free, held occupied
+  s["explored_voxels_recount"] = read_map ? Json(judge_.Recount(map_)) : Json(nullptr);
+  const std::optional<GroundTruth::MapErrors> wrong =
+      read_map ? std::optional(truth.CountMapErrors(map_)) : std::nullopt;
+  s["false_free_voxels"] = wrong ? Json(wrong->false_free) : Json(nullptr);          // explorable, solid, held free
+  s["false_occupied_voxels"] = wrong ? Json(wrong->false_occupied) : Json(nullptr);  // explorable, free, held occupied
   s["collision_events"] = clearance.events();
   s["blacklisted_blocks"] = ledger_.blacklist().size();
-  s["frontier_blocks_left"] = UsableFrontierBlocks(map_, config_.min_frontier_voxels, ledger_.blacklist()).size();
+  s["frontier_blocks_left"] =
+      read_map ? Json(UsableFrontierBlocks(map_, config_.min_frontier_voxels, ledger_.blacklist()).size())
+               : Json(nullptr);
   s["replans"] = Json{{"path_blocked", replans_blocked_},
                       {"blocked_as_given", replans_blocked_as_given_},
                       {"utility_dropped", replans_utility_}};
@@ -348,12 +357,11 @@ Json Mission::Summary() const {
 
 // The ground truth of the run: the explorable set the start's flood fill reaches, which must
 // leave the vehicle room to move.
-GroundTruth JudgedTruth(const Experiment& experiment, const AssembledRun& parts, const Pose& start, Logger& logger,
+GroundTruth JudgedTruth(const Experiment& experiment, const AssembledRun& parts, const Pose& start,
                         const std::atomic<bool>* interrupt) {
   const double resolution = MetricsResolutionM(experiment, parts);
   GroundTruth truth(*parts.world.world, GroundTruthOptions{resolution, parts.bounds_W, start.position_W,
                                                            experiment.metrics.explorable == "enclosed", interrupt});
-  for (const std::string& warning : truth.warnings()) logger.Log(LogLevel::kWarning, warning);
   const double safety = parts.vehicle->specs().safety_radius_m;
   if (!ExplorableSpaceHolds(truth, *parts.world.world, safety)) {
     throw StartError(experiment.document,
@@ -400,14 +408,35 @@ Json RunMission(const Experiment& experiment, const Registry& registry, const Mi
   const RunDirLock lock(options.run_dir);
   CheckReplaceable(options);
   StderrLogger logger(LogLevel::kWarning);
+  Watchdog watchdog(experiment.mission.plugin_timeout_s, options.interrupt);
   AssembledRun parts;
-  const Pose start = Preflight(experiment, registry, logger, parts);
-  AssemblePlanning(experiment, registry, logger, parts);
-  const GroundTruth truth = JudgedTruth(experiment, parts, start, logger, options.interrupt);
+  const Pose start = watchdog.Call(
+      nullptr, "building the run's world and plugins",
+      [&] {
+        const Pose checked = Preflight(experiment, registry, logger, parts);
+        AssemblePlanning(experiment, registry, logger, parts);
+        return checked;
+      },
+      /*timed=*/false);
+  const GroundTruth truth = JudgedTruth(experiment, parts, start, options.interrupt);
 
   RunFiles files(options.run_dir, options.progress);
   files.WriteText("config.yaml", experiment.EffectiveYaml(registry));
-  Mission mission(experiment, parts, truth, files, options);
+  Mission mission(experiment, parts, truth, files, watchdog, options);
+  // A plugin that does not come back: the summary of what was recorded, then the end.
+  watchdog.SetLastWords([&](const std::string& termination, const std::string& detail) {
+    mission.End(termination, detail);
+    mission.Finish();
+    try {
+      files.Close();
+    } catch (const std::exception&) {  // the record vouches only for what was written whole
+    }
+    Json summary = mission.Summary(/*read_map=*/false);
+    summary["map_file"] = nullptr;
+    summary["files"] = files.Record();
+    files.WriteText("summary.json", summary.dump(2) + "\n");
+    return termination == "interrupted" ? 130 : 3;  // as `mavex run` exits
+  });
   std::exception_ptr failure;
   try {
     mission.Run(start);
@@ -428,7 +457,9 @@ Json RunMission(const Experiment& experiment, const Registry& registry, const Mi
     }
   };
   Json map_file = nullptr;
-  or_error([&] { map_file = SaveMap(*parts.map, options.run_dir, logger); });
+  or_error([&] {
+    map_file = watchdog.Call(parts.map.get(), "Save", [&] { return SaveMap(*parts.map, options.run_dir, logger); });
+  });
   or_error([&] { files.Close(); });
   Json summary = mission.Summary();
   summary["map_file"] = map_file;

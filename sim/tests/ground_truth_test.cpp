@@ -93,12 +93,12 @@ TEST(GroundTruth, RejectsAStartOutsideOrInsideGeometry) {
   options.start_W = Eigen::Vector3d(0.45, 1.5, 1.5);
   EXPECT_THAT([&] { GroundTruth(room, options); },
               ::testing::ThrowsMessage<ConfigError>(::testing::HasSubstr("meets the world's geometry")));
-  EXPECT_TRUE(GroundTruth(room, RoomOptions()).warnings().empty());
   TriangleMesh with_crate = Room();
   AddBox(with_crate, {1.05, 1.05, 1.05}, {1.95, 1.95, 1.95});
   const MeshWorld crate = WorldOf(with_crate);
-  const GroundTruth inside(crate, RoomOptions());  // (1.5, 1.5, 1.5) is inside the crate
-  EXPECT_THAT(inside.warnings(), ::testing::ElementsAre(::testing::HasSubstr("seems to be inside a solid")));
+  // (1.5, 1.5, 1.5) is inside the crate: its inside would have been the explorable set.
+  EXPECT_THAT([&] { GroundTruth(crate, RoomOptions()); },
+              ::testing::ThrowsMessage<ConfigError>(::testing::HasSubstr("is inside a solid")));
   options = RoomOptions();
   options.bounds_W.max_W = options.bounds_W.min_W;
   EXPECT_THROW(GroundTruth(room, options), ConfigError);

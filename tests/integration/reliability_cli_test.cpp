@@ -7,6 +7,7 @@
 #include <sys/file.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -138,6 +139,61 @@ TEST(CliReliability, ValidateAndASweepsPreCheckOpenTheWorld) {
   EXPECT_EQ(o.code, 2) << o.output;
   EXPECT_THAT(o.output, HasSubstr("negative_box.yaml"));
   EXPECT_FALSE(fs::exists(out / "runs"));
+}
+
+// A plugin that misbehaves mid-run: one that hangs (deaf to its stop condition) is ended by the
+// watchdog after mission.plugin_timeout_s, or 0.5 s after Ctrl-C; one that gives a NaN path by
+// the interface's post-conditions. Each run ends with a summary that names the plugin and
+// vouches for what its files hold.
+TEST(CliReliability, APluginThatHangsOrGivesGarbageEndsTheRunNamingIt) {
+  const std::string probes = std::string(MAVEX_PROBE_DIR) + "/probe_failing_selector";
+  const std::string selector =
+      " --set plugin_paths=[" + probes + "] --set 'goal_selector={type: probe_misbehaving_selector";
+  const std::string named = "goal_selector (probe_misbehaving_selector, " + probes + "/libprobe_failing_selector.so)";
+  struct Case {
+    std::string name, set, shell_tail, termination, says;
+    int code;
+  };
+  const std::vector<Case> cases = {
+      {"hang", selector + ", behaviour: hang}' --set mission.plugin_timeout_s=1", "", "error",
+       named + " Select did not return within 1.0 s (mission.plugin_timeout_s)", 3},
+      {"hang_interrupted", selector + ", behaviour: hang}'", " & pid=$!; sleep 2; kill -INT $pid; wait $pid",
+       "interrupted", "interrupted by a signal; " + named + " Select had not returned 0.5 s later", 130},
+      {"nan_path", selector + ", behaviour: nan_path}'", "", "error",
+       named + ": GoalSelector::Select: the plugin broke its contract: found goal's path: a waypoint is not finite", 3},
+  };
+  for (const Case& c : cases) {
+    const fs::path dir = FreshDir("misbehaving_" + c.name);
+    const auto start = std::chrono::steady_clock::now();
+    const Outcome o = Shell("(MAVEX_PLUGIN_PATH= " MAVEX_EXE " run " + kSmallRun + c.set + " --out " + dir.string() +
+                            c.shell_tail + "; echo \"rc=$?\")");
+    const double s_taken = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    EXPECT_THAT(o.output, HasSubstr("rc=" + std::to_string(c.code))) << c.name << ": " << o.output;
+    EXPECT_THAT(o.output, HasSubstr(c.says)) << c.name;
+    EXPECT_LT(s_taken, 20.0) << c.name;
+    const nlohmann::json s = ReadJson(dir / "summary.json");
+    EXPECT_EQ(s["termination"], c.termination) << c.name;
+    EXPECT_THAT(s["termination_detail"].get<std::string>(), HasSubstr(c.says)) << c.name;
+    EXPECT_EQ(s["planning_iterations"], 1) << c.name;  // the selection that returned well
+    EXPECT_EQ(mavex::experiments::FilesDisagree(dir, s), "") << c.name;
+  }
+}
+
+// A region that is all solid: `mavex world` reported 70.4 m^3 explorable, the inside of the solid.
+TEST(CliReliability, AnAllSolidRegionHasNothingToExplore) {
+  const fs::path solid = Write("all_solid.yaml",
+                               "format: mav-worlds/v1\nname: solid\nexploration_bounds_m: {min: [-3, -3, 0], max: [3, "
+                               "3, 2.5]}\nelements:\n  - {id: block, type: box, pose: [0, 0, 1.25, 0, 0, 0], size: "
+                               "[8, 8, 4]}\n");
+  Outcome o = Mavex("world " + solid.string());
+  EXPECT_EQ(o.code, 2) << o.output;
+  EXPECT_THAT(o.output, HasSubstr("no point of the exploration bounds tried is in free space"));
+  o = Mavex("world " + solid.string() + " --start 0 0 1.2");
+  EXPECT_EQ(o.code, 2) << o.output;
+  EXPECT_THAT(o.output, HasSubstr("--start: the start [0.0, 0.0, 1.2] is inside a solid of the world"));
+  o = Mavex("validate " + kSmallRun + " --set world.file=" + solid.string() + " --set 'mission.start=[0,0,1.2,0]'");
+  EXPECT_EQ(o.code, 2) << o.output;
+  EXPECT_THAT(o.output, HasSubstr("is inside a solid of the world"));
 }
 
 // In-range values that gave misleading results: each is refused naming the setting, or warned of.

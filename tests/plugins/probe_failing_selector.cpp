@@ -3,8 +3,14 @@
 // its rows and says so in summary.json. And one whose paths are blocked as it gives them: a turn
 // in place, then `length_m` along the world heading `heading_deg`, through whatever the map holds
 // occupied there — to check the mission gives up a block whose path it must drop every time.
+// And one that misbehaves at its `at`-th selection: it hangs there, deaf to its stop condition
+// (`hang`), or gives a path with a NaN waypoint (`nan_path`) — to check the watchdog and the
+// interface's post-conditions.
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <limits>
+#include <thread>
 
 #include "mavex/core/context.h"
 #include "mavex/core/errors.h"
@@ -39,6 +45,39 @@ class FailingSelector final : public mavex::GoalSelector {
     return result;
   }
   int fail_at_;
+  int selections_ = 0;
+};
+
+struct MisbehavingConfig {
+  std::string behaviour = "hang";
+  int at = 2;
+  template <class V>
+  void Visit(V& v) {
+    v("behaviour", behaviour, "what it does at selection `at`").OneOf({"hang", "nan_path"});
+    v("at", at, "the selection that misbehaves").AtLeast(1);
+  }
+};
+
+class MisbehavingSelector final : public mavex::GoalSelector {
+ public:
+  MisbehavingSelector(const MisbehavingConfig& config, const mavex::Context&) : config_(config) {}
+
+ private:
+  mavex::GoalResult DoSelect(const mavex::GoalRequest& request, const mavex::StopCondition&) override {
+    mavex::GoalResult result;
+    result.status = mavex::GoalResult::Status::kFound;
+    result.goal_W = request.current_W;
+    result.goal_W.yaw_rad += 0.5;
+    result.path_W.waypoints_W = {request.current_W, result.goal_W};
+    result.utility = 1.0;
+    if (++selections_ < config_.at) return result;
+    if (config_.behaviour == "hang") {
+      for (;;) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    result.path_W.waypoints_W.back().position_W.x() = std::numeric_limits<double>::quiet_NaN();
+    return result;
+  }
+  MisbehavingConfig config_;
   int selections_ = 0;
 };
 
@@ -90,6 +129,8 @@ void Register(mavex::Registrar& registrar) {
   registrar.AddGoalSelector<FailingSelector, FailingConfig>("probe/failing", "the same under a vendor/name");
   registrar.AddGoalSelector<BlockedPathSelector, BlockedConfig>("probe_blocked_path_selector",
                                                                 "paths blocked as given");
+  registrar.AddGoalSelector<MisbehavingSelector, MisbehavingConfig>("probe_misbehaving_selector",
+                                                                    "hangs or gives a NaN path");
 }
 
 }  // namespace probe

@@ -99,6 +99,7 @@ struct MissionConfig {
   int stuck_after_failures = 10;
   double replan_utility_fraction = 0.5;
   std::optional<double> planning_budget_s;
+  std::optional<double> plugin_timeout_s = 600.0;
   template <class V>
   void Visit(V& v) {
     v("start", start, "start pose [x, y, z, yaw], world frame, m and rad").Size(4);
@@ -126,6 +127,10 @@ struct MissionConfig {
         .Within(0.0, 1.0);
     v("planning_budget_s", planning_budget_s,
       "wall-clock budget per planning iteration, s (null: none; when hit, results depend on the machine)")
+        .Positive();
+    v("plugin_timeout_s", plugin_timeout_s,
+      "a plugin call (select, render, integrate, advance, save) still running after this much wall time ends the run "
+      "as `error` naming it, s (null: never)")
         .Positive();
   }
   void Validate(Rules& rules) const;

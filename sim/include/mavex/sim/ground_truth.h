@@ -67,8 +67,8 @@ struct SurfaceFace {
 class GroundTruth {
  public:
   /// Voxelises the world's triangles (planes included). Throws ConfigError when the bounds are
-  /// empty, or the start is outside them, in a GT-occupied voxel or (enclosed_only) not
-  /// enclosed; warns when the start seems to be inside a solid (MeshWorld::IsInsideSolid).
+  /// empty, or the start is outside them, in a GT-occupied voxel, inside a solid
+  /// (MeshWorld::IsInsideSolid) or (enclosed_only) not enclosed.
   GroundTruth(const MeshWorld& world, const GroundTruthOptions& options);
 
   const Eigen::Vector3i& dims() const { return dims_; }
@@ -102,7 +102,6 @@ class GroundTruth {
     double occupied_ms = 0.0, explorable_ms = 0.0, faces_ms = 0.0;
   };
   const Timings& timings() const { return timings_; }
-  const std::vector<std::string>& warnings() const { return warnings_; }
 
  private:
   // kReached | kOccupied: explorable occupied; kOpen: free, not enclosed (enclosed_only)
@@ -124,7 +123,6 @@ class GroundTruth {
   std::int64_t open_ = 0;
   std::vector<SurfaceFace> faces_;
   Timings timings_;
-  std::vector<std::string> warnings_;
 };
 
 /// How open a world is around its explorable set, for `mavex world`: from up to `max_samples`
