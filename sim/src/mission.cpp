@@ -3,7 +3,6 @@
 #include <chrono>
 #include <cmath>
 #include <optional>
-#include <sstream>
 #include <utility>
 
 #include "mavex/core/errors.h"
@@ -25,12 +24,6 @@ using Clock = std::chrono::steady_clock;
 
 double MsSince(Clock::time_point start) {
   return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
-}
-
-std::string Vec(const Eigen::Vector3d& v) {
-  std::ostringstream out;
-  out << "[" << FormatNumber(v.x()) << ", " << FormatNumber(v.y()) << ", " << FormatNumber(v.z()) << "]";
-  return out.str();
 }
 
 // The loop of seed 001 §IV: select a goal among the frontier's candidates, fly the path to it
@@ -353,43 +346,6 @@ Json Mission::Summary(bool read_map) const {
                       {"observable_faces", judge_.observable().ms},
                       {"replay", replay_ ? replay_->wall_ms() : 0.0}};
   return s;
-}
-
-// The ground truth of the run: the explorable set the start's flood fill reaches, which must
-// leave the vehicle room to move.
-GroundTruth JudgedTruth(const Experiment& experiment, const AssembledRun& parts, const Pose& start,
-                        const std::atomic<bool>* interrupt) {
-  const double resolution = MetricsResolutionM(experiment, parts);
-  GroundTruth truth(*parts.world.world, GroundTruthOptions{resolution, parts.bounds_W, start.position_W,
-                                                           experiment.metrics.explorable == "enclosed", interrupt});
-  const double safety = parts.vehicle->specs().safety_radius_m;
-  if (!ExplorableSpaceHolds(truth, *parts.world.world, safety)) {
-    throw StartError(experiment.document,
-                     "the free space the start " + Vec(start.position_W) + " reaches (" +
-                         FormatNumber(truth.explorable_volume_m3()) +
-                         " m^3) has no room for the vehicle's "
-                         "safety sphere (vehicle.safety_radius_m " +
-                         FormatNumber(safety) +
-                         "): the start is inside a solid (an open pillar, say) or a small sealed pocket");
-  }
-  return truth;
-}
-
-// The map: OctoMap's .bt where the backend writes it, else PLY of the occupied voxels (null: not
-// written). A backend that writes neither is logged; a write that fails is the run's error.
-Json SaveMap(const Map& map, const std::filesystem::path& dir, Logger& logger) {
-  try {
-    map.Save(dir / "map.bt");
-    return "map.bt";
-  } catch (const UsageError&) {
-  }
-  try {
-    map.Save(dir / "map.ply");
-    return "map.ply";
-  } catch (const UsageError& e) {
-    logger.Log(LogLevel::kWarning, std::string("the final map was not written: ") + e.what());
-    return nullptr;
-  }
 }
 
 // A run directory that holds a finished run is replaced only when asked (--force).

@@ -1,11 +1,19 @@
 #include "mavex/sim/mission/assembly.h"
 
+#include <sstream>
+
 #include "mavex/core/errors.h"
 #include "mavex/sim/ground_truth.h"
 
 namespace mavex::sim {
 
 namespace {
+
+std::string Vec(const Eigen::Vector3d& v) {
+  std::ostringstream out;
+  out << "[" << FormatNumber(v.x()) << ", " << FormatNumber(v.y()) << ", " << FormatNumber(v.z()) << "]";
+  return out.str();
+}
 
 // A run is refused above this many frames (1000 Hz for almost 3 hours).
 constexpr double kMaxFrames = 10e6;
@@ -139,6 +147,24 @@ Pose Preflight(const Experiment& experiment, const Registry& registry, Logger& l
                    "voxels free (summary.json false_free_voxels); use more pixels, a shorter range or coarser voxels");
   }
   return start;
+}
+
+GroundTruth JudgedTruth(const Experiment& experiment, const AssembledRun& parts, const Pose& start,
+                        const std::atomic<bool>* interrupt) {
+  const double resolution = MetricsResolutionM(experiment, parts);
+  GroundTruth truth(*parts.world.world, GroundTruthOptions{resolution, parts.bounds_W, start.position_W,
+                                                           experiment.metrics.explorable == "enclosed", interrupt});
+  const double safety = parts.vehicle->specs().safety_radius_m;
+  if (!ExplorableSpaceHolds(truth, *parts.world.world, safety)) {
+    throw StartError(experiment.document,
+                     "the free space the start " + Vec(start.position_W) + " reaches (" +
+                         FormatNumber(truth.explorable_volume_m3()) +
+                         " m^3) has no room for the vehicle's "
+                         "safety sphere (vehicle.safety_radius_m " +
+                         FormatNumber(safety) +
+                         "): the start is inside a solid (an open pillar, say) or a small sealed pocket");
+  }
+  return truth;
 }
 
 }  // namespace mavex::sim

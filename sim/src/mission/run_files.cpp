@@ -130,4 +130,21 @@ nlohmann::ordered_json Stats(std::vector<double> values) {
   return Json{{"mean", sum / n}, {"median", median}, {"p95", quantile(0.95)}, {"max", values.back()}};
 }
 
+// The map: OctoMap's .bt where the backend writes it, else PLY of the occupied voxels (null: not
+// written). A backend that writes neither is logged; a write that fails is the run's error.
+nlohmann::ordered_json SaveMap(const Map& map, const std::filesystem::path& dir, Logger& logger) {
+  try {
+    map.Save(dir / "map.bt");
+    return "map.bt";
+  } catch (const UsageError&) {
+  }
+  try {
+    map.Save(dir / "map.ply");
+    return "map.ply";
+  } catch (const UsageError& e) {
+    logger.Log(LogLevel::kWarning, std::string("the final map was not written: ") + e.what());
+    return nullptr;
+  }
+}
+
 }  // namespace mavex::sim

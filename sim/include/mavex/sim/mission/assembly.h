@@ -2,6 +2,7 @@
 // Assembling a run: the world and the plugins of an experiment, each handed its Context, in
 // the order of docs/architecture.md (world, map, sensor, vehicle, utilities, path planner, goal
 // selector), destroyed in reverse; and the start pose checked against them.
+#include <atomic>
 #include <map>
 #include <string>
 #include <vector>
@@ -15,6 +16,7 @@
 #include "mavex/core/utility.h"
 #include "mavex/core/vehicle.h"
 #include "mavex/sim/experiment.h"
+#include "mavex/sim/ground_truth.h"
 #include "mavex/sim/loaded_world.h"
 
 namespace mavex::sim {
@@ -53,6 +55,12 @@ Pose CheckedStart(const Experiment& experiment, const AssembledRun& parts);
 /// truth's grid fits kMaxGroundTruthVoxels. Builds the world, map, sensor and vehicle
 /// (AssembleBody) into `parts`; throws ConfigError naming the setting. Returns the start.
 Pose Preflight(const Experiment& experiment, const Registry& registry, Logger& logger, AssembledRun& parts);
+
+/// The run's ground truth at MetricsResolutionM: the explorable set the start's flood fill
+/// reaches, which must leave the vehicle's safety sphere room to move (else ConfigError, as
+/// StartError). Polls `interrupt` (GroundTruthOptions::cancel).
+GroundTruth JudgedTruth(const Experiment& experiment, const AssembledRun& parts, const Pose& start,
+                        const std::atomic<bool>* interrupt);
 
 /// The ground truth's resolution: metrics.resolution_m, else the map's.
 double MetricsResolutionM(const Experiment& experiment, const AssembledRun& parts);

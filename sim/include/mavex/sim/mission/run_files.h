@@ -13,7 +13,9 @@
 #include <string>
 #include <vector>
 
+#include "mavex/core/context.h"
 #include "mavex/core/goal_selector.h"
+#include "mavex/core/map.h"
 #include "mavex/core/types.h"
 
 namespace mavex::sim {
@@ -84,5 +86,10 @@ class RunFiles {
 
 /// mean, median, p95 (nearest rank) and max of `values`; nulls when there are none.
 nlohmann::ordered_json Stats(std::vector<double> values);
+
+/// Writes the final map into `dir`: OctoMap's map.bt where the backend writes it, else PLY of
+/// the occupied voxels. Returns the file's name, or null (logged) when the backend writes
+/// neither; a write that fails throws.
+nlohmann::ordered_json SaveMap(const Map& map, const std::filesystem::path& dir, Logger& logger);
 
 }  // namespace mavex::sim
