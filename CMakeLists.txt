@@ -45,18 +45,22 @@ endif()
 add_compile_options(-Wall -Wextra -Wpedantic)
 
 # Sanitizer and fuzzing builds (scripts/setup.sh sanitize; tests/fuzz/README.md): a build folder
-# of their own, since every library and plugin must be built alike.
+# of their own, since every library and plugin must be built alike. UBSan's vptr check is left
+# out, and libFuzzer's coverage goes only into the parsers' sources (mavex_fuzzed_sources): with
+# both everywhere, at -O1, a test run took 25 times as long as in Release; without, at -O2, 3.4.
 option(MAVEX_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(MAVEX_FUZZ "Also build the libFuzzer programs of tests/fuzz (clang; implies MAVEX_SANITIZE)" OFF)
+set(MAVEX_SANITIZER_FLAGS "")
 if(MAVEX_SANITIZE OR MAVEX_FUZZ)
-  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  set(MAVEX_SANITIZER_FLAGS -fsanitize=address,undefined -fno-sanitize=vptr -fno-sanitize-recover=all
+                            -fno-omit-frame-pointer)
+  add_compile_options(${MAVEX_SANITIZER_FLAGS})
   add_link_options(-fsanitize=address,undefined)
 endif()
 if(MAVEX_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
     message(FATAL_ERROR "MAVEX_FUZZ needs clang for libFuzzer: configure with CXX=clang++")
   endif()
-  add_compile_options(-fsanitize=fuzzer-no-link)  # coverage for libFuzzer in every library
 endif()
 
 include(cmake/MavexPlugin.cmake)

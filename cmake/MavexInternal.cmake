@@ -12,6 +12,15 @@ function(mavex_algorithm target)
   set_target_properties(${target} PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
 endfunction()
 
+# mavex_fuzzed_sources(<files>...)
+# Sources of a parser that tests/fuzz drives: with MAVEX_FUZZ, compiled with libFuzzer's coverage
+# (only these, so that the tests' missions in the same build run at the sanitizers' speed).
+function(mavex_fuzzed_sources)
+  if(MAVEX_FUZZ)
+    set_property(SOURCE ${ARGN} APPEND PROPERTY COMPILE_OPTIONS -fsanitize=fuzzer-no-link)
+  endif()
+endfunction()
+
 # mavex_unit_tests(<target> SOURCES <files>... LINK <libraries>...)
 # A GoogleTest executable labelled `unit`, with the hand-built maps and test doubles of
 # tests/support; nothing when MAVEX_BUILD_TESTS is off.

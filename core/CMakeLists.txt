@@ -21,6 +21,7 @@ add_library(mavex_core SHARED
   src/types.cpp
   src/version.cpp)
 add_library(mavex::core ALIAS mavex_core)
+mavex_fuzzed_sources(src/config.cpp src/octomap_format.cpp)  # tests/fuzz
 set_target_properties(mavex_core PROPERTIES
   EXPORT_NAME core
   VERSION ${PROJECT_VERSION}

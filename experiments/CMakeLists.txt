@@ -1,6 +1,7 @@
 # libmavex_experiments: sweeps (manifests, the process pool, job files for GNU parallel and
 # Slurm) and reports (tables, plot data; plots drawn by scripts/plot_report.py with matplotlib).
 add_library(mavex_experiments STATIC src/sweep.cpp src/run_state.cpp src/runner.cpp src/collect.cpp src/plot_data.cpp src/report.cpp src/topdown.cpp)
+mavex_fuzzed_sources(src/sweep.cpp)  # tests/fuzz
 target_include_directories(mavex_experiments PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(mavex_experiments PUBLIC mavex_core nlohmann_json::nlohmann_json PRIVATE mavex_sim octomap)
 target_compile_definitions(mavex_experiments PRIVATE

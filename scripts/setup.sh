@@ -3,6 +3,8 @@
 #   scripts/setup.sh run    install what is missing, build, fly the default exploration
 #   scripts/setup.sh test   install what is missing, build, run every test (CI calls this)
 #   scripts/setup.sh build  install what is missing and build
+#   scripts/setup.sh sanitize   the tests again under ASan + UBSan (clang, build-sanitize/), then
+#                           a short campaign of every fuzz target (CI runs it after `test`)
 # Run as root, or as a user with sudo. Installing is idempotent: only missing packages are
 # fetched. Environment: BUILD_DIR (default build), BUILD_TYPE (default Release), JOBS (nproc).
 set -euo pipefail
@@ -29,6 +31,9 @@ packages=(
 # headless browser the viewer's test opens its page in (scripts/view_in_chromium.sh), and
 # clang-format for the style check (scripts/check_style.sh).
 test_packages=(slurmctld slurmd slurm-client munge procps chromium clang-format)  # procps: ps, pkill for its teardown
+# And for `sanitize`: clang with its sanitizer and libFuzzer runtimes, and llvm-symbolizer for
+# readable reports.
+sanitize_packages=(clang libclang-rt-14-dev llvm-14)
 
 install_missing() {
   local missing=()
@@ -77,6 +82,22 @@ case "$mode" in
     cd "$build_dir"
     ctest --output-on-failure --parallel "$jobs"
     ;;
+  sanitize)
+    # A build of its own: every library and plugin with AddressSanitizer and UBSan (-O2: the
+    # tests fly missions), and libFuzzer's programs (tests/fuzz/README.md). FUZZ_SECONDS: the
+    # campaign of each fuzz target (default 60).
+    packages+=("${test_packages[@]}" "${sanitize_packages[@]}")
+    install_missing
+    build_dir="${BUILD_DIR:-build-sanitize}"
+    cmake -S . -B "$build_dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ -DMAVEX_FUZZ=ON \
+      -DMAVEX_BUILD_BENCHMARKS=OFF "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O2 -gline-tables-only" \
+      -DMAVEX_FUZZ_SECONDS="${FUZZ_SECONDS:-60}"
+    cmake --build "$build_dir" --parallel "$jobs"
+    cd "$build_dir"
+    export ASAN_SYMBOLIZER_PATH=/usr/bin/llvm-symbolizer-14 UBSAN_OPTIONS=print_stacktrace=1
+    ctest --output-on-failure --parallel "$jobs" --label-exclude fuzz
+    ctest --output-on-failure --parallel "$jobs" --label-regex fuzz
+    ;;
   run)
     install_missing
     build
@@ -85,7 +106,7 @@ case "$mode" in
     "$build_dir/bin/mavex" run configs/default.yaml
     ;;
   *)
-    echo "usage: scripts/setup.sh [run|test|build]" >&2
+    echo "usage: scripts/setup.sh [run|test|build|sanitize]" >&2
     exit 2
     ;;
 esac

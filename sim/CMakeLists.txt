@@ -18,6 +18,7 @@ add_library(mavex_sim STATIC
   src/path_check.cpp
   src/replay.cpp
   src/world_file.cpp)
+mavex_fuzzed_sources(src/config_document.cpp src/experiment.cpp src/world_file.cpp)  # tests/fuzz
 target_include_directories(mavex_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(mavex_sim PUBLIC mavex_core nlohmann_json::nlohmann_json PRIVATE embree assimp::assimp Boost::filesystem Threads::Threads)
 target_compile_definitions(mavex_sim PRIVATE MAVEX_SOURCE_WORLDS_DIR="${PROJECT_SOURCE_DIR}/configs/worlds")

@@ -11,11 +11,14 @@ gtest_discover_tests(cli_tests PROPERTIES LABELS integration)
 
 # Install this build into a scratch prefix, build docs/examples/acme_planner against it with
 # find_package(mavex), install the example next to the shipped plugins, and check that the
-# installed mavex finds it by name with no variable set.
+# installed mavex finds it by name with no variable set. The example is built as mavex was: the
+# same compiler (the loader checks it) and, in a sanitizer build, the same sanitizers.
 set(oot_dir ${CMAKE_CURRENT_BINARY_DIR}/out_of_tree)
+string(JOIN " " oot_flags ${MAVEX_SANITIZER_FLAGS})
 add_test(NAME out_of_tree_example_builds
   COMMAND ${CMAKE_COMMAND} -DMAVEX_BUILD_DIR=${PROJECT_BINARY_DIR} -DEXAMPLE_DIR=${PROJECT_SOURCE_DIR}/docs/examples/acme_planner
-          -DWORK_DIR=${oot_dir} -P ${CMAKE_CURRENT_SOURCE_DIR}/out_of_tree.cmake)
+          -DWORK_DIR=${oot_dir} -DEXAMPLE_CXX=${CMAKE_CXX_COMPILER} "-DEXAMPLE_FLAGS=${oot_flags}"
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/out_of_tree.cmake)
 set_tests_properties(out_of_tree_example_builds PROPERTIES LABELS integration FIXTURES_SETUP out_of_tree TIMEOUT 600)
 
 add_executable(out_of_tree_tests out_of_tree_test.cpp)

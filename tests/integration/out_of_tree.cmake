@@ -1,4 +1,5 @@
-# cmake -DMAVEX_BUILD_DIR=... -DEXAMPLE_DIR=... -DWORK_DIR=... -P out_of_tree.cmake
+# cmake -DMAVEX_BUILD_DIR=... -DEXAMPLE_DIR=... -DWORK_DIR=... -DEXAMPLE_CXX=... [-DEXAMPLE_FLAGS=...]
+#       -P out_of_tree.cmake
 function(run)
   execute_process(COMMAND ${ARGN} RESULT_VARIABLE code OUTPUT_VARIABLE out ERROR_VARIABLE err)
   if(NOT code EQUAL 0)
@@ -10,7 +11,8 @@ endfunction()
 file(REMOVE_RECURSE ${WORK_DIR})
 set(prefix ${WORK_DIR}/prefix)
 run(${CMAKE_COMMAND} --install ${MAVEX_BUILD_DIR} --prefix ${prefix})
-run(${CMAKE_COMMAND} -S ${EXAMPLE_DIR} -B ${WORK_DIR}/build -DCMAKE_PREFIX_PATH=${prefix} -DCMAKE_BUILD_TYPE=Release)
+run(${CMAKE_COMMAND} -S ${EXAMPLE_DIR} -B ${WORK_DIR}/build -DCMAKE_PREFIX_PATH=${prefix} -DCMAKE_BUILD_TYPE=Release
+    -DCMAKE_CXX_COMPILER=${EXAMPLE_CXX} "-DCMAKE_CXX_FLAGS=${EXAMPLE_FLAGS}")
 run(${CMAKE_COMMAND} --build ${WORK_DIR}/build)
 run(${CMAKE_COMMAND} --install ${WORK_DIR}/build)
 

@@ -150,6 +150,9 @@ TEST(CliReliability, APluginThatHangsOrGivesGarbageEndsTheRunNamingIt) {
   const std::string selector =
       " --set plugin_paths=[" + probes + "] --set 'goal_selector={type: probe_misbehaving_selector";
   const std::string named = "goal_selector (probe_misbehaving_selector, " + probes + "/libprobe_failing_selector.so)";
+  const fs::path log_dir = FreshDir("misbehaving_log");
+  fs::create_directories(log_dir);
+  const std::string log = (log_dir / "stderr").string();
   struct Case {
     std::string name, set, shell_tail, termination, says;
     int code;
@@ -157,7 +160,9 @@ TEST(CliReliability, APluginThatHangsOrGivesGarbageEndsTheRunNamingIt) {
   const std::vector<Case> cases = {
       {"hang", selector + ", behaviour: hang}' --set mission.plugin_timeout_s=1", "", "error",
        named + " Select did not return within 1.0 s (mission.plugin_timeout_s)", 3},
-      {"hang_interrupted", selector + ", behaviour: hang}'", " & pid=$!; sleep 2; kill -INT $pid; wait $pid",
+      {"hang_interrupted", selector + ", behaviour: hang}' 2> " + log,  // Ctrl-C once it hangs
+       " & pid=$!; i=0; until grep -q 'hangs now' " + log + " || [ $i -ge 1200 ]; do sleep 0.1; i=$((i+1)); done; " +
+           "kill -INT $pid; wait $pid; rc=$?; cat " + log + "; (exit $rc)",
        "interrupted", "interrupted by a signal; " + named + " Select had not returned 0.5 s later", 130},
       {"nan_path", selector + ", behaviour: nan_path}'", "", "error",
        named + ": GoalSelector::Select: the plugin broke its contract: found goal's path: a waypoint is not finite", 3},

@@ -60,7 +60,8 @@ struct MisbehavingConfig {
 
 class MisbehavingSelector final : public mavex::GoalSelector {
  public:
-  MisbehavingSelector(const MisbehavingConfig& config, const mavex::Context&) : config_(config) {}
+  MisbehavingSelector(const MisbehavingConfig& config, const mavex::Context& context)
+      : config_(config), logger_(context.logger) {}
 
  private:
   mavex::GoalResult DoSelect(const mavex::GoalRequest& request, const mavex::StopCondition&) override {
@@ -72,12 +73,14 @@ class MisbehavingSelector final : public mavex::GoalSelector {
     result.utility = 1.0;
     if (++selections_ < config_.at) return result;
     if (config_.behaviour == "hang") {
+      if (logger_) logger_->Log(mavex::LogLevel::kWarning, "probe_misbehaving_selector hangs now");
       for (;;) std::this_thread::sleep_for(std::chrono::milliseconds(10));
     }
     result.path_W.waypoints_W.back().position_W.x() = std::numeric_limits<double>::quiet_NaN();
     return result;
   }
   MisbehavingConfig config_;
+  mavex::Logger* logger_;
   int selections_ = 0;
 };
 

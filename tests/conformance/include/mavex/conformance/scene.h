@@ -123,7 +123,21 @@ class Scene {
   std::vector<std::unique_ptr<ConfigSource>> sources_;
 };
 
+// Sanitizer builds (AddressSanitizer, which every sanitizer build of mavex has) run several
+// times slower: their slack is larger by as much.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr double kSanitizerSlowdown = 4.0;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+constexpr double kSanitizerSlowdown = 4.0;
+#else
+constexpr double kSanitizerSlowdown = 1.0;
+#endif
+#else
+constexpr double kSanitizerSlowdown = 1.0;
+#endif
+
 /// The largest time a stop condition may be overrun by (a poll at least this often), s.
-constexpr double kStopSlackS = 0.25;
+constexpr double kStopSlackS = 0.25 * kSanitizerSlowdown;
 
 }  // namespace mavex::conformance
