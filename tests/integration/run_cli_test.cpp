@@ -271,11 +271,11 @@ TEST(CliRun, AnInterruptedRunSaysSoInItsSummary) {
   for (const std::string signal : {"INT", "HUP"}) {
     const fs::path dir = FreshDir("interrupted");
     const std::string rows = (dir / "timeseries.csv").string();
-    const std::string command =
-        "sh -c 'MAVEX_PLUGIN_PATH= " MAVEX_EXE " run " MAVEX_SOURCE_DIR "/configs/default.yaml --out " + dir.string() +
-        " > /dev/null 2>&1 & pid=$!; i=0; while [ $i -lt 1200 ] && [ $(cat " + rows +
-        " 2>/dev/null | wc -l) -lt 11 ]; do sleep 0.1; i=$((i+1)); done; kill -" + signal +
-        " $pid; wait $pid; echo \"exit $?\"'";
+    const std::string command = "sh -c 'MAVEX_PLUGIN_PATH= " MAVEX_EXE " run " MAVEX_SOURCE_DIR
+                                "/configs/default.yaml --out " +
+                                dir.string() + " > /dev/null 2>&1 & pid=$!; i=0; while [ $i -lt 1200 ] && [ $(cat " +
+                                rows + " 2>/dev/null | wc -l) -lt 11 ]; do sleep 0.1; i=$((i+1)); done; kill -" +
+                                signal + " $pid; wait $pid; echo \"exit $?\"'";
     FILE* pipe = popen(command.c_str(), "r");
     ASSERT_NE(pipe, nullptr);
     char buffer[256] = {};
