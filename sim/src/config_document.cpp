@@ -1,4 +1,6 @@
 // An experiment config as read: parsed, checked for duplicate keys, --unset and --set applied.
+#include <yaml-cpp/eventhandler.h>
+
 #include <fstream>
 #include <sstream>
 
@@ -77,6 +79,23 @@ void CheckDuplicateKeys(const YAML::Node& node, const std::string& path, const C
   }
 }
 
+// Where each document of a YAML stream starts, two at most. yaml-cpp 0.7's LoadAll loops
+// forever on a stray ',' (jbeder/yaml-cpp#1040, found by tests/fuzz): the parser hands out the
+// same empty document again and again without consuming the token, and LoadAll keeps them all.
+class DocumentStarts final : public YAML::EventHandler {
+ public:
+  std::vector<YAML::Mark> marks;
+  void OnDocumentStart(const YAML::Mark& mark) override { marks.push_back(mark); }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t, const std::string&) override {}
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+  void OnMapEnd() override {}
+};
+
 std::string ReadFile(const fs::path& file) {
   std::error_code ec;
   if (!fs::exists(file, ec)) throw ConfigError(file.string() + ": cannot read the config file (no such file)");
@@ -112,14 +131,20 @@ ConfigDocument ConfigDocument::Parse(const std::string& yaml, const std::string&
   document.base_dir_ = fs::current_path();
   Diagnostics diagnostics;
   try {
-    const std::vector<YAML::Node> documents = YAML::LoadAll(yaml);
-    if (documents.size() > 1) {
-      diagnostics.Add(document.source_.Where("", documents[1].Mark()), "",
-                      "a second YAML document ('---'): a config or world file is one document, and the rest would "
-                      "be ignored");
+    std::istringstream stream(yaml);
+    YAML::Parser parser(stream);
+    DocumentStarts documents;
+    while (documents.marks.size() < 2 && parser.HandleNextDocument(documents)) {
+    }
+    if (documents.marks.size() == 2) {
+      const bool stuck = documents.marks[1].pos == documents.marks[0].pos;  // the same token again
+      diagnostics.Add(document.source_.Where("", documents.marks[1]), "",
+                      stuck ? "YAML syntax error: a token where a node belongs (a stray ',')"
+                            : "a second YAML document ('---'): a config or world file is one document, and the rest "
+                              "would be ignored");
       diagnostics.ThrowIfAny();
     }
-    document.root_ = documents.empty() ? YAML::Node() : documents.front();
+    document.root_ = YAML::Load(yaml);
   } catch (const YAML::ParserException& e) {
     diagnostics.Add(document.source_.Where("", e.mark), "", "YAML syntax error: " + e.msg);
     diagnostics.ThrowIfAny();

@@ -67,7 +67,11 @@ TEST(ConfigDocument, StopsAtAMillionNodesOfExpandedAliases) {
 }
 
 TEST(ConfigDocument, RejectsASecondDocumentAndAFileOverItsSizeLimit) {
-  EXPECT_THAT(ParseError("seed: 1\n---\nseed: 2\n"), HasSubstr("exp.yaml:3:1: a second YAML document"));
+  EXPECT_THAT(ParseError("seed: 1\n---\nseed: 2\n"), HasSubstr("exp.yaml:2:1: a second YAML document"));
+  EXPECT_EQ(ParseError("---\nseed: 1\n...\n"), "") << "one document, its start and end marked";
+  // yaml-cpp 0.7's LoadAll looped forever on it, a null document a turn, until memory ran out.
+  EXPECT_THAT(ParseError(","), HasSubstr("exp.yaml:1:1: YAML syntax error: a token where a node belongs"));
+  EXPECT_THAT(ParseError("seed: 1\n,\n"), HasSubstr("YAML syntax error"));
   const std::filesystem::path big = std::filesystem::temp_directory_path() / "mavex_big_config.yaml";
   std::ofstream(big) << "seed: 1\nnote: '" << std::string(5 << 20, 'x') << "'\n";
   try {
