@@ -42,12 +42,12 @@ int main(int argc, char** argv) {
 
   mavex::cli::RunArgs run_args;
   run_args.config.config = "configs/default.yaml";
-  std::int64_t seed = -1;
+  std::string seed;  // checked as the config's seed is: CLI11 clamped 1e23 to 2^63 - 1
   CLI::App* run = app.add_subcommand("run", "fly one closed-loop exploration run from a config");
   AddConfigOptions(*run, run_args.config, false);
   run->add_option("--out", run_args.out_dir, "the run directory (default: a new folder under the config's output.dir)");
   run->add_flag("--force", run_args.force, "replace the finished run that --out holds");
-  run->add_option("--seed", seed, "run seed (same as --set seed=N)")->check(CLI::NonNegativeNumber);
+  run->add_option("--seed", seed, "run seed (same as --set seed=N)");
 
   mavex::cli::ValidateArgs validate_args;
   CLI::App* validate = app.add_subcommand("validate", "check a config and its plugins; runs nothing");
@@ -191,7 +191,7 @@ int main(int argc, char** argv) {
 
   try {
     if (*run) {
-      if (seed >= 0) run_args.config.overrides.push_back("seed=" + std::to_string(seed));
+      if (!seed.empty()) run_args.config.overrides.push_back("seed=" + seed);
       return mavex::cli::Run(run_args);
     }
     if (*validate) return mavex::cli::Validate(validate_args);

@@ -132,8 +132,10 @@ HostBlocks ReadHostBlocks(const ConfigDocument& document, Diagnostics& diagnosti
       const fs::path file = document.Resolve(host.world->file);
       std::error_code ec;
       if (!fs::is_regular_file(file, ec)) {
-        diagnostics.Add(source.Where("world.file", Lookup(world, "file").Mark()), "world.file",
-                        "file '" + file.string() + "' does not exist");
+        diagnostics.Add(
+            source.Where("world.file", Lookup(world, "file").Mark()), "world.file",
+            "'" + file.string() +
+                (fs::is_directory(file, ec) ? "' is a folder, not a mav-worlds/v1 world file" : "' does not exist"));
       }
     }
   }

@@ -72,6 +72,16 @@ Eigen::Vector3i ReplayGrid::Voxel(std::int64_t linear) const {
          Eigen::Vector3i(static_cast<int>(x), static_cast<int>(yz % dims.y()), static_cast<int>(yz / dims.y()));
 }
 
+ReplayGrid ReplayRecorder::GridFor(double resolution_m, const SensorSpecs& sensor, const Aabb& bounds_W) {
+  // A pyramid's far corners lie beyond max range along their rays; two voxels for the band
+  // behind a return and a footprint's neighbours.
+  const CameraIntrinsics& k = sensor.intrinsics;
+  const double tan_x = std::max(k.cx_px, k.width_px - k.cx_px) / k.fx_px,
+               tan_y = std::max(k.cy_px, k.height_px - k.cy_px) / k.fy_px;
+  const double corner = std::hypot(1.0, std::hypot(tan_x, tan_y));
+  return ReplayGrid::Around(bounds_W, sensor.max_range_m * corner + 2.0 * resolution_m, resolution_m);
+}
+
 ReplayRecorder::ReplayRecorder(const fs::path& run_dir, const Map& map, const SensorSpecs& sensor, const Aabb& bounds_W,
                                const ReplayOptions& options)
     : dir_(run_dir / "replay"), options_(options), block_size_voxels_(map.specs().block_size_voxels) {
@@ -79,13 +89,8 @@ ReplayRecorder::ReplayRecorder(const fs::path& run_dir, const Map& map, const Se
   fs::create_directories(dir_, ec);
   if (ec) throw RuntimeError(dir_.string() + ": cannot create (" + ec.message() + ")");
   const double r = map.specs().resolution_m;
-  // A pyramid's far corners lie beyond max range along their rays; two voxels for the band
-  // behind a return and a footprint's neighbours.
   const CameraIntrinsics& k = sensor.intrinsics;
-  const double tan_x = std::max(k.cx_px, k.width_px - k.cx_px) / k.fx_px,
-               tan_y = std::max(k.cy_px, k.height_px - k.cy_px) / k.fy_px;
-  const double corner = std::hypot(1.0, std::hypot(tan_x, tan_y));
-  grid_ = ReplayGrid::Around(bounds_W, sensor.max_range_m * corner + 2.0 * r, r);
+  grid_ = GridFor(r, sensor, bounds_W);
   states_.assign(static_cast<std::size_t>(grid_.size()), VoxelState::kUnknown);
 
   Json meta;

@@ -184,6 +184,17 @@ TEST(CliReliability, APluginThatHangsOrGivesGarbageEndsTheRunNamingIt) {
   }
 }
 
+// The smaller cases: a seed too large for the command line (it was clamped to 2^63 - 1 there,
+// and refused in a file), a folder given as the world file (it "did not exist").
+TEST(CliReliability, ASeedOrAWorldFileOutOfRangeIsNamedAsInAFile) {
+  Outcome o = Mavex("run " + kSmallRun + " --seed 99999999999999999999999 --out " + FreshDir("huge_seed").string());
+  EXPECT_EQ(o.code, 2) << o.output;
+  EXPECT_THAT(o.output, HasSubstr("seed: expected an integer, got '99999999999999999999999'"));
+  o = Mavex("validate " + kSmallRun + " --set world.file=" + fs::temp_directory_path().string());
+  EXPECT_EQ(o.code, 2) << o.output;
+  EXPECT_THAT(o.output, HasSubstr("' is a folder, not a mav-worlds/v1 world file"));
+}
+
 // A region that is all solid: `mavex world` reported 70.4 m^3 explorable, the inside of the solid.
 TEST(CliReliability, AnAllSolidRegionHasNothingToExplore) {
   const fs::path solid = Write("all_solid.yaml",
@@ -208,6 +219,8 @@ TEST(CliReliability, SensorValuesThatMisleadAreRefusedOrWarnedOf) {
       {"sensor.fx_px=1e-300 --set sensor.fy_px=1", "sensor.fx_px: gives a field of view of 180.0 deg"},
       {"sensor.width_px=16384 --set sensor.height_px=16384", "at most 16.777216 million (4096 x 4096)"},  // bad_alloc
       {"mission.max_time_s=1e9", "makes 5e+09 frames; a run needs at least 1 and at most 10.0 million"},
+      // Its replay grid reached 570 m sideways at 5 m: std::bad_alloc, exit 3.
+      {"sensor.hfov_deg=179", "the replay's grid (the bounds grown by the camera's field of view at sensor.range_m)"},
   };
   for (const auto& [set, says] : refused) {
     const Outcome o = Mavex("validate " + kSmallRun + " --set " + set);

@@ -4,6 +4,7 @@
 
 #include "mavex/core/errors.h"
 #include "mavex/sim/ground_truth.h"
+#include "mavex/sim/replay.h"
 
 namespace mavex::sim {
 
@@ -134,6 +135,20 @@ Pose Preflight(const Experiment& experiment, const Registry& registry, Logger& l
     throw ConfigError(experiment.document.source().file.string() + ": mission.max_time_s " + FormatNumber(max_time_s) +
                       " s at sensor.rate_hz " + FormatNumber(rate_hz) + " makes " + FormatNumber(max_time_s * rate_hz) +
                       " frames; a run needs at least 1 and at most " + FormatNumber(kMaxFrames / 1e6) + " million");
+  }
+  // The replay's grid: the bounds grown by the camera's pyramid (a 179 deg field of view at 5 m
+  // reaches 570 m sideways: 24 billion voxels, std::bad_alloc).
+  if (experiment.output.recording) {
+    const Eigen::Vector3d dims =
+        ReplayRecorder::GridFor(parts.map->specs().resolution_m, parts.sensor->specs(), parts.bounds_W)
+            .dims.cast<double>();
+    const double replay_voxels = dims.prod();
+    if (replay_voxels > kMaxGroundTruthVoxels) {
+      throw ConfigError(experiment.document.source().file.string() + ": the replay's grid (the bounds grown by the " +
+                        "camera's field of view at sensor.range_m) would be " + FormatNumber(replay_voxels / 1e6) +
+                        " million voxels, above its limit of " + FormatNumber(kMaxGroundTruthVoxels / 1e6) +
+                        " million; narrow the field of view, shorten the range, or set output.recording: false");
+    }
   }
   // A camera too coarse for the map: neighbouring rays pass more than a voxel apart at range.
   const double pixel_m = parts.sensor->specs().max_range_m / parts.sensor->specs().intrinsics.fx_px;

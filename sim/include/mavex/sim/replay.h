@@ -62,6 +62,10 @@ class ReplayRecorder {
   /// Scans what is left; the recorded map then equals `map` in the grid.
   void Finish(const Map& map);
 
+  /// The grid a recorder of this map and sensor keeps: the bounds grown by the sensor's
+  /// pyramid (its far corners) and two voxels, at the map's resolution.
+  static ReplayGrid GridFor(double resolution_m, const SensorSpecs& sensor, const Aabb& bounds_W);
+
   const ReplayGrid& grid() const { return grid_; }
   double wall_ms() const { return wall_ms_; }  // wall time spent recording (scans and selections)
 
