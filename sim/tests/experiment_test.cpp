@@ -152,7 +152,7 @@ TEST(CheckExperiment, ChecksHostBlocks) {
       "metrics: {max_incidence_deg: 100}\nplugin_paths: [/nonexistent/plugins]\n");
   EXPECT_THAT(text, HasSubstr("seed: expected an integer >= 0, got '-1'"));
   EXPECT_THAT(text, HasSubstr("world.file: give name or file, not both"));
-  EXPECT_THAT(text, HasSubstr("world.file: file '"));
+  EXPECT_THAT(text, ::testing::MatchesRegex(".*world.file: '[^']*/w.yaml' does not exist.*"));
   EXPECT_THAT(text, HasSubstr("mission.start: expected a list of numbers with 4 elements"));
   EXPECT_THAT(text, HasSubstr("metrics.max_incidence_deg: expected a number in [0, 90], got '100'"));
   EXPECT_THAT(text, HasSubstr("plugin_paths: folder '/nonexistent/plugins' does not exist"));
