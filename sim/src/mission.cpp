@@ -239,11 +239,13 @@ class Mission {
         }
         return true;
       }
-      if (goal && config_.replan_utility_fraction > 0.0 && watchdog_.Call(&selector_, "CurrentUtility", [&] {
-            return selector_.CurrentUtility(*goal);
-          }) < config_.replan_utility_fraction * goal->utility) {
-        ++replans_utility_;
-        return true;
+      if (goal && config_.replan_utility_fraction > 0.0) {
+        const double utility =
+            watchdog_.Call(&selector_, "CurrentUtility", [&] { return selector_.CurrentUtility(*goal); });
+        if (utility < config_.replan_utility_fraction * goal->utility) {
+          ++replans_utility_;
+          return true;
+        }
       }
     }
   }
