@@ -1,6 +1,5 @@
 #include "mavex/core/octomap_format.h"
 
-#include <cmath>
 #include <fstream>
 
 #include "mavex/core/errors.h"
@@ -18,8 +17,9 @@ void SkipLine(std::istream& in) {
   } while (in.good() && c != '\n');
 }
 
-// One node's two bytes and, depth first, its inner children's. Each child has two bits: 10 free
-// leaf, 01 occupied leaf, 11 inner node, 00 none (OccupancyOcTreeBase::readBinaryNode).
+// One node's two bytes and, depth first in child order, its inner children's, as OctoMap reads
+// them (OccupancyOcTreeBase::readBinaryNode). Each child has two bits: 10 free leaf, 01 occupied
+// leaf, 11 inner node, 00 none.
 std::string ReadNode(std::istream& in, int depth, std::uint64_t& nodes) {
   char bytes[2];
   if (!in.read(bytes, 2)) return "the node stream ends early (truncated?)";
@@ -30,13 +30,10 @@ std::string ReadNode(std::istream& in, int depth, std::uint64_t& nodes) {
       const unsigned pair = (bits >> (2 * child)) & 3u;
       if (pair == 0) continue;
       if (depth + 1 > kTreeDepth) return "a node below the tree's 16 levels";
-      if (pair != 3) ++nodes;  // a leaf; inner nodes count themselves
-    }
-  }
-  for (int half = 0; half < 2; ++half) {
-    const auto bits = static_cast<unsigned char>(bytes[half]);
-    for (int child = 0; child < 4; ++child) {
-      if (((bits >> (2 * child)) & 3u) != 3u) continue;
+      if (pair != 3) {
+        ++nodes;  // a leaf; an inner node counts itself
+        continue;
+      }
       if (depth + 1 >= kTreeDepth) return "an inner node at the tree's last level";
       if (std::string problem = ReadNode(in, depth + 1, nodes); !problem.empty()) return problem;
     }
