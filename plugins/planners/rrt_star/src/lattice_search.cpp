@@ -118,17 +118,22 @@ LatticeOutcome LatticeSearch(const SphereCollision& collision, const Aabb& bound
 
 namespace {
 
-// The lattice points a path to the goal may end at: the free corners of its cell in free sight.
+// The lattice points a path from or to `p_W` may join at: the free corners of its cell in free sight.
 std::vector<lattice::LatticeKey> EndPoints(SphereLattice& grid, const SphereCollision& collision,
-                                           const Eigen::Vector3d& goal_W) {
+                                           const Eigen::Vector3d& p_W) {
   std::vector<lattice::LatticeKey> ends;
-  for (const Eigen::Vector3i& i : grid.Corners(goal_W)) {
-    if (grid.IsFree(i) && collision.IsSegmentFree(grid.Point(i), goal_W)) ends.push_back(lattice::PackKey(i));
+  for (const Eigen::Vector3i& i : grid.Corners(p_W)) {
+    if (grid.IsFree(i) && collision.IsSegmentFree(grid.Point(i), p_W)) ends.push_back(lattice::PackKey(i));
   }
   return ends;
 }
 
 }  // namespace
+
+bool JoinsLattice(const SphereCollision& collision, const Aabb& bounds_W, const Eigen::Vector3d& p_W) {
+  SphereLattice grid(collision, bounds_W, 8);
+  return !EndPoints(grid, collision, p_W).empty();
+}
 
 void SealedPockets::Keep(std::uint64_t map_revision, const Eigen::Vector3d& start_W) {
   if (revision_ == map_revision && start_W_ == start_W) return;

@@ -34,6 +34,12 @@ struct LatticeOutcome {
 LatticeOutcome LatticeSearch(const SphereCollision& collision, const Aabb& bounds_W, const Eigen::Vector3d& start_W,
                              const Eigen::Vector3d& goal_W, std::int64_t max_nodes, const StopCondition& stop);
 
+/// Whether `p_W` joins the lattice: a corner of the lattice cell holding it is free and in free
+/// sight. A point whose sphere is free may not (a sliver of free space narrower than a cell, as at
+/// the edge of free space where a partial goal was put): neither the tree nor the lattice search
+/// leaves such a start or reaches such a goal.
+bool JoinsLattice(const SphereCollision& collision, const Aabb& bounds_W, const Eigen::Vector3d& p_W);
+
 /// Lattice points proven sealed off from one start on one revision of the map: where a goal
 /// lies among them, no lattice path reaches it, nor any path but through an opening narrower
 /// than the lattice resolves. Seal() floods from a goal (one sphere check a point): a far goal

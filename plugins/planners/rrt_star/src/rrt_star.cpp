@@ -206,8 +206,10 @@ std::optional<Eigen::Vector3d> SphereCollision::NearestFreePoint(const Eigen::Ve
   }
   std::stable_sort(lattice.begin(), lattice.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
   for (const auto& [distance, q] : lattice) {
-    if (IsPointFree(q) && map_.IsSweptSphereFree(LeavingVoxel(p_W, q, map_.specs().resolution_m), q,
-                                                 0.5 * map_.specs().resolution_m, UnknownSpace::kFree))
+    if (IsPointFree(q) &&
+        map_.IsSweptSphereFree(LeavingVoxel(p_W, q, map_.specs().resolution_m), q, 0.5 * map_.specs().resolution_m,
+                               UnknownSpace::kFree) &&
+        JoinsLattice(*this, within_W, q))
       return q;
   }
   return std::nullopt;
@@ -219,23 +221,27 @@ RrtStarOutcome RrtStar::Plan(const Eigen::Vector3d& start_W, const Eigen::Vector
   RrtStarOutcome out;
   // A blocked start, or one outside the bounds, is left first along the shortest free segment.
   Eigen::Vector3d from = start_W;
-  if (!bounds_W_.Contains(start_W) || !collision_.IsPointFree(start_W)) {
+  if (!bounds_W_.Contains(start_W) || !collision_.IsPointFree(start_W) ||
+      !JoinsLattice(collision_, bounds_W_, start_W)) {
     const std::optional<Eigen::Vector3d> escape =
         collision_.NearestFreePoint(start_W, 2.0 * collision_.radius_m(), bounds_W_);
     if (!escape) {
       out.status = Status::kStartBlocked;
       out.message = bounds_W_.Contains(start_W)
-                        ? "the start's safety sphere is not free and no free point is near"
+                        ? "the start's safety sphere is not free (or in a sliver of free space no segment leaves) "
+                          "and no free point is near"
                         : "the start is outside the planning bounds and no free point inside them is near";
       return out;
     }
     from = *escape;
   }
   Eigen::Vector3d to = goal_W;
-  const bool goal_free = bounds_W_.Contains(goal_W) && collision_.IsPointFree(goal_W);
+  const bool goal_free =
+      bounds_W_.Contains(goal_W) && collision_.IsPointFree(goal_W) && JoinsLattice(collision_, bounds_W_, goal_W);
   if (!goal_free) {
-    const char* why =
-        bounds_W_.Contains(goal_W) ? "the goal's safety sphere is not free" : "the goal is outside the planning bounds";
+    const char* why = !bounds_W_.Contains(goal_W)       ? "the goal is outside the planning bounds"
+                      : !collision_.IsPointFree(goal_W) ? "the goal's safety sphere is not free"
+                                                        : "the goal lies in a sliver of free space no segment reaches";
     const std::optional<Eigen::Vector3d> safe =
         allow_partial ? collision_.NearestFreePoint(goal_W, config_.partial_max_gap_m, goal_bounds_W_) : std::nullopt;
     if (!safe) {

@@ -189,6 +189,41 @@ TEST(RrtStar, AStartWhoseOwnVoxelTurnedOccupiedLeavesIt) {
   ExpectCollisionFree(planner, {out.points_W.begin() + 1, out.points_W.end()});
 }
 
+// A room 3 m tall beside a shelf whose free sphere centres (R = 0.5) form a sliver 2 cm thick,
+// between two planes of the lattice: the vehicle can stop there (a partial goal put at the edge
+// of free space), yet no segment longer than one step leaves it.
+std::unique_ptr<GridMap> RoomAndShelf() {
+  auto map = std::make_unique<GridMap>(kBounds, 0.1);
+  map->Fill(kBounds, VoxelState::kOccupied);
+  map->Fill(Aabb{{0.0, 0.0, 0.0}, {3.0, 3.0, 3.0}}, VoxelState::kFree);
+  map->Fill(Aabb{{3.0, 0.0, 0.5}, {6.0, 3.0, 1.52}}, VoxelState::kFree);
+  return map;
+}
+
+TEST(RrtStar, AStartOrGoalInASliverOfFreeSpaceIsMovedToOneThatJoinsTheLattice) {
+  const auto map = RoomAndShelf();
+  RrtStar planner(*map, kBounds, 0.5, Small(), 3);
+  const SphereCollision& collision = planner.collision();
+  const Eigen::Vector3d sliver(3.3, 1.5, 1.01), room(1.5, 1.5, 1.5);
+  ASSERT_TRUE(collision.IsPointFree(sliver));
+  ASSERT_FALSE(JoinsLattice(collision, kBounds, sliver));
+  ASSERT_TRUE(JoinsLattice(collision, kBounds, room));
+  // Out of the sliver first, then on: before, the tree spent its 600 expansions and the lattice
+  // search its corners, for no path.
+  const RrtStarOutcome out = planner.Plan(sliver, room, false, StopCondition::Never());
+  ASSERT_EQ(out.status, Status::kFound) << out.message;
+  ASSERT_GE(out.points_W.size(), 3u);
+  EXPECT_EQ(out.points_W.front(), sliver);
+  EXPECT_TRUE(JoinsLattice(collision, kBounds, out.points_W[1]));
+  ExpectCollisionFree(planner, {out.points_W.begin() + 1, out.points_W.end()});
+  // A goal there is unsafe: with partial paths, the path ends at a point that joins, near it.
+  const RrtStarOutcome partial = planner.Plan(room, sliver, true, StopCondition::Never());
+  ASSERT_EQ(partial.status, Status::kPartial) << partial.message;
+  EXPECT_TRUE(JoinsLattice(collision, kBounds, partial.points_W.back()));
+  EXPECT_LE((partial.points_W.back() - sliver).norm(), Small().partial_max_gap_m);
+  EXPECT_EQ(planner.Plan(room, sliver, false, StopCondition::Never()).status, Status::kGoalBlocked);
+}
+
 // Rock at r = 0.2 m with an L-shaped duct whose free voxels are five by five (1.0 m): a sphere of
 // R = 0.5 fits only within 0.1 m of each leg's axis (the maze's dead ends at 0.2 m are as narrow
 // across, though taller).
