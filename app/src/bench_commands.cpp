@@ -43,11 +43,12 @@ BenchTrajectory MakeBenchTrajectory(const sim::LoadedWorld& loaded, int frames, 
   return trajectory;
 }
 
-Handle<Sensor> BenchCamera(const Registry& registry, const mavex::World& world, int width, int height, int threads) {
+Handle<Sensor> BenchCamera(const Registry& registry, const mavex::World& world, int width, int height, int threads,
+                           const std::string& renderer) {
   static ConfigSource source{"bench", {}};
-  const std::string yaml = "{type: depth_camera, width_px: " + std::to_string(width) +
-                           ", height_px: " + std::to_string(height) +
-                           ", hfov_deg: 90, vfov_deg: 60, range_m: 5, threads: " + std::to_string(threads) + "}";
+  const std::string yaml =
+      "{type: depth_camera, width_px: " + std::to_string(width) + ", height_px: " + std::to_string(height) +
+      ", hfov_deg: 90, vfov_deg: 60, range_m: 5, threads: " + std::to_string(threads) + ", renderer: " + renderer + "}";
   Context context;
   context.block = "sensor";
   context.world_ptr = &world;
@@ -103,8 +104,10 @@ int BenchSensor(const BenchSensorArgs& args) {
   const std::vector<Pose>& poses = trajectory.poses;
   const Eigen::Vector3d& centre = trajectory.centre_W;
 
-  auto run = [&](int threads, double* valid_fraction) {
-    const Handle<Sensor> sensor = BenchCamera(registry, *loaded.world, args.width_px, args.height_px, threads);
+  auto run = [&](int threads, const std::string& renderer, double* valid_fraction, std::string* chosen = nullptr) {
+    const Handle<Sensor> sensor =
+        BenchCamera(registry, *loaded.world, args.width_px, args.height_px, threads, renderer);
+    if (chosen) *chosen = sensor->specs().renderer;
     for (int i = 0; i < 3; ++i) (void)sensor->Render(poses[i % poses.size()], 0.0);  // warm caches
     std::vector<double> ms;
     std::size_t valid = 0, total = 0;
@@ -140,10 +143,17 @@ int BenchSensor(const BenchSensorArgs& args) {
     faces_total = observer.total();
   }
 
-  double valid_fraction = 0.0;
-  const double single_ms = run(1, &valid_fraction);
+  // Each renderer alone, then what `renderer: auto` picks for this world, in the same process.
   const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  const double all_ms = run(cores, nullptr);
+  Json renderers;
+  for (const char* renderer : {"embree", "raster"}) {
+    renderers[renderer] =
+        Json{{"single_thread_ms", run(1, renderer, nullptr)}, {"all_threads_ms", run(cores, renderer, nullptr)}};
+  }
+  double valid_fraction = 0.0;
+  std::string chosen;
+  const double single_ms = run(1, "auto", &valid_fraction, &chosen);
+  const double all_ms = run(cores, "auto", nullptr);
   const double rays = static_cast<double>(args.width_px) * args.height_px;
 
   Json out;
@@ -152,6 +162,8 @@ int BenchSensor(const BenchSensorArgs& args) {
   out["height_px"] = args.height_px;
   out["frames"] = args.frames;
   out["triangles"] = loaded.geometry.mesh.size();
+  out["renderer"] = chosen;
+  out["renderers"] = renderers;
   out["single_thread"] = Json{{"median_ms", single_ms}};
   out["all_threads"] = Json{{"median_ms", all_ms}, {"threads", cores}};
   out["mrays_per_s"] = rays / (single_ms * 1e-3) / 1e6;
@@ -163,6 +175,11 @@ int BenchSensor(const BenchSensorArgs& args) {
     std::cout << std::fixed << std::setprecision(2) << "depth_camera " << args.width_px << "x" << args.height_px
               << " on " << loaded.file.name << " (" << loaded.geometry.mesh.size() << " triangles), " << args.frames
               << " frames\n"
+              << "  embree:  1 thread " << renderers["embree"]["single_thread_ms"].get<double>() << " ms, " << cores
+              << " threads " << renderers["embree"]["all_threads_ms"].get<double>() << " ms per frame (median)\n"
+              << "  raster:  1 thread " << renderers["raster"]["single_thread_ms"].get<double>() << " ms, " << cores
+              << " threads " << renderers["raster"]["all_threads_ms"].get<double>() << " ms per frame (median)\n"
+              << "  auto (" << chosen << "):\n"
               << "  1 thread:   " << single_ms << " ms per frame (median), " << out["mrays_per_s"].get<double>()
               << " Mrays/s\n"
               << "  " << cores << " threads:  " << all_ms << " ms per frame (median)\n"

@@ -25,6 +25,7 @@ struct BenchTrajectory {
 BenchTrajectory MakeBenchTrajectory(const sim::LoadedWorld& loaded, int frames, const std::string& world);
 
 /// The seed-001 apartment camera (640 x 480 unless told, 90 x 60 deg, 5 m) from the registry.
-Handle<Sensor> BenchCamera(const Registry& registry, const mavex::World& world, int width, int height, int threads);
+Handle<Sensor> BenchCamera(const Registry& registry, const mavex::World& world, int width, int height, int threads,
+                           const std::string& renderer = "auto");
 
 }  // namespace mavex::cli

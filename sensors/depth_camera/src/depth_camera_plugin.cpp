@@ -8,6 +8,7 @@
 #include "mavex/core/plugin.h"
 #include "mavex/core/sensor.h"
 #include "pinhole_renderer.h"
+#include "raster_renderer.h"
 
 namespace mavex::depth_camera {
 namespace {
@@ -15,6 +16,10 @@ namespace {
 constexpr double kDegToRad = M_PI / 180.0;
 
 constexpr double kMaxPixels = 4096.0 * 4096.0;
+
+// `renderer: auto` rasterises worlds of at most this many triangles and ray casts larger ones
+// (README: the cross-over measured with `mavex bench sensor`).
+constexpr std::size_t kAutoRasterMaxTriangles = 1000000;
 
 struct DepthCameraConfig {
   int width_px = 640;
@@ -31,6 +36,7 @@ struct DepthCameraConfig {
   double noise_stddev_per_m = 0.0;
   double dropout_probability = 0.0;
   int threads = 1;
+  std::string renderer = "auto";
 
   template <class V>
   void Visit(V& v) {
@@ -48,6 +54,10 @@ struct DepthCameraConfig {
     v("noise_stddev_per_m", noise_stddev_per_m, "depth noise: Gaussian with stddev = this * depth").NonNegative();
     v("dropout_probability", dropout_probability, "probability that a pixel returns nothing").Within(0.0, 1.0);
     v("threads", threads, "render threads (0: all cores); the image does not depend on it").Within(0, 256);
+    v("renderer", renderer,
+      "raster: z-buffer the world's triangles; embree: cast a ray per pixel; auto: raster up to 1000000 triangles "
+      "(kAutoRasterMaxTriangles)")
+        .OneOf({"auto", "raster", "embree"});
   }
   void Validate(Rules& rules) const {
     rules.Check(min_range_m < range_m, "min_range_m", "must be below range_m (" + FormatNumber(range_m) + ")");
@@ -70,8 +80,19 @@ struct DepthCameraConfig {
   }
 };
 
-SensorSpecs MakeSpecs(const DepthCameraConfig& c) {
+// The renderer `renderer` names for this world: the rasteriser needs the world's triangles.
+std::string ChooseRenderer(const DepthCameraConfig& config, const Context& context) {
+  const std::size_t triangles = context.world().Triangles().triangle_count;
+  if (config.renderer == "raster" && triangles == 0)
+    throw ConfigError(context.block + ".renderer: raster needs a world made of triangles; world '" +
+                      context.world().name() + "' has none (use embree or auto)");
+  if (config.renderer == "auto") return triangles > 0 && triangles <= kAutoRasterMaxTriangles ? "raster" : "embree";
+  return config.renderer;
+}
+
+SensorSpecs MakeSpecs(const DepthCameraConfig& c, const Context& context) {
   SensorSpecs specs;
+  specs.renderer = ChooseRenderer(c, context);
   CameraIntrinsics& k = specs.intrinsics;
   k = CameraIntrinsics::FromHorizontalFov(c.width_px, c.height_px, c.hfov_deg * kDegToRad);
   if (c.vfov_deg) k.fy_px = 0.5 * c.height_px / std::tan(0.5 * *c.vfov_deg * kDegToRad);
@@ -96,17 +117,26 @@ SensorSpecs MakeSpecs(const DepthCameraConfig& c) {
 class DepthCameraSensor final : public Sensor {
  public:
   DepthCameraSensor(const DepthCameraConfig& config, const Context& context)
-      : Sensor(MakeSpecs(config)),
+      : Sensor(MakeSpecs(config, context)),
         world_(context.world()),
-        renderer_(specs().intrinsics, config.min_range_m, config.range_m),
         threads_(config.threads == 0 ? std::max(1u, std::thread::hardware_concurrency()) : config.threads),
         noise_stddev_per_m_(config.noise_stddev_per_m),
         dropout_probability_(config.dropout_probability),
-        rng_(context.PluginSeed()) {}
+        rng_(context.PluginSeed()) {
+    if (specs().renderer == "raster") {
+      raster_.emplace(specs().intrinsics, config.min_range_m, config.range_m, world_.Triangles());
+    } else {
+      rays_.emplace(specs().intrinsics, config.min_range_m, config.range_m);
+    }
+  }
 
  private:
   void DoRender(DepthFrame& frame) override {
-    renderer_.Render(world_, frame.X_WS, threads_, frame.depth_m.data());
+    if (raster_) {
+      raster_->Render(frame.X_WS, threads_, frame.depth_m.data());
+    } else {
+      rays_->Render(world_, frame.X_WS, threads_, frame.depth_m.data());
+    }
     if (noise_stddev_per_m_ <= 0.0 && dropout_probability_ <= 0.0) return;
     // Noise in pixel order from one generator: the same for any thread count.
     std::uniform_real_distribution<float> uniform(0.0f, 1.0f);
@@ -125,16 +155,17 @@ class DepthCameraSensor final : public Sensor {
   }
 
   const World& world_;
-  PinholeRenderer renderer_;
   int threads_;
   double noise_stddev_per_m_;
   double dropout_probability_;
   std::mt19937_64 rng_;
+  std::optional<RasterRenderer> raster_;  // one of the two, as specs().renderer says
+  std::optional<PinholeRenderer> rays_;
 };
 
 void RegisterPlugins(Registrar& registrar) {
   registrar.AddSensor<DepthCameraSensor, DepthCameraConfig>(
-      "depth_camera", "pinhole depth camera ray cast against the world (Embree), with optional noise");
+      "depth_camera", "pinhole depth camera, the world rasterised or ray cast (Embree), with optional noise");
 }
 
 }  // namespace

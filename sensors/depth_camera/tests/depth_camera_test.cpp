@@ -23,10 +23,12 @@ sim::MeshWorld Slab(const Eigen::Vector3d& front, const Eigen::Vector3d& normal)
   return sim::MeshWorld("slab", mesh, Aabb{{-20, -20, -20}, {20, 20, 20}});
 }
 
-class DepthCameraTest : public ::testing::Test {
+// Every test runs with each renderer (GetParam()), given to the camera's config.
+class DepthCameraTest : public ::testing::TestWithParam<const char*> {
  protected:
   void SetUp() override { registry_.LoadLibrary(MAVEX_PLUGIN_FILE); }
-  Handle<Sensor> Make(const std::string& yaml, const World* world, std::uint64_t seed = 1) {
+  Handle<Sensor> Make(std::string yaml, const World* world, std::uint64_t seed = 1) {
+    yaml.insert(1, std::string("renderer: ") + GetParam() + ", ");
     static ConfigSource source{"sensor.yaml", {}};
     Context context;
     context.block = "sensor";
@@ -49,7 +51,7 @@ class DepthCameraTest : public ::testing::Test {
   Registry registry_;
 };
 
-TEST_F(DepthCameraTest, FacingAWallEveryPixelHasItsDistance) {
+TEST_P(DepthCameraTest, FacingAWallEveryPixelHasItsDistance) {
   const sim::MeshWorld wall = Slab({2.0, 0.0, 0.0}, {-1.0, 0.0, 0.0});
   const Handle<Sensor> camera = Make("{type: depth_camera, width_px: 64, height_px: 48, hfov_deg: 90}", &wall);
   const DepthFrame frame = camera->Render(Pose({0, 0, 0}, 0.0), 1.0);
@@ -58,7 +60,7 @@ TEST_F(DepthCameraTest, FacingAWallEveryPixelHasItsDistance) {
   EXPECT_EQ(frame.time_s, 1.0);
 }
 
-TEST_F(DepthCameraTest, AWallAtAnAngleMatchesTheAnalyticDepthPerPixel) {
+TEST_P(DepthCameraTest, AWallAtAnAngleMatchesTheAnalyticDepthPerPixel) {
   const Eigen::Vector3d p0(2.0, 0.5, 1.0);
   const Eigen::Vector3d n = -Eigen::Vector3d(std::cos(0.5), std::sin(0.5), 0.2).normalized();
   const sim::MeshWorld wall = Slab(p0, n);
@@ -80,7 +82,7 @@ TEST_F(DepthCameraTest, AWallAtAnAngleMatchesTheAnalyticDepthPerPixel) {
   EXPECT_GT(valid, 4000);
 }
 
-TEST_F(DepthCameraTest, MountOffsetAndPitchLookDownAtTheFloor) {
+TEST_P(DepthCameraTest, MountOffsetAndPitchLookDownAtTheFloor) {
   const sim::MeshWorld floor = Slab({0.0, 0.0, 0.0}, {0.0, 0.0, 1.0});
   const Handle<Sensor> camera = Make(
       "{type: depth_camera, width_px: 40, height_px: 30, hfov_deg: 80, vfov_deg: 60, range_m: 10, "
@@ -104,7 +106,7 @@ TEST_F(DepthCameraTest, MountOffsetAndPitchLookDownAtTheFloor) {
   }
 }
 
-TEST_F(DepthCameraTest, RangesInvalidateTooCloseAndTooFar) {
+TEST_P(DepthCameraTest, RangesInvalidateTooCloseAndTooFar) {
   const sim::MeshWorld wall = Slab({0.05, 0.0, 0.0}, {-1.0, 0.0, 0.0});
   const Handle<Sensor> camera = Make("{type: depth_camera, width_px: 8, height_px: 6, min_range_m: 0.1}", &wall);
   for (float depth : camera->Render(Pose(), 0.0).depth_m) EXPECT_TRUE(std::isnan(depth));
@@ -113,7 +115,7 @@ TEST_F(DepthCameraTest, RangesInvalidateTooCloseAndTooFar) {
   for (float depth : short_camera->Render(Pose(), 0.0).depth_m) EXPECT_TRUE(std::isnan(depth));
 }
 
-TEST_F(DepthCameraTest, NoiseIsSeededAndProportionalToDepth) {
+TEST_P(DepthCameraTest, NoiseIsSeededAndProportionalToDepth) {
   const sim::MeshWorld wall = Slab({2.0, 0.0, 0.0}, {-1.0, 0.0, 0.0});
   const std::string yaml = "{type: depth_camera, width_px: 320, height_px: 240, noise_stddev_per_m: 0.01}";
   const DepthFrame a = Make(yaml, &wall, 7)->Render(Pose(), 0.0);
@@ -131,7 +133,7 @@ TEST_F(DepthCameraTest, NoiseIsSeededAndProportionalToDepth) {
   EXPECT_NEAR(std::sqrt(sum2 / n), 0.02, 0.0005);  // 0.01 per m at 2 m
 }
 
-TEST_F(DepthCameraTest, DropoutsLeaveTheConfiguredShareOfPixelsInvalid) {
+TEST_P(DepthCameraTest, DropoutsLeaveTheConfiguredShareOfPixelsInvalid) {
   const sim::MeshWorld wall = Slab({2.0, 0.0, 0.0}, {-1.0, 0.0, 0.0});
   const DepthFrame frame = Make("{type: depth_camera, width_px: 320, height_px: 240, dropout_probability: 0.25}", &wall)
                                ->Render(Pose(), 0.0);
@@ -139,7 +141,7 @@ TEST_F(DepthCameraTest, DropoutsLeaveTheConfiguredShareOfPixelsInvalid) {
   EXPECT_NEAR(static_cast<double>(dropped) / frame.depth_m.size(), 0.25, 0.01);
 }
 
-TEST_F(DepthCameraTest, ThreadsDoNotChangeTheImage) {
+TEST_P(DepthCameraTest, ThreadsDoNotChangeTheImage) {
   const sim::MeshWorld wall = Slab({2.0, 0.3, 0.0}, Eigen::Vector3d(-1.0, 0.4, 0.1));
   const std::string yaml = "{type: depth_camera, width_px: 160, height_px: 120, noise_stddev_per_m: 0.01, threads: ";
   const DepthFrame one = Make(yaml + "1}", &wall)->Render(Pose({0, 0, 1}, 0.2), 0.0);
@@ -147,7 +149,7 @@ TEST_F(DepthCameraTest, ThreadsDoNotChangeTheImage) {
   EXPECT_EQ(0, std::memcmp(one.depth_m.data(), three.depth_m.data(), one.depth_m.size() * sizeof(float)));
 }
 
-TEST_F(DepthCameraTest, RejectsBadConfigAndAMissingWorld) {
+TEST_P(DepthCameraTest, RejectsBadConfigAndAMissingWorld) {
   const sim::MeshWorld wall = Slab({2.0, 0.0, 0.0}, {-1.0, 0.0, 0.0});
   EXPECT_THAT([&] { Make("{type: depth_camera, min_range_m: 6, range_m: 5}", &wall); },
               ::testing::ThrowsMessage<ConfigError>(HasSubstr("sensor.min_range_m: must be below range_m (5.0)")));
@@ -160,6 +162,8 @@ TEST_F(DepthCameraTest, RejectsBadConfigAndAMissingWorld) {
               ::testing::ThrowsMessage<UsageError>(HasSubstr("plugin of block 'sensor' needs the world")));
   EXPECT_THROW(Make("{type: depth_camera}", &wall)->Render(Pose({0, NAN, 0}, 0), 0.0), UsageError);
 }
+
+INSTANTIATE_TEST_SUITE_P(Renderers, DepthCameraTest, ::testing::Values("raster", "embree"));
 
 }  // namespace
 }  // namespace mavex

@@ -1,5 +1,6 @@
 #pragma once
 #include <Eigen/Geometry>
+#include <string>
 
 #include "mavex/core/errors.h"
 #include "mavex/core/export.h"
@@ -16,6 +17,7 @@ struct SensorSpecs {
   double max_range_m = 0.0;
   double rate_hz = 0.0;                                    // frames per simulated second
   Eigen::Isometry3d X_BS = Eigen::Isometry3d::Identity();  // camera mount on the body
+  std::string renderer;  // how the sensor makes its images ("raster", "embree"), for logs and benchmarks
 };
 
 /// A simulated depth sensor: renders the ground-truth World seen from a vehicle pose.

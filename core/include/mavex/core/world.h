@@ -8,6 +8,14 @@
 
 namespace mavex {
 
+/// A world's triangles in the world frame W, metres, for sensors that rasterise instead of casting
+/// rays: three vertex indices a triangle. The arrays belong to the world and live as long as it.
+struct WorldTriangles {
+  const Eigen::Vector3f* vertices_W = nullptr;
+  const Eigen::Vector3i* triangles = nullptr;
+  std::size_t triangle_count = 0;
+};
+
 /// The ground-truth world a simulated sensor renders and the judge measures against.
 /// Only sensors and the metrics use it; planners see the world only through their Map.
 /// All queries are const and thread-safe (sensors may split a frame across threads).
@@ -27,6 +35,10 @@ class MAVEX_API World {
   /// when nothing is hit. Arrays hold `count` elements each.
   virtual void CastRays(const Eigen::Vector3f* origins_W, const Eigen::Vector3f* directions_W, std::size_t count,
                         float min_range_m, float max_range_m, float* range_m) const = 0;
+
+  /// Every surface CastRays can hit, as triangles; none (the default) for a world that is not a
+  /// triangle mesh, which sensors must then ray cast.
+  virtual WorldTriangles Triangles() const { return {}; }
 
  protected:
   World() = default;

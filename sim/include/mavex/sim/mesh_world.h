@@ -21,6 +21,9 @@ class MeshWorld final : public World {
   /// Packets of 16 coherent rays (rtcIntersect16). Thread-safe.
   void CastRays(const Eigen::Vector3f* origins_W, const Eigen::Vector3f* directions_W, std::size_t count,
                 float min_range_m, float max_range_m, float* range_m) const override;
+  WorldTriangles Triangles() const override {
+    return {mesh_.vertices.data(), mesh_.triangles.data(), mesh_.triangles.size()};
+  }
 
   /// Distance from p to the nearest triangle, m, or +infinity when none is within max_distance_m
   /// (Embree point query, exact closest point on each candidate triangle). Thread-safe.
