@@ -111,7 +111,10 @@ std::string Number(const nlohmann::ordered_json& value, int precision, double sc
 
 }  // namespace
 
-int Run(const RunArgs& args) {
+namespace {
+
+// A run as `mavex run` makes it: the summary, and the run directory in `run_dir`.
+nlohmann::ordered_json RunMission(const RunArgs& args, fs::path& run_dir) {
   std::signal(SIGINT, OnInterrupt);  // first: a Ctrl-C while loading still ends in a summary
   std::signal(SIGTERM, OnInterrupt);
   std::signal(SIGHUP, OnInterrupt);  // a closed terminal or ssh session
@@ -123,11 +126,20 @@ int Run(const RunArgs& args) {
                       ", which the config does not give (see configs/default.yaml)");
   }
   sim::MissionOptions options;
-  options.run_dir = args.out_dir.empty() ? NewRunDir(experiment) : fs::path(args.out_dir);
+  options.run_dir = run_dir = args.out_dir.empty() ? NewRunDir(experiment) : fs::path(args.out_dir);
   options.replace_finished = args.force;
   options.interrupt = &g_interrupt;
   options.progress = isatty(STDERR_FILENO) != 0;
-  const nlohmann::ordered_json s = sim::RunMission(experiment, registry, options);
+  nlohmann::ordered_json summary = sim::RunMission(experiment, registry, options);
+  summary["recorded"] = experiment.output.recording;
+  return summary;
+}
+
+}  // namespace
+
+int Run(const RunArgs& args) {
+  fs::path run_dir;
+  const nlohmann::ordered_json s = RunMission(args, run_dir);
   const auto& p = s["planning_ms"];
   std::cout << "mavex run: " << s["world"].get<std::string>() << " with " << s["goal_selector"].get<std::string>()
             << " + " << s["path_planner"].get<std::string>() << " on " << s["map"].get<std::string>() << ", seed "
@@ -147,8 +159,56 @@ int Run(const RunArgs& args) {
             << " ms, p95 " << Number(p["p95"], 1) << " ms, max " << Number(p["max"], 1) << " ms\n"
             << "  collisions        " << s["collisions"] << " (min clearance " << Number(s["min_clearance_m"], 3)
             << " m)\n"
-            << "  run directory     " << options.run_dir.string() << "\n";
-  if (experiment.output.recording) std::cout << "  replay            mavex view " << options.run_dir.string() << "\n";
+            << "  run directory     " << run_dir.string() << "\n";
+  if (s["recorded"].get<bool>()) std::cout << "  replay            mavex view " << run_dir.string() << "\n";
+  return s["termination"] == "interrupted" ? 130 : 0;
+}
+
+int BenchRun(const BenchRunArgs& args) {
+  fs::path run_dir;
+  const nlohmann::ordered_json s = RunMission(args.run, run_dir);
+  // The stages of the frame loop as the summary's wall_ms counts them, and what they leave.
+  const double wall_ms = 1000.0 * s["wall_time_s"].get<double>();
+  const double frames = std::max(1.0, s["frames"].get<double>());
+  nlohmann::ordered_json stages;
+  double counted_ms = 0.0;
+  for (const auto& [key, name] : {std::pair{"render", "render"},
+                                  {"integrate", "integrate"},
+                                  {"judge", "judge"},
+                                  {"planning", "plan"},
+                                  {"replay", "record"},
+                                  {"observable_faces", "observable faces"}}) {
+    const double ms = s["wall_ms"].value(key, 0.0);
+    counted_ms += ms;
+    stages[name] = {{"total_ms", ms}, {"per_frame_ms", ms / frames}, {"share", ms / wall_ms}};
+  }
+  const double rest = std::max(0.0, wall_ms - counted_ms);
+  stages["other"] = {{"total_ms", rest}, {"per_frame_ms", rest / frames}, {"share", rest / wall_ms}};
+  nlohmann::ordered_json out;
+  out["run_directory"] = run_dir.string();
+  for (const char* key :
+       {"world", "goal_selector", "path_planner", "map", "seed", "termination", "sim_time_s", "wall_time_s",
+        "real_time_factor", "frames", "time_to_95_s", "planning_iterations", "planning_ms"})
+    out[key] = s[key];
+  out["stages"] = stages;
+  if (args.json) {
+    std::cout << out.dump(2) << "\n";
+  } else {
+    std::cout << "mavex bench run: " << s["world"].get<std::string>() << " with "
+              << s["goal_selector"].get<std::string>() << ", " << Number(s["sim_time_s"], 1) << " s simulated in "
+              << Number(s["wall_time_s"], 1) << " s wall (" << Number(s["real_time_factor"], 1) << "x real time), "
+              << s["frames"] << " frames\n"
+              << "  stage              total s   ms/frame   share\n";
+    for (const auto& [name, stage] : stages.items()) {
+      std::cout << "  " << std::left << std::setw(17) << name << std::right << std::setw(9)
+                << Number(stage["total_ms"], 2, 1e-3) << std::setw(11) << Number(stage["per_frame_ms"], 2)
+                << std::setw(7) << Number(stage["share"], 0, 100.0) << " %\n";
+    }
+    const auto& p = s["planning_ms"];
+    std::cout << "  planning per iteration: median " << Number(p["median"], 1) << " ms, p95 " << Number(p["p95"], 1)
+              << " ms, max " << Number(p["max"], 1) << " ms over " << s["planning_iterations"] << " iterations\n"
+              << "  run directory " << run_dir.string() << "\n";
+  }
   return s["termination"] == "interrupted" ? 130 : 0;
 }
 

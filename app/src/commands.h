@@ -31,6 +31,14 @@ struct RunArgs {
 };
 int Run(const RunArgs& args);
 
+/// `mavex bench run`: a run as `mavex run` makes it, then where its wall time went, stage by
+/// stage (the summary's wall_ms), as a table or JSON.
+struct BenchRunArgs {
+  RunArgs run;
+  bool json = false;
+};
+int BenchRun(const BenchRunArgs& args);
+
 struct ValidateArgs {
   ConfigArgs config;
   std::string effective;  // --effective FILE ("-" for stdout); empty: not written

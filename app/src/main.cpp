@@ -117,6 +117,17 @@ int main(int argc, char** argv) {
 
   CLI::App* bench = app.add_subcommand("bench", "benchmarks, side by side with their anchors");
   bench->require_subcommand(1);
+  mavex::cli::BenchRunArgs bench_run_args;
+  std::string bench_seed;
+  CLI::App* bench_run = bench->add_subcommand(
+      "run", "one run as `mavex run` makes it, then its wall time per stage (render, integrate, judge, plan, record)");
+  AddConfigOptions(*bench_run, bench_run_args.run.config, true);
+  bench_run->add_option("--out", bench_run_args.run.out_dir,
+                        "the run directory (default: a new folder under the config's output.dir)");
+  bench_run->add_flag("--force", bench_run_args.run.force, "replace the finished run that --out holds");
+  bench_run->add_option("--seed", bench_seed, "run seed (same as --set seed=N)");
+  bench_run->add_flag("--json", bench_run_args.json, "machine-readable output");
+
   mavex::cli::BenchSensorArgs bench_sensor_args;
   CLI::App* bench_sensor =
       bench->add_subcommand("sensor", "depth camera: median ms per frame along a fixed trajectory, Mrays/s");
@@ -200,6 +211,10 @@ int main(int argc, char** argv) {
     if (*view) return mavex::cli::View(view_args);
     if (*plugins) return mavex::cli::Plugins(plugins_args);
     if (*world) return mavex::cli::World(world_args);
+    if (*bench_run) {
+      if (!bench_seed.empty()) bench_run_args.run.config.overrides.push_back("seed=" + bench_seed);
+      return mavex::cli::BenchRun(bench_run_args);
+    }
     if (*bench_sensor) return mavex::cli::BenchSensor(bench_sensor_args);
     if (*bench_map) return mavex::cli::BenchMap(bench_map_args);
     if (*bench_utility) return mavex::cli::BenchUtility(bench_utility_args);

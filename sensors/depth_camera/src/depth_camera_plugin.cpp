@@ -19,7 +19,7 @@ constexpr double kMaxPixels = 4096.0 * 4096.0;
 
 // `renderer: auto` rasterises worlds of at most this many triangles and ray casts larger ones
 // (README: the cross-over measured with `mavex bench sensor`).
-constexpr std::size_t kAutoRasterMaxTriangles = 1000000;
+constexpr std::size_t kAutoRasterMaxTriangles = 2000000;
 
 struct DepthCameraConfig {
   int width_px = 640;
@@ -55,7 +55,7 @@ struct DepthCameraConfig {
     v("dropout_probability", dropout_probability, "probability that a pixel returns nothing").Within(0.0, 1.0);
     v("threads", threads, "render threads (0: all cores); the image does not depend on it").Within(0, 256);
     v("renderer", renderer,
-      "raster: z-buffer the world's triangles; embree: cast a ray per pixel; auto: raster up to 1000000 triangles "
+      "raster: z-buffer the world's triangles; embree: cast a ray per pixel; auto: raster up to 2000000 triangles "
       "(kAutoRasterMaxTriangles)")
         .OneOf({"auto", "raster", "embree"});
   }
