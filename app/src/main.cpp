@@ -118,10 +118,11 @@ int main(int argc, char** argv) {
   CLI::App* bench = app.add_subcommand("bench", "benchmarks, side by side with their anchors");
   bench->require_subcommand(1);
   mavex::cli::BenchRunArgs bench_run_args;
+  bench_run_args.run.config.config = "configs/default.yaml";
   std::string bench_seed;
   CLI::App* bench_run = bench->add_subcommand(
       "run", "one run as `mavex run` makes it, then its wall time per stage (render, integrate, judge, plan, record)");
-  AddConfigOptions(*bench_run, bench_run_args.run.config, true);
+  AddConfigOptions(*bench_run, bench_run_args.run.config, false);
   bench_run->add_option("--out", bench_run_args.run.out_dir,
                         "the run directory (default: a new folder under the config's output.dir)");
   bench_run->add_flag("--force", bench_run_args.run.force, "replace the finished run that --out holds");

@@ -2,7 +2,9 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "mavex/core/registry.h"
 #include "mavex/core/sensor.h"
@@ -161,6 +163,43 @@ TEST_P(DepthCameraTest, RejectsBadConfigAndAMissingWorld) {
   EXPECT_THAT([&] { Make("{type: depth_camera}", nullptr); },
               ::testing::ThrowsMessage<UsageError>(HasSubstr("plugin of block 'sensor' needs the world")));
   EXPECT_THROW(Make("{type: depth_camera}", &wall)->Render(Pose({0, NAN, 0}, 0), 0.0), UsageError);
+}
+
+// A world that only casts rays (no triangles): `auto` ray casts it, `raster` is refused.
+class RaysOnlyWorld final : public World {
+ public:
+  const std::string& name() const override { return name_; }
+  Aabb bounding_box_W() const override { return Aabb{{-1, -1, -1}, {1, 1, 1}}; }
+  void CastRays(const Eigen::Vector3f*, const Eigen::Vector3f*, std::size_t count, float, float,
+                float* range_m) const override {
+    std::fill(range_m, range_m + count, std::numeric_limits<float>::infinity());
+  }
+
+ private:
+  std::string name_ = "rays_only";
+};
+
+TEST(DepthCameraRenderer, AutoRasterisesAWorldOfTrianglesAndRayCastsOneWithout) {
+  Registry registry;
+  registry.LoadLibrary(MAVEX_PLUGIN_FILE);
+  const auto make = [&](const std::string& yaml, const World& world) {
+    static ConfigSource source{"sensor.yaml", {}};
+    Context context;
+    context.block = "sensor";
+    context.world_ptr = &world;
+    return registry.Create<Sensor>("depth_camera", ConfigBlock{YAML::Load(yaml), "sensor", &source, {"type"}},
+                                   context);
+  };
+  const RaysOnlyWorld rays_only;
+  const sim::MeshWorld wall = Slab({2.0, 0.0, 0.0}, {-1.0, 0.0, 0.0});
+  EXPECT_EQ(make("{type: depth_camera}", wall)->specs().renderer, "raster");
+  EXPECT_EQ(make("{type: depth_camera, renderer: embree}", wall)->specs().renderer, "embree");
+  EXPECT_EQ(make("{type: depth_camera}", rays_only)->specs().renderer, "embree");
+  EXPECT_THAT([&] { make("{type: depth_camera, renderer: raster}", rays_only); },
+              ::testing::ThrowsMessage<ConfigError>(
+                  HasSubstr("sensor.renderer: raster needs a world made of triangles; world 'rays_only' has none")));
+  EXPECT_THAT([&] { make("{type: depth_camera, renderer: opengl}", wall); },
+              ::testing::ThrowsMessage<ConfigError>(HasSubstr("sensor.renderer")));
 }
 
 INSTANTIATE_TEST_SUITE_P(Renderers, DepthCameraTest, ::testing::Values("raster", "embree"));
