@@ -187,8 +187,7 @@ TEST(DepthCameraRenderer, AutoRasterisesAWorldOfTrianglesAndRayCastsOneWithout) 
     Context context;
     context.block = "sensor";
     context.world_ptr = &world;
-    return registry.Create<Sensor>("depth_camera", ConfigBlock{YAML::Load(yaml), "sensor", &source, {"type"}},
-                                   context);
+    return registry.Create<Sensor>("depth_camera", ConfigBlock{YAML::Load(yaml), "sensor", &source, {"type"}}, context);
   };
   const RaysOnlyWorld rays_only;
   const sim::MeshWorld wall = Slab({2.0, 0.0, 0.0}, {-1.0, 0.0, 0.0});
