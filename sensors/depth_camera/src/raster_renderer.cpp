@@ -132,8 +132,9 @@ void RasterRenderer::RenderRows(const Eigen::Isometry3d& X_SW, const Eigen::Vect
       if (e.b.y() > e.a.y()) e.dx_dy = (e.b.x() - e.a.x()) / (e.b.y() - e.a.y());
     }
     // Pixel rows whose centre v + 0.5 lies within [y_min, y_max].
-    const int v_first = std::max(row_begin, static_cast<int>(std::ceil(std::max(y_min - 0.5, -1.0))));
-    const int v_last = std::min(row_end - 1, static_cast<int>(std::floor(std::min(y_max - 0.5, 1e9))));
+    // (Clamped as doubles first: near the camera plane the coordinates exceed the int range.)
+    const int v_first = std::max(row_begin, static_cast<int>(std::ceil(std::clamp(y_min - 0.5, -1.0, 1e9))));
+    const int v_last = std::min(row_end - 1, static_cast<int>(std::floor(std::clamp(y_max - 0.5, -1.0, 1e9))));
     for (int row = v_first; row <= v_last; ++row) {
       const double py = row + 0.5;
       double x_lo = std::numeric_limits<double>::infinity(), x_hi = -x_lo;
@@ -145,8 +146,8 @@ void RasterRenderer::RenderRows(const Eigen::Isometry3d& X_SW, const Eigen::Vect
         x_hi = std::max(x_hi, e.b.y() > e.a.y() ? x : std::max(e.a.x(), e.b.x()));
       }
       if (!(x_lo <= x_hi)) continue;
-      const int u_first = static_cast<int>(std::ceil(std::max(x_lo - 0.5, -1.0)));
-      const int u_last = std::min(w - 1, static_cast<int>(std::floor(std::min(x_hi - 0.5, 1e9))));
+      const int u_first = static_cast<int>(std::ceil(std::clamp(x_lo - 0.5, -1.0, 1e9)));
+      const int u_last = std::min(w - 1, static_cast<int>(std::floor(std::clamp(x_hi - 0.5, -1.0, 1e9))));
       float* out = depth_m + static_cast<std::size_t>(row) * w;
       const double row_term = b * py + c;
       for (int u = std::max(0, u_first); u <= u_last; ++u) {

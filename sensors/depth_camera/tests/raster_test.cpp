@@ -135,6 +135,11 @@ TEST(RasterRenderer, AgreesAtGrazingAnglesAndWithTrianglesBehindTheCamera) {
   const Comparison flat = Compare(floor, k, CameraPose({0.2, 0.1, 0.3}, 0.4, 0.05), 8.0);
   EXPECT_GT(flat.both_valid, 10000u);
   EXPECT_EQ(flat.unexplained, 0u) << flat.differ << " differ, " << flat.one_valid << " one valid";
+  // A plate 20 km wide: where it crosses the near plane its corners project 10^10 pixels away.
+  const sim::MeshWorld plain = Box({2e4, 2e4, 0.1}, {0.0, 0.0, -0.05}, Eigen::Vector3d::UnitZ(), 0.0);
+  const Comparison wide = Compare(plain, k, CameraPose({0.0, 0.0, 0.3}, 0.2, 0.3), 8.0);
+  EXPECT_GT(wide.both_valid, 10000u);
+  EXPECT_EQ(wide.unexplained, 0u) << wide.differ << " differ, " << wide.one_valid << " one valid";
   // A wall turned 80 degrees from the optical axis.
   const sim::MeshWorld wall = Box({0.1, 10.0, 10.0}, {3.0, 0.0, 0.0}, Eigen::Vector3d::UnitZ(), 80.0 * M_PI / 180.0);
   const Comparison grazing = Compare(wall, k, CameraPose({0, 0, 0}, 0.0), 8.0);
