@@ -3,7 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <thread>
+
+#include "row_bands.h"
 
 namespace mavex::depth_camera {
 
@@ -50,17 +51,7 @@ void PinholeRenderer::RenderRows(const World& world, const Eigen::Isometry3d& X_
 
 void PinholeRenderer::Render(const World& world, const Eigen::Isometry3d& X_WS, int threads, float* depth_m) const {
   const int h = intrinsics_.height_px;
-  threads = std::clamp(threads, 1, h);
-  if (threads == 1) {
-    RenderRows(world, X_WS, 0, h, depth_m);
-    return;
-  }
-  std::vector<std::thread> workers;
-  for (int t = 1; t < threads; ++t) {
-    workers.emplace_back([&, t] { RenderRows(world, X_WS, h * t / threads, h * (t + 1) / threads, depth_m); });
-  }
-  RenderRows(world, X_WS, 0, h / threads, depth_m);
-  for (std::thread& worker : workers) worker.join();
+  ForRowBands(h, threads, [&](int begin, int end) { RenderRows(world, X_WS, begin, end, depth_m); });
 }
 
 }  // namespace mavex::depth_camera

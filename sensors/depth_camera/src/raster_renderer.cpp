@@ -4,7 +4,8 @@
 #include <array>
 #include <cmath>
 #include <limits>
-#include <thread>
+
+#include "row_bands.h"
 
 namespace mavex::depth_camera {
 namespace {
@@ -167,13 +168,7 @@ void RasterRenderer::Render(const Eigen::Isometry3d& X_WS, int threads, float* d
   const int h = intrinsics_.height_px;
   const Eigen::Isometry3d X_SW = X_WS.inverse();
   const Eigen::Vector3f camera_W = X_WS.translation().cast<float>();
-  threads = std::clamp(threads, 1, h);
-  std::vector<std::thread> workers;
-  for (int t = 1; t < threads; ++t) {
-    workers.emplace_back([&, t] { RenderRows(X_SW, camera_W, h * t / threads, h * (t + 1) / threads, depth_m); });
-  }
-  RenderRows(X_SW, camera_W, 0, h / threads, depth_m);
-  for (std::thread& worker : workers) worker.join();
+  ForRowBands(h, threads, [&](int begin, int end) { RenderRows(X_SW, camera_W, begin, end, depth_m); });
 }
 
 }  // namespace mavex::depth_camera
