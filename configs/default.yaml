@@ -15,6 +15,7 @@ map:
   log_odds_miss: -3.6
   log_odds_min: -18.0
   log_odds_max: 31.5
+  threads: 0          # all cores for the per-pixel pass; the map does not depend on it
 sensor:
   type: depth_camera
   width_px: 640

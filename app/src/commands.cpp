@@ -167,23 +167,23 @@ int Run(const RunArgs& args) {
 int BenchRun(const BenchRunArgs& args) {
   fs::path run_dir;
   const nlohmann::ordered_json s = RunMission(args.run, run_dir);
-  // The stages of the frame loop as the summary's wall_ms counts them, and what they leave.
+  // The stages of the frame loop as the summary's wall_ms counts them, and what they leave of
+  // the loop's wall time. The observable faces are found before the loop (shown, not a share).
   const double wall_ms = 1000.0 * s["wall_time_s"].get<double>();
   const double frames = std::max(1.0, s["frames"].get<double>());
   nlohmann::ordered_json stages;
   double counted_ms = 0.0;
-  for (const auto& [key, name] : {std::pair{"render", "render"},
-                                  {"integrate", "integrate"},
-                                  {"judge", "judge"},
-                                  {"planning", "plan"},
-                                  {"replay", "record"},
-                                  {"observable_faces", "observable faces"}}) {
+  const auto add = [&](const std::string& name, double ms) {
+    stages[name] = {{"total_ms", ms}, {"per_frame_ms", ms / frames}, {"share", ms / wall_ms}};
+  };
+  for (const auto& [key, name] : {std::pair{"render", "render"}, {"integrate", "integrate"}, {"judge", "judge"},
+                                  {"planning", "plan"}, {"replay", "record"}}) {
     const double ms = s["wall_ms"].value(key, 0.0);
     counted_ms += ms;
-    stages[name] = {{"total_ms", ms}, {"per_frame_ms", ms / frames}, {"share", ms / wall_ms}};
+    add(name, ms);
   }
-  const double rest = std::max(0.0, wall_ms - counted_ms);
-  stages["other"] = {{"total_ms", rest}, {"per_frame_ms", rest / frames}, {"share", rest / wall_ms}};
+  add("other", std::max(0.0, wall_ms - counted_ms));
+  const double observable_ms = s["wall_ms"].value("observable_faces", 0.0);
   nlohmann::ordered_json out;
   out["run_directory"] = run_dir.string();
   for (const char* key :
@@ -191,6 +191,7 @@ int BenchRun(const BenchRunArgs& args) {
         "real_time_factor", "frames", "time_to_95_s", "planning_iterations", "planning_ms"})
     out[key] = s[key];
   out["stages"] = stages;
+  out["observable_faces_ms"] = observable_ms;
   if (args.json) {
     std::cout << out.dump(2) << "\n";
   } else {
@@ -198,14 +199,15 @@ int BenchRun(const BenchRunArgs& args) {
               << s["goal_selector"].get<std::string>() << ", " << Number(s["sim_time_s"], 1) << " s simulated in "
               << Number(s["wall_time_s"], 1) << " s wall (" << Number(s["real_time_factor"], 1) << "x real time), "
               << s["frames"] << " frames\n"
-              << "  stage              total s   ms/frame   share\n";
+              << "  stage              total s   ms/frame   share of the wall time\n";
     for (const auto& [name, stage] : stages.items()) {
       std::cout << "  " << std::left << std::setw(17) << name << std::right << std::setw(9)
                 << Number(stage["total_ms"], 2, 1e-3) << std::setw(11) << Number(stage["per_frame_ms"], 2)
                 << std::setw(7) << Number(stage["share"], 0, 100.0) << " %\n";
     }
     const auto& p = s["planning_ms"];
-    std::cout << "  planning per iteration: median " << Number(p["median"], 1) << " ms, p95 " << Number(p["p95"], 1)
+    std::cout << "  before the loop: the ground truth's observable faces, " << Number(observable_ms, 2, 1e-3) << " s\n"
+              << "  planning per iteration: median " << Number(p["median"], 1) << " ms, p95 " << Number(p["p95"], 1)
               << " ms, max " << Number(p["max"], 1) << " ms over " << s["planning_iterations"] << " iterations\n"
               << "  run directory " << run_dir.string() << "\n";
   }

@@ -37,8 +37,8 @@ TEST(CliRun, ASelectorThatPlansNoPathsNeedsNoPathPlannerBlock) {
   EXPECT_THAT(nf.output, HasSubstr("a run needs the blocks path_planner"));
 }
 
-// `mavex bench run`: the run as `mavex run` makes it, then the stages of its wall time, which
-// add up to it; both renderers fly the small world the same way.
+// `mavex bench run`: the run as `mavex run` makes it, then the stages of its frame loop, which
+// add up to the loop's wall time; both renderers fly the small world the same way.
 TEST(CliRun, BenchRunSplitsTheWallTimeIntoStages) {
   const fs::path dir = FreshDir("bench_run");
   const Outcome o = Mavex("bench run " + kSmallRun + " --json --out " + dir.string());
@@ -47,12 +47,13 @@ TEST(CliRun, BenchRunSplitsTheWallTimeIntoStages) {
   const nlohmann::json s = ReadJson(dir / "summary.json");
   EXPECT_EQ(b["frames"], s["frames"]);
   double total_ms = 0.0;
-  for (const char* stage : {"render", "integrate", "judge", "plan", "record", "observable faces", "other"}) {
+  for (const char* stage : {"render", "integrate", "judge", "plan", "record", "other"}) {
     ASSERT_TRUE(b["stages"].contains(stage)) << stage;
     EXPECT_GE(b["stages"][stage]["total_ms"].get<double>(), 0.0) << stage;
     total_ms += b["stages"][stage]["total_ms"].get<double>();
   }
   EXPECT_NEAR(total_ms, 1000.0 * s["wall_time_s"].get<double>(), 1.0);
+  EXPECT_GT(b["observable_faces_ms"].get<double>(), 0.0);
   EXPECT_GT(b["stages"]["render"]["total_ms"].get<double>(), 0.0);
   const fs::path embree = FreshDir("bench_run_embree");
   const Outcome table = Mavex("bench run " + kSmallRun + " --set sensor.renderer=embree --out " + embree.string());

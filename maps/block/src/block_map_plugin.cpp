@@ -7,11 +7,11 @@ namespace {
 
 class BlockMap final : public BlockGridMap {
  public:
-  BlockMap(const OccupancyConfig& config, const Context&) : BlockGridMap(config) {}
+  BlockMap(const BlockGridConfig& config, const Context&) : BlockGridMap(config) {}
 };
 
 void RegisterPlugins(Registrar& registrar) {
-  registrar.AddMap<BlockMap, OccupancyConfig>(
+  registrar.AddMap<BlockMap, BlockGridConfig>(
       "block", "hashed 8^3 voxel blocks (no tree) with per-block summaries and frontier tracking");
 }
 

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
+#include <thread>
 
 #include "block_grid_detail.h"
 #include "mavex/core/errors.h"
@@ -15,8 +16,9 @@
 namespace mavex::maps {
 using namespace block_grid_detail;
 
-BlockGrid::BlockGrid(const OccupancyConfig& config)
+BlockGrid::BlockGrid(const OccupancyConfig& config, int threads)
     : config_(config),
+      threads_(threads > 0 ? threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()))),
       resolution_m_(config.resolution_m),
       min_cell_(Encode(config.log_odds_min)),
       max_cell_(Encode(config.log_odds_max)) {}

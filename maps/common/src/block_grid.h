@@ -47,7 +47,8 @@ struct Block {
 /// voxels 8 b .. 8 b + 7. Not thread-safe for writes; const queries may run concurrently.
 class BlockGrid {
  public:
-  explicit BlockGrid(const OccupancyConfig& config);
+  /// `threads` (0: all cores) split each frame's per-pixel pass; the map does not depend on them.
+  explicit BlockGrid(const OccupancyConfig& config, int threads = 1);
 
   /// Projective integration: every voxel of the blocks that meet the frustum (up to the frame's
   /// farthest valid depth + its band, SurfaceBands()) is projected into the image and updated by
@@ -124,6 +125,7 @@ class BlockGrid {
   bool IsFrontier(const Block& block, int local) const;
 
   OccupancyConfig config_;
+  int threads_;
   double resolution_m_;
   int min_cell_, max_cell_;                                           // the clamps, encoded
   std::unordered_map<std::uint64_t, std::unique_ptr<Block>> blocks_;  // key: Morton code of the block index

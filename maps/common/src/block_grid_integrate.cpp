@@ -27,7 +27,7 @@ IntegrationStats BlockGrid::Integrate(const DepthFrame& frame) {
   const CameraIntrinsics& k = frame.intrinsics;
   const int w = k.width_px, h = k.height_px;
   // Per pixel, the half-width of the surface band along z (sigma, wider where seen obliquely).
-  SurfaceBands(frame, config_.Sigma(), config_.NormalSigma(), band_);
+  SurfaceBands(frame, config_.Sigma(), config_.NormalSigma(), band_, threads_);
   const std::vector<float>& band = band_;
   float farthest = 0.0f;
   for (std::size_t i = 0; i < frame.depth_m.size(); ++i) {

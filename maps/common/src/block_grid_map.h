@@ -25,7 +25,8 @@ inline MapSpecs FaceRecordingSpecs(const OccupancyConfig& config) {
 
 class BlockGridMap : public Map {
  public:
-  explicit BlockGridMap(const OccupancyConfig& config) : Map(FaceRecordingSpecs(config)), grid_(config) {}
+  explicit BlockGridMap(const BlockGridConfig& config)
+      : Map(FaceRecordingSpecs(config)), grid_(config, config.threads) {}
 
  protected:
   IntegrationStats DoIntegrate(const DepthFrame& frame) override { return grid_.Integrate(frame); }

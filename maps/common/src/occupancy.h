@@ -68,6 +68,18 @@ struct OccupancyConfig {
   double NormalSigma() const { return surface_normal_thickness_m.value_or(0.25 * resolution_m); }
 };
 
+/// The block backends' (`block`, `octree`) config: the occupancy model, and the threads of the
+/// surface-band pass of each frame.
+struct BlockGridConfig : OccupancyConfig {
+  int threads = 1;
+  template <class V>
+  void Visit(V& v) {
+    OccupancyConfig::Visit(v);
+    v("threads", threads, "threads of the per-pixel pass of each frame (0: all cores); the map does not depend on it")
+        .Within(0, 256);
+  }
+};
+
 inline VoxelState StateOf(float log_odds) {
   return log_odds > 0.0f ? VoxelState::kOccupied : log_odds < 0.0f ? VoxelState::kFree : VoxelState::kUnknown;
 }

@@ -3,16 +3,16 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <thread>
 
 namespace mavex::maps {
 
-void SurfaceBands(const DepthFrame& frame, double sigma_m, double normal_sigma_m, std::vector<float>& band) {
+namespace {
+
+// The bands of rows [v_begin, v_end) (within 1 .. h - 2), written into `band`.
+void BandRows(const DepthFrame& frame, float sigma, float normal_sigma, int v_begin, int v_end, float* band) {
   const CameraIntrinsics& k = frame.intrinsics;
-  const int w = k.width_px, h = k.height_px;
-  const float sigma = static_cast<float>(sigma_m);
-  band.assign(static_cast<std::size_t>(w) * h, sigma);
-  if (normal_sigma_m <= 0.0 || w < 3 || h < 3) return;
-  const float normal_sigma = static_cast<float>(normal_sigma_m);
+  const int w = k.width_px;
   const float max_secant = static_cast<float>(1.0 / std::cos(kMaxBandIncidenceDeg * M_PI / 180.0));
   const float fx = static_cast<float>(k.fx_px), fy = static_cast<float>(k.fy_px);
   const float inverse_fx = 1.0f / fx, x0 = (0.5f - static_cast<float>(k.cx_px)) / fx;
@@ -23,11 +23,11 @@ void SurfaceBands(const DepthFrame& frame, double sigma_m, double normal_sigma_m
   // (d |q| |m| = 1 / cos(incidence)). Branch-free so that the loop vectorises; invalid depths
   // (NaN, inf, <= 0) fail `valid` and give an infinite step.
   auto valid = [](float d) { return (d > 0.0f) & (d < kInf); };
-  for (int v = 1; v + 1 < h; ++v) {
+  for (int v = v_begin; v < v_end; ++v) {
     const float* __restrict up = frame.depth_m.data() + static_cast<std::size_t>(v - 1) * w;
     const float* __restrict mid = up + w;
     const float* __restrict down = mid + w;
-    float* __restrict out = band.data() + static_cast<std::size_t>(v) * w;
+    float* __restrict out = band + static_cast<std::size_t>(v) * w;
     const float y = static_cast<float>((v + 0.5 - k.cy_px) / k.fy_px);
     for (int u = 1; u + 1 < w; ++u) {
       const float d = mid[u], l = mid[u - 1], r = mid[u + 1], a = up[u], b = down[u];
@@ -50,6 +50,26 @@ void SurfaceBands(const DepthFrame& frame, double sigma_m, double normal_sigma_m
       out[u] = estimated ? std::max(sigma, normal_sigma * z_per_normal + slope) : sigma;
     }
   }
+}
+
+}  // namespace
+
+void SurfaceBands(const DepthFrame& frame, double sigma_m, double normal_sigma_m, std::vector<float>& band,
+                  int threads) {
+  const int w = frame.intrinsics.width_px, h = frame.intrinsics.height_px;
+  const float sigma = static_cast<float>(sigma_m);
+  band.assign(static_cast<std::size_t>(w) * h, sigma);
+  if (normal_sigma_m <= 0.0 || w < 3 || h < 3) return;
+  const float normal_sigma = static_cast<float>(normal_sigma_m);
+  // Rows 1 .. h - 2, in `threads` bands.
+  threads = std::clamp(threads, 1, h - 2);
+  const auto rows = [&](int t) {
+    BandRows(frame, sigma, normal_sigma, 1 + (h - 2) * t / threads, 1 + (h - 2) * (t + 1) / threads, band.data());
+  };
+  std::vector<std::thread> workers;
+  for (int t = 1; t < threads; ++t) workers.emplace_back(rows, t);
+  rows(0);
+  for (std::thread& worker : workers) worker.join();
 }
 
 }  // namespace mavex::maps

@@ -26,6 +26,9 @@ constexpr double kMaxBandIncidenceDeg = 80.0;
 /// each such view frees it: the maze's 0.15 m walls vanished from 0.2 m maps. With a band of
 /// normal_sigma along the normal, a wall at least r - 2 normal_sigma thick always keeps a voxel.
 /// `band` is resized to the image (row-major); pass the same vector every frame to reuse it.
-void SurfaceBands(const DepthFrame& frame, double sigma_m, double normal_sigma_m, std::vector<float>& band);
+/// `threads` split the rows (a thread started for each beyond the caller's; the result does not
+/// depend on them).
+void SurfaceBands(const DepthFrame& frame, double sigma_m, double normal_sigma_m, std::vector<float>& band,
+                  int threads = 1);
 
 }  // namespace mavex::maps

@@ -48,6 +48,15 @@ double HalfStep(const DepthFrame& frame) {
   return 0.5 * std::min(std::abs(frame.At(u - 1, v) - d), std::abs(frame.At(u + 1, v) - d));
 }
 
+TEST(SurfaceBands, TheBandsDoNotDependOnTheThreads) {
+  const DepthFrame frame = TiltedPlane(75.0, 160, 121);
+  std::vector<float> one, three;
+  maps::SurfaceBands(frame, kSigma, kNormalSigma, one, 1);
+  maps::SurfaceBands(frame, kSigma, kNormalSigma, three, 3);
+  EXPECT_EQ(one, three);
+  EXPECT_GT(Centre(one, frame), static_cast<float>(kSigma));
+}
+
 TEST(SurfaceBands, ASurfaceFacingTheCameraKeepsSigma) {
   const DepthFrame frame = TiltedPlane(0.0);
   for (const float b : SurfaceBands(frame, kSigma, kSigma)) EXPECT_FLOAT_EQ(b, kSigma);

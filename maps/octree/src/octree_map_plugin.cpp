@@ -11,7 +11,7 @@ namespace {
 
 class OctreeMap final : public BlockGridMap {
  public:
-  OctreeMap(const OccupancyConfig& config, const Context&) : BlockGridMap(config), tree_(grid_) {}
+  OctreeMap(const BlockGridConfig& config, const Context&) : BlockGridMap(config), tree_(grid_) {}
 
  private:
   IntegrationStats DoIntegrate(const DepthFrame& frame) override {
@@ -51,7 +51,7 @@ class OctreeMap final : public BlockGridMap {
 };
 
 void RegisterPlugins(Registrar& registrar) {
-  registrar.AddMap<OctreeMap, OccupancyConfig>(
+  registrar.AddMap<OctreeMap, BlockGridConfig>(
       "octree", "supereight-style octree of 8^3 blocks, Morton keys, max-occupancy up-propagation, frontier tracking");
 }
 
