@@ -176,8 +176,11 @@ int BenchRun(const BenchRunArgs& args) {
   const auto add = [&](const std::string& name, double ms) {
     stages[name] = {{"total_ms", ms}, {"per_frame_ms", ms / frames}, {"share", ms / wall_ms}};
   };
-  for (const auto& [key, name] : {std::pair{"render", "render"}, {"integrate", "integrate"}, {"judge", "judge"},
-                                  {"planning", "plan"}, {"replay", "record"}}) {
+  for (const auto& [key, name] : {std::pair{"render", "render"},
+                                  {"integrate", "integrate"},
+                                  {"judge", "judge"},
+                                  {"planning", "plan"},
+                                  {"replay", "record"}}) {
     const double ms = s["wall_ms"].value(key, 0.0);
     counted_ms += ms;
     add(name, ms);
