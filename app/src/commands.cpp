@@ -113,8 +113,13 @@ std::string Number(const nlohmann::ordered_json& value, int precision, double sc
 
 namespace {
 
-// A run as `mavex run` makes it: the summary, and the run directory in `run_dir`.
-nlohmann::ordered_json RunMission(const RunArgs& args, fs::path& run_dir) {
+// A run as `mavex run` makes it.
+struct FinishedRun {
+  nlohmann::ordered_json summary;
+  fs::path run_dir;
+  bool recorded = false;  // a replay was written
+};
+FinishedRun RunMission(const RunArgs& args) {
   std::signal(SIGINT, OnInterrupt);  // first: a Ctrl-C while loading still ends in a summary
   std::signal(SIGTERM, OnInterrupt);
   std::signal(SIGHUP, OnInterrupt);  // a closed terminal or ssh session
@@ -126,20 +131,19 @@ nlohmann::ordered_json RunMission(const RunArgs& args, fs::path& run_dir) {
                       ", which the config does not give (see configs/default.yaml)");
   }
   sim::MissionOptions options;
-  options.run_dir = run_dir = args.out_dir.empty() ? NewRunDir(experiment) : fs::path(args.out_dir);
+  options.run_dir = args.out_dir.empty() ? NewRunDir(experiment) : fs::path(args.out_dir);
   options.replace_finished = args.force;
   options.interrupt = &g_interrupt;
   options.progress = isatty(STDERR_FILENO) != 0;
-  nlohmann::ordered_json summary = sim::RunMission(experiment, registry, options);
-  summary["recorded"] = experiment.output.recording;
-  return summary;
+  return FinishedRun{sim::RunMission(experiment, registry, options), options.run_dir, experiment.output.recording};
 }
 
 }  // namespace
 
 int Run(const RunArgs& args) {
-  fs::path run_dir;
-  const nlohmann::ordered_json s = RunMission(args, run_dir);
+  const FinishedRun run = RunMission(args);
+  const nlohmann::ordered_json& s = run.summary;
+  const fs::path& run_dir = run.run_dir;
   const auto& p = s["planning_ms"];
   std::cout << "mavex run: " << s["world"].get<std::string>() << " with " << s["goal_selector"].get<std::string>()
             << " + " << s["path_planner"].get<std::string>() << " on " << s["map"].get<std::string>() << ", seed "
@@ -160,13 +164,14 @@ int Run(const RunArgs& args) {
             << "  collisions        " << s["collisions"] << " (min clearance " << Number(s["min_clearance_m"], 3)
             << " m)\n"
             << "  run directory     " << run_dir.string() << "\n";
-  if (s["recorded"].get<bool>()) std::cout << "  replay            mavex view " << run_dir.string() << "\n";
+  if (run.recorded) std::cout << "  replay            mavex view " << run_dir.string() << "\n";
   return s["termination"] == "interrupted" ? 130 : 0;
 }
 
 int BenchRun(const BenchRunArgs& args) {
-  fs::path run_dir;
-  const nlohmann::ordered_json s = RunMission(args.run, run_dir);
+  const FinishedRun run = RunMission(args.run);
+  const nlohmann::ordered_json& s = run.summary;
+  const fs::path& run_dir = run.run_dir;
   // The stages of the frame loop as the summary's wall_ms counts them, and what they leave of
   // the loop's wall time. The observable faces are found before the loop (shown, not a share).
   const double wall_ms = 1000.0 * s["wall_time_s"].get<double>();
