@@ -10,11 +10,11 @@
 #include <nlohmann/json.hpp>
 #include <numeric>
 #include <random>
-#include <thread>
 
 #include "bench_support.h"
 #include "commands.h"
 #include "mavex/core/errors.h"
+#include "mavex/core/parallel.h"
 #include "mavex/core/registry.h"
 #include "mavex/core/sensor.h"
 #include "mavex/core/utility.h"
@@ -104,10 +104,9 @@ int BenchSensor(const BenchSensorArgs& args) {
   const std::vector<Pose>& poses = trajectory.poses;
   const Eigen::Vector3d& centre = trajectory.centre_W;
 
-  auto run = [&](int threads, const std::string& renderer, double* valid_fraction, std::string* chosen = nullptr) {
+  auto run = [&](int threads, const std::string& renderer, double* valid_fraction) {
     const Handle<Sensor> sensor =
         BenchCamera(registry, *loaded.world, args.width_px, args.height_px, threads, renderer);
-    if (chosen) *chosen = sensor->specs().renderer;
     for (int i = 0; i < 3; ++i) (void)sensor->Render(poses[i % poses.size()], 0.0);  // warm caches
     std::vector<double> ms;
     std::size_t valid = 0, total = 0;
@@ -143,17 +142,18 @@ int BenchSensor(const BenchSensorArgs& args) {
     faces_total = observer.total();
   }
 
-  // Each renderer alone, then what `renderer: auto` picks for this world, in the same process.
-  const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  // Each renderer, in the same process; the figures of the one `renderer: auto` picks for this
+  // world are also the headline ones.
+  const int cores = ThreadsFor(0);
+  const std::string chosen = BenchCamera(registry, *loaded.world, args.width_px, args.height_px, 1)->specs().renderer;
   Json renderers;
-  for (const char* renderer : {"embree", "raster"}) {
-    renderers[renderer] =
-        Json{{"single_thread_ms", run(1, renderer, nullptr)}, {"all_threads_ms", run(cores, renderer, nullptr)}};
-  }
   double valid_fraction = 0.0;
-  std::string chosen;
-  const double single_ms = run(1, "auto", &valid_fraction, &chosen);
-  const double all_ms = run(cores, "auto", nullptr);
+  for (const char* renderer : {"embree", "raster"}) {
+    const double single = run(1, renderer, renderer == chosen ? &valid_fraction : nullptr);
+    renderers[renderer] = Json{{"single_thread_ms", single}, {"all_threads_ms", run(cores, renderer, nullptr)}};
+  }
+  const double single_ms = renderers[chosen]["single_thread_ms"].get<double>();
+  const double all_ms = renderers[chosen]["all_threads_ms"].get<double>();
   const double rays = static_cast<double>(args.width_px) * args.height_px;
 
   Json out;

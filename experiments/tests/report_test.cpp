@@ -4,6 +4,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <octomap/OcTree.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <fstream>
@@ -19,7 +20,8 @@ using ::testing::ThrowsMessage;
 namespace fs = std::filesystem;
 
 fs::path Fresh(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / "mavex_report_test" / name;
+  // One folder a process: ctest runs the tests of this file in parallel, several on FakeSweep().
+  const fs::path dir = fs::temp_directory_path() / ("mavex_report_test_" + std::to_string(::getpid())) / name;
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;

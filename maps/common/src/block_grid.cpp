@@ -6,11 +6,11 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
-#include <thread>
 
 #include "block_grid_detail.h"
 #include "mavex/core/errors.h"
 #include "mavex/core/morton.h"
+#include "mavex/core/parallel.h"
 #include "octomap_file.h"
 
 namespace mavex::maps {
@@ -18,7 +18,7 @@ using namespace block_grid_detail;
 
 BlockGrid::BlockGrid(const OccupancyConfig& config, int threads)
     : config_(config),
-      threads_(threads > 0 ? threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()))),
+      threads_(ThreadsFor(threads)),
       resolution_m_(config.resolution_m),
       min_cell_(Encode(config.log_odds_min)),
       max_cell_(Encode(config.log_odds_max)) {}

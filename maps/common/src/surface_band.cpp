@@ -3,7 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <thread>
+
+#include "mavex/core/parallel.h"
 
 namespace mavex::maps {
 
@@ -62,14 +63,8 @@ void SurfaceBands(const DepthFrame& frame, double sigma_m, double normal_sigma_m
   if (normal_sigma_m <= 0.0 || w < 3 || h < 3) return;
   const float normal_sigma = static_cast<float>(normal_sigma_m);
   // Rows 1 .. h - 2, in `threads` bands.
-  threads = std::clamp(threads, 1, h - 2);
-  const auto rows = [&](int t) {
-    BandRows(frame, sigma, normal_sigma, 1 + (h - 2) * t / threads, 1 + (h - 2) * (t + 1) / threads, band.data());
-  };
-  std::vector<std::thread> workers;
-  for (int t = 1; t < threads; ++t) workers.emplace_back(rows, t);
-  rows(0);
-  for (std::thread& worker : workers) worker.join();
+  ForBands(h - 2, threads,
+           [&](int begin, int end) { BandRows(frame, sigma, normal_sigma, 1 + begin, 1 + end, band.data()); });
 }
 
 }  // namespace mavex::maps

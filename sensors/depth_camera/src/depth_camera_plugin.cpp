@@ -2,9 +2,9 @@
 #include <cmath>
 #include <optional>
 #include <random>
-#include <thread>
 #include <tuple>
 
+#include "mavex/core/parallel.h"
 #include "mavex/core/plugin.h"
 #include "mavex/core/sensor.h"
 #include "pinhole_renderer.h"
@@ -119,7 +119,7 @@ class DepthCameraSensor final : public Sensor {
   DepthCameraSensor(const DepthCameraConfig& config, const Context& context)
       : Sensor(MakeSpecs(config, context)),
         world_(context.world()),
-        threads_(config.threads == 0 ? std::max(1u, std::thread::hardware_concurrency()) : config.threads),
+        threads_(ThreadsFor(config.threads)),
         noise_stddev_per_m_(config.noise_stddev_per_m),
         dropout_probability_(config.dropout_probability),
         rng_(context.PluginSeed()) {

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <limits>
 
-#include "row_bands.h"
+#include "mavex/core/parallel.h"
 
 namespace mavex::depth_camera {
 
@@ -51,7 +51,7 @@ void PinholeRenderer::RenderRows(const World& world, const Eigen::Isometry3d& X_
 
 void PinholeRenderer::Render(const World& world, const Eigen::Isometry3d& X_WS, int threads, float* depth_m) const {
   const int h = intrinsics_.height_px;
-  ForRowBands(h, threads, [&](int begin, int end) { RenderRows(world, X_WS, begin, end, depth_m); });
+  ForBands(h, threads, [&](int begin, int end) { RenderRows(world, X_WS, begin, end, depth_m); });
 }
 
 }  // namespace mavex::depth_camera

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <limits>
 
-#include "row_bands.h"
+#include "mavex/core/parallel.h"
 
 namespace mavex::depth_camera {
 namespace {
@@ -142,9 +142,11 @@ void RasterRenderer::RenderRows(const Eigen::Isometry3d& X_SW, const Eigen::Vect
       for (int k = 0; k < polygon.size; ++k) {
         const Edge& e = edges[k];
         if (py < e.a.y() || py > e.b.y()) continue;
-        const double x = e.b.y() > e.a.y() ? e.a.x() + (py - e.a.y()) * e.dx_dy : e.a.x();
-        x_lo = std::min(x_lo, e.b.y() > e.a.y() ? x : std::min(e.a.x(), e.b.x()));
-        x_hi = std::max(x_hi, e.b.y() > e.a.y() ? x : std::max(e.a.x(), e.b.x()));
+        // A horizontal edge on the row spans its endpoints (a's x is the lower: canonical order).
+        const bool slanted = e.b.y() > e.a.y();
+        const double x = slanted ? e.a.x() + (py - e.a.y()) * e.dx_dy : e.a.x();
+        x_lo = std::min(x_lo, x);
+        x_hi = std::max(x_hi, slanted ? x : e.b.x());
       }
       if (!(x_lo <= x_hi)) continue;
       const int u_first = static_cast<int>(std::ceil(std::clamp(x_lo - 0.5, -1.0, 1e9)));
@@ -168,7 +170,7 @@ void RasterRenderer::Render(const Eigen::Isometry3d& X_WS, int threads, float* d
   const int h = intrinsics_.height_px;
   const Eigen::Isometry3d X_SW = X_WS.inverse();
   const Eigen::Vector3f camera_W = X_WS.translation().cast<float>();
-  ForRowBands(h, threads, [&](int begin, int end) { RenderRows(X_SW, camera_W, begin, end, depth_m); });
+  ForBands(h, threads, [&](int begin, int end) { RenderRows(X_SW, camera_W, begin, end, depth_m); });
 }
 
 }  // namespace mavex::depth_camera
