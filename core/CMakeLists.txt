@@ -17,6 +17,7 @@ add_library(mavex_core SHARED
   src/registry.cpp
   src/elf_check.cpp
   src/octomap_format.cpp
+  src/parallel.cpp
   src/stop_condition.cpp
   src/types.cpp
   src/version.cpp)

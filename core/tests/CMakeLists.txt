@@ -3,6 +3,7 @@ add_executable(core_tests
   interfaces_test.cpp
   morton_test.cpp
   octomap_format_test.cpp
+  parallel_test.cpp
   postconditions_test.cpp
   types_test.cpp)
 target_link_libraries(core_tests PRIVATE mavex_core GTest::gtest_main GTest::gmock)

@@ -27,10 +27,6 @@ Eigen::Vector3i BlockGrid::VoxelOf(const Eigen::Vector3d& p_W) const {
   return (p_W / resolution_m_).array().floor().cast<int>();
 }
 
-Eigen::Vector3d BlockGrid::VoxelCentre(const Eigen::Vector3i& voxel) const {
-  return (voxel.cast<double>().array() + 0.5).matrix() * resolution_m_;
-}
-
 const Block* BlockGrid::FindBlock(const Eigen::Vector3i& block) const {
   const auto it = blocks_.find(MortonEncode(block));
   return it == blocks_.end() ? nullptr : it->second.get();

@@ -59,7 +59,9 @@ class BlockGrid {
 
   double resolution_m() const { return resolution_m_; }
   Eigen::Vector3i VoxelOf(const Eigen::Vector3d& p_W) const;
-  Eigen::Vector3d VoxelCentre(const Eigen::Vector3i& voxel) const;
+  Eigen::Vector3d VoxelCentre(const Eigen::Vector3i& voxel) const {
+    return (voxel.cast<double>().array() + 0.5).matrix() * resolution_m_;
+  }
   float LogOdds(const Eigen::Vector3i& voxel) const;  // 0 where nothing is allocated
   VoxelState State(const Eigen::Vector3i& voxel) const { return StateOf(LogOdds(voxel)); }
   const Block* FindBlock(const Eigen::Vector3i& block) const;

@@ -132,8 +132,9 @@ RegionState BlockGrid::SphereState(const Eigen::Vector3d& c, double radius, Voxe
 RegionState BlockGrid::BlockSphereState(const Block& block, const Eigen::Vector3d& c, double radius,
                                         VoxelState enough) const {
   // Only a cell that can worsen the answer takes the coverage test: free cells never do, and
-  // unknown ones no longer once an unknown voxel is covered. The order of the cells does not
-  // change the answer (the worst state up to `enough`).
+  // unknown ones no longer once an unknown voxel is covered. A row's such cells are found at once
+  // (RowCellsAtLeast), not one by one. The order of the cells does not change the answer (the
+  // worst state up to `enough`).
   RegionState worst = VoxelState::kFree;
   if (Rank(worst) >= Rank(enough)) return worst;
   const Eigen::Vector3i base = kBlockEdge * block.index;
@@ -141,16 +142,21 @@ RegionState BlockGrid::BlockSphereState(const Block& block, const Eigen::Vector3
   const Eigen::Vector3i v_hi = ((c.array() + radius) / resolution_m_).floor().cast<int>();
   const Eigen::Vector3i first = v_lo.cwiseMax(base) - base;
   const Eigen::Vector3i last = v_hi.cwiseMin(base + Eigen::Vector3i::Constant(kBlockEdge - 1)) - base;
+  if ((first.array() > last.array()).any()) return worst;
+  const unsigned in_range = (2u << last.x()) - (1u << first.x());  // bit x: x in [first.x, last.x]
   LogOddsCell least = 0;  // the least cell that can worsen `worst`: 0 (unknown), then 1 (occupied)
   for (int z = first.z(); z <= last.z(); ++z) {
     for (int y = first.y(); y <= last.y(); ++y) {
       const LogOddsCell* row = &block.log_odds[Block::Local(0, y, z)];
-      for (int x = first.x(); x <= last.x(); ++x) {
-        if (row[x] < least) continue;
+      unsigned cells = RowCellsAtLeast(row, least) & in_range;
+      while (cells != 0) {
+        const int x = __builtin_ctz(cells);
+        cells &= cells - 1;
         if (!SphereCoversVoxel(c, radius, VoxelCentre(base + Eigen::Vector3i(x, y, z)), resolution_m_)) continue;
         Worsen(worst, row[x] > 0 ? VoxelState::kOccupied : VoxelState::kUnknown);
         if (Rank(worst) >= Rank(enough)) return worst;
         least = 1;
+        cells &= RowCellsAtLeast(row, least);
       }
     }
   }
@@ -177,8 +183,16 @@ RaycastResult BlockGrid::Raycast(const Eigen::Vector3d& origin, const Eigen::Vec
     t_delta[i] = step[i] ? resolution_m_ / std::abs(direction[i]) : std::numeric_limits<double>::infinity();
   }
   double t = 0.0;
+  // Voxels along a ray come a block at a time: one look-up per block entered.
+  Eigen::Vector3i block_index = BlockOfVoxel(voxel);
+  const Block* block = FindBlock(block_index);
   while (t <= max_range) {
-    const float log_odds = LogOdds(voxel);
+    const Eigen::Vector3i b = BlockOfVoxel(voxel);
+    if (b != block_index) {
+      block_index = b;
+      block = FindBlock(b);
+    }
+    const float log_odds = block ? Decode(block->log_odds[LocalOf(voxel, b)]) : 0.0f;
     if (StateOf(log_odds) == VoxelState::kOccupied) {
       result.status = RaycastResult::Status::kHit;
       result.distance_m = t;

@@ -1,9 +1,16 @@
 #pragma once
 // Splitting per-frame work over threads (sensors, map integration), the result the same on any
-// number of them.
+// number of them, on threads started once per process (WorkerPool), not once per call.
 #include <algorithm>
+#include <condition_variable>
+#include <deque>
+#include <exception>
+#include <functional>
+#include <mutex>
 #include <thread>
 #include <vector>
+
+#include "mavex/core/export.h"
 
 namespace mavex {
 
@@ -12,16 +19,56 @@ inline int ThreadsFor(int threads) {
   return threads > 0 ? threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
 }
 
+/// Worker threads that run the bands of a loop. A caller hands over its bands and, while it
+/// waits, runs those no worker has taken yet, so callers on several threads at once (a render
+/// beside an integration) neither deadlock nor start threads; a band always runs whole on one
+/// thread. Thread-safe.
+class MAVEX_API WorkerPool {
+ public:
+  WorkerPool() = default;
+  ~WorkerPool();
+  WorkerPool(const WorkerPool&) = delete;
+  WorkerPool& operator=(const WorkerPool&) = delete;
+
+  /// Calls work(begin, end) for `bands` bands of [0, count) (at least one item each, in order of
+  /// begin), the first on the calling thread; returns when all have. Keeps bands - 1 workers
+  /// (started at the first call that needs them). The first exception a band throws is rethrown.
+  void Run(int count, int bands, const std::function<void(int, int)>& work);
+
+  /// The process's pool (one per process: the core library is loaded once).
+  static WorkerPool& Shared();
+
+ private:
+  struct Call {
+    const std::function<void(int, int)>* work = nullptr;
+    int unfinished = 0;  // bands not yet run to the end
+    std::exception_ptr error;
+  };
+  struct Band {
+    Call* call;
+    int begin, end;
+  };
+  void Work();
+  void Execute(std::unique_lock<std::mutex>& lock, const Band& band);
+
+  std::mutex mutex_;
+  std::condition_variable wake_;  // a band was queued, or the pool stops
+  std::condition_variable done_;  // a call's last band ended
+  std::deque<Band> queue_;
+  std::vector<std::thread> workers_;
+  bool stopping_ = false;
+};
+
 /// Calls work(begin, end) for `threads` bands of [0, count) (at least one item each), the first
-/// on the calling thread, the others each on a thread of its own; returns when all have.
+/// on the calling thread, the others on WorkerPool::Shared(); returns when all have.
 template <class Work>
 void ForBands(int count, int threads, const Work& work) {
   threads = std::clamp(threads, 1, std::max(count, 1));
-  std::vector<std::thread> workers;
-  for (int t = 1; t < threads; ++t)
-    workers.emplace_back([&, t] { work(count * t / threads, count * (t + 1) / threads); });
-  work(0, count / threads);
-  for (std::thread& worker : workers) worker.join();
+  if (threads == 1) {
+    work(0, count);
+    return;
+  }
+  WorkerPool::Shared().Run(count, threads, work);
 }
 
 }  // namespace mavex
