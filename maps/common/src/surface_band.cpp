@@ -10,7 +10,13 @@ namespace mavex::maps {
 
 namespace {
 
-// The bands of rows [v_begin, v_end) (within 1 .. h - 2), written into `band`.
+// The bands of rows [v_begin, v_end) (within 1 .. h - 2), written into `band`. Compiled twice,
+// for AVX2 (8 pixels a step) and for any x86-64 (SSE2, 4), the faster taken at load: the same
+// bands bit for bit, as every operation here (+ - * /, sqrt, min, max, compares) is exact per
+// lane and AVX2 brings no fused multiply-add.
+#if defined(__x86_64__) && defined(__GNUC__)
+__attribute__((target_clones("avx2", "default")))
+#endif
 void BandRows(const DepthFrame& frame, float sigma, float normal_sigma, int v_begin, int v_end, float* band) {
   const CameraIntrinsics& k = frame.intrinsics;
   const int w = k.width_px;
