@@ -18,8 +18,7 @@ inline Eigen::Vector3i ChildCorner(const Eigen::Vector3i& corner, int level, int
 
 SummaryOctree::SummaryOctree(const BlockGrid& grid) : grid_(grid), nodes_(1) {}
 
-SummaryOctree::Summary SummaryOctree::BlockSummary(const Eigen::Vector3i& block) const {
-  const Block* b = grid_.FindBlock(block);
+SummaryOctree::Summary SummaryOctree::BlockSummary(const Block* b) const {
   if (!b) return Summary{};
   return Summary{b->max_log_odds, b->known_count > 0, b->known_count < kBlockVoxels};
 }
@@ -29,7 +28,8 @@ void SummaryOctree::Recompute(std::int32_t index, int level, const Eigen::Vector
   for (int child = 0; child < 8; ++child) {
     Summary c;
     if (level == 1) {
-      c = BlockSummary(ChildCorner(corner, level, child) - Eigen::Vector3i::Constant(kHalfSpan));
+      c = BlockSummary(
+          LeafBlock(nodes_[index], child, ChildCorner(corner, level, child) - Eigen::Vector3i::Constant(kHalfSpan)));
     } else if (nodes_[index].children[child] >= 0) {
       const Node& n = nodes_[nodes_[index].children[child]];
       c = Summary{n.max_log_odds, n.has_known, n.has_unknown};
@@ -61,9 +61,18 @@ void SummaryOctree::Update(const std::vector<Eigen::Vector3i>& touched_blocks) {
         nodes_[index].stamp = generation_;
         levels[level].emplace_back(index, corner);
       }
-      if (level == 1) break;
       const int bit = level - 1;
       const int child = ((u.x() >> bit) & 1) | (((u.y() >> bit) & 1) << 1) | (((u.z() >> bit) & 1) << 2);
+      if (level == 1) {
+        if (nodes_[index].children[child] < 0) {
+          const Block* leaf = grid_.FindBlock(block);
+          if (leaf) {
+            nodes_[index].children[child] = static_cast<std::int32_t>(leaves_.size());
+            leaves_.push_back(leaf);
+          }
+        }
+        break;
+      }
       std::int32_t next = nodes_[index].children[child];
       if (next < 0) {
         next = static_cast<std::int32_t>(nodes_.size());
@@ -122,7 +131,7 @@ void SummaryOctree::Visit(std::int32_t index, int level, const Eigen::Vector3i& 
     const Eigen::Vector3i block = child_corner - Eigen::Vector3i::Constant(kHalfSpan);
     const Eigen::Vector3d b_lo = block.cast<double>() * block_m;
     if (!SphereMayCoverBox(c, r, b_lo, b_lo + Eigen::Vector3d::Constant(block_m), voxel_m)) continue;
-    const Block* b = grid_.FindBlock(block);
+    const Block* b = LeafBlock(node, child, block);
     if (!b) {
       Worsen(worst, VoxelState::kUnknown);
     } else if (!b->AllFree()) {

@@ -18,7 +18,10 @@ class SummaryOctree {
   explicit SummaryOctree(const BlockGrid& grid);
 
   /// Forgets every node (after the grid was reloaded).
-  void Clear() { nodes_.assign(1, Node{}); }
+  void Clear() {
+    nodes_.assign(1, Node{});
+    leaves_.clear();
+  }
   /// Up-propagation after the blocks changed: their ancestors' summaries are recomputed.
   void Update(const std::vector<Eigen::Vector3i>& touched_blocks);
   /// Worst state of the voxels the sphere covers, searched up to `enough` (as
@@ -27,11 +30,14 @@ class SummaryOctree {
                           VoxelState enough = VoxelState::kOccupied) const;
 
   std::size_t node_count() const { return nodes_.size(); }
-  std::size_t MemoryBytes() const { return nodes_.capacity() * sizeof(Node); }
+  std::size_t MemoryBytes() const {
+    return nodes_.capacity() * sizeof(Node) + leaves_.capacity() * sizeof(const Block*);
+  }
 
  private:
   struct Node {
-    std::int32_t children[8] = {-1, -1, -1, -1, -1, -1, -1, -1};  // inner children; level-1 nodes use the grid's blocks
+    // Inner children; a level-1 node's are its blocks, as indices into leaves_.
+    std::int32_t children[8] = {-1, -1, -1, -1, -1, -1, -1, -1};
     float max_log_odds = 0.0f;                                    // over the known voxels below (0 when none)
     bool has_known = false;
     bool has_unknown = true;
@@ -42,7 +48,12 @@ class SummaryOctree {
     bool has_known = false;
     bool has_unknown = true;
   };
-  Summary BlockSummary(const Eigen::Vector3i& block) const;
+  Summary BlockSummary(const Block* block) const;
+  /// Child `child` of a level-1 node: its block (kept since the Update that listed it; the grid
+  /// never moves a block), else the grid's look-up.
+  const Block* LeafBlock(const Node& node, int child, const Eigen::Vector3i& block) const {
+    return node.children[child] >= 0 ? leaves_[node.children[child]] : grid_.FindBlock(block);
+  }
   void Recompute(std::int32_t node, int level, const Eigen::Vector3i& corner);
   struct Query {
     Eigen::Vector3d centre_W;
@@ -53,7 +64,8 @@ class SummaryOctree {
   void Visit(std::int32_t node, int level, const Eigen::Vector3i& corner, const Query& q, RegionState& worst) const;
 
   const BlockGrid& grid_;
-  std::vector<Node> nodes_;  // [0] is the root
+  std::vector<Node> nodes_;            // [0] is the root
+  std::vector<const Block*> leaves_;  // the blocks below level-1 nodes, without hash look-ups
   std::uint32_t generation_ = 0;
 };
 
