@@ -38,7 +38,7 @@ class SummaryOctree {
   struct Node {
     // Inner children; a level-1 node's are its blocks, as indices into leaves_.
     std::int32_t children[8] = {-1, -1, -1, -1, -1, -1, -1, -1};
-    float max_log_odds = 0.0f;                                    // over the known voxels below (0 when none)
+    float max_log_odds = 0.0f;  // over the known voxels below (0 when none)
     bool has_known = false;
     bool has_unknown = true;
     std::uint32_t stamp = 0;  // the Update() that last listed this node for recomputation
@@ -64,7 +64,7 @@ class SummaryOctree {
   void Visit(std::int32_t node, int level, const Eigen::Vector3i& corner, const Query& q, RegionState& worst) const;
 
   const BlockGrid& grid_;
-  std::vector<Node> nodes_;            // [0] is the root
+  std::vector<Node> nodes_;           // [0] is the root
   std::vector<const Block*> leaves_;  // the blocks below level-1 nodes, without hash look-ups
   std::uint32_t generation_ = 0;
 };
