@@ -200,6 +200,12 @@ int BenchRun(const BenchRunArgs& args) {
     out[key] = s[key];
   out["stages"] = stages;
   out["observable_faces_ms"] = observable_ms;
+  // Beside the loop (mission.overlap): frames rendered and faces judged on a worker while the map integrated.
+  const double ahead_ms = s["wall_ms"].value("render_ahead", 0.0),
+               judge_beside_ms = s["wall_ms"].value("judge_beside", 0.0);
+  out["render_ahead_ms"] = ahead_ms;
+  out["judge_beside_ms"] = judge_beside_ms;
+  out["frames_rendered_ahead"] = s.value("frames_rendered_ahead", nlohmann::ordered_json::object());
   if (args.json) {
     std::cout << out.dump(2) << "\n";
   } else {
@@ -214,6 +220,12 @@ int BenchRun(const BenchRunArgs& args) {
                 << std::setw(7) << Number(stage["share"], 0, 100.0) << " %\n";
     }
     const auto& p = s["planning_ms"];
+    const auto& ahead = out["frames_rendered_ahead"];
+    if (ahead.value("used", 0) + ahead.value("dropped", 0) > 0) {
+      std::cout << "  beside the loop: " << ahead.value("used", 0) << " frames rendered ahead on a worker and used, "
+                << ahead.value("dropped", 0) << " dropped, " << Number(ahead_ms, 2, 1e-3) << " s; faces judged "
+                << Number(judge_beside_ms, 2, 1e-3) << " s\n";
+    }
     std::cout << "  before the loop: the ground truth's observable faces, " << Number(observable_ms, 2, 1e-3) << " s\n"
               << "  planning per iteration: median " << Number(p["median"], 1) << " ms, p95 " << Number(p["p95"], 1)
               << " ms, max " << Number(p["max"], 1) << " ms over " << s["planning_iterations"] << " iterations\n"

@@ -252,12 +252,25 @@ void Vehicle::Follow(const Path& path_W) {
   Guarded([&] { DoFollow(path_W); });
 }
 
-VehicleStep Vehicle::Advance(double dt_s) {
+namespace {
+void RequireStep(const char* call, double dt_s) {
   if (!std::isfinite(dt_s) || dt_s <= 0.0)
-    throw UsageError("Vehicle::Advance: dt must be finite and > 0, got " + std::to_string(dt_s));
+    throw UsageError(std::string(call) + ": dt must be finite and > 0, got " + std::to_string(dt_s));
+}
+}  // namespace
+
+VehicleStep Vehicle::Advance(double dt_s) {
+  RequireStep("Vehicle::Advance", dt_s);
   const VehicleStep step = Guarded([&] { return DoAdvance(dt_s); });
   postconditions::CheckStep(*this, step, dt_s);
   return step;
+}
+
+std::optional<Pose> Vehicle::PoseAfter(double dt_s) const {
+  RequireStep("Vehicle::PoseAfter", dt_s);
+  const std::optional<Pose> pose = Guarded([&] { return DoPoseAfter(dt_s); });
+  if (pose && !pose->IsFinite()) return std::nullopt;  // a guess the mission could not render; Advance will say
+  return pose;
 }
 
 double VehicleSpecs::PlanningRadiusM(double resolution_m) const {

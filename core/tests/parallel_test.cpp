@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <chrono>
 #include <stdexcept>
 
 namespace mavex {
@@ -77,6 +78,48 @@ TEST(WorkerPool, ABandsExceptionReachesTheCallerAfterEveryBandEnded) {
                std::runtime_error);
   EXPECT_EQ(ran.load(), 4);
   BandsOf(pool, 8, 4);  // still usable
+}
+
+TEST(WorkerPool, AnAsyncJobRunsBesideTheCallerAndWaitReturnsAfterIt) {
+  WorkerPool pool;
+  std::atomic<bool> ran{false};
+  WorkerPool::Task task = pool.Async([&] { ran = true; });
+  EXPECT_TRUE(task.pending());
+  task.Wait();
+  EXPECT_TRUE(ran.load());
+  EXPECT_FALSE(task.pending());
+  task.Wait();  // once more: nothing
+  WorkerPool::Task failing = pool.Async([] { throw std::runtime_error("render failed"); });
+  EXPECT_THROW(failing.Wait(), std::runtime_error);
+}
+
+TEST(WorkerPool, WaitRunsAJobNoWorkerHasStartedOnTheWaitingThread) {
+  WorkerPool pool;
+  std::atomic<bool> release{false}, first_started{false};
+  WorkerPool::Task first = pool.Async([&] {  // holds the pool's one worker
+    first_started = true;
+    while (!release) std::this_thread::yield();
+  });
+  while (!first_started) std::this_thread::yield();
+  std::thread::id ran_on;
+  WorkerPool::Task second = pool.Async([&] { ran_on = std::this_thread::get_id(); });
+  second.Wait();  // would never return if it waited for a worker
+  EXPECT_EQ(ran_on, std::this_thread::get_id());
+  release = true;
+  first.Wait();
+}
+
+TEST(WorkerPool, ATaskNotWaitedForIsWaitedForWhenDestroyed) {
+  WorkerPool pool;
+  std::atomic<int> ran{0};
+  {
+    WorkerPool::Task task = pool.Async([&] {
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      ++ran;
+    });
+    WorkerPool::Task thrown = pool.Async([] { throw std::runtime_error("dropped"); });
+  }
+  EXPECT_EQ(ran.load(), 1);
 }
 
 TEST(ForBands, RunsOnTheCallingThreadAloneForOneThread) {

@@ -187,6 +187,24 @@ TEST(CliRun, TheSameSeedGivesTheSameRun) {
   EXPECT_EQ(without_wall(Lines(a / "iterations.csv")), without_wall(Lines(b / "iterations.csv")));
 }
 
+// mission.overlap renders frames ahead and judges faces on a worker: the run must be the one
+// made without it, bit for bit; with a noisy (stateful) sensor nothing is rendered ahead.
+TEST(CliRun, OverlappingTheFrameWorkFliesTheSameRun) {
+  const fs::path on = FreshDir("overlap_on"), off = FreshDir("overlap_off"), noisy = FreshDir("overlap_noisy");
+  ASSERT_EQ(Mavex("run " + kSmallRun + " --out " + on.string()).code, 0);
+  ASSERT_EQ(Mavex("run " + kSmallRun + " --set mission.overlap=false --out " + off.string()).code, 0);
+  nlohmann::json a = WithoutWallTimes(ReadJson(on / "summary.json")),
+                 b = WithoutWallTimes(ReadJson(off / "summary.json"));
+  EXPECT_GT(a["frames_rendered_ahead"]["used"].get<int>(), a["frames"].get<int>() / 2);
+  EXPECT_EQ(b["frames_rendered_ahead"]["used"], 0);
+  a.erase("frames_rendered_ahead");
+  b.erase("frames_rendered_ahead");
+  EXPECT_EQ(a, b);
+  for (const char* file : {"timeseries.csv", "trajectory.tum"}) EXPECT_EQ(Lines(on / file), Lines(off / file)) << file;
+  ASSERT_EQ(Mavex("run " + kSmallRun + " --set sensor.noise_stddev_per_m=0.01 --out " + noisy.string()).code, 0);
+  EXPECT_EQ(ReadJson(noisy / "summary.json")["frames_rendered_ahead"]["used"], 0);
+}
+
 TEST(CliRun, EveryGoalSelectorExploresTheSmallWorldTheSameWayTwice) {
   for (const std::string selector : {"nbvp", "frontier_entropy", "frontier_tour"}) {
     const fs::path a = FreshDir(selector + "_a"), b = FreshDir(selector + "_b");

@@ -93,6 +93,7 @@ std::string ChooseRenderer(const DepthCameraConfig& config, const Context& conte
 SensorSpecs MakeSpecs(const DepthCameraConfig& c, const Context& context) {
   SensorSpecs specs;
   specs.renderer = ChooseRenderer(c, context);
+  specs.stateless = c.noise_stddev_per_m <= 0.0 && c.dropout_probability <= 0.0;  // noise draws from rng_
   CameraIntrinsics& k = specs.intrinsics;
   k = CameraIntrinsics::FromHorizontalFov(c.width_px, c.height_px, c.hfov_deg * kDegToRad);
   if (c.vfov_deg) k.fy_px = 0.5 * c.height_px / std::tan(0.5 * *c.vfov_deg * kDegToRad);

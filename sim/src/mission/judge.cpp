@@ -44,10 +44,15 @@ Judge::Judge(const GroundTruth& truth, const MeshWorld& world, const SensorSpecs
   faces_.SetObservable(observable_.observable);
 }
 
+void Judge::ObserveFaces(const DepthFrame& frame) {
+  const auto start = std::chrono::steady_clock::now();
+  faces_.Observe(frame.X_WS);
+  faces_ms_ += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+}
+
 void Judge::Frame(const Map& map, const DepthFrame& frame, double t_s) {
   const auto start = std::chrono::steady_clock::now();
   explored_.Update(map, frame);
-  faces_.Observe(frame.X_WS);
   wall_ms_ += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   const double fraction = explored_fraction();
   if (!time_to_90_ && fraction >= 0.90) time_to_90_ = t_s;

@@ -125,6 +125,28 @@ TEST_P(VehicleConformance, TheSameInputsFlyTheSameWay) {
   }
 }
 
+// The mission renders the frame of PoseAfter(dt) ahead and uses it only if Advance(dt) lands
+// there: a vehicle that predicts must predict that pose bit for bit, and move nothing.
+TEST_P(VehicleConformance, PoseAfterIsTheNextStepsPoseAndMovesNothing) {
+  const Handle<Vehicle> vehicle = Make();
+  vehicle->Reset(Scene::Start());
+  const Path path = Corner(Scene::Start());
+  vehicle->Follow(path);
+  for (int i = 0; i < MaxSteps(*vehicle, path); ++i) {
+    const Pose before = vehicle->pose();
+    const std::optional<Pose> ahead = vehicle->PoseAfter(kDt);
+    EXPECT_EQ(vehicle->pose().position_W, before.position_W);
+    EXPECT_EQ(vehicle->pose().yaw_rad, before.yaw_rad);
+    const VehicleStep step = vehicle->Advance(kDt);
+    if (ahead) {
+      ASSERT_EQ(ahead->position_W, step.pose_W.position_W) << "step " << i;
+      ASSERT_EQ(ahead->yaw_rad, step.pose_W.yaw_rad) << "step " << i;
+    }
+    if (step.path_done) break;
+  }
+  EXPECT_THROW((void)vehicle->PoseAfter(0.0), UsageError);
+}
+
 TEST_P(VehicleConformance, RejectsNonFiniteInputs) {
   const Handle<Vehicle> vehicle = Make();
   EXPECT_THROW(vehicle->Reset(Pose(Eigen::Vector3d(NAN, 0, 0), 0)), UsageError);

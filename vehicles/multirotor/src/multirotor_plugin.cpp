@@ -42,6 +42,10 @@ class MultirotorVehicle final : public Vehicle {
   void DoReset(const Pose& start_W) override { model_.Reset(start_W); }
   void DoFollow(const Path& path_W) override { model_.Follow(path_W); }
   VehicleStep DoAdvance(double dt_s) override { return model_.Advance(dt_s); }
+  std::optional<Pose> DoPoseAfter(double dt_s) const override {
+    MultirotorModel ahead = model_;  // value semantics: the same step on a copy
+    return ahead.Advance(dt_s).pose_W;
+  }
   const Pose& DoPose() const override { return model_.pose(); }
   bool DoIdle() const override { return model_.idle(); }
   std::size_t DoNextWaypoint() const override { return model_.next_waypoint(); }

@@ -18,6 +18,10 @@ struct SensorSpecs {
   double rate_hz = 0.0;                                    // frames per simulated second
   Eigen::Isometry3d X_BS = Eigen::Isometry3d::Identity();  // camera mount on the body
   std::string renderer;  // how the sensor makes its images ("raster", "embree"), for logs and benchmarks
+  // Render() depends on its arguments alone (no generator, nothing kept from call to call): the
+  // mission may render the next frame ahead, on another thread beside its other work (never
+  // beside another Render), and drop it when the vehicle ends up elsewhere.
+  bool stateless = false;
 };
 
 /// A simulated depth sensor: renders the ground-truth World seen from a vehicle pose.

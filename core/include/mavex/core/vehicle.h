@@ -1,5 +1,6 @@
 #pragma once
 #include <cstddef>
+#include <optional>
 
 #include "mavex/core/errors.h"
 #include "mavex/core/export.h"
@@ -45,6 +46,10 @@ class MAVEX_API Vehicle : public PluginObject {
   void Follow(const Path& path_W);
   /// Advances simulated time by dt_s along the path.
   VehicleStep Advance(double dt_s);
+  /// The pose Advance(dt_s) would reach from the present state, bit for bit, where the model can
+  /// tell without moving (the mission renders that pose's frame ahead, beside the map's update);
+  /// nullopt where it cannot (the default). Changes nothing. Throws UsageError as Advance does.
+  std::optional<Pose> PoseAfter(double dt_s) const;
   const Pose& pose() const { return DoPose(); }
   bool idle() const { return DoIdle(); }
   /// Index, in the path being followed, of the waypoint flown to (the path's size when idle).
@@ -64,6 +69,7 @@ class MAVEX_API Vehicle : public PluginObject {
   virtual void DoReset(const Pose& start_W) = 0;
   virtual void DoFollow(const Path& path_W) = 0;
   virtual VehicleStep DoAdvance(double dt_s) = 0;
+  virtual std::optional<Pose> DoPoseAfter(double /*dt_s*/) const { return std::nullopt; }
   virtual const Pose& DoPose() const = 0;
   virtual bool DoIdle() const = 0;
   virtual std::size_t DoNextWaypoint() const = 0;

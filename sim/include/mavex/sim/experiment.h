@@ -100,6 +100,7 @@ struct MissionConfig {
   double replan_utility_fraction = 0.5;
   std::optional<double> planning_budget_s;
   std::optional<double> plugin_timeout_s = 600.0;
+  bool overlap = true;
   template <class V>
   void Visit(V& v) {
     v("start", start, "start pose [x, y, z, yaw], world frame, m and rad").Size(4);
@@ -132,6 +133,9 @@ struct MissionConfig {
       "a plugin call (select, render, integrate, advance, save) still running after this much wall time ends the run "
       "as `error` naming it, s (null: never)")
         .Positive();
+    v("overlap", overlap,
+      "while the map integrates a frame, judge its faces and render the next frame on another core (the next only "
+      "where the sensor is stateless and the vehicle can tell its next pose); the same run either way");
   }
   void Validate(Rules& rules) const;
 };

@@ -60,7 +60,9 @@ class Judge {
   void Flown(const Eigen::Vector3d& a_W, const Eigen::Vector3d& b_W, double t0_s, double t1_s) {
     clearance_.Segment(a_W, b_W, t0_s, t1_s);
   }
-  /// A frame the map has integrated, taken at t: explored voxels, faces seen, times to 90 / 95 %.
+  /// The faces a frame observes (its pose alone: this may run while the map integrates it).
+  void ObserveFaces(const DepthFrame& frame);
+  /// A frame the map has integrated, taken at t: explored voxels, times to 90 / 95 %.
   void Frame(const Map& map, const DepthFrame& frame, double t_s);
 
   std::int64_t explored_voxels() const { return explored_.explored(); }
@@ -74,7 +76,7 @@ class Judge {
   const GroundTruth& truth() const { return truth_; }
   /// The explored count from scratch (a check of the incremental one).
   std::int64_t Recount(const Map& map) const { return explored_.Recount(map); }
-  double wall_ms() const { return wall_ms_; }  // in Frame()
+  double wall_ms() const { return wall_ms_ + faces_ms_; }  // in Frame() and ObserveFaces()
 
  private:
   const GroundTruth& truth_;
@@ -83,7 +85,7 @@ class Judge {
   ObservableFaces observable_;
   ClearanceJudge clearance_;
   std::optional<double> time_to_90_, time_to_95_;
-  double wall_ms_ = 0.0;
+  double wall_ms_ = 0.0, faces_ms_ = 0.0;  // apart: ObserveFaces may run on another thread than Frame
 };
 
 }  // namespace mavex::sim
