@@ -10,6 +10,7 @@ add_library(mavex_sim STATIC
   src/loaded_world.cpp
   src/mesh_world.cpp
   src/mission.cpp
+  src/mission/frames_ahead.cpp
   src/mission/frontier_ledger.cpp
   src/mission/judge.cpp
   src/mission/run_files.cpp

@@ -2,16 +2,15 @@
 
 #include <chrono>
 #include <cmath>
-#include <memory>
 #include <optional>
 #include <utility>
 
 #include "mavex/core/errors.h"
-#include "mavex/core/parallel.h"
 #include "mavex/core/version.h"
 #include "mavex/sim/files.h"
 #include "mavex/sim/ground_truth.h"
 #include "mavex/sim/mission/assembly.h"
+#include "mavex/sim/mission/frames_ahead.h"
 #include "mavex/sim/mission/frontier_ledger.h"
 #include "mavex/sim/mission/judge.h"
 #include "mavex/sim/mission/run_files.h"
@@ -53,7 +52,7 @@ class Mission {
                           vehicle_.specs().PlanningRadiusM(map_.specs().resolution_m), options.interrupt}),
         ledger_(config_.blacklist_after_failures),
         dt_s_(1.0 / sensor_.specs().rate_hz),
-        render_ahead_(config_.overlap && sensor_.specs().stateless) {
+        ahead_(sensor_, watchdog_, config_.overlap) {
     if (experiment.output.recording) {
       replay_.emplace(files.dir(), map_, sensor_.specs(), parts.bounds_W,
                       ReplayOptions{experiment.output.replay_map_period_s});
@@ -72,7 +71,7 @@ class Mission {
     Capture(vehicle_.pose(), false);
     if (config_.initial_turn && !Fly(TurnInPlace(), nullptr)) return;
     while (termination_.empty()) Iterate();
-    ahead_.reset();  // waits for a frame still being rendered ahead
+    ahead_.Drop();  // waits for a frame still being rendered ahead
   }
 
   // One planning iteration: select, record, act on the selection's status.
@@ -171,16 +170,14 @@ class Mission {
     return goal;
   }
 
-  // One frame at the vehicle's pose: render (or take the frame rendered ahead), integrate, judge,
-  // write the rows. With mission.overlap, while the map integrates, a worker judges the frame's
-  // faces and then renders the next frame if the vehicle flies on (RenderAhead).
+  // One frame at the vehicle's pose: render (or take it rendered ahead), integrate, judge, write
+  // the rows. With mission.overlap a worker judges its faces and renders the next beside Integrate.
   void Capture(const Pose& pose, bool more_to_fly) {
     const double t = Now();
     auto start = Clock::now();
-    const DepthFrame frame = TakeFrame(pose, t);
+    const DepthFrame frame = ahead_.Take(pose, t);
     render_ms_ += MsSince(start);
-    WorkerPool::Task faces;
-    if (config_.overlap) faces = WorkerPool::Shared().Async([&] { judge_.ObserveFaces(frame); });
+    judge_.ObserveFaces(frame, config_.overlap);
     if (more_to_fly) RenderAhead();
     start = Clock::now();
     watchdog_.Call(&map_, "Integrate", [&] { map_.Integrate(frame); });
@@ -188,11 +185,6 @@ class Mission {
     if (replay_) replay_->Frame(map_, frame, static_cast<std::uint32_t>(frames_));
     start = Clock::now();
     judge_.Frame(map_, frame, t);
-    if (faces.pending()) {
-      faces.Wait();
-    } else {
-      judge_.ObserveFaces(frame);
-    }
     judge_loop_ms_ += MsSince(start);
     ++frames_;
     std::optional<std::int64_t> map_faces;
@@ -204,48 +196,12 @@ class Mission {
     files_.Progress(ProgressNow(), false);
   }
 
-  // The frame at the pose and time, rendered ahead if it was (waiting for it), else now. A frame
-  // rendered for another pose or time (the vehicle was given a new path) is dropped. The waits
-  // are Render calls to the watchdog; the counts change outside them (the watchdog's summary
-  // reads them).
-  DepthFrame TakeFrame(const Pose& pose, double t) {
-    if (ahead_) {
-      const std::unique_ptr<Ahead> ahead = std::move(ahead_);
-      if (ahead->pose_W.position_W == pose.position_W && ahead->pose_W.yaw_rad == pose.yaw_rad && ahead->t_s == t) {
-        watchdog_.Call(&sensor_, "Render", [&] { ahead->task.Wait(); });  // rethrows as rendering now would
-        ++frames_ahead_used_;
-        render_ahead_ms_ += ahead->ms;
-        return std::move(ahead->frame);
-      }
-      watchdog_.Call(&sensor_, "Render", [&] {
-        try {
-          ahead->task.Wait();
-        } catch (const std::exception&) {  // a frame of a pose never flown: rendering now says what is wrong
-        }
-      });
-      ++frames_ahead_dropped_;
-      render_ahead_ms_ += ahead->ms;
-    }
-    return watchdog_.Call(&sensor_, "Render", [&] { return sensor_.Render(pose, t); });
-  }
-
-  // Starts rendering, on the shared pool, the frame of the pose the vehicle's next step reaches
-  // if it flies on (Vehicle::PoseAfter), at the time that step ends.
+  // Renders ahead the frame of the pose and time (Now() then) of the vehicle's next step, if it flies on.
   void RenderAhead() {
-    if (!render_ahead_) return;
+    if (!ahead_.enabled()) return;
     const std::optional<Pose> next = watchdog_.Call(&vehicle_, "PoseAfter", [&] { return vehicle_.PoseAfter(dt_s_); });
-    if (!next) return;
-    auto ahead = std::make_unique<Ahead>();
-    ahead->pose_W = *next;
-    ahead->t_s =
-        static_cast<double>(steps_ + 1) * dt_s_ + (config_.charge_planning_time ? planning_s_ : 0.0);  // Now() then
-    Ahead* a = ahead.get();
-    a->task = WorkerPool::Shared().Async([this, a] {
-      const auto start = Clock::now();
-      a->frame = sensor_.Render(a->pose_W, a->t_s);
-      a->ms = MsSince(start);
-    });
-    ahead_ = std::move(ahead);
+    const double t = static_cast<double>(steps_ + 1) * dt_s_ + (config_.charge_planning_time ? planning_s_ : 0.0);
+    if (next) ahead_.Start(*next, t);
   }
 
   ProgressRow ProgressNow() const {
@@ -324,26 +280,13 @@ class Mission {
   FrontierLedger ledger_;
   std::optional<ReplayRecorder> replay_;
   double dt_s_;
-  // The next frame, rendered ahead on a worker while this one is integrated (mission.overlap; a
-  // stateless sensor only: its frames do not depend on which were rendered before).
-  struct Ahead {
-    Pose pose_W;
-    double t_s = 0.0;
-    DepthFrame frame;
-    double ms = 0.0;        // the render's wall time, on the worker
-    WorkerPool::Task task;  // last: destroyed first, waiting for the render that writes `frame`
-  };
-  bool render_ahead_;
-  std::unique_ptr<Ahead> ahead_;
-  int frames_ahead_used_ = 0, frames_ahead_dropped_ = 0;
-  double render_ahead_ms_ = 0.0;
+  FramesAhead ahead_;
 
   std::string termination_, detail_;
   double flight_s_ = 0.0, planning_s_ = 0.0, path_length_m_ = 0.0;
   double render_ms_ = 0.0, integrate_ms_ = 0.0, judge_loop_ms_ = 0.0;  // the loop's (renders and waits included)
   std::int64_t frames_ = 0, steps_ = 0;
-  std::vector<double> planning_ms_;
-  std::vector<double> path_planning_ms_;  // per iteration, the path planner's part of planning_ms_
+  std::vector<double> planning_ms_, path_planning_ms_;  // per iteration; path_planning_ms_: the path planner's part
   int failed_streak_ = 0;
   bool looked_around_ = false;  // since the last flight to a goal
   int replans_blocked_ = 0, replans_blocked_as_given_ = 0, replans_utility_ = 0;
@@ -414,12 +357,12 @@ Json Mission::Summary(bool read_map) const {
   s["replans"] = Json{{"path_blocked", replans_blocked_},
                       {"blocked_as_given", replans_blocked_as_given_},
                       {"utility_dropped", replans_utility_}};
-  s["frames_rendered_ahead"] = Json{{"used", frames_ahead_used_}, {"dropped", frames_ahead_dropped_}};
+  s["frames_rendered_ahead"] = Json{{"used", ahead_.used()}, {"dropped", ahead_.dropped()}};
   s["wall_ms"] = Json{{"render", render_ms_},  // the loop's: renders, and waits for frames rendered ahead
                       {"integrate", integrate_ms_},
                       {"judge", judge_loop_ms_},
                       {"planning", planning_s_ * 1e3},
-                      {"render_ahead", render_ahead_ms_},  // on a worker, beside the loop
+                      {"render_ahead", ahead_.ms()},  // on a worker, beside the loop
                       {"judge_beside", std::max(0.0, judge_.wall_ms() - judge_loop_ms_)},  // faces, likewise
                       {"observable_faces", judge_.observable().ms},
                       {"replay", replay_ ? replay_->wall_ms() : 0.0}};

@@ -44,16 +44,25 @@ Judge::Judge(const GroundTruth& truth, const MeshWorld& world, const SensorSpecs
   faces_.SetObservable(observable_.observable);
 }
 
-void Judge::ObserveFaces(const DepthFrame& frame) {
-  const auto start = std::chrono::steady_clock::now();
-  faces_.Observe(frame.X_WS);
-  faces_ms_ += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+void Judge::ObserveFaces(const DepthFrame& frame, bool beside) {
+  faces_task_.Wait();
+  const auto observe = [this, X_WS = frame.X_WS] {
+    const auto start = std::chrono::steady_clock::now();
+    faces_.Observe(X_WS);
+    faces_ms_ += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  };
+  if (beside) {
+    faces_task_ = WorkerPool::Shared().Async(observe);
+  } else {
+    observe();
+  }
 }
 
 void Judge::Frame(const Map& map, const DepthFrame& frame, double t_s) {
   const auto start = std::chrono::steady_clock::now();
   explored_.Update(map, frame);
   wall_ms_ += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  faces_task_.Wait();
   const double fraction = explored_fraction();
   if (!time_to_90_ && fraction >= 0.90) time_to_90_ = t_s;
   if (!time_to_95_ && fraction >= 0.95) time_to_95_ = t_s;

@@ -9,6 +9,7 @@
 #include <optional>
 
 #include "mavex/core/map.h"
+#include "mavex/core/parallel.h"
 #include "mavex/core/sensor.h"
 #include "mavex/core/vehicle.h"
 #include "mavex/sim/experiment.h"
@@ -60,9 +61,11 @@ class Judge {
   void Flown(const Eigen::Vector3d& a_W, const Eigen::Vector3d& b_W, double t0_s, double t1_s) {
     clearance_.Segment(a_W, b_W, t0_s, t1_s);
   }
-  /// The faces a frame observes (its pose alone: this may run while the map integrates it).
-  void ObserveFaces(const DepthFrame& frame);
-  /// A frame the map has integrated, taken at t: explored voxels, times to 90 / 95 %.
+  /// The faces a frame observes (its pose alone), on a worker of the process's pool when
+  /// `beside`: while the map integrates the frame. Frame() and what reads the faces wait for them.
+  void ObserveFaces(const DepthFrame& frame, bool beside);
+  /// A frame the map has integrated, taken at t: explored voxels, times to 90 / 95 %; waits for
+  /// its faces.
   void Frame(const Map& map, const DepthFrame& frame, double t_s);
 
   std::int64_t explored_voxels() const { return explored_.explored(); }
@@ -70,13 +73,19 @@ class Judge {
   double explored_fraction() const;
   const std::optional<double>& time_to_90_s() const { return time_to_90_; }
   const std::optional<double>& time_to_95_s() const { return time_to_95_; }
-  const FaceObserver& faces() const { return faces_; }
+  const FaceObserver& faces() const {
+    faces_task_.Wait();
+    return faces_;
+  }
   const ObservableFaces& observable() const { return observable_; }
   const ClearanceJudge& clearance() const { return clearance_; }
   const GroundTruth& truth() const { return truth_; }
   /// The explored count from scratch (a check of the incremental one).
   std::int64_t Recount(const Map& map) const { return explored_.Recount(map); }
-  double wall_ms() const { return wall_ms_ + faces_ms_; }  // in Frame() and ObserveFaces()
+  double wall_ms() const {  // in Frame() and ObserveFaces()
+    faces_task_.Wait();
+    return wall_ms_ + faces_ms_;
+  }
 
  private:
   const GroundTruth& truth_;
@@ -85,7 +94,8 @@ class Judge {
   ObservableFaces observable_;
   ClearanceJudge clearance_;
   std::optional<double> time_to_90_, time_to_95_;
-  double wall_ms_ = 0.0, faces_ms_ = 0.0;  // apart: ObserveFaces may run on another thread than Frame
+  double wall_ms_ = 0.0, faces_ms_ = 0.0;  // apart: the faces may be observed on another thread
+  mutable WorkerPool::Task faces_task_;    // last: destroyed first, waiting for the faces
 };
 
 }  // namespace mavex::sim
