@@ -142,8 +142,11 @@ void SummaryOctree::Visit(std::int32_t index, int level, const Eigen::Vector3i& 
 
 RegionState SummaryOctree::SphereState(const Eigen::Vector3d& centre_W, double radius_m, VoxelState enough) const {
   // Every node that may hold a covered voxel lies in the blocks within reach of the centre (one
-  // voxel more for rounding); the smallest node holding those blocks is found by their shared
-  // index bits, and the nodes above it would only pass the query down.
+  // voxel more for rounding). The search starts at the nodes of the least level L whose span
+  // (2^L blocks) holds that range, at most two a side, each reached by its index bits: the nodes
+  // above them would only pass the query down (and a range across a high-level boundary, such as
+  // the origin's planes, would start at the root). The answer does not depend on where the
+  // search starts: every summary answers as its subtree would.
   const double voxel_m = grid_.resolution_m();
   const double reach = std::max(radius_m, kVoxelHalfDiagonal * voxel_m) + voxel_m;
   const double block_m = kBlockEdge * voxel_m;
@@ -157,19 +160,27 @@ RegionState SummaryOctree::SphereState(const Eigen::Vector3d& centre_W, double r
     Visit(0, kLevels, Eigen::Vector3i::Zero(), q, worst);
     return worst;
   }
-  const int spread = (q.lo.x() ^ q.hi.x()) | (q.lo.y() ^ q.hi.y()) | (q.lo.z() ^ q.hi.z());
-  int first_level = 1;  // a node of level L spans 2^L blocks: the first whose index holds no differing bit
-  while ((spread >> first_level) != 0) ++first_level;
-  std::int32_t index = 0;
-  Eigen::Vector3i corner = Eigen::Vector3i::Zero();
-  int level = kLevels;
-  for (; level > first_level && index >= 0; --level) {  // a missing node holds only unknown voxels: Visit says so
-    const int bit = level - 1;
-    const int child = ((q.lo.x() >> bit) & 1) | (((q.lo.y() >> bit) & 1) << 1) | (((q.lo.z() >> bit) & 1) << 2);
-    corner = ChildCorner(corner, level, child);
-    index = nodes_[index].children[child];
+  const int width = (q.hi - q.lo).maxCoeff() + 1;
+  int level = 0;
+  while ((1 << level) < width) ++level;
+  level = std::max(level, 1);  // level-1 nodes are the least that Visit takes
+  const Eigen::Vector3i first = q.lo.unaryExpr([level](int v) { return v >> level; });
+  const Eigen::Vector3i last = q.hi.unaryExpr([level](int v) { return v >> level; });
+  for (int z = first.z(); z <= last.z(); ++z) {
+    for (int y = first.y(); y <= last.y(); ++y) {
+      for (int x = first.x(); x <= last.x(); ++x) {
+        const Eigen::Vector3i corner = Eigen::Vector3i(x, y, z) * (1 << level);
+        std::int32_t index = 0;  // down from the root by the corner's index bits
+        for (int l = kLevels; l > level && index >= 0; --l) {
+          const int bit = l - 1;
+          index = nodes_[index].children[((corner.x() >> bit) & 1) | (((corner.y() >> bit) & 1) << 1) |
+                                         (((corner.z() >> bit) & 1) << 2)];
+        }
+        Visit(index, level, corner, q, worst);  // a missing node holds only unknown voxels: Visit says so
+        if (Rank(worst) >= Rank(enough)) return worst;
+      }
+    }
   }
-  Visit(index, level, corner, q, worst);
   return worst;
 }
 
