@@ -32,8 +32,8 @@ class MAVEX_API WorkerPool {
   WorkerPool(const WorkerPool&) = delete;
   WorkerPool& operator=(const WorkerPool&) = delete;
 
-  /// Calls work(begin, end) for `bands` bands of [0, count) (at least one item each, in order of
-  /// begin), the first on the calling thread; returns when all have. Keeps bands - 1 workers
+  /// Calls work(begin, end) for `bands` contiguous bands of [0, count) (at least one item each),
+  /// the first on the calling thread; returns when all have. Keeps bands - 1 workers
   /// (started at the first call that needs them). The first exception a band throws is rethrown.
   void Run(int count, int bands, const std::function<void(int, int)>& work);
 
