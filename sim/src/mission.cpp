@@ -126,7 +126,9 @@ class Mission {
   void Finish() { files_.Progress(ProgressNow(), true); }
 
  private:
-  double Now() const { return flight_s_ + (config_.charge_planning_time ? planning_s_ : 0.0); }
+  double Now() const { return ClockAt(flight_s_); }
+  // The mission clock when the sensor's clock reads flight_s (RenderAhead predicts Now() with it).
+  double ClockAt(double flight_s) const { return flight_s + (config_.charge_planning_time ? planning_s_ : 0.0); }
   double WallS() const { return MsSince(wall_start_) / 1e3; }
   bool Interrupted() const { return options_.interrupt && options_.interrupt->load(); }
   // An interrupt or the time cap ends the mission (recorded as its termination).
@@ -200,8 +202,7 @@ class Mission {
   void RenderAhead() {
     if (!ahead_.enabled()) return;
     const std::optional<Pose> next = watchdog_.Call(&vehicle_, "PoseAfter", [&] { return vehicle_.PoseAfter(dt_s_); });
-    const double t = static_cast<double>(steps_ + 1) * dt_s_ + (config_.charge_planning_time ? planning_s_ : 0.0);
-    if (next) ahead_.Start(*next, t);
+    if (next) ahead_.Start(*next, ClockAt(static_cast<double>(steps_ + 1) * dt_s_));
   }
 
   ProgressRow ProgressNow() const {
