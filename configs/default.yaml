@@ -25,8 +25,8 @@ sensor:
   range_m: 5.0
   rate_hz: 10.0
   threads: 0          # all cores; the image does not depend on it
-vehicle:
-  type: multirotor
+vehicle:              # kinematic, as the seeds' travel-time model: no `dynamics:` block (see
+  type: multirotor    # vehicles/multirotor/README.md for acceleration, jerk, tracking and gusts)
   max_speed_mps: 1.5
   max_yaw_rate_radps: 0.75
   safety_radius_m: 0.5

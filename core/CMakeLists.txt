@@ -20,6 +20,7 @@ add_library(mavex_core SHARED
   src/parallel.cpp
   src/stop_condition.cpp
   src/types.cpp
+  src/vehicle.cpp
   src/version.cpp)
 add_library(mavex::core ALIAS mavex_core)
 mavex_fuzzed_sources(src/config.cpp src/octomap_format.cpp)  # tests/fuzz

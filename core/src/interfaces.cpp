@@ -4,8 +4,8 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
-#include <sstream>
 
+#include "input_checks.h"
 #include "mavex/core/errors.h"
 #include "mavex/core/goal_selector.h"
 #include "mavex/core/map.h"
@@ -19,28 +19,8 @@
 namespace mavex {
 namespace {
 
-std::string Text(const Eigen::Vector3d& p) {
-  std::ostringstream out;
-  out << "(" << p.x() << ", " << p.y() << ", " << p.z() << ")";
-  return out.str();
-}
-
-void RequireFinite(const Eigen::Vector3d& p, const char* call, const char* what) {
-  if (!p.allFinite()) throw UsageError(std::string(call) + ": " + what + " is not finite: " + Text(p));
-}
-
-void RequireFinite(const Pose& pose, const char* call, const char* what) {
-  if (!pose.IsFinite()) {
-    throw UsageError(std::string(call) + ": " + what + " is not finite: " + Text(pose.position_W) + ", yaw " +
-                     std::to_string(pose.yaw_rad));
-  }
-}
-
-void RequireRadius(double radius_m, const char* call) {
-  if (!std::isfinite(radius_m) || radius_m < 0.0) {
-    throw UsageError(std::string(call) + ": radius must be finite and >= 0, got " + std::to_string(radius_m));
-  }
-}
+using input_checks::RequireFinite;
+using input_checks::RequireRadius;
 
 bool IsFree(RegionState state, UnknownSpace unknown) {
   return state == VoxelState::kFree || (state == VoxelState::kUnknown && unknown == UnknownSpace::kFree);
@@ -235,62 +215,6 @@ DepthFrame Sensor::Render(const Pose& X_WB, double time_s) {
   Guarded([&] { DoRender(frame); });
   postconditions::CheckFrame(*this, frame);
   return frame;
-}
-
-// ---- Vehicle ---------------------------------------------------------------------------------
-
-Vehicle::~Vehicle() = default;
-
-void Vehicle::Reset(const Pose& start_W) {
-  RequireFinite(start_W, "Vehicle::Reset", "start pose");
-  Guarded([&] { DoReset(start_W); });
-}
-
-void Vehicle::Follow(const Path& path_W) {
-  for (const Pose& waypoint : path_W.waypoints_W) RequireFinite(waypoint, "Vehicle::Follow", "waypoint");
-  RequireRadius(path_W.radius_m, "Vehicle::Follow (the path's radius_m)");
-  Guarded([&] { DoFollow(path_W); });
-}
-
-namespace {
-void RequireStep(const char* call, double dt_s) {
-  if (!std::isfinite(dt_s) || dt_s <= 0.0)
-    throw UsageError(std::string(call) + ": dt must be finite and > 0, got " + std::to_string(dt_s));
-}
-}  // namespace
-
-VehicleStep Vehicle::Advance(double dt_s) {
-  RequireStep("Vehicle::Advance", dt_s);
-  const VehicleStep step = Guarded([&] { return DoAdvance(dt_s); });
-  postconditions::CheckStep(*this, step, dt_s);
-  return step;
-}
-
-std::optional<Pose> Vehicle::PoseAfter(double dt_s) const {
-  RequireStep("Vehicle::PoseAfter", dt_s);
-  const std::optional<Pose> pose = Guarded([&] { return DoPoseAfter(dt_s); });
-  if (pose && !pose->IsFinite()) return std::nullopt;  // a guess the mission could not render; Advance will say
-  return pose;
-}
-
-double VehicleSpecs::PlanningRadiusM(double resolution_m) const {
-  return std::max(safety_radius_m, SphereRadiusForClearance(body_radius_m, resolution_m));
-}
-
-double Vehicle::SegmentTimeS(const Pose& a_W, const Pose& b_W) const {
-  RequireFinite(a_W, "Vehicle::SegmentTimeS", "start");
-  RequireFinite(b_W, "Vehicle::SegmentTimeS", "end");
-  const double time_s = Guarded([&] { return DoSegmentTimeS(a_W, b_W); });
-  postconditions::CheckSegmentTime(*this, time_s);
-  return time_s;
-}
-
-double Vehicle::PathTimeS(const Path& path_W) const {
-  double time_s = 0.0;
-  for (std::size_t i = 1; i < path_W.waypoints_W.size(); ++i) {
-    time_s += SegmentTimeS(path_W.waypoints_W[i - 1], path_W.waypoints_W[i]);
-  }
-  return time_s;
 }
 
 // ---- PathPlanner -----------------------------------------------------------------------------

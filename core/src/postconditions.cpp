@@ -95,9 +95,8 @@ void CheckStep(const Vehicle& vehicle, const VehicleStep& step, double dt_s) {
     Broken(vehicle, call, "the step's distance is " + std::to_string(step.distance_m) + " m");
 }
 
-void CheckSegmentTime(const Vehicle& vehicle, double time_s) {
-  if (!(time_s >= 0.0))
-    Broken(vehicle, "Vehicle::SegmentTimeS", "a time of " + std::to_string(time_s) + " s (must be >= 0)");
+void CheckTime(const Vehicle& vehicle, const char* call, double time_s) {
+  if (!(time_s >= 0.0)) Broken(vehicle, call, "a time of " + std::to_string(time_s) + " s (must be >= 0)");
 }
 
 void CheckUtility(const Utility& utility, const UtilityResult& result) {

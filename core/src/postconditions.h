@@ -25,7 +25,7 @@ void CheckFrame(const Sensor& sensor, const DepthFrame& frame);
 /// A finite pose, 0 <= elapsed <= dt, a finite distance >= 0.
 void CheckStep(const Vehicle& vehicle, const VehicleStep& step, double dt_s);
 /// A time >= 0 (infinity allowed: a segment the vehicle cannot fly).
-void CheckSegmentTime(const Vehicle& vehicle, double time_s);
+void CheckTime(const Vehicle& vehicle, const char* call, double time_s);  // SegmentTimeS, PathTimeS
 /// A finite value >= 0 and a finite yaw.
 void CheckUtility(const Utility& utility, const UtilityResult& result);
 

@@ -152,6 +152,7 @@ class Mission {
   GoalResult Select() {
     GoalRequest request;
     request.current_W = vehicle_.pose();
+    request.velocity_W = vehicle_.velocity_W();
     request.time_s = Now();
     request.blacklisted_blocks = ledger_.blacklist();
     request.min_frontier_voxels = config_.min_frontier_voxels;
@@ -189,8 +190,7 @@ class Mission {
     judge_.Frame(map_, frame, t);
     judge_loop_ms_ += MsSince(start);
     ++frames_;
-    std::optional<std::int64_t> map_faces;
-    if (map_.specs().observed_faces) map_faces = map_.ObservedFaceCount();
+    const auto map_faces = map_.specs().observed_faces ? std::optional(map_.ObservedFaceCount()) : std::nullopt;
     files_.Frame(
         FrameRow{t, judge_.explored_volume_m3(), judge_.explored_fraction(), judge_.faces().coverage_fraction(),
                  path_length_m_, judge_.faces().coverage_observable_fraction(), map_faces},

@@ -25,7 +25,10 @@ INSTANTIATE_TEST_SUITE_P(Shipped, MapConformance,
 INSTANTIATE_TEST_SUITE_P(Shipped, SensorConformance, ::testing::Values(PluginUnderTest{"depth_camera"}),
                          PluginTestName);
 
-INSTANTIATE_TEST_SUITE_P(Shipped, VehicleConformance, ::testing::Values(PluginUnderTest{"multirotor"}), PluginTestName);
+INSTANTIATE_TEST_SUITE_P(Shipped, VehicleConformance,
+                         ::testing::Values(PluginUnderTest{"multirotor"},
+                                           PluginUnderTest{"multirotor", "{dynamics: {}}"}),
+                         PluginTestName);
 
 INSTANTIATE_TEST_SUITE_P(Shipped, PathPlannerConformance,
                          ::testing::Values(PluginUnderTest{"rrt_star"}, PluginUnderTest{"lattice_shortest", kLattice},

@@ -250,7 +250,10 @@ TEST(Cli, PluginsJsonListsEveryShippedPluginWithItsParameters) {
   EXPECT_EQ(multirotor->at("role"), "vehicle");
   EXPECT_THAT(multirotor->at("library").template get<std::string>(), HasSubstr("libmavex_multirotor.so"));
   const auto& params = multirotor->at("parameters");
-  ASSERT_EQ(params.size(), 4u);
+  ASSERT_EQ(params.size(), 14u);  // 4, the `dynamics` block and its 9
+  EXPECT_EQ(params[4].at("name"), "dynamics");
+  EXPECT_EQ(params[5].at("name"), "dynamics.max_accel_mps2");
+  EXPECT_EQ(params[5].at("default"), 2.0);
   EXPECT_EQ(params[0].at("name"), "max_speed_mps");
   EXPECT_EQ(params[0].at("type"), "number");
   EXPECT_EQ(params[0].at("default"), 1.5);

@@ -193,6 +193,7 @@ GoalResult SelectByGain(const LatticeGainConfig& config, const GainTools& tools,
   } else {
     PlanRequest plan_request;
     plan_request.start_W = request.current_W;
+    plan_request.start_velocity_W = request.velocity_W;
     plan_request.goal_W = chosen.candidate.pose_W;
     plan = tools.planner.Plan(plan_request, stop);
     how = "planned";

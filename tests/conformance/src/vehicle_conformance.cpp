@@ -36,6 +36,15 @@ Flight Fly(Vehicle& vehicle, const Path& path, int max_steps) {
   return flight;
 }
 
+// A vehicle that flies through a tracking loop may end a path off its last waypoint by the loop's
+// error: it holds the waypoint and settles there.
+double Settle(Vehicle& vehicle, const Pose& last, int max_steps = 400) {
+  for (int i = 0; i < max_steps && (vehicle.pose().position_W - last.position_W).norm() >= 1e-6; ++i) {
+    EXPECT_TRUE(vehicle.Advance(kDt).path_done);
+  }
+  return (vehicle.pose().position_W - last.position_W).norm();
+}
+
 int MaxSteps(const Vehicle& vehicle, const Path& path) {
   return static_cast<int>(std::ceil(vehicle.PathTimeS(path) / kDt)) * 2 +
          10 * static_cast<int>(path.waypoints_W.size()) + 100;
@@ -77,11 +86,11 @@ TEST_P(VehicleConformance, FliesAPathToItsLastWaypointWithinItsLimits) {
     flown_s += step.elapsed_s;
     before = step.pose_W;
   }
-  EXPECT_LT((before.position_W - path.waypoints_W.back().position_W).norm(), 1e-6);
   EXPECT_LT(YawDistance(before.yaw_rad, path.waypoints_W.back().yaw_rad), 1e-6);
   EXPECT_TRUE(vehicle->idle());
   // Its own estimate of the flight is no faster than the flight (planners rank goals by it).
   EXPECT_GE(flown_s, vehicle->PathTimeS(path) - 1e-6);
+  EXPECT_LT(Settle(*vehicle, path.waypoints_W.back()), 1e-6);
 }
 
 TEST_P(VehicleConformance, SegmentTimeIsAtLeastDistanceOverSpeedAndTurnOverYawRate) {
@@ -109,7 +118,7 @@ TEST_P(VehicleConformance, AFollowMidFlightReplacesThePath) {
   second.waypoints_W = {vehicle->pose(), Pose(Eigen::Vector3d(1.0, 2.0, 1.2), -1.0)};
   const Flight flight = Fly(*vehicle, second, MaxSteps(*vehicle, second));
   ASSERT_TRUE(flight.done);
-  EXPECT_LT((vehicle->pose().position_W - second.waypoints_W.back().position_W).norm(), 1e-6);
+  EXPECT_LT(Settle(*vehicle, second.waypoints_W.back()), 1e-6);
 }
 
 TEST_P(VehicleConformance, TheSameInputsFlyTheSameWay) {

@@ -15,7 +15,8 @@ namespace mavex {
 
 struct GoalRequest {
   Pose current_W;
-  double time_s = 0.0;  // simulated mission time
+  Eigen::Vector3d velocity_W = Eigen::Vector3d::Zero();  // the vehicle's, m/s (Vehicle::velocity_W)
+  double time_s = 0.0;                                   // simulated mission time
   /// Frontier blocks (Morton codes) the mission gave up on after repeated planning failures,
   /// sorted.
   std::vector<std::uint64_t> blacklisted_blocks;

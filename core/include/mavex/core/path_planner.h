@@ -16,6 +16,9 @@ class Utility;
 struct PlanRequest {
   Pose start_W;
   Pose goal_W;
+  /// The vehicle's velocity at the start, m/s in W; cost_s is the flight time from it
+  /// (Vehicle::PathTimeS).
+  Eigen::Vector3d start_velocity_W = Eigen::Vector3d::Zero();
   /// When the goal itself is unsafe (too close to occupied or unknown space), return the path to
   /// the last safe point before it with status kPartial (seed 001 §IV-E) instead of kGoalBlocked.
   bool allow_partial = false;

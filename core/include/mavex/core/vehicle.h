@@ -1,5 +1,7 @@
 #pragma once
+#include <Eigen/Core>
 #include <cstddef>
+#include <limits>
 #include <optional>
 
 #include "mavex/core/errors.h"
@@ -16,6 +18,10 @@ struct VehicleSpecs {
   // PlanningRadiusM() where the map's voxels are too coarse for it.
   double safety_radius_m = 0.5;
   double body_radius_m = 0.2;  // the judge counts a collision below this distance to the mesh
+  // The acceleration limit of the vehicle's flights, m/s^2; infinite for a kinematic model, whose
+  // segments start and stop at full speed. Finite: PathTimeS charges what speeding up, slowing
+  // for corners and stopping cost (selectors that estimate times themselves should ask it).
+  double max_accel_mps2 = std::numeric_limits<double>::infinity();
 
   /// The radius planners keep free on a map of voxels resolution_m wide: safety_radius_m, grown
   /// where it must be for the body to clear the corners of every occupied and unknown voxel,
@@ -51,19 +57,25 @@ class MAVEX_API Vehicle : public PluginObject {
   /// nullopt where it cannot (the default). Changes nothing. Throws UsageError as Advance does.
   std::optional<Pose> PoseAfter(double dt_s) const;
   const Pose& pose() const { return DoPose(); }
+  /// The flown velocity, m/s in W; zero for a model that has none (the kinematic multirotor).
+  Eigen::Vector3d velocity_W() const { return DoVelocity(); }
   bool idle() const { return DoIdle(); }
   /// Index, in the path being followed, of the waypoint flown to (the path's size when idle).
   std::size_t next_waypoint() const { return DoNextWaypoint(); }
 
   /// Time to fly from a to b, s; at least max(|b-a| / v_max, |yaw_b - yaw_a| / w_max) (seed 001 §IV-F).
   double SegmentTimeS(const Pose& a_W, const Pose& b_W) const;
-  /// Time to fly a whole path from its first waypoint, s.
-  double PathTimeS(const Path& path_W) const;
+  /// Time to fly a whole path from its first waypoint, s, arriving at rest, when the flight starts
+  /// at start_velocity_W (m/s in W: the request's velocity, for a path from the vehicle). The
+  /// default sums SegmentTimeS; a model with dynamics passes corners without stopping.
+  double PathTimeS(const Path& path_W, const Eigen::Vector3d& start_velocity_W = Eigen::Vector3d::Zero()) const;
 
   const VehicleSpecs& specs() const { return specs_; }
 
  protected:
   explicit Vehicle(VehicleSpecs specs) : specs_(specs) {}
+  /// The default sums SegmentTimeS over the segments (an override may call it).
+  virtual double DoPathTimeS(const Path& path_W, const Eigen::Vector3d& start_velocity_W) const;
 
  private:
   virtual void DoReset(const Pose& start_W) = 0;
@@ -71,6 +83,7 @@ class MAVEX_API Vehicle : public PluginObject {
   virtual VehicleStep DoAdvance(double dt_s) = 0;
   virtual std::optional<Pose> DoPoseAfter(double /*dt_s*/) const { return std::nullopt; }
   virtual const Pose& DoPose() const = 0;
+  virtual Eigen::Vector3d DoVelocity() const { return Eigen::Vector3d::Zero(); }
   virtual bool DoIdle() const = 0;
   virtual std::size_t DoNextWaypoint() const = 0;
   virtual double DoSegmentTimeS(const Pose& a_W, const Pose& b_W) const = 0;

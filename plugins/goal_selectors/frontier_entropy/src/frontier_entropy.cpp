@@ -165,6 +165,7 @@ GoalResult SelectByEntropy(const std::vector<Candidate>& candidates, const GoalR
     } else {
       PlanRequest plan;
       plan.start_W = start;
+      plan.start_velocity_W = request.velocity_W;
       plan.goal_W = s.pose_W;
       plan.allow_partial = true;
       const PlanResult r = inputs.planner.Plan(plan, stop);
@@ -195,8 +196,11 @@ GoalResult SelectByEntropy(const std::vector<Candidate>& candidates, const GoalR
       s.path.waypoints_W.back() = s.pose_W;
     }
     s.planned = true;
-    const double t = std::max(s.path.LengthM() / v.max_speed_mps,
-                              YawDistance(start.yaw_rad, s.pose_W.yaw_rad) / v.max_yaw_rate_radps);
+    // A vehicle with dynamics charges its own time for the path (speeding up, corners, stopping).
+    const double t = std::isfinite(v.max_accel_mps2)
+                         ? inputs.vehicle.PathTimeS(s.path, request.velocity_W)
+                         : std::max(s.path.LengthM() / v.max_speed_mps,
+                                    YawDistance(start.yaw_rad, s.pose_W.yaw_rad) / v.max_yaw_rate_radps);
     s.report.cost_s = t;
     s.report.utility = s.entropy / std::max(t, 1e-6);
     if (best < 0 || s.report.utility > best_utility) {

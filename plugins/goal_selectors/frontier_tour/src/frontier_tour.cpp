@@ -363,6 +363,7 @@ GoalResult SelectByTour(const std::vector<Cluster>& clusters, const GoalRequest&
     const Viewpoint& viewpoint = cluster.viewpoints[choice[node]];
     PlanRequest plan_request;
     plan_request.start_W = start;
+    plan_request.start_velocity_W = request.velocity_W;
     plan_request.goal_W = viewpoint.pose_W;
     plan_request.allow_partial = true;
     PlanResult plan = planner.Plan(plan_request, stop);
@@ -382,7 +383,7 @@ GoalResult SelectByTour(const std::vector<Cluster>& clusters, const GoalRequest&
     }
     lattice::AssignTravelYaws(plan.path_W, cluster.centre_W);
     candidate.pose_W = plan.path_W.waypoints_W.back();
-    candidate.cost_s = vehicle.PathTimeS(plan.path_W);
+    candidate.cost_s = vehicle.PathTimeS(plan.path_W, request.velocity_W);
     candidate.utility = 1.0 / (1.0 + candidate.cost_s);
     result.candidates.push_back(candidate);
     result.status = GoalResult::Status::kFound;

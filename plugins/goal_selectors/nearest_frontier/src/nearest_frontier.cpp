@@ -292,6 +292,7 @@ GoalResult SelectNearest(const std::vector<FrontierTarget>& targets, const Wavef
     const FrontierTarget* target = &targets[t];
     PlanRequest plan_request;
     plan_request.start_W = request.current_W;
+    plan_request.start_velocity_W = request.velocity_W;
     plan_request.goal_W = Pose(wavefront.Viewpoint(t), request.current_W.yaw_rad);
     plan_request.allow_partial = true;
     PlanResult plan = planner.Plan(plan_request, stop);
@@ -316,7 +317,7 @@ GoalResult SelectNearest(const std::vector<FrontierTarget>& targets, const Wavef
       continue;
     }
     lattice::AssignTravelYaws(plan.path_W, target->look_W);
-    plan.cost_s = vehicle.PathTimeS(plan.path_W);
+    plan.cost_s = vehicle.PathTimeS(plan.path_W, request.velocity_W);
     candidate.pose_W = plan.path_W.waypoints_W.back();
     candidate.cost_s = plan.cost_s;
     candidate.utility = 1.0 / (1.0 + plan.cost_s);

@@ -44,7 +44,7 @@ class RrtStarPlanner final : public PathPlanner {
       result.path_W.waypoints_W.emplace_back(outcome.points_W[i],
                                              i == 0 ? request.start_W.yaw_rad : request.goal_W.yaw_rad);
     }
-    if (!result.path_W.empty()) result.cost_s = vehicle_.PathTimeS(result.path_W);
+    if (!result.path_W.empty()) result.cost_s = vehicle_.PathTimeS(result.path_W, request.start_velocity_W);
     return result;
   }
   void DoReset() override { planner_.Reset(); }
