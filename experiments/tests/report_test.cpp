@@ -242,12 +242,14 @@ TEST(TopDown, SlicesTheMapThroughTheSamplingBand) {
   ASSERT_EQ(clipped.width, 2);
   EXPECT_EQ(clipped.cells, (std::vector<std::uint8_t>{2, 1, 0, 0}));
   EXPECT_THROW(TopDownOf(Fresh("no_map")), RuntimeError);
-  WriteFile(Fresh("bad_map") / "map.bt", "not a tree");
-  EXPECT_THROW(TopDownOf(fs::temp_directory_path() / "mavex_report_test" / "bad_map"), RuntimeError);
+  const fs::path bad = Fresh("bad_map");
+  WriteFile(bad / "map.bt", "not a tree");
+  EXPECT_THAT([&] { TopDownOf(bad); }, ThrowsMessage<RuntimeError>(HasSubstr("bad_map/map.bt")));
   // A node stream of 0xff: OctoMap's reader recursed until the stack overflowed (SIGSEGV).
-  WriteFile(Fresh("deep_map") / "map.bt",
+  const fs::path deep = Fresh("deep_map");
+  WriteFile(deep / "map.bt",
             "# Octomap OcTree binary file\nid OcTree\nsize 100\nres 0.1\ndata\n" + std::string(1 << 20, '\xff'));
-  EXPECT_THAT([&] { TopDownOf(fs::temp_directory_path() / "mavex_report_test" / "deep_map"); },
+  EXPECT_THAT([&] { TopDownOf(deep); },
               ThrowsMessage<RuntimeError>(HasSubstr("deep_map/map.bt: not an OctoMap binary tree")));
 }
 
