@@ -205,6 +205,27 @@ TEST(CliRun, OverlappingTheFrameWorkFliesTheSameRun) {
   EXPECT_EQ(ReadJson(noisy / "summary.json")["frames_rendered_ahead"]["used"], 0);
 }
 
+// A vehicle with dynamics flies another, slower run of its own: the same twice (its gusts are
+// seeded), with the overlap on, no collision at the flown poses.
+TEST(CliRun, AVehicleWithDynamicsFliesItsOwnRunTheSameWayTwice) {
+  const fs::path a = FreshDir("dynamic_a"), b = FreshDir("dynamic_b"), kinematic = FreshDir("dynamic_off");
+  const std::string args = "run " + kSmallRun + " --set 'vehicle.dynamics={gust_accel_mps2: 0.5}'";
+  const Outcome o = Mavex(args + " --out " + a.string());
+  ASSERT_EQ(o.code, 0) << o.output;
+  ASSERT_EQ(Mavex(args + " --out " + b.string()).code, 0);
+  ASSERT_EQ(Mavex("run " + kSmallRun + " --out " + kinematic.string()).code, 0);
+  const nlohmann::json s = ReadJson(a / "summary.json"), k = ReadJson(kinematic / "summary.json");
+  EXPECT_EQ(s["collisions"], 0);
+  EXPECT_GT(s["explored_fraction"].get<double>(), 0.9);
+  EXPECT_GT(s["frames_rendered_ahead"]["used"].get<int>(), s["frames"].get<int>() / 2);
+  EXPECT_EQ(WithoutWallTimes(s), WithoutWallTimes(ReadJson(b / "summary.json")));
+  EXPECT_EQ(Lines(a / "trajectory.tum"), Lines(b / "trajectory.tum"));
+  EXPECT_NE(Lines(a / "trajectory.tum"), Lines(kinematic / "trajectory.tum"));
+  // The same path costs more time with dynamics: it starts, corners and stops within its limits.
+  EXPECT_GT(s["sim_time_s"].get<double>() / s["path_length_m"].get<double>(),
+            k["sim_time_s"].get<double>() / k["path_length_m"].get<double>());
+}
+
 TEST(CliRun, EveryGoalSelectorExploresTheSmallWorldTheSameWayTwice) {
   for (const std::string selector : {"nbvp", "frontier_entropy", "frontier_tour"}) {
     const fs::path a = FreshDir(selector + "_a"), b = FreshDir(selector + "_b");
