@@ -56,8 +56,7 @@ void DynamicModel::Follow(const Path& path_W) {
   path_size_ = path_W.size();
 }
 
-Eigen::Vector3d DynamicModel::Accel(double t_s, const Eigen::Vector3d& p, const Eigen::Vector3d& v) const {
-  const ReferenceState r = reference_.At(t_s);
+Eigen::Vector3d DynamicModel::Accel(const ReferenceState& r, const Eigen::Vector3d& p, const Eigen::Vector3d& v) const {
   const Eigen::Vector3d command = r.accel_W + kp_ * (r.position_W - p) + kd_ * (r.velocity_W - v);
   return CapNorm(command, tracking_.max_accel_mps2) + gust_W_;
 }
@@ -77,10 +76,11 @@ VehicleStep DynamicModel::Advance(double dt_s) {
   for (int i = 0; i < substeps; ++i) {
     StepGust(h);
     const double t = t_s_;
-    const Eigen::Vector3d a1 = Accel(t, p, v);
-    const Eigen::Vector3d v2 = v + 0.5 * h * a1, a2 = Accel(t + 0.5 * h, p + 0.5 * h * v, v2);
-    const Eigen::Vector3d v3 = v + 0.5 * h * a2, a3 = Accel(t + 0.5 * h, p + 0.5 * h * v2, v3);
-    const Eigen::Vector3d v4 = v + h * a3, a4 = Accel(t + h, p + h * v3, v4);
+    const ReferenceState start = reference_.At(t), middle = reference_.At(t + 0.5 * h), end = reference_.At(t + h);
+    const Eigen::Vector3d a1 = Accel(start, p, v);
+    const Eigen::Vector3d v2 = v + 0.5 * h * a1, a2 = Accel(middle, p + 0.5 * h * v, v2);
+    const Eigen::Vector3d v3 = v + 0.5 * h * a2, a3 = Accel(middle, p + 0.5 * h * v2, v3);
+    const Eigen::Vector3d v4 = v + h * a3, a4 = Accel(end, p + h * v3, v4);
     // The speed and each substep's displacement within v_max (the controller's speed limit).
     const Eigen::Vector3d moved = CapNorm((h / 6.0) * (v + 2.0 * v2 + 2.0 * v3 + v4), limits_.max_speed_mps * h);
     v = CapNorm(v + (h / 6.0) * (a1 + 2.0 * a2 + 2.0 * a3 + a4), limits_.max_speed_mps);

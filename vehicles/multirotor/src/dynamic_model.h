@@ -49,7 +49,8 @@ class DynamicModel {
   std::size_t next_waypoint() const { return following_ ? reference_.WaypointAt(t_s_) : path_size_; }
 
  private:
-  Eigen::Vector3d Accel(double t_s, const Eigen::Vector3d& p, const Eigen::Vector3d& v) const;
+  /// The flown acceleration at p, v against the reference state r (the loop of the comment above).
+  Eigen::Vector3d Accel(const ReferenceState& r, const Eigen::Vector3d& p, const Eigen::Vector3d& v) const;
   void StepGust(double h_s);
 
   DynamicLimits limits_;
