@@ -219,7 +219,7 @@ class Mission {
   double PathRadiusM(const Path& path) const {
     return path.radius_m > 0.0 ? path.radius_m : vehicle_.specs().PlanningRadiusM(map_.specs().resolution_m);
   }
-  bool RemainingPathBlocked(const Path& path, bool leaving) const {
+  bool RemainingPathBlocked(const Path& path, std::optional<double> leaving) const {
     const double radius = PathRadiusM(path);
     return PathAheadBlocked(map_, path, vehicle_.next_waypoint(), vehicle_.pose().position_W, radius,
                             sensor_.specs().max_range_m + radius, leaving);
@@ -228,7 +228,7 @@ class Mission {
   // Flies a path at the sensor rate; false when the mission must end (time cap, interrupt).
   bool Fly(const Path& path, const GoalResult* goal) {
     // A path that starts where the vehicle's own sphere is not free leaves it (PathAheadBlocked).
-    const bool leaving = !map_.IsSphereFree(vehicle_.pose().position_W, PathRadiusM(path), UnknownSpace::kFree);
+    const std::optional<double> leaving = LeavingRadiusM(map_, vehicle_.pose().position_W, PathRadiusM(path));
     vehicle_.Follow(path);
     // A path that fails this check as the selector gives it (its planner tested it otherwise: a
     // lattice step it did not sweep, a start a step off its lattice point) is dropped after one

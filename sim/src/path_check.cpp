@@ -14,15 +14,18 @@ double FreeRadiusM(const Map& map, const Eigen::Vector3d& p_W, double radius_m) 
   return lo;
 }
 
+std::optional<double> LeavingRadiusM(const Map& map, const Eigen::Vector3d& p_W, double radius_m) {
+  if (map.IsSphereFree(p_W, radius_m, UnknownSpace::kFree)) return std::nullopt;
+  return std::max(0.0, FreeRadiusM(map, p_W, radius_m) - 0.25 * map.specs().resolution_m);
+}
+
 bool PathAheadBlocked(const Map& map, const Path& path, std::size_t next, const Eigen::Vector3d& position_W,
-                      double radius_m, double reach_m, bool leaving) {
+                      double radius_m, double reach_m, std::optional<double> leave_radius_m) {
   Eigen::Vector3d a = position_W;
   for (std::size_t i = next; i < path.size(); ++i) {
     const Eigen::Vector3d& b = path.waypoints_W[i].position_W;
     double r = radius_m;
-    if (leaving && i == 1 && i == next && !map.IsSphereFree(a, r, UnknownSpace::kFree)) {
-      r = std::max(0.0, FreeRadiusM(map, a, radius_m) - 0.25 * map.specs().resolution_m);
-    }
+    if (leave_radius_m && i == 1 && i == next && !map.IsSphereFree(a, r, UnknownSpace::kFree)) r = *leave_radius_m;
     if (!map.IsSweptSphereFree(a, b, r, UnknownSpace::kFree)) return true;
     if ((b - position_W).norm() > reach_m) break;
     a = b;

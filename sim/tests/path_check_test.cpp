@@ -42,20 +42,29 @@ TEST(PathAheadBlocked, APathThatStartsTooCloseToAWallMayLeaveItButNotCloseIn) {
   const Eigen::Vector3d p(3.7, 1.0, 1.5);
   EXPECT_FALSE(map->IsSphereFree(p, 0.5, UnknownSpace::kFree));
   EXPECT_NEAR(FreeRadiusM(*map, p, 0.5), 0.35, 0.5 / 64 + 1e-9);
+  const std::optional<double> leave = LeavingRadiusM(*map, p, 0.5);
+  ASSERT_TRUE(leave);
+  EXPECT_NEAR(*leave, 0.35 - 0.025, 0.5 / 64 + 1e-9);
+  EXPECT_FALSE(LeavingRadiusM(*map, {2.0, 1.0, 1.5}, 0.5));
   const Path away = Through({p, {2.5, 1.0, 1.5}, {1.0, 3.0, 1.5}});
-  EXPECT_FALSE(PathAheadBlocked(*map, away, 1, p, 0.5, 10.0, true));
+  EXPECT_FALSE(PathAheadBlocked(*map, away, 1, p, 0.5, 10.0, leave));
   // A path that began with a free sphere replans when the sphere closes in on the vehicle.
-  EXPECT_TRUE(PathAheadBlocked(*map, away, 1, p, 0.5, 10.0, false));
+  EXPECT_TRUE(PathAheadBlocked(*map, away, 1, p, 0.5, 10.0));
   // Only the first segment is a way out.
   const Path later = Through({{3.7, 3.0, 1.5}, p, {2.5, 1.0, 1.5}});
-  EXPECT_TRUE(PathAheadBlocked(*map, later, 2, p, 0.5, 10.0, true));
+  EXPECT_TRUE(PathAheadBlocked(*map, later, 2, p, 0.5, 10.0, leave));
   const Path along = Through({p, {3.7, 1.9, 1.5}});  // parallel to the wall: clearance kept
-  EXPECT_FALSE(PathAheadBlocked(*map, along, 1, p, 0.5, 10.0, true));
+  EXPECT_FALSE(PathAheadBlocked(*map, along, 1, p, 0.5, 10.0, leave));
   const Path closer = Through({p, {3.85, 3.0, 1.5}});
-  EXPECT_TRUE(PathAheadBlocked(*map, closer, 1, p, 0.5, 10.0, true));
+  EXPECT_TRUE(PathAheadBlocked(*map, closer, 1, p, 0.5, 10.0, leave));
   // The later segments need the whole sphere again.
   const Path back = Through({p, {2.5, 1.0, 1.5}, {3.6, 1.5, 1.5}});
-  EXPECT_TRUE(PathAheadBlocked(*map, back, 1, p, 0.5, 10.0, true));
+  EXPECT_TRUE(PathAheadBlocked(*map, back, 1, p, 0.5, 10.0, leave));
+  // The clearance to keep is the one where the path began: a vehicle that drifts towards the wall
+  // (a tracking error, a creep by less than a quarter voxel a frame) is stopped once it is closer.
+  const Eigen::Vector3d drifted(3.74, 1.2, 1.5);
+  EXPECT_TRUE(PathAheadBlocked(*map, along, 1, drifted, 0.5, 10.0, leave));
+  EXPECT_FALSE(PathAheadBlocked(*map, along, 1, drifted, 0.5, 10.0, LeavingRadiusM(*map, drifted, 0.5)));
   // Inside an occupied voxel there is no clearance to keep.
   EXPECT_EQ(FreeRadiusM(*map, {4.1, 1.0, 1.5}, 0.5), 0.0);
 }

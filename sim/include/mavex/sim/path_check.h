@@ -2,6 +2,7 @@
 // The mission's test of the path being flown against a map that grows while it is flown.
 #include <Eigen/Core>
 #include <cstddef>
+#include <optional>
 
 #include "mavex/core/map.h"
 #include "mavex/core/types.h"
@@ -13,18 +14,24 @@ namespace mavex::sim {
 /// kept out of it, and a frontier seen on the way is no obstacle), as far as the first waypoint
 /// beyond `reach_m` of the position (what the sensor can have changed), in metres, world frame.
 ///
-/// `leaving`: the path began where the vehicle's own sphere was not free (a surface seen late,
-/// or a coarse voxel turned occupied beside it), as the planners' escapes do. Its first segment
-/// is then blocked only where it comes closer to the map's obstacles than the vehicle is (the
-/// sphere of its present clearance, less a quarter voxel, swept along it). Before, such a path
-/// was blocked at once, and the replanned one the same, every frame (a livelock: office,
-/// nearest_frontier, at a 1.2 m door). A sphere that closes in on the vehicle during a path
-/// still blocks it: the vehicle replans, and the new path may leave.
+/// `leave_radius_m`: the path began where the vehicle's own sphere was not free (a surface seen
+/// late, or a coarse voxel turned occupied beside it), as the planners' escapes do; the radius of
+/// LeavingRadiusM there. While the vehicle's sphere is not free, the first segment is then blocked
+/// only where it comes closer to the map's obstacles than that (the sphere of that radius swept
+/// along it). Before, such a path was blocked at once, and the replanned one the same, every frame
+/// (a livelock: office, nearest_frontier, at a 1.2 m door). The radius is the clearance where the
+/// path began, not the present one: measured anew each frame, it let a vehicle that approaches a
+/// wall by less than a quarter voxel a frame creep into it (maze, a vehicle with dynamics that
+/// crawled towards a goal beyond a wall in the start's marked-free sphere: 0.07 m of clearance for
+/// a 0.2 m body). A sphere that closes in on the vehicle during a path still blocks it: the
+/// vehicle replans, and the new path may leave.
 bool PathAheadBlocked(const Map& map, const Path& path, std::size_t next, const Eigen::Vector3d& position_W,
-                      double radius_m, double reach_m, bool leaving = false);
+                      double radius_m, double reach_m, std::optional<double> leave_radius_m = std::nullopt);
 
-/// The radius, up to `radius_m`, of the largest sphere around `p_W` free of occupied voxels
-/// (unknown space free), to 1/64 of `radius_m`; 0 when p's own voxel is occupied.
+/// For a path that starts at `p_W`: nothing when the sphere of `radius_m` there is free, else the
+/// clearance to keep while leaving (FreeRadiusM less a quarter voxel, at least 0), in metres.
+std::optional<double> LeavingRadiusM(const Map& map, const Eigen::Vector3d& p_W, double radius_m);
+
 double FreeRadiusM(const Map& map, const Eigen::Vector3d& p_W, double radius_m);
 
 }  // namespace mavex::sim
