@@ -9,6 +9,7 @@ namespace {
 constexpr double kMinLegM = 1e-9;      // shorter legs are turns in place
 constexpr double kMinTurnRad = 1e-12;  // a leg that neither moves nor turns is left out
 constexpr int kBisections = 60;        // halvings of a speed interval: far below a nanometre a second
+constexpr int kYawPasses = 6;          // timings of the legs for the yaw rates through the waypoints
 
 // The largest speed in [lo, hi] for which fits(speed) holds, given fits(lo); fits is monotone.
 template <class Fits>
@@ -74,11 +75,15 @@ double CornerSpeed(double turn_rad, const DynamicLimits& limits) {
   return std::min(limits.max_speed_mps, std::sqrt(limits.max_accel_mps2 * radius_m));
 }
 
-double YawTurnTimeS(double dyaw_rad, const DynamicLimits& limits) {
+double YawTurnTimeS(double dyaw_rad, double from_radps, double to_radps, const DynamicLimits& limits) {
   const double turn = std::abs(dyaw_rad), w = limits.max_yaw_rate_radps, alpha = limits.max_yaw_accel_radps2;
-  if (turn >= w * w / alpha) return turn / w + w / alpha;
-  return 2.0 * std::sqrt(turn / alpha);
+  const double ends = from_radps * from_radps + to_radps * to_radps;
+  const double peak = std::sqrt(alpha * turn + 0.5 * ends);  // a triangle: (2 peak^2 - ends) / (2 alpha) = turn
+  if (peak <= w) return (2.0 * peak - from_radps - to_radps) / alpha;
+  return (2.0 * w - from_radps - to_radps) / alpha + (turn - (2.0 * w * w - ends) / (2.0 * alpha)) / w;
 }
+
+double YawTurnTimeS(double dyaw_rad, const DynamicLimits& limits) { return YawTurnTimeS(dyaw_rad, 0.0, 0.0, limits); }
 
 double RestToRestTimeS(double length_m, const DynamicLimits& limits) {
   if (length_m <= 0.0) return 0.0;
@@ -97,8 +102,7 @@ Trajectory::Trajectory(const Pose& hold_W) : end_W_(hold_W.position_W, WrapAngle
 Trajectory::Trajectory(const Pose& start_W, const Eigen::Vector3d& start_velocity_W, const Path& path_W,
                        const DynamicLimits& limits)
     : end_W_(start_W.position_W, WrapAngle(start_W.yaw_rad)), path_size_(path_W.size()) {
-  // The legs, each with the speed cap that lets its yaw turn arrive with it.
-  std::vector<double> caps;
+  // The legs, straight or turns in place.
   Pose from = end_W_;
   double yaw = end_W_.yaw_rad;
   for (std::size_t i = 0; i < path_W.size(); ++i) {
@@ -117,10 +121,6 @@ Trajectory::Trajectory(const Pose& start_W, const Eigen::Vector3d& start_velocit
       leg.yaw0_rad = yaw;
       leg.dyaw_rad = dyaw;
       leg.end_index = i;
-      const double yaw_s = YawTurnTimeS(dyaw, limits);
-      caps.push_back(leg.length_m == 0.0 ? 0.0
-                     : yaw_s > 0.0       ? std::min(limits.max_speed_mps, leg.length_m / yaw_s)
-                                         : limits.max_speed_mps);
       legs_.push_back(leg);
       yaw += dyaw;
     }
@@ -129,9 +129,63 @@ Trajectory::Trajectory(const Pose& start_W, const Eigen::Vector3d& start_velocit
   if (!path_W.empty()) end_W_ = Pose(path_W.waypoints_W.back().position_W, WrapAngle(yaw));
   if (legs_.empty()) return;
 
+  // The yaw rates through the waypoints and the legs' times depend on each other: time the legs
+  // with the rates so far, take the rates those times allow, and again. Each pass shortens the
+  // legs (higher rates, less yaw time), so the last rates still fit the last times.
+  const std::size_t n = legs_.size();
+  std::vector<double> rates(n + 1, 0.0);
+  for (int pass = 0; pass < kYawPasses; ++pass) {
+    TimeLegs(start_velocity_W, rates, limits);
+    std::vector<double> next(n + 1, 0.0);
+    for (std::size_t k = 1; k < n; ++k) {
+      const Leg &before = legs_[k - 1], &after = legs_[k];
+      if (before.dyaw_rad * after.dyaw_rad > 0.0) {
+        next[k] = std::min(std::abs(before.dyaw_rad) / before.duration_s, std::abs(after.dyaw_rad) / after.duration_s);
+      }
+    }
+    bool fits = true;
+    for (std::size_t k = 0; k < n; ++k) {
+      fits = fits && YawTurnTimeS(legs_[k].dyaw_rad, next[k], next[k + 1], limits) <= legs_[k].duration_s;
+    }
+    if (!fits || next == rates) break;
+    rates = std::move(next);
+    if (pass + 1 == kYawPasses) TimeLegs(start_velocity_W, rates, limits);
+  }
+
+  // Each leg's yaw: from rate to rate through the peak that turns it by |dyaw| in the leg's time
+  // (the lower root of (peak - in)^2 + (peak - out)^2 = 2 alpha (peak T - |dyaw|)).
+  double t = 0.0;
+  for (std::size_t k = 0; k < n; ++k) {
+    Leg& leg = legs_[k];
+    leg.start_s = t;
+    t += leg.duration_s;
+    const double turn = std::abs(leg.dyaw_rad), alpha = limits.max_yaw_accel_radps2;
+    if (turn == 0.0) continue;
+    const double in = rates[k], out = rates[k + 1], sum = in + out + alpha * leg.duration_s;
+    const double root = std::sqrt(std::max(0.0, sum * sum - 2.0 * (in * in + out * out + 2.0 * alpha * turn)));
+    leg.yaw_in_radps = in;
+    leg.yaw_out_radps = out;
+    leg.yaw_peak_radps = std::max({in, out, 0.5 * (sum - root)});
+    leg.yaw_accel_radps2 = alpha;
+  }
+  duration_s_ = t;
+}
+
+void Trajectory::TimeLegs(const Eigen::Vector3d& start_velocity_W, const std::vector<double>& yaw_rates,
+                          const DynamicLimits& limits) {
+  // Each leg's yaw time, and the speed cap that lets its translation take as long.
+  const std::size_t n = legs_.size();
+  std::vector<double> yaw_s(n), caps(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const Leg& leg = legs_[k];
+    yaw_s[k] = YawTurnTimeS(leg.dyaw_rad, yaw_rates[k], yaw_rates[k + 1], limits);
+    caps[k] = leg.length_m == 0.0 ? 0.0
+              : yaw_s[k] > 0.0    ? std::min(limits.max_speed_mps, leg.length_m / yaw_s[k])
+                                  : limits.max_speed_mps;
+  }
+
   // Speeds at the legs' ends: the start a corner with the motion, corners, a stop at the end;
   // then a pass each way so that every leg can make its speed change.
-  const std::size_t n = legs_.size();
   std::vector<double> speed(n + 1, 0.0);
   const double start_speed = start_velocity_W.norm();
   if (legs_[0].length_m > 0.0 && start_speed > 0.0) {
@@ -150,8 +204,7 @@ Trajectory::Trajectory(const Pose& start_W, const Eigen::Vector3d& start_velocit
     speed[k] = std::min(speed[k], ReachableSpeed(speed[k + 1], legs_[k].length_m, speed[k], limits));
   }
 
-  // Each leg: up to the highest peak that fits, cruise, down; yaw stretched to the leg's time.
-  double t = 0.0;
+  // Each leg: up to the highest peak that fits, cruise, down; at least as long as its yaw.
   for (std::size_t k = 0; k < n; ++k) {
     Leg& leg = legs_[k];
     const double v_in = speed[k], v_out = speed[k + 1];
@@ -165,31 +218,23 @@ Trajectory::Trajectory(const Pose& start_W, const Eigen::Vector3d& start_velocit
     const auto translation_s = [&](double peak) {
       return ramp(v_in, peak).DurationS() + cruise_s(peak) + ramp(peak, v_out).DurationS();
     };
-    const double yaw_s = YawTurnTimeS(leg.dyaw_rad, limits), lo = std::max(v_in, v_out);
-    leg.duration_s = yaw_s;
+    const double lo = std::max(v_in, v_out);
+    leg.duration_s = yaw_s[k];
     if (leg.length_m > 0.0) {
       // The highest peak the leg has room for; where the yaw needs longer, the highest that
       // leaves the translation as long as the yaw (the entry and exit speeds, at most L / yaw
       // time, leave it longer).
       double peak =
           LargestFitting(lo, std::max(limits.max_speed_mps, lo), [&](double p) { return ramps_m(p) <= leg.length_m; });
-      if (translation_s(peak) < yaw_s) {
-        peak = LargestFitting(lo, peak, [&](double p) { return translation_s(p) >= yaw_s; });
+      if (translation_s(peak) < yaw_s[k]) {
+        peak = LargestFitting(lo, peak, [&](double p) { return translation_s(p) >= yaw_s[k]; });
       }
       leg.up = ramp(v_in, peak);
       leg.down = ramp(peak, v_out);
       leg.cruise_s = cruise_s(peak);
-      leg.duration_s = std::max(yaw_s, translation_s(peak));
+      leg.duration_s = std::max(yaw_s[k], translation_s(peak));
     }
-    const double turn = std::abs(leg.dyaw_rad), alpha = limits.max_yaw_accel_radps2, T = leg.duration_s;
-    if (turn > 0.0) {
-      leg.yaw_accel_radps2 = alpha;
-      leg.yaw_peak_radps = 0.5 * (alpha * T - std::sqrt(std::max(0.0, alpha * alpha * T * T - 4.0 * alpha * turn)));
-    }
-    leg.start_s = t;
-    t += leg.duration_s;
   }
-  duration_s_ = t;
 }
 
 const Trajectory::Leg* Trajectory::LegAt(double t_s) const {
@@ -219,15 +264,18 @@ ReferenceState Trajectory::Sample(const Leg& leg, double tau_s) {
   state.velocity_W = v * leg.direction_W;
   state.accel_W = a * leg.direction_W;
   double turned = 0.0;
-  const double turn = std::abs(leg.dyaw_rad), w = leg.yaw_peak_radps, alpha = leg.yaw_accel_radps2;
+  const double turn = std::abs(leg.dyaw_rad);
   if (turn > 0.0) {
-    const double ramp_s = w / alpha, T = leg.duration_s;
-    if (tau_s < ramp_s) {
-      turned = 0.5 * alpha * tau_s * tau_s;
-    } else if (tau_s < T - ramp_s) {
-      turned = 0.5 * w * ramp_s + w * (tau_s - ramp_s);
+    const double in = leg.yaw_in_radps, out = leg.yaw_out_radps, peak = leg.yaw_peak_radps;
+    const double alpha = leg.yaw_accel_radps2, T = leg.duration_s;
+    const double up_s = (peak - in) / alpha, down_s = (peak - out) / alpha;
+    if (tau_s < up_s) {
+      turned = in * tau_s + 0.5 * alpha * tau_s * tau_s;
+    } else if (tau_s < T - down_s) {
+      turned = 0.5 * (in + peak) * up_s + peak * (tau_s - up_s);
     } else {
-      turned = turn - 0.5 * alpha * (T - tau_s) * (T - tau_s);
+      const double left_s = T - tau_s;
+      turned = turn - out * left_s - 0.5 * alpha * left_s * left_s;
     }
     turned = std::clamp(turned, 0.0, turn);
   }

@@ -6,9 +6,12 @@
 // symmetric acceleration pulse: jerk ramps of j_max, a plateau of at most a_max) from its entry
 // speed up to a peak, a cruise, and down to its exit speed. A corner is passed at the speed whose
 // centripetal acceleration on a circular arc of deviation `corner_deviation_m` from the corner is
-// a_max (CornerSpeed); a turn in place or the path's end is passed at rest. Yaw moves from rest to
-// rest on each leg with a trapezoidal rate profile stretched to the leg's time; a leg whose yaw
-// change needs longer than its translation at v_max is flown slower, so both arrive together.
+// a_max (CornerSpeed); a turn in place or the path's end is passed at rest. Yaw passes each
+// waypoint's yaw at the waypoint, its rate continuous: the rate through a waypoint between two
+// legs that turn the same way is the smaller of their mean rates (0 where the turn reverses, at
+// the start and at the end); each leg's yaw goes from rate to rate with a trapezoid of the yaw
+// acceleration stretched to the leg's time. A leg whose yaw change needs longer than its
+// translation at v_max is flown slower, so both arrive together.
 #include <Eigen/Core>
 #include <cstddef>
 #include <vector>
@@ -50,6 +53,9 @@ double CornerSpeed(double turn_rad, const DynamicLimits& limits);
 
 /// Shortest time to turn by |dyaw_rad| from rest to rest: a trapezoid of w_max and yaw accel.
 double YawTurnTimeS(double dyaw_rad, const DynamicLimits& limits);
+/// The same from yaw rate `from_radps` to `to_radps` (both in the turn's sense, >= 0 and at most
+/// w_max), which the turn must leave room for: (from^2 + to^2) / (2 alpha) <= |dyaw_rad|.
+double YawTurnTimeS(double dyaw_rad, double from_radps, double to_radps, const DynamicLimits& limits);
 
 /// Shortest time to fly a straight leg from rest to rest, s: the closed form of a Trajectory of
 /// one leg that does not turn (selectors ask it for every pair of places: no search).
@@ -89,9 +95,15 @@ class Trajectory {
     double length_m = 0.0, start_s = 0.0, duration_s = 0.0;
     SpeedRamp up, down;  // v_in -> v_peak, v_peak -> v_out
     double cruise_s = 0.0;
-    double yaw0_rad = 0.0, dyaw_rad = 0.0, yaw_peak_radps = 0.0, yaw_accel_radps2 = 0.0;
+    // Yaw: turned by |dyaw| from rate yaw_in to yaw_out through yaw_peak (all in the turn's
+    // sense, rad/s), at +-yaw_accel between them.
+    double yaw0_rad = 0.0, dyaw_rad = 0.0, yaw_in_radps = 0.0, yaw_out_radps = 0.0, yaw_peak_radps = 0.0;
+    double yaw_accel_radps2 = 0.0;
     std::size_t end_index = 0;
   };
+  // Times every leg (speeds, ramps, durations) with the yaw's rates through the waypoints.
+  void TimeLegs(const Eigen::Vector3d& start_velocity_W, const std::vector<double>& yaw_rates,
+                const DynamicLimits& limits);
   const Leg* LegAt(double t_s) const;
   static ReferenceState Sample(const Leg& leg, double tau_s);
 

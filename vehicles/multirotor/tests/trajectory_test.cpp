@@ -94,6 +94,38 @@ TEST(Trajectory, AYawTurnTakesItsTrapezoidsTime) {
   EXPECT_NEAR(slow.DurationS(), M_PI / 0.75 + 0.5, 1e-6);
 }
 
+TEST(Trajectory, YawKeepsItsRateThroughWaypointsThatTurnTheSameWay) {
+  // From rate to rate: 0.5 rad from 0.25 to 0.5 rad/s, a triangle peaking at sqrt(1.5 * 0.5 +
+  // (0.25^2 + 0.5^2) / 2) = 0.9465 > w_max, so a trapezoid through 0.75 rad/s.
+  EXPECT_NEAR(YawTurnTimeS(0.5, 0.25, 0.5, kLimits),
+              (0.5 + 0.25) / 1.5 + (0.5 - (2 * 0.5625 - 0.0625 - 0.25) / 3.0) / 0.75, 1e-12);
+  // A turn in place of three thirds (the mission's look around) flies nearly as one turn of 2 pi
+  // (its waypoints passed at the legs' mean rate, 0.69 rad/s, just below w_max), not as three
+  // from rest to rest (9.87 s).
+  const Pose a(Eigen::Vector3d(1, 2, 1), 0.0);
+  Path around;
+  for (int i = 0; i <= 3; ++i) around.waypoints_W.emplace_back(a.position_W, i * 2.0 * M_PI / 3.0);
+  const Trajectory turn(a, Eigen::Vector3d::Zero(), around, kLimits);
+  EXPECT_NEAR(turn.DurationS(), 2.0 * M_PI / 0.75 + 0.5, 0.01);
+  EXPECT_LT(turn.DurationS(), 3.0 * YawTurnTimeS(2.0 * M_PI / 3.0, kLimits) - 0.9);
+  // Along a straight line, the yaw spread over two legs passes the middle waypoint turning.
+  const Path line = Through({a, Pose({4, 2, 1}, 0.6), Pose({7, 2, 1}, 1.2)});
+  const Trajectory along(a, Eigen::Vector3d::Zero(), line, kLimits);
+  double middle_s = 0.0;
+  while (along.WaypointAt(middle_s) == 1) middle_s += 1e-4;
+  const double h = 1e-3;
+  const double before = WrapAngle(along.At(middle_s).yaw_rad - along.At(middle_s - h).yaw_rad) / h;
+  const double after = WrapAngle(along.At(middle_s + h).yaw_rad - along.At(middle_s).yaw_rad) / h;
+  EXPECT_GT(before, 0.1);
+  EXPECT_NEAR(before, after, 1e-2);
+  EXPECT_NEAR(along.At(middle_s).yaw_rad, 0.6, 1e-3);
+  // A reversal passes the waypoint at rest.
+  const Trajectory back(a, Eigen::Vector3d::Zero(), Through({a, Pose({4, 2, 1}, 0.6), Pose({7, 2, 1}, 0.0)}),
+                        kLimits);
+  while (back.WaypointAt(middle_s) == 1) middle_s -= 1e-4;  // the same leg times: no yaw-limited leg
+  EXPECT_NEAR(WrapAngle(back.At(middle_s + h).yaw_rad - back.At(middle_s).yaw_rad) / h, 0.0, 2e-3);
+}
+
 TEST(Trajectory, ANewPathKeepsTheSpeedItsFirstLegAllows) {
   const Pose a(Eigen::Vector3d(0, 0, 1), 0.0);
   const Eigen::Vector3d moving(1.5, 0.0, 0.0);
