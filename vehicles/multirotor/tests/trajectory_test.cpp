@@ -120,8 +120,7 @@ TEST(Trajectory, YawKeepsItsRateThroughWaypointsThatTurnTheSameWay) {
   EXPECT_NEAR(before, after, 1e-2);
   EXPECT_NEAR(along.At(middle_s).yaw_rad, 0.6, 1e-3);
   // A reversal passes the waypoint at rest.
-  const Trajectory back(a, Eigen::Vector3d::Zero(), Through({a, Pose({4, 2, 1}, 0.6), Pose({7, 2, 1}, 0.0)}),
-                        kLimits);
+  const Trajectory back(a, Eigen::Vector3d::Zero(), Through({a, Pose({4, 2, 1}, 0.6), Pose({7, 2, 1}, 0.0)}), kLimits);
   while (back.WaypointAt(middle_s) == 1) middle_s -= 1e-4;  // the same leg times: no yaw-limited leg
   EXPECT_NEAR(WrapAngle(back.At(middle_s + h).yaw_rad - back.At(middle_s).yaw_rad) / h, 0.0, 2e-3);
 }
