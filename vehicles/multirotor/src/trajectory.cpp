@@ -10,6 +10,7 @@ constexpr double kMinLegM = 1e-9;      // shorter legs are turns in place
 constexpr double kMinTurnRad = 1e-12;  // a leg that neither moves nor turns is left out
 constexpr int kBisections = 60;        // halvings of a speed interval: far below a nanometre a second
 constexpr int kYawPasses = 6;          // timings of the legs for the yaw rates through the waypoints
+constexpr double kYawRateTolerance = 1e-3;  // rad/s: a rate that rises less is taken as it stands
 
 // The largest speed in [lo, hi] for which fits(speed) holds, given fits(lo); fits is monotone.
 template <class Fits>
@@ -147,8 +148,11 @@ Trajectory::Trajectory(const Pose& start_W, const Eigen::Vector3d& start_velocit
     for (std::size_t k = 0; k < n; ++k) {
       fits = fits && YawTurnTimeS(legs_[k].dyaw_rad, next[k], next[k + 1], limits) <= legs_[k].duration_s;
     }
-    if (!fits || next == rates) break;
+    if (!fits) break;
+    double change = 0.0;
+    for (std::size_t k = 0; k <= n; ++k) change = std::max(change, next[k] - rates[k]);
     rates = std::move(next);
+    if (change < kYawRateTolerance) break;  // the rates only rise: adopted without a timing
     if (pass + 1 == kYawPasses) TimeLegs(start_velocity_W, rates, limits);
   }
 
