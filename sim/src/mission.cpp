@@ -220,9 +220,13 @@ class Mission {
     return path.radius_m > 0.0 ? path.radius_m : vehicle_.specs().PlanningRadiusM(map_.specs().resolution_m);
   }
   bool RemainingPathBlocked(const Path& path, std::optional<double> leaving) const {
-    const double radius = PathRadiusM(path);
+    const double radius = PathRadiusM(path), error = vehicle_.tracking_error_m();
+    const std::optional<double> from =
+        error > 0.0 ? std::optional(std::max(radius - error, SphereRadiusForClearance(vehicle_.specs().body_radius_m,
+                                                                                      map_.specs().resolution_m)))
+                    : std::nullopt;
     return PathAheadBlocked(map_, path, vehicle_.next_waypoint(), vehicle_.pose().position_W, radius,
-                            sensor_.specs().max_range_m + radius, leaving);
+                            sensor_.specs().max_range_m + radius, leaving, from);
   }
 
   // Flies a path at the sensor rate; false when the mission must end (time cap, interrupt).

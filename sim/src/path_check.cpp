@@ -20,11 +20,12 @@ std::optional<double> LeavingRadiusM(const Map& map, const Eigen::Vector3d& p_W,
 }
 
 bool PathAheadBlocked(const Map& map, const Path& path, std::size_t next, const Eigen::Vector3d& position_W,
-                      double radius_m, double reach_m, std::optional<double> leave_radius_m) {
+                      double radius_m, double reach_m, std::optional<double> leave_radius_m,
+                      std::optional<double> from_radius_m) {
   Eigen::Vector3d a = position_W;
   for (std::size_t i = next; i < path.size(); ++i) {
     const Eigen::Vector3d& b = path.waypoints_W[i].position_W;
-    double r = radius_m;
+    double r = i == next ? std::min(radius_m, from_radius_m.value_or(radius_m)) : radius_m;
     if (leave_radius_m && i == 1 && i == next && !map.IsSphereFree(a, r, UnknownSpace::kFree)) r = *leave_radius_m;
     if (!map.IsSweptSphereFree(a, b, r, UnknownSpace::kFree)) return true;
     if ((b - position_W).norm() > reach_m) break;

@@ -31,6 +31,12 @@ TEST(PathAheadBlocked, ChecksTheSegmentsAheadWithinReach) {
   EXPECT_TRUE(PathAheadBlocked(*map, through, 1, {1.5, 1.0, 1.5}, 0.5, 10.0));
   // The wall lies on the segment after the first waypoint beyond reach: not checked yet.
   EXPECT_FALSE(PathAheadBlocked(*map, through, 1, {1.5, 1.0, 1.5}, 0.5, 0.2));
+  // A vehicle 5 cm off a path planned 0.52 m from the wall's voxel centres (a tracking error)
+  // closes in on them; within the plan's corridor (the radius less the error) the path is free.
+  const Path margin = Through({{1.0, 2.47, 1.5}, {7.0, 2.47, 1.5}});
+  EXPECT_FALSE(PathAheadBlocked(*map, margin, 1, {2.0, 2.47, 1.5}, 0.5, 10.0));
+  EXPECT_TRUE(PathAheadBlocked(*map, margin, 1, {2.0, 2.42, 1.5}, 0.5, 10.0));
+  EXPECT_FALSE(PathAheadBlocked(*map, margin, 1, {2.0, 2.42, 1.5}, 0.5, 10.0, std::nullopt, 0.45));
   // Unknown space is no obstacle to a path already being flown.
   map->Fill(Aabb{{1.0, 2.5, 1.0}, {2.0, 3.5, 2.0}}, VoxelState::kUnknown);
   EXPECT_FALSE(PathAheadBlocked(*map, around, 1, {0.5, 3.0, 1.5}, 0.5, 10.0));

@@ -46,6 +46,8 @@ class DynamicModel {
   const Pose& pose() const { return pose_; }
   const Eigen::Vector3d& velocity() const { return velocity_W_; }
   bool idle() const { return !following_; }
+  /// Distance from the flown position to the reference's at this instant, m.
+  double tracking_error_m() const { return (reference_.At(t_s_).position_W - pose_.position_W).norm(); }
   std::size_t next_waypoint() const { return following_ ? reference_.WaypointAt(t_s_) : path_size_; }
 
  private:

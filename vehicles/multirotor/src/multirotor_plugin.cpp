@@ -121,6 +121,10 @@ class MultirotorVehicle final : public Vehicle {
     const auto* dynamic = std::get_if<DynamicModel>(&model_);
     return dynamic ? dynamic->velocity() : Eigen::Vector3d::Zero();
   }
+  double DoTrackingErrorM() const override {
+    const auto* dynamic = std::get_if<DynamicModel>(&model_);
+    return dynamic ? dynamic->tracking_error_m() : 0.0;
+  }
   bool DoIdle() const override {
     return With([](const auto& m) { return m.idle(); });
   }

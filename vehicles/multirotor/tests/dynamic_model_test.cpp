@@ -51,7 +51,7 @@ TEST(DynamicModel, FliesACornerCloseToItsPathAndSettlesOnTheLastWaypoint) {
   model.Reset(Pose(Eigen::Vector3d(0, 0, 1), 0.0));
   const Path path = Through({Pose({0, 0, 1}, 0.0), Pose({5, 0, 1}, 0.0), Pose({5, 5, 1}, M_PI / 2.0)});
   model.Follow(path);
-  double off_path = 0.0, top_speed = 0.0;
+  double off_path = 0.0, top_speed = 0.0, largest_error = 0.0;
   double flown_s = 0.0;
   while (!model.idle()) {
     const VehicleStep step = model.Advance(0.05);
@@ -59,14 +59,18 @@ TEST(DynamicModel, FliesACornerCloseToItsPathAndSettlesOnTheLastWaypoint) {
     const Eigen::Vector3d& p = step.pose_W.position_W;
     off_path = std::max(off_path, std::min(std::abs(p.y()) + std::max(0.0, p.x() - 5.0), std::abs(p.x() - 5.0)));
     top_speed = std::max(top_speed, model.velocity().norm());
+    largest_error = std::max(largest_error, model.tracking_error_m());
     ASSERT_LT(flown_s, 60.0);
   }
   EXPECT_GE(flown_s, model.PathTime(path, Eigen::Vector3d::Zero()) - 1e-9);
   EXPECT_LE(top_speed, 1.5 + 1e-12);
   EXPECT_LT(off_path, 0.1) << "the corner's overshoot";
   EXPECT_GT(off_path, 1e-4) << "a tracking loop cuts or overshoots a corner";
+  EXPECT_GE(largest_error, off_path - 1e-9) << "off the path is at least as far off the reference";
+  EXPECT_LT(largest_error, 0.15);
   FlyOut(model, 0.05, 5.0);
   EXPECT_LT((model.pose().position_W - path.waypoints_W.back().position_W).norm(), 1e-6);
+  EXPECT_LT(model.tracking_error_m(), 1e-6);
   EXPECT_NEAR(model.pose().yaw_rad, M_PI / 2.0, 1e-12);
 }
 

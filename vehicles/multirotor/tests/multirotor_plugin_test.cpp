@@ -47,6 +47,8 @@ TEST(MultirotorPlugin, BuildsWithDynamicsWhoseTimesChargeAccelerating) {
   for (int i = 0; i < 30; ++i) (void)vehicle->Advance(0.1);
   EXPECT_NEAR(vehicle->velocity_W().x(), 1.5, 1e-9);
   EXPECT_EQ(kinematic->velocity_W(), Eigen::Vector3d::Zero());
+  EXPECT_GT(vehicle->tracking_error_m(), 0.0);  // the reference leads the flown state as it speeds up
+  EXPECT_EQ(kinematic->tracking_error_m(), 0.0);
 }
 
 TEST(MultirotorPlugin, RejectsBadParameters) {

@@ -59,6 +59,10 @@ class MAVEX_API Vehicle : public PluginObject {
   const Pose& pose() const { return DoPose(); }
   /// The flown velocity, m/s in W; zero for a model that has none (the kinematic multirotor).
   Eigen::Vector3d velocity_W() const { return DoVelocity(); }
+  /// How far the flown position is from where the vehicle's reference (its plan for this instant)
+  /// has it, m: 0 for a model that flies its path exactly (the default, the kinematic multirotor).
+  /// The mission checks the path ahead within the planned corridor less this.
+  double tracking_error_m() const { return DoTrackingErrorM(); }
   bool idle() const { return DoIdle(); }
   /// Index, in the path being followed, of the waypoint flown to (the path's size when idle).
   std::size_t next_waypoint() const { return DoNextWaypoint(); }
@@ -84,6 +88,7 @@ class MAVEX_API Vehicle : public PluginObject {
   virtual std::optional<Pose> DoPoseAfter(double /*dt_s*/) const { return std::nullopt; }
   virtual const Pose& DoPose() const = 0;
   virtual Eigen::Vector3d DoVelocity() const { return Eigen::Vector3d::Zero(); }
+  virtual double DoTrackingErrorM() const { return 0.0; }
   virtual bool DoIdle() const = 0;
   virtual std::size_t DoNextWaypoint() const = 0;
   virtual double DoSegmentTimeS(const Pose& a_W, const Pose& b_W) const = 0;

@@ -25,8 +25,16 @@ namespace mavex::sim {
 /// crawled towards a goal beyond a wall in the start's marked-free sphere: 0.07 m of clearance for
 /// a 0.2 m body). A sphere that closes in on the vehicle during a path still blocks it: the
 /// vehicle replans, and the new path may leave.
+///
+/// `from_radius_m` (at most radius_m): the radius of the segment from the position on, for a
+/// vehicle off its plan by a tracking error e (Vehicle::tracking_error_m): radius - e keeps the
+/// check within the corridor the plan was found free in (a sphere of R - e about the flown point
+/// lies in the plan's sphere of R about the reference point), so a path planned at the margin
+/// is not dropped for the controller's centimetres (with dynamics: up to 330 replans in a 600 s
+/// lattice run). The mission keeps it at least the radius that clears the voxels' corners.
 bool PathAheadBlocked(const Map& map, const Path& path, std::size_t next, const Eigen::Vector3d& position_W,
-                      double radius_m, double reach_m, std::optional<double> leave_radius_m = std::nullopt);
+                      double radius_m, double reach_m, std::optional<double> leave_radius_m = std::nullopt,
+                      std::optional<double> from_radius_m = std::nullopt);
 
 /// For a path that starts at `p_W`: nothing when the sphere of `radius_m` there is free, else the
 /// clearance to keep while leaving (FreeRadiusM less a quarter voxel, at least 0), in metres.
