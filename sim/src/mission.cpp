@@ -215,18 +215,15 @@ class Mission {
   }
 
   // The remaining path (from the vehicle on) meets an occupied voxel, within sensor range of it,
-  // at the radius it was planned with.
+  // at the radius it was planned with (within the plan's corridor for a vehicle off its plan).
   double PathRadiusM(const Path& path) const {
     return path.radius_m > 0.0 ? path.radius_m : vehicle_.specs().PlanningRadiusM(map_.specs().resolution_m);
   }
   bool RemainingPathBlocked(const Path& path, std::optional<double> leaving) const {
-    const double radius = PathRadiusM(path), error = vehicle_.tracking_error_m();
-    const std::optional<double> from =
-        error > 0.0 ? std::optional(std::max(radius - error, SphereRadiusForClearance(vehicle_.specs().body_radius_m,
-                                                                                      map_.specs().resolution_m)))
-                    : std::nullopt;
+    const double radius = PathRadiusM(path), body_m = vehicle_.specs().body_radius_m;
     return PathAheadBlocked(map_, path, vehicle_.next_waypoint(), vehicle_.pose().position_W, radius,
-                            sensor_.specs().max_range_m + radius, leaving, from);
+                            sensor_.specs().max_range_m + radius, leaving,
+                            CorridorRadiusM(radius, vehicle_.tracking_error_m(), body_m, map_.specs().resolution_m));
   }
 
   // Flies a path at the sensor rate; false when the mission must end (time cap, interrupt).
@@ -237,10 +234,9 @@ class Mission {
     // A path that fails this check as the selector gives it (its planner tested it otherwise: a
     // lattice step it did not sweep, a start a step off its lattice point) is dropped after one
     // step. When that step got the vehicle nowhere (a turn in place), the same path may come back
-    // the next frame, and so on (nbvp at 0.4 m, seed 8: a replan every frame for 435 s, 3243
-    // times): such drops twice in a row for one block count against it (FrontierLedger::Stalled).
-    // A single one is no livelock and counts nothing (counting every drop, even those that moved
-    // the vehicle, fired 3-13 times a run in the seed-001 sweep and moved most of its runs).
+    // the next frame, and so on (nbvp at 0.4 m, seed 8: a replan every frame for 435 s): such
+    // drops twice in a row for one block count against it (FrontierLedger::Stalled). A single one
+    // counts nothing (counting every drop fired 3-13 times a run in the seed-001 sweep).
     const bool blocked_as_given = goal && RemainingPathBlocked(path, leaving);
     const std::uint64_t stalled_before = goal ? ledger_.TakeStalled() : 0;
     for (int steps = 1;; ++steps) {

@@ -19,6 +19,12 @@ std::optional<double> LeavingRadiusM(const Map& map, const Eigen::Vector3d& p_W,
   return std::max(0.0, FreeRadiusM(map, p_W, radius_m) - 0.25 * map.specs().resolution_m);
 }
 
+std::optional<double> CorridorRadiusM(double radius_m, double tracking_error_m, double body_radius_m,
+                                      double resolution_m) {
+  if (!(tracking_error_m > 0.0)) return std::nullopt;
+  return std::max(radius_m - tracking_error_m, SphereRadiusForClearance(body_radius_m, resolution_m));
+}
+
 bool PathAheadBlocked(const Map& map, const Path& path, std::size_t next, const Eigen::Vector3d& position_W,
                       double radius_m, double reach_m, std::optional<double> leave_radius_m,
                       std::optional<double> from_radius_m) {

@@ -6,10 +6,10 @@
 namespace mavex::multirotor {
 namespace {
 
-constexpr double kMinLegM = 1e-9;      // shorter legs are turns in place
-constexpr double kMinTurnRad = 1e-12;  // a leg that neither moves nor turns is left out
-constexpr int kBisections = 60;        // halvings of a speed interval: far below a nanometre a second
-constexpr int kYawPasses = 6;          // timings of the legs for the yaw rates through the waypoints
+constexpr double kMinLegM = 1e-9;           // shorter legs are turns in place
+constexpr double kMinTurnRad = 1e-12;       // a leg that neither moves nor turns is left out
+constexpr int kBisections = 60;             // halvings of a speed interval: far below a nanometre a second
+constexpr int kYawPasses = 6;               // timings of the legs for the yaw rates through the waypoints
 constexpr double kYawRateTolerance = 1e-3;  // rad/s: a rate that rises less is taken as it stands
 
 // The largest speed in [lo, hi] for which fits(speed) holds, given fits(lo); fits is monotone.

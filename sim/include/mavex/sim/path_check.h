@@ -36,6 +36,12 @@ bool PathAheadBlocked(const Map& map, const Path& path, std::size_t next, const 
                       double radius_m, double reach_m, std::optional<double> leave_radius_m = std::nullopt,
                       std::optional<double> from_radius_m = std::nullopt);
 
+/// PathAheadBlocked's `from_radius_m` for a vehicle off its plan by tracking_error_m: radius_m
+/// less the error, at least the radius that keeps body_radius_m clear of the voxels' corners
+/// (SphereRadiusForClearance); nothing for a vehicle on its plan (the check as before).
+std::optional<double> CorridorRadiusM(double radius_m, double tracking_error_m, double body_radius_m,
+                                      double resolution_m);
+
 /// For a path that starts at `p_W`: nothing when the sphere of `radius_m` there is free, else the
 /// clearance to keep while leaving (FreeRadiusM less a quarter voxel, at least 0), in metres.
 std::optional<double> LeavingRadiusM(const Map& map, const Eigen::Vector3d& p_W, double radius_m);
