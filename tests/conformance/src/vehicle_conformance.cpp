@@ -83,6 +83,9 @@ TEST_P(VehicleConformance, FliesAPathToItsLastWaypointWithinItsLimits) {
               specs.max_yaw_rate_radps * step.elapsed_s * (1.0 + 1e-9) + 1e-9)
         << "turned faster than max_yaw_rate_radps at t " << flown_s;
     EXPECT_GE(step.distance_m, moved - 1e-9) << "the step's distance is shorter than the chord";
+    // The mission narrows its path check by it: never negative or NaN, under the planning margin.
+    EXPECT_GE(vehicle->tracking_error_m(), 0.0) << "t " << flown_s;
+    EXPECT_LT(vehicle->tracking_error_m(), specs.safety_radius_m - specs.body_radius_m) << "t " << flown_s;
     flown_s += step.elapsed_s;
     before = step.pose_W;
   }
@@ -91,6 +94,7 @@ TEST_P(VehicleConformance, FliesAPathToItsLastWaypointWithinItsLimits) {
   // Its own estimate of the flight is no faster than the flight (planners rank goals by it).
   EXPECT_GE(flown_s, vehicle->PathTimeS(path) - 1e-6);
   EXPECT_LT(Settle(*vehicle, path.waypoints_W.back()), 1e-6);
+  EXPECT_LT(vehicle->tracking_error_m(), 1e-6) << "settled on its reference";
 }
 
 TEST_P(VehicleConformance, SegmentTimeIsAtLeastDistanceOverSpeedAndTurnOverYawRate) {
