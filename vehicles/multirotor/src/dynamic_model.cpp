@@ -73,10 +73,12 @@ VehicleStep DynamicModel::Advance(double dt_s) {
   const int substeps = std::max(1, static_cast<int>(std::ceil(dt_s / kMaxSubstepS)));
   const double h = dt_s / substeps;
   Eigen::Vector3d p = pose_.position_W, v = velocity_W_;
+  ReferenceState end = reference_.At(t_s_);  // each substep starts where the last one's reference ended
   for (int i = 0; i < substeps; ++i) {
     StepGust(h);
     const double t = t_s_;
-    const ReferenceState start = reference_.At(t), middle = reference_.At(t + 0.5 * h), end = reference_.At(t + h);
+    const ReferenceState start = end, middle = reference_.At(t + 0.5 * h);
+    end = reference_.At(t + h);
     const Eigen::Vector3d a1 = Accel(start, p, v);
     const Eigen::Vector3d v2 = v + 0.5 * h * a1, a2 = Accel(middle, p + 0.5 * h * v, v2);
     const Eigen::Vector3d v3 = v + 0.5 * h * a2, a3 = Accel(middle, p + 0.5 * h * v2, v3);
@@ -88,7 +90,7 @@ VehicleStep DynamicModel::Advance(double dt_s) {
     step.distance_m += moved.norm();
     t_s_ = t + h;
   }
-  pose_ = Pose(p, reference_.At(t_s_).yaw_rad);
+  pose_ = Pose(p, end.yaw_rad);
   velocity_W_ = v;
   if (following_ && t_s_ >= reference_.DurationS()) following_ = false;
   step.pose_W = pose_;

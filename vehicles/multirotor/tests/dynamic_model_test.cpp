@@ -1,5 +1,6 @@
 // The tracking loop against its closed-form response; flights, replans and gusts.
 #include "../src/dynamic_model.h"
+#include "test_paths.h"
 
 #include <gtest/gtest.h>
 
@@ -8,13 +9,8 @@
 namespace mavex::multirotor {
 namespace {
 
-const DynamicLimits kLimits{1.5, 0.75, 2.0, 4.0, 1.5, 0.05};
-
-Path Through(std::initializer_list<Pose> poses) {
-  Path path;
-  path.waypoints_W = poses;
-  return path;
-}
+using testing::kLimits;
+using testing::Through;
 
 // Flies until the path is done, then settle_s more.
 void FlyOut(DynamicModel& model, double dt_s, double settle_s = 0.0) {

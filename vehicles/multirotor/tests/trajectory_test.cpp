@@ -1,5 +1,6 @@
 // The reference trajectory against closed forms, and its limits over random paths.
 #include "../src/trajectory.h"
+#include "test_paths.h"
 
 #include <gtest/gtest.h>
 
@@ -9,13 +10,8 @@
 namespace mavex::multirotor {
 namespace {
 
-const DynamicLimits kLimits{1.5, 0.75, 2.0, 4.0, 1.5, 0.05};
-
-Path Through(std::initializer_list<Pose> poses) {
-  Path path;
-  path.waypoints_W = poses;
-  return path;
-}
+using testing::kLimits;
+using testing::Through;
 
 TEST(SpeedRamp, MatchesTheJerkLimitedProfile) {
   // 0 -> 1.5 m/s: a_max^2 / j_max = 1 <= 1.5, so jerk 0.5 s, plateau 0.25 s, jerk 0.5 s.
