@@ -12,6 +12,7 @@ add_library(mavex_sim STATIC
   src/mission.cpp
   src/mission/frames_ahead.cpp
   src/mission/frontier_ledger.cpp
+  src/mission/frontier_reach.cpp
   src/mission/judge.cpp
   src/mission/run_files.cpp
   src/mission/watchdog.cpp
@@ -27,7 +28,7 @@ target_compile_definitions(mavex_sim PRIVATE MAVEX_SOURCE_WORLDS_DIR="${PROJECT_
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/configs/worlds/ DESTINATION ${CMAKE_INSTALL_DATADIR}/mavex/worlds)
 
 if(MAVEX_BUILD_TESTS)
-  add_executable(sim_tests tests/experiment_test.cpp tests/world_file_test.cpp tests/mesh_world_test.cpp tests/ground_truth_test.cpp tests/path_check_test.cpp tests/replay_test.cpp tests/mission_parts_test.cpp)
+  add_executable(sim_tests tests/experiment_test.cpp tests/world_file_test.cpp tests/mesh_world_test.cpp tests/ground_truth_test.cpp tests/path_check_test.cpp tests/frontier_reach_test.cpp tests/replay_test.cpp tests/mission_parts_test.cpp)
   target_link_libraries(sim_tests PRIVATE mavex_sim mavex_test_support GTest::gtest_main GTest::gmock)
   target_compile_definitions(sim_tests PRIVATE MAVEX_WORLDS_DIR="${PROJECT_SOURCE_DIR}/configs/worlds")
   gtest_discover_tests(sim_tests PROPERTIES LABELS unit)

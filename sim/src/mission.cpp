@@ -12,6 +12,7 @@
 #include "mavex/sim/mission/assembly.h"
 #include "mavex/sim/mission/frames_ahead.h"
 #include "mavex/sim/mission/frontier_ledger.h"
+#include "mavex/sim/mission/frontier_reach.h"
 #include "mavex/sim/mission/judge.h"
 #include "mavex/sim/mission/run_files.h"
 #include "mavex/sim/mission/watchdog.h"
@@ -69,7 +70,7 @@ class Mission {
     }
     judge_.Start(start.position_W);
     Capture(vehicle_.pose(), false);
-    if (config_.initial_turn && !Fly(TurnInPlace(), nullptr)) return;
+    if (config_.initial_turn && !Fly(TurnInPlace(vehicle_.pose()), nullptr)) return;
     while (termination_.empty()) Iterate();
     ahead_.Drop();  // waits for a frame still being rendered ahead
   }
@@ -84,7 +85,7 @@ class Mission {
         // Confirmed after one look around from where the vehicle stands.
         if (!looked_around_) {
           looked_around_ = true;
-          Fly(TurnInPlace(), nullptr);
+          Fly(TurnInPlace(vehicle_.pose()), nullptr);
           return;
         }
         End("no_frontiers", goal.message);
@@ -101,11 +102,12 @@ class Mission {
       case GoalResult::Status::kStopped:
         if (Interrupted()) return;  // the next call ends the run
         if (++failed_streak_ >= config_.stuck_after_failures) {
-          End("stuck",
-              std::to_string(failed_streak_) + " planning iterations in a row without a path: " + goal.message);
+          if (GiveUpOutOfReach()) return;  // the next selections see only the frontier within reach
+          End("stuck", std::to_string(failed_streak_) +
+                           " planning iterations in a row without a path: " + goal.message + reach_note_);
           return;
         }
-        if (failed_streak_ == 1) Fly(TurnInPlace(), nullptr);  // look around once before trying again
+        if (failed_streak_ == 1) Fly(TurnInPlace(vehicle_.pose()), nullptr);  // look around once before trying again
         return;
     }
   }
@@ -139,13 +141,6 @@ class Mission {
       End("time_limit", "mission.max_time_s reached");
     }
     return !termination_.empty();
-  }
-
-  Path TurnInPlace() const {
-    Path path;
-    const Pose p = vehicle_.pose();
-    for (int i = 0; i <= 3; ++i) path.waypoints_W.emplace_back(p.position_W, p.yaw_rad + i * 2.0 * M_PI / 3.0);
-    return path;
   }
 
   // The goal selector's answer, timed and recorded.
@@ -198,6 +193,18 @@ class Mission {
     files_.Progress(ProgressNow(), false);
   }
 
+  // Before a run is called stuck, the frontier blocks the vehicle cannot come near are given up;
+  // true when any were (the count of failures starts over).
+  bool GiveUpOutOfReach() {
+    if (config_.frontier_reach_m <= 0.0) return false;
+    const ReachVerdict verdict = GiveUpFrontierOutOfReach(
+        map_, ledger_, config_.min_frontier_voxels, vehicle_.pose().position_W, parts_.bounds_W,
+        ReachOptions{vehicle_.specs().PlanningRadiusM(map_.specs().resolution_m), config_.frontier_reach_m});
+    reach_ms_ += verdict.ms, reach_note_ = verdict.note, out_of_reach_ += verdict.given_up;
+    if (verdict.given_up > 0) failed_streak_ = 0;
+    return verdict.given_up > 0;
+  }
+
   // Renders ahead the frame of the pose and time (Now() then) of the vehicle's next step, if it flies on.
   void RenderAhead() {
     if (!ahead_.enabled()) return;
@@ -231,12 +238,8 @@ class Mission {
     // A path that starts where the vehicle's own sphere is not free leaves it (PathAheadBlocked).
     const std::optional<double> leaving = LeavingRadiusM(map_, vehicle_.pose().position_W, PathRadiusM(path));
     vehicle_.Follow(path);
-    // A path that fails this check as the selector gives it (its planner tested it otherwise: a
-    // lattice step it did not sweep, a start a step off its lattice point) is dropped after one
-    // step. When that step got the vehicle nowhere (a turn in place), the same path may come back
-    // the next frame, and so on (nbvp at 0.4 m, seed 8: a replan every frame for 435 s): such
-    // drops twice in a row for one block count against it (FrontierLedger::Stalled). A single one
-    // counts nothing (counting every drop fired 3-13 times a run in the seed-001 sweep).
+    // A path that fails this check as the selector gives it is dropped after one step; when that
+    // step got the vehicle nowhere, FrontierLedger::Stalled.
     const bool blocked_as_given = goal && RemainingPathBlocked(path, leaving);
     const std::uint64_t stalled_before = goal ? ledger_.TakeStalled() : 0;
     for (int steps = 1;; ++steps) {
@@ -288,7 +291,9 @@ class Mission {
   double render_ms_ = 0.0, integrate_ms_ = 0.0, judge_loop_ms_ = 0.0;  // the loop's (renders and waits included)
   std::int64_t frames_ = 0, steps_ = 0;
   std::vector<double> planning_ms_, path_planning_ms_;  // per iteration; path_planning_ms_: the path planner's part
-  int failed_streak_ = 0;
+  int failed_streak_ = 0, out_of_reach_ = 0;            // out_of_reach_: blocks given up by GiveUpOutOfReach
+  std::string reach_note_;
+  double reach_ms_ = 0.0;
   bool looked_around_ = false;  // since the last flight to a goal
   int replans_blocked_ = 0, replans_blocked_as_given_ = 0, replans_utility_ = 0;
   Clock::time_point wall_start_ = Clock::now();
@@ -352,6 +357,7 @@ Json Mission::Summary(bool read_map) const {
   s["false_occupied_voxels"] = wrong ? Json(wrong->false_occupied) : Json(nullptr);  // explorable, free, held occupied
   s["collision_events"] = clearance.events();
   s["blacklisted_blocks"] = ledger_.blacklist().size();
+  s["frontier_blocks_out_of_reach"] = out_of_reach_;
   s["frontier_blocks_left"] =
       read_map ? Json(UsableFrontierBlocks(map_, config_.min_frontier_voxels, ledger_.blacklist()).size())
                : Json(nullptr);
@@ -366,15 +372,9 @@ Json Mission::Summary(bool read_map) const {
                       {"render_ahead", ahead_.ms()},  // on a worker, beside the loop
                       {"judge_beside", std::max(0.0, judge_.wall_ms() - judge_loop_ms_)},  // faces, likewise
                       {"observable_faces", judge_.observable().ms},
+                      {"frontier_reach", reach_ms_},
                       {"replay", replay_ ? replay_->wall_ms() : 0.0}};
   return s;
-}
-
-// A run directory that holds a finished run is replaced only when asked (--force).
-void CheckReplaceable(const MissionOptions& options) {
-  if (options.replace_finished || !std::filesystem::exists(options.run_dir / "summary.json")) return;
-  throw ConfigError(options.run_dir.string() +
-                    " holds a finished run (summary.json); choose another --out, or pass --force to replace it");
 }
 
 }  // namespace
@@ -384,7 +384,7 @@ Json RunMission(const Experiment& experiment, const Registry& registry, const Mi
   if (!missing.empty())
     throw ConfigError(experiment.document.source().file.string() + ": a run needs the blocks " + JoinNames(missing));
   const RunDirLock lock(options.run_dir);
-  CheckReplaceable(options);
+  CheckReplaceable(options.run_dir, options.replace_finished);
   StderrLogger logger(LogLevel::kWarning);
   Watchdog watchdog(experiment.mission.plugin_timeout_s, options.interrupt);
   AssembledRun parts;

@@ -40,4 +40,10 @@ bool PathAheadBlocked(const Map& map, const Path& path, std::size_t next, const 
   return false;
 }
 
+Path TurnInPlace(const Pose& pose_W) {
+  Path path;
+  for (int i = 0; i <= 3; ++i) path.waypoints_W.emplace_back(pose_W.position_W, pose_W.yaw_rad + i * 2.0 * M_PI / 3.0);
+  return path;
+}
+
 }  // namespace mavex::sim

@@ -30,6 +30,12 @@ void FrontierLedger::Fail(std::uint64_t block, int count) {
   }
 }
 
+int FrontierLedger::GiveUp(const std::vector<std::uint64_t>& blocks) {
+  const std::size_t before = blacklist_.size();
+  for (const std::uint64_t block : blocks) Fail(block, blacklist_after_failures_);
+  return static_cast<int>(blacklist_.size() - before);
+}
+
 void FrontierLedger::Judge(const GoalResult& goal) {
   for (const GoalCandidate& c : goal.candidates) {
     if (c.CountsAgainstBlock()) Fail(c.block);

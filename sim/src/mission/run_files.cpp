@@ -118,6 +118,12 @@ void RunFiles::Progress(const ProgressRow& row, bool final) {
   std::fflush(stderr);
 }
 
+void CheckReplaceable(const std::filesystem::path& run_dir, bool replace_finished) {
+  if (replace_finished || !std::filesystem::exists(run_dir / "summary.json")) return;
+  throw ConfigError(run_dir.string() +
+                    " holds a finished run (summary.json); choose another --out, or pass --force to replace it");
+}
+
 nlohmann::ordered_json Stats(std::vector<double> values) {
   using Json = nlohmann::ordered_json;
   if (values.empty()) return Json{{"mean", nullptr}, {"median", nullptr}, {"p95", nullptr}, {"max", nullptr}};

@@ -97,6 +97,7 @@ struct MissionConfig {
   int min_frontier_voxels = 4;
   int blacklist_after_failures = 3;
   int stuck_after_failures = 10;
+  double frontier_reach_m = 1.5;
   double replan_utility_fraction = 0.5;
   std::optional<double> planning_budget_s;
   std::optional<double> plugin_timeout_s = 600.0;
@@ -123,6 +124,10 @@ struct MissionConfig {
     v("stuck_after_failures", stuck_after_failures,
       "consecutive planning iterations without a path before termination `stuck`")
         .AtLeast(1);
+    v("frontier_reach_m", frontier_reach_m,
+      "before a run ends `stuck`, the frontier blocks farther than this from every point the vehicle can fly to are "
+      "given up, m; with none left the run ends `no_frontiers` (0: off)")
+        .NonNegative();
     v("replan_utility_fraction", replan_utility_fraction,
       "replan when the goal's utility falls below this fraction of its value at selection (0: never)")
         .Within(0.0, 1.0);

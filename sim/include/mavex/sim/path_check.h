@@ -48,4 +48,7 @@ std::optional<double> LeavingRadiusM(const Map& map, const Eigen::Vector3d& p_W,
 
 double FreeRadiusM(const Map& map, const Eigen::Vector3d& p_W, double radius_m);
 
+/// A full turn in place at `pose_W`, in three 120 degree steps (the mission's look around).
+Path TurnInPlace(const Pose& pose_W);
+
 }  // namespace mavex::sim

@@ -24,6 +24,8 @@ class FrontierLedger {
   void Fail(std::uint64_t block, int count = 1);
   /// Each candidate the selector says counts against its block.
   void Judge(const GoalResult& goal);
+  /// Blacklists these blocks at once; how many were not blacklisted before.
+  int GiveUp(const std::vector<std::uint64_t>& blocks);
   /// The blacklist, sorted (for GoalRequest::blacklisted_blocks).
   const std::vector<std::uint64_t>& blacklist() const { return blacklist_; }
 
@@ -46,6 +48,11 @@ class FrontierLedger {
   std::uint64_t TakeStalled() { return std::exchange(stalled_block_, 0); }
   /// A goal path for `block` was dropped as given after a step that got the vehicle nowhere;
   /// `stalled_before` is what TakeStalled() gave at the flight's start. Twice in a row fails it.
+  /// Such a path failed the mission's check as the selector gave it (its planner tested it
+  /// otherwise: a lattice step it did not sweep, a start a step off its lattice point), and after
+  /// a step that went nowhere (a turn in place) the same path may come back the next frame, and so
+  /// on (nbvp at 0.4 m, seed 8: a replan every frame for 435 s). A single drop counts nothing
+  /// (counting every one fired 3-13 times a run in the seed-001 sweep).
   void Stalled(std::uint64_t block, std::uint64_t stalled_before);
 
  private:

@@ -84,6 +84,10 @@ class RunFiles {
   std::chrono::steady_clock::time_point last_progress_{};
 };
 
+/// Throws ConfigError when `run_dir` holds a finished run (its summary.json) and it may not be
+/// replaced (`mavex run --force`).
+void CheckReplaceable(const std::filesystem::path& run_dir, bool replace_finished);
+
 /// mean, median, p95 (nearest rank) and max of `values`; nulls when there are none.
 nlohmann::ordered_json Stats(std::vector<double> values);
 
