@@ -15,6 +15,7 @@ add_library(mavex_core SHARED
   src/interfaces.cpp
   src/postconditions.cpp
   src/registry.cpp
+  src/sphere_flood.cpp
   src/elf_check.cpp
   src/octomap_format.cpp
   src/parallel.cpp

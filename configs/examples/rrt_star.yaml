@@ -11,3 +11,4 @@ path_planner:
   simplify: true
   lattice_max_nodes: 100000
   pocket_max_nodes: 20000
+  reach_max_nodes: 2000000

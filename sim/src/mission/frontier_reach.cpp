@@ -6,22 +6,15 @@
 #include <limits>
 
 #include "mavex/core/goal_selector.h"
+#include "mavex/core/sphere_flood.h"
 
 namespace mavex::sim {
 namespace {
 
-// An integer box of grid points p(i) = origin + step * i, i in [lo, lo + size), indexed x fastest
-// (as Map::StatesInBox).
-class GridBox {
+// The voxels of an integer box, [lo, lo + size), indexed x fastest (as Map::StatesInBox).
+class VoxelBox {
  public:
-  GridBox(const Eigen::Vector3i& lo, const Eigen::Vector3i& size, const Eigen::Vector3d& origin_W, double step_m)
-      : lo_(lo), size_(size.cwiseMax(0)), origin_W_(origin_W), step_m_(step_m) {}
-  /// The grid points inside the box.
-  static GridBox Within(const Aabb& box_W, const Eigen::Vector3d& origin_W, double step_m) {
-    const Eigen::Vector3i lo = ((box_W.min_W - origin_W) / step_m).array().ceil().cast<int>();
-    const Eigen::Vector3i hi = ((box_W.max_W - origin_W) / step_m).array().floor().cast<int>();
-    return GridBox(lo, hi - lo + Eigen::Vector3i::Ones(), origin_W, step_m);
-  }
+  VoxelBox(const Eigen::Vector3i& lo, const Eigen::Vector3i& size) : lo_(lo), size_(size.cwiseMax(0)) {}
   std::int64_t count() const { return std::int64_t{size_.x()} * size_.y() * size_.z(); }
   bool Inside(const Eigen::Vector3i& i) const {
     const Eigen::Vector3i d = i - lo_;
@@ -36,58 +29,38 @@ class GridBox {
     index /= size_.x();
     return lo_ + Eigen::Vector3i(x, static_cast<int>(index % size_.y()), static_cast<int>(index / size_.y()));
   }
-  Eigen::Vector3d Point(const Eigen::Vector3i& i) const { return origin_W_ + step_m_ * i.cast<double>(); }
   const Eigen::Vector3i& lo() const { return lo_; }
   const Eigen::Vector3i& size() const { return size_; }
 
  private:
   Eigen::Vector3i lo_, size_;
-  Eigen::Vector3d origin_W_;
-  double step_m_;
 };
 
-// Grids larger than this are not flooded (the answer is incomplete).
-constexpr std::int64_t kMaxGridPoints = std::int64_t{1} << 31;
+// Boxes of more voxels than this are not searched (the answer is incomplete).
+constexpr std::int64_t kMaxBoxVoxels = std::int64_t{1} << 31;
 
-// The flyable lattice points connected to the start's, by their lattice cells; empty when the
-// start has none or the flood ran out of checks (`complete` false).
-std::vector<Eigen::Vector3i> FlyablePoints(const Map& map, const Eigen::Vector3d& start_W, const Aabb& bounds_W,
+// The voxels of the flyable lattice points connected to those within radius_m of the start;
+// none when the flood is incomplete.
+std::vector<Eigen::Vector3i> FlyableVoxels(const Map& map, const Eigen::Vector3d& start_W, const Aabb& bounds_W,
                                            const ReachOptions& o, ReachResult& result) {
-  const double r = map.specs().resolution_m;
-  const double step = r / std::ceil(r / std::max(0.5 * o.radius_m, 0.5 * r) - 1e-9);
-  const GridBox lattice = GridBox::Within(bounds_W, Eigen::Vector3d::Constant(0.5 * r), step);
-  if (lattice.count() == 0 || lattice.count() > kMaxGridPoints) return {};
-  std::vector<bool> seen(static_cast<std::size_t>(lattice.count()), false);
-  std::vector<Eigen::Vector3i> reached;
-  std::int64_t checks = 0;
-  const auto visit = [&](const Eigen::Vector3i& i) {
-    if (!lattice.Inside(i)) return;
-    const std::size_t k = lattice.Index(i);
-    if (seen[k]) return;
-    seen[k] = true;
-    ++checks;
-    if (map.IsSphereFree(lattice.Point(i), o.radius_m, UnknownSpace::kBlocked)) reached.push_back(i);
-  };
-  // The points within radius_m of the start.
-  const int n = static_cast<int>(std::ceil(o.radius_m / step));
-  const Eigen::Vector3i centre = ((start_W - Eigen::Vector3d::Constant(0.5 * r)) / step).array().round().cast<int>();
-  for (int x = -n; x <= n; ++x) {
-    for (int y = -n; y <= n; ++y) {
+  SphereFlood flood(map, bounds_W, o.radius_m);
+  std::vector<Eigen::Vector3i> seeds;
+  const int n = static_cast<int>(std::ceil(o.radius_m / flood.step_m()));
+  const Eigen::Vector3i centre = flood.Nearest(start_W);
+  for (int x = -n; x <= n; ++x)
+    for (int y = -n; y <= n; ++y)
       for (int z = -n; z <= n; ++z) {
         const Eigen::Vector3i i = centre + Eigen::Vector3i(x, y, z);
-        if ((lattice.Point(i) - start_W).norm() <= o.radius_m) visit(i);
+        if ((flood.Point(i) - start_W).norm() <= o.radius_m) seeds.push_back(i);
       }
-    }
-  }
-  static const Eigen::Vector3i kSteps[6] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
-  for (std::size_t head = 0; head < reached.size(); ++head) {
-    if (checks > o.max_points) return {};
-    for (const Eigen::Vector3i& s : kSteps) visit(reached[head] + s);
-  }
-  result.complete = !reached.empty();
-  result.flyable_points = static_cast<std::int64_t>(reached.size());
-  for (Eigen::Vector3i& i : reached) i = (lattice.Point(i) / r).array().floor().cast<int>();  // its voxel
-  return reached;
+  if (!flood.Flood(seeds, o.max_points, StopCondition::Never())) return {};
+  result.complete = true;
+  result.flyable_points = static_cast<std::int64_t>(flood.reached().size());
+  const double r = map.specs().resolution_m;
+  std::vector<Eigen::Vector3i> voxels;
+  voxels.reserve(flood.reached().size());
+  for (const Eigen::Vector3i& i : flood.reached()) voxels.push_back((flood.Point(i) / r).array().floor().cast<int>());
+  return voxels;
 }
 
 }  // namespace
@@ -95,14 +68,14 @@ std::vector<Eigen::Vector3i> FlyablePoints(const Map& map, const Eigen::Vector3d
 ReachResult FrontierReach(const Map& map, const std::vector<const FrontierBlock*>& blocks,
                           const Eigen::Vector3d& start_W, const Aabb& bounds_W, const ReachOptions& options) {
   ReachResult result;
-  const std::vector<Eigen::Vector3i> flyable_voxels = FlyablePoints(map, start_W, bounds_W, options, result);
+  const std::vector<Eigen::Vector3i> flyable_voxels = FlyableVoxels(map, start_W, bounds_W, options, result);
   if (!result.complete) return result;
   // The voxels the bounds meet (voxel v is the cube [v r, (v + 1) r)) and their states.
   const double r = map.specs().resolution_m;
   const Eigen::Vector3i first = (bounds_W.min_W / r).array().floor().cast<int>();
   const Eigen::Vector3i last = (bounds_W.max_W / r).array().floor().cast<int>();
-  const GridBox grid(first, last - first + Eigen::Vector3i::Ones(), Eigen::Vector3d::Zero(), r);
-  if (grid.count() > kMaxGridPoints) {
+  const VoxelBox grid(first, last - first + Eigen::Vector3i::Ones());
+  if (grid.count() > kMaxBoxVoxels) {
     result.complete = false;
     return result;
   }

@@ -28,7 +28,7 @@ class SphereLattice {
   SphereLattice(const SphereCollision& collision, const Aabb& bounds_W, std::int64_t max_nodes)
       : collision_(collision),
         bounds_W_(bounds_W),
-        h_(collision.resolution_m() / std::ceil(collision.resolution_m() / collision.segment_step_m() - 1e-9)),
+        h_(SphereLatticeStepM(collision.resolution_m(), collision.radius_m())),
         origin_W_(Eigen::Vector3d::Constant(0.5 * collision.resolution_m())),  // a voxel centre
         max_nodes_(max_nodes) {
     free_.reserve(static_cast<std::size_t>(std::min<std::int64_t>(max_nodes, 1 << 16)));
@@ -150,8 +150,8 @@ bool SealedPockets::Holds(const SphereCollision& collision, const Aabb& bounds_W
          std::all_of(ends.begin(), ends.end(), [&](lattice::LatticeKey k) { return sealed_.count(k) > 0; });
 }
 
-bool SealedPockets::Seal(const SphereCollision& collision, const Aabb& bounds_W, const Eigen::Vector3d& goal_W,
-                         std::int64_t max_nodes) {
+SealedPockets::Seal SealedPockets::Flood(const SphereCollision& collision, const Aabb& bounds_W,
+                                         const Eigen::Vector3d& goal_W, std::int64_t max_nodes) {
   using lattice::LatticeKey;
   SphereLattice grid(collision, bounds_W, max_nodes);
   std::unordered_set<LatticeKey> start_corners;
@@ -161,14 +161,39 @@ bool SealedPockets::Seal(const SphereCollision& collision, const Aabb& bounds_W,
   while (!open.empty()) {
     const LatticeKey key = open.back();
     open.pop_back();
-    if (start_corners.count(key)) return false;
+    if (start_corners.count(key)) return Seal::kMeetsStart;
     grid.Neighbours(key, [&](LatticeKey next, double) {
       if (pocket.insert(next).second) open.push_back(next);
     });
-    if (grid.out_of_nodes()) return false;
+    if (grid.out_of_nodes()) return Seal::kTooLarge;
   }
   sealed_.insert(pocket.begin(), pocket.end());
-  return true;
+  return Seal::kSealed;
+}
+
+void ReachableLattice::Keep(std::uint64_t map_revision, const Eigen::Vector3d& start_W) {
+  if (revision_ == map_revision && start_W_ == start_W) return;
+  revision_ = map_revision;
+  start_W_ = start_W;
+  flood_.reset();
+}
+
+void ReachableLattice::Flood(const Map& map, const SphereCollision& collision, const Aabb& bounds_W,
+                             std::int64_t max_nodes, const StopCondition& stop) {
+  SphereLattice grid(collision, bounds_W, 8);
+  std::vector<Eigen::Vector3i> seeds;
+  for (const lattice::LatticeKey k : EndPoints(grid, collision, start_W_)) seeds.push_back(lattice::KeyIndex(k));
+  flood_.emplace(map, bounds_W, collision.radius_m(), collision.unknown());
+  flood_->Flood(seeds, max_nodes, stop);
+}
+
+bool ReachableLattice::Excludes(const SphereCollision& collision, const Aabb& bounds_W,
+                                const Eigen::Vector3d& goal_W) const {
+  if (!flood_ || !flood_->complete()) return false;
+  SphereLattice grid(collision, bounds_W, 8);
+  const std::vector<lattice::LatticeKey> ends = EndPoints(grid, collision, goal_W);
+  return !ends.empty() && std::none_of(ends.begin(), ends.end(),
+                                       [&](lattice::LatticeKey k) { return flood_->Reached(lattice::KeyIndex(k)); });
 }
 
 }  // namespace mavex::rrt_star

@@ -8,6 +8,8 @@
 #include <unordered_set>
 #include <vector>
 
+#include "mavex/core/map.h"
+#include "mavex/core/sphere_flood.h"
 #include "mavex/core/stop_condition.h"
 #include "mavex/core/types.h"
 
@@ -53,17 +55,47 @@ class SealedPockets {
   /// Whether every lattice point a path to `goal_W` could end at (the free corners of its cell in
   /// free sight of it) lies in a known pocket.
   bool Holds(const SphereCollision& collision, const Aabb& bounds_W, const Eigen::Vector3d& goal_W) const;
+  enum class Seal { kSealed, kMeetsStart, kTooLarge };
   /// Floods the lattice from the goal's end points: when fewer than `max_nodes` points connect to
-  /// them and none is a corner of the start's cell, they are remembered as a pocket and the
-  /// result is true; false when the start was met or the budget ran out (a path may exist).
-  bool Seal(const SphereCollision& collision, const Aabb& bounds_W, const Eigen::Vector3d& goal_W,
-            std::int64_t max_nodes);
+  /// them and none is a corner of the start's cell, they are remembered as a pocket (kSealed);
+  /// kMeetsStart when the start was met, kTooLarge when the budget ran out (a path may exist).
+  Seal Flood(const SphereCollision& collision, const Aabb& bounds_W, const Eigen::Vector3d& goal_W,
+             std::int64_t max_nodes);
   std::size_t points() const { return sealed_.size(); }
 
  private:
   std::optional<std::uint64_t> revision_;
   Eigen::Vector3d start_W_ = Eigen::Vector3d::Zero();
   std::unordered_set<std::uint64_t> sealed_;  // lattice keys
+};
+
+/// The lattice points one start reaches on one revision of the map: a mavex::SphereFlood (the
+/// same lattice) from the free corners of the start's cell in free sight of it, as the lattice
+/// search joins a start. Once the flood has met every point the start reaches, a goal none of
+/// whose end points (the free corners of its cell in free sight) it met has no lattice path, nor
+/// any path but through an opening narrower than the lattice resolves: it is answered without a
+/// tree or a lattice search, and so is every later such goal on this map from this start (a
+/// selection's candidates). Made when SealedPockets runs out of its budget: the space behind a
+/// window or a door too narrow for the vehicle is larger than a pocket, and each goal there cost
+/// a tree, a pocket flood and a lattice search to their limits (office_larics: 2-7 s selections).
+class ReachableLattice {
+ public:
+  /// Forgets the flood unless it was made for this map revision and start.
+  void Keep(std::uint64_t map_revision, const Eigen::Vector3d& start_W);
+  /// Whether a flood was made for this revision and start (complete or not).
+  bool flooded() const { return flood_.has_value(); }
+  /// Floods with at most max_nodes sphere checks (`stop`: its deadline and cancel flag).
+  void Flood(const Map& map, const SphereCollision& collision, const Aabb& bounds_W, std::int64_t max_nodes,
+             const StopCondition& stop);
+  /// Whether the flood is complete and met none of the goal's end points (and it has some).
+  bool Excludes(const SphereCollision& collision, const Aabb& bounds_W, const Eigen::Vector3d& goal_W) const;
+  /// Lattice points the flood reached (0: none made).
+  std::size_t points() const { return flood_ ? flood_->reached().size() : 0; }
+
+ private:
+  std::optional<std::uint64_t> revision_;
+  Eigen::Vector3d start_W_ = Eigen::Vector3d::Zero();
+  std::optional<SphereFlood> flood_;
 };
 
 }  // namespace mavex::rrt_star

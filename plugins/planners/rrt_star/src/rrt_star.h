@@ -27,6 +27,7 @@ struct RrtStarConfig {
   bool simplify = true;
   std::int64_t lattice_max_nodes = 100000;
   std::int64_t pocket_max_nodes = 20000;
+  std::int64_t reach_max_nodes = 2000000;
 
   template <class V>
   void Visit(V& v) {
@@ -49,6 +50,10 @@ struct RrtStarConfig {
       "before that search, a flood from the goal checks this many points at most for a pocket sealed off from the "
       "start (0: none)")
         .NonNegative();
+    v("reach_max_nodes", reach_max_nodes,
+      "when that flood runs out, one from the start checks this many points at most for the space it reaches; goals "
+      "outside it, then and later on the same map, are no_path without a search (0: none)")
+        .NonNegative();
   }
 };
 
@@ -68,6 +73,7 @@ class SphereCollision {
   std::optional<Eigen::Vector3d> NearestFreePoint(const Eigen::Vector3d& p_W, double max_distance_m,
                                                   const Aabb& within_W) const;
   double radius_m() const { return radius_m_; }
+  UnknownSpace unknown() const { return unknown_; }
   /// The step between the spheres of a segment check, m.
   double segment_step_m() const { return spacing_m_; }
   double resolution_m() const { return map_.specs().resolution_m; }
@@ -117,6 +123,7 @@ class RrtStar {
   SphereCollision collision_;
   const Map& map_;
   SealedPockets pockets_;
+  ReachableLattice reach_;
   std::uint64_t seed_;
   std::uint64_t plans_ = 0;
 };

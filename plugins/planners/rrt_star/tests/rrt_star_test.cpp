@@ -167,8 +167,15 @@ TEST(RrtStar, ReportsBlockedStartsAndUnreachableGoals) {
   map->Fill(Aabb{{0.5, 0.5, 0.5}, {0.6, 0.6, 0.6}}, VoxelState::kFree);
   const RrtStarOutcome stopped = planner.Plan({2, 3, 1.5}, {8.75, 3, 1.75}, false, StopCondition::AfterIterations(10));
   EXPECT_EQ(stopped.status, Status::kStopped);
-  // A pocket larger than the flood's budget is left to the lattice search.
+  // A pocket larger than its flood's budget is left to the start's flood; with that out of its
+  // budget too, to the lattice search.
   config.pocket_max_nodes = 10;
+  RrtStar start_flood(*map, kBounds, 0.5, config, 5);
+  const RrtStarOutcome outside = start_flood.Plan({2, 3, 1.5}, {8.75, 3, 1.75}, false, StopCondition::Never());
+  EXPECT_EQ(outside.status, Status::kNoPath);
+  EXPECT_NE(outside.message.find("lattice points the start reaches"), std::string::npos) << outside.message;
+  EXPECT_EQ(outside.message.find("lattice search"), std::string::npos) << outside.message;
+  config.reach_max_nodes = 10;
   RrtStar small_flood(*map, kBounds, 0.5, config, 5);
   const RrtStarOutcome searched = small_flood.Plan({2, 3, 1.5}, {8.75, 3, 1.75}, false, StopCondition::Never());
   EXPECT_EQ(searched.status, Status::kNoPath);
@@ -272,6 +279,38 @@ TEST(LatticeSearch, GivesUpOnASealedPocketWithinItsBudget) {
   const LatticeOutcome a = LatticeSearch(collision, kRock, start, goal, 1000000, StopCondition::Never());
   ASSERT_FALSE(a.points_W.empty());
   EXPECT_EQ(a.points_W, LatticeSearch(collision, kRock, start, goal, 1000000, StopCondition::Never()).points_W);
+}
+
+// The start's flood and the lattice search walk one lattice: a goal the flood excludes has no
+// lattice path, and one it does not exclude has one (the duct at 0.2 m: free centres on its axis).
+TEST(ReachableLattice, ExcludesExactlyTheGoalsTheLatticeSearchCannotReach) {
+  const auto map = NarrowL();
+  map->Fill(Aabb{{2.0, 3.0, 0.5}, {3.2, 3.95, 2.5}}, VoxelState::kFree);  // sealed from the duct
+  const SphereCollision collision(*map, 0.5, UnknownSpace::kBlocked);
+  const Eigen::Vector3d start(1.0, 1.5, 1.5);
+  ReachableLattice reach;
+  reach.Keep(map->revision(), start);
+  EXPECT_FALSE(reach.flooded());
+  reach.Flood(*map, collision, kRock, 1000000, StopCondition::Never());
+  ASSERT_TRUE(reach.flooded());
+  EXPECT_GT(reach.points(), 25u);  // along both arms of the L
+  int excluded = 0, reached = 0;
+  for (const Eigen::Vector3d& goal :
+       {Eigen::Vector3d(2.6, 3.5, 1.5), Eigen::Vector3d(2.5, 3.5, 1.1), Eigen::Vector3d(4.5, 3.3, 1.5),
+        Eigen::Vector3d(3.0, 1.5, 1.5), Eigen::Vector3d(4.5, 2.6, 1.5)}) {
+    ASSERT_TRUE(collision.IsPointFree(goal) && JoinsLattice(collision, kRock, goal)) << goal.transpose();
+    const bool found = !LatticeSearch(collision, kRock, start, goal, 1000000, StopCondition::Never()).points_W.empty();
+    EXPECT_EQ(reach.Excludes(collision, kRock, goal), !found) << goal.transpose();
+    (found ? reached : excluded) += 1;
+  }
+  EXPECT_EQ(excluded, 2);
+  EXPECT_EQ(reached, 3);
+  // Another start, or the map changed: the flood is forgotten.
+  reach.Keep(map->revision(), Eigen::Vector3d(1.2, 1.5, 1.5));
+  EXPECT_FALSE(reach.flooded());
+  // Out of budget: it proves nothing.
+  reach.Flood(*map, collision, kRock, 20, StopCondition::Never());
+  EXPECT_FALSE(reach.Excludes(collision, kRock, Eigen::Vector3d(2.6, 3.5, 1.5)));
 }
 
 }  // namespace

@@ -32,15 +32,13 @@ struct ReachResult {
 };
 
 /// Floods from `start_W` the lattice of sphere centres within `bounds_W` whose sphere of
-/// radius_m is free (unknown blocked): voxel centres and every h between them, h = r / ceil(2 r /
-/// radius_m) (r the voxel size), so that a step between 6-neighbours is free when both of its
-/// spheres are, as the planners' lattices. It starts from the lattice points within radius_m of
-/// the start whose sphere is free (a vehicle too close to a wall moves less than its radius to
-/// leave, as the planners' escapes do); none: incomplete. Then the voxels within reach_m of a
-/// point reached, counted in steps to any of the 26 neighbours through voxels not occupied (no
-/// farther than reach_m along a straight line, at most sqrt(3) x reach_m: the test leans to
-/// `within_reach`, so a planner failure is not passed off as an end of the frontier). A block is
-/// within reach when one of its frontier voxels in the bounds is among them.
+/// radius_m is free (unknown blocked; mavex::SphereFlood, the planners' lattice), from the
+/// lattice points within radius_m of the start (a vehicle too close to a wall moves less than its
+/// radius to leave, as the planners' escapes do; none free: incomplete). Then the voxels within
+/// reach_m of a point reached, counted in steps to any of the 26 neighbours through voxels not
+/// occupied (no farther than reach_m along a straight line, at most sqrt(3) x reach_m: the test
+/// leans to `within_reach`, so a planner failure is not passed off as an end of the frontier). A
+/// block is within reach when one of its frontier voxels in the bounds is among them.
 ReachResult FrontierReach(const Map& map, const std::vector<const FrontierBlock*>& blocks,
                           const Eigen::Vector3d& start_W, const Aabb& bounds_W, const ReachOptions& options);
 

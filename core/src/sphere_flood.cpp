@@ -1,0 +1,82 @@
+#include "mavex/core/sphere_flood.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace mavex {
+namespace {
+
+// Boxes with more lattice points than this are not flooded (the flood is incomplete).
+constexpr std::int64_t kMaxBoxPoints = std::int64_t{1} << 32;
+
+}  // namespace
+
+double SphereLatticeStepM(double resolution_m, double radius_m) {
+  const double segment_step = std::max(0.5 * radius_m, 0.5 * resolution_m);
+  return resolution_m / std::ceil(resolution_m / segment_step - 1e-9);
+}
+
+SphereFlood::SphereFlood(const Map& map, const Aabb& bounds_W, double radius_m, UnknownSpace unknown)
+    : map_(map),
+      radius_m_(radius_m),
+      unknown_(unknown),
+      step_m_(SphereLatticeStepM(map.specs().resolution_m, radius_m)),
+      origin_W_(Eigen::Vector3d::Constant(0.5 * map.specs().resolution_m)) {
+  if (!bounds_W.IsValid()) return;
+  lo_ = ((bounds_W.min_W - origin_W_) / step_m_).array().ceil().cast<int>();
+  const Eigen::Vector3i hi = ((bounds_W.max_W - origin_W_) / step_m_).array().floor().cast<int>();
+  size_ = (hi - lo_ + Eigen::Vector3i::Ones()).cwiseMax(0);
+}
+
+Eigen::Vector3i SphereFlood::Nearest(const Eigen::Vector3d& p_W) const {
+  return ((p_W - origin_W_) / step_m_).array().round().cast<int>();
+}
+
+bool SphereFlood::InBox(const Eigen::Vector3i& i) const {
+  const Eigen::Vector3i d = i - lo_;
+  return (d.array() >= 0).all() && (d.array() < size_.array()).all();
+}
+
+std::size_t SphereFlood::Index(const Eigen::Vector3i& i) const {
+  const Eigen::Vector3i d = i - lo_;
+  return static_cast<std::size_t>((std::int64_t{d.z()} * size_.y() + d.y()) * size_.x() + d.x());
+}
+
+bool SphereFlood::Reached(const Eigen::Vector3i& i) const {
+  return InBox(i) && !reached_bits_.empty() && reached_bits_[Index(i)];
+}
+
+bool SphereFlood::Flood(const std::vector<Eigen::Vector3i>& seeds, std::int64_t max_checks, const StopCondition& stop) {
+  complete_ = false;
+  const std::int64_t points = std::int64_t{size_.x()} * size_.y() * size_.z();
+  if (points == 0 || points > kMaxBoxPoints) return false;
+  seen_.assign(static_cast<std::size_t>(points), false);
+  reached_bits_.assign(static_cast<std::size_t>(points), false);
+  reached_.clear();
+  checks_ = 0;
+  bool out_of_checks = false;
+  const auto visit = [&](const Eigen::Vector3i& i) {
+    if (!InBox(i)) return;
+    const std::size_t k = Index(i);
+    if (seen_[k]) return;
+    if (checks_ >= max_checks) {
+      out_of_checks = true;
+      return;
+    }
+    seen_[k] = true;
+    ++checks_;
+    if (!map_.IsSphereFree(Point(i), radius_m_, unknown_)) return;
+    reached_bits_[k] = true;
+    reached_.push_back(i);
+  };
+  for (const Eigen::Vector3i& s : seeds) visit(s);
+  static const Eigen::Vector3i kSteps[6] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+  for (std::size_t head = 0; head < reached_.size() && !out_of_checks; ++head) {
+    if ((head & 4095) == 0 && stop.ShouldStop(0)) return false;
+    for (const Eigen::Vector3i& s : kSteps) visit(reached_[head] + s);
+  }
+  complete_ = !out_of_checks && !reached_.empty();
+  return complete_;
+}
+
+}  // namespace mavex
