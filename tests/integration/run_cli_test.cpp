@@ -329,6 +329,35 @@ TEST(CliRun, APathBlockedAsGivenCountsAgainstItsBlock) {
   EXPECT_EQ(s["collisions"], 0);
 }
 
+// A selector that finds no path: before the mission calls the run stuck it gives up the frontier
+// the vehicle cannot come near (all of it, with a reach too short to come near any), and a run with
+// nothing left to give up is stuck, saying how much frontier lies within reach.
+TEST(CliRun, ARunWithoutPathsEndsStuckOnlyWhileFrontierLiesWithinReach) {
+  const std::string probes = std::string(MAVEX_PROBE_DIR) + "/probe_failing_selector";
+  const std::string run = "run " + kSmallRun + " --set plugin_paths=[" + probes +
+                          "] --set goal_selector.type=probe_pathless_selector --out ";
+  const fs::path within = FreshDir("pathless_within");
+  ASSERT_EQ(Mavex(run + within.string()).code, 0);
+  const nlohmann::json stuck = ReadJson(within / "summary.json");
+  EXPECT_EQ(stuck["termination"], "stuck") << stuck.dump();
+  EXPECT_THAT(stuck["termination_detail"].get<std::string>(), HasSubstr("frontier blocks lie within 1.5"));
+  EXPECT_EQ(stuck["frontier_blocks_out_of_reach"], 0);
+  EXPECT_EQ(stuck["planning_iterations"], 10);
+
+  const fs::path beyond = FreshDir("pathless_beyond");
+  ASSERT_EQ(Mavex(run + beyond.string() + " --set mission.frontier_reach_m=0.01").code, 0);
+  const nlohmann::json ended = ReadJson(beyond / "summary.json");
+  EXPECT_EQ(ended["termination"], "no_frontiers") << ended.dump();
+  EXPECT_GT(ended["frontier_blocks_out_of_reach"].get<int>(), 0);
+  EXPECT_EQ(ended["frontier_blocks_out_of_reach"], ended["blacklisted_blocks"]);
+
+  const fs::path off = FreshDir("pathless_off");
+  ASSERT_EQ(Mavex(run + off.string() + " --set mission.frontier_reach_m=0").code, 0);
+  const nlohmann::json plain = ReadJson(off / "summary.json");
+  EXPECT_EQ(plain["termination"], "stuck");
+  EXPECT_THAT(plain["termination_detail"].get<std::string>(), ::testing::Not(HasSubstr("within")));
+}
+
 // Ctrl-C, and a closed terminal or ssh session, once the flight has begun (its tenth frame is
 // written: a sanitizer build takes a while to get there).
 TEST(CliRun, AnInterruptedRunSaysSoInItsSummary) {

@@ -5,7 +5,9 @@
 // occupied there — to check the mission gives up a block whose path it must drop every time.
 // And one that misbehaves at its `at`-th selection: it hangs there, deaf to its stop condition
 // (`hang`), or gives a path with a NaN waypoint (`nan_path`) — to check the watchdog and the
-// interface's post-conditions.
+// interface's post-conditions. And one that never finds a path (`probe_pathless_selector`): every
+// usable frontier block a candidate without one, until none is left — to check what the mission
+// makes of a run that cannot go on.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -127,6 +129,34 @@ class BlockedPathSelector final : public mavex::GoalSelector {
   const mavex::Map& map_;
 };
 
+struct PathlessConfig {
+  template <class V>
+  void Visit(V&) {}
+};
+
+class PathlessSelector final : public mavex::GoalSelector {
+ public:
+  PathlessSelector(const PathlessConfig&, const mavex::Context& context) : map_(context.map()) {}
+
+ private:
+  mavex::GoalResult DoSelect(const mavex::GoalRequest& request, const mavex::StopCondition&) override {
+    mavex::GoalResult result;
+    result.status = mavex::GoalResult::Status::kExhausted;
+    result.message = "every frontier block given up";
+    for (const mavex::FrontierBlock* block : mavex::UsableFrontierBlocks(map_, request)) {
+      mavex::GoalCandidate c;
+      c.block = block->morton;
+      c.plan_status = mavex::PlanResult::Status::kNoPath;
+      c.counts_against_block = false;  // the probe's failure, not the block's
+      result.candidates.push_back(c);
+      result.status = mavex::GoalResult::Status::kNoReachable;
+      result.message = "the probe finds no path";
+    }
+    return result;
+  }
+  const mavex::Map& map_;
+};
+
 void Register(mavex::Registrar& registrar) {
   registrar.AddGoalSelector<FailingSelector, FailingConfig>("probe_failing_selector", "throws at a given selection");
   registrar.AddGoalSelector<FailingSelector, FailingConfig>("probe/failing", "the same under a vendor/name");
@@ -134,6 +164,7 @@ void Register(mavex::Registrar& registrar) {
                                                                 "paths blocked as given");
   registrar.AddGoalSelector<MisbehavingSelector, MisbehavingConfig>("probe_misbehaving_selector",
                                                                     "hangs or gives a NaN path");
+  registrar.AddGoalSelector<PathlessSelector, PathlessConfig>("probe_pathless_selector", "never finds a path");
 }
 
 }  // namespace probe
