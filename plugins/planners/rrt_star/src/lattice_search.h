@@ -72,12 +72,12 @@ class SealedPockets {
 /// The lattice points one start reaches on one revision of the map: a mavex::SphereFlood (the
 /// same lattice) from the free corners of the start's cell in free sight of it, as the lattice
 /// search joins a start. Once the flood has met every point the start reaches, a goal none of
-/// whose end points (the free corners of its cell in free sight) it met has no lattice path, nor
-/// any path but through an opening narrower than the lattice resolves: it is answered without a
-/// tree or a lattice search, and so is every later such goal on this map from this start (a
-/// selection's candidates). Made when SealedPockets runs out of its budget: the space behind a
-/// window or a door too narrow for the vehicle is larger than a pocket, and each goal there cost
-/// a tree, a pocket flood and a lattice search to their limits (office_larics: 2-7 s selections).
+/// whose end points (the free corners of its cell in free sight) it met has no lattice path: the
+/// lattice search, which would search to its limit and fail, is left out, for every such goal
+/// on this map from this start (a selection's candidates). Made for a goal whose pocket is too
+/// large for SealedPockets: the space behind a window or a door too narrow for the vehicle
+/// (office_larics' rooms), where each goal cost a pocket flood and a lattice search to their
+/// limits after its tree.
 class ReachableLattice {
  public:
   /// Forgets the flood unless it was made for this map revision and start.

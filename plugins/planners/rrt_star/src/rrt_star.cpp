@@ -251,25 +251,24 @@ RrtStarOutcome RrtStar::Plan(const Eigen::Vector3d& start_W, const Eigen::Vector
     }
     to = *safe;
   }
-  // A goal known to be cut off from this start on this map (in a sealed pocket, or outside the
-  // start's flood) has no tree search: the tree would fail too (but through an opening narrower
-  // than the lattice resolves).
+  // A goal in a pocket already sealed off from this start on this map has no tree search: the
+  // tree would fail too (but through an opening narrower than the lattice resolves).
   pockets_.Keep(map_.revision(), from);
   reach_.Keep(map_.revision(), from);
-  bool sealed = (config_.pocket_max_nodes > 0 && pockets_.Holds(collision_, bounds_W_, to)) ||
-                reach_.Excludes(collision_, bounds_W_, to);
+  bool sealed = config_.pocket_max_nodes > 0 && pockets_.Holds(collision_, bounds_W_, to);
   RrtStarOutcome found = Search(from, to, !sealed, stop);
-  if (found.status == Status::kNoPath && !sealed) {
+  if (found.status == Status::kNoPath && !sealed && config_.pocket_max_nodes > 0) {
     const std::size_t before = pockets_.points();
-    const SealedPockets::Seal seal = config_.pocket_max_nodes > 0
-                                         ? pockets_.Flood(collision_, bounds_W_, to, config_.pocket_max_nodes)
-                                         : SealedPockets::Seal::kTooLarge;
-    if (seal == SealedPockets::Seal::kSealed) {
-      sealed = true;
+    const SealedPockets::Seal seal = pockets_.Flood(collision_, bounds_W_, to, config_.pocket_max_nodes);
+    sealed = seal == SealedPockets::Seal::kSealed;
+    if (sealed)
       found.message += "; the goal lies in a pocket of " + std::to_string(pockets_.points() - before) +
                        " lattice points sealed off from the start";
-    } else if (seal == SealedPockets::Seal::kTooLarge && config_.reach_max_nodes > 0 && !reach_.flooded()) {
-      reach_.Flood(map_, collision_, bounds_W_, config_.reach_max_nodes, stop);
+    // A pocket too large to seal: whether the start reaches the goal's lattice points decides,
+    // from one flood for every such goal from this start on this map (no lattice search where it
+    // would fail; the tree still tries each goal, as it may pass where the lattice does not).
+    if (seal == SealedPockets::Seal::kTooLarge && config_.reach_max_nodes > 0) {
+      if (!reach_.flooded()) reach_.Flood(map_, collision_, bounds_W_, config_.reach_max_nodes, stop);
       sealed = reach_.Excludes(collision_, bounds_W_, to);
       if (sealed)
         found.message +=
@@ -307,7 +306,7 @@ RrtStarOutcome RrtStar::Search(const Eigen::Vector3d& start_W, const Eigen::Vect
     return out;
   }
   if (!tree) {
-    out.message = "the goal is cut off from the start (a sealed pocket, or outside the lattice points it reaches)";
+    out.message = "the goal lies in a pocket sealed off from the start";
     return out;
   }
 

@@ -167,14 +167,21 @@ TEST(RrtStar, ReportsBlockedStartsAndUnreachableGoals) {
   map->Fill(Aabb{{0.5, 0.5, 0.5}, {0.6, 0.6, 0.6}}, VoxelState::kFree);
   const RrtStarOutcome stopped = planner.Plan({2, 3, 1.5}, {8.75, 3, 1.75}, false, StopCondition::AfterIterations(10));
   EXPECT_EQ(stopped.status, Status::kStopped);
-  // A pocket larger than its flood's budget is left to the start's flood; with that out of its
-  // budget too, to the lattice search.
+  // A pocket larger than its flood's budget is left to the start's flood (no lattice search where
+  // the start reaches none of the goal's lattice points); with that out of its budget too, to the
+  // lattice search.
   config.pocket_max_nodes = 10;
   RrtStar start_flood(*map, kBounds, 0.5, config, 5);
   const RrtStarOutcome outside = start_flood.Plan({2, 3, 1.5}, {8.75, 3, 1.75}, false, StopCondition::Never());
   EXPECT_EQ(outside.status, Status::kNoPath);
   EXPECT_NE(outside.message.find("lattice points the start reaches"), std::string::npos) << outside.message;
   EXPECT_EQ(outside.message.find("lattice search"), std::string::npos) << outside.message;
+  // Another goal there: the same flood answers, after a tree of its own (it may pass where the
+  // lattice does not).
+  const RrtStarOutcome again_outside = start_flood.Plan({2, 3, 1.5}, {8.8, 3.05, 1.75}, false, StopCondition::Never());
+  EXPECT_EQ(again_outside.status, Status::kNoPath);
+  EXPECT_EQ(again_outside.iterations, 300);
+  EXPECT_EQ(again_outside.message.find("lattice search"), std::string::npos) << again_outside.message;
   config.reach_max_nodes = 10;
   RrtStar small_flood(*map, kBounds, 0.5, config, 5);
   const RrtStarOutcome searched = small_flood.Plan({2, 3, 1.5}, {8.75, 3, 1.75}, false, StopCondition::Never());
