@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <optional>
 
 namespace mavex::nearest_frontier {
 
@@ -244,22 +243,12 @@ FrontierPath PathToNearestFrontier(const Map& map, const GoalRequest& request, c
   std::vector<Eigen::Vector3d> looks;
   for (const FrontierTarget& t : targets) looks.push_back(t.look_W);
   options.wanted = 1;
-  std::optional<Wavefront> wavefront;
-  std::size_t t = 0;
-  for (;;) {
-    wavefront.emplace(map, request.current_W.position_W, looks, options);
-    const auto& costs = wavefront->costs();
-    const auto best = std::min_element(costs.begin(), costs.end());
-    if (best != costs.end() && std::isfinite(*best)) {
-      t = static_cast<std::size_t>(best - costs.begin());
-      break;
-    }
-    // As SelectNearestFrontier: a coarser lattice than the voxels may miss a passage, once more at
-    // their spacing (nbvp's fallback ended office_larics seed 2 no_frontiers at 59.2 % explored).
-    if (!wavefront->exhausted() || options.step_m <= map.specs().resolution_m) return out;
-    options.step_m = map.specs().resolution_m;
-  }
-  const std::vector<Eigen::Vector3d> points = FlyablePath(map, *wavefront, t, options.radius_m);
+  const Wavefront wavefront(map, request.current_W.position_W, looks, options);
+  const auto& costs = wavefront.costs();
+  const auto best = std::min_element(costs.begin(), costs.end());
+  if (best == costs.end() || !std::isfinite(*best)) return out;
+  const std::size_t t = static_cast<std::size_t>(best - costs.begin());
+  const std::vector<Eigen::Vector3d> points = FlyablePath(map, wavefront, t, options.radius_m);
   if (points.size() < 2) return out;
   for (const Eigen::Vector3d& p : points) out.path_W.waypoints_W.emplace_back(p, request.current_W.yaw_rad);
   lattice::AssignTravelYaws(out.path_W, targets[t].look_W);

@@ -165,9 +165,7 @@ std::vector<Eigen::Vector3d> FlyablePath(const Map& map, const Wavefront& wavefr
 /// A path to the frontier target nearest along the wavefront (of those FrontierTargets offers,
 /// `per_block` a block, `skip` left out), with yaws facing its look point on arrival: what a
 /// selector without a path planner flies when its own search sees nothing (nbvp's global
-/// fallback). A wavefront at a lattice coarser than the voxels that searched all it could and
-/// reached no target runs again at the voxels' spacing. `block` 0 and an empty path when no target
-/// is reachable.
+/// fallback). `block` 0 and an empty path when no target is reachable.
 struct FrontierPath {
   Path path_W;
   std::uint64_t block = 0;

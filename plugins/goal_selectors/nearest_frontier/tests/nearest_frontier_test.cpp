@@ -352,20 +352,15 @@ TEST(SelectNearestFrontier, LooksFartherWhenEveryNearTargetWasSeenFromWhereTheVe
             GoalResult::Status::kExhausted);
 }
 
-// Two rooms joined by a corridor 6 voxels wide: a 0.3 m sphere passes only within 0.05 m of its
-// axis (x = 1.1), where no point of a 0.25 m lattice from x = 1.0 lies.
-std::unique_ptr<testing::GridMap> RoomsAndNarrowCorridor() {
+TEST(SelectNearestFrontier, SearchesAgainAtTheVoxelSpacingWhereTheLatticeMissesAPassage) {
+  // Two rooms joined by a corridor 6 voxels wide: a 0.3 m sphere passes only within 0.05 m of
+  // its axis (x = 1.1), where no point of a 0.25 m lattice from x = 1.0 lies.
   auto map = std::make_unique<testing::GridMap>(kBounds, 0.1);
   map->Fill(kBounds, VoxelState::kOccupied);
   map->Fill(Aabb{{0.3, 0.3, 0.3}, {3.0, 3.0, 2.9}}, VoxelState::kFree);
   map->Fill(Aabb{{0.8, 3.0, 0.3}, {1.4, 5.0, 2.9}}, VoxelState::kFree);
   map->Fill(Aabb{{0.3, 5.0, 0.3}, {3.0, 7.0, 2.9}}, VoxelState::kFree);
   map->Fill(Aabb{{1.0, 7.0, 1.4}, {1.2, 7.2, 1.6}}, VoxelState::kUnknown);  // the frontier, beyond
-  return map;
-}
-
-TEST(SelectNearestFrontier, SearchesAgainAtTheVoxelSpacingWhereTheLatticeMissesAPassage) {
-  const auto map = RoomsAndNarrowCorridor();
   const GoalRequest request = At({1.0, 1.5, 1.5});
   const SamplingRegion area{kBounds, 1.2, 2.0};
   WavefrontOptions options = Options(0.3, 3.0, 0);
@@ -406,20 +401,6 @@ TEST(PathToNearestFrontier, FliesKnownFreeSpaceAroundTheWallToAViewpointFacingTh
                                                   [](const Eigen::Vector3d&) { return true; });
   EXPECT_EQ(none.block, 0u);
   EXPECT_TRUE(none.path_W.waypoints_W.empty());
-}
-
-// nbvp's fallback: the same search again at the voxel spacing.
-TEST(PathToNearestFrontier, SearchesAgainAtTheVoxelSpacingWhereTheLatticeMissesAPassage) {
-  const auto map = RoomsAndNarrowCorridor();
-  const FrontierPath path =
-      PathToNearestFrontier(*map, At({1.0, 1.5, 1.5}), SamplingRegion{kBounds, 1.2, 2.0}, Options(0.3, 3.0, 0), 8);
-  ASSERT_NE(path.block, 0u);
-  EXPECT_GT(path.path_W.waypoints_W.back().position_W.y(), 3.0);  // in the corridor, or beyond it
-  for (std::size_t i = 0; i + 1 < path.path_W.size(); ++i) {
-    EXPECT_TRUE(map->IsSweptSphereFree(path.path_W.waypoints_W[i].position_W, path.path_W.waypoints_W[i + 1].position_W,
-                                       0.3, UnknownSpace::kBlocked))
-        << i;
-  }
 }
 
 }  // namespace
