@@ -43,7 +43,6 @@ class MAVEX_API SphereFlood {
   bool Reached(const Eigen::Vector3i& i) const;
   /// The points reached, in the order they were.
   const std::vector<Eigen::Vector3i>& reached() const { return reached_; }
-  std::int64_t checks() const { return checks_; }
 
  private:
   std::size_t Index(const Eigen::Vector3i& i) const;
