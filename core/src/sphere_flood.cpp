@@ -23,48 +23,38 @@ SphereFlood::SphereFlood(const Map& map, const Aabb& bounds_W, double radius_m, 
       step_m_(SphereLatticeStepM(map.specs().resolution_m, radius_m)),
       origin_W_(Eigen::Vector3d::Constant(0.5 * map.specs().resolution_m)) {
   if (!bounds_W.IsValid()) return;
-  lo_ = ((bounds_W.min_W - origin_W_) / step_m_).array().ceil().cast<int>();
+  box_.lo = ((bounds_W.min_W - origin_W_) / step_m_).array().ceil().cast<int>();
   const Eigen::Vector3i hi = ((bounds_W.max_W - origin_W_) / step_m_).array().floor().cast<int>();
-  size_ = (hi - lo_ + Eigen::Vector3i::Ones()).cwiseMax(0);
+  box_.size = (hi - box_.lo + Eigen::Vector3i::Ones()).cwiseMax(0);
 }
 
 Eigen::Vector3i SphereFlood::Nearest(const Eigen::Vector3d& p_W) const {
   return ((p_W - origin_W_) / step_m_).array().round().cast<int>();
 }
 
-bool SphereFlood::InBox(const Eigen::Vector3i& i) const {
-  const Eigen::Vector3i d = i - lo_;
-  return (d.array() >= 0).all() && (d.array() < size_.array()).all();
-}
-
-std::size_t SphereFlood::Index(const Eigen::Vector3i& i) const {
-  const Eigen::Vector3i d = i - lo_;
-  return static_cast<std::size_t>((std::int64_t{d.z()} * size_.y() + d.y()) * size_.x() + d.x());
-}
-
 bool SphereFlood::Reached(const Eigen::Vector3i& i) const {
-  return InBox(i) && !reached_bits_.empty() && reached_bits_[Index(i)];
+  return box_.Contains(i) && !reached_bits_.empty() && reached_bits_[box_.Index(i)];
 }
 
 bool SphereFlood::Flood(const std::vector<Eigen::Vector3i>& seeds, std::int64_t max_checks, const StopCondition& stop) {
   complete_ = false;
-  const std::int64_t points = std::int64_t{size_.x()} * size_.y() * size_.z();
+  const std::int64_t points = box_.count();
   if (points == 0 || points > kMaxBoxPoints) return false;
-  seen_.assign(static_cast<std::size_t>(points), false);
+  std::vector<bool> seen(static_cast<std::size_t>(points), false);
   reached_bits_.assign(static_cast<std::size_t>(points), false);
   reached_.clear();
-  checks_ = 0;
+  std::int64_t checks = 0;
   bool out_of_checks = false;
   const auto visit = [&](const Eigen::Vector3i& i) {
-    if (!InBox(i)) return;
-    const std::size_t k = Index(i);
-    if (seen_[k]) return;
-    if (checks_ >= max_checks) {
+    if (!box_.Contains(i)) return;
+    const std::size_t k = box_.Index(i);
+    if (seen[k]) return;
+    if (checks >= max_checks) {
       out_of_checks = true;
       return;
     }
-    seen_[k] = true;
-    ++checks_;
+    seen[k] = true;
+    ++checks;
     if (!map_.IsSphereFree(Point(i), radius_m_, unknown_)) return;
     reached_bits_[k] = true;
     reached_.push_back(i);

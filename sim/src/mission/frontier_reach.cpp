@@ -11,31 +11,6 @@
 namespace mavex::sim {
 namespace {
 
-// The voxels of an integer box, [lo, lo + size), indexed x fastest (as Map::StatesInBox).
-class VoxelBox {
- public:
-  VoxelBox(const Eigen::Vector3i& lo, const Eigen::Vector3i& size) : lo_(lo), size_(size.cwiseMax(0)) {}
-  std::int64_t count() const { return std::int64_t{size_.x()} * size_.y() * size_.z(); }
-  bool Inside(const Eigen::Vector3i& i) const {
-    const Eigen::Vector3i d = i - lo_;
-    return (d.array() >= 0).all() && (d.array() < size_.array()).all();
-  }
-  std::size_t Index(const Eigen::Vector3i& i) const {
-    const Eigen::Vector3i d = i - lo_;
-    return static_cast<std::size_t>((std::int64_t{d.z()} * size_.y() + d.y()) * size_.x() + d.x());
-  }
-  Eigen::Vector3i Cell(std::size_t index) const {
-    const int x = static_cast<int>(index % size_.x());
-    index /= size_.x();
-    return lo_ + Eigen::Vector3i(x, static_cast<int>(index % size_.y()), static_cast<int>(index / size_.y()));
-  }
-  const Eigen::Vector3i& lo() const { return lo_; }
-  const Eigen::Vector3i& size() const { return size_; }
-
- private:
-  Eigen::Vector3i lo_, size_;
-};
-
 // Boxes of more voxels than this are not searched (the answer is incomplete).
 constexpr std::int64_t kMaxBoxVoxels = std::int64_t{1} << 31;
 
@@ -74,32 +49,32 @@ ReachResult FrontierReach(const Map& map, const std::vector<const FrontierBlock*
   const double r = map.specs().resolution_m;
   const Eigen::Vector3i first = (bounds_W.min_W / r).array().floor().cast<int>();
   const Eigen::Vector3i last = (bounds_W.max_W / r).array().floor().cast<int>();
-  const VoxelBox grid(first, last - first + Eigen::Vector3i::Ones());
+  const IndexBox grid{first, last - first + Eigen::Vector3i::Ones()};
   if (grid.count() > kMaxBoxVoxels) {
     result.complete = false;
     return result;
   }
   std::vector<VoxelState> states(static_cast<std::size_t>(grid.count()));
-  map.StatesInBox(grid.lo(), grid.size(), states.data());
+  map.StatesInBox(grid.lo, grid.size, states.data());
   // Each voxel's steps from a flyable point (kFar: beyond reach).
   constexpr std::uint8_t kFar = std::numeric_limits<std::uint8_t>::max();
   const int max_steps = std::min<int>(kFar - 1, static_cast<int>(std::floor(options.reach_m / r + 1e-9)));
   std::vector<std::uint8_t> steps(states.size(), kFar);
   std::vector<std::size_t> layer;
   for (const Eigen::Vector3i& v : flyable_voxels) {
-    if (!grid.Inside(v)) continue;
+    if (!grid.Contains(v)) continue;
     const std::size_t k = grid.Index(v);
     if (steps[k] == kFar) steps[k] = 0, layer.push_back(k);
   }
   for (int d = 1; d <= max_steps && !layer.empty(); ++d) {
     std::vector<std::size_t> next;
     for (const std::size_t k : layer) {
-      const Eigen::Vector3i c = grid.Cell(k);
+      const Eigen::Vector3i c = grid.Point(k);
       for (int dx = -1; dx <= 1; ++dx)
         for (int dy = -1; dy <= 1; ++dy)
           for (int dz = -1; dz <= 1; ++dz) {
             const Eigen::Vector3i m = c + Eigen::Vector3i(dx, dy, dz);
-            if (!grid.Inside(m)) continue;
+            if (!grid.Contains(m)) continue;
             const std::size_t j = grid.Index(m);
             if (steps[j] != kFar || states[j] == VoxelState::kOccupied) continue;
             steps[j] = static_cast<std::uint8_t>(d);
@@ -112,7 +87,7 @@ ReachResult FrontierReach(const Map& map, const std::vector<const FrontierBlock*
     bool near = false;
     for (const Eigen::Vector3d& p : map.FrontierVoxels(*block)) {
       const Eigen::Vector3i v = (p / r).array().floor().cast<int>();
-      if (bounds_W.Contains(p) && grid.Inside(v) && steps[grid.Index(v)] != kFar) {
+      if (bounds_W.Contains(p) && grid.Contains(v) && steps[grid.Index(v)] != kFar) {
         near = true;
         break;
       }

@@ -19,10 +19,31 @@ namespace mavex {
 /// the voxel centres and every spacing between them: c + h i, c = (r/2, r/2, r/2).
 MAVEX_API double SphereLatticeStepM(double resolution_m, double radius_m);
 
+/// The integer points of a box, [lo, lo + size), indexed x fastest (as Map::StatesInBox): the
+/// flat arrays of a flood and of the mission's reach test.
+struct IndexBox {
+  Eigen::Vector3i lo = Eigen::Vector3i::Zero(), size = Eigen::Vector3i::Zero();
+
+  std::int64_t count() const { return std::int64_t{size.x()} * size.y() * size.z(); }
+  bool Contains(const Eigen::Vector3i& i) const {
+    const Eigen::Vector3i d = i - lo;
+    return (d.array() >= 0).all() && (d.array() < size.array()).all();
+  }
+  std::size_t Index(const Eigen::Vector3i& i) const {
+    const Eigen::Vector3i d = i - lo;
+    return static_cast<std::size_t>((std::int64_t{d.z()} * size.y() + d.y()) * size.x() + d.x());
+  }
+  Eigen::Vector3i Point(std::size_t index) const {
+    const int x = static_cast<int>(index % size.x());
+    index /= size.x();
+    return lo + Eigen::Vector3i(x, static_cast<int>(index % size.y()), static_cast<int>(index / size.y()));
+  }
+};
+
 /// The lattice points within a box that a flood through free spheres (radius_m; unknown space
 /// as `unknown` says, blocked by default) reaches from its seeds, 6-connected: one sphere check a point, kept in flat
-/// bit sets over the box (two bits a lattice point of the box). Not thread-safe; the map must not change while it is
-/// used.
+/// bit sets over the box (two bits a lattice point of the box while flooding, one after). Not thread-safe; the map must
+/// not change while it is used.
 class MAVEX_API SphereFlood {
  public:
   SphereFlood(const Map& map, const Aabb& bounds_W, double radius_m, UnknownSpace unknown = UnknownSpace::kBlocked);
@@ -31,7 +52,6 @@ class MAVEX_API SphereFlood {
   Eigen::Vector3d Point(const Eigen::Vector3i& i) const { return origin_W_ + step_m_ * i.cast<double>(); }
   /// The lattice index nearest to p (rounded).
   Eigen::Vector3i Nearest(const Eigen::Vector3d& p_W) const;
-  bool InBox(const Eigen::Vector3i& i) const;
 
   /// Floods from the seeds (each checked like any other point), with at most max_checks sphere
   /// checks in all; polls `stop` for its deadline and cancel flag. Returns complete().
@@ -45,17 +65,14 @@ class MAVEX_API SphereFlood {
   const std::vector<Eigen::Vector3i>& reached() const { return reached_; }
 
  private:
-  std::size_t Index(const Eigen::Vector3i& i) const;
-
   const Map& map_;
   double radius_m_;
   UnknownSpace unknown_;
   double step_m_;
   Eigen::Vector3d origin_W_;
-  Eigen::Vector3i lo_ = Eigen::Vector3i::Zero(), size_ = Eigen::Vector3i::Zero();
-  std::vector<bool> seen_, reached_bits_;
+  IndexBox box_;  // the lattice points inside the bounds
+  std::vector<bool> reached_bits_;
   std::vector<Eigen::Vector3i> reached_;
-  std::int64_t checks_ = 0;
   bool complete_ = false;
 };
 

@@ -52,7 +52,7 @@ struct RrtStarConfig {
         .NonNegative();
     v("reach_max_nodes", reach_max_nodes,
       "when that flood runs out, one from the start checks this many points at most for the space it reaches; goals "
-      "outside it, then and later on the same map, are no_path without a search (0: none)")
+      "outside it, then and later on the same map, get no lattice search (it would fail; 0: none)")
         .NonNegative();
   }
 };
