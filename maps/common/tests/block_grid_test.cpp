@@ -123,7 +123,7 @@ TEST(BlockGrid, ConservativeFreeSpaceKeepsAVoxelHoldingAWallsEndFromBeingCleared
       if (y_at_wall >= -0.05) frame.depth_m[static_cast<std::size_t>(v) * k.width_px + u] = 1.1f;
     }
   }
-  const Eigen::Vector3d holding_the_end(1.1, -0.1, 0.1), open(0.5, -0.5, 0.1), behind_the_wall(1.5, 0.3, 0.1);
+  const Eigen::Vector3d holding_the_end(1.1, -0.1, 0.1), open(0.7, -0.3, 0.1), behind_the_wall(1.5, 0.3, 0.1);
   OccupancyConfig config = Config(0.2);
   BlockGrid plain(config);
   plain.Integrate(frame);
@@ -136,6 +136,24 @@ TEST(BlockGrid, ConservativeFreeSpaceKeepsAVoxelHoldingAWallsEndFromBeingCleared
   EXPECT_EQ(conservative.State(conservative.VoxelOf({1.1, 0.1, 0.1})), VoxelState::kOccupied);  // the wall
   EXPECT_EQ(conservative.State(conservative.VoxelOf(behind_the_wall)), VoxelState::kUnknown);
   EXPECT_EQ(conservative.State(conservative.VoxelOf({3.0, -1.0, 0.1})), VoxelState::kFree);  // far past the end
+}
+
+// A voxel whose centre projects just outside the image (here 1.8 px past its right edge, within
+// half the voxel's image size) takes the border pixel's depth under the plain model. Part of it
+// was not seen, and a surface there (the mine's wall ends, met at the edge of the view) would be
+// cleared: conservative free space frees only a voxel whose footprint lies inside the image.
+TEST(BlockGrid, ConservativeFreeSpaceLeavesAVoxelAtTheImagesEdgeUnknown) {
+  const DepthFrame frame = FacingX({0.0, 0.05, 0.1}, 4.0f, 96, 72);
+  const Eigen::Vector3d at_the_edge(1.3, -1.3, 0.1), inside(1.3, -0.5, 0.1);
+  OccupancyConfig config = Config(0.2);
+  BlockGrid plain(config);
+  plain.Integrate(frame);
+  EXPECT_EQ(plain.State(plain.VoxelOf(at_the_edge)), VoxelState::kFree);
+  config.conservative_free_space = true;
+  BlockGrid conservative(config);
+  conservative.Integrate(frame);
+  EXPECT_EQ(conservative.State(conservative.VoxelOf(at_the_edge)), VoxelState::kUnknown);
+  EXPECT_EQ(conservative.State(conservative.VoxelOf(inside)), VoxelState::kFree);
 }
 
 TEST(BlockGrid, InvalidPixelsAreSkippedUnlessConfiguredToClear) {
