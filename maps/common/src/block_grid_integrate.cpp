@@ -173,15 +173,15 @@ IntegrationStats BlockGrid::Integrate(const DepthFrame& frame) {
                   const int vi = static_cast<int>(std::clamp(v, 0.0f, static_cast<float>(h - 1)));
                   const std::size_t i = static_cast<std::size_t>(vi) * w + static_cast<std::size_t>(ui);
                   const float d = frame.depth_m[i];
-                  // Conservative: a miss also needs every pixel of the voxel's footprint to see past
-                  // it, so the footprint must lie inside the image (what lies outside was not seen).
+                  // Conservative: a miss also needs the centre to project into the image (one just
+                  // outside takes the border pixel, which says nothing of the part not seen) and
+                  // every pixel of the footprint in the image to see past it.
                   const auto footprint_clear = [&] {
-                    if (!conservative) return true;
-                    const float u0 = std::floor(u - mu), v0 = std::floor(v - mv), u1 = std::floor(u + mu),
-                                v1 = std::floor(v + mv);
-                    return u0 >= 0.0f && v0 >= 0.0f && u1 < static_cast<float>(w) && v1 < static_cast<float>(h) &&
-                           p.z() < near_.Min(static_cast<int>(u0), static_cast<int>(v0), static_cast<int>(u1),
-                                             static_cast<int>(v1));
+                    return !conservative ||
+                           (u >= 0.0f && v >= 0.0f && u < static_cast<float>(w) && v < static_cast<float>(h) &&
+                            p.z() < near_.Min(static_cast<int>(std::floor(u - mu)), static_cast<int>(std::floor(v - mv)),
+                                              static_cast<int>(std::floor(u + mu)),
+                                              static_cast<int>(std::floor(v + mv))));
                   };
                   if (std::isfinite(d) && d > 0.0f) {
                     if (p.z() < d - band[i]) {

@@ -139,9 +139,9 @@ TEST(BlockGrid, ConservativeFreeSpaceKeepsAVoxelHoldingAWallsEndFromBeingCleared
 }
 
 // A voxel whose centre projects just outside the image (here 1.8 px past its right edge, within
-// half the voxel's image size) takes the border pixel's depth under the plain model. Part of it
+// half the voxel's image size) takes the border pixel's depth under the plain model. Most of it
 // was not seen, and a surface there (the mine's wall ends, met at the edge of the view) would be
-// cleared: conservative free space frees only a voxel whose footprint lies inside the image.
+// cleared: conservative free space frees only a voxel whose centre projects into the image.
 TEST(BlockGrid, ConservativeFreeSpaceLeavesAVoxelAtTheImagesEdgeUnknown) {
   const DepthFrame frame = FacingX({0.0, 0.05, 0.1}, 4.0f, 96, 72);
   const Eigen::Vector3d at_the_edge(1.3, -1.3, 0.1), inside(1.3, -0.5, 0.1);

@@ -104,9 +104,11 @@ class NbvpSelector final : public GoalSelector {
     const nearest_frontier::FrontierPath path = nearest_frontier::PathToNearestFrontier(
         map_, request, area_, options, nearest_frontier::NearestFrontierConfig{}.targets_per_block,
         [&](const Eigen::Vector3d& v) { return tried_.Contains(v); });
-    if (path.block == 0) {
+    if (path.block == 0) {  // frontier is left that no reachable viewpoint sees: not the end
       result.message +=
           "; no frontier target of " + std::to_string(path.targets) + " is reachable through known free space";
+      result.status = GoalResult::Status::kNoReachable;
+      result.candidates.insert(result.candidates.end(), path.unviewable.begin(), path.unviewable.end());
       return;
     }
     tried_.Went(path.path_W.waypoints_W.back(), path.voxel_W);

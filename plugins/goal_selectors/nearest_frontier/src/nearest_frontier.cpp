@@ -234,6 +234,20 @@ std::vector<Eigen::Vector3d> FlyablePath(const Map& map, const Wavefront& wavefr
       16, true);
 }
 
+std::vector<GoalCandidate> UnviewableBlocks(const Map& map, const GoalRequest& request) {
+  std::vector<GoalCandidate> candidates;
+  for (const FrontierBlock* block : UsableFrontierBlocks(map, request)) {
+    GoalCandidate c;
+    c.pose_W = Pose(block->centre_W, 0.0);
+    c.plan_status = PlanResult::Status::kGoalBlocked;
+    c.block = block->morton;
+    c.gain = block->frontier_voxels;
+    c.counts_against_block = true;
+    candidates.push_back(c);
+  }
+  return candidates;
+}
+
 FrontierPath PathToNearestFrontier(const Map& map, const GoalRequest& request, const SamplingRegion& area,
                                    WavefrontOptions options, int per_block,
                                    const std::function<bool(const Eigen::Vector3d& voxel_W)>& skip) {
@@ -246,7 +260,10 @@ FrontierPath PathToNearestFrontier(const Map& map, const GoalRequest& request, c
   const Wavefront wavefront(map, request.current_W.position_W, looks, options);
   const auto& costs = wavefront.costs();
   const auto best = std::min_element(costs.begin(), costs.end());
-  if (best == costs.end() || !std::isfinite(*best)) return out;
+  if (best == costs.end() || !std::isfinite(*best)) {
+    if (wavefront.exhausted()) out.unviewable = UnviewableBlocks(map, request);
+    return out;
+  }
   const std::size_t t = static_cast<std::size_t>(best - costs.begin());
   const std::vector<Eigen::Vector3d> points = FlyablePath(map, wavefront, t, options.radius_m);
   if (points.size() < 2) return out;
@@ -347,11 +364,12 @@ GoalResult SelectNearestFrontier(const Map& map, const GoalRequest& request, con
   while (true) {
     const std::vector<FrontierTarget> targets = FrontierTargets(
         map, request, area, config.targets_per_block, [&](const Eigen::Vector3d& v) { return tried.Contains(v); });
-    if (targets.empty()) {
-      GoalResult exhausted;
-      exhausted.status = GoalResult::Status::kExhausted;
-      exhausted.message = "no usable frontier";
-      return exhausted;
+    if (targets.empty()) {  // blocks may be left whose voxels were all tried or face no unknown in the bounds
+      GoalResult result;
+      result.candidates = UnviewableBlocks(map, request);
+      result.status = result.candidates.empty() ? GoalResult::Status::kExhausted : GoalResult::Status::kNoReachable;
+      result.message = result.candidates.empty() ? "no usable frontier" : "no frontier target left untried";
+      return result;
     }
     std::vector<Eigen::Vector3d> looks;
     for (const FrontierTarget& t : targets) looks.push_back(t.look_W);
@@ -366,8 +384,14 @@ GoalResult SelectNearestFrontier(const Map& map, const GoalRequest& request, con
     if (tried.size() > tried_before) continue;
     // A lattice coarser than the map's voxels can miss a passage a sphere only just fits (a 1.2 m
     // corridor at 0.1 m: centres within 0.05 m of its axis): once more at a voxel's spacing.
-    if (!wavefront.exhausted() || o.step_m <= map.specs().resolution_m) return result;
-    o.step_m = map.specs().resolution_m;
+    if (wavefront.exhausted() && o.step_m > map.specs().resolution_m) {
+      o.step_m = map.specs().resolution_m;
+      continue;
+    }
+    // Frontier is left, and no point the vehicle can reach sees it: not the end of exploration.
+    result.status = GoalResult::Status::kNoReachable;
+    if (wavefront.exhausted()) result.candidates = UnviewableBlocks(map, request);
+    return result;
   }
 }
 

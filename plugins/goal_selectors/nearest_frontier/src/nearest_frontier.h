@@ -162,15 +162,27 @@ class Wavefront {
 std::vector<Eigen::Vector3d> FlyablePath(const Map& map, const Wavefront& wavefront, std::size_t target,
                                          double radius_m);
 
+/// One candidate per usable frontier block (UsableFrontierBlocks, at the block's centre), status
+/// kGoalBlocked, counted against the block (GoalCandidate::counts_against_block): what a
+/// selector reports when a wavefront that searched all the space it can reach gave no target a
+/// viewpoint (the blocks without targets: their voxels were all tried). The mission gives those
+/// blocks up after mission.blacklist_after_failures such selections, and the selector says
+/// kExhausted only once none is left, as GoalSelector's contract asks, instead of ending the run
+/// `no_frontiers` while frontier remains (nbvp, office_larics, seed 2: at 59.2 % with 3,150
+/// blocks left).
+std::vector<GoalCandidate> UnviewableBlocks(const Map& map, const GoalRequest& request);
+
 /// A path to the frontier target nearest along the wavefront (of those FrontierTargets offers,
 /// `per_block` a block, `skip` left out), with yaws facing its look point on arrival: what a
 /// selector without a path planner flies when its own search sees nothing (nbvp's global
-/// fallback). `block` 0 and an empty path when no target is reachable.
+/// fallback). `block` 0 and an empty path when no target is reachable; then `unviewable` holds
+/// UnviewableBlocks if the wavefront searched everything it reaches.
 struct FrontierPath {
   Path path_W;
   std::uint64_t block = 0;
   Eigen::Vector3d voxel_W = Eigen::Vector3d::Zero();
   std::size_t targets = 0;  // offered to the wavefront
+  std::vector<GoalCandidate> unviewable;
 };
 FrontierPath PathToNearestFrontier(const Map& map, const GoalRequest& request, const SamplingRegion& area,
                                    WavefrontOptions options, int per_block,
@@ -184,8 +196,8 @@ FrontierPath PathToNearestFrontier(const Map& map, const GoalRequest& request, c
 /// target's lattice path into one. Utility is
 /// 1 / (1 + flight time in s). With `tried`, a target whose viewpoint the vehicle already stands
 /// at (facing its look point) is added to it and passed over, and the chosen one is recorded
-/// (Went). kExhausted when the wavefront reaches no target: what frontier is
-/// left cannot be reached through known free space.
+/// (Went). kExhausted when the wavefront reaches no target (SelectNearestFrontier turns that into
+/// kNoReachable with UnviewableBlocks: what frontier is left cannot be seen from known free space).
 GoalResult SelectNearest(const std::vector<FrontierTarget>& targets, const Wavefront& wavefront,
                          const GoalRequest& request, PathPlanner& planner, const Vehicle& vehicle, int max_plans,
                          const StopCondition& stop,
@@ -198,7 +210,9 @@ GoalResult SelectNearest(const std::vector<FrontierTarget>& targets, const Wavef
 /// runs again without them: what is left farther away still counts. A wavefront that reached no
 /// target and ran out of space runs again at the map's voxel spacing (a coarser lattice misses
 /// passages a sphere only just fits: office, 0.1 m, "none of the 755 frontier targets is
-/// reachable" at 95.0 % explored). kExhausted only when no target is left or none is reachable.
+/// reachable" at 95.0 % explored). kExhausted only when no target is left; when none is
+/// reachable, kNoReachable with UnviewableBlocks (every block counted against) if the wavefront
+/// searched all it reaches, else without candidates.
 GoalResult SelectNearestFrontier(const Map& map, const GoalRequest& request, const SamplingRegion& area,
                                  const NearestFrontierConfig& config, const WavefrontOptions& options,
                                  PathPlanner& planner, const Vehicle& vehicle, const StopCondition& stop,

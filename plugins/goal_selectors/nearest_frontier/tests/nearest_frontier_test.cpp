@@ -342,14 +342,52 @@ TEST(SelectNearestFrontier, LooksFartherWhenEveryNearTargetWasSeenFromWhereTheVe
   ASSERT_EQ(result.status, GoalResult::Status::kFound);
   EXPECT_LT(result.goal_W.position_W.x(), 3.5);
   EXPECT_EQ(tried.size(), 4u);
-  // With every pocket tried, nothing is left.
+  // With every pocket tried, no target is left, but frontier is: not the end (GoalSelector's
+  // contract), every usable block counted against, so the mission gives them up; then exhausted.
   tried.Add({0.35, 3.95, 1.45});
   tried.Add({0.35, 4.05, 1.45});
   tried.Add({0.35, 3.95, 1.55});
   tried.Add({0.35, 4.05, 1.55});
-  EXPECT_EQ(SelectNearestFrontier(*map, request, area, config, options, planner, vehicle, StopCondition::Never(), tried)
+  const GoalResult left =
+      SelectNearestFrontier(*map, request, area, config, options, planner, vehicle, StopCondition::Never(), tried);
+  EXPECT_EQ(left.status, GoalResult::Status::kNoReachable);
+  GoalRequest given_up = request;
+  for (const FrontierBlock* block : UsableFrontierBlocks(*map, request)) {
+    const auto counted = std::count_if(left.candidates.begin(), left.candidates.end(), [&](const GoalCandidate& c) {
+      return c.block == block->morton && c.CountsAgainstBlock();
+    });
+    EXPECT_EQ(counted, 1) << "block " << block->morton;
+    given_up.blacklisted_blocks.push_back(block->morton);
+  }
+  EXPECT_EQ(left.candidates.size(), given_up.blacklisted_blocks.size());
+  std::sort(given_up.blacklisted_blocks.begin(), given_up.blacklisted_blocks.end());
+  EXPECT_EQ(SelectNearestFrontier(*map, given_up, area, config, options, planner, vehicle, StopCondition::Never(), tried)
                 .status,
             GoalResult::Status::kExhausted);
+}
+
+TEST(SelectNearestFrontier, FrontierNoReachablePointSeesIsGivenUpNotCalledTheEnd) {
+  // The vehicle in a sealed pocket of the known half: the wavefront searches all it reaches and
+  // gives no target a viewpoint. Before, kExhausted: the run ended no_frontiers with frontier left.
+  auto map = HalfKnown();
+  map->Fill(Aabb{{1.5, 1.5, 1.0}, {2.5, 2.5, 2.0}}, VoxelState::kOccupied);
+  map->Fill(Aabb{{1.8, 1.8, 1.3}, {2.2, 2.2, 1.7}}, VoxelState::kFree);
+  const GoalRequest request = At({2.0, 2.0, 1.5});
+  const SamplingRegion area{kBounds, 1.2, 2.0};
+  ScriptedPlanner planner;
+  PointVehicle vehicle;
+  TriedVoxels tried(0.1);
+  const GoalResult result = SelectNearestFrontier(*map, request, area, NearestFrontierConfig{}, Options(0.3, 3.0, 0),
+                                                  planner, vehicle, StopCondition::Never(), tried);
+  EXPECT_EQ(result.status, GoalResult::Status::kNoReachable);
+  EXPECT_EQ(planner.calls, 0);
+  const std::vector<const FrontierBlock*> usable = UsableFrontierBlocks(*map, request);
+  ASSERT_FALSE(usable.empty());
+  ASSERT_EQ(result.candidates.size(), usable.size());
+  for (std::size_t i = 0; i < usable.size(); ++i) {
+    EXPECT_EQ(result.candidates[i].block, usable[i]->morton);
+    EXPECT_TRUE(result.candidates[i].CountsAgainstBlock());
+  }
 }
 
 TEST(SelectNearestFrontier, SearchesAgainAtTheVoxelSpacingWhereTheLatticeMissesAPassage) {
