@@ -179,9 +179,9 @@ IntegrationStats BlockGrid::Integrate(const DepthFrame& frame) {
                   const auto footprint_clear = [&] {
                     return !conservative ||
                            (u >= 0.0f && v >= 0.0f && u < static_cast<float>(w) && v < static_cast<float>(h) &&
-                            p.z() < near_.Min(static_cast<int>(std::floor(u - mu)), static_cast<int>(std::floor(v - mv)),
-                                              static_cast<int>(std::floor(u + mu)),
-                                              static_cast<int>(std::floor(v + mv))));
+                            p.z() <
+                                near_.Min(static_cast<int>(std::floor(u - mu)), static_cast<int>(std::floor(v - mv)),
+                                          static_cast<int>(std::floor(u + mu)), static_cast<int>(std::floor(v + mv))));
                   };
                   if (std::isfinite(d) && d > 0.0f) {
                     if (p.z() < d - band[i]) {

@@ -361,9 +361,10 @@ TEST(SelectNearestFrontier, LooksFartherWhenEveryNearTargetWasSeenFromWhereTheVe
   }
   EXPECT_EQ(left.candidates.size(), given_up.blacklisted_blocks.size());
   std::sort(given_up.blacklisted_blocks.begin(), given_up.blacklisted_blocks.end());
-  EXPECT_EQ(SelectNearestFrontier(*map, given_up, area, config, options, planner, vehicle, StopCondition::Never(), tried)
-                .status,
-            GoalResult::Status::kExhausted);
+  EXPECT_EQ(
+      SelectNearestFrontier(*map, given_up, area, config, options, planner, vehicle, StopCondition::Never(), tried)
+          .status,
+      GoalResult::Status::kExhausted);
 }
 
 TEST(SelectNearestFrontier, FrontierNoReachablePointSeesIsGivenUpNotCalledTheEnd) {
