@@ -210,9 +210,9 @@ GoalResult SelectNearest(const std::vector<FrontierTarget>& targets, const Wavef
 /// runs again without them: what is left farther away still counts. A wavefront that reached no
 /// target and ran out of space runs again at the map's voxel spacing (a coarser lattice misses
 /// passages a sphere only just fits: office, 0.1 m, "none of the 755 frontier targets is
-/// reachable" at 95.0 % explored). kExhausted only when no target is left; when none is
-/// reachable, kNoReachable with UnviewableBlocks (every block counted against) if the wavefront
-/// searched all it reaches, else without candidates.
+/// reachable" at 95.0 % explored). kExhausted only when no usable block is left; with blocks
+/// left but no target untried or reachable, kNoReachable with UnviewableBlocks (every block
+/// counted against) where the wavefront searched all it reaches, else without candidates.
 GoalResult SelectNearestFrontier(const Map& map, const GoalRequest& request, const SamplingRegion& area,
                                  const NearestFrontierConfig& config, const WavefrontOptions& options,
                                  PathPlanner& planner, const Vehicle& vehicle, const StopCondition& stop,
