@@ -13,7 +13,10 @@
 # crack turned free, and planners flew through the wall into the void between the tunnels, out of
 # the explorable set (frontier_entropy, seed 1: 1 collision at 312.9 s, 0.076 m, then 89 % of the
 # frames outside; frontier_tour 49 %, 9 collisions). conservative_free_space frees a voxel only
-# where its whole footprint sees past it (maps/README.md): no frame outside, no collision.
+# where its centre projects into the image and its whole footprint sees past it (maps/README.md):
+# no collision in the 12 runs of configs/sweeps/large_worlds.yaml at 7ab6ee5 (3 at 239956c, before
+# the centre had to be in the image). The mesh's tunnel wall has a real 1.07 m hole at
+# (127.9, 81.5)-(128.7, 82.2): nearest_frontier seed 2 flies through it into the void (13.7 %).
 seed: 1
 world: {name: mine_edgar, bounds_m: {min: [-23.07, -27.46, -1.0], max: [501.83, 236.07, 4.5]}}
 map: {type: block, resolution_m: 0.5, clear_invalid_to_max_range: true, conservative_free_space: true}
