@@ -265,8 +265,10 @@ FrontierPath PathToNearestFrontier(const Map& map, const GoalRequest& request, c
     return out;
   }
   const std::size_t t = static_cast<std::size_t>(best - costs.begin());
-  const std::vector<Eigen::Vector3d> points = FlyablePath(map, wavefront, t, options.radius_m);
-  if (points.size() < 2) return out;
+  std::vector<Eigen::Vector3d> points = FlyablePath(map, wavefront, t, options.radius_m);
+  // The viewpoint is where the vehicle stands: a turn in place to face the target (once done
+  // without clearing it, the caller's TriedVoxels leaves it out).
+  if (points.size() < 2) points = {request.current_W.position_W, request.current_W.position_W};
   for (const Eigen::Vector3d& p : points) out.path_W.waypoints_W.emplace_back(p, request.current_W.yaw_rad);
   lattice::AssignTravelYaws(out.path_W, targets[t].look_W);
   out.block = targets[t].block;

@@ -435,6 +435,17 @@ TEST(PathToNearestFrontier, FliesKnownFreeSpaceAroundTheWallToAViewpointFacingTh
   const Pose& end = path.path_W.waypoints_W.back();
   EXPECT_GT(end.position_W.y(), 4.1);                // the nearest frontier is on the vehicle's side of the wall
   EXPECT_LT(std::abs(WrapAngle(end.yaw_rad)), 1.2);  // facing the frontier (+x) at the end
+  // Standing at that viewpoint, facing away: a turn in place to face it. Before, a path of one
+  // point was no path, the target was never tried, and nbvp said kExhausted (maze 0.2 m, seed 1:
+  // `no_frontiers` at 83.9 %; with the contract kept, `stuck`).
+  GoalRequest there = At(end.position_W);
+  there.current_W.yaw_rad = end.yaw_rad + M_PI;
+  const FrontierPath turn = PathToNearestFrontier(*map, there, SamplingRegion{kBounds, 1.2, 2.0}, o, 8);
+  ASSERT_NE(turn.block, 0u);
+  ASSERT_EQ(turn.path_W.size(), 2u);
+  EXPECT_EQ(turn.path_W.waypoints_W[0].position_W, end.position_W);
+  EXPECT_EQ(turn.path_W.waypoints_W[1].position_W, end.position_W);
+  EXPECT_LT(std::abs(WrapAngle(turn.path_W.waypoints_W[1].yaw_rad - end.yaw_rad)), 0.8);
   // Skipping every voxel leaves nothing to fly to.
   const FrontierPath none = PathToNearestFrontier(*map, request, SamplingRegion{kBounds, 1.2, 2.0}, o, 8,
                                                   [](const Eigen::Vector3d&) { return true; });
