@@ -1,4 +1,4 @@
 # nearest_frontier: the classic frontier goal selector.
 mavex_algorithm(mavex_nearest_frontier SOURCES src/nearest_frontier.cpp LINK mavex_lattice)
 mavex_add_plugin(mavex_nearest_frontier_selector SOURCES src/nearest_frontier_plugin.cpp LINK mavex_nearest_frontier)
-mavex_unit_tests(nearest_frontier_tests SOURCES tests/nearest_frontier_test.cpp LINK mavex_nearest_frontier)
+mavex_unit_tests(nearest_frontier_tests SOURCES tests/nearest_frontier_test.cpp tests/select_nearest_frontier_test.cpp LINK mavex_nearest_frontier)
