@@ -1,3 +1,4 @@
+// FrontierTargets, the Wavefront, SelectNearest and TriedVoxels, each alone on hand-built maps.
 #include "nearest_frontier.h"
 
 #include <gtest/gtest.h>
@@ -14,10 +15,9 @@
 namespace mavex::nearest_frontier {
 namespace {
 
+using namespace test_maps;
 using testing::PointVehicle;
 using testing::ScriptedPlanner;
-
-using namespace test_maps;
 
 TEST(FrontierTargets, NearestFirstInsideTheBoundsAndBandWithoutBlacklistedOrSmallBlocks) {
   const auto map = HalfKnown();
