@@ -6,6 +6,8 @@
 #include <cmath>
 #include <random>
 #include <set>
+#include <utility>
+#include <vector>
 
 #include "mavex/core/errors.h"
 #include "mavex/core/morton.h"
@@ -110,6 +112,22 @@ TEST(BlockGrid, AThinWallSeenObliquelyIsNotCarvedAway) {
   EXPECT_GT(before.at(VoxelState::kFree), 10);
 }
 
+// The state of each point after one frame in a 0.2 m grid, plain then with conservative free space.
+std::vector<std::pair<VoxelState, VoxelState>> PlainAndConservative(const DepthFrame& frame,
+                                                                    const std::vector<Eigen::Vector3d>& points) {
+  OccupancyConfig config = Config(0.2);
+  BlockGrid plain(config);
+  plain.Integrate(frame);
+  config.conservative_free_space = true;
+  BlockGrid conservative(config);
+  conservative.Integrate(frame);
+  std::vector<std::pair<VoxelState, VoxelState>> states;
+  for (const Eigen::Vector3d& p : points) {
+    states.emplace_back(plain.State(plain.VoxelOf(p)), conservative.State(conservative.VoxelOf(p)));
+  }
+  return states;
+}
+
 // A wall at x = 1.1 whose end lies at y = -0.05, inside the 0.2 m voxel [1.0, 1.2] x [-0.2, 0]:
 // that voxel's centre sees past the end, to 4 m. The plain model clears it (the maze's, forest's
 // and mine's collisions: a surface inside a free voxel); conservative free space does not, and
@@ -123,19 +141,15 @@ TEST(BlockGrid, ConservativeFreeSpaceKeepsAVoxelHoldingAWallsEndFromBeingCleared
       if (y_at_wall >= -0.05) frame.depth_m[static_cast<std::size_t>(v) * k.width_px + u] = 1.1f;
     }
   }
-  const Eigen::Vector3d holding_the_end(1.1, -0.1, 0.1), open(0.7, -0.3, 0.1), behind_the_wall(1.5, 0.3, 0.1);
-  OccupancyConfig config = Config(0.2);
-  BlockGrid plain(config);
-  plain.Integrate(frame);
-  EXPECT_EQ(plain.State(plain.VoxelOf(holding_the_end)), VoxelState::kFree);
-  config.conservative_free_space = true;
-  BlockGrid conservative(config);
-  conservative.Integrate(frame);
-  EXPECT_NE(conservative.State(conservative.VoxelOf(holding_the_end)), VoxelState::kFree);
-  EXPECT_EQ(conservative.State(conservative.VoxelOf(open)), VoxelState::kFree);
-  EXPECT_EQ(conservative.State(conservative.VoxelOf({1.1, 0.1, 0.1})), VoxelState::kOccupied);  // the wall
-  EXPECT_EQ(conservative.State(conservative.VoxelOf(behind_the_wall)), VoxelState::kUnknown);
-  EXPECT_EQ(conservative.State(conservative.VoxelOf({3.0, -1.0, 0.1})), VoxelState::kFree);  // far past the end
+  // The voxel holding the end, an open one, the wall, one behind the wall, one far past the end.
+  const auto states = PlainAndConservative(
+      frame, {{1.1, -0.1, 0.1}, {0.7, -0.3, 0.1}, {1.1, 0.1, 0.1}, {1.5, 0.3, 0.1}, {3.0, -1.0, 0.1}});
+  EXPECT_EQ(states[0].first, VoxelState::kFree);
+  EXPECT_NE(states[0].second, VoxelState::kFree);
+  EXPECT_EQ(states[1].second, VoxelState::kFree);
+  EXPECT_EQ(states[2].second, VoxelState::kOccupied);
+  EXPECT_EQ(states[3].second, VoxelState::kUnknown);
+  EXPECT_EQ(states[4].second, VoxelState::kFree);
 }
 
 // A voxel whose centre projects just outside the image (here 1.8 px past its right edge, within
@@ -143,17 +157,12 @@ TEST(BlockGrid, ConservativeFreeSpaceKeepsAVoxelHoldingAWallsEndFromBeingCleared
 // was not seen, and a surface there (the mine's wall ends, met at the edge of the view) would be
 // cleared: conservative free space frees only a voxel whose centre projects into the image.
 TEST(BlockGrid, ConservativeFreeSpaceLeavesAVoxelAtTheImagesEdgeUnknown) {
-  const DepthFrame frame = FacingX({0.0, 0.05, 0.1}, 4.0f, 96, 72);
-  const Eigen::Vector3d at_the_edge(1.3, -1.3, 0.1), inside(1.3, -0.5, 0.1);
-  OccupancyConfig config = Config(0.2);
-  BlockGrid plain(config);
-  plain.Integrate(frame);
-  EXPECT_EQ(plain.State(plain.VoxelOf(at_the_edge)), VoxelState::kFree);
-  config.conservative_free_space = true;
-  BlockGrid conservative(config);
-  conservative.Integrate(frame);
-  EXPECT_EQ(conservative.State(conservative.VoxelOf(at_the_edge)), VoxelState::kUnknown);
-  EXPECT_EQ(conservative.State(conservative.VoxelOf(inside)), VoxelState::kFree);
+  // A voxel at the edge, one well inside.
+  const auto states =
+      PlainAndConservative(FacingX({0.0, 0.05, 0.1}, 4.0f, 96, 72), {{1.3, -1.3, 0.1}, {1.3, -0.5, 0.1}});
+  EXPECT_EQ(states[0].first, VoxelState::kFree);
+  EXPECT_EQ(states[0].second, VoxelState::kUnknown);
+  EXPECT_EQ(states[1].second, VoxelState::kFree);
 }
 
 TEST(BlockGrid, InvalidPixelsAreSkippedUnlessConfiguredToClear) {
