@@ -254,6 +254,10 @@ FrontierPath PathToNearestFrontier(const Map& map, const GoalRequest& request, c
   FrontierPath out;
   const std::vector<FrontierTarget> targets = FrontierTargets(map, request, area, per_block, skip);
   out.targets = targets.size();
+  if (targets.empty()) {  // every voxel left was tried: no search can find a view (and it would search everything)
+    out.unviewable = UnviewableBlocks(map, request);
+    return out;
+  }
   std::vector<Eigen::Vector3d> looks;
   for (const FrontierTarget& t : targets) looks.push_back(t.look_W);
   options.wanted = 1;
