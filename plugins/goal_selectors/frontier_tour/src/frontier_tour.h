@@ -7,6 +7,7 @@
 // The algorithm alone, over the core interfaces.
 #include <Eigen/Core>
 #include <cstdint>
+#include <string>
 #include <unordered_map>
 #include <utility>
 #include <vector>
@@ -30,6 +31,7 @@ struct FrontierTourConfig {
   int max_tour_clusters = 100;
   std::int64_t wavefront_max_nodes = 20000;
   double lattice_step_m = 0.25;
+  std::string sight = "unoccluded";
   template <class V>
   void Visit(V& v) {
     v("max_plans", max_plans, "paths planned per selection at most, to the clusters in tour order").AtLeast(1);
@@ -57,6 +59,10 @@ struct FrontierTourConfig {
     v("lattice_step_m", lattice_step_m,
       "spacing of that wavefront's lattice, m (rounded to a multiple of half a voxel)")
         .Within(0.02, 5.0);
+    v("sight", sight,
+      "what a viewpoint sees: frontier voxels no occupied voxel hides (unoccluded), or the frontier's faces in known "
+      "free sight, and only where no viewpoint has one those no occupied voxel hides (known_free_first)")
+        .OneOf({"unoccluded", "known_free_first"});
   }
 };
 
@@ -69,6 +75,7 @@ struct ViewOptions {
   int max_voxels_checked = 32;
   double hfov_rad = 1.57, vfov_rad = 1.05;  // the camera's, facing the cluster's centre level
   double range_m = 5.0;
+  bool known_free_first = false;  // FindViewpoints: known free sight first (else: unoccluded)
 };
 
 struct Viewpoint {
@@ -87,11 +94,14 @@ struct Cluster {
 
 /// Viewpoints of a cluster: on rings around its centre 1, 2, ... m out to max_view_distance_m,
 /// ring_points each, at the centre's height clamped into the band, inside the bounds, with a free
-/// sphere (unknown blocked). Each faces the centre and sees those of the voxels (at most
-/// max_voxels_checked, evenly through them) within range and both fields of view that
-/// Map::Raycast reaches without a hit. The best max_viewpoints seeing at least half as many as
-/// the best (and one at least), best first, ties in ring order.
-std::vector<Viewpoint> FindViewpoints(const Map& map, const std::vector<Eigen::Vector3d>& voxels_W,
+/// sphere (unknown blocked). Each faces the centre and sees those of the points (at most
+/// max_voxels_checked, evenly through them) within range and both fields of view that no occupied
+/// voxel hides (Map::Raycast reaches them without a hit). With `known_free_first` it sees those in
+/// known free sight (nearest_frontier::InKnownFreeSight, FUEL's rule: behind an unknown voxel may
+/// be a wall), and only where no candidate sees one so, those no occupied voxel hides (frontier
+/// seen only across unknown space is still visited, not given up). The best max_viewpoints seeing
+/// at least half as many as the best (and one at least), best first, ties in ring order.
+std::vector<Viewpoint> FindViewpoints(const Map& map, const std::vector<Eigen::Vector3d>& points_W,
                                       const Eigen::Vector3d& centre_W, const SamplingRegion& area,
                                       const ViewOptions& options);
 

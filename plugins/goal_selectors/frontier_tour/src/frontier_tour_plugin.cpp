@@ -26,6 +26,7 @@ class FrontierTourSelector final : public GoalSelector {
     view_.hfov_rad = camera.hfov_rad;
     view_.vfov_rad = camera.vfov_rad;
     view_.range_m = camera.max_range_m;
+    view_.known_free_first = config.sight == "known_free_first";
   }
 
  private:

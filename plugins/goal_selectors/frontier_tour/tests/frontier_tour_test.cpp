@@ -116,6 +116,41 @@ TEST(FindViewpoints, FaceTheClusterFromFreeSpaceInTheBandAndInSightOfIt) {
   EXPECT_TRUE(FindViewpoints(*map, voxels, centre, SamplingRegion{kBounds, 5.0, 6.0}, Camera()).empty());
 }
 
+TEST(FindViewpoints, CountFacesInKnownFreeSightAndOnlyWithoutAnyThoseNotHidden) {
+  // The faces of a frontier at x = 6.4, its lower half (z < 1.5) behind a curtain of unknown
+  // voxels (x 6.2-6.3): what lies behind unknown space may be a wall, so with known_free_first no
+  // viewpoint sees that half.
+  auto map = SlabWithWall();
+  std::vector<Eigen::Vector3d> faces;
+  for (double y = 6.05; y < 7.0; y += 0.1) {
+    for (double z = 1.05; z < 2.0; z += 0.1) faces.emplace_back(6.4, y, z);
+  }
+  const Eigen::Vector3d centre(6.35, 6.5, 1.5);
+  const SamplingRegion area{kBounds, 1.0, 2.0};
+  ViewOptions o = Camera();
+  o.known_free_first = true;
+  const std::vector<Viewpoint> open = FindViewpoints(*map, faces, centre, area, o);
+  map->Fill(Aabb{{6.2, 0.0, 0.0}, {6.3, 12.8, 1.5}}, VoxelState::kUnknown);
+  const std::vector<Viewpoint> curtained = FindViewpoints(*map, faces, centre, area, o);
+  const std::vector<Viewpoint> unoccluded = FindViewpoints(*map, faces, centre, area, Camera());
+  ASSERT_FALSE(unoccluded.empty());
+  EXPECT_EQ(unoccluded.front().sees, 25);  // the default counts faces behind unknown voxels too
+  ASSERT_FALSE(open.empty());
+  ASSERT_FALSE(curtained.empty());
+  // Every 4th of the 100 faces is checked (at most 32): 25, of which 10 above z = 1.5.
+  EXPECT_EQ(open.front().sees, 25);
+  EXPECT_LE(curtained.front().sees, 10);
+  EXPECT_GT(curtained.front().sees, 0);
+  // Behind a curtain over all of it, the faces no occupied voxel hides count: the cluster is still
+  // visited (what is behind the curtain may be free), not given up.
+  map->Fill(Aabb{{6.2, 0.0, 0.0}, {6.3, 12.8, 3.2}}, VoxelState::kUnknown);
+  const std::vector<Viewpoint> hidden = FindViewpoints(*map, faces, centre, area, o);
+  ASSERT_FALSE(hidden.empty());
+  EXPECT_EQ(hidden.front().sees, 25);
+  map->Fill(Aabb{{6.2, 0.0, 0.0}, {6.3, 12.8, 3.2}}, VoxelState::kOccupied);
+  EXPECT_TRUE(FindViewpoints(*map, faces, centre, area, o).empty());
+}
+
 TEST(ClusterSet, SearchesViewpointsOnlyForBlocksWhoseFrontierChanged) {
   const auto map = SlabWithWall();
   ClusterSet set;

@@ -82,6 +82,17 @@ bool TriedVoxels::Contains(const Eigen::Vector3d& voxel_W) const {
   return std::binary_search(tried_.begin(), tried_.end(), Key(voxel_W));
 }
 
+bool InKnownFreeSight(const Map& map, const Eigen::Vector3d& from_W, const Eigen::Vector3d& to_W) {
+  const double short_m = 0.25 * map.specs().resolution_m, gap = (to_W - from_W).norm();
+  // Points every quarter voxel: each voxel's own state, so a point on a voxel face counts too.
+  const int n = static_cast<int>(std::ceil((gap - short_m) / short_m));
+  for (int k = 0; k <= n; ++k) {
+    if (map.State(from_W + (to_W - from_W) * (k * (gap - short_m) / (std::max(n, 1) * gap))) != VoxelState::kFree)
+      return false;
+  }
+  return true;
+}
+
 Wavefront::Wavefront(const Map& map, const Eigen::Vector3d& origin_W, const std::vector<Eigen::Vector3d>& targets_W,
                      const WavefrontOptions& o)
     : costs_(targets_W.size(), std::numeric_limits<double>::infinity()),
@@ -111,18 +122,6 @@ Wavefront::Wavefront(const Map& map, const Eigen::Vector3d& origin_W, const std:
     if (*gap > o.reach_m) return false;
     const double horizontal = d.head<2>().norm();
     return horizontal >= o.min_view_distance_m && std::abs(d.z()) <= max_slope * horizontal;
-  };
-  // Known free space all the way from a viewpoint to a quarter voxel short of its target: what
-  // lies behind unknown voxels may be a wall.
-  const double short_m = 0.25 * map.specs().resolution_m;
-  // Points every quarter voxel: each voxel's own state, so a point on a voxel face counts too.
-  auto in_sight = [&](const Eigen::Vector3d& p, std::uint32_t t, double gap) {
-    const int n = static_cast<int>(std::ceil((gap - short_m) / short_m));
-    for (int k = 0; k <= n; ++k) {
-      if (map.State(p + (targets_W[t] - p) * (k * (gap - short_m) / (std::max(n, 1) * gap))) != VoxelState::kFree)
-        return false;
-    }
-    return true;
   };
   // The origin is entered whatever its state (the vehicle is there); every other point must have
   // a free safety sphere, tested once.
@@ -202,7 +201,7 @@ Wavefront::Wavefront(const Map& map, const Eigen::Vector3d& origin_W, const std:
             for (auto it = lo; it != hi; ++it) {
               const std::uint32_t t = it->second;
               double gap = 0.0;
-              if (!view(p, t, &gap) || d + gap >= costs_[t] || !in_sight(p, t, gap)) continue;
+              if (!view(p, t, &gap) || d + gap >= costs_[t] || !InKnownFreeSight(map, p, targets_W[t])) continue;
               if (!std::isfinite(costs_[t])) touched.push_back(t);
               costs_[t] = d + gap;
               viewpoint_cells_[t] = i;

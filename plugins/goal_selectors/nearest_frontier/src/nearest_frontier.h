@@ -114,6 +114,11 @@ struct WavefrontOptions {
   bool lattice_in_band = false;          // the lattice itself kept within a step of the band
 };
 
+/// Whether a camera at `from_W` sees `to_W`: the voxels from it to a quarter voxel short of `to_W`
+/// (sampled every quarter voxel) are all known free. What lies behind an unknown voxel may be a
+/// wall, so a frontier's face is seen only through known free space (FUEL's visibility rule).
+bool InKnownFreeSight(const Map& map, const Eigen::Vector3d& from_W, const Eigen::Vector3d& to_W);
+
 /// Dijkstra (lattice::BestFirstSearch) over a 26-connected lattice from the vehicle through points whose safety sphere
 /// is free (unknown space blocked) — the wavefront of the classic method. A target's cost is the lattice path to its
 /// best viewpoint plus the straight gap from there: a reached point in the band, within reach, from which the target is
