@@ -296,19 +296,12 @@ GoalResult SelectByTour(const std::vector<Cluster>& clusters, const GoalRequest&
                          : "no viewpoint sees any of the " + std::to_string(clusters.size()) + " frontier clusters";
     return result;
   }
-  // The tour's heuristics cost O(n^2) a pass, or-opt O(n^3) at worst: far clusters wait (the mine
-  // at 700 s: 800 clusters, 83 % of the wall time in SolveOpenTour, 0.6-1.1 s a selection).
+  // Moves the nodes for which wait(i) holds (i: their index in `nodes`) to `waiting`, in order.
   std::vector<int> waiting;
-  if (static_cast<int>(nodes.size()) > options.max_clusters) {
-    std::vector<int> by_time(nodes.size());
-    std::iota(by_time.begin(), by_time.end(), 0);
-    std::stable_sort(by_time.begin(), by_time.end(),
-                     [&](int a, int b) { return time_to(nodes[a], primary[a]) < time_to(nodes[b], primary[b]); });
-    std::vector<bool> keep(nodes.size(), false);
-    for (int k = 0; k < options.max_clusters; ++k) keep[by_time[k]] = true;
+  const auto set_aside = [&](const auto& wait) {
     std::vector<int> kept_nodes, kept_primary;
     for (std::size_t i = 0; i < nodes.size(); ++i) {
-      if (!keep[i]) {
+      if (wait(i)) {
         waiting.push_back(nodes[i]);
         continue;
       }
@@ -317,6 +310,26 @@ GoalResult SelectByTour(const std::vector<Cluster>& clusters, const GoalRequest&
     }
     nodes = std::move(kept_nodes);
     primary = std::move(kept_primary);
+  };
+  // Small clusters wait while a larger one can be toured: each costs a visit for little frontier.
+  const auto small = [&](std::size_t i) {
+    int voxels = 0;
+    for (const auto& [block, count] : clusters[nodes[i]].members) voxels += count;
+    return voxels < options.min_cluster_voxels;
+  };
+  bool any_large = false;
+  for (std::size_t i = 0; i < nodes.size() && !any_large; ++i) any_large = !small(i);
+  if (any_large) set_aside(small);
+  // The tour's heuristics cost O(n^2) a pass, or-opt O(n^3) at worst: far clusters wait (the mine
+  // at 700 s: 800 clusters, 83 % of the wall time in SolveOpenTour, 0.6-1.1 s a selection).
+  if (static_cast<int>(nodes.size()) > options.max_clusters) {
+    std::vector<int> by_time(nodes.size());
+    std::iota(by_time.begin(), by_time.end(), 0);
+    std::stable_sort(by_time.begin(), by_time.end(),
+                     [&](int a, int b) { return time_to(nodes[a], primary[a]) < time_to(nodes[b], primary[b]); });
+    std::vector<bool> keep(nodes.size(), false);
+    for (int k = 0; k < options.max_clusters; ++k) keep[by_time[k]] = true;
+    set_aside([&](std::size_t i) { return !keep[i]; });
   }
   const auto view = [&](int node, int choice) -> const Pose& {
     return clusters[nodes[node]].viewpoints[choice].pose_W;

@@ -29,6 +29,7 @@ struct FrontierTourConfig {
   int max_voxels_checked = 32;
   double cluster_size_m = 2.0;
   int max_tour_clusters = 100;
+  int min_cluster_voxels = 0;
   std::int64_t wavefront_max_nodes = 20000;
   double lattice_step_m = 0.25;
   std::string sight = "unoccluded";
@@ -52,6 +53,9 @@ struct FrontierTourConfig {
     v("max_tour_clusters", max_tour_clusters,
       "the tour runs through this many clusters at most, those nearest in time from the vehicle")
         .Within(2, 10000);
+    v("min_cluster_voxels", min_cluster_voxels,
+      "clusters with fewer frontier voxels wait while a larger one can be toured (0: none wait)")
+        .NonNegative();
     v("wavefront_max_nodes", wavefront_max_nodes,
       "the tour's times from the vehicle come from a wavefront through known free space of at most this many points "
       "(0: straight lines)")
@@ -172,6 +176,7 @@ struct TourOptions {
   int max_plans = 4;
   int refine_clusters = 3;
   int max_clusters = 100;  // toured, the nearest in time from the vehicle (ties: cluster order)
+  int min_cluster_voxels = 0;  // smaller clusters wait while a larger one can be toured
 };
 
 /// Tours the clusters with viewpoints (costs: Vehicle::SegmentTimeS between best viewpoints),
@@ -181,7 +186,9 @@ struct TourOptions {
 /// takes the first path. Yaws: along the path, the goal facing the cluster's centre. Utility
 /// 1 / (1 + flight time, s). Clusters no viewpoint sees report kGoalBlocked, clusters without a
 /// path their planner status, once for each of their blocks (the mission counts that against
-/// every block, and gives the cluster up as a whole); clusters not planned report kStopped. kExhausted without
+/// every block, and gives the cluster up as a whole); clusters not planned report kStopped. Clusters
+/// with fewer than `min_cluster_voxels` frontier voxels (their blocks' counts) wait, reported
+/// kStopped, while a larger cluster can be toured: they are toured once none is left. kExhausted without
 /// clusters, kNoReachable when no path was found. With `start_times` (StartTimes), the times from the vehicle are
 /// those, each cluster enters the tour through its best viewpoint with a finite time, and a cluster without one (a
 /// caller that knows none can be reached) reports kNoPath without a plan.

@@ -40,7 +40,8 @@ class FrontierTourSelector final : public GoalSelector {
                                           view_.radius_m});
     }
     GoalResult result = SelectByTour(clusters, request, planner_, vehicle_,
-                                     TourOptions{config_.max_plans, config_.refine_clusters, config_.max_tour_clusters},
+                                     TourOptions{config_.max_plans, config_.refine_clusters, config_.max_tour_clusters,
+                                                 config_.min_cluster_voxels},
                                      stop, config_.wavefront_max_nodes > 0 ? &times : nullptr);
     result.message += " (" + std::to_string(clusters_.searched()) + " clusters' viewpoints searched anew)";
     for (const GoalCandidate& c : result.candidates) {

@@ -236,6 +236,36 @@ TEST(SelectByTour, FliesToTheTourFirstClusterAndFallsBackAlongTheTour) {
             GoalResult::Status::kExhausted);
 }
 
+TEST(SelectByTour, SmallClustersWaitWhileALargerOneCanBeToured) {
+  PointVehicle vehicle;
+  ScriptedPlanner planner;
+  GoalRequest request;
+  request.current_W = Pose(Eigen::Vector3d(0.0, 0.0, 1.0), 0.0);
+  // Of 10 frontier voxels each, but cluster 2 (the farther) has 40 more in a second block.
+  std::vector<Cluster> clusters = {At(1, {{1, 0, 1}}), At(2, {{4, 0, 1}})};
+  clusters[1].members.emplace_back(7, 40);
+  TourOptions options{4, 0};
+  GoalResult r = SelectByTour(clusters, request, planner, vehicle, options, StopCondition::Never());
+  ASSERT_EQ(r.status, GoalResult::Status::kFound);
+  EXPECT_EQ(r.target_block, 1u);  // the nearer first
+  options.min_cluster_voxels = 20;
+  r = SelectByTour(clusters, request, planner, vehicle, options, StopCondition::Never());
+  ASSERT_EQ(r.status, GoalResult::Status::kFound);
+  EXPECT_EQ(r.target_block, 2u);  // the small one waits: reported, not planned, not counted
+  ASSERT_EQ(r.candidates.size(), 2u);
+  EXPECT_EQ(r.candidates[1].block, 1u);
+  EXPECT_EQ(r.candidates[1].plan_status, PlanResult::Status::kStopped);
+  EXPECT_FALSE(r.candidates[1].CountsAgainstBlock());
+  // Only small ones left (or no viewpoint sees the large one): they are toured.
+  options.min_cluster_voxels = 100;
+  r = SelectByTour(clusters, request, planner, vehicle, options, StopCondition::Never());
+  EXPECT_EQ(r.target_block, 1u);
+  clusters[1].viewpoints.clear();
+  options.min_cluster_voxels = 20;
+  r = SelectByTour(clusters, request, planner, vehicle, options, StopCondition::Never());
+  EXPECT_EQ(r.target_block, 1u);
+}
+
 TEST(SelectByTour, ChoosesTheFirstClustersViewpointsTogether) {
   PointVehicle vehicle;
   ScriptedPlanner planner;
