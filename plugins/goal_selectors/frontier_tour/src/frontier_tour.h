@@ -175,7 +175,7 @@ std::vector<std::vector<double>> StartTimes(const Map& map, const Pose& start, c
 struct TourOptions {
   int max_plans = 4;
   int refine_clusters = 3;
-  int max_clusters = 100;  // toured, the nearest in time from the vehicle (ties: cluster order)
+  int max_clusters = 100;      // toured, the nearest in time from the vehicle (ties: cluster order)
   int min_cluster_voxels = 0;  // smaller clusters wait while a larger one can be toured
 };
 
