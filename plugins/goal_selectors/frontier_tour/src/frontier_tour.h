@@ -184,7 +184,7 @@ struct TourOptions {
 /// the way through them to the next cluster's (a shortest path through one viewpoint per cluster),
 /// then plans to the clusters in tour order (partial paths allowed), at most `max_plans`, and
 /// takes the first path. Yaws: along the path, the goal facing the cluster's centre. Utility
-/// 1 / (1 + flight time, s). Clusters no viewpoint sees report kGoalBlocked, clusters without a
+/// 1 / (1 + flight time, s). Clusters no viewpoint sees report kStopped, clusters without a
 /// path their planner status, once for each of their blocks (the mission counts that against
 /// every block, and gives the cluster up as a whole); clusters not planned report kStopped. Clusters
 /// with fewer than `min_cluster_voxels` frontier voxels (their blocks' counts) wait, reported
