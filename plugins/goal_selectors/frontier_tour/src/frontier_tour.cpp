@@ -202,14 +202,13 @@ GoalResult SelectByTour(const std::vector<Cluster>& clusters, const GoalRequest&
     primary = std::move(kept_primary);
   };
   // Small clusters wait while a larger one can be toured: each costs a visit for little frontier.
-  const auto small = [&](std::size_t i) {
-    int voxels = 0;
-    for (const auto& [block, count] : clusters[nodes[i]].members) voxels += count;
-    return voxels < options.min_cluster_voxels;
-  };
-  bool any_large = false;
-  for (std::size_t i = 0; i < nodes.size() && !any_large; ++i) any_large = !small(i);
-  if (any_large) set_aside(small);
+  std::vector<int> voxels(nodes.size(), 0);
+  for (std::size_t i = 0; i < nodes.size(); ++i) {
+    for (const auto& [block, count] : clusters[nodes[i]].members) voxels[i] += count;
+  }
+  const int least =
+      static_cast<int>(std::ceil(options.min_cluster_fraction * *std::max_element(voxels.begin(), voxels.end())));
+  set_aside([&](std::size_t i) { return voxels[i] < least; });
   // The tour's heuristics cost O(n^2) a pass, or-opt O(n^3) at worst: far clusters wait (the mine
   // at 700 s: 800 clusters, 83 % of the wall time in SolveOpenTour, 0.6-1.1 s a selection).
   if (static_cast<int>(nodes.size()) > options.max_clusters) {

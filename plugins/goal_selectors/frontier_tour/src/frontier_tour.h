@@ -29,7 +29,7 @@ struct FrontierTourConfig {
   int max_voxels_checked = 32;
   double cluster_size_m = 2.0;
   int max_tour_clusters = 100;
-  int min_cluster_voxels = 0;
+  double min_cluster_fraction = 0.1;
   std::int64_t wavefront_max_nodes = 20000;
   double lattice_step_m = 0.25;
   std::string sight = "unoccluded";
@@ -53,9 +53,10 @@ struct FrontierTourConfig {
     v("max_tour_clusters", max_tour_clusters,
       "the tour runs through this many clusters at most, those nearest in time from the vehicle")
         .Within(2, 10000);
-    v("min_cluster_voxels", min_cluster_voxels,
-      "clusters with fewer frontier voxels wait while a larger one can be toured (0: none wait)")
-        .NonNegative();
+    v("min_cluster_fraction", min_cluster_fraction,
+      "clusters with fewer frontier voxels than this fraction of the largest toured one's wait until none is larger "
+      "(0: none wait)")
+        .Within(0.0, 1.0);
     v("wavefront_max_nodes", wavefront_max_nodes,
       "the tour's times from the vehicle come from a wavefront through known free space of at most this many points "
       "(0: straight lines)")
@@ -175,8 +176,8 @@ std::vector<std::vector<double>> StartTimes(const Map& map, const Pose& start, c
 struct TourOptions {
   int max_plans = 4;
   int refine_clusters = 3;
-  int max_clusters = 100;      // toured, the nearest in time from the vehicle (ties: cluster order)
-  int min_cluster_voxels = 0;  // smaller clusters wait while a larger one can be toured
+  int max_clusters = 100;             // toured, the nearest in time from the vehicle (ties: cluster order)
+  double min_cluster_fraction = 0.0;  // of the largest toured cluster's frontier voxels: smaller ones wait
 };
 
 /// Tours the clusters with viewpoints (costs: Vehicle::SegmentTimeS between best viewpoints),
@@ -187,8 +188,9 @@ struct TourOptions {
 /// 1 / (1 + flight time, s). Clusters no viewpoint sees report kStopped, clusters without a
 /// path their planner status, once for each of their blocks (the mission counts that against
 /// every block, and gives the cluster up as a whole); clusters not planned report kStopped. Clusters
-/// with fewer than `min_cluster_voxels` frontier voxels (their blocks' counts) wait, reported
-/// kStopped, while a larger cluster can be toured: they are toured once none is left. kExhausted without
+/// with fewer frontier voxels (their blocks' counts) than `min_cluster_fraction` of the largest
+/// cluster that can be toured wait, reported kStopped (never counted against their blocks): they
+/// are toured once no larger one is left. kExhausted without
 /// clusters, kNoReachable when no path was found. With `start_times` (StartTimes), the times from the vehicle are
 /// those, each cluster enters the tour through its best viewpoint with a finite time, and a cluster without one (a
 /// caller that knows none can be reached) reports kNoPath without a plan.

@@ -39,10 +39,10 @@ class FrontierTourSelector final : public GoalSelector {
                          StartTimeOptions{config_.lattice_step_m, static_cast<std::size_t>(config_.wavefront_max_nodes),
                                           view_.radius_m});
     }
-    GoalResult result = SelectByTour(
-        clusters, request, planner_, vehicle_,
-        TourOptions{config_.max_plans, config_.refine_clusters, config_.max_tour_clusters, config_.min_cluster_voxels},
-        stop, config_.wavefront_max_nodes > 0 ? &times : nullptr);
+    GoalResult result = SelectByTour(clusters, request, planner_, vehicle_,
+                                     TourOptions{config_.max_plans, config_.refine_clusters, config_.max_tour_clusters,
+                                                 config_.min_cluster_fraction},
+                                     stop, config_.wavefront_max_nodes > 0 ? &times : nullptr);
     result.message += " (" + std::to_string(clusters_.searched()) + " clusters' viewpoints searched anew)";
     for (const GoalCandidate& c : result.candidates) {
       if (c.CountsAgainstBlock()) clusters_.Forget(c.block);

@@ -247,8 +247,11 @@ TEST(SelectByTour, SmallClustersWaitWhileALargerOneCanBeToured) {
   TourOptions options{4, 0};
   GoalResult r = SelectByTour(clusters, request, planner, vehicle, options, StopCondition::Never());
   ASSERT_EQ(r.status, GoalResult::Status::kFound);
-  EXPECT_EQ(r.target_block, 1u);  // the nearer first
-  options.min_cluster_voxels = 20;
+  EXPECT_EQ(r.target_block, 1u);       // the nearer first
+  options.min_cluster_fraction = 0.2;  // 10 voxels are at least a fifth of 50
+  r = SelectByTour(clusters, request, planner, vehicle, options, StopCondition::Never());
+  EXPECT_EQ(r.target_block, 1u);
+  options.min_cluster_fraction = 0.3;  // they are not
   r = SelectByTour(clusters, request, planner, vehicle, options, StopCondition::Never());
   ASSERT_EQ(r.status, GoalResult::Status::kFound);
   EXPECT_EQ(r.target_block, 2u);  // the small one waits: reported, not planned, not counted
@@ -256,12 +259,9 @@ TEST(SelectByTour, SmallClustersWaitWhileALargerOneCanBeToured) {
   EXPECT_EQ(r.candidates[1].block, 1u);
   EXPECT_EQ(r.candidates[1].plan_status, PlanResult::Status::kStopped);
   EXPECT_FALSE(r.candidates[1].CountsAgainstBlock());
-  // Only small ones left (or no viewpoint sees the large one): they are toured.
-  options.min_cluster_voxels = 100;
-  r = SelectByTour(clusters, request, planner, vehicle, options, StopCondition::Never());
-  EXPECT_EQ(r.target_block, 1u);
+  // No viewpoint sees the large one: the small one is toured.
   clusters[1].viewpoints.clear();
-  options.min_cluster_voxels = 20;
+  options.min_cluster_fraction = 1.0;
   r = SelectByTour(clusters, request, planner, vehicle, options, StopCondition::Never());
   EXPECT_EQ(r.target_block, 1u);
 }
