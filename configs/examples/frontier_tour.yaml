@@ -12,3 +12,5 @@ goal_selector:
   max_tour_clusters: 100
   wavefront_max_nodes: 20000
   lattice_step_m: 0.25
+  min_cluster_fraction: 0.1
+  sight: unoccluded
