@@ -177,7 +177,7 @@ struct TourOptions {
   int max_plans = 4;
   int refine_clusters = 3;
   int max_clusters = 100;             // toured, the nearest in time from the vehicle (ties: cluster order)
-  double min_cluster_fraction = 0.0;  // of the largest toured cluster's frontier voxels: smaller ones wait
+  double min_cluster_fraction = 0.1;  // of the largest toured cluster's frontier voxels: smaller ones wait
 };
 
 /// Tours the clusters with viewpoints (costs: Vehicle::SegmentTimeS between best viewpoints),

@@ -245,6 +245,7 @@ TEST(SelectByTour, SmallClustersWaitWhileALargerOneCanBeToured) {
   std::vector<Cluster> clusters = {At(1, {{1, 0, 1}}), At(2, {{4, 0, 1}})};
   clusters[1].members.emplace_back(7, 40);
   TourOptions options{4, 0};
+  options.min_cluster_fraction = 0.0;  // none wait
   GoalResult r = SelectByTour(clusters, request, planner, vehicle, options, StopCondition::Never());
   ASSERT_EQ(r.status, GoalResult::Status::kFound);
   EXPECT_EQ(r.target_block, 1u);       // the nearer first
