@@ -34,6 +34,45 @@ World::~World() = default;
 
 Map::~Map() = default;
 
+namespace {
+
+// The change log's bounds: about as many revisions as a minute of frames and the blocks they change.
+constexpr std::size_t kMaxLoggedChanges = 4096;
+constexpr std::size_t kMaxLoggedBlocks = std::size_t{1} << 20;
+
+}  // namespace
+
+void Map::Changed() {
+  ++revision_;
+  changes_.push_back(Change{revision_, true, {}});
+  while (changes_.size() > kMaxLoggedChanges || logged_blocks_ > kMaxLoggedBlocks) {
+    logged_blocks_ -= changes_.front().blocks.size();
+    changes_.pop_front();
+  }
+}
+
+void Map::StatesChangedOnlyIn(const std::vector<Eigen::Vector3i>& blocks) {
+  Change& change = changes_.back();  // Changed() made it before the backend's hook ran
+  logged_blocks_ += blocks.size() - change.blocks.size();
+  change.anywhere = false;
+  change.blocks = blocks;
+}
+
+bool Map::ChangedBlocksSince(std::uint64_t revision, std::vector<Eigen::Vector3i>& blocks) const {
+  blocks.clear();
+  if (revision > revision_) return false;
+  if (revision == revision_) return true;
+  if (changes_.empty() || changes_.front().revision > revision + 1) return false;  // forgotten
+  for (auto it = changes_.begin() + static_cast<std::ptrdiff_t>(revision + 1 - changes_.front().revision);
+       it != changes_.end(); ++it) {
+    if (it->anywhere) return false;
+    blocks.insert(blocks.end(), it->blocks.begin(), it->blocks.end());
+  }
+  std::sort(blocks.begin(), blocks.end(), BlockIndexLess);
+  blocks.erase(std::unique(blocks.begin(), blocks.end()), blocks.end());
+  return true;
+}
+
 IntegrationStats Map::Integrate(const DepthFrame& frame) {
   if (!frame.X_WS.matrix().allFinite()) throw UsageError("Map::Integrate: the frame's pose is not finite");
   if (!frame.intrinsics.IsValid()) throw UsageError("Map::Integrate: the frame's intrinsics are not valid");

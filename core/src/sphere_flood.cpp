@@ -36,10 +36,44 @@ bool SphereFlood::Reached(const Eigen::Vector3i& i) const {
   return box_.Contains(i) && !reached_bits_.empty() && reached_bits_[box_.Index(i)];
 }
 
+void SphereFlood::ForgetChangedVerdicts() {
+  const std::uint64_t now = map_.revision();
+  if (verdicts_revision_ == now) return;
+  std::vector<Eigen::Vector3i> blocks;
+  if (!verdicts_revision_ || !map_.ChangedBlocksSince(*verdicts_revision_, blocks)) {
+    checked_.assign(static_cast<std::size_t>(box_.count()), false);
+    free_.assign(checked_.size(), false);
+  } else {
+    // A sphere covers the voxels whose centres lie within its radius and the one holding its
+    // centre: the points within that reach of a changed block's voxel centres.
+    const double r = map_.specs().resolution_m;
+    const int n = map_.specs().block_size_voxels;
+    const double reach = std::max(radius_m_, kVoxelHalfDiagonal * r) + 1e-9 * r;
+    const Eigen::Vector3i box_hi = box_.lo + box_.size - Eigen::Vector3i::Ones();
+    for (const Eigen::Vector3i& b : blocks) {
+      const Eigen::Vector3d first = (n * b).cast<double>() * r + Eigen::Vector3d::Constant(0.5 * r);
+      const Eigen::Vector3d last = first + Eigen::Vector3d::Constant((n - 1) * r);
+      const Eigen::Vector3i lo =
+          ((first.array() - reach - origin_W_.array()) / step_m_).ceil().cast<int>().matrix().cwiseMax(box_.lo);
+      const Eigen::Vector3i hi =
+          ((last.array() + reach - origin_W_.array()) / step_m_).floor().cast<int>().matrix().cwiseMin(box_hi);
+      for (int z = lo.z(); z <= hi.z(); ++z) {
+        for (int y = lo.y(); y <= hi.y(); ++y) {
+          std::size_t k = box_.Index(Eigen::Vector3i(lo.x(), y, z));
+          for (int x = lo.x(); x <= hi.x(); ++x, ++k) checked_[k] = false;
+        }
+      }
+    }
+  }
+  verdicts_revision_ = now;
+}
+
 bool SphereFlood::Flood(const std::vector<Eigen::Vector3i>& seeds, std::int64_t max_checks, const StopCondition& stop) {
   complete_ = false;
+  sphere_queries_ = 0;
   const std::int64_t points = box_.count();
   if (points == 0 || points > kMaxBoxPoints) return false;
+  ForgetChangedVerdicts();
   std::vector<bool> seen(static_cast<std::size_t>(points), false);
   reached_bits_.assign(static_cast<std::size_t>(points), false);
   reached_.clear();
@@ -55,7 +89,12 @@ bool SphereFlood::Flood(const std::vector<Eigen::Vector3i>& seeds, std::int64_t 
     }
     seen[k] = true;
     ++checks;
-    if (!map_.IsSphereFree(Point(i), radius_m_, unknown_)) return;
+    if (!checked_[k]) {
+      checked_[k] = true;
+      free_[k] = map_.IsSphereFree(Point(i), radius_m_, unknown_);
+      ++sphere_queries_;
+    }
+    if (!free_[k]) return;
     reached_bits_[k] = true;
     reached_.push_back(i);
   };

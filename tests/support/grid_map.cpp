@@ -76,14 +76,26 @@ VoxelState GridMap::At(const Eigen::Vector3i& i) const {
 
 void GridMap::Fill(const Aabb& box_W, VoxelState state) {
   Changed();
+  const double r = specs().resolution_m;
+  const int n = specs().block_size_voxels;
+  std::vector<Eigen::Vector3i> blocks;  // of the voxels changed, on the map's grid ([k r, (k + 1) r))
   for (int z = 0; z < size_.z(); ++z) {
     for (int y = 0; y < size_.y(); ++y) {
       for (int x = 0; x < size_.x(); ++x) {
-        if (box_W.Contains(VoxelCentre({x, y, z}))) {
-          states_[(static_cast<std::size_t>(z) * size_.y() + y) * size_.x() + x] = state;
-        }
+        const Eigen::Vector3d centre = VoxelCentre({x, y, z});
+        VoxelState& s = states_[(static_cast<std::size_t>(z) * size_.y() + y) * size_.x() + x];
+        if (!box_W.Contains(centre) || s == state) continue;
+        s = state;
+        blocks.push_back((centre / (n * r)).array().floor().cast<int>());
       }
     }
+  }
+  // Told only where the grid's voxels are the map grid's (its origin a multiple of r).
+  const Eigen::Vector3d cells = origin_W_ / r;
+  if ((cells - cells.array().round().matrix()).cwiseAbs().maxCoeff() < 1e-9) {
+    std::sort(blocks.begin(), blocks.end(), BlockIndexLess);
+    blocks.erase(std::unique(blocks.begin(), blocks.end()), blocks.end());
+    StatesChangedOnlyIn(blocks);
   }
   frontier_blocks_.clear();
   frontiers_valid_ = false;

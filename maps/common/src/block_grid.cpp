@@ -146,9 +146,7 @@ void BlockGrid::MarkFree(const Eigen::Vector3d& centre_W, double radius_m) {
       }
     }
   }
-  std::sort(touched_.begin(), touched_.end(), [](const Eigen::Vector3i& a, const Eigen::Vector3i& b) {
-    return std::lexicographical_compare(a.data(), a.data() + 3, b.data(), b.data() + 3);
-  });
+  std::sort(touched_.begin(), touched_.end(), BlockIndexLess);
   touched_.erase(std::unique(touched_.begin(), touched_.end()), touched_.end());
   for (const Eigen::Vector3i& b : touched_) RefreshSummary(*Find(b));
   RetestFrontiers(pending);

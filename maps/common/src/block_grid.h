@@ -92,6 +92,9 @@ class BlockGrid {
   /// Blocks whose voxels changed in the last Integrate(), SetLogOdds() or Load() (for indexes
   /// kept over the blocks, such as the octree's up-propagation).
   const std::vector<Eigen::Vector3i>& touched_blocks() const { return touched_; }
+  /// Blocks holding a voxel whose state (unknown, free, occupied) the last Integrate(),
+  /// MarkFree(), SetLogOdds() or Load() changed, each once, sorted (Map::ChangedBlocksSince).
+  const std::vector<Eigen::Vector3i>& state_changed_blocks() const { return state_changed_; }
   std::int64_t known_voxels() const { return known_voxels_; }
   std::size_t block_count() const { return blocks_.size(); }
   std::size_t MemoryBytes() const;
@@ -136,6 +139,7 @@ class BlockGrid {
   mutable bool frontier_list_dirty_ = true;
   std::int64_t known_voxels_ = 0;
   std::vector<Eigen::Vector3i> touched_;
+  std::vector<Eigen::Vector3i> state_changed_;
   std::vector<float> band_;  // scratch of Integrate(): the surface band of each pixel
   NearPyramid near_;         // scratch of Integrate() with conservative_free_space
   std::vector<Hit> hits_;    // scratch of Integrate()

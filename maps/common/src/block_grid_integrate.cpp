@@ -23,6 +23,7 @@ double MsSince(Clock::time_point start) {
 
 IntegrationStats BlockGrid::Integrate(const DepthFrame& frame) {
   IntegrationStats stats;
+  state_changed_.clear();  // stays empty when nothing is integrated
   const auto start = Clock::now();
   const CameraIntrinsics& k = frame.intrinsics;
   const int w = k.width_px, h = k.height_px;

@@ -29,7 +29,11 @@ class BlockGridMap : public Map {
       : Map(FaceRecordingSpecs(config)), grid_(config, config.threads) {}
 
  protected:
-  IntegrationStats DoIntegrate(const DepthFrame& frame) override { return grid_.Integrate(frame); }
+  IntegrationStats DoIntegrate(const DepthFrame& frame) override {
+    const IntegrationStats stats = grid_.Integrate(frame);
+    StatesChangedOnlyIn(grid_.state_changed_blocks());
+    return stats;
+  }
   double DoOccupancyProbability(const Eigen::Vector3d& p_W) const override {
     return ProbabilityOf(grid_.LogOdds(grid_.VoxelOf(p_W)));
   }
@@ -60,7 +64,10 @@ class BlockGridMap : public Map {
   std::vector<Eigen::Vector3d> DoFrontierVoxels(const FrontierBlock& block) const override {
     return grid_.FrontierVoxels(block);
   }
-  void DoMarkFree(const Eigen::Vector3d& c, double r) override { grid_.MarkFree(c, r); }
+  void DoMarkFree(const Eigen::Vector3d& c, double r) override {
+    grid_.MarkFree(c, r);
+    StatesChangedOnlyIn(grid_.state_changed_blocks());
+  }
   double DoKnownVolumeM3() const override {
     return static_cast<double>(grid_.known_voxels()) * std::pow(grid_.resolution_m(), 3);
   }

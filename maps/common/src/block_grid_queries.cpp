@@ -37,6 +37,12 @@ bool BlockGrid::IsFrontier(const Block& block, int local) const {
 void BlockGrid::RetestFrontiers(Pending& pending) {
   // A voxel's frontier flag depends on its state and its face neighbours': re-test the voxels
   // that changed state and their neighbours, nothing else. Marks go into each block's scratch.
+  state_changed_.clear();
+  for (const auto& [block, local] : pending.changed) {
+    if (state_changed_.empty() || state_changed_.back() != block->index) state_changed_.push_back(block->index);
+  }
+  std::sort(state_changed_.begin(), state_changed_.end(), BlockIndexLess);
+  state_changed_.erase(std::unique(state_changed_.begin(), state_changed_.end()), state_changed_.end());
   std::vector<Block*> marked;
   auto mark = [&](Block* block, int local) {
     if (block->retest.none()) marked.push_back(block);

@@ -3,6 +3,8 @@
 #include <gmock/gmock.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <fstream>
 #include <random>
@@ -162,6 +164,59 @@ TEST_P(MapConformance, StatesInBoxMatchesStateAtEveryVoxel) {
   EXPECT_THROW(map->StatesInBox({0, 0, 0}, {-1, 1, 1}, nullptr), UsageError);
 }
 
+TEST_P(MapConformance, ChangedBlocksHoldEveryVoxelWhoseStateChanged) {
+  const Handle<Map> map = Make();
+  const int n = map->specs().block_size_voxels;
+  const Eigen::Vector3i first(-13, -25, -15), size(45, 50, 30);  // the frames' reach and the sphere below
+  const auto states = [&] {
+    std::vector<VoxelState> s(static_cast<std::size_t>(size.prod()));
+    map->StatesInBox(first, size, s.data());
+    return s;
+  };
+  std::vector<Eigen::Vector3i> blocks;
+  EXPECT_TRUE(map->ChangedBlocksSince(map->revision(), blocks));
+  EXPECT_TRUE(blocks.empty());
+  EXPECT_FALSE(map->ChangedBlocksSince(map->revision() + 1, blocks));
+  // Each update alone, and the three together (from the first revision).
+  const std::uint64_t start = map->revision();
+  const std::vector<VoxelState> initial = states();
+  std::vector<VoxelState> before = initial;
+  int told = 0;
+  const auto expect_listed = [&](std::uint64_t since, const std::vector<VoxelState>& then) {
+    if (!map->ChangedBlocksSince(since, blocks)) return;  // a map that cannot tell: allowed
+    ++told;
+    ASSERT_TRUE(std::is_sorted(blocks.begin(), blocks.end(), BlockIndexLess));
+    const std::set<std::array<int, 3>> listed = [&] {
+      std::set<std::array<int, 3>> l;
+      for (const Eigen::Vector3i& b : blocks) l.insert({b.x(), b.y(), b.z()});
+      return l;
+    }();
+    EXPECT_EQ(listed.size(), blocks.size());  // each once
+    const std::vector<VoxelState> now = states();
+    int changed = 0;
+    for (std::size_t k = 0; k < now.size(); ++k) {
+      if (now[k] == then[k]) continue;
+      ++changed;
+      const Eigen::Vector3i v =
+          first + Eigen::Vector3i(static_cast<int>(k % size.x()), static_cast<int>(k / size.x() % size.y()),
+                                  static_cast<int>(k / size.x() / size.y()));
+      const Eigen::Vector3i b = (v.cast<double>() / n).array().floor().cast<int>();
+      ASSERT_TRUE(listed.count({b.x(), b.y(), b.z()})) << "voxel " << v.transpose() << " changed, block not listed";
+    }
+    EXPECT_GT(changed, 0);
+  };
+  IntegrateRandomFrames(*map, 1, 11);
+  expect_listed(map->revision() - 1, before);
+  before = states();
+  IntegrateRandomFrames(*map, 1, 12);
+  expect_listed(map->revision() - 1, before);
+  before = states();
+  map->MarkFree(Eigen::Vector3d(0.0, 0.0, -1.0), 0.5);
+  expect_listed(map->revision() - 1, before);
+  expect_listed(start, initial);
+  if (told > 0) EXPECT_EQ(told, 4);  // a map that tells, tells for every update
+}
+
 TEST_P(MapConformance, FrontierBlocksMatchAMapWideSearch) {
   const Handle<Map> map = Make();
   EXPECT_TRUE(map->FrontierBlocks().empty());
@@ -277,6 +332,8 @@ TEST_P(MapConformance, SavesAndLoadsBtAndWritesPly) {
   map->Save(dir / "map.ply");
   const Handle<Map> loaded = Make();
   loaded->Load(dir / "map.bt");
+  std::vector<Eigen::Vector3i> blocks;
+  EXPECT_FALSE(loaded->ChangedBlocksSince(loaded->revision() - 1, blocks));  // anything may have changed
   int mismatches = 0, occupied = 0;
   for (const Eigen::Vector3d& c : VoxelCentres(*map, {-1, -2, -1.5}, {3.5, 2, 1.5})) {
     mismatches += loaded->State(c) != map->State(c);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
+#include <deque>
 #include <filesystem>
 #include <optional>
 #include <vector>
@@ -65,6 +66,11 @@ inline bool SphereMayCoverBox(const Eigen::Vector3d& centre_W, double radius_m, 
   const Eigen::Vector3d nearest = centre_W.cwiseMax(first).cwiseMin(last);
   const double reach = std::max(radius_m, kVoxelHalfDiagonal * resolution_m);  // the voxel holding the centre
   return (centre_W - nearest).squaredNorm() <= reach * reach;
+}
+
+/// The order of Map::ChangedBlocksSince's blocks: by x, then y, then z.
+inline bool BlockIndexLess(const Eigen::Vector3i& a, const Eigen::Vector3i& b) {
+  return std::lexicographical_compare(a.data(), a.data() + 3, b.data(), b.data() + 3);
 }
 
 /// Fixed properties of a map, set at construction.
@@ -182,11 +188,22 @@ class MAVEX_API Map : public PluginObject {
   /// Grows whenever the map's contents may have changed (Integrate, MarkFree, Load, Changed):
   /// what a planner caches about the map holds while it stays the same.
   std::uint64_t revision() const { return revision_; }
+  /// The blocks (cubes of specs().block_size_voxels voxels, block b holding voxels b n .. b n +
+  /// n - 1) that hold every voxel whose state (unknown, free, occupied) may have changed since the
+  /// map had `revision`, each once, sorted (BlockIndexLess): what a planner's cache of verdicts
+  /// over the map must forget. False when the map cannot tell (a backend that does not say, a
+  /// Load, a revision older than the log kept): anything may have changed.
+  bool ChangedBlocksSince(std::uint64_t revision, std::vector<Eigen::Vector3i>& blocks) const;
 
  protected:
   explicit Map(MapSpecs specs) : specs_(specs) {}
-  /// For a backend (or test double) that changes voxels by other means than the calls above.
-  void Changed() { ++revision_; }
+  /// For a backend (or test double) that changes voxels by other means than the calls above:
+  /// a new revision, changed anywhere.
+  void Changed();
+  /// A backend says, during the update that made the current revision (DoIntegrate,
+  /// DoMarkFree), which blocks hold every voxel whose state that update changed; without it the
+  /// revision counts as changed anywhere.
+  void StatesChangedOnlyIn(const std::vector<Eigen::Vector3i>& blocks);
 
  private:
   virtual IntegrationStats DoIntegrate(const DepthFrame& frame) = 0;
@@ -218,6 +235,13 @@ class MAVEX_API Map : public PluginObject {
 
   MapSpecs specs_;
   std::uint64_t revision_ = 0;
+  struct Change {
+    std::uint64_t revision = 0;
+    bool anywhere = true;
+    std::vector<Eigen::Vector3i> blocks;
+  };
+  std::deque<Change> changes_;  // one a revision, the newest last, bounded (ChangedBlocksSince)
+  std::size_t logged_blocks_ = 0;
 };
 
 /// True when a face neighbour of the voxel is unknown and inside the bounds (if valid): a

@@ -4,6 +4,7 @@
 // before it calls a run stuck (sim::FrontierReach).
 #include <Eigen/Core>
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "mavex/core/export.h"
@@ -42,8 +43,10 @@ struct IndexBox {
 
 /// The lattice points within a box that a flood through free spheres (radius_m; unknown space
 /// as `unknown` says, blocked by default) reaches from its seeds, 6-connected: one sphere check a point, kept in flat
-/// bit sets over the box (two bits a lattice point of the box while flooding, one after). Not thread-safe; the map must
-/// not change while it is used.
+/// bit sets over the box. The verdicts outlive a flood: a later Flood() on a changed map checks again only the points
+/// whose spheres cover a block whose voxel states changed since (Map::ChangedBlocksSince; all of them when the map
+/// cannot tell), so a flood kept across map revisions costs what changed, with the answers of fresh checks. Not
+/// thread-safe; the map must not change during a Flood().
 class MAVEX_API SphereFlood {
  public:
   SphereFlood(const Map& map, const Aabb& bounds_W, double radius_m, UnknownSpace unknown = UnknownSpace::kBlocked);
@@ -63,8 +66,13 @@ class MAVEX_API SphereFlood {
   bool Reached(const Eigen::Vector3i& i) const;
   /// The points reached, in the order they were.
   const std::vector<Eigen::Vector3i>& reached() const { return reached_; }
+  /// Sphere queries the last Flood() made (points whose verdict it could not reuse).
+  std::int64_t sphere_queries() const { return sphere_queries_; }
 
  private:
+  // Forgets the verdicts the map's changes since they were made may have moved.
+  void ForgetChangedVerdicts();
+
   const Map& map_;
   double radius_m_;
   UnknownSpace unknown_;
@@ -74,6 +82,9 @@ class MAVEX_API SphereFlood {
   std::vector<bool> reached_bits_;
   std::vector<Eigen::Vector3i> reached_;
   bool complete_ = false;
+  std::vector<bool> checked_, free_;  // the verdicts kept, for the map at verdicts_revision_
+  std::optional<std::uint64_t> verdicts_revision_;
+  std::int64_t sphere_queries_ = 0;
 };
 
 }  // namespace mavex

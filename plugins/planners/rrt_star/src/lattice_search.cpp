@@ -175,7 +175,7 @@ void ReachableLattice::Keep(std::uint64_t map_revision, const Eigen::Vector3d& s
   if (revision_ == map_revision && start_W_ == start_W) return;
   revision_ = map_revision;
   start_W_ = start_W;
-  flood_.reset();
+  flooded_ = false;
 }
 
 void ReachableLattice::Flood(const Map& map, const SphereCollision& collision, const Aabb& bounds_W,
@@ -183,12 +183,18 @@ void ReachableLattice::Flood(const Map& map, const SphereCollision& collision, c
   SphereLattice grid(collision, bounds_W, 8);
   std::vector<Eigen::Vector3i> seeds;
   for (const lattice::LatticeKey k : EndPoints(grid, collision, start_W_)) seeds.push_back(lattice::KeyIndex(k));
-  flood_.emplace(map, bounds_W, collision.radius_m(), collision.unknown());
+  if (!flood_) flood_.emplace(map, bounds_W, collision.radius_m(), collision.unknown());
   flood_->Flood(seeds, max_nodes, stop);
+  flooded_ = true;
 }
 
 bool ReachableLattice::Excludes(const SphereCollision& collision, const Aabb& bounds_W,
                                 const Eigen::Vector3d& goal_W) const {
+  return flooded_ && LastExcludes(collision, bounds_W, goal_W);
+}
+
+bool ReachableLattice::LastExcludes(const SphereCollision& collision, const Aabb& bounds_W,
+                                    const Eigen::Vector3d& goal_W) const {
   if (!flood_ || !flood_->complete()) return false;
   SphereLattice grid(collision, bounds_W, 8);
   const std::vector<lattice::LatticeKey> ends = EndPoints(grid, collision, goal_W);

@@ -77,25 +77,31 @@ class SealedPockets {
 /// on this map from this start (a selection's candidates). Made for a goal whose pocket is too
 /// large for SealedPockets: the space behind a window or a door too narrow for the vehicle
 /// (office_larics' rooms), where each goal cost a pocket flood and a lattice search to their
-/// limits after its tree.
+/// limits after its tree. The flood's sphere verdicts are kept across revisions (SphereFlood):
+/// a flood on a changed map checks again only where the map changed.
 class ReachableLattice {
  public:
   /// Forgets the flood unless it was made for this map revision and start.
   void Keep(std::uint64_t map_revision, const Eigen::Vector3d& start_W);
   /// Whether a flood was made for this revision and start (complete or not).
-  bool flooded() const { return flood_.has_value(); }
+  bool flooded() const { return flooded_; }
   /// Floods with at most max_nodes sphere checks (`stop`: its deadline and cancel flag).
   void Flood(const Map& map, const SphereCollision& collision, const Aabb& bounds_W, std::int64_t max_nodes,
              const StopCondition& stop);
   /// Whether the flood is complete and met none of the goal's end points (and it has some).
   bool Excludes(const SphereCollision& collision, const Aabb& bounds_W, const Eigen::Vector3d& goal_W) const;
+  /// The same of the last flood made, whatever its revision and start (a hint, not a proof).
+  bool LastExcludes(const SphereCollision& collision, const Aabb& bounds_W, const Eigen::Vector3d& goal_W) const;
   /// Lattice points the flood reached (0: none made).
-  std::size_t points() const { return flood_ ? flood_->reached().size() : 0; }
+  std::size_t points() const { return flooded_ ? flood_->reached().size() : 0; }
+  /// Sphere queries the last flood made (the rest reused verdicts).
+  std::int64_t sphere_queries() const { return flood_ ? flood_->sphere_queries() : 0; }
 
  private:
   std::optional<std::uint64_t> revision_;
   Eigen::Vector3d start_W_ = Eigen::Vector3d::Zero();
-  std::optional<SphereFlood> flood_;
+  std::optional<SphereFlood> flood_;  // made once: the map, bounds and sphere stay
+  bool flooded_ = false;
 };
 
 }  // namespace mavex::rrt_star

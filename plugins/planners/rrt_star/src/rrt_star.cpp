@@ -188,7 +188,17 @@ RrtStar::RrtStar(const Map& map, const Aabb& bounds_W, double radius_m, const Rr
       collision_(map, radius_m, config.unknown_space == "free" ? UnknownSpace::kFree : UnknownSpace::kBlocked),
       map_(map),
       seed_(seed) {
+  if (const std::optional<double> radius = TreeReachRadiusM(collision_))
+    tree_collision_.emplace(map, *radius, collision_.unknown());
+  const Eigen::Vector3d voxel = Eigen::Vector3d::Constant(map.specs().resolution_m);
+  tree_bounds_W_ = Aabb{bounds_W.min_W - voxel, bounds_W.max_W + voxel};
   ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+}
+
+std::optional<double> TreeReachRadiusM(const SphereCollision& collision) {
+  const double r = collision.resolution_m(), radius = collision.radius_m(), s = collision.segment_step_m();
+  const double reach = radius - kVoxelHalfDiagonal * r - s * s / (32.0 * radius) - 1e-3;
+  return reach > 0.0 ? std::optional(reach) : std::nullopt;
 }
 
 std::optional<Eigen::Vector3d> SphereCollision::NearestFreePoint(const Eigen::Vector3d& p_W, double max_distance_m,
@@ -252,11 +262,20 @@ RrtStarOutcome RrtStar::Plan(const Eigen::Vector3d& start_W, const Eigen::Vector
     to = *safe;
   }
   // A goal in a pocket already sealed off from this start on this map has no tree search: the
-  // tree would fail too (but through an opening narrower than the lattice resolves).
+  // tree would fail too (but through an opening narrower than the lattice resolves); nor has one
+  // that no tree reaches (NoTreeReaches).
   pockets_.Keep(map_.revision(), from);
   reach_.Keep(map_.revision(), from);
   bool sealed = config_.pocket_max_nodes > 0 && pockets_.Holds(collision_, bounds_W_, to);
-  RrtStarOutcome found = Search(from, to, !sealed, stop);
+  tree_reach_.Keep(map_.revision(), from);
+  const bool unreachable = !sealed && NoTreeReaches(to, stop);
+  RrtStarOutcome found = Search(from, to, !sealed && !unreachable, stop);
+  if (unreachable && found.status == Status::kNoPath) {
+    found.message = "no tree reaches the goal: it lies outside the " + std::to_string(tree_reach_.points()) +
+                    " lattice points the start reaches with spheres of " + FormatNumber(tree_collision_->radius_m()) +
+                    " m";
+    sealed = true;
+  }
   if (found.status == Status::kNoPath && !sealed && config_.pocket_max_nodes > 0) {
     const std::size_t before = pockets_.points();
     const SealedPockets::Seal seal = pockets_.Flood(collision_, bounds_W_, to, config_.pocket_max_nodes);
@@ -269,6 +288,9 @@ RrtStarOutcome RrtStar::Plan(const Eigen::Vector3d& start_W, const Eigen::Vector
     // would fail; the tree still tries each goal, as it may pass where the lattice does not).
     if (seal == SealedPockets::Seal::kTooLarge && config_.reach_max_nodes > 0) {
       if (!reach_.flooded()) reach_.Flood(map_, collision_, bounds_W_, config_.reach_max_nodes, stop);
+      // The flood no tree passes, the hint for the goals after this one (NoTreeReaches).
+      if (tree_collision_ && !tree_reach_.flooded())
+        tree_reach_.Flood(map_, *tree_collision_, tree_bounds_W_, config_.reach_max_nodes, stop);
       sealed = reach_.Excludes(collision_, bounds_W_, to);
       if (sealed)
         found.message +=
@@ -292,6 +314,12 @@ RrtStarOutcome RrtStar::Plan(const Eigen::Vector3d& start_W, const Eigen::Vector
     }
   }
   return found;
+}
+
+bool RrtStar::NoTreeReaches(const Eigen::Vector3d& goal_W, const StopCondition& stop) {
+  if (!tree_collision_ || !tree_reach_.LastExcludes(*tree_collision_, tree_bounds_W_, goal_W)) return false;
+  if (!tree_reach_.flooded()) tree_reach_.Flood(map_, *tree_collision_, tree_bounds_W_, config_.reach_max_nodes, stop);
+  return tree_reach_.Excludes(*tree_collision_, tree_bounds_W_, goal_W);
 }
 
 RrtStarOutcome RrtStar::Search(const Eigen::Vector3d& start_W, const Eigen::Vector3d& goal_W, bool tree,

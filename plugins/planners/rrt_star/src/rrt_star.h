@@ -85,6 +85,14 @@ class SphereCollision {
   UnknownSpace unknown_;
 };
 
+/// The radius of the spheres that are free at every point within (sqrt(3)/2) r of a point of
+/// any segment IsSegmentFree() accepts: R less that distance, less the slivers its spheres leave
+/// (s^2 / (32 R)), less 1 mm. The lattice points nearest to the points of a valid path (each
+/// within (sqrt(3)/2) of a lattice step <= r) are then free for it and 6-connected: where their
+/// flood from the start (over the bounds and one voxel more) does not reach the goal, no tree
+/// does, nor the lattice search. None when that leaves no radius.
+std::optional<double> TreeReachRadiusM(const SphereCollision& collision);
+
 /// One planning problem's answer, positions only (yaws are the caller's).
 struct RrtStarOutcome {
   PlanResult::Status status = PlanResult::Status::kNoPath;
@@ -117,13 +125,21 @@ class RrtStar {
   // `tree`; else no path). Each call spends one plan's seed.
   RrtStarOutcome Search(const Eigen::Vector3d& start_W, const Eigen::Vector3d& goal_W, bool tree,
                         const StopCondition& stop);
+  // Whether no tree reaches the goal from the start (the flood of tree_collision_ proves it),
+  // when the last such flood, of any map, said so too (else false, with no flood made).
+  bool NoTreeReaches(const Eigen::Vector3d& goal_W, const StopCondition& stop);
 
   Aabb bounds_W_, goal_bounds_W_;
   RrtStarConfig config_;
   SphereCollision collision_;
+  // Spheres that every point of a tree's path keeps free at the lattice points near it
+  // (TreeReachRadiusM), and the bounds one voxel larger: the lattice they flood holds every path
+  // a tree can find.
+  std::optional<SphereCollision> tree_collision_;
+  Aabb tree_bounds_W_;
   const Map& map_;
   SealedPockets pockets_;
-  ReachableLattice reach_;
+  ReachableLattice reach_, tree_reach_;
   std::uint64_t seed_;
   std::uint64_t plans_ = 0;
 };

@@ -3,7 +3,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <memory>
+#include <random>
 
 #include "grid_map.h"
 #include "lattice_search.h"
@@ -176,17 +178,24 @@ TEST(RrtStar, ReportsBlockedStartsAndUnreachableGoals) {
   EXPECT_EQ(outside.status, Status::kNoPath);
   EXPECT_NE(outside.message.find("lattice points the start reaches"), std::string::npos) << outside.message;
   EXPECT_EQ(outside.message.find("lattice search"), std::string::npos) << outside.message;
-  // Another goal there: the same flood answers, after a tree of its own (it may pass where the
-  // lattice does not).
+  // Another goal there: no tree reaches it (the start's flood of spheres of TreeReachRadiusM,
+  // made beside the first, meets none of its lattice points), so none is grown.
   const RrtStarOutcome again_outside = start_flood.Plan({2, 3, 1.5}, {8.8, 3.05, 1.75}, false, StopCondition::Never());
   EXPECT_EQ(again_outside.status, Status::kNoPath);
-  EXPECT_EQ(again_outside.iterations, 300);
-  EXPECT_EQ(again_outside.message.find("lattice search"), std::string::npos) << again_outside.message;
+  EXPECT_EQ(again_outside.iterations, 0);
+  EXPECT_NE(again_outside.message.find("no tree reaches the goal"), std::string::npos) << again_outside.message;
   config.reach_max_nodes = 10;
   RrtStar small_flood(*map, kBounds, 0.5, config, 5);
   const RrtStarOutcome searched = small_flood.Plan({2, 3, 1.5}, {8.75, 3, 1.75}, false, StopCondition::Never());
   EXPECT_EQ(searched.status, Status::kNoPath);
   EXPECT_NE(searched.message.find("lattice search"), std::string::npos) << searched.message;
+  // On a changed map the last flood is a hint, checked on the new map's flood: the goal is still
+  // out of reach; once the pocket opens towards the room, a tree is grown again.
+  map->Fill(Aabb{{0.5, 0.5, 0.5}, {0.6, 0.6, 0.6}}, VoxelState::kOccupied);
+  EXPECT_EQ(start_flood.Plan({2, 3, 1.5}, {8.75, 3, 1.75}, false, StopCondition::Never()).iterations, 0);
+  map->Fill(Aabb{{7.0, 2.0, 1.0}, {8.0, 4.0, 2.5}}, VoxelState::kFree);
+  const RrtStarOutcome opened = start_flood.Plan({2, 3, 1.5}, {8.75, 3, 1.75}, false, StopCondition::Never());
+  EXPECT_NE(opened.status, Status::kNoPath) << opened.message;
 }
 
 TEST(RrtStar, AStartWhoseOwnVoxelTurnedOccupiedLeavesIt) {
@@ -318,6 +327,59 @@ TEST(ReachableLattice, ExcludesExactlyTheGoalsTheLatticeSearchCannotReach) {
   // Out of budget: it proves nothing.
   reach.Flood(*map, collision, kRock, 20, StopCondition::Never());
   EXPECT_FALSE(reach.Excludes(collision, kRock, Eigen::Vector3d(2.6, 3.5, 1.5)));
+}
+
+}  // namespace
+}  // namespace mavex::rrt_star
+
+namespace mavex::rrt_star {
+namespace {
+
+// TreeReachRadiusM's claim: every point of a valid path has its nearest lattice point (over the
+// bounds and one voxel more) in the flood of its spheres from the start's nearest. Checked on
+// paths through doors 0.85-1.15 m wide (2 R = 1.0 m, 2 R' = 0.82 m at r = 0.1) in walls at
+// random heights and places, a point every 1 cm.
+TEST(TreeReachRadius, EveryPointOfAValidPathHasItsNearestLatticePointInTheFlood) {
+  const Aabb kRoom{{0.0, 0.0, 0.0}, {6.0, 4.0, 2.0}};
+  const SphereCollision probe(GridMap(kBounds, 0.1), 0.5, UnknownSpace::kBlocked);
+  const std::optional<double> radius = TreeReachRadiusM(probe);
+  ASSERT_TRUE(radius);
+  EXPECT_NEAR(*radius, 0.5 - 0.0866 - 0.0039 - 0.001, 1e-3);
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> door(0.85, 1.15), place(0.6, 2.0), x(2.7, 3.1);
+  int paths = 0;
+  std::vector<double> doors;
+  for (int trial = 0; trial < 10; ++trial) {
+    auto map = std::make_unique<GridMap>(kRoom, 0.1);
+    map->Fill(kRoom, VoxelState::kFree);
+    const double wall_x = x(rng), y0 = place(rng), w = door(rng);  // walls and doors off the voxel grid too
+    map->Fill(Aabb{{wall_x, 0.0, 0.0}, {wall_x + 0.2, y0, 2.0}}, VoxelState::kOccupied);
+    map->Fill(Aabb{{wall_x, y0 + w, 0.0}, {wall_x + 0.2, 4.0, 2.0}}, VoxelState::kOccupied);
+    const Eigen::Vector3d start(1.0, 2.0, 1.0), goal(5.0, 2.0, 1.0);
+    RrtStarConfig config = Small();
+    config.max_iterations = 1500;
+    config.lattice_max_nodes = 0;  // tree paths only
+    RrtStar planner(*map, kRoom, 0.5, config, static_cast<std::uint64_t>(trial));
+    const RrtStarOutcome out = planner.Plan(start, goal, false, StopCondition::Never());
+    if (out.status != Status::kFound) continue;
+    ++paths;
+    doors.push_back(w);
+    const Eigen::Vector3d voxel = Eigen::Vector3d::Constant(0.1);
+    SphereFlood flood(*map, Aabb{kRoom.min_W - voxel, kRoom.max_W + voxel}, *radius);
+    ASSERT_TRUE(flood.Flood({flood.Nearest(start)}, 100000000, StopCondition::Never()));
+    for (std::size_t i = 0; i + 1 < out.points_W.size(); ++i) {
+      const Eigen::Vector3d& a = out.points_W[i];
+      const Eigen::Vector3d& b = out.points_W[i + 1];
+      const int steps = static_cast<int>(std::ceil((b - a).norm() / 0.01));
+      for (int k = 0; k <= steps; ++k) {
+        const Eigen::Vector3d p = a + (b - a) * (static_cast<double>(k) / steps);
+        ASSERT_TRUE(flood.Reached(flood.Nearest(p)))
+            << "trial " << trial << ", door " << w << " m, point " << p.transpose();
+      }
+    }
+  }
+  EXPECT_GE(paths, 4);  // through doors narrower than 2 R + r too
+  EXPECT_LT(*std::min_element(doors.begin(), doors.end()), 1.1);
 }
 
 }  // namespace

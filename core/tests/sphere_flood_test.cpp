@@ -1,0 +1,72 @@
+// SphereFlood: the lattice points a start reaches, and the verdicts it keeps across map changes.
+#include "mavex/core/sphere_flood.h"
+
+#include <gtest/gtest.h>
+
+#include "grid_map.h"
+
+namespace mavex {
+namespace {
+
+using testing::Box;
+using testing::GridMap;
+
+// Two rooms, 3 x 4 m each, joined by a door 1.2 m wide in the wall at x = 3.
+std::unique_ptr<GridMap> TwoRooms() {
+  auto map = std::make_unique<GridMap>(Box(0, 0, 0, 6, 4, 2), 0.1);
+  map->Fill(Box(0, 0, 0, 6, 4, 2), VoxelState::kFree);
+  map->Fill(Box(2.9, 0, 0, 3.1, 1.4, 2), VoxelState::kOccupied);
+  map->Fill(Box(2.9, 2.6, 0, 3.1, 4, 2), VoxelState::kOccupied);
+  return map;
+}
+
+TEST(SphereFlood, AFloodAfterAChangeQueriesOnlyNearItAndAnswersAsAFreshOne) {
+  const auto map = TwoRooms();
+  const Aabb bounds = Box(0, 0, 0, 6, 4, 2);
+  SphereFlood kept(*map, bounds, 0.3);
+  const std::vector<Eigen::Vector3i> seeds{kept.Nearest({1.0, 2.0, 1.0})};
+  ASSERT_TRUE(kept.Flood(seeds, 10000000, StopCondition::Never()));
+  const Eigen::Vector3i beyond = kept.Nearest({5.0, 2.0, 1.0});
+  EXPECT_TRUE(kept.Reached(beyond));  // through the door
+  const std::int64_t first = kept.sphere_queries();
+  EXPECT_GT(first, 20000);
+  // The same map: nothing is queried again.
+  ASSERT_TRUE(kept.Flood(seeds, 10000000, StopCondition::Never()));
+  EXPECT_EQ(kept.sphere_queries(), 0);
+  // The door shut: only the points near it are queried again, and the far room is cut off.
+  map->Fill(Box(2.9, 1.4, 0, 3.1, 2.6, 2), VoxelState::kOccupied);
+  ASSERT_TRUE(kept.Flood(seeds, 10000000, StopCondition::Never()));
+  EXPECT_FALSE(kept.Reached(beyond));
+  EXPECT_GT(kept.sphere_queries(), 0);
+  EXPECT_LT(kept.sphere_queries(), first / 4);
+  SphereFlood fresh(*map, bounds, 0.3);
+  ASSERT_TRUE(fresh.Flood(seeds, 10000000, StopCondition::Never()));
+  EXPECT_EQ(kept.reached(), fresh.reached());
+  // Open again: as a fresh flood once more.
+  map->Fill(Box(2.9, 1.4, 0, 3.1, 2.6, 2), VoxelState::kFree);
+  ASSERT_TRUE(kept.Flood(seeds, 10000000, StopCondition::Never()));
+  EXPECT_TRUE(kept.Reached(beyond));
+  EXPECT_LT(kept.sphere_queries(), first / 4);
+  SphereFlood reopened(*map, bounds, 0.3);
+  ASSERT_TRUE(reopened.Flood(seeds, 10000000, StopCondition::Never()));
+  EXPECT_EQ(kept.reached(), reopened.reached());
+}
+
+// A map that cannot tell what changed (here: a grid off the map's voxel grid) has every verdict
+// queried again.
+TEST(SphereFlood, AMapThatCannotTellWhatChangedHasEveryPointQueriedAgain) {
+  auto map = std::make_unique<GridMap>(Box(0.05, 0, 0, 3.05, 2, 2), 0.1);
+  map->Fill(Box(0.05, 0, 0, 3.05, 2, 2), VoxelState::kFree);
+  SphereFlood flood(*map, Box(0.05, 0, 0, 3.05, 2, 2), 0.3);
+  const std::vector<Eigen::Vector3i> seeds{flood.Nearest({1.0, 1.0, 1.0})};
+  ASSERT_TRUE(flood.Flood(seeds, 10000000, StopCondition::Never()));
+  map->Fill(Box(2.5, 0, 0, 3.05, 2, 2), VoxelState::kOccupied);
+  ASSERT_TRUE(flood.Flood(seeds, 10000000, StopCondition::Never()));
+  SphereFlood fresh(*map, Box(0.05, 0, 0, 3.05, 2, 2), 0.3);
+  ASSERT_TRUE(fresh.Flood(seeds, 10000000, StopCondition::Never()));
+  EXPECT_EQ(flood.sphere_queries(), fresh.sphere_queries());  // every point it saw
+  EXPECT_EQ(flood.reached(), fresh.reached());
+}
+
+}  // namespace
+}  // namespace mavex
