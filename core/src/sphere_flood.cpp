@@ -68,6 +68,18 @@ void SphereFlood::ForgetChangedVerdicts() {
   verdicts_revision_ = now;
 }
 
+bool SphereFlood::IsFree(const Eigen::Vector3i& i) {
+  const std::int64_t points = box_.count();
+  if (!box_.Contains(i) || points > kMaxBoxPoints) return map_.IsSphereFree(Point(i), radius_m_, unknown_);
+  ForgetChangedVerdicts();
+  const std::size_t k = box_.Index(i);
+  if (!checked_[k]) {
+    checked_[k] = true;
+    free_[k] = map_.IsSphereFree(Point(i), radius_m_, unknown_);
+  }
+  return free_[k];
+}
+
 bool SphereFlood::Flood(const std::vector<Eigen::Vector3i>& seeds, std::int64_t max_checks, const StopCondition& stop) {
   complete_ = false;
   sphere_queries_ = 0;

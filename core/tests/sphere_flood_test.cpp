@@ -33,8 +33,11 @@ TEST(SphereFlood, AFloodAfterAChangeQueriesOnlyNearItAndAnswersAsAFreshOne) {
   // The same map: nothing is queried again.
   ASSERT_TRUE(kept.Flood(seeds, 10000000, StopCondition::Never()));
   EXPECT_EQ(kept.sphere_queries(), 0);
+  const Eigen::Vector3i door = kept.Nearest({3.0, 2.0, 1.0});
+  EXPECT_TRUE(kept.IsFree(door));
   // The door shut: only the points near it are queried again, and the far room is cut off.
   map->Fill(Box(2.9, 1.4, 0, 3.1, 2.6, 2), VoxelState::kOccupied);
+  EXPECT_FALSE(kept.IsFree(door));  // a search asking between floods sees the map as it is
   ASSERT_TRUE(kept.Flood(seeds, 10000000, StopCondition::Never()));
   EXPECT_FALSE(kept.Reached(beyond));
   EXPECT_GT(kept.sphere_queries(), 0);

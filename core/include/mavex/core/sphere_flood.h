@@ -68,6 +68,9 @@ class MAVEX_API SphereFlood {
   const std::vector<Eigen::Vector3i>& reached() const { return reached_; }
   /// Sphere queries the last Flood() made (points whose verdict it could not reuse).
   std::int64_t sphere_queries() const { return sphere_queries_; }
+  /// Whether lattice point i's sphere is free on the map as it is now, from the verdicts kept
+  /// (checked and kept when there is none): what a search over the same lattice asks.
+  bool IsFree(const Eigen::Vector3i& i);
 
  private:
   // Forgets the verdicts the map's changes since they were made may have moved.

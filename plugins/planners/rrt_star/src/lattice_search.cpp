@@ -22,11 +22,14 @@ constexpr double kHeuristicWeight = 2.0;
 namespace {
 
 // The lattice of sphere centres both searches walk: its points, the cells holding a point, and
-// whether a point's sphere is free, checked the first time it is asked, at most `max_nodes`.
+// whether a point's sphere is free, checked the first time it is asked (from `verdicts` when
+// given: a flood of the same lattice that keeps them), at most `max_nodes`.
 class SphereLattice {
  public:
-  SphereLattice(const SphereCollision& collision, const Aabb& bounds_W, std::int64_t max_nodes)
+  SphereLattice(const SphereCollision& collision, const Aabb& bounds_W, std::int64_t max_nodes,
+                SphereFlood* verdicts = nullptr)
       : collision_(collision),
+        verdicts_(verdicts),
         bounds_W_(bounds_W),
         h_(SphereLatticeStepM(collision.resolution_m(), collision.radius_m())),
         origin_W_(Eigen::Vector3d::Constant(0.5 * collision.resolution_m())),  // a voxel centre
@@ -51,7 +54,7 @@ class SphereLattice {
       }
       ++nodes_;
       const Eigen::Vector3d p = Point(i);
-      it->second = bounds_W_.Contains(p) && collision_.IsPointFree(p);
+      it->second = bounds_W_.Contains(p) && (verdicts_ ? verdicts_->IsFree(i) : collision_.IsPointFree(p));
     }
     return it->second;
   }
@@ -69,6 +72,7 @@ class SphereLattice {
 
  private:
   const SphereCollision& collision_;
+  SphereFlood* verdicts_;
   Aabb bounds_W_;
   double h_;
   Eigen::Vector3d origin_W_;
@@ -81,11 +85,12 @@ class SphereLattice {
 }  // namespace
 
 LatticeOutcome LatticeSearch(const SphereCollision& collision, const Aabb& bounds_W, const Eigen::Vector3d& start_W,
-                             const Eigen::Vector3d& goal_W, std::int64_t max_nodes, const StopCondition& stop) {
+                             const Eigen::Vector3d& goal_W, std::int64_t max_nodes, const StopCondition& stop,
+                             SphereFlood* verdicts) {
   using lattice::LatticeKey;
   using lattice::PackKey;
   LatticeOutcome out;
-  SphereLattice grid(collision, bounds_W, max_nodes);
+  SphereLattice grid(collision, bounds_W, max_nodes, verdicts);
   lattice::BestFirstSearch search([&](LatticeKey k) { return kHeuristicWeight * (grid.Point(k) - goal_W).norm(); });
   // The start and goal join the lattice through the corners of the cell holding them.
   for (const Eigen::Vector3i& i : grid.Corners(start_W)) {
@@ -151,9 +156,9 @@ bool SealedPockets::Holds(const SphereCollision& collision, const Aabb& bounds_W
 }
 
 SealedPockets::Seal SealedPockets::Flood(const SphereCollision& collision, const Aabb& bounds_W,
-                                         const Eigen::Vector3d& goal_W, std::int64_t max_nodes) {
+                                         const Eigen::Vector3d& goal_W, std::int64_t max_nodes, SphereFlood* verdicts) {
   using lattice::LatticeKey;
-  SphereLattice grid(collision, bounds_W, max_nodes);
+  SphereLattice grid(collision, bounds_W, max_nodes, verdicts);
   std::unordered_set<LatticeKey> start_corners;
   for (const Eigen::Vector3i& i : grid.Corners(start_W_)) start_corners.insert(lattice::PackKey(i));
   std::vector<LatticeKey> open = EndPoints(grid, collision, goal_W);
@@ -183,9 +188,13 @@ void ReachableLattice::Flood(const Map& map, const SphereCollision& collision, c
   SphereLattice grid(collision, bounds_W, 8);
   std::vector<Eigen::Vector3i> seeds;
   for (const lattice::LatticeKey k : EndPoints(grid, collision, start_W_)) seeds.push_back(lattice::KeyIndex(k));
-  if (!flood_) flood_.emplace(map, bounds_W, collision.radius_m(), collision.unknown());
-  flood_->Flood(seeds, max_nodes, stop);
+  Verdicts(map, collision, bounds_W).Flood(seeds, max_nodes, stop);
   flooded_ = true;
+}
+
+SphereFlood& ReachableLattice::Verdicts(const Map& map, const SphereCollision& collision, const Aabb& bounds_W) {
+  if (!flood_) flood_.emplace(map, bounds_W, collision.radius_m(), collision.unknown());
+  return *flood_;
 }
 
 bool ReachableLattice::Excludes(const SphereCollision& collision, const Aabb& bounds_W,

@@ -32,9 +32,11 @@ struct LatticeOutcome {
 /// for far fewer checks); ties break on lattice order, so the result is deterministic.
 /// The path returned is shortened greedily (lattice::ShortcutPath: each kept point jumps to the
 /// farthest later point in free sight). At most `max_nodes` sphere checks, then no path; `stop` is polled
-/// for its deadline and cancel flag only.
+/// for its deadline and cancel flag only. `verdicts`, a flood of the same lattice (collision model and bounds),
+/// answers the checks from the verdicts it keeps (the same answers; a point still counts as a check).
 LatticeOutcome LatticeSearch(const SphereCollision& collision, const Aabb& bounds_W, const Eigen::Vector3d& start_W,
-                             const Eigen::Vector3d& goal_W, std::int64_t max_nodes, const StopCondition& stop);
+                             const Eigen::Vector3d& goal_W, std::int64_t max_nodes, const StopCondition& stop,
+                             SphereFlood* verdicts = nullptr);
 
 /// Whether `p_W` joins the lattice: a corner of the lattice cell holding it is free and in free
 /// sight. A point whose sphere is free may not (a sliver of free space narrower than a cell, as at
@@ -60,7 +62,7 @@ class SealedPockets {
   /// them and none is a corner of the start's cell, they are remembered as a pocket (kSealed);
   /// kMeetsStart when the start was met, kTooLarge when the budget ran out (a path may exist).
   Seal Flood(const SphereCollision& collision, const Aabb& bounds_W, const Eigen::Vector3d& goal_W,
-             std::int64_t max_nodes);
+             std::int64_t max_nodes, SphereFlood* verdicts = nullptr);
   std::size_t points() const { return sealed_.size(); }
 
  private:
@@ -96,6 +98,8 @@ class ReachableLattice {
   std::size_t points() const { return flooded_ ? flood_->reached().size() : 0; }
   /// Sphere queries the last flood made (the rest reused verdicts).
   std::int64_t sphere_queries() const { return flood_ ? flood_->sphere_queries() : 0; }
+  /// The flood's kept verdicts, for searches over the same lattice (made on first use).
+  SphereFlood& Verdicts(const Map& map, const SphereCollision& collision, const Aabb& bounds_W);
 
  private:
   std::optional<std::uint64_t> revision_;

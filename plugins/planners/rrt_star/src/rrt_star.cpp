@@ -278,7 +278,8 @@ RrtStarOutcome RrtStar::Plan(const Eigen::Vector3d& start_W, const Eigen::Vector
   }
   if (found.status == Status::kNoPath && !sealed && config_.pocket_max_nodes > 0) {
     const std::size_t before = pockets_.points();
-    const SealedPockets::Seal seal = pockets_.Flood(collision_, bounds_W_, to, config_.pocket_max_nodes);
+    SphereFlood& verdicts = reach_.Verdicts(map_, collision_, bounds_W_);
+    const SealedPockets::Seal seal = pockets_.Flood(collision_, bounds_W_, to, config_.pocket_max_nodes, &verdicts);
     sealed = seal == SealedPockets::Seal::kSealed;
     if (sealed)
       found.message += "; the goal lies in a pocket of " + std::to_string(pockets_.points() - before) +
@@ -298,7 +299,8 @@ RrtStarOutcome RrtStar::Plan(const Eigen::Vector3d& start_W, const Eigen::Vector
     }
   }
   if (found.status == Status::kNoPath && !sealed && config_.lattice_max_nodes > 0) {
-    const LatticeOutcome lattice = LatticeSearch(collision_, bounds_W_, from, to, config_.lattice_max_nodes, stop);
+    const LatticeOutcome lattice = LatticeSearch(collision_, bounds_W_, from, to, config_.lattice_max_nodes, stop,
+                                                 &reach_.Verdicts(map_, collision_, bounds_W_));
     found.message += "; lattice search: " + std::to_string(lattice.nodes) + " points checked";
     if (!lattice.points_W.empty()) {
       found.status = Status::kFound;
