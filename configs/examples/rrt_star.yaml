@@ -12,3 +12,4 @@ path_planner:
   lattice_max_nodes: 100000
   pocket_max_nodes: 20000
   reach_max_nodes: 2000000
+  lattice: cubic

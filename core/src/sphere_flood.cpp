@@ -16,11 +16,12 @@ double SphereLatticeStepM(double resolution_m, double radius_m) {
   return resolution_m / std::ceil(resolution_m / segment_step - 1e-9);
 }
 
-SphereFlood::SphereFlood(const Map& map, const Aabb& bounds_W, double radius_m, UnknownSpace unknown)
+SphereFlood::SphereFlood(const Map& map, const Aabb& bounds_W, double radius_m, UnknownSpace unknown, Lattice lattice)
     : map_(map),
       radius_m_(radius_m),
       unknown_(unknown),
-      step_m_(SphereLatticeStepM(map.specs().resolution_m, radius_m)),
+      body_centred_(lattice == Lattice::kBodyCentred),
+      step_m_(SphereLatticeStepM(map.specs().resolution_m, radius_m) * (body_centred_ ? 0.5 : 1.0)),
       origin_W_(Eigen::Vector3d::Constant(0.5 * map.specs().resolution_m)) {
   if (!bounds_W.IsValid()) return;
   box_.lo = ((bounds_W.min_W - origin_W_) / step_m_).array().ceil().cast<int>();
@@ -29,7 +30,10 @@ SphereFlood::SphereFlood(const Map& map, const Aabb& bounds_W, double radius_m, 
 }
 
 Eigen::Vector3i SphereFlood::Nearest(const Eigen::Vector3d& p_W) const {
-  return ((p_W - origin_W_) / step_m_).array().round().cast<int>();
+  if (!body_centred_) return ((p_W - origin_W_) / step_m_).array().round().cast<int>();
+  const Eigen::Vector3d u = (p_W - origin_W_) / (2.0 * step_m_);  // in cubic steps
+  const Eigen::Vector3i even = 2 * u.array().round().cast<int>(), odd = 2 * (u.array() - 0.5).round().cast<int>() + 1;
+  return (Point(even) - p_W).squaredNorm() <= (Point(odd) - p_W).squaredNorm() ? even : odd;
 }
 
 bool SphereFlood::Reached(const Eigen::Vector3i& i) const {
@@ -111,10 +115,15 @@ bool SphereFlood::Flood(const std::vector<Eigen::Vector3i>& seeds, std::int64_t 
     reached_.push_back(i);
   };
   for (const Eigen::Vector3i& s : seeds) visit(s);
-  static const Eigen::Vector3i kSteps[6] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+  static const Eigen::Vector3i kCubicSteps[6] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+  static const Eigen::Vector3i kBodyCentredSteps[14] = {{2, 0, 0},  {-2, 0, 0},  {0, 2, 0},   {0, -2, 0},  {0, 0, 2},
+                                                        {0, 0, -2}, {1, 1, 1},   {1, 1, -1},  {1, -1, 1},  {1, -1, -1},
+                                                        {-1, 1, 1}, {-1, 1, -1}, {-1, -1, 1}, {-1, -1, -1}};
+  const Eigen::Vector3i* steps = body_centred_ ? kBodyCentredSteps : kCubicSteps;
+  const int count = body_centred_ ? 14 : 6;
   for (std::size_t head = 0; head < reached_.size() && !out_of_checks; ++head) {
     if ((head & 4095) == 0 && stop.ShouldStop(0)) return false;
-    for (const Eigen::Vector3i& s : kSteps) visit(reached_[head] + s);
+    for (int s = 0; s < count; ++s) visit(reached_[head] + steps[s]);
   }
   complete_ = !out_of_checks && !reached_.empty();
   return complete_;

@@ -49,10 +49,22 @@ struct IndexBox {
 /// thread-safe; the map must not change during a Flood().
 class MAVEX_API SphereFlood {
  public:
-  SphereFlood(const Map& map, const Aabb& bounds_W, double radius_m, UnknownSpace unknown = UnknownSpace::kBlocked);
+  /// kCubic: the points above, 6 neighbours each. kBodyCentred: those and the points half a step
+  /// off them on every axis (the cells' centres), each also joined to its 8 diagonal neighbours
+  /// (0.87 h apart, within one segment step, so an edge is free when its ends are). The second
+  /// set catches free centres strictly between two planes of the first: a door whose wall voxels'
+  /// centres lie 2 R + r apart (1.0 m clear at R = 0.5, r = 0.1), where the cubic points lie
+  /// exactly R from a wall voxel's centre and rounding decides (a tree passes it).
+  enum class Lattice { kCubic, kBodyCentred };
+  SphereFlood(const Map& map, const Aabb& bounds_W, double radius_m, UnknownSpace unknown = UnknownSpace::kBlocked,
+              Lattice lattice = Lattice::kCubic);
 
+  /// The spacing of the index grid, m: the lattice step, half of it when body-centred (whose
+  /// points are the indices with all three even, the cubic lattice's 2 i, or all three odd).
   double step_m() const { return step_m_; }
   Eigen::Vector3d Point(const Eigen::Vector3i& i) const { return origin_W_ + step_m_ * i.cast<double>(); }
+  /// The index of the cubic lattice's point i (SphereLatticeStepM's lattice).
+  Eigen::Vector3i FromCubic(const Eigen::Vector3i& i) const { return body_centred_ ? Eigen::Vector3i(2 * i) : i; }
   /// The lattice index nearest to p (rounded).
   Eigen::Vector3i Nearest(const Eigen::Vector3d& p_W) const;
 
@@ -79,6 +91,7 @@ class MAVEX_API SphereFlood {
   const Map& map_;
   double radius_m_;
   UnknownSpace unknown_;
+  bool body_centred_;
   double step_m_;
   Eigen::Vector3d origin_W_;
   IndexBox box_;  // the lattice points inside the bounds

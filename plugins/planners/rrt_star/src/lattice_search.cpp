@@ -26,23 +26,31 @@ namespace {
 // given: a flood of the same lattice that keeps them), at most `max_nodes`.
 class SphereLattice {
  public:
+  // Indices as SphereFlood's for `lattice` (body-centred: doubled, the cell centres odd), so a
+  // flood of the same lattice can answer for it (`verdicts`).
   SphereLattice(const SphereCollision& collision, const Aabb& bounds_W, std::int64_t max_nodes,
-                SphereFlood* verdicts = nullptr)
+                SphereFlood* verdicts = nullptr, SphereFlood::Lattice lattice = SphereFlood::Lattice::kCubic)
       : collision_(collision),
         verdicts_(verdicts),
         bounds_W_(bounds_W),
+        body_centred_(lattice == SphereFlood::Lattice::kBodyCentred),
         h_(SphereLatticeStepM(collision.resolution_m(), collision.radius_m())),
         origin_W_(Eigen::Vector3d::Constant(0.5 * collision.resolution_m())),  // a voxel centre
         max_nodes_(max_nodes) {
     free_.reserve(static_cast<std::size_t>(std::min<std::int64_t>(max_nodes, 1 << 16)));
   }
-  Eigen::Vector3d Point(const Eigen::Vector3i& i) const { return origin_W_ + h_ * i.cast<double>(); }
+  Eigen::Vector3d Point(const Eigen::Vector3i& i) const {
+    return origin_W_ + (body_centred_ ? 0.5 * h_ : h_) * i.cast<double>();
+  }
   Eigen::Vector3d Point(lattice::LatticeKey k) const { return Point(lattice::KeyIndex(k)); }
-  /// The corners of the lattice cell holding p: how a point off the lattice joins it.
+  /// The corners of the (cubic) lattice cell holding p: how a point off the lattice joins it.
   std::vector<Eigen::Vector3i> Corners(const Eigen::Vector3d& p) const {
     const Eigen::Vector3i base = ((p - origin_W_) / h_).array().floor().cast<int>();
     std::vector<Eigen::Vector3i> c;
-    for (int k = 0; k < 8; ++k) c.push_back(base + Eigen::Vector3i(k & 1, (k >> 1) & 1, (k >> 2) & 1));
+    for (int k = 0; k < 8; ++k) {
+      const Eigen::Vector3i corner = base + Eigen::Vector3i(k & 1, (k >> 1) & 1, (k >> 2) & 1);
+      c.push_back(body_centred_ ? Eigen::Vector3i(2 * corner) : corner);
+    }
     return c;
   }
   bool IsFree(const Eigen::Vector3i& i) {
@@ -58,13 +66,20 @@ class SphereLattice {
     }
     return it->second;
   }
-  /// The free 6-neighbours of a point, each at the spacing.
+  /// The free neighbours of a point and their distances: 6 at the spacing (body-centred: and 8
+  /// diagonal ones at (sqrt(3)/2) of it).
   template <class Emit>
   void Neighbours(lattice::LatticeKey key, const Emit& emit) {
     static const Eigen::Vector3i kSteps[6] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
     const Eigen::Vector3i i = lattice::KeyIndex(key);
     for (const Eigen::Vector3i& step : kSteps) {
-      if (IsFree(i + step)) emit(lattice::PackKey(i + step), h_);
+      const Eigen::Vector3i next = i + (body_centred_ ? 2 : 1) * step;
+      if (IsFree(next)) emit(lattice::PackKey(next), h_);
+    }
+    if (!body_centred_) return;
+    for (int k = 0; k < 8; ++k) {
+      const Eigen::Vector3i next = i + Eigen::Vector3i(k & 1 ? 1 : -1, k & 2 ? 1 : -1, k & 4 ? 1 : -1);
+      if (IsFree(next)) emit(lattice::PackKey(next), kVoxelHalfDiagonal * h_);
     }
   }
   std::int64_t nodes() const { return nodes_; }
@@ -74,6 +89,7 @@ class SphereLattice {
   const SphereCollision& collision_;
   SphereFlood* verdicts_;
   Aabb bounds_W_;
+  bool body_centred_;
   double h_;
   Eigen::Vector3d origin_W_;
   std::int64_t max_nodes_;
@@ -86,11 +102,11 @@ class SphereLattice {
 
 LatticeOutcome LatticeSearch(const SphereCollision& collision, const Aabb& bounds_W, const Eigen::Vector3d& start_W,
                              const Eigen::Vector3d& goal_W, std::int64_t max_nodes, const StopCondition& stop,
-                             SphereFlood* verdicts) {
+                             SphereFlood* verdicts, SphereFlood::Lattice lattice) {
   using lattice::LatticeKey;
   using lattice::PackKey;
   LatticeOutcome out;
-  SphereLattice grid(collision, bounds_W, max_nodes, verdicts);
+  SphereLattice grid(collision, bounds_W, max_nodes, verdicts, lattice);
   lattice::BestFirstSearch search([&](LatticeKey k) { return kHeuristicWeight * (grid.Point(k) - goal_W).norm(); });
   // The start and goal join the lattice through the corners of the cell holding them.
   for (const Eigen::Vector3i& i : grid.Corners(start_W)) {
@@ -149,7 +165,7 @@ void SealedPockets::Keep(std::uint64_t map_revision, const Eigen::Vector3d& star
 
 bool SealedPockets::Holds(const SphereCollision& collision, const Aabb& bounds_W, const Eigen::Vector3d& goal_W) const {
   if (sealed_.empty()) return false;
-  SphereLattice grid(collision, bounds_W, 8);
+  SphereLattice grid(collision, bounds_W, 8, nullptr, lattice_);
   const std::vector<lattice::LatticeKey> ends = EndPoints(grid, collision, goal_W);
   return !ends.empty() &&
          std::all_of(ends.begin(), ends.end(), [&](lattice::LatticeKey k) { return sealed_.count(k) > 0; });
@@ -158,7 +174,7 @@ bool SealedPockets::Holds(const SphereCollision& collision, const Aabb& bounds_W
 SealedPockets::Seal SealedPockets::Flood(const SphereCollision& collision, const Aabb& bounds_W,
                                          const Eigen::Vector3d& goal_W, std::int64_t max_nodes, SphereFlood* verdicts) {
   using lattice::LatticeKey;
-  SphereLattice grid(collision, bounds_W, max_nodes, verdicts);
+  SphereLattice grid(collision, bounds_W, max_nodes, verdicts, lattice_);
   std::unordered_set<LatticeKey> start_corners;
   for (const Eigen::Vector3i& i : grid.Corners(start_W_)) start_corners.insert(lattice::PackKey(i));
   std::vector<LatticeKey> open = EndPoints(grid, collision, goal_W);
@@ -185,7 +201,7 @@ void ReachableLattice::Keep(std::uint64_t map_revision, const Eigen::Vector3d& s
 
 void ReachableLattice::Flood(const Map& map, const SphereCollision& collision, const Aabb& bounds_W,
                              std::int64_t max_nodes, const StopCondition& stop) {
-  SphereLattice grid(collision, bounds_W, 8);
+  SphereLattice grid(collision, bounds_W, 8, nullptr, lattice_);
   std::vector<Eigen::Vector3i> seeds;
   for (const lattice::LatticeKey k : EndPoints(grid, collision, start_W_)) seeds.push_back(lattice::KeyIndex(k));
   Verdicts(map, collision, bounds_W).Flood(seeds, max_nodes, stop);
@@ -193,7 +209,7 @@ void ReachableLattice::Flood(const Map& map, const SphereCollision& collision, c
 }
 
 SphereFlood& ReachableLattice::Verdicts(const Map& map, const SphereCollision& collision, const Aabb& bounds_W) {
-  if (!flood_) flood_.emplace(map, bounds_W, collision.radius_m(), collision.unknown());
+  if (!flood_) flood_.emplace(map, bounds_W, collision.radius_m(), collision.unknown(), lattice_);
   return *flood_;
 }
 
@@ -205,7 +221,7 @@ bool ReachableLattice::Excludes(const SphereCollision& collision, const Aabb& bo
 bool ReachableLattice::LastExcludes(const SphereCollision& collision, const Aabb& bounds_W,
                                     const Eigen::Vector3d& goal_W) const {
   if (!flood_ || !flood_->complete()) return false;
-  SphereLattice grid(collision, bounds_W, 8);
+  SphereLattice grid(collision, bounds_W, 8, nullptr, lattice_);
   const std::vector<lattice::LatticeKey> ends = EndPoints(grid, collision, goal_W);
   return !ends.empty() && std::none_of(ends.begin(), ends.end(),
                                        [&](lattice::LatticeKey k) { return flood_->Reached(lattice::KeyIndex(k)); });

@@ -34,9 +34,11 @@ struct LatticeOutcome {
 /// farthest later point in free sight). At most `max_nodes` sphere checks, then no path; `stop` is polled
 /// for its deadline and cancel flag only. `verdicts`, a flood of the same lattice (collision model and bounds),
 /// answers the checks from the verdicts it keeps (the same answers; a point still counts as a check).
+/// On the body-centred lattice (`lattice`, SphereFlood::Lattice) the cells' centres are points too.
 LatticeOutcome LatticeSearch(const SphereCollision& collision, const Aabb& bounds_W, const Eigen::Vector3d& start_W,
                              const Eigen::Vector3d& goal_W, std::int64_t max_nodes, const StopCondition& stop,
-                             SphereFlood* verdicts = nullptr);
+                             SphereFlood* verdicts = nullptr,
+                             SphereFlood::Lattice lattice = SphereFlood::Lattice::kCubic);
 
 /// Whether `p_W` joins the lattice: a corner of the lattice cell holding it is free and in free
 /// sight. A point whose sphere is free may not (a sliver of free space narrower than a cell, as at
@@ -52,6 +54,7 @@ bool JoinsLattice(const SphereCollision& collision, const Aabb& bounds_W, const 
 /// the same pocket cost nothing.
 class SealedPockets {
  public:
+  explicit SealedPockets(SphereFlood::Lattice lattice = SphereFlood::Lattice::kCubic) : lattice_(lattice) {}
   /// Forgets every pocket unless they were found for this map revision and start.
   void Keep(std::uint64_t map_revision, const Eigen::Vector3d& start_W);
   /// Whether every lattice point a path to `goal_W` could end at (the free corners of its cell in
@@ -66,6 +69,7 @@ class SealedPockets {
   std::size_t points() const { return sealed_.size(); }
 
  private:
+  SphereFlood::Lattice lattice_;
   std::optional<std::uint64_t> revision_;
   Eigen::Vector3d start_W_ = Eigen::Vector3d::Zero();
   std::unordered_set<std::uint64_t> sealed_;  // lattice keys
@@ -83,6 +87,7 @@ class SealedPockets {
 /// a flood on a changed map checks again only where the map changed.
 class ReachableLattice {
  public:
+  explicit ReachableLattice(SphereFlood::Lattice lattice = SphereFlood::Lattice::kCubic) : lattice_(lattice) {}
   /// Forgets the flood unless it was made for this map revision and start.
   void Keep(std::uint64_t map_revision, const Eigen::Vector3d& start_W);
   /// Whether a flood was made for this revision and start (complete or not).
@@ -104,6 +109,7 @@ class ReachableLattice {
  private:
   std::optional<std::uint64_t> revision_;
   Eigen::Vector3d start_W_ = Eigen::Vector3d::Zero();
+  SphereFlood::Lattice lattice_;
   std::optional<SphereFlood> flood_;  // made once: the map, bounds and sphere stay
   bool flooded_ = false;
 };

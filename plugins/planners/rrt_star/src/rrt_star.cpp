@@ -187,6 +187,8 @@ RrtStar::RrtStar(const Map& map, const Aabb& bounds_W, double radius_m, const Rr
       config_(config),
       collision_(map, radius_m, config.unknown_space == "free" ? UnknownSpace::kFree : UnknownSpace::kBlocked),
       map_(map),
+      pockets_(config.LatticeKind()),
+      reach_(config.LatticeKind()),
       seed_(seed) {
   if (const std::optional<double> radius = TreeReachRadiusM(collision_))
     tree_collision_.emplace(map, *radius, collision_.unknown());
@@ -300,7 +302,7 @@ RrtStarOutcome RrtStar::Plan(const Eigen::Vector3d& start_W, const Eigen::Vector
   }
   if (found.status == Status::kNoPath && !sealed && config_.lattice_max_nodes > 0) {
     const LatticeOutcome lattice = LatticeSearch(collision_, bounds_W_, from, to, config_.lattice_max_nodes, stop,
-                                                 &reach_.Verdicts(map_, collision_, bounds_W_));
+                                                 &reach_.Verdicts(map_, collision_, bounds_W_), config_.LatticeKind());
     found.message += "; lattice search: " + std::to_string(lattice.nodes) + " points checked";
     if (!lattice.points_W.empty()) {
       found.status = Status::kFound;

@@ -28,6 +28,7 @@ struct RrtStarConfig {
   std::int64_t lattice_max_nodes = 100000;
   std::int64_t pocket_max_nodes = 20000;
   std::int64_t reach_max_nodes = 2000000;
+  std::string lattice = "cubic";
 
   template <class V>
   void Visit(V& v) {
@@ -54,6 +55,14 @@ struct RrtStarConfig {
       "when that flood runs out, one from the start checks this many points at most for the space it reaches; goals "
       "outside it, then and later on the same map, get no lattice search (it would fail; 0: none)")
         .NonNegative();
+    v("lattice", lattice,
+      "the lattice of the searches and floods after a failed tree: cubic (the voxel centres), or body_centred (and "
+      "the cells' centres: free space strictly between two planes of the cubic one, as in a door 2 R + r wide "
+      "between its wall voxels' centres)")
+        .OneOf({"cubic", "body_centred"});
+  }
+  SphereFlood::Lattice LatticeKind() const {
+    return lattice == "body_centred" ? SphereFlood::Lattice::kBodyCentred : SphereFlood::Lattice::kCubic;
   }
 };
 

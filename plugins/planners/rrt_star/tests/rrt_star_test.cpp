@@ -278,6 +278,36 @@ TEST(RrtStar, FindsANarrowPassageThroughTheLattice) {
   ExpectCollisionFree(planner, out.points_W);
 }
 
+// A door whose wall voxels' centres lie 1.1 m apart, for R = 0.52: free sphere centres only
+// within 3 cm of its middle plane, strictly between two planes of the cubic lattice (its points
+// sit on the wall voxels' columns, 0.50 and 0.60 m from them); the body-centred lattice's cell
+// centres, off the columns, pass it.
+TEST(LatticeSearch, TheBodyCentredLatticePassesADoorBetweenTheCubicLatticesPlanes) {
+  const Aabb box{{0.0, 0.0, 0.0}, {6.0, 4.0, 2.0}};
+  auto map = std::make_unique<GridMap>(box, 0.1);
+  map->Fill(box, VoxelState::kFree);
+  map->Fill(Aabb{{2.9, 0.0, 0.0}, {3.1, 1.5, 2.0}}, VoxelState::kOccupied);
+  map->Fill(Aabb{{2.9, 2.5, 0.0}, {3.1, 4.0, 2.0}}, VoxelState::kOccupied);
+  const SphereCollision collision(*map, 0.52, UnknownSpace::kBlocked);
+  const Eigen::Vector3d start(1.0, 1.0, 1.0), goal(5.0, 3.0, 1.0);
+  EXPECT_TRUE(LatticeSearch(collision, box, start, goal, 1000000, StopCondition::Never()).points_W.empty());
+  const LatticeOutcome out = LatticeSearch(collision, box, start, goal, 1000000, StopCondition::Never(), nullptr,
+                                           SphereFlood::Lattice::kBodyCentred);
+  ASSERT_FALSE(out.points_W.empty());
+  EXPECT_EQ(out.points_W.front(), start);
+  EXPECT_EQ(out.points_W.back(), goal);
+  for (std::size_t i = 0; i + 1 < out.points_W.size(); ++i)
+    EXPECT_TRUE(collision.IsSegmentFree(out.points_W[i], out.points_W[i + 1])) << i;
+  // The start's flood on each lattice says the same.
+  ReachableLattice cubic, centred(SphereFlood::Lattice::kBodyCentred);
+  for (ReachableLattice* reach : {&cubic, &centred}) {
+    reach->Keep(map->revision(), start);
+    reach->Flood(*map, collision, box, 10000000, StopCondition::Never());
+  }
+  EXPECT_TRUE(cubic.Excludes(collision, box, goal));
+  EXPECT_FALSE(centred.Excludes(collision, box, goal));
+}
+
 TEST(LatticeSearch, GivesUpOnASealedPocketWithinItsBudget) {
   const auto map = NarrowL();
   map->Fill(Aabb{{2.0, 3.0, 0.5}, {3.2, 3.95, 2.5}}, VoxelState::kFree);  // sealed from the duct
