@@ -371,7 +371,8 @@ namespace {
 // random heights and places, a point every 1 cm.
 TEST(TreeReachRadius, EveryPointOfAValidPathHasItsNearestLatticePointInTheFlood) {
   const Aabb kRoom{{0.0, 0.0, 0.0}, {6.0, 4.0, 2.0}};
-  const SphereCollision probe(GridMap(kBounds, 0.1), 0.5, UnknownSpace::kBlocked);
+  const GridMap any_map(kBounds, 0.1);  // the collision model keeps a reference
+  const SphereCollision probe(any_map, 0.5, UnknownSpace::kBlocked);
   const std::optional<double> radius = TreeReachRadiusM(probe);
   ASSERT_TRUE(radius);
   EXPECT_NEAR(*radius, 0.5 - 0.0866 - 0.0039 - 0.001, 1e-3);
