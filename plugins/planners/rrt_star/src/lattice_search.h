@@ -101,8 +101,6 @@ class ReachableLattice {
   bool LastExcludes(const SphereCollision& collision, const Aabb& bounds_W, const Eigen::Vector3d& goal_W) const;
   /// Lattice points the flood reached (0: none made).
   std::size_t points() const { return flooded_ ? flood_->reached().size() : 0; }
-  /// Sphere queries the last flood made (the rest reused verdicts).
-  std::int64_t sphere_queries() const { return flood_ ? flood_->sphere_queries() : 0; }
   /// The flood's kept verdicts, for searches over the same lattice (made on first use).
   SphereFlood& Verdicts(const Map& map, const SphereCollision& collision, const Aabb& bounds_W);
 
