@@ -53,9 +53,12 @@ void Map::Changed() {
 
 void Map::StatesChangedOnlyIn(const std::vector<Eigen::Vector3i>& blocks) {
   Change& change = changes_.back();  // Changed() made it before the backend's hook ran
-  logged_blocks_ += blocks.size() - change.blocks.size();
+  logged_blocks_ -= change.blocks.size();
   change.anywhere = false;
   change.blocks = blocks;
+  std::sort(change.blocks.begin(), change.blocks.end(), BlockIndexLess);
+  change.blocks.erase(std::unique(change.blocks.begin(), change.blocks.end()), change.blocks.end());
+  logged_blocks_ += change.blocks.size();
 }
 
 bool Map::ChangedBlocksSince(std::uint64_t revision, std::vector<Eigen::Vector3i>& blocks) const {

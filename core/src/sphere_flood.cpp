@@ -20,8 +20,8 @@ SphereFlood::SphereFlood(const Map& map, const Aabb& bounds_W, double radius_m, 
     : map_(map),
       radius_m_(radius_m),
       unknown_(unknown),
-      body_centred_(lattice == Lattice::kBodyCentred),
-      step_m_(SphereLatticeStepM(map.specs().resolution_m, radius_m) * (body_centred_ ? 0.5 : 1.0)),
+      lattice_(lattice),
+      step_m_(SphereLatticeStepM(map.specs().resolution_m, radius_m) * (lattice == Lattice::kBodyCentred ? 0.5 : 1.0)),
       origin_W_(Eigen::Vector3d::Constant(0.5 * map.specs().resolution_m)) {
   if (!bounds_W.IsValid()) return;
   box_.lo = ((bounds_W.min_W - origin_W_) / step_m_).array().ceil().cast<int>();
@@ -30,7 +30,7 @@ SphereFlood::SphereFlood(const Map& map, const Aabb& bounds_W, double radius_m, 
 }
 
 Eigen::Vector3i SphereFlood::Nearest(const Eigen::Vector3d& p_W) const {
-  if (!body_centred_) return ((p_W - origin_W_) / step_m_).array().round().cast<int>();
+  if (lattice_ == Lattice::kCubic) return ((p_W - origin_W_) / step_m_).array().round().cast<int>();
   const Eigen::Vector3d u = (p_W - origin_W_) / (2.0 * step_m_);  // in cubic steps
   const Eigen::Vector3i even = 2 * u.array().round().cast<int>(), odd = 2 * (u.array() - 0.5).round().cast<int>() + 1;
   return (Point(even) - p_W).squaredNorm() <= (Point(odd) - p_W).squaredNorm() ? even : odd;
@@ -72,16 +72,31 @@ void SphereFlood::ForgetChangedVerdicts() {
   verdicts_revision_ = now;
 }
 
-bool SphereFlood::IsFree(const Eigen::Vector3i& i) {
-  const std::int64_t points = box_.count();
-  if (!box_.Contains(i) || points > kMaxBoxPoints) return map_.IsSphereFree(Point(i), radius_m_, unknown_);
-  ForgetChangedVerdicts();
-  const std::size_t k = box_.Index(i);
+const std::vector<Eigen::Vector3i>& SphereFlood::NeighbourSteps(Lattice lattice) {
+  static const std::vector<Eigen::Vector3i> kCubic = {{1, 0, 0},  {-1, 0, 0}, {0, 1, 0},
+                                                      {0, -1, 0}, {0, 0, 1},  {0, 0, -1}};
+  static const std::vector<Eigen::Vector3i> kBodyCentred = [] {
+    std::vector<Eigen::Vector3i> steps;
+    for (const Eigen::Vector3i& s : kCubic) steps.push_back(2 * s);
+    for (int k = 0; k < 8; ++k) steps.emplace_back(k & 1 ? 1 : -1, k & 2 ? 1 : -1, k & 4 ? 1 : -1);
+    return steps;
+  }();
+  return lattice == Lattice::kBodyCentred ? kBodyCentred : kCubic;
+}
+
+bool SphereFlood::Verdict(std::size_t k, const Eigen::Vector3i& i) {
   if (!checked_[k]) {
     checked_[k] = true;
     free_[k] = map_.IsSphereFree(Point(i), radius_m_, unknown_);
+    ++sphere_queries_;
   }
   return free_[k];
+}
+
+bool SphereFlood::IsFree(const Eigen::Vector3i& i) {
+  if (!box_.Contains(i) || box_.count() > kMaxBoxPoints) return map_.IsSphereFree(Point(i), radius_m_, unknown_);
+  ForgetChangedVerdicts();
+  return Verdict(box_.Index(i), i);
 }
 
 bool SphereFlood::Flood(const std::vector<Eigen::Vector3i>& seeds, std::int64_t max_checks, const StopCondition& stop) {
@@ -105,25 +120,15 @@ bool SphereFlood::Flood(const std::vector<Eigen::Vector3i>& seeds, std::int64_t 
     }
     seen[k] = true;
     ++checks;
-    if (!checked_[k]) {
-      checked_[k] = true;
-      free_[k] = map_.IsSphereFree(Point(i), radius_m_, unknown_);
-      ++sphere_queries_;
-    }
-    if (!free_[k]) return;
+    if (!Verdict(k, i)) return;
     reached_bits_[k] = true;
     reached_.push_back(i);
   };
   for (const Eigen::Vector3i& s : seeds) visit(s);
-  static const Eigen::Vector3i kCubicSteps[6] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
-  static const Eigen::Vector3i kBodyCentredSteps[14] = {{2, 0, 0},  {-2, 0, 0},  {0, 2, 0},   {0, -2, 0},  {0, 0, 2},
-                                                        {0, 0, -2}, {1, 1, 1},   {1, 1, -1},  {1, -1, 1},  {1, -1, -1},
-                                                        {-1, 1, 1}, {-1, 1, -1}, {-1, -1, 1}, {-1, -1, -1}};
-  const Eigen::Vector3i* steps = body_centred_ ? kBodyCentredSteps : kCubicSteps;
-  const int count = body_centred_ ? 14 : 6;
+  const std::vector<Eigen::Vector3i>& steps = NeighbourSteps(lattice_);
   for (std::size_t head = 0; head < reached_.size() && !out_of_checks; ++head) {
     if ((head & 4095) == 0 && stop.ShouldStop(0)) return false;
-    for (int s = 0; s < count; ++s) visit(reached_[head] + steps[s]);
+    for (const Eigen::Vector3i& s : steps) visit(reached_[head] + s);
   }
   complete_ = !out_of_checks && !reached_.empty();
   return complete_;

@@ -55,7 +55,7 @@ TEST(SphereFlood, AFloodAfterAChangeQueriesOnlyNearItAndAnswersAsAFreshOne) {
   EXPECT_EQ(kept.reached(), reopened.reached());
 }
 
-// The body-centred lattice holds the cubic one (each cubic point i is its FromCubic(i)) and
+// The body-centred lattice holds the cubic one (each cubic point is one of its points) and
 // more: through a door 1.0 m clear between wall voxels (their centres 2 R + r apart at R = 0.5,
 // r = 0.1) the free sphere centres lie strictly between the cubic lattice's planes, off its
 // points' columns; the cell centres reach them.
@@ -70,14 +70,14 @@ TEST(SphereFlood, TheBodyCentredLatticeHoldsTheCubicOneAndPassesADoorTwoRadiiAnd
   EXPECT_DOUBLE_EQ(centred.step_m(), 0.5 * cubic.step_m());
   const Eigen::Vector3i start = cubic.Nearest({1.0, 2.0, 1.0});
   ASSERT_TRUE(cubic.Flood({start}, 10000000, StopCondition::Never()));
-  ASSERT_TRUE(centred.Flood({centred.FromCubic(start)}, 10000000, StopCondition::Never()));
-  for (const Eigen::Vector3i& i : cubic.reached()) ASSERT_TRUE(centred.Reached(centred.FromCubic(i)));
+  ASSERT_TRUE(centred.Flood({centred.Nearest(cubic.Point(start))}, 10000000, StopCondition::Never()));
+  for (const Eigen::Vector3i& i : cubic.reached()) ASSERT_TRUE(centred.Reached(centred.Nearest(cubic.Point(i))));
   EXPECT_GT(centred.reached().size(), cubic.reached().size());
   const Eigen::Vector3d beyond(5.0, 2.0, 1.0);
   EXPECT_TRUE(centred.Reached(centred.Nearest(beyond)));
   // The door 0.1 m narrower (the centres 2 R apart): no sphere's centre is more than R from both.
   map->Fill(Box(2.9, 1.5, 0, 3.1, 1.6, 2), VoxelState::kOccupied);
-  ASSERT_TRUE(centred.Flood({centred.FromCubic(start)}, 10000000, StopCondition::Never()));
+  ASSERT_TRUE(centred.Flood({centred.Nearest(cubic.Point(start))}, 10000000, StopCondition::Never()));
   EXPECT_FALSE(centred.Reached(centred.Nearest(beyond)));
 }
 

@@ -92,11 +92,7 @@ void GridMap::Fill(const Aabb& box_W, VoxelState state) {
   }
   // Told only where the grid's voxels are the map grid's (its origin a multiple of r).
   const Eigen::Vector3d cells = origin_W_ / r;
-  if ((cells - cells.array().round().matrix()).cwiseAbs().maxCoeff() < 1e-9) {
-    std::sort(blocks.begin(), blocks.end(), BlockIndexLess);
-    blocks.erase(std::unique(blocks.begin(), blocks.end()), blocks.end());
-    StatesChangedOnlyIn(blocks);
-  }
+  if ((cells - cells.array().round().matrix()).cwiseAbs().maxCoeff() < 1e-9) StatesChangedOnlyIn(blocks);
   frontier_blocks_.clear();
   frontiers_valid_ = false;
 }

@@ -93,7 +93,8 @@ class BlockGrid {
   /// kept over the blocks, such as the octree's up-propagation).
   const std::vector<Eigen::Vector3i>& touched_blocks() const { return touched_; }
   /// Blocks holding a voxel whose state (unknown, free, occupied) the last Integrate(),
-  /// MarkFree(), SetLogOdds() or Load() changed, each once, sorted (Map::ChangedBlocksSince).
+  /// MarkFree(), SetLogOdds() or Load() changed, in the order met, a block again where another
+  /// came between (Map::ChangedBlocksSince sorts them).
   const std::vector<Eigen::Vector3i>& state_changed_blocks() const { return state_changed_; }
   std::int64_t known_voxels() const { return known_voxels_; }
   std::size_t block_count() const { return blocks_.size(); }

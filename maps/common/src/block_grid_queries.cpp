@@ -41,8 +41,6 @@ void BlockGrid::RetestFrontiers(Pending& pending) {
   for (const auto& [block, local] : pending.changed) {
     if (state_changed_.empty() || state_changed_.back() != block->index) state_changed_.push_back(block->index);
   }
-  std::sort(state_changed_.begin(), state_changed_.end(), BlockIndexLess);
-  state_changed_.erase(std::unique(state_changed_.begin(), state_changed_.end()), state_changed_.end());
   std::vector<Block*> marked;
   auto mark = [&](Block* block, int local) {
     if (block->retest.none()) marked.push_back(block);

@@ -214,7 +214,9 @@ TEST_P(MapConformance, ChangedBlocksHoldEveryVoxelWhoseStateChanged) {
   map->MarkFree(Eigen::Vector3d(0.0, 0.0, -1.0), 0.5);
   expect_listed(map->revision() - 1, before);
   expect_listed(start, initial);
-  if (told > 0) EXPECT_EQ(told, 4);  // a map that tells, tells for every update
+  if (told > 0) {
+    EXPECT_EQ(told, 4);  // a map that tells, tells for every update
+  }
 }
 
 TEST_P(MapConformance, FrontierBlocksMatchAMapWideSearch) {

@@ -201,8 +201,8 @@ class MAVEX_API Map : public PluginObject {
   /// a new revision, changed anywhere.
   void Changed();
   /// A backend says, during the update that made the current revision (DoIntegrate,
-  /// DoMarkFree), which blocks hold every voxel whose state that update changed; without it the
-  /// revision counts as changed anywhere.
+  /// DoMarkFree), which blocks hold every voxel whose state that update changed (repeats and
+  /// any order allowed); without it the revision counts as changed anywhere.
   void StatesChangedOnlyIn(const std::vector<Eigen::Vector3i>& blocks);
 
  private:

@@ -59,12 +59,13 @@ class MAVEX_API SphereFlood {
   SphereFlood(const Map& map, const Aabb& bounds_W, double radius_m, UnknownSpace unknown = UnknownSpace::kBlocked,
               Lattice lattice = Lattice::kCubic);
 
+  /// The index steps from a point to its neighbours: the 6 axis steps (cubic: 1, body-centred:
+  /// 2), then for the body-centred lattice the 8 diagonal ones (+-1, +-1, +-1), x's sign fastest.
+  static const std::vector<Eigen::Vector3i>& NeighbourSteps(Lattice lattice);
   /// The spacing of the index grid, m: the lattice step, half of it when body-centred (whose
   /// points are the indices with all three even, the cubic lattice's 2 i, or all three odd).
   double step_m() const { return step_m_; }
   Eigen::Vector3d Point(const Eigen::Vector3i& i) const { return origin_W_ + step_m_ * i.cast<double>(); }
-  /// The index of the cubic lattice's point i (SphereLatticeStepM's lattice).
-  Eigen::Vector3i FromCubic(const Eigen::Vector3i& i) const { return body_centred_ ? Eigen::Vector3i(2 * i) : i; }
   /// The lattice index nearest to p (rounded).
   Eigen::Vector3i Nearest(const Eigen::Vector3d& p_W) const;
 
@@ -78,7 +79,7 @@ class MAVEX_API SphereFlood {
   bool Reached(const Eigen::Vector3i& i) const;
   /// The points reached, in the order they were.
   const std::vector<Eigen::Vector3i>& reached() const { return reached_; }
-  /// Sphere queries the last Flood() made (points whose verdict it could not reuse).
+  /// Sphere queries made since the last Flood() began (points whose verdict could not be reused).
   std::int64_t sphere_queries() const { return sphere_queries_; }
   /// Whether lattice point i's sphere is free on the map as it is now, from the verdicts kept
   /// (checked and kept when there is none): what a search over the same lattice asks.
@@ -87,11 +88,13 @@ class MAVEX_API SphereFlood {
  private:
   // Forgets the verdicts the map's changes since they were made may have moved.
   void ForgetChangedVerdicts();
+  // The verdict of box point k (index i): kept, or queried and kept.
+  bool Verdict(std::size_t k, const Eigen::Vector3i& i);
 
   const Map& map_;
   double radius_m_;
   UnknownSpace unknown_;
-  bool body_centred_;
+  Lattice lattice_;
   double step_m_;
   Eigen::Vector3d origin_W_;
   IndexBox box_;  // the lattice points inside the bounds

@@ -33,15 +33,14 @@ class SphereLattice {
       : collision_(collision),
         verdicts_(verdicts),
         bounds_W_(bounds_W),
-        body_centred_(lattice == SphereFlood::Lattice::kBodyCentred),
+        lattice_(lattice),
         h_(SphereLatticeStepM(collision.resolution_m(), collision.radius_m())),
+        index_step_(lattice == SphereFlood::Lattice::kBodyCentred ? 0.5 * h_ : h_),
         origin_W_(Eigen::Vector3d::Constant(0.5 * collision.resolution_m())),  // a voxel centre
         max_nodes_(max_nodes) {
     free_.reserve(static_cast<std::size_t>(std::min<std::int64_t>(max_nodes, 1 << 16)));
   }
-  Eigen::Vector3d Point(const Eigen::Vector3i& i) const {
-    return origin_W_ + (body_centred_ ? 0.5 * h_ : h_) * i.cast<double>();
-  }
+  Eigen::Vector3d Point(const Eigen::Vector3i& i) const { return origin_W_ + index_step_ * i.cast<double>(); }
   Eigen::Vector3d Point(lattice::LatticeKey k) const { return Point(lattice::KeyIndex(k)); }
   /// The corners of the (cubic) lattice cell holding p: how a point off the lattice joins it.
   std::vector<Eigen::Vector3i> Corners(const Eigen::Vector3d& p) const {
@@ -49,7 +48,7 @@ class SphereLattice {
     std::vector<Eigen::Vector3i> c;
     for (int k = 0; k < 8; ++k) {
       const Eigen::Vector3i corner = base + Eigen::Vector3i(k & 1, (k >> 1) & 1, (k >> 2) & 1);
-      c.push_back(body_centred_ ? Eigen::Vector3i(2 * corner) : corner);
+      c.push_back(lattice_ == SphereFlood::Lattice::kBodyCentred ? Eigen::Vector3i(2 * corner) : corner);
     }
     return c;
   }
@@ -70,16 +69,10 @@ class SphereLattice {
   /// diagonal ones at (sqrt(3)/2) of it).
   template <class Emit>
   void Neighbours(lattice::LatticeKey key, const Emit& emit) {
-    static const Eigen::Vector3i kSteps[6] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
     const Eigen::Vector3i i = lattice::KeyIndex(key);
-    for (const Eigen::Vector3i& step : kSteps) {
-      const Eigen::Vector3i next = i + (body_centred_ ? 2 : 1) * step;
-      if (IsFree(next)) emit(lattice::PackKey(next), h_);
-    }
-    if (!body_centred_) return;
-    for (int k = 0; k < 8; ++k) {
-      const Eigen::Vector3i next = i + Eigen::Vector3i(k & 1 ? 1 : -1, k & 2 ? 1 : -1, k & 4 ? 1 : -1);
-      if (IsFree(next)) emit(lattice::PackKey(next), kVoxelHalfDiagonal * h_);
+    for (const Eigen::Vector3i& step : SphereFlood::NeighbourSteps(lattice_)) {
+      const bool diagonal = (step.array() != 0).all();
+      if (IsFree(i + step)) emit(lattice::PackKey(i + step), diagonal ? kVoxelHalfDiagonal * h_ : h_);
     }
   }
   std::int64_t nodes() const { return nodes_; }
@@ -89,8 +82,9 @@ class SphereLattice {
   const SphereCollision& collision_;
   SphereFlood* verdicts_;
   Aabb bounds_W_;
-  bool body_centred_;
-  double h_;
+  SphereFlood::Lattice lattice_;
+  double h_;           // the lattice step
+  double index_step_;  // of the indices: h, half of it when body-centred
   Eigen::Vector3d origin_W_;
   std::int64_t max_nodes_;
   std::unordered_map<lattice::LatticeKey, bool> free_;
