@@ -91,21 +91,6 @@ YawRate BestYawRate(const std::vector<YawValue>& views, double start_yaw_rad, do
   return best;
 }
 
-YawArc IntersectYawArcs(const YawArc& a, const YawArc& b) {
-  if (b.half_width_rad >= M_PI) return a;
-  if (a.half_width_rad >= M_PI) return b;
-  // On the line of yaws relative to a's centre, a is [-w_a, w_a] and b one of its 2 pi copies.
-  const double d = WrapAngle(b.centre_rad - a.centre_rad);
-  double lo = 0.0, hi = -1.0;
-  for (int k = -1; k <= 1; ++k) {
-    const double l = std::max(-a.half_width_rad, d + 2.0 * M_PI * k - b.half_width_rad);
-    const double h = std::min(a.half_width_rad, d + 2.0 * M_PI * k + b.half_width_rad);
-    if (h - l > hi - lo) lo = l, hi = h;
-  }
-  if (hi < lo) return {WrapAngle(a.centre_rad + std::copysign(a.half_width_rad, d)), 0.0};
-  return {WrapAngle(a.centre_rad + 0.5 * (lo + hi)), 0.5 * (hi - lo)};
-}
-
 GoalResult SelectByEntropy(const std::vector<Candidate>& candidates, const GoalRequest& request,
                            const SelectionInputs& inputs, const SelectOptions& options, const StopCondition& stop) {
   GoalResult result;

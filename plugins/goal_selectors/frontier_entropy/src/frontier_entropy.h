@@ -16,6 +16,7 @@
 #include "mavex/core/path_planner.h"
 #include "mavex/core/utility.h"
 #include "mavex/core/vehicle.h"
+#include "travel_yaws.h"
 
 namespace mavex::frontier_entropy {
 
@@ -70,15 +71,8 @@ struct Candidate {
 std::vector<Candidate> SampleCandidates(const Map& map, const GoalRequest& request, const SamplingRegion& area, int n_c,
                                         int min_frontier_voxels, std::mt19937_64& rng);
 
-/// The yaws within half_width_rad of centre_rad (half_width >= pi: every yaw).
-struct YawArc {
-  double centre_rad = 0.0;
-  double half_width_rad = M_PI;
-};
-
-/// The yaws in both arcs (the larger piece when they meet twice). When they do not meet, the yaw
-/// of `a` nearest to `b`, as an arc of width 0.
-YawArc IntersectYawArcs(const YawArc& a, const YawArc& b);
+using lattice::IntersectYawArcs;  // travel_yaws.h
+using lattice::YawArc;
 
 /// What the selection needs besides the map.
 struct SelectionInputs {

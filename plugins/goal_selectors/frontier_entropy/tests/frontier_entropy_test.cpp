@@ -356,19 +356,6 @@ TEST(SelectByEntropy, TradesTheGoalsYawForTimeOrKeepsThePapersBestYaw) {
   }
 }
 
-TEST(IntersectYawArcs, OverlapsAcrossPiDisjointAndFull) {
-  const auto expect = [](const YawArc& got, double centre, double half) {
-    EXPECT_NEAR(YawDistance(got.centre_rad, centre), 0.0, 1e-12);
-    EXPECT_NEAR(got.half_width_rad, half, 1e-12);
-  };
-  expect(IntersectYawArcs({0.0, 0.5}, {0.8, 0.5}), 0.4, 0.1);
-  expect(IntersectYawArcs({3.0, 0.3}, {-3.0, 0.3}), M_PI, 0.3 - (M_PI - 3.0));  // meets across +-pi
-  expect(IntersectYawArcs({0.0, 0.2}, {2.0, 0.3}), 0.2, 0.0);                   // apart: a's edge towards b
-  expect(IntersectYawArcs({0.0, 0.2}, {-2.0, 0.3}), -0.2, 0.0);
-  expect(IntersectYawArcs({1.0, 0.2}, {-2.0, M_PI}), 1.0, 0.2);  // b is every yaw
-  expect(IntersectYawArcs({1.0, 4.0}, {-2.0, 0.3}), -2.0, 0.3);
-}
-
 // Best yaw by position, the nearest yaw to it that the request's turn allows.
 class TurnLimitedUtility final : public Utility {
  public:

@@ -296,7 +296,9 @@ GoalResult SelectByTour(const std::vector<Cluster>& clusters, const GoalRequest&
       }
       continue;
     }
-    lattice::AssignTravelYaws(plan.path_W, cluster.centre_W);
+    const VehicleSpecs& specs = vehicle.specs();
+    lattice::AssignTravelYaws(plan.path_W, cluster.centre_W,
+                              options.spread_turns ? specs.max_yaw_rate_radps / specs.max_speed_mps : 0.0);
     candidate.pose_W = plan.path_W.waypoints_W.back();
     candidate.cost_s = vehicle.PathTimeS(plan.path_W, request.velocity_W);
     candidate.utility = 1.0 / (1.0 + candidate.cost_s);

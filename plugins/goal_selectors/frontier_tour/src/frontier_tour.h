@@ -33,6 +33,7 @@ struct FrontierTourConfig {
   std::int64_t wavefront_max_nodes = 20000;
   double lattice_step_m = 0.25;
   std::string sight = "unoccluded";
+  bool spread_turns = false;
   template <class V>
   void Visit(V& v) {
     v("max_plans", max_plans, "paths planned per selection at most, to the clusters in tour order").AtLeast(1);
@@ -68,6 +69,9 @@ struct FrontierTourConfig {
       "what a viewpoint sees: frontier voxels no occupied voxel hides (unoccluded), or the frontier's faces in known "
       "free sight, and only where no viewpoint has one those no occupied voxel hides (known_free_first)")
         .OneOf({"unoccluded", "known_free_first"});
+    v("spread_turns", spread_turns,
+      "the turn to the goal's yaw is spread over the path, each waypoint facing along the path only as far as slows "
+      "no segment (false: every waypoint faces along its segment, the goal its cluster)");
   }
 };
 
@@ -178,6 +182,7 @@ struct TourOptions {
   int refine_clusters = 3;
   int max_clusters = 100;             // toured, the nearest in time from the vehicle (ties: cluster order)
   double min_cluster_fraction = 0.1;  // of the largest toured cluster's frontier voxels: smaller ones wait
+  bool spread_turns = false;          // lattice::AssignTravelYaws with w_max / v_max
 };
 
 /// Tours the clusters with viewpoints (costs: Vehicle::SegmentTimeS between best viewpoints),

@@ -41,7 +41,7 @@ class FrontierTourSelector final : public GoalSelector {
     }
     GoalResult result = SelectByTour(clusters, request, planner_, vehicle_,
                                      TourOptions{config_.max_plans, config_.refine_clusters, config_.max_tour_clusters,
-                                                 config_.min_cluster_fraction},
+                                                 config_.min_cluster_fraction, config_.spread_turns},
                                      stop, config_.wavefront_max_nodes > 0 ? &times : nullptr);
     result.message += " (" + std::to_string(clusters_.searched()) + " clusters' viewpoints searched anew)";
     for (const GoalCandidate& c : result.candidates) {
