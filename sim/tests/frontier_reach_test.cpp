@@ -74,6 +74,23 @@ TEST(FrontierReach, AWideEnoughDoorLetsTheFloodThrough) {
   EXPECT_EQ(reach.within_reach.size(), map->FrontierBlocks().size());
 }
 
+// A 1.0 m door, its wall voxels' centres 1.1 m apart, for spheres of 0.52 m: no point of the
+// cubic lattice (the voxel centres) fits through it (each lies 0.5 m from one wall's centres), the
+// points between them do (0.55 m from both), and so does a planner's path along the door's axis.
+// Before (the cubic lattice), room B was given up while a tree could fly there.
+TEST(FrontierReach, ADoorBetweenTheVoxelCentresPlanesIsPassed) {
+  const auto map = TwoRooms(1.0);
+  ASSERT_TRUE(map->IsSphereFree(Eigen::Vector3d(3.1, 1.5, 1.0), 0.52, UnknownSpace::kBlocked));
+  ASSERT_FALSE(map->IsSphereFree(Eigen::Vector3d(3.05, 1.45, 1.05), 0.52, UnknownSpace::kBlocked));
+  ASSERT_FALSE(map->IsSphereFree(Eigen::Vector3d(3.05, 1.55, 1.05), 0.52, UnknownSpace::kBlocked));
+  const ReachResult reach = FrontierReach(*map, AllBlocks(*map), kStart, kBounds, ReachOptions{0.52, 1.5});
+  ASSERT_TRUE(reach.complete);
+  EXPECT_TRUE(reach.out_of_reach.empty());
+  // A door 0.2 m narrower is shut to it.
+  const auto narrow = TwoRooms(0.8);
+  EXPECT_FALSE(FrontierReach(*narrow, AllBlocks(*narrow), kStart, kBounds, ReachOptions{0.52, 1.5}).out_of_reach.empty());
+}
+
 TEST(FrontierReach, ProvesNothingWithoutAFreeStartOrWithinItsBudget) {
   const auto map = TwoRooms(0.6);
   // A start whose sphere, and every sphere within its radius, meets the wall.

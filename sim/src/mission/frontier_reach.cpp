@@ -18,7 +18,8 @@ constexpr std::int64_t kMaxBoxVoxels = std::int64_t{1} << 31;
 // none when the flood is incomplete.
 std::vector<Eigen::Vector3i> FlyableVoxels(const Map& map, const Eigen::Vector3d& start_W, const Aabb& bounds_W,
                                            const ReachOptions& o, ReachResult& result) {
-  SphereFlood flood(map, bounds_W, o.radius_m);
+  const SphereFlood::Lattice lattice = SphereFlood::Lattice::kBodyCentred;
+  SphereFlood flood(map, bounds_W, o.radius_m, UnknownSpace::kBlocked, lattice);
   std::vector<Eigen::Vector3i> seeds;
   const int n = static_cast<int>(std::ceil(o.radius_m / flood.step_m()));
   const Eigen::Vector3i centre = flood.Nearest(start_W);
@@ -26,7 +27,7 @@ std::vector<Eigen::Vector3i> FlyableVoxels(const Map& map, const Eigen::Vector3d
     for (int y = -n; y <= n; ++y)
       for (int z = -n; z <= n; ++z) {
         const Eigen::Vector3i i = centre + Eigen::Vector3i(x, y, z);
-        if ((flood.Point(i) - start_W).norm() <= o.radius_m) seeds.push_back(i);
+        if (SphereFlood::OnLattice(i, lattice) && (flood.Point(i) - start_W).norm() <= o.radius_m) seeds.push_back(i);
       }
   if (!flood.Flood(seeds, o.max_points, StopCondition::Never())) return {};
   result.complete = true;

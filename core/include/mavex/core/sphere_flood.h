@@ -62,6 +62,11 @@ class MAVEX_API SphereFlood {
   /// The index steps from a point to its neighbours: the 6 axis steps (cubic: 1, body-centred:
   /// 2), then for the body-centred lattice the 8 diagonal ones (+-1, +-1, +-1), x's sign fastest.
   static const std::vector<Eigen::Vector3i>& NeighbourSteps(Lattice lattice);
+  /// Whether index i is a point of the lattice (body-centred: its three indices all even or all odd).
+  static bool OnLattice(const Eigen::Vector3i& i, Lattice lattice) {
+    const int parity = i.x() & 1;
+    return lattice == Lattice::kCubic || ((i.y() & 1) == parity && (i.z() & 1) == parity);
+  }
   /// The spacing of the index grid, m: the lattice step, half of it when body-centred (whose
   /// points are the indices with all three even, the cubic lattice's 2 i, or all three odd).
   double step_m() const { return step_m_; }

@@ -212,6 +212,15 @@ bool ReachableLattice::Excludes(const SphereCollision& collision, const Aabb& bo
   return flooded_ && LastExcludes(collision, bounds_W, goal_W);
 }
 
+bool ReachableLattice::Reaches(const SphereCollision& collision, const Aabb& bounds_W,
+                               const Eigen::Vector3d& goal_W) const {
+  if (!flooded_) return false;
+  SphereLattice grid(collision, bounds_W, 8, nullptr, lattice_);
+  const std::vector<lattice::LatticeKey> ends = EndPoints(grid, collision, goal_W);
+  return std::any_of(ends.begin(), ends.end(),
+                     [&](lattice::LatticeKey k) { return flood_->Reached(lattice::KeyIndex(k)); });
+}
+
 bool ReachableLattice::LastExcludes(const SphereCollision& collision, const Aabb& bounds_W,
                                     const Eigen::Vector3d& goal_W) const {
   if (!flood_ || !flood_->complete()) return false;

@@ -97,6 +97,8 @@ class ReachableLattice {
              const StopCondition& stop);
   /// Whether the flood is complete and met none of the goal's end points (and it has some).
   bool Excludes(const SphereCollision& collision, const Aabb& bounds_W, const Eigen::Vector3d& goal_W) const;
+  /// Whether the flood met one of the goal's end points (a lattice path reaches it).
+  bool Reaches(const SphereCollision& collision, const Aabb& bounds_W, const Eigen::Vector3d& goal_W) const;
   /// The same of the last flood made, whatever its revision and start (a hint, not a proof).
   bool LastExcludes(const SphereCollision& collision, const Aabb& bounds_W, const Eigen::Vector3d& goal_W) const;
   /// Lattice points the flood reached (0: none made).

@@ -270,12 +270,28 @@ RrtStarOutcome RrtStar::Plan(const Eigen::Vector3d& start_W, const Eigen::Vector
   reach_.Keep(map_.revision(), from);
   bool sealed = config_.pocket_max_nodes > 0 && pockets_.Holds(collision_, bounds_W_, to);
   tree_reach_.Keep(map_.revision(), from);
+  doors_.Keep(map_.revision(), from);
   const bool unreachable = !sealed && NoTreeReaches(to, stop);
-  RrtStarOutcome found = Search(from, to, !sealed && !unreachable, stop);
+  const bool past_door = !sealed && !unreachable && PastACubicDoor(to, stop);
+  RrtStarOutcome found = Search(from, to, !sealed && !unreachable && !past_door, stop);
   if (unreachable && found.status == Status::kNoPath) {
     found.message = "no tree reaches the goal: it lies outside the " + std::to_string(tree_reach_.points()) +
                     " lattice points the start reaches with spheres of " + FormatNumber(tree_collision_->radius_m()) +
                     " m";
+    sealed = true;
+  }
+  if (past_door && found.status == Status::kNoPath) {
+    // The cubic lattice's searches would fail (its flood excludes the goal), and trees mostly do.
+    const LatticeOutcome lattice =
+        LatticeSearch(collision_, bounds_W_, from, to, config_.lattice_max_nodes, stop,
+                      &doors_.Verdicts(map_, collision_, bounds_W_), SphereFlood::Lattice::kBodyCentred);
+    found.message = "the goal lies past a door only the body-centred lattice passes; its search checked " +
+                    std::to_string(lattice.nodes) + " points";
+    if (!lattice.points_W.empty()) {
+      found.status = Status::kFound;
+      found.points_W = lattice.points_W;
+      found.message += ", path found";
+    }
     sealed = true;
   }
   if (found.status == Status::kNoPath && !sealed && config_.pocket_max_nodes > 0) {
@@ -324,6 +340,16 @@ bool RrtStar::NoTreeReaches(const Eigen::Vector3d& goal_W, const StopCondition& 
   if (!tree_collision_ || !tree_reach_.LastExcludes(*tree_collision_, tree_bounds_W_, goal_W)) return false;
   if (!tree_reach_.flooded()) tree_reach_.Flood(map_, *tree_collision_, tree_bounds_W_, config_.reach_max_nodes, stop);
   return tree_reach_.Excludes(*tree_collision_, tree_bounds_W_, goal_W);
+}
+
+bool RrtStar::PastACubicDoor(const Eigen::Vector3d& goal_W, const StopCondition& stop) {
+  if (!config_.door_search || config_.LatticeKind() != SphereFlood::Lattice::kCubic || config_.reach_max_nodes == 0 ||
+      !reach_.LastExcludes(collision_, bounds_W_, goal_W))
+    return false;
+  if (!reach_.flooded()) reach_.Flood(map_, collision_, bounds_W_, config_.reach_max_nodes, stop);
+  if (!reach_.Excludes(collision_, bounds_W_, goal_W)) return false;
+  if (!doors_.flooded()) doors_.Flood(map_, collision_, bounds_W_, config_.reach_max_nodes, stop);
+  return doors_.Reaches(collision_, bounds_W_, goal_W);
 }
 
 RrtStarOutcome RrtStar::Search(const Eigen::Vector3d& start_W, const Eigen::Vector3d& goal_W, bool tree,

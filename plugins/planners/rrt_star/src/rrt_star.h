@@ -29,6 +29,7 @@ struct RrtStarConfig {
   std::int64_t pocket_max_nodes = 20000;
   std::int64_t reach_max_nodes = 2000000;
   std::string lattice = "cubic";
+  bool door_search = true;
 
   template <class V>
   void Visit(V& v) {
@@ -60,6 +61,9 @@ struct RrtStarConfig {
       "the cells' centres: free space strictly between two planes of the cubic one, as in a door 2 R + r wide "
       "between its wall voxels' centres)")
         .OneOf({"cubic", "body_centred"});
+    v("door_search", door_search,
+      "on the cubic lattice, a goal outside the start's flood that the body-centred lattice's flood reaches (past a "
+      "door 2 R + r wide between its wall voxels' centres) gets a lattice search on that lattice instead of a tree");
   }
   SphereFlood::Lattice LatticeKind() const {
     return lattice == "body_centred" ? SphereFlood::Lattice::kBodyCentred : SphereFlood::Lattice::kCubic;
@@ -137,6 +141,10 @@ class RrtStar {
   // Whether no tree reaches the goal from the start (the flood of tree_collision_ proves it),
   // when the last such flood, of any map, said so too (else false, with no flood made).
   bool NoTreeReaches(const Eigen::Vector3d& goal_W, const StopCondition& stop);
+  // Whether the start's cubic flood excludes the goal and its body-centred flood reaches it (a
+  // door between the cubic lattice's planes), when the last cubic flood, of any map, excluded it
+  // too (else false, with no flood made).
+  bool PastACubicDoor(const Eigen::Vector3d& goal_W, const StopCondition& stop);
 
   Aabb bounds_W_, goal_bounds_W_;
   RrtStarConfig config_;
@@ -149,6 +157,7 @@ class RrtStar {
   const Map& map_;
   SealedPockets pockets_;
   ReachableLattice reach_, tree_reach_;
+  ReachableLattice doors_{SphereFlood::Lattice::kBodyCentred};  // PastACubicDoor's flood
   std::uint64_t seed_;
   std::uint64_t plans_ = 0;
 };

@@ -308,6 +308,42 @@ TEST(LatticeSearch, TheBodyCentredLatticePassesADoorBetweenTheCubicLatticesPlane
   EXPECT_FALSE(centred.Excludes(collision, box, goal));
 }
 
+// The door above, for the planner on its cubic lattice: once the start's cubic flood has shut the
+// goal out (after a tree too small to pass), the next plan to it floods the body-centred lattice,
+// finds the goal reached there and searches that lattice instead of growing a tree. Before
+// (door_search false), every plan to it was a failed tree.
+TEST(RrtStar, AGoalPastADoorOnlyTheBodyCentredLatticePassesGetsThatLatticesSearch) {
+  const Aabb box{{0.0, 0.0, 0.0}, {6.0, 4.0, 2.0}};
+  auto map = std::make_unique<GridMap>(box, 0.1);
+  map->Fill(box, VoxelState::kFree);
+  map->Fill(Aabb{{2.9, 0.0, 0.0}, {3.1, 1.5, 2.0}}, VoxelState::kOccupied);
+  map->Fill(Aabb{{2.9, 2.5, 0.0}, {3.1, 4.0, 2.0}}, VoxelState::kOccupied);
+  const Eigen::Vector3d start(1.0, 1.0, 1.0), goal(5.0, 3.0, 1.0);
+  RrtStarConfig config;
+  config.max_iterations = 20;
+  config.pocket_max_nodes = 10;
+  for (const bool doors : {false, true}) {
+    config.door_search = doors;
+    RrtStar planner(*map, box, 0.52, config, 3);
+    const RrtStarOutcome first = planner.Plan(start, goal, false, StopCondition::Never());
+    EXPECT_EQ(first.status, Status::kNoPath) << first.message;
+    EXPECT_NE(first.message.find("lattice points the start reaches"), std::string::npos) << first.message;
+    const RrtStarOutcome second = planner.Plan(start, goal, false, StopCondition::Never());
+    if (!doors) {
+      EXPECT_EQ(second.status, Status::kNoPath) << second.message;
+      EXPECT_EQ(second.iterations, 20);
+      continue;
+    }
+    ASSERT_EQ(second.status, Status::kFound) << second.message;
+    EXPECT_EQ(second.iterations, 0);
+    EXPECT_NE(second.message.find("past a door"), std::string::npos) << second.message;
+    EXPECT_EQ(second.points_W.front(), start);
+    EXPECT_EQ(second.points_W.back(), goal);
+    for (std::size_t i = 0; i + 1 < second.points_W.size(); ++i)
+      EXPECT_TRUE(planner.collision().IsSegmentFree(second.points_W[i], second.points_W[i + 1])) << i;
+  }
+}
+
 TEST(LatticeSearch, GivesUpOnASealedPocketWithinItsBudget) {
   const auto map = NarrowL();
   map->Fill(Aabb{{2.0, 3.0, 0.5}, {3.2, 3.95, 2.5}}, VoxelState::kFree);  // sealed from the duct

@@ -32,7 +32,9 @@ struct ReachResult {
 };
 
 /// Floods from `start_W` the lattice of sphere centres within `bounds_W` whose sphere of
-/// radius_m is free (unknown blocked; mavex::SphereFlood, the planners' lattice), from the
+/// radius_m is free (unknown blocked; mavex::SphereFlood on its body-centred lattice, which holds
+/// the planners' cubic one and passes the doors whose wall voxels' centres lie 2 R + r apart, where
+/// the cubic lattice's points lie exactly R from the walls and a planner's tree passes), from the
 /// lattice points within radius_m of the start (a vehicle too close to a wall moves less than its
 /// radius to leave, as the planners' escapes do; none free: incomplete). Then the voxels within
 /// reach_m of a point reached, counted in steps to any of the 26 neighbours through voxels not
