@@ -88,7 +88,8 @@ TEST(FrontierReach, ADoorBetweenTheVoxelCentresPlanesIsPassed) {
   EXPECT_TRUE(reach.out_of_reach.empty());
   // A door 0.2 m narrower is shut to it.
   const auto narrow = TwoRooms(0.8);
-  EXPECT_FALSE(FrontierReach(*narrow, AllBlocks(*narrow), kStart, kBounds, ReachOptions{0.52, 1.5}).out_of_reach.empty());
+  EXPECT_FALSE(
+      FrontierReach(*narrow, AllBlocks(*narrow), kStart, kBounds, ReachOptions{0.52, 1.5}).out_of_reach.empty());
 }
 
 TEST(FrontierReach, ProvesNothingWithoutAFreeStartOrWithinItsBudget) {

@@ -49,8 +49,8 @@ void AssignTravelYaws(Path& path_W, const Eigen::Vector3d& look_at_W, double tur
     }
     const double step_m = d.norm();
     remaining_m -= step_m;
-    const YawArc reach = IntersectYawArcs({w[i - 1].yaw_rad, turn_rad_per_m * step_m},
-                                          {goal_yaw, turn_rad_per_m * remaining_m});
+    const YawArc reach =
+        IntersectYawArcs({w[i - 1].yaw_rad, turn_rad_per_m * step_m}, {goal_yaw, turn_rad_per_m * remaining_m});
     w[i].yaw_rad = NearestYawIn(reach, travel);
   }
   if (looks) w.back().yaw_rad = goal_yaw;

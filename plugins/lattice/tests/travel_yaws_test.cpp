@@ -25,7 +25,7 @@ TEST(NearestYawIn, InsideKeepsOutsideClampsToTheNearEdge) {
   EXPECT_DOUBLE_EQ(NearestYawIn({0.0, 0.5}, 0.3), 0.3);
   EXPECT_DOUBLE_EQ(NearestYawIn({0.0, 0.5}, 1.0), 0.5);
   EXPECT_DOUBLE_EQ(NearestYawIn({0.0, 0.5}, -2.0), -0.5);
-  EXPECT_NEAR(NearestYawIn({3.0, 0.3}, -3.0), -3.0, 1e-12);  // across +-pi (0.28 away), inside
+  EXPECT_NEAR(NearestYawIn({3.0, 0.3}, -3.0), -3.0, 1e-12);              // across +-pi (0.28 away), inside
   EXPECT_NEAR(NearestYawIn({3.0, 0.2}, -3.0), 3.2 - 2.0 * M_PI, 1e-12);  // outside: the edge past pi
 }
 
@@ -86,7 +86,7 @@ TEST(AssignTravelYaws, SpreadTurnsSlowNoSegmentWhereThePathIsLongEnough) {
 TEST(AssignTravelYaws, ATurnLongerThanThePathPaysForSlowsOnlyTheLastSegment) {
   const double v = 1.5, w = 0.75;
   Path path = Polyline({{0, 0, 1}, {0.5, 0, 1}, {1, 0, 1}}, 0.0);
-  AssignTravelYaws(path, {1, -1, 1}, w / v);  // the goal faces -pi/2: 0.5 rad of turn, 1.57 needed
+  AssignTravelYaws(path, {1, -1, 1}, w / v);               // the goal faces -pi/2: 0.5 rad of turn, 1.57 needed
   EXPECT_NEAR(path.waypoints_W[1].yaw_rad, -0.25, 1e-12);  // at the full rate towards it
   EXPECT_DOUBLE_EQ(path.waypoints_W[2].yaw_rad, -M_PI / 2);
   EXPECT_NEAR(FlightS(path, v, w), 0.5 / v + (M_PI / 2 - 0.25) / w, 1e-9);
