@@ -14,3 +14,4 @@ goal_selector:
   lattice_step_m: 0.25
   min_cluster_fraction: 0.1
   sight: unoccluded
+  spread_turns: false

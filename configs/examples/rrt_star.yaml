@@ -13,3 +13,4 @@ path_planner:
   pocket_max_nodes: 20000
   reach_max_nodes: 2000000
   lattice: cubic
+  door_search: false

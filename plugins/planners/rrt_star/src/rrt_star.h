@@ -29,7 +29,7 @@ struct RrtStarConfig {
   std::int64_t pocket_max_nodes = 20000;
   std::int64_t reach_max_nodes = 2000000;
   std::string lattice = "cubic";
-  bool door_search = true;
+  bool door_search = false;
 
   template <class V>
   void Visit(V& v) {
