@@ -31,15 +31,14 @@ void AssignTravelYaws(Path& path_W, const Eigen::Vector3d& look_at_W, double tur
   if (w.empty()) return;
   const Eigen::Vector3d look = look_at_W - w.back().position_W;
   const bool looks = look.head<2>().norm() > 0.1;
-  // The yaw the last waypoint ends with when nothing else sets it: along the last segment.
-  double remaining_m = 0.0;
-  for (std::size_t i = 1; i < w.size(); ++i) remaining_m += (w[i].position_W - w[i - 1].position_W).norm();
-  double last_yaw = w.front().yaw_rad;
+  // The goal's yaw: facing look_at_W, else along the last segment that moves horizontally.
+  double goal_yaw = w.front().yaw_rad, remaining_m = 0.0;
   for (std::size_t i = 1; i < w.size(); ++i) {
     const Eigen::Vector3d d = w[i].position_W - w[i - 1].position_W;
-    if (d.head<2>().norm() > 1e-6) last_yaw = std::atan2(d.y(), d.x());
+    remaining_m += d.norm();
+    if (d.head<2>().norm() > 1e-6) goal_yaw = std::atan2(d.y(), d.x());
   }
-  const double goal_yaw = looks ? std::atan2(look.y(), look.x()) : last_yaw;
+  if (looks) goal_yaw = std::atan2(look.y(), look.x());
   for (std::size_t i = 1; i < w.size(); ++i) {
     const Eigen::Vector3d d = w[i].position_W - w[i - 1].position_W;
     const double travel = d.head<2>().norm() > 1e-6 ? std::atan2(d.y(), d.x()) : w[i - 1].yaw_rad;
