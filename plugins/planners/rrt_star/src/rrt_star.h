@@ -73,7 +73,8 @@ struct RrtStarConfig {
 /// The collision model: the vehicle is a sphere of the safety radius R. A state is valid when its
 /// sphere is free; a segment when its end spheres are and the spheres of radius sqrt(R^2 + s^2/4)
 /// at the inner points every s (s = R/2, at least half a voxel) are free: a union that holds the
-/// capsule of radius R, but for slivers within s^2/(32 R) of it next to the ends (4 mm at R = 0.5).
+/// capsule of radius R, but for slivers within s^2/(32 R) of it next to the ends (4 mm at R = 0.5);
+/// a segment shorter than s is checked at its ends only (a sliver up to L^2/(8 R) at its middle).
 class SphereCollision {
  public:
   SphereCollision(const Map& map, double radius_m, UnknownSpace unknown);
