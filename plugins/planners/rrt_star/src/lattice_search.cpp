@@ -214,20 +214,24 @@ bool ReachableLattice::Excludes(const SphereCollision& collision, const Aabb& bo
 
 bool ReachableLattice::Reaches(const SphereCollision& collision, const Aabb& bounds_W,
                                const Eigen::Vector3d& goal_W) const {
-  if (!flooded_) return false;
-  SphereLattice grid(collision, bounds_W, 8, nullptr, lattice_);
-  const std::vector<lattice::LatticeKey> ends = EndPoints(grid, collision, goal_W);
-  return std::any_of(ends.begin(), ends.end(),
-                     [&](lattice::LatticeKey k) { return flood_->Reached(lattice::KeyIndex(k)); });
+  return flooded_ && EndsReached(collision, bounds_W, goal_W).second > 0;
 }
 
 bool ReachableLattice::LastExcludes(const SphereCollision& collision, const Aabb& bounds_W,
                                     const Eigen::Vector3d& goal_W) const {
   if (!flood_ || !flood_->complete()) return false;
+  const auto [ends, reached] = EndsReached(collision, bounds_W, goal_W);
+  return ends > 0 && reached == 0;
+}
+
+std::pair<std::size_t, std::size_t> ReachableLattice::EndsReached(const SphereCollision& collision,
+                                                                  const Aabb& bounds_W,
+                                                                  const Eigen::Vector3d& goal_W) const {
   SphereLattice grid(collision, bounds_W, 8, nullptr, lattice_);
   const std::vector<lattice::LatticeKey> ends = EndPoints(grid, collision, goal_W);
-  return !ends.empty() && std::none_of(ends.begin(), ends.end(),
-                                       [&](lattice::LatticeKey k) { return flood_->Reached(lattice::KeyIndex(k)); });
+  const auto reached = std::count_if(ends.begin(), ends.end(),
+                                     [&](lattice::LatticeKey k) { return flood_->Reached(lattice::KeyIndex(k)); });
+  return {ends.size(), static_cast<std::size_t>(reached)};
 }
 
 }  // namespace mavex::rrt_star

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <optional>
 #include <unordered_set>
+#include <utility>
 #include <vector>
 
 #include "mavex/core/map.h"
@@ -107,6 +108,10 @@ class ReachableLattice {
   SphereFlood& Verdicts(const Map& map, const SphereCollision& collision, const Aabb& bounds_W);
 
  private:
+  // The goal's end points and how many of them the last flood reached (it must exist).
+  std::pair<std::size_t, std::size_t> EndsReached(const SphereCollision& collision, const Aabb& bounds_W,
+                                                  const Eigen::Vector3d& goal_W) const;
+
   std::optional<std::uint64_t> revision_;
   Eigen::Vector3d start_W_ = Eigen::Vector3d::Zero();
   SphereFlood::Lattice lattice_;

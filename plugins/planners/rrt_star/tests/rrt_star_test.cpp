@@ -278,16 +278,24 @@ TEST(RrtStar, FindsANarrowPassageThroughTheLattice) {
   ExpectCollisionFree(planner, out.points_W);
 }
 
+// Two rooms, 0.1 m voxels, joined by a door 1.0 m wide in the wall at x = 3 (its wall voxels'
+// centres 1.1 m apart).
+const Aabb kDoorRoom{{0.0, 0.0, 0.0}, {6.0, 4.0, 2.0}};
+std::unique_ptr<GridMap> DoorBetweenCubicPlanes() {
+  auto map = std::make_unique<GridMap>(kDoorRoom, 0.1);
+  map->Fill(kDoorRoom, VoxelState::kFree);
+  map->Fill(Aabb{{2.9, 0.0, 0.0}, {3.1, 1.5, 2.0}}, VoxelState::kOccupied);
+  map->Fill(Aabb{{2.9, 2.5, 0.0}, {3.1, 4.0, 2.0}}, VoxelState::kOccupied);
+  return map;
+}
+
 // A door whose wall voxels' centres lie 1.1 m apart, for R = 0.52: free sphere centres only
 // within 3 cm of its middle plane, strictly between two planes of the cubic lattice (its points
 // sit on the wall voxels' columns, 0.50 and 0.60 m from them); the body-centred lattice's cell
 // centres, off the columns, pass it.
 TEST(LatticeSearch, TheBodyCentredLatticePassesADoorBetweenTheCubicLatticesPlanes) {
-  const Aabb box{{0.0, 0.0, 0.0}, {6.0, 4.0, 2.0}};
-  auto map = std::make_unique<GridMap>(box, 0.1);
-  map->Fill(box, VoxelState::kFree);
-  map->Fill(Aabb{{2.9, 0.0, 0.0}, {3.1, 1.5, 2.0}}, VoxelState::kOccupied);
-  map->Fill(Aabb{{2.9, 2.5, 0.0}, {3.1, 4.0, 2.0}}, VoxelState::kOccupied);
+  const Aabb& box = kDoorRoom;
+  const auto map = DoorBetweenCubicPlanes();
   const SphereCollision collision(*map, 0.52, UnknownSpace::kBlocked);
   const Eigen::Vector3d start(1.0, 1.0, 1.0), goal(5.0, 3.0, 1.0);
   EXPECT_TRUE(LatticeSearch(collision, box, start, goal, 1000000, StopCondition::Never()).points_W.empty());
@@ -313,11 +321,8 @@ TEST(LatticeSearch, TheBodyCentredLatticePassesADoorBetweenTheCubicLatticesPlane
 // finds the goal reached there and searches that lattice instead of growing a tree. Before
 // (door_search false), every plan to it was a failed tree.
 TEST(RrtStar, AGoalPastADoorOnlyTheBodyCentredLatticePassesGetsThatLatticesSearch) {
-  const Aabb box{{0.0, 0.0, 0.0}, {6.0, 4.0, 2.0}};
-  auto map = std::make_unique<GridMap>(box, 0.1);
-  map->Fill(box, VoxelState::kFree);
-  map->Fill(Aabb{{2.9, 0.0, 0.0}, {3.1, 1.5, 2.0}}, VoxelState::kOccupied);
-  map->Fill(Aabb{{2.9, 2.5, 0.0}, {3.1, 4.0, 2.0}}, VoxelState::kOccupied);
+  const Aabb& box = kDoorRoom;
+  const auto map = DoorBetweenCubicPlanes();
   const Eigen::Vector3d start(1.0, 1.0, 1.0), goal(5.0, 3.0, 1.0);
   RrtStarConfig config;
   config.max_iterations = 20;
